@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(facet VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(FACET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FACET_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+# Warnings are errors everywhere in the project's own code.
+add_compile_options(-Wall -Wextra -Werror)
+# The CPU float variant must round like lavapipe: no FMA contraction, errno-free math so that
+# loops with sqrt vectorize. These flags are part of the agreement contract (see README).
+add_compile_options(-ffp-contract=off -fno-math-errno)
+if(FACET_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(glslang CONFIG REQUIRED)
+find_package(SPIRV-Tools CONFIG REQUIRED)
+find_package(SPIRV-Tools-opt CONFIG REQUIRED)
+find_package(Vulkan REQUIRED)
+find_package(glm CONFIG QUIET)
+find_package(GTest REQUIRED)
+find_package(benchmark CONFIG QUIET)
+find_package(Threads REQUIRED)
+
+add_subdirectory(generator)
+add_subdirectory(runtime)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,1 @@
+# Running and judging: SPIR-V compilation, Vulkan and CPU runners, samples, comparison.

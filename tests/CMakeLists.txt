@@ -1,0 +1,1 @@
+# GoogleTest suites per stage; snapshot tests; the error corpus; fuzz targets.
