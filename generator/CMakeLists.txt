@@ -1,1 +1,31 @@
-# The compiler: lexer, parser, checker, IR, passes, emitters (library) and the facet CLI.
+# The compiler: lexer, parser, checker, IR, passes, emitters (library facet_generator) and the
+# facet command line.
+
+# The standard library and the scaffolding travel inside the binary.
+file(GLOB_RECURSE FACET_TEMPLATE_FILES RELATIVE ${PROJECT_SOURCE_DIR}/templates CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/templates/terms/*.facet ${PROJECT_SOURCE_DIR}/templates/glsl/*.glsl
+     ${PROJECT_SOURCE_DIR}/templates/cpp/*.h)
+list(SORT FACET_TEMPLATE_FILES)
+set(FACET_TEMPLATE_DEPS ${FACET_TEMPLATE_FILES})
+list(TRANSFORM FACET_TEMPLATE_DEPS PREPEND ${PROJECT_SOURCE_DIR}/templates/)
+set(FACET_EMBEDDED ${CMAKE_CURRENT_BINARY_DIR}/embedded.cpp)
+string(REPLACE ";" "|" FACET_TEMPLATE_LIST "${FACET_TEMPLATE_FILES}")
+add_custom_command(
+  OUTPUT ${FACET_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DBASE=${PROJECT_SOURCE_DIR}/templates -DOUTPUT=${FACET_EMBEDDED}
+          -DFILES=${FACET_TEMPLATE_LIST} -P ${PROJECT_SOURCE_DIR}/cmake/Embed.cmake
+  DEPENDS ${FACET_TEMPLATE_DEPS} ${PROJECT_SOURCE_DIR}/cmake/Embed.cmake
+  COMMENT "Embedding templates/ into the generator"
+  VERBATIM)
+
+add_library(facet_generator STATIC
+  src/source.cpp src/lexer.cpp src/parser.cpp src/program.cpp src/builtins.cpp src/check.cpp
+  src/ir.cpp src/semantics.cpp src/lower.cpp src/passes.cpp src/emit_common.cpp
+  src/emit_glsl.cpp src/emit_cpp.cpp src/driver.cpp src/templates.cpp ${FACET_EMBEDDED})
+add_library(facet::generator ALIAS facet_generator)
+target_include_directories(facet_generator PUBLIC include PRIVATE src ${PROJECT_SOURCE_DIR}/templates/cpp)
+target_compile_definitions(facet_generator PUBLIC FACET_VERSION="${PROJECT_VERSION}")
+
+add_executable(facet cli/main.cpp)
+target_link_libraries(facet PRIVATE facet_generator)
+set_target_properties(facet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,110 @@
+// facet: the command line over the generator library (thin: parse arguments, call, report).
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "facet/driver.h"
+#include "facet/program.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: facet <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  list [FILE...]                     every term and model (parameters, ranges, references)\n"
+    "  emit [FILE...] [--target T] -o DIR emit GLSL and C++ (no FILE: the standard library)\n"
+    "                                     T: glsl | cpp | cpp-double | all (default all)\n"
+    "\n"
+    "options:\n"
+    "  -h, --help       this text\n"
+    "  --version        the version\n"
+    "\n"
+    "exit status: 0 success, 1 an error in the input, 2 a usage error\n";
+
+int usageError(const std::string& msg) {
+    std::cerr << "facet: " << msg << "\n" << "run 'facet --help' for usage\n";
+    return 2;
+}
+
+int cmdList(const std::vector<std::string>& files) {
+    auto prog = facet::loadProgram(files);
+    std::cout << facet::listProgram(*prog, files.empty());
+    return 0;
+}
+
+int cmdEmit(const std::vector<std::string>& args) {
+    std::vector<std::string> files;
+    std::string out_dir, target = "all";
+    for (size_t i = 0; i < args.size(); ++i) {
+        const std::string& a = args[i];
+        if (a == "-o" || a == "--output" || a == "--target") {
+            if (i + 1 >= args.size()) return usageError("'" + a + "' needs a value");
+            (a == "--target" ? target : out_dir) = args[++i];
+        } else if (a.size() > 1 && a[0] == '-') {
+            return usageError("unknown option '" + a + "' for 'emit'");
+        } else {
+            files.push_back(a);
+        }
+    }
+    if (out_dir.empty()) return usageError("'emit' needs an output folder: -o DIR");
+    facet::EmitOptions opts;
+    if (target == "glsl") opts = {true, false, false};
+    else if (target == "cpp") opts = {false, true, false};
+    else if (target == "cpp-double") opts = {false, false, true};
+    else if (target != "all") return usageError("unknown target '" + target + "' (glsl, cpp, cpp-double or all)");
+
+    auto prog = facet::loadProgram(files);
+    // Everything is generated in memory first: an error leaves no file behind.
+    std::vector<facet::OutputFile> outs = facet::emitUnits(facet::unitsOf(*prog, files.empty()), opts);
+    size_t bytes = 0;
+    for (const auto& f : outs) {
+        std::string err;
+        if (!facet::writeFileAtomic(out_dir + "/" + f.path, f.contents, &err)) {
+            std::cerr << "facet: error: " << err << "\n";
+            return 1;
+        }
+        bytes += f.contents.size();
+    }
+    std::cout << "facet: wrote " << outs.size() << " files (" << bytes << " bytes) to " << out_dir << "\n";
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::vector<std::string> args(argv + 1, argv + argc);
+    if (args.empty()) {
+        std::cerr << kUsage;
+        return 2;
+    }
+    for (const std::string& a : args) {
+        if (a == "-h" || a == "--help") {
+            std::cout << kUsage;
+            return 0;
+        }
+        if (a == "--version") {
+            std::cout << "facet " FACET_VERSION "\n";
+            return 0;
+        }
+    }
+    std::string cmd = args[0];
+    std::vector<std::string> rest(args.begin() + 1, args.end());
+    try {
+        if (cmd == "list") {
+            for (const std::string& a : rest)
+                if (a[0] == '-') return usageError("unknown option '" + a + "' for 'list'");
+            return cmdList(rest);
+        }
+        if (cmd == "emit") return cmdEmit(rest);
+        return usageError("unknown command '" + cmd + "'");
+    } catch (const facet::CompileError& e) {
+        std::cerr << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << "facet: internal error: " << e.what() << "\n";
+        return 3;
+    }
+}

@@ -1,0 +1,35 @@
+// Emitters: GLSL 450 and C++17 (GLM; float scalar and batched, double reference), all from the
+// one IR. Output is deterministic: the same functions give byte-identical text.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "facet/ir.h"
+
+namespace facet {
+
+/// A GLSL function library: the prelude and one function per IR function, for inclusion in a
+/// shader after its `#version` line. Models: `vec3 facet_<name>(FacetGeometry g, params...)`;
+/// terms: `facet_term_<name>`; materials: `facet_material_<name>`.
+std::string emitGlslLibrary(const std::string& unit, const std::vector<Function>& fns);
+/// A complete compute shader evaluating `model` over a buffer of sample records.
+std::string emitGlslCompute(const Function& model);
+/// A complete fragment shader shading a lit sphere with `model`.
+std::string emitGlslFragment(const Function& model);
+/// The name of a function in GLSL (facet_<name>, facet_term_<name>, facet_material_<name>).
+std::string glslFunctionName(const Function& fn);
+
+/// A C++17 header: in namespace facet::f32 (F32 functions) or facet::f64 (F64): a scalar
+/// function per IR function and, for models and materials, a batched structure-of-arrays form.
+std::string emitCppHeader(const std::string& unit, const std::vector<Function>& fns);
+/// The name of a function in C++ (model_<name>, term_<name>, material_<name>).
+std::string cppFunctionName(const Function& fn);
+
+/// The number of floats in one sample record of `fn` (12 geometry floats + parameter lanes).
+uint32_t recordFloats(const Function& fn);
+
+/// The common first lines of every generated file.
+std::string generatedBanner(const std::string& comment, const std::string& unit);
+
+}  // namespace facet

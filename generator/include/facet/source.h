@@ -1,0 +1,54 @@
+// Source files, positions and the one error type of the generator.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace facet {
+
+/// A loaded source text. `path` is what messages print (as given on the command line, or
+/// `<stdlib>/name.facet` for the built-in library).
+struct SourceFile {
+    std::string path;
+    std::string text;
+    std::vector<size_t> line_starts;  // byte offset of each line's first character
+
+    SourceFile(std::string p, std::string t);
+    /// The text of 1-based line `line`, without its newline.
+    std::string lineText(uint32_t line) const;
+};
+
+/// A position: file, 1-based line and column (columns count bytes).
+struct Loc {
+    const SourceFile* file = nullptr;
+    uint32_t line = 0;
+    uint32_t col = 0;
+};
+
+/// Formats `file:line:col: error: message`, the offending line and a caret under the column.
+std::string formatDiagnostic(const Loc& loc, const std::string& message);
+
+/// Thrown for any error in the user's input; what() is the fully formatted diagnostic.
+class CompileError : public std::runtime_error {
+public:
+    CompileError(const Loc& loc, const std::string& message)
+        : std::runtime_error(formatDiagnostic(loc, message)), loc_(loc), message_(message) {}
+    const Loc& loc() const { return loc_; }
+    const std::string& message() const { return message_; }
+
+private:
+    Loc loc_;
+    std::string message_;
+};
+
+/// Reads a whole file; throws CompileError at `from` (the import, or none) when it cannot.
+std::string readFile(const std::string& path, const Loc& from);
+
+/// Writes `contents` to `path` atomically (temporary file in the same folder, then rename),
+/// creating parent folders. Returns false and sets `error` on failure.
+bool writeFileAtomic(const std::string& path, const std::string& contents, std::string* error);
+
+}  // namespace facet

@@ -1,0 +1,131 @@
+#include "facet/driver.h"
+
+#include <sstream>
+
+#include "facet/emit.h"
+#include "facet/lower.h"
+#include "facet/passes.h"
+
+namespace facet {
+
+std::vector<Unit> unitsOf(const Program& p, bool stdlib) {
+    std::vector<Unit> units;
+    if (stdlib) units.push_back({"facet_stdlib", {}, {}, {}});
+    for (const auto& m : p.modules) {
+        if (m->is_stdlib != stdlib) continue;
+        Unit* u = nullptr;
+        if (stdlib) {
+            u = &units[0];
+        } else {
+            std::string stem = m->file->path;
+            size_t s = stem.rfind('/');
+            if (s != std::string::npos) stem = stem.substr(s + 1);
+            size_t dot = stem.rfind('.');
+            if (dot != std::string::npos && dot > 0) stem = stem.substr(0, dot);
+            units.push_back({stem, {}, {}, {}});
+            u = &units.back();
+        }
+        for (const auto& t : m->terms) u->terms.push_back(t.get());
+        for (const auto& d : m->models) u->models.push_back(d.get());
+        for (const auto& d : m->materials) u->materials.push_back(d.get());
+    }
+    // Two files with one stem would overwrite each other: number the later ones.
+    for (size_t i = 0; i < units.size(); ++i)
+        for (size_t j = 0; j < i; ++j)
+            if (units[j].name == units[i].name) units[i].name += "_" + std::to_string(i + 1);
+    return units;
+}
+
+std::vector<Function> functionsOf(const Unit& u, Precision prec) {
+    std::vector<Function> fns;
+    for (const TermDecl* t : u.terms) {
+        fns.push_back(optimize(lowerTerm(*t, prec, false)));
+        if (t->vis) fns.push_back(optimize(lowerTerm(*t, prec, true)));
+    }
+    for (const ModelDecl* m : u.models) fns.push_back(optimize(lowerModel(*m, prec)));
+    for (const MaterialDecl* m : u.materials) fns.push_back(optimize(lowerMaterial(*m, prec)));
+    return fns;
+}
+
+std::vector<OutputFile> emitUnits(const std::vector<Unit>& units, const EmitOptions& opts) {
+    std::vector<OutputFile> out;
+    for (const Unit& u : units) {
+        if (opts.glsl || opts.cpp) {
+            std::vector<Function> f32 = functionsOf(u, Precision::F32);
+            if (opts.glsl) {
+                out.push_back({"glsl/" + u.name + ".glsl", emitGlslLibrary(u.name, f32)});
+                for (const Function& fn : f32) {
+                    if (fn.kind != Function::Kind::Model && fn.kind != Function::Kind::Material) continue;
+                    out.push_back({"glsl/" + fn.name + ".comp", emitGlslCompute(fn)});
+                    out.push_back({"glsl/" + fn.name + ".frag", emitGlslFragment(fn)});
+                }
+            }
+            if (opts.cpp) out.push_back({"cpp/" + u.name + ".h", emitCppHeader(u.name, f32)});
+        }
+        if (opts.cpp_double)
+            out.push_back({"cpp-double/" + u.name + ".h", emitCppHeader(u.name, functionsOf(u, Precision::F64))});
+    }
+    return out;
+}
+
+static std::string firstLine(const std::string& s) { return s.substr(0, s.find('\n')); }
+
+static std::string num(double v) {
+    std::ostringstream s;
+    s.precision(6);
+    s << v;
+    return s.str();
+}
+
+std::string listProgram(const Program& p, bool stdlib_only) {
+    std::ostringstream out;
+    auto keep = [&](const SourceFile* f) { return !stdlib_only || p.isStdlib(f); };
+    out << "Terms:\n";
+    for (const TermDecl* t : p.term_order) {
+        if (!keep(t->loc.file)) continue;
+        out << "  " << termKindName(t->kind) << "  " << t->name << "(";
+        for (size_t i = 0; i < t->params.size(); ++i)
+            out << (i ? ", " : "") << t->params[i].name << ": " << typeName(t->params[i].type);
+        out << ") -> " << typeName(t->type) << (t->vis ? "  [vis]" : "") << "\n";
+        if (!t->doc.empty()) out << "        " << firstLine(t->doc) << "\n";
+    }
+    out << "Models:\n";
+    for (const ModelDecl* m : p.model_order) {
+        if (!keep(m->loc.file)) continue;
+        out << "  " << m->name << "\n";
+        if (!m->doc.empty()) out << "        " << firstLine(m->doc) << "\n";
+        for (const ModelParam& mp : m->params) {
+            out << "        param " << mp.name << ": " << typeName(mp.type);
+            if (mp.has_range) out << " in [" << num(mp.lo) << ", " << num(mp.hi) << "]";
+            out << " = ";
+            if (mp.type == Type::Rgb)
+                out << "(" << num(mp.value[0]) << ", " << num(mp.value[1]) << ", " << num(mp.value[2]) << ")";
+            else if (mp.type == Type::Bool)
+                out << (mp.value[0] != 0 ? "true" : "false");
+            else
+                out << num(mp.value[0]);
+            out << "\n";
+        }
+    }
+    bool any = false;
+    for (const MaterialDecl* m : p.material_order) {
+        if (!keep(m->loc.file)) continue;
+        if (!any) out << "Materials:\n";
+        any = true;
+        out << "  " << m->name << " = " << m->model << "(";
+        for (size_t i = 0; i < m->args.size(); ++i) out << (i ? ", " : "") << m->args[i].name;
+        out << ")\n";
+    }
+    any = false;
+    for (const SceneDecl* s : p.scene_order) {
+        if (!keep(s->loc.file)) continue;
+        if (!any) out << "Scenes:\n";
+        any = true;
+        out << "  " << s->name << ": " << s->materials.size() << " materials";
+        if (s->has_tolerance) out << ", tolerance " << num(s->tolerance);
+        out << "\n";
+    }
+    return out.str();
+}
+
+}  // namespace facet

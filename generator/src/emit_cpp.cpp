@@ -1,0 +1,166 @@
+// The C++17 emitter: scalar functions that read like the GLSL, a batched structure-of-arrays
+// form (`__restrict` pointers, a branch-free loop body GCC vectorizes), and the double
+// reference — all from the same IR, so the operations and their order are the GLSL's.
+#include <string>
+
+#include "emit_common.h"
+#include "facet/emit.h"
+
+namespace facet {
+
+namespace {
+
+const char* kLane[] = {"x", "y", "z"};
+const char* kVec[] = {"N", "L", "V", "T"};
+const char* kChan[] = {"r", "g", "b"};
+
+struct CppTypes {
+    std::string f, vec, geom;
+};
+CppTypes typesOf(Precision p) {
+    if (p == Precision::F32) return {"float", "glm::vec3", "facet::Geometry"};
+    return {"double", "glm::dvec3", "facet::GeometryD"};
+}
+
+std::vector<std::string> paramNames(const Function& fn) {
+    Namer namer({"g", "i", "count"});
+    std::vector<std::string> names;
+    for (const IrParam& p : fn.params) names.push_back(namer.unique(p.name));
+    return names;
+}
+
+std::string scalarFunction(const Function& fn) {
+    CppTypes ty = typesOf(fn.precision);
+    std::vector<std::string> pnames = paramNames(fn);
+    Syntax syn;
+    syn.precision = fn.precision;
+    syn.float_type = ty.f;
+    syn.input = [](uint32_t idx) { return std::string("g.") + kVec[idx / 3] + "." + kLane[idx % 3]; };
+    syn.param = [&](uint32_t p, uint32_t lane) {
+        return fn.params[p].type == Type::Rgb ? pnames[p] + "." + kLane[lane] : pnames[p];
+    };
+    std::vector<std::string> taken = pnames;
+    taken.push_back("g");
+    BodyPrinter body(fn, syn, taken);
+    bool rgb = fn.outputs.size() == 3;
+    std::string out = docComment(fn.doc, "");
+    // Unread parameters keep their name in a comment: -Wunused-parameter stays quiet.
+    std::vector<bool> read(fn.params.size(), false);
+    bool reads_geometry = false;
+    for (const Node& n : fn.nodes) {
+        if (n.op == Op::Param) read[n.index / 3] = true;
+        if (n.op == Op::Input) reads_geometry = true;
+    }
+    auto spell = [](const std::string& name, bool used) { return used ? name : "/*" + name + "*/"; };
+    out += "inline " + (rgb ? ty.vec : ty.f) + " " + cppFunctionName(fn) + "(const " + ty.geom + "& " +
+           spell("g", reads_geometry);
+    for (size_t i = 0; i < fn.params.size(); ++i) {
+        Type t = fn.params[i].type;
+        out += ", " + (t == Type::Rgb ? ty.vec : (t == Type::Bool ? std::string("bool") : ty.f)) + " " +
+               spell(pnames[i], read[i]);
+    }
+    out += ") {\n";
+    if (fn.guard != kNone) {
+        out += body.statements({fn.guard});
+        out += "    // The horizon rule: no light from below, none seen from below.\n";
+        out += "    if (!" + body.ref(fn.guard) + ") return " + ty.vec + "(" + floatLiteral(0, fn.precision, false) + ");\n";
+    }
+    out += body.statements(fn.outputs);
+    if (rgb)
+        out += "    return " + ty.vec + "(" + body.ref(fn.outputs[0]) + ", " + body.ref(fn.outputs[1]) + ", " +
+               body.ref(fn.outputs[2]) + ");\n";
+    else
+        out += "    return " + body.ref(fn.outputs[0]) + ";\n";
+    return out + "}\n";
+}
+
+/// The column names of the batched form: the 12 geometry floats, then parameter lanes.
+std::vector<std::string> batchColumns(const Function& fn, const std::vector<std::string>& pnames) {
+    std::vector<std::string> cols;
+    for (int v = 0; v < 4; ++v)
+        for (int c = 0; c < 3; ++c) cols.push_back(std::string(kVec[v]) + "_" + kLane[c]);
+    for (size_t i = 0; i < fn.params.size(); ++i) {
+        if (fn.params[i].type == Type::Rgb)
+            for (int c = 0; c < 3; ++c) cols.push_back(pnames[i] + "_" + kChan[c]);
+        else
+            cols.push_back(pnames[i]);
+    }
+    return cols;
+}
+
+std::string batchFunction(const Function& fn) {
+    CppTypes ty = typesOf(fn.precision);
+    std::vector<std::string> pnames = paramNames(fn);
+    std::vector<std::string> cols = batchColumns(fn, pnames);
+    std::vector<uint32_t> param_col(fn.params.size());
+    for (size_t i = 0, c = kGeomFloats; i < fn.params.size(); c += fn.params[i].lanes(), ++i)
+        param_col[i] = static_cast<uint32_t>(c);
+    std::vector<bool> used_in = fn.input_used();
+    std::vector<bool> used_col(cols.size(), false);
+    for (uint32_t k = 0; k < kGeomFloats; ++k) used_col[k] = used_in[k];
+    for (const Node& n : fn.nodes)
+        if (n.op == Op::Param) used_col[param_col[n.index / 3] + n.index % 3] = true;
+
+    Syntax syn;
+    syn.precision = fn.precision;
+    syn.float_type = ty.f;
+    syn.indent = "        ";
+    syn.input = [&](uint32_t idx) { return cols[idx] + "[i]"; };
+    syn.param = [&](uint32_t p, uint32_t lane) {
+        std::string col = cols[param_col[p] + lane] + "[i]";
+        return fn.params[p].type == Type::Bool ? "(" + col + " != " + floatLiteral(0, fn.precision, false) + ")" : col;
+    };
+    std::vector<std::string> taken = cols;
+    for (const char* s : {"i", "count", "out_r", "out_g", "out_b", "lit"}) taken.push_back(s);
+    BodyPrinter body(fn, syn, taken);
+
+    std::string out = "/// Batched " + cppFunctionName(fn) +
+                      ": structure of arrays, one element per sample (bool parameters as 0/1).\n";
+    out += "inline void " + cppFunctionName(fn) + "_batch(std::size_t count";
+    for (size_t k = 0; k < cols.size(); ++k)
+        out += ",\n    const " + ty.f + "* __restrict " + (used_col[k] ? cols[k] : "/*" + cols[k] + "*/");
+    out += ",\n    " + ty.f + "* __restrict out_r, " + ty.f + "* __restrict out_g, " + ty.f + "* __restrict out_b) {\n";
+    out += "    for (std::size_t i = 0; i < count; ++i) {\n";
+    std::vector<uint32_t> roots = fn.outputs;
+    if (fn.guard != kNone) roots.push_back(fn.guard);
+    out += body.statements(roots);
+    std::string zero = floatLiteral(0, fn.precision, false);
+    if (fn.guard != kNone) {
+        out += "        const bool lit = " + body.ref(fn.guard) + ";\n";
+        for (int c = 0; c < 3; ++c)
+            out += std::string("        out_") + kChan[c] + "[i] = lit ? " + body.ref(fn.outputs[c]) + " : " + zero + ";\n";
+    } else {
+        for (int c = 0; c < 3; ++c) out += std::string("        out_") + kChan[c] + "[i] = " + body.ref(fn.outputs[c]) + ";\n";
+    }
+    out += "    }\n}\n";
+    return out;
+}
+
+}  // namespace
+
+std::string cppFunctionName(const Function& fn) {
+    switch (fn.kind) {
+        case Function::Kind::Model: return "model_" + Namer::sanitize(fn.name);
+        case Function::Kind::Material: return "material_" + Namer::sanitize(fn.name);
+        default: return "term_" + Namer::sanitize(fn.name);
+    }
+}
+
+std::string emitCppHeader(const std::string& unit, const std::vector<Function>& fns) {
+    bool f32 = fns.empty() || fns[0].precision == Precision::F32;
+    std::string out = generatedBanner("//", unit);
+    out += f32 ? "// Float variant. Compile with -ffp-contract=off: the GLSL is emitted with `precise`, and\n"
+                 "// only unfused arithmetic on both sides rounds the same.\n"
+               : "// Double-precision reference: the same formulas, evaluated in double.\n";
+    out += "#pragma once\n\n";
+    out += templateText("cpp/facet_prelude.h") + "\n";
+    out += std::string("namespace facet::") + (f32 ? "f32" : "f64") + " {\n\n";
+    for (const Function& fn : fns) {
+        out += scalarFunction(fn) + "\n";
+        if (fn.kind == Function::Kind::Model || fn.kind == Function::Kind::Material) out += batchFunction(fn) + "\n";
+    }
+    out += std::string("}  // namespace facet::") + (f32 ? "f32" : "f64") + "\n";
+    return out;
+}
+
+}  // namespace facet

@@ -1,0 +1,494 @@
+#include "facet/parser.h"
+
+#include "facet/lexer.h"
+
+namespace facet {
+
+const char* typeName(Type t) {
+    switch (t) {
+        case Type::Float: return "float";
+        case Type::Rgb: return "rgb";
+        case Type::Bool: return "bool";
+        case Type::Error: return "<error>";
+    }
+    return "?";
+}
+
+const char* termKindName(TermKind k) {
+    switch (k) {
+        case TermKind::D: return "D";
+        case TermKind::G: return "G";
+        case TermKind::F: return "F";
+        case TermKind::Diffuse: return "diffuse";
+        case TermKind::Specular: return "specular";
+    }
+    return "?";
+}
+
+namespace {
+
+// Expression nesting deeper than this is rejected (keeps recursion bounded for any input).
+constexpr int kMaxDepth = 200;
+
+class Parser {
+public:
+    explicit Parser(const SourceFile& f) : toks_(lex(f)) { module_.file = &f; }
+
+    Module run() {
+        for (;;) {
+            std::string doc = docs();
+            const Token& t = peek();
+            if (t.kind == Tok::End) {
+                if (!doc.empty()) throw CompileError(t.loc, "doc comment is not followed by a declaration");
+                break;
+            }
+            if (isWord("import")) {
+                if (!doc.empty()) throw CompileError(t.loc, "a doc comment cannot document an import");
+                next();
+                const Token& s = expect(Tok::String, "a quoted file path after 'import'");
+                module_.imports.push_back({s.text, s.loc});
+            } else if (isWord("term")) {
+                module_.terms.push_back(term(doc));
+            } else if (isWord("model")) {
+                module_.models.push_back(model(doc));
+            } else if (isWord("material")) {
+                module_.materials.push_back(material(doc));
+            } else if (isWord("scene")) {
+                module_.scenes.push_back(scene(doc));
+            } else {
+                throw CompileError(t.loc, "expected 'import', 'term', 'model', 'material' or 'scene', found " +
+                                              describe(t));
+            }
+        }
+        return std::move(module_);
+    }
+
+private:
+    const Token& peek(size_t ahead = 0) const {
+        size_t i = pos_ + ahead;
+        return i < toks_.size() ? toks_[i] : toks_.back();
+    }
+    const Token& next() {
+        const Token& t = peek();
+        if (pos_ < toks_.size() - 1) ++pos_;
+        return t;
+    }
+    bool isWord(const char* w, size_t ahead = 0) const {
+        const Token& t = peek(ahead);
+        return t.kind == Tok::Ident && t.text == w;
+    }
+    static std::string describe(const Token& t) {
+        switch (t.kind) {
+            case Tok::Ident: return "'" + t.text + "'";
+            case Tok::Number: return "number '" + t.text + "'";
+            case Tok::String: return "string \"" + t.text + "\"";
+            case Tok::DocComment: return "a doc comment";
+            case Tok::End: return "end of file";
+            default: return tokName(t.kind);
+        }
+    }
+    const Token& expect(Tok k, const std::string& what) {
+        const Token& t = peek();
+        if (t.kind != k) throw CompileError(t.loc, "expected " + what + ", found " + describe(t));
+        return next();
+    }
+    void expectWord(const char* w, const std::string& what) {
+        if (!isWord(w)) throw CompileError(peek().loc, "expected " + what + ", found " + describe(peek()));
+        next();
+    }
+    const Token& name(const std::string& what) {
+        const Token& t = peek();
+        if (t.kind != Tok::Ident) throw CompileError(t.loc, "expected " + what + ", found " + describe(t));
+        static const char* reserved[] = {"import", "term", "model", "material", "scene", "param",
+                                         "let", "return", "vis", "brdf", "in", "true", "false"};
+        for (const char* r : reserved)
+            if (t.text == r)
+                throw CompileError(t.loc, "expected " + what + ", found keyword '" + t.text + "'");
+        return next();
+    }
+    std::string docs() {
+        std::string doc;
+        while (peek().kind == Tok::DocComment) {
+            if (!doc.empty()) doc += "\n";
+            doc += next().text;
+        }
+        return doc;
+    }
+    void noDoc(const std::string& doc, const Loc& at) {
+        if (!doc.empty()) throw CompileError(at, "a doc comment cannot stand here: it documents a declaration or a param");
+    }
+
+    Type type() {
+        const Token& t = peek();
+        if (t.kind == Tok::Ident) {
+            if (t.text == "float") return next(), Type::Float;
+            if (t.text == "rgb" || t.text == "vec3") return next(), Type::Rgb;
+            if (t.text == "bool") return next(), Type::Bool;
+        }
+        throw CompileError(t.loc, "expected a type ('float', 'rgb' or 'bool'), found " + describe(t));
+    }
+
+    std::unique_ptr<TermDecl> term(const std::string& doc) {
+        next();  // term
+        auto d = std::make_unique<TermDecl>();
+        d->doc = doc;
+        const Token& k = peek();
+        if (k.kind != Tok::Ident)
+            throw CompileError(k.loc, "expected a term kind ('D', 'G', 'F', 'diffuse' or 'specular'), found " + describe(k));
+        if (k.text == "D") d->kind = TermKind::D;
+        else if (k.text == "G") d->kind = TermKind::G;
+        else if (k.text == "F") d->kind = TermKind::F;
+        else if (k.text == "diffuse") d->kind = TermKind::Diffuse;
+        else if (k.text == "specular") d->kind = TermKind::Specular;
+        else throw CompileError(k.loc, "expected a term kind ('D', 'G', 'F', 'diffuse' or 'specular'), found " + describe(k));
+        next();
+        const Token& n = name("the term's name");
+        d->name = n.text;
+        d->loc = n.loc;
+        if (peek().kind == Tok::LParen) {
+            next();
+            if (peek().kind != Tok::RParen) {
+                for (;;) {
+                    const Token& p = name("a parameter name");
+                    expect(Tok::Colon, "':' and the parameter's type");
+                    d->params.push_back({p.text, type(), p.loc});
+                    if (peek().kind == Tok::Comma) {
+                        next();
+                        continue;
+                    }
+                    break;
+                }
+            }
+            expect(Tok::RParen, "',' or ')' after a parameter");
+        }
+        expect(Tok::LBrace, "'{' to open the term's body");
+        for (;;) {
+            noDoc(docs(), peek().loc);
+            if (isWord("let")) {
+                d->lets.push_back(let());
+            } else if (isWord("return")) {
+                if (d->ret) throw CompileError(peek().loc, "a term has one 'return'");
+                next();
+                d->ret = expr();
+            } else if (isWord("vis")) {
+                Loc at = next().loc;
+                if (d->kind != TermKind::G)
+                    throw CompileError(at, "only G terms have a 'vis' form, this is a " +
+                                               std::string(termKindName(d->kind)) + " term");
+                if (!d->ret) throw CompileError(at, "expected 'return' before 'vis'");
+                if (d->vis) throw CompileError(at, "a term has one 'vis'");
+                d->vis = expr();
+            } else if (peek().kind == Tok::RBrace) {
+                if (!d->ret) throw CompileError(peek().loc, "expected 'return' in term '" + d->name + "'");
+                next();
+                break;
+            } else {
+                throw CompileError(peek().loc, "expected 'let', 'return', 'vis' or '}', found " + describe(peek()));
+            }
+        }
+        return d;
+    }
+
+    Let let() {
+        next();  // let
+        const Token& n = name("a name after 'let'");
+        Let l{n.text, n.loc, nullptr};
+        expect(Tok::Assign, "'=' after the name");
+        l.value = expr();
+        return l;
+    }
+
+    double signedNumber(const std::string& what) {
+        bool neg = false;
+        if (peek().kind == Tok::Minus) {
+            next();
+            neg = true;
+        }
+        double v = expect(Tok::Number, what).number;
+        return neg ? -v : v;
+    }
+
+    std::unique_ptr<ModelDecl> model(const std::string& doc) {
+        next();  // model
+        auto m = std::make_unique<ModelDecl>();
+        m->doc = doc;
+        const Token& n = name("the model's name");
+        m->name = n.text;
+        m->loc = n.loc;
+        expect(Tok::LBrace, "'{' to open the model's body");
+        for (;;) {
+            std::string pdoc = docs();
+            if (isWord("param")) {
+                next();
+                ModelParam p;
+                p.doc = pdoc;
+                const Token& pn = name("a parameter name");
+                p.name = pn.text;
+                p.loc = pn.loc;
+                expect(Tok::Colon, "':' and the parameter's type");
+                p.type = type();
+                if (isWord("in")) {
+                    next();
+                    p.range_loc = expect(Tok::LBracket, "'[' to open the range").loc;
+                    p.has_range = true;
+                    p.lo = signedNumber("the range's lower bound (a number)");
+                    expect(Tok::Comma, "',' between the range's bounds");
+                    p.hi = signedNumber("the range's upper bound (a number)");
+                    expect(Tok::RBracket, "']' to close the range");
+                    if (!(p.lo <= p.hi))
+                        throw CompileError(p.range_loc, "empty range: the lower bound is above the upper bound");
+                }
+                expect(Tok::Assign, "'=' and the parameter's default value");
+                p.default_value = expr();
+                m->params.push_back(std::move(p));
+                continue;
+            }
+            noDoc(pdoc, peek().loc);
+            if (isWord("let")) {
+                m->lets.push_back(let());
+            } else if (isWord("brdf")) {
+                Loc at = next().loc;
+                if (m->brdf) throw CompileError(at, "a model has one 'brdf'");
+                expect(Tok::Assign, "'=' after 'brdf'");
+                m->brdf_loc = at;
+                m->brdf = expr();
+            } else if (peek().kind == Tok::RBrace) {
+                if (!m->brdf) throw CompileError(peek().loc, "expected 'brdf = ...' in model '" + m->name + "'");
+                next();
+                break;
+            } else {
+                throw CompileError(peek().loc, "expected 'param', 'let', 'brdf' or '}', found " + describe(peek()));
+            }
+        }
+        return m;
+    }
+
+    std::unique_ptr<MaterialDecl> material(const std::string& doc) {
+        next();
+        auto m = std::make_unique<MaterialDecl>();
+        m->doc = doc;
+        const Token& n = name("the material's name");
+        m->name = n.text;
+        m->loc = n.loc;
+        expect(Tok::Assign, "'=' and a model");
+        const Token& mn = name("a model name");
+        m->model = mn.text;
+        m->model_loc = mn.loc;
+        expect(Tok::LParen, "'(' and the parameter values");
+        if (peek().kind != Tok::RParen) {
+            for (;;) {
+                const Token& a = name("a parameter name");
+                expect(Tok::Assign, "'=' after the parameter name");
+                m->args.push_back({a.text, a.loc, expr(), {0, 0, 0}, -1});
+                if (peek().kind == Tok::Comma) {
+                    next();
+                    continue;
+                }
+                break;
+            }
+        }
+        expect(Tok::RParen, "',' or ')' after a value");
+        return m;
+    }
+
+    std::unique_ptr<SceneDecl> scene(const std::string& doc) {
+        next();
+        auto s = std::make_unique<SceneDecl>();
+        s->doc = doc;
+        const Token& n = name("the scene's name");
+        s->name = n.text;
+        s->loc = n.loc;
+        expect(Tok::LBrace, "'{' to open the scene's body");
+        for (;;) {
+            noDoc(docs(), peek().loc);
+            if (peek().kind == Tok::RBrace) {
+                next();
+                break;
+            }
+            if (isWord("materials")) {
+                Loc at = next().loc;
+                if (!s->materials.empty()) throw CompileError(at, "'materials' is given twice");
+                expect(Tok::Assign, "'=' after 'materials'");
+                expect(Tok::LBracket, "'[' to open the list of materials");
+                if (peek().kind != Tok::RBracket) {
+                    for (;;) {
+                        const Token& m = name("a material name");
+                        s->materials.push_back({m.text, m.loc});
+                        if (peek().kind == Tok::Comma) {
+                            next();
+                            continue;
+                        }
+                        break;
+                    }
+                }
+                expect(Tok::RBracket, "',' or ']' after a material");
+            } else if (isWord("tolerance")) {
+                Loc at = next().loc;
+                if (s->has_tolerance) throw CompileError(at, "'tolerance' is given twice");
+                expect(Tok::Assign, "'=' after 'tolerance'");
+                s->tolerance_loc = peek().loc;
+                s->tolerance = signedNumber("a number for the tolerance");
+                s->has_tolerance = true;
+                if (!(s->tolerance > 0))
+                    throw CompileError(s->tolerance_loc, "the tolerance must be a positive number");
+            } else {
+                throw CompileError(peek().loc, "expected 'materials', 'tolerance' or '}', found " + describe(peek()));
+            }
+        }
+        return s;
+    }
+
+    // ---- expressions -------------------------------------------------------------------
+    ExprPtr mk(Expr::Kind k, Loc l) { return std::make_unique<Expr>(k, l); }
+
+    struct DepthGuard {
+        Parser& p;
+        explicit DepthGuard(Parser& pp, const Loc& at) : p(pp) {
+            if (++p.depth_ > kMaxDepth) throw CompileError(at, "expression nested too deeply (more than 200 levels)");
+        }
+        ~DepthGuard() { --p.depth_; }
+    };
+
+    ExprPtr expr() {
+        DepthGuard g(*this, peek().loc);
+        ExprPtr c = binary(0);
+        if (peek().kind == Tok::Question) {
+            auto e = mk(Expr::Kind::Ternary, next().loc);
+            e->args.push_back(std::move(c));
+            e->args.push_back(expr());
+            expect(Tok::Colon, "':' in a conditional 'c ? a : b'");
+            e->args.push_back(expr());
+            return e;
+        }
+        return c;
+    }
+
+    static int precedence(Tok t) {
+        switch (t) {
+            case Tok::OrOr: return 1;
+            case Tok::AndAnd: return 2;
+            case Tok::EqEq: case Tok::NotEq: return 3;
+            case Tok::Less: case Tok::LessEq: case Tok::Greater: case Tok::GreaterEq: return 4;
+            case Tok::Plus: case Tok::Minus: return 5;
+            case Tok::Star: case Tok::Slash: return 6;
+            default: return -1;
+        }
+    }
+
+    ExprPtr binary(int min_prec) {
+        ExprPtr lhs = unary();
+        for (;;) {
+            int p = precedence(peek().kind);
+            if (p < 0 || p < min_prec) break;
+            const Token& op = next();
+            auto e = mk(Expr::Kind::Binary, op.loc);
+            e->name = op.text;
+            e->args.push_back(std::move(lhs));
+            e->args.push_back(binary(p + 1));
+            lhs = std::move(e);
+        }
+        return lhs;
+    }
+
+    ExprPtr unary() {
+        DepthGuard g(*this, peek().loc);
+        if (peek().kind == Tok::Minus || peek().kind == Tok::Bang) {
+            const Token& op = next();
+            auto e = mk(Expr::Kind::Unary, op.loc);
+            e->name = op.text;
+            e->args.push_back(unary());
+            return e;
+        }
+        if (peek().kind == Tok::Plus) {
+            next();
+            return unary();
+        }
+        return postfix();
+    }
+
+    ExprPtr postfix() {
+        ExprPtr e = primary();
+        while (peek().kind == Tok::Dot) {
+            Loc at = next().loc;
+            const Token& c = expect(Tok::Ident, "a channel ('r', 'g', 'b' or 'x', 'y', 'z') after '.'");
+            auto m = mk(Expr::Kind::Member, at);
+            m->name = c.text;
+            m->args.push_back(std::move(e));
+            e = std::move(m);
+        }
+        return e;
+    }
+
+    ExprPtr primary() {
+        const Token& t = peek();
+        switch (t.kind) {
+            case Tok::Number: {
+                auto e = mk(Expr::Kind::Number, t.loc);
+                e->number = t.number;
+                next();
+                return e;
+            }
+            case Tok::Ident: {
+                if (t.text == "true" || t.text == "false") {
+                    auto e = mk(Expr::Kind::Bool, t.loc);
+                    e->boolean = t.text == "true";
+                    next();
+                    return e;
+                }
+                const Token& n = name("an expression");
+                if (peek().kind == Tok::LParen) {
+                    auto e = mk(Expr::Kind::Call, n.loc);
+                    e->name = n.text;
+                    next();
+                    if (peek().kind != Tok::RParen) {
+                        for (;;) {
+                            e->args.push_back(expr());
+                            if (peek().kind == Tok::Comma) {
+                                next();
+                                continue;
+                            }
+                            break;
+                        }
+                    }
+                    expect(Tok::RParen, "',' or ')' after an argument");
+                    return e;
+                }
+                auto e = mk(Expr::Kind::Name, n.loc);
+                e->name = n.text;
+                return e;
+            }
+            case Tok::LParen: {
+                Loc at = next().loc;
+                ExprPtr first = expr();
+                if (peek().kind == Tok::Comma) {
+                    auto e = mk(Expr::Kind::Tuple, at);
+                    e->args.push_back(std::move(first));
+                    while (peek().kind == Tok::Comma) {
+                        next();
+                        e->args.push_back(expr());
+                    }
+                    expect(Tok::RParen, "')' to close the rgb value");
+                    if (e->args.size() != 3)
+                        throw CompileError(at, "an rgb value has 3 components, found " +
+                                                   std::to_string(e->args.size()));
+                    return e;
+                }
+                expect(Tok::RParen, "')'");
+                return first;
+            }
+            default:
+                throw CompileError(t.loc, "expected an expression, found " + describe(t));
+        }
+    }
+
+    std::vector<Token> toks_;
+    size_t pos_ = 0;
+    int depth_ = 0;
+    Module module_;
+};
+
+}  // namespace
+
+Module parse(const SourceFile& file) { return Parser(file).run(); }
+
+}  // namespace facet

@@ -1,0 +1,133 @@
+#include "facet/passes.h"
+
+#include <cmath>
+#include <functional>
+
+namespace facet {
+
+namespace {
+
+/// Rebuilds `fn` node by node. `map` gives the new index of each old operand; `visit` may emit
+/// any replacement through the builder and returns the new node for the old one.
+using Visit = std::function<uint32_t(Builder&, const Node&, const std::vector<uint32_t>& map)>;
+
+Function rebuild(const Function& fn, bool cse, bool fold, const Visit& visit) {
+    Function out = fn;
+    out.nodes.clear();
+    out.outputs.clear();
+    Builder b(out, cse, fold);
+    std::vector<uint32_t> map(fn.nodes.size(), kNone);
+    for (size_t i = 0; i < fn.nodes.size(); ++i) {
+        const Node& n = fn.nodes[i];
+        b.origin = n.origin;
+        b.name = n.name;
+        map[i] = visit(b, n, map);
+        b.name.clear();
+    }
+    for (uint32_t o : fn.outputs) out.outputs.push_back(map[o]);
+    out.guard = fn.guard == kNone ? kNone : map[fn.guard];
+    return out;
+}
+
+uint32_t copyNode(Builder& b, const Node& n, const std::vector<uint32_t>& map) {
+    Node c = n;
+    if (c.a != kNone) c.a = map[c.a];
+    if (c.b != kNone) c.b = map[c.b];
+    if (c.c != kNone) c.c = map[c.c];
+    c.name.clear();
+    return b.add(c);
+}
+
+}  // namespace
+
+Function specializeParams(const Function& fn, const std::vector<double>& values) {
+    Function out = rebuild(fn, false, false, [&](Builder& b, const Node& n, const std::vector<uint32_t>& map) {
+        if (n.op == Op::Param) {
+            Node c;
+            c.op = Op::Const;
+            c.value = values.at(n.index);
+            c.is_bool = n.is_bool;
+            return b.add(c);
+        }
+        return copyNode(b, n, map);
+    });
+    out.params.clear();  // the values are baked in: the signature has no parameters left
+    return out;
+}
+
+Function foldConstants(const Function& fn) { return rebuild(fn, false, true, copyNode); }
+
+Function lowerIntegerPowers(const Function& fn) {
+    return rebuild(fn, false, false, [&](Builder& b, const Node& n, const std::vector<uint32_t>& map) {
+        if (n.op != Op::Pow) return copyNode(b, n, map);
+        const Node& e = fn.nodes[n.b];
+        if (e.op != Op::Const || e.value != std::floor(e.value) || std::fabs(e.value) > 64)
+            return copyNode(b, n, map);
+        long k = static_cast<long>(std::fabs(e.value));
+        std::string name = b.name;
+        b.name.clear();
+        uint32_t x = map[n.a];
+        if (k == 0) {
+            b.name = name;
+            return b.constant(1.0);
+        }
+        // Binary powering: square the base, multiply in the set bits, low bit first.
+        uint32_t result = kNone, base = x;
+        while (k > 0) {
+            if (k & 1) result = result == kNone ? base : b.op(Op::Mul, result, base);
+            k >>= 1;
+            if (k > 0) base = b.op(Op::Mul, base, base);
+        }
+        if (e.value < 0) result = b.op(Op::Div, b.constant(1.0), result);
+        if (!name.empty() && b.fn().nodes[result].name.empty()) b.fn().nodes[result].name = name;
+        return result;
+    });
+}
+
+Function eliminateCommonSubexpressions(const Function& fn) { return rebuild(fn, true, false, copyNode); }
+
+Function eliminateDeadCode(const Function& fn) {
+    std::vector<bool> live(fn.nodes.size(), false);
+    for (uint32_t o : fn.outputs) live[o] = true;
+    if (fn.guard != kNone) live[fn.guard] = true;
+    for (size_t i = fn.nodes.size(); i-- > 0;) {
+        if (!live[i]) continue;
+        const Node& n = fn.nodes[i];
+        for (uint32_t o : {n.a, n.b, n.c})
+            if (o != kNone) live[o] = true;
+    }
+    Function out = fn;
+    out.nodes.clear();
+    std::vector<uint32_t> map(fn.nodes.size(), kNone);
+    for (size_t i = 0; i < fn.nodes.size(); ++i) {
+        if (!live[i]) continue;
+        Node n = fn.nodes[i];
+        if (n.a != kNone) n.a = map[n.a];
+        if (n.b != kNone) n.b = map[n.b];
+        if (n.c != kNone) n.c = map[n.c];
+        map[i] = static_cast<uint32_t>(out.nodes.size());
+        out.nodes.push_back(std::move(n));
+    }
+    for (uint32_t& o : out.outputs) o = map[o];
+    if (out.guard != kNone) out.guard = map[out.guard];
+    return out;
+}
+
+Function optimize(const Function& fn) {
+    // Fold first so that exponents computed from constants (a material's values) are constants
+    // by the time integer powers are lowered; fold again to fold powers of constants; CSE then
+    // merges what term inlining duplicated (the cosines, alpha²); DCE last drops what folding
+    // and merging left unused, including the geometric inputs nobody reads.
+    Function f = foldConstants(fn);
+    f = lowerIntegerPowers(f);
+    f = foldConstants(f);
+    f = eliminateCommonSubexpressions(f);
+    f = eliminateDeadCode(f);
+    return f;
+}
+
+std::vector<std::string> passNames() {
+    return {"fold-constants", "lower-integer-powers", "fold-constants", "cse", "dce"};
+}
+
+}  // namespace facet

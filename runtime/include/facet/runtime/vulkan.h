@@ -1,0 +1,123 @@
+// Vulkan compute runner: picks a device (Mesa lavapipe unless told otherwise), builds compute
+// pipelines from SPIR-V and runs them over buffers of float samples.
+//
+// Shader interface (what the generator emits; see tests/runtime for an example):
+//   layout(local_size_x = 64) in;
+//   layout(std430, set = 0, binding = 0) readonly buffer  In  { float data[]; };
+//   layout(std430, set = 0, binding = 1) writeonly buffer Out { float data[]; };
+//   layout(push_constant) uniform Params { uint count; uint in_stride; uint out_stride; };
+// Invocation i < count reads data[i * in_stride + k] and writes data[i * out_stride + k].
+// A large run is split into chunks, each a dispatch of its own over its own slice of the
+// samples: i, count and gl_GlobalInvocationID are relative to the chunk.
+//
+// The Vulkan loader is opened at run time (dlopen of libvulkan.so.1), so a machine without
+// Vulkan gets an error message, not a failure to start. A context is used from one thread at
+// a time; Kernels keep their context's device alive, so destruction order does not matter.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace facet::rt {
+
+inline constexpr uint32_t kWorkgroupSize = 64;  // local_size_x of every kernel
+
+struct VulkanOptions {
+    // "" picks lavapipe (a device whose name contains "llvmpipe"); otherwise a decimal index
+    // into listDevices(), or a case-insensitive substring of the device name.
+    std::string device;
+    // Enables VK_LAYER_KHRONOS_validation (with synchronization validation) and a
+    // VK_EXT_debug_utils messenger that keeps every warning and error it reports.
+    bool validation = false;
+    // Upper bound on the bytes one chunk binds per buffer; 0 = the device's limits only.
+    // Lowering it forces more chunks (for tests).
+    size_t max_chunk_bytes = 0;
+    // The loader library to dlopen; "" = libvulkan.so.1.
+    std::string loader;
+};
+
+struct DeviceInfo {
+    uint32_t index = 0;       // position in vkEnumeratePhysicalDevices order
+    std::string name;         // deviceName
+    std::string type;         // "cpu", "integrated", "discrete", "virtual", "other"
+    std::string driver;       // driverName and driverInfo, when the device reports them
+    std::string api_version;  // "1.3.230"
+};
+
+// The device limits the runner uses.
+struct DeviceLimits {
+    uint64_t max_storage_buffer_range = 0;
+    uint64_t min_storage_buffer_offset_alignment = 0;
+    uint64_t max_memory_allocation_size = 0;
+    uint32_t max_compute_work_group_count_x = 0;
+    uint32_t max_compute_work_group_size_x = 0;
+    bool timestamps = false;  // the compute queue has timestampValidBits > 0
+    uint32_t timestamp_valid_bits = 0;
+    double timestamp_period_ns = 0;  // nanoseconds per timestamp tick
+};
+
+struct RunStats {
+    double gpu_ns = 0;       // sum over chunks of the dispatch's timestamp interval; -1 if the
+                             // device has no timestamps
+    double upload_ns = 0;    // wall clock: copying inputs into the mapped buffers
+    double dispatch_ns = 0;  // wall clock: recording, submitting and waiting for the chunks
+    double download_ns = 0;  // wall clock: copying outputs out of the mapped buffers
+    size_t chunks = 0;
+};
+
+class Kernel;
+
+class VulkanContext {
+  public:
+    // Null with *error set when there is no loader, no driver, no matching device, or
+    // creation fails. Never throws for those.
+    static std::unique_ptr<VulkanContext> create(const VulkanOptions& options, std::string* error);
+    // The devices the loader sees (without validation). False with *error when none can be
+    // enumerated.
+    static bool listDevices(std::vector<DeviceInfo>* devices, std::string* error);
+
+    ~VulkanContext();
+    VulkanContext(const VulkanContext&) = delete;
+    VulkanContext& operator=(const VulkanContext&) = delete;
+
+    const DeviceInfo& device() const;
+    const DeviceLimits& limits() const;
+    // Texts of the validation messages so far ("[ERROR] ..."), and their count.
+    std::vector<std::string> validationMessages() const;
+    size_t validationMessageCount() const;
+    void clearValidationMessages();
+
+    // A compute pipeline following the interface above. Null with *error on failure.
+    std::unique_ptr<Kernel> createKernel(const std::vector<uint32_t>& spirv, std::string* error);
+
+    // Evaluates `count` samples: in has count * in_stride floats, out count * out_stride.
+    // Splits the work into chunks that fit the device's buffer range and work group limits;
+    // stats (may be null) receives the timings. False with *error on failure.
+    bool run(const Kernel& kernel, const float* in, size_t in_stride, float* out, size_t out_stride,
+             size_t count, RunStats* stats, std::string* error);
+
+    struct Impl;
+
+  private:
+    explicit VulkanContext(std::shared_ptr<Impl> impl);
+    std::shared_ptr<Impl> impl_;
+};
+
+class Kernel {
+  public:
+    ~Kernel();
+    Kernel(const Kernel&) = delete;
+    Kernel& operator=(const Kernel&) = delete;
+
+    struct Impl;
+    explicit Kernel(std::unique_ptr<Impl> impl);
+    const Impl& impl() const { return *impl_; }
+
+  private:
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace facet::rt

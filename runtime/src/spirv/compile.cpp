@@ -1,0 +1,109 @@
+// compileGlsl: glslang front end and SPIR-V back end, then validation and optimization.
+#include <glslang/Public/ResourceLimits.h>
+#include <glslang/Public/ShaderLang.h>
+#include <glslang/SPIRV/GlslangToSpv.h>
+
+#include <mutex>
+#include <spirv-tools/optimizer.hpp>
+
+#include "facet/runtime/spirv.h"
+
+namespace facet::rt {
+namespace {
+
+constexpr spv_target_env kTargetEnv = SPV_ENV_VULKAN_1_1;
+
+void initializeGlslangOnce() {
+    static std::once_flag once;
+    // Never finalized: the tables live for the process, reachable from glslang's globals.
+    std::call_once(once, [] { glslang::InitializeProcess(); });
+}
+
+// glslang's logs end in newlines and may hold only blank lines when all is well.
+bool hasText(const char* log) {
+    for (const char* p = log; p && *p; ++p) {
+        if (*p != '\n' && *p != ' ' && *p != '\r') return true;
+    }
+    return false;
+}
+
+void setError(std::string* error, std::string text) {
+    if (error) *error = std::move(text);
+}
+
+bool optimizeModule(const std::vector<uint32_t>& in, std::vector<uint32_t>* out,
+                    std::string* error) {
+    spvtools::Optimizer optimizer(kTargetEnv);
+    std::string messages;
+    optimizer.SetMessageConsumer(
+        [&messages](spv_message_level_t, const char*, const spv_position_t&, const char* message) {
+            messages += message;
+            messages += '\n';
+        });
+    optimizer.RegisterPerformancePasses();
+    if (!optimizer.Run(in.data(), in.size(), out)) {
+        setError(error, "spirv-opt failed: " + messages);
+        return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+bool compileGlsl(const std::string& source, const std::string& name, bool optimize,
+                 SpirvModule* out, std::string* error) {
+    initializeGlslangOnce();
+    const EShMessages messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
+
+    glslang::TShader shader(EShLangCompute);
+    const char* text = source.c_str();
+    const int length = static_cast<int>(source.size());
+    const char* names = name.c_str();
+    shader.setStringsWithLengthsAndNames(&text, &length, &names, 1);
+    shader.setEnvInput(glslang::EShSourceGlsl, EShLangCompute, glslang::EShClientVulkan, 100);
+    shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_1);
+    shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_3);
+    const bool parsed = shader.parse(GetDefaultResources(), 450, false, messages);
+    if (!parsed || hasText(shader.getInfoLog())) {
+        // A log on a successful parse holds warnings, which we treat as errors.
+        setError(error, std::string(shader.getInfoLog()) + shader.getInfoDebugLog());
+        return false;
+    }
+
+    glslang::TProgram program;
+    program.addShader(&shader);
+    if (!program.link(messages) || hasText(program.getInfoLog())) {
+        setError(error, std::string(program.getInfoLog()) + program.getInfoDebugLog());
+        return false;
+    }
+
+    SpirvModule module;
+    spv::SpvBuildLogger logger;
+    glslang::SpvOptions options;
+    options.disableOptimizer = true;  // spirv-opt runs below, under our control
+    options.validate = false;         // likewise the validator
+    glslang::GlslangToSpv(*program.getIntermediate(EShLangCompute), module.words, &logger,
+                          &options);
+    const std::string log = logger.getAllMessages();
+    if (!log.empty()) {
+        setError(error, name + ": SPIR-V generation: " + log);
+        return false;
+    }
+    module.instructions_unoptimized = countInstructions(module.words);
+    if (!validateSpirv(module.words, error)) return false;
+
+    if (optimize) {
+        std::vector<uint32_t> optimized;
+        if (!optimizeModule(module.words, &optimized, error)) return false;
+        if (!validateSpirv(optimized, error)) {
+            if (error) *error = "after spirv-opt: " + *error;
+            return false;
+        }
+        module.words = std::move(optimized);
+    }
+    module.instructions = countInstructions(module.words);
+    *out = std::move(module);
+    return true;
+}
+
+}  // namespace facet::rt

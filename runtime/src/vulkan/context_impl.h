@@ -1,0 +1,62 @@
+// What a VulkanContext and a Kernel hold. Internal to facet_vulkan.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "facet/runtime/vulkan.h"
+#include "loader.h"
+
+namespace facet::rt {
+
+struct VulkanContext::Impl {
+    Impl() = default;
+    ~Impl();  // destroys whatever was created, in reverse order; safe on a partial context
+    Impl(const Impl&) = delete;
+    Impl& operator=(const Impl&) = delete;
+
+    void addMessage(std::string text);
+
+    vk::Functions fn;
+    VulkanOptions options;
+    DeviceInfo info;
+    DeviceLimits limits;
+    VkPhysicalDeviceMemoryProperties memory{};
+
+    VkInstance instance = VK_NULL_HANDLE;
+    VkDebugUtilsMessengerEXT messenger = VK_NULL_HANDLE;
+    VkPhysicalDevice physical = VK_NULL_HANDLE;
+    VkDevice device = VK_NULL_HANDLE;
+    VkQueue queue = VK_NULL_HANDLE;
+    uint32_t queue_family = 0;
+
+    // Shared by every kernel and every run (a context runs one thing at a time).
+    VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+    VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
+    VkDescriptorPool descriptor_pool = VK_NULL_HANDLE;
+    VkDescriptorSet descriptor_set = VK_NULL_HANDLE;
+    VkCommandPool command_pool = VK_NULL_HANDLE;
+    VkCommandBuffer command_buffer = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    VkQueryPool query_pool = VK_NULL_HANDLE;  // two timestamps; null without timestamps
+
+    mutable std::mutex messages_mutex;
+    std::vector<std::string> messages;  // validation messages, kept until cleared
+};
+
+struct Kernel::Impl {
+    ~Impl();
+    std::shared_ptr<VulkanContext::Impl> context;
+    VkShaderModule module = VK_NULL_HANDLE;
+    VkPipeline pipeline = VK_NULL_HANDLE;
+};
+
+// Creates the objects shared by kernels and runs (layouts, pools, fence, query pool).
+bool createSharedObjects(VulkanContext::Impl* context, std::string* error);
+
+// "what: VK_ERROR_..." for a failed call.
+std::string vkFailure(const char* what, VkResult result);
+
+}  // namespace facet::rt

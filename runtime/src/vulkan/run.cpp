@@ -1,0 +1,273 @@
+// VulkanContext::run: chunking, host-visible buffers, dispatch, timestamps.
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <limits>
+
+#include "context_impl.h"
+
+namespace facet::rt {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double nanosSince(Clock::time_point start) {
+    return std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+}
+
+void setError(std::string* error, std::string text) {
+    if (error) *error = std::move(text);
+}
+
+bool check(VkResult result, const char* what, std::string* error) {
+    if (result == VK_SUCCESS) return true;
+    setError(error, vkFailure(what, result));
+    return false;
+}
+
+// A host-visible buffer, mapped for its whole life.
+class MappedBuffer {
+  public:
+    explicit MappedBuffer(const VulkanContext::Impl& context) : c_(context) {}
+    ~MappedBuffer() {
+        if (memory_) c_.fn.vkFreeMemory(c_.device, memory_, nullptr);  // unmaps implicitly
+        if (buffer_) c_.fn.vkDestroyBuffer(c_.device, buffer_, nullptr);
+    }
+    MappedBuffer(const MappedBuffer&) = delete;
+    MappedBuffer& operator=(const MappedBuffer&) = delete;
+
+    // `cached`: prefer memory that is fast for the host to read.
+    bool create(VkDeviceSize size, bool cached, std::string* error) {
+        size_ = size;
+        VkBufferCreateInfo info{};
+        info.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
+        info.size = size;
+        info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+        info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+        if (!check(c_.fn.vkCreateBuffer(c_.device, &info, nullptr, &buffer_), "vkCreateBuffer",
+                   error)) {
+            buffer_ = VK_NULL_HANDLE;
+            return false;
+        }
+        VkMemoryRequirements needs{};
+        c_.fn.vkGetBufferMemoryRequirements(c_.device, buffer_, &needs);
+        const uint32_t type = memoryType(needs.memoryTypeBits, cached);
+        if (type == kNone) {
+            setError(error, "no host-visible memory type for a storage buffer");
+            return false;
+        }
+        coherent_ =
+            (c_.memory.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_COHERENT_BIT) != 0;
+        VkMemoryAllocateInfo allocate{};
+        allocate.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+        allocate.allocationSize = needs.size;
+        allocate.memoryTypeIndex = type;
+        if (!check(c_.fn.vkAllocateMemory(c_.device, &allocate, nullptr, &memory_),
+                   "vkAllocateMemory", error)) {
+            memory_ = VK_NULL_HANDLE;
+            return false;
+        }
+        return check(c_.fn.vkBindBufferMemory(c_.device, buffer_, memory_, 0), "vkBindBufferMemory",
+                     error) &&
+               check(c_.fn.vkMapMemory(c_.device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_),
+                     "vkMapMemory", error);
+    }
+
+    void* data() const { return mapped_; }
+    VkBuffer buffer() const { return buffer_; }
+    VkDeviceSize size() const { return size_; }
+
+    // Host writes -> device (non-coherent memory only).
+    void flush() const {
+        if (!coherent_) c_.fn.vkFlushMappedMemoryRanges(c_.device, 1, &whole());
+    }
+    // Device writes -> host (non-coherent memory only).
+    void invalidate() const {
+        if (!coherent_) c_.fn.vkInvalidateMappedMemoryRanges(c_.device, 1, &whole());
+    }
+
+  private:
+    static constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+
+    const VkMappedMemoryRange& whole() const {
+        range_ = VkMappedMemoryRange{};
+        range_.sType = VK_STRUCTURE_TYPE_MAPPED_MEMORY_RANGE;
+        range_.memory = memory_;
+        range_.size = VK_WHOLE_SIZE;
+        return range_;
+    }
+
+    uint32_t memoryType(uint32_t allowed, bool cached) const {
+        const VkMemoryPropertyFlags visible = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT;
+        const VkMemoryPropertyFlags coherent = visible | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+        const VkMemoryPropertyFlags best =
+            cached ? coherent | VK_MEMORY_PROPERTY_HOST_CACHED_BIT : coherent;
+        for (VkMemoryPropertyFlags wanted : {best, coherent, visible}) {
+            for (uint32_t i = 0; i < c_.memory.memoryTypeCount; ++i) {
+                const bool ok = (allowed & (1u << i)) &&
+                                (c_.memory.memoryTypes[i].propertyFlags & wanted) == wanted;
+                if (ok) return i;
+            }
+        }
+        return kNone;
+    }
+
+    const VulkanContext::Impl& c_;
+    VkBuffer buffer_ = VK_NULL_HANDLE;
+    VkDeviceMemory memory_ = VK_NULL_HANDLE;
+    void* mapped_ = nullptr;
+    VkDeviceSize size_ = 0;
+    bool coherent_ = true;
+    mutable VkMappedMemoryRange range_{};
+};
+
+// Samples per chunk so that each bound range and the dispatch fit the device; 0 if even one
+// sample does not fit.
+size_t chunkSamples(const VulkanContext::Impl& c, size_t in_bytes, size_t out_bytes, size_t count) {
+    uint64_t range =
+        std::min(c.limits.max_storage_buffer_range, c.limits.max_memory_allocation_size
+                                                        ? c.limits.max_memory_allocation_size
+                                                        : c.limits.max_storage_buffer_range);
+    if (c.options.max_chunk_bytes) range = std::min<uint64_t>(range, c.options.max_chunk_bytes);
+    uint64_t samples = uint64_t{c.limits.max_compute_work_group_count_x} * kWorkgroupSize;
+    samples = std::min<uint64_t>(samples, std::numeric_limits<uint32_t>::max() / 2);
+    if (in_bytes) samples = std::min<uint64_t>(samples, range / in_bytes);
+    samples = std::min<uint64_t>(samples, range / out_bytes);
+    return static_cast<size_t>(std::min<uint64_t>(samples, count));
+}
+
+void writeDescriptors(const VulkanContext::Impl& c, const MappedBuffer& in,
+                      const MappedBuffer& out) {
+    VkDescriptorBufferInfo buffers[2] = {{in.buffer(), 0, in.size()},
+                                         {out.buffer(), 0, out.size()}};
+    VkWriteDescriptorSet write{};
+    write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    write.dstSet = c.descriptor_set;
+    write.dstBinding = 0;
+    write.descriptorCount = 2;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    write.pBufferInfo = buffers;
+    c.fn.vkUpdateDescriptorSets(c.device, 1, &write, 0, nullptr);
+}
+
+bool record(const VulkanContext::Impl& c, VkPipeline pipeline, const uint32_t push[3]) {
+    const vk::Functions& fn = c.fn;
+    VkCommandBuffer cmd = c.command_buffer;
+    VkCommandBufferBeginInfo begin{};
+    begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    if (fn.vkResetCommandBuffer(cmd, 0) != VK_SUCCESS) return false;
+    if (fn.vkBeginCommandBuffer(cmd, &begin) != VK_SUCCESS) return false;
+    if (c.query_pool) fn.vkCmdResetQueryPool(cmd, c.query_pool, 0, 2);
+    fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+    fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, c.pipeline_layout, 0, 1,
+                               &c.descriptor_set, 0, nullptr);
+    fn.vkCmdPushConstants(cmd, c.pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0,
+                          3 * sizeof(uint32_t), push);
+    if (c.query_pool)
+        fn.vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, c.query_pool, 0);
+    fn.vkCmdDispatch(cmd, (push[0] + kWorkgroupSize - 1) / kWorkgroupSize, 1, 1);
+    if (c.query_pool)
+        fn.vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, c.query_pool, 1);
+    VkMemoryBarrier barrier{};
+    barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    barrier.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+    barrier.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    fn.vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+                            0, 1, &barrier, 0, nullptr, 0, nullptr);
+    return fn.vkEndCommandBuffer(cmd) == VK_SUCCESS;
+}
+
+// Submits the recorded chunk and waits; adds its timestamp interval to *gpu_ns.
+bool submitAndWait(const VulkanContext::Impl& c, double* gpu_ns, std::string* error) {
+    const vk::Functions& fn = c.fn;
+    VkSubmitInfo submit{};
+    submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &c.command_buffer;
+    if (!check(fn.vkQueueSubmit(c.queue, 1, &submit, c.fence), "vkQueueSubmit", error) ||
+        !check(fn.vkWaitForFences(c.device, 1, &c.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences",
+               error) ||
+        !check(fn.vkResetFences(c.device, 1, &c.fence), "vkResetFences", error))
+        return false;
+    if (!c.query_pool) return true;
+    uint64_t ticks[2] = {0, 0};
+    if (!check(fn.vkGetQueryPoolResults(c.device, c.query_pool, 0, 2, sizeof ticks, ticks,
+                                        sizeof(uint64_t),
+                                        VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT),
+               "vkGetQueryPoolResults", error))
+        return false;
+    const uint32_t bits = c.limits.timestamp_valid_bits;
+    const uint64_t mask = bits >= 64 ? ~uint64_t{0} : (uint64_t{1} << bits) - 1;
+    const uint64_t elapsed = ((ticks[1] & mask) - (ticks[0] & mask)) & mask;
+    *gpu_ns += static_cast<double>(elapsed) * c.limits.timestamp_period_ns;
+    return true;
+}
+
+}  // namespace
+
+bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride, float* out,
+                        size_t out_stride, size_t count, RunStats* stats, std::string* error) {
+    const Impl& c = *impl_;
+    RunStats local;
+    local.gpu_ns = c.query_pool ? 0.0 : -1.0;
+    if (stats) *stats = local;
+    if (kernel.impl().context.get() != impl_.get()) {
+        setError(error, "run: the kernel belongs to another VulkanContext");
+        return false;
+    }
+    if (out_stride == 0 || out_stride > UINT32_MAX || in_stride > UINT32_MAX) {
+        setError(error, "run: out_stride must be positive and both strides below 2^32");
+        return false;
+    }
+    if (count == 0) return true;
+    if ((in_stride && !in) || !out) {
+        setError(error, "run: null sample buffer");
+        return false;
+    }
+    const size_t in_bytes = in_stride * sizeof(float);
+    const size_t out_bytes = out_stride * sizeof(float);
+    const size_t per_chunk = chunkSamples(c, in_bytes, out_bytes, count);
+    if (per_chunk == 0) {
+        setError(error, "run: one sample (" + std::to_string(std::max(in_bytes, out_bytes)) +
+                            " bytes) exceeds the device's buffer range");
+        return false;
+    }
+
+    // Reused by every chunk: each chunk's data is copied in and out of the same two buffers,
+    // so every bound range is at offset 0 and within the limits.
+    MappedBuffer in_buffer(c), out_buffer(c);
+    const VkDeviceSize min_size = 16;
+    if (!in_buffer.create(std::max<VkDeviceSize>(per_chunk * in_bytes, min_size), false, error) ||
+        !out_buffer.create(std::max<VkDeviceSize>(per_chunk * out_bytes, min_size), true, error))
+        return false;
+    writeDescriptors(c, in_buffer, out_buffer);
+
+    for (size_t first = 0; first < count; first += per_chunk) {
+        const size_t n = std::min(per_chunk, count - first);
+        Clock::time_point start = Clock::now();
+        if (in_bytes) std::memcpy(in_buffer.data(), in + first * in_stride, n * in_bytes);
+        in_buffer.flush();
+        local.upload_ns += nanosSince(start);
+
+        start = Clock::now();
+        const uint32_t push[3] = {static_cast<uint32_t>(n), static_cast<uint32_t>(in_stride),
+                                  static_cast<uint32_t>(out_stride)};
+        if (!record(c, kernel.impl().pipeline, push)) {
+            setError(error, "run: recording the command buffer failed");
+            return false;
+        }
+        if (!submitAndWait(c, &local.gpu_ns, error)) return false;
+        local.dispatch_ns += nanosSince(start);
+
+        start = Clock::now();
+        out_buffer.invalidate();
+        std::memcpy(out + first * out_stride, out_buffer.data(), n * out_bytes);
+        local.download_ns += nanosSince(start);
+        ++local.chunks;
+    }
+    if (stats) *stats = local;
+    return true;
+}
+
+}  // namespace facet::rt

@@ -1,0 +1,33 @@
+// GLSL sources shared by the runtime tests.
+#pragma once
+
+#include <cmath>
+
+namespace facet::rt::test {
+
+// The runner's interface (see facet/runtime/vulkan.h) around one expression of x, y, z.
+inline constexpr const char* kSqrtKernel = R"(#version 450
+layout(local_size_x = 64) in;
+layout(std430, set = 0, binding = 0) readonly buffer Inputs { float data[]; } inputs;
+layout(std430, set = 0, binding = 1) writeonly buffer Outputs { float data[]; } outputs;
+layout(push_constant) uniform Params { uint count; uint in_stride; uint out_stride; } params;
+
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= params.count) return;
+    uint base = i * params.in_stride;
+    float x = inputs.data[base];
+    float y = inputs.data[base + 1u];
+    float z = inputs.data[base + 2u];
+    precise float r = sqrt(x * y + z) / x;
+    outputs.data[i * params.out_stride] = r;
+    outputs.data[i * params.out_stride + 1u] = float(i);
+}
+)";
+
+// What kSqrtKernel computes, on the CPU (built with -ffp-contract=off).
+inline float sqrtKernelCpu(float x, float y, float z) {
+    return std::sqrt(x * y + z) / x;
+}
+
+}  // namespace facet::rt::test
