@@ -30,6 +30,7 @@ find_package(glm CONFIG QUIET)
 find_package(GTest REQUIRED)
 find_package(benchmark CONFIG QUIET)
 find_package(Threads REQUIRED)
+find_program(FACET_GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 add_subdirectory(generator)
 add_subdirectory(runtime)

@@ -29,3 +29,20 @@ target_compile_definitions(facet_generator PUBLIC FACET_VERSION="${PROJECT_VERSI
 add_executable(facet cli/main.cpp)
 target_link_libraries(facet PRIVATE facet_generator)
 set_target_properties(facet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# The standard library, generated at build time for the CPU runner and the tests:
+# facet::stdlib_cpp gives the include paths of facet_stdlib.h (float) and facet_stdlib_double.h.
+set(FACET_STDLIB_OUT ${PROJECT_BINARY_DIR}/stdlib)
+add_custom_command(
+  OUTPUT ${FACET_STDLIB_OUT}/cpp/facet_stdlib.h ${FACET_STDLIB_OUT}/cpp-double/facet_stdlib_double.h
+         ${FACET_STDLIB_OUT}/glsl/facet_stdlib.glsl
+  COMMAND facet emit -o ${FACET_STDLIB_OUT}
+  DEPENDS facet
+  COMMENT "Generating the standard library (GLSL, C++ float, C++ double)"
+  VERBATIM)
+add_custom_target(facet_stdlib_generated DEPENDS ${FACET_STDLIB_OUT}/cpp/facet_stdlib.h
+                                                 ${FACET_STDLIB_OUT}/cpp-double/facet_stdlib_double.h)
+add_library(facet_stdlib_cpp INTERFACE)
+add_library(facet::stdlib_cpp ALIAS facet_stdlib_cpp)
+add_dependencies(facet_stdlib_cpp facet_stdlib_generated)
+target_include_directories(facet_stdlib_cpp INTERFACE ${FACET_STDLIB_OUT}/cpp ${FACET_STDLIB_OUT}/cpp-double)

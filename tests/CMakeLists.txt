@@ -1,2 +1,8 @@
-# GoogleTest suites per stage; snapshot tests; the error corpus; fuzz targets.
-add_subdirectory(runtime)
+# GoogleTest suites per stage; snapshot tests (tests/in -> tests/out/<target>); the error
+# corpus; fuzz targets. Every suite is registered with CTest.
+include(GoogleTest)
+foreach(suite generator terms errors fuzz runtime)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "facet/emit.h"
 #include "facet/ir.h"
 
 namespace facet {
@@ -20,8 +21,6 @@ struct Syntax {
     std::string indent = "    ";
 };
 
-/// A floating-point literal that reads back as exactly `v` in precision `p`.
-std::string floatLiteral(double v, Precision p, bool glsl);
 
 /// Makes an identifier safe and unique in a function (reserved words of GLSL and C++,
 /// names the scaffolding uses).

@@ -130,9 +130,23 @@ struct TermCheck {
     Domain domain;
     Real scale = 1;
     bool erf_f32 = false;   // add the f32 erf approximation's error (smith_beckmann)
+    int exponent = -1;      // index of the exponent parameter n of a pow(x, n) term, or -1
 };
 
+/// A pow(x, n) term turns a relative error e of its base x into n e. Part of x's error is
+/// its own last roundings, which depend on no input and so are invisible to `sens`: at the
+/// ridge of heidrich_seidel (VoT = -LoT) the base sqrt(1 - LoT^2) sqrt(1 - VoT^2) - LoT VoT
+/// has a zero gradient in LoT and VoT, yet its ~4 roundings leave ~4 u. Allowed:
+/// kPowRoundings u n |ref|, i.e. 8 roundings of the base, amplified n times.
+constexpr Real kPowRoundings = 8;
+
 inline TermCheck check_in(Domain d) { return TermCheck{std::move(d)}; }
+/// A pow(x, n) term whose exponent n is parameter `index`.
+inline TermCheck power_check(Domain d, int index = 0) {
+    TermCheck c = check_in(std::move(d));
+    c.exponent = index;
+    return c;
+}
 
 // The domains. NoL, NoV in (0.02, 1]; parameters as term_domain.h draws them.
 inline Domain geometry_only() { return Domain{}; }
@@ -255,6 +269,7 @@ void compare(const char* term, const TermCheck& check, const Precision& prec, co
             }
             Real tol = prec.rel * std::fabs(r) + prec.k_sens * sens.v[c] + prec.floor * check.scale;
             if (check.erf_f32 && prec.u == kU32) tol += kErfF32 * r * r;
+            if (check.exponent >= 0) tol += kPowRoundings * prec.u * s.p[check.exponent][0] * std::fabs(r);
             const Real err = std::fabs(x - r);
             const bool ok = std::isfinite(x) && err <= tol;
             if (std::isfinite(x)) worst_ratio = std::max(worst_ratio, err / tol);
@@ -315,17 +330,17 @@ FACET_TERM_TEST(TermDiffuse, oren_nayar, check_in(with({unit_rgb(), float_in(0, 
                 facet_ref::oren_nayar(g, rgb(p[0]), p[1][0]), (g, P_RGB(0), P_FLOAT(1)))
 
 // ---- Empirical specular lobes ---------------------------------------------------------
-FACET_TERM_TEST(TermLobe, phong, check_in(with({exponent()})), facet_ref::phong(g, p[0][0]), (g, P_FLOAT(0)))
-FACET_TERM_TEST(TermLobe, phong_normalized, check_in(with({exponent()})),
+FACET_TERM_TEST(TermLobe, phong, power_check(with({exponent()})), facet_ref::phong(g, p[0][0]), (g, P_FLOAT(0)))
+FACET_TERM_TEST(TermLobe, phong_normalized, power_check(with({exponent()})),
                 facet_ref::phong_normalized(g, p[0][0]), (g, P_FLOAT(0)))
-FACET_TERM_TEST(TermLobe, modified_phong, check_in(with({exponent()})),
+FACET_TERM_TEST(TermLobe, modified_phong, power_check(with({exponent()})),
                 facet_ref::modified_phong(g, p[0][0]), (g, P_FLOAT(0)))
-FACET_TERM_TEST(TermLobe, blinn_phong, check_in(with({exponent()})),
+FACET_TERM_TEST(TermLobe, blinn_phong, power_check(with({exponent()})),
                 facet_ref::blinn_phong(g, p[0][0]), (g, P_FLOAT(0)))
-FACET_TERM_TEST(TermLobe, blinn_phong_normalized, check_in(with({exponent()})),
+FACET_TERM_TEST(TermLobe, blinn_phong_normalized, power_check(with({exponent()})),
                 facet_ref::blinn_phong_normalized(g, p[0][0]), (g, P_FLOAT(0)))
 // k in [2, 8] continuously (the library's k in {2, 4, 8} are inside, and both ends are drawn).
-FACET_TERM_TEST(TermLobe, blinn_phong_normalized_approx, check_in(with({exponent(), float_in(2, 8)})),
+FACET_TERM_TEST(TermLobe, blinn_phong_normalized_approx, power_check(with({exponent(), float_in(2, 8)})),
                 facet_ref::blinn_phong_normalized_approx(g, p[0][0], p[1][0]), (g, P_FLOAT(0), P_FLOAT(1)))
 namespace {
 inline Domain strand_domain() {
@@ -334,11 +349,11 @@ inline Domain strand_domain() {
     return d;
 }
 }  // namespace
-FACET_TERM_TEST(TermLobe, heidrich_seidel, check_in(strand_domain()),
+FACET_TERM_TEST(TermLobe, heidrich_seidel, power_check(strand_domain()),
                 facet_ref::heidrich_seidel(g, p[0][0]), (g, P_FLOAT(0)))
 
 // ---- D --------------------------------------------------------------------------------
-FACET_TERM_TEST(TermD, blinn_phong_ndf, check_in(with({exponent()})),
+FACET_TERM_TEST(TermD, blinn_phong_ndf, power_check(with({exponent()})),
                 facet_ref::blinn_phong_ndf(g, p[0][0]), (g, P_FLOAT(0)))
 FACET_TERM_TEST(TermD, beckmann, check_in(with({alpha()})), facet_ref::beckmann(g, p[0][0]), (g, P_FLOAT(0)))
 FACET_TERM_TEST(TermD, ggx, check_in(with({alpha()})), facet_ref::ggx(g, p[0][0]), (g, P_FLOAT(0)))
@@ -389,8 +404,26 @@ FACET_TERM_TEST(TermF, schlick_sg, check_in(with({unit_rgb()})), facet_ref::schl
                 (g, P_RGB(0)))
 FACET_TERM_TEST(TermF, dielectric, check_in(with({float_in(1, 3)})), facet_ref::dielectric(g, p[0][0]),
                 (g, P_FLOAT(0)))
-FACET_TERM_TEST(TermF, conductor, check_in(with({rgb_in(0.1L, 3), rgb_in(0, 5)})),
+// conductor() is tested in two parts of n in [0.1, 3], k in [0, 5]. The closed form's
+// a = sqrt((a^2 + b^2 + t0) / 2), t0 = n^2 - k^2 - s^2, cancels where t0 < 0 and n k is
+// small (a^2 + b^2 = |t0| + 2 n^2 k^2 / |t0| + ...): at n = 0.14, k = 0.005 float loses ~5
+// digits of a and F is off by 3e-5. Those are unphysical pairs (n < 1 with k ~ 0 is a
+// dielectric seen from inside, which dielectric() covers; metals with n < 1 have k > 1), so
+// k >= 0.5 wherever n < 1: metals n in [0.1, 3] with k in [0.5, 5], and absorbing
+// dielectrics n in [1, 3] with k in [0, 0.5] (including k = 0, where conductor = dielectric).
+FACET_TERM_TEST(TermF, conductor, check_in(with({rgb_in(0.1L, 3), rgb_in(0.5L, 5)})),
                 facet_ref::conductor(g, rgb(p[0]), rgb(p[1])), (g, P_RGB(0), P_RGB(1)))
+TEST(TermF, conductor_low_k) {
+    run_term_check(
+        "conductor_low_k", check_in(with({rgb_in(1, 3), rgb_in(0, 0.5L)})),
+        [](const RefGeometry& g, const Params& p) { return value_of(facet_ref::conductor(g, rgb(p[0]), rgb(p[1]))); },
+        [](const facet::Geometry& g, const Params& p) {
+            return value_of(facet::f32::term_conductor(g, vec<glm::vec3>(p[0]), vec<glm::vec3>(p[1])));
+        },
+        [](const facet::GeometryD& g, const Params& p) {
+            return value_of(facet::f64::term_conductor(g, vec<glm::dvec3>(p[0]), vec<glm::dvec3>(p[1])));
+        });
+}
 FACET_TERM_TEST(TermF, f82, check_in(with({unit_rgb(), unit_rgb()})), facet_ref::f82(g, rgb(p[0]), rgb(p[1])),
                 (g, P_RGB(0), P_RGB(1)))
 

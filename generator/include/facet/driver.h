@@ -18,7 +18,7 @@ struct OutputFile {
 struct EmitOptions {
     bool glsl = true;        // glsl/<unit>.glsl, glsl/<name>.comp, glsl/<name>.frag
     bool cpp = true;         // cpp/<unit>.h
-    bool cpp_double = true;  // cpp-double/<unit>.h
+    bool cpp_double = true;  // cpp-double/<unit>_double.h
 };
 
 /// A unit of output: the declarations of one source file (or the whole standard library).

@@ -20,7 +20,6 @@ namespace facet::rt::vk {
 #define FACET_VK_INSTANCE_FUNCTIONS(X)          \
     X(vkDestroyInstance)                        \
     X(vkEnumeratePhysicalDevices)               \
-    X(vkEnumerateDeviceExtensionProperties)     \
     X(vkGetPhysicalDeviceProperties)            \
     X(vkGetPhysicalDeviceProperties2)           \
     X(vkGetPhysicalDeviceQueueFamilyProperties) \

@@ -1,10 +1,11 @@
 // GLSL -> SPIR-V in process: glslang (compute, GLSL 450, Vulkan 1.1 / SPIR-V 1.3), then
 // SPIRV-Tools validation and its performance passes.
 //
-// Cost: the first compile in a process also initializes glslang (built-in symbol tables) and
-// is markedly slower than later ones; the figures are printed by the runtime tests
-// (SpirvCompile.FirstCompileVersusLater). Every function here is safe to call from several
-// threads at once.
+// Cost (RelWithDebInfo, this container, the 20-line kernel of tests/runtime): the first compile
+// in a process also initializes glslang's built-in symbol tables and takes ~145-200 ms; later
+// ones take ~2-3 ms (compile + validate + optimize + validate). The test
+// SpirvCompile.FirstCompileVersusLater prints the figures. compileGlsl may be called from
+// several threads at once (glslang is initialized once, under std::call_once).
 #pragma once
 
 #include <cstddef>

@@ -1,0 +1,118 @@
+// Everything the generator emits compiles: GLSL with glslangValidator (no warnings), C++ with
+// g++ -std=c++17 -Wall -Wextra -Werror -pedantic. And emission is deterministic.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "facet/driver.h"
+
+namespace facet {
+namespace {
+
+std::string tempDir() {
+    char tmpl[] = "/tmp/facet_emit_XXXXXX";
+    return mkdtemp(tmpl);
+}
+
+/// Runs a shell command; returns its exit status and puts stdout+stderr in `out`.
+int run(const std::string& cmd, std::string* out) {
+    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+    if (!p) return -1;
+    char buf[4096];
+    size_t n;
+    out->clear();
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) out->append(buf, n);
+    int st = pclose(p);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+std::vector<OutputFile> stdlibOutput() {
+    static std::vector<OutputFile> out = [] {
+        auto prog = loadProgram({});
+        return emitUnits(unitsOf(*prog, true), {});
+    }();
+    return out;
+}
+
+std::string writeAll(const std::vector<OutputFile>& files) {
+    std::string dir = tempDir();
+    for (const OutputFile& f : files) {
+        std::string err;
+        EXPECT_TRUE(writeFileAtomic(dir + "/" + f.path, f.contents, &err)) << err;
+    }
+    return dir;
+}
+
+TEST(EmitCompile, EveryShaderCompilesWithoutWarnings) {
+    std::string dir = writeAll(stdlibOutput());
+    size_t shaders = 0;
+    for (const OutputFile& f : stdlibOutput()) {
+        bool comp = f.path.size() > 5 && f.path.substr(f.path.size() - 5) == ".comp";
+        bool frag = f.path.size() > 5 && f.path.substr(f.path.size() - 5) == ".frag";
+        if (!comp && !frag) continue;
+        ++shaders;
+        std::string out;
+        int rc = run(std::string(FACET_GLSLANG_VALIDATOR) + " -V " + dir + "/" + f.path + " -o " + dir + "/x.spv", &out);
+        EXPECT_EQ(rc, 0) << f.path << "\n" << out;
+        EXPECT_EQ(out.find("WARNING"), std::string::npos) << f.path << "\n" << out;
+    }
+    EXPECT_GE(shaders, 2u * 14u) << "a compute and a fragment shader for each standard model";
+}
+
+TEST(EmitCompile, GlslLibraryCompilesInsideAShader) {
+    std::string dir = writeAll(stdlibOutput());
+    std::ofstream(dir + "/lib.comp") << "#version 450\nlayout(local_size_x = 1) in;\n"
+                                        "#extension GL_GOOGLE_include_directive : require\n"
+                                        "#include \"glsl/facet_stdlib.glsl\"\nvoid main() {}\n";
+    std::string out;
+    int rc = run(std::string(FACET_GLSLANG_VALIDATOR) + " -V " + dir + "/lib.comp -o " + dir + "/lib.spv", &out);
+    EXPECT_EQ(rc, 0) << out;
+    EXPECT_EQ(out.find("WARNING"), std::string::npos) << out;
+}
+
+TEST(EmitCompile, CppHeadersCompileWarningFreePedantic) {
+    std::string dir = writeAll(stdlibOutput());
+    std::ofstream(dir + "/both.cpp") << "#include \"cpp/facet_stdlib.h\"\n#include \"cpp-double/facet_stdlib_double.h\"\n"
+                                        "int main() { facet::Geometry g{}; return facet::f32::model_standard(g, "
+                                        "glm::vec3(0.5f), 0.0f, 0.5f).x > 0.0f; }\n";
+    std::string out;
+    int rc = run(std::string(FACET_CXX) + " -std=c++17 -Wall -Wextra -Werror -pedantic -ffp-contract=off -c " + dir +
+                     "/both.cpp -I" + dir + " -o " + dir + "/both.o",
+                 &out);
+    EXPECT_EQ(rc, 0) << out;
+}
+
+TEST(EmitCompile, EmissionIsDeterministic) {
+    auto a = loadProgram({});
+    auto b = loadProgram({});
+    std::vector<OutputFile> x = emitUnits(unitsOf(*a, true), {}), y = emitUnits(unitsOf(*b, true), {});
+    ASSERT_EQ(x.size(), y.size());
+    for (size_t i = 0; i < x.size(); ++i) {
+        EXPECT_EQ(x[i].path, y[i].path);
+        EXPECT_TRUE(x[i].contents == y[i].contents) << x[i].path;
+    }
+}
+
+TEST(EmitCompile, TwoCliRunsWriteByteIdenticalTrees) {
+    std::string d1 = tempDir(), d2 = tempDir(), out;
+    ASSERT_EQ(run(std::string(FACET_BINARY) + " emit -o " + d1, &out), 0) << out;
+    ASSERT_EQ(run(std::string(FACET_BINARY) + " emit -o " + d2, &out), 0) << out;
+    EXPECT_EQ(run("diff -r " + d1 + " " + d2, &out), 0) << out;
+    EXPECT_EQ(run("ls -R " + d1 + " | grep -c '\\.tmp\\.'", &out), 1) << "a temporary file was left behind";
+}
+
+TEST(EmitCompile, ListShowsEveryStandardModel) {
+    std::string out;
+    ASSERT_EQ(run(std::string(FACET_BINARY) + " list", &out), 0) << out;
+    auto prog = loadProgram({});
+    for (const auto& [name, m] : prog->models) EXPECT_NE(out.find("  " + name + "\n"), std::string::npos) << name;
+    for (const auto& [name, t] : prog->terms) EXPECT_NE(out.find(" " + name + "("), std::string::npos) << name;
+}
+
+}  // namespace
+}  // namespace facet

@@ -1,0 +1,65 @@
+// Snapshot tests: each tests/in/NAME.facet is emitted for every target and compared with
+// tests/out/<target>/. One input, every backend's output pinned; a change in the generator
+// shows up as a readable diff. FACET_UPDATE_GOLDEN=1 rewrites the expected files.
+#include <dirent.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "facet/driver.h"
+
+namespace facet {
+namespace {
+
+std::vector<std::string> inputs() {
+    std::vector<std::string> names;
+    std::string dir = std::string(FACET_TESTS_DIR) + "/in";
+    if (DIR* d = opendir(dir.c_str())) {
+        while (dirent* e = readdir(d)) {
+            std::string n = e->d_name;
+            if (n.size() > 6 && n.substr(n.size() - 6) == ".facet") names.push_back(n.substr(0, n.size() - 6));
+        }
+        closedir(d);
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+class Golden : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Golden, MatchesEveryTarget) {
+    std::string in = std::string(FACET_TESTS_DIR) + "/in/" + GetParam() + ".facet";
+    auto prog = loadProgram({in});
+    std::vector<OutputFile> out = emitUnits(unitsOf(*prog, false), {});
+    ASSERT_FALSE(out.empty());
+    bool update = std::getenv("FACET_UPDATE_GOLDEN") != nullptr;
+    for (const OutputFile& f : out) {
+        std::string expected_path = std::string(FACET_TESTS_DIR) + "/out/" + f.path;
+        if (update) {
+            std::string err;
+            ASSERT_TRUE(writeFileAtomic(expected_path, f.contents, &err)) << err;
+            continue;
+        }
+        std::string expected = slurp(expected_path);
+        ASSERT_FALSE(expected.empty()) << "missing " << expected_path << " (run with FACET_UPDATE_GOLDEN=1)";
+        EXPECT_EQ(f.contents, expected) << "differs from " << expected_path;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(In, Golden, ::testing::ValuesIn(inputs()),
+                         [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
+
+TEST(Golden, InputsExist) { EXPECT_GE(inputs().size(), 3u); }
+
+}  // namespace
+}  // namespace facet
