@@ -26,8 +26,14 @@ add_library(facet::generator ALIAS facet_generator)
 target_include_directories(facet_generator PUBLIC include PRIVATE src ${PROJECT_SOURCE_DIR}/templates/cpp)
 target_compile_definitions(facet_generator PUBLIC FACET_VERSION="${PROJECT_VERSION}")
 
-add_executable(facet cli/main.cpp)
-target_link_libraries(facet PRIVATE facet_generator)
+# facet-bootstrap: the command line without the runners (list, emit). It generates the standard
+# library at build time, which the full `facet` (with check and eval) then links in.
+add_executable(facet-bootstrap cli/main.cpp)
+target_link_libraries(facet-bootstrap PRIVATE facet_generator)
+target_compile_definitions(facet-bootstrap PRIVATE FACET_BOOTSTRAP=1)
+
+add_executable(facet cli/main.cpp cli/run_commands.cpp)
+target_link_libraries(facet PRIVATE facet_generator facet_check)
 set_target_properties(facet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 # The standard library, generated at build time for the CPU runner and the tests:
@@ -35,9 +41,9 @@ set_target_properties(facet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY
 set(FACET_STDLIB_OUT ${PROJECT_BINARY_DIR}/stdlib)
 add_custom_command(
   OUTPUT ${FACET_STDLIB_OUT}/cpp/facet_stdlib.h ${FACET_STDLIB_OUT}/cpp-double/facet_stdlib_double.h
-         ${FACET_STDLIB_OUT}/glsl/facet_stdlib.glsl
-  COMMAND facet emit -o ${FACET_STDLIB_OUT}
-  DEPENDS facet
+         ${FACET_STDLIB_OUT}/glsl/facet_stdlib.glsl ${FACET_STDLIB_OUT}/cpp/facet_stdlib_abi.cpp
+  COMMAND facet-bootstrap emit -o ${FACET_STDLIB_OUT}
+  DEPENDS facet-bootstrap
   COMMENT "Generating the standard library (GLSL, C++ float, C++ double)"
   VERBATIM)
 add_custom_target(facet_stdlib_generated DEPENDS ${FACET_STDLIB_OUT}/cpp/facet_stdlib.h
@@ -46,3 +52,8 @@ add_library(facet_stdlib_cpp INTERFACE)
 add_library(facet::stdlib_cpp ALIAS facet_stdlib_cpp)
 add_dependencies(facet_stdlib_cpp facet_stdlib_generated)
 target_include_directories(facet_stdlib_cpp INTERFACE ${FACET_STDLIB_OUT}/cpp ${FACET_STDLIB_OUT}/cpp-double)
+
+# The standard library's models compiled in, for the CPU runner (the ABI table of facet_abi.h).
+add_library(facet_stdlib_models STATIC ${FACET_STDLIB_OUT}/cpp/facet_stdlib_abi.cpp)
+add_library(facet::stdlib_models ALIAS facet_stdlib_models)
+target_link_libraries(facet_stdlib_models PRIVATE facet_stdlib_cpp)

@@ -28,3 +28,28 @@ target_include_directories(facet_vulkan PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(facet_vulkan PRIVATE Vulkan::Headers ${CMAKE_DL_LIBS})
+
+# Sample sets: deterministic generation and CSV files.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/samples/sources.cmake)
+  include(src/samples/sources.cmake)
+endif()
+
+# The CPU runner: the standard library linked in, user files compiled into cached shared objects.
+add_library(facet_cpu STATIC src/cpu/library.cpp src/cpu/run.cpp)
+add_library(facet::cpu ALIAS facet_cpu)
+target_include_directories(facet_cpu PUBLIC include ${PROJECT_SOURCE_DIR}/templates/cpp)
+target_link_libraries(facet_cpu PUBLIC facet::samples PRIVATE facet::stdlib_models ${CMAKE_DL_LIBS})
+
+# Judging: error bounds from the IR, per-sample comparison.
+add_library(facet_judge STATIC src/judge/bounds.cpp src/judge/compare.cpp)
+add_library(facet::judge ALIAS facet_judge)
+target_include_directories(facet_judge PUBLIC include PRIVATE ${PROJECT_SOURCE_DIR}/templates/cpp)
+target_link_libraries(facet_judge PUBLIC facet::generator)
+
+# facet check / facet eval: the backends run side by side and judged.
+find_package(nlohmann_json 3 REQUIRED)
+add_library(facet_check STATIC src/check/check.cpp src/check/report.cpp)
+add_library(facet::check ALIAS facet_check)
+target_include_directories(facet_check PUBLIC include)
+target_link_libraries(facet_check PUBLIC facet::judge facet::cpu facet::vulkan facet::spirv facet::samples
+                      facet::generator PRIVATE nlohmann_json::nlohmann_json)

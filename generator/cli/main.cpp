@@ -8,6 +8,12 @@
 #include "facet/driver.h"
 #include "facet/program.h"
 
+#ifndef FACET_BOOTSTRAP
+int cmdEval(const std::vector<std::string>& args);
+int cmdCheck(const std::vector<std::string>& args);
+int cmdDevices();
+#endif
+
 namespace {
 
 const char* kUsage =
@@ -17,6 +23,14 @@ const char* kUsage =
     "  list [FILE...]                     every term and model (parameters, ranges, references)\n"
     "  emit [FILE...] [--target T] -o DIR emit GLSL and C++ (no FILE: the standard library)\n"
     "                                     T: glsl | cpp | cpp-double | all (default all)\n"
+#ifndef FACET_BOOTSTRAP
+    "  eval [FILE] --model NAME --samples IN.csv --backend B -o OUT.csv\n"
+    "                                     evaluate one model; B: vulkan | cpu | reference\n"
+    "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT]\n"
+    "        [--device NAME|INDEX] [--no-vulkan] [--validation] [--seed S]\n"
+    "                                     run every backend and compare; exit 1 if they disagree\n"
+    "  devices                            the Vulkan devices facet can see\n"
+#endif
     "\n"
     "options:\n"
     "  -h, --help       this text\n"
@@ -99,6 +113,11 @@ int main(int argc, char** argv) {
             return cmdList(rest);
         }
         if (cmd == "emit") return cmdEmit(rest);
+#ifndef FACET_BOOTSTRAP
+        if (cmd == "eval") return cmdEval(rest);
+        if (cmd == "check") return cmdCheck(rest);
+        if (cmd == "devices") return cmdDevices();
+#endif
         return usageError("unknown command '" + cmd + "'");
     } catch (const facet::CompileError& e) {
         std::cerr << e.what() << "\n";

@@ -39,6 +39,11 @@ Type join(Type a, Type b) { return (a == Type::Rgb || b == Type::Rgb) ? Type::Rg
 
 bool numeric(Type t) { return t == Type::Float || t == Type::Rgb; }
 
+/// "a D", "an F", "a diffuse": the kind with its article.
+std::string aTermKind(TermKind k) {
+    return std::string(k == TermKind::F ? "an " : "a ") + termKindName(k);
+}
+
 class Checker {
 public:
     explicit Checker(Program& p) : p_(p) {}
@@ -96,7 +101,7 @@ private:
             Type dt = constValue(*p.default_value, p.value);
             coerce(*p.default_value, dt, p.type, "the default of '" + p.name + "'");
             if (dt == Type::Float && p.type == Type::Rgb) p.value[1] = p.value[2] = p.value[0];
-            checkRange(p, p.value, p.default_value->loc, "default");
+            checkRange(p, p.value, *p.default_value, "default");
             bindName(s, p.name, p.loc, p.type, Ref::Param, static_cast<int>(i));
         }
         lets(s, m.lets, false);
@@ -105,13 +110,16 @@ private:
             throw CompileError(m.brdf->loc, std::string("expected an rgb or float value for 'brdf', found ") + typeName(bt));
     }
 
-    void checkRange(const ModelParam& p, const double* v, const Loc& at, const char* what) {
+    /// `e` is the value's expression: for an rgb tuple the error points at the component.
+    void checkRange(const ModelParam& p, const double* v, const Expr& e, const char* what) {
         if (!p.has_range) return;
         int n = p.type == Type::Rgb ? 3 : 1;
         for (int c = 0; c < n; ++c)
             if (!(v[c] >= p.lo && v[c] <= p.hi))
-                throw CompileError(at, std::string(what) + " of '" + p.name + "' is " + fmtNum(v[c]) +
-                                           ", outside its range [" + fmtNum(p.lo) + ", " + fmtNum(p.hi) + "]");
+                throw CompileError(e.kind == Expr::Kind::Tuple ? e.args[c]->loc : e.loc,
+                                   std::string(what) + " of '" + p.name + "' is " + fmtNum(v[c]) +
+                                       ", outside its range [" + fmtNum(p.lo) + ", " +
+                                       fmtNum(p.hi) + "]");
     }
 
     void coerce(const Expr& e, Type have, Type want, const std::string& what) {
@@ -139,13 +147,19 @@ private:
             Type t = constValue(*a.value, a.evaluated);
             coerce(*a.value, t, p.type, "parameter '" + a.name + "'");
             if (t == Type::Float && p.type == Type::Rgb) a.evaluated[1] = a.evaluated[2] = a.evaluated[0];
-            checkRange(p, a.evaluated, a.value->loc, "value");
+            checkRange(p, a.evaluated, *a.value, "value");
         }
     }
 
     void scene(const SceneDecl& s) {
         for (const auto& [name, loc] : s.materials)
-            if (!p_.materials.count(name)) throw CompileError(loc, "unknown material '" + name + "'");
+            if (!p_.materials.count(name)) {
+                std::string hint =
+                    p_.models.count(name)  ? " ('" + name + "' is a model, a scene lists materials)"
+                    : p_.terms.count(name) ? " ('" + name + "' is a term, a scene lists materials)"
+                                           : "";
+                throw CompileError(loc, "unknown material '" + name + "'" + hint);
+            }
         if (s.materials.empty()) throw CompileError(s.loc, "scene '" + s.name + "' lists no materials");
     }
 
@@ -297,10 +311,16 @@ private:
             for (int i = 0; i < 3; ++i) {
                 Expr& a = *e.args[i];
                 auto it = a.kind == Expr::Kind::Call ? p_.terms.find(a.name) : p_.terms.end();
-                if (it == p_.terms.end() || it->second->kind != kinds[i])
-                    throw CompileError(a.loc, std::string("argument ") + std::to_string(i + 1) + " of 'microfacet' must be a call of a " +
-                                                  termKindName(kinds[i]) + " term" +
-                                                  (it != p_.terms.end() ? std::string(", found a ") + termKindName(it->second->kind) + " term" : ""));
+                if (it == p_.terms.end() || it->second->kind != kinds[i]) {
+                    std::string found;
+                    if (it != p_.terms.end())
+                        found = ", found " + aTermKind(it->second->kind) + " term";
+                    else if (a.kind == Expr::Kind::Call)
+                        found = ", found '" + a.name + "', which is not a term";
+                    throw CompileError(a.loc, std::string("argument ") + std::to_string(i + 1) +
+                                                  " of 'microfacet' must be a call of " +
+                                                  aTermKind(kinds[i]) + " term" + found);
+                }
                 expr(a, s, in_term);
             }
             e.ref = Ref::Microfacet;

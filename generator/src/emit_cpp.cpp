@@ -164,3 +164,44 @@ std::string emitCppHeader(const std::string& unit, const std::vector<Function>& 
 }
 
 }  // namespace facet
+
+namespace facet {
+
+std::string abiSymbol(const std::string& unit) {
+    std::string s = "facet_abi_";
+    for (char c : unit) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+    return s;
+}
+
+std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32, const std::vector<Function>& f64) {
+    std::string out = generatedBanner("//", unit);
+    out += "// The unit's ABI table for the CPU runner. Compile with the flags of facet_abi.h's users:\n";
+    out += "// -O2 -ffp-contract=off -fno-math-errno.\n";
+    out += templateText("cpp/facet_abi.h") + "\n";
+    out += "#include \"" + unit + ".h\"\n#include \"" + unit + "_double.h\"\n\nnamespace {\n\n";
+    std::string table;
+    for (size_t k = 0; k < f32.size(); ++k) {
+        const Function& fn = f32[k];
+        if (fn.kind != Function::Kind::Model && fn.kind != Function::Kind::Material) continue;
+        uint32_t cols = recordFloats(fn);
+        std::string name = cppFunctionName(fn);
+        for (int prec = 0; prec < 2; ++prec) {
+            std::string t = prec == 0 ? "float" : "double";
+            out += "void " + name + (prec == 0 ? "_f32" : "_f64") + "(std::size_t count, const " + t +
+                   "* const* in, " + t + "* const* out) {\n";
+            out += std::string("    facet::") + (prec == 0 ? "f32" : "f64") + "::" + name + "_batch(count";
+            for (uint32_t c = 0; c < cols; ++c) out += ", in[" + std::to_string(c) + "]";
+            out += ", out[0], out[1], out[2]);\n}\n\n";
+        }
+        (void)f64;
+        table += "    {\"" + fn.name + "\", \"" + (fn.kind == Function::Kind::Model ? "model" : "material") + "\", " +
+                 std::to_string(cols) + "u, " + name + "_f32, " + name + "_f64},\n";
+    }
+    out += "const FacetAbiEntry kEntries[] = {\n" + table + "    {nullptr, nullptr, 0u, nullptr, nullptr},\n};\n\n";
+    out += "}  // namespace\n\n";
+    out += "extern \"C\" const FacetAbiEntry* " + abiSymbol(unit) + "(std::size_t* count) {\n";
+    out += "    *count = sizeof kEntries / sizeof kEntries[0] - 1;\n    return kEntries;\n}\n";
+    return out;
+}
+
+}  // namespace facet

@@ -51,12 +51,22 @@ std::string glslFunction(const Function& fn) {
         out += "    if (!" + body.ref(fn.guard) + ") return vec3(0.0);\n";
     }
     out += body.statements(fn.outputs);
-    if (rgb) {
-        out += "    return vec3(" + body.ref(fn.outputs[0]) + ", " + body.ref(fn.outputs[1]) + ", " +
-               body.ref(fn.outputs[2]) + ");\n";
-    } else {
-        out += "    return " + body.ref(fn.outputs[0]) + ";\n";
+    // The results go through precise temporaries too: an expression in a return statement is
+    // not covered by `precise`, and lavapipe then turns x / c into x * (1 / c).
+    static const char* lanes[] = {"f_r", "f_g", "f_b"};
+    std::string ret;
+    for (size_t c = 0; c < fn.outputs.size(); ++c) {
+        std::string e = body.ref(fn.outputs[c]);
+        bool plain = true;
+        for (char ch : e) plain = plain && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.');
+        if (!plain) {
+            std::string name = std::string("facet_") + (rgb ? lanes[c] : "f");
+            out += "    precise float " + name + " = " + e + ";\n";
+            e = name;
+        }
+        ret += (c ? ", " : "") + e;
     }
+    out += rgb ? "    return vec3(" + ret + ");\n" : "    return " + ret + ";\n";
     out += "}\n";
     return out;
 }

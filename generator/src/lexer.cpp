@@ -201,6 +201,12 @@ private:
                 return {p.t, loc, p.s, 0};
             }
         unsigned char c = static_cast<unsigned char>(s_[pos_]);
+        if (c == '^')
+            throw CompileError(loc,
+                               "stray character '^': there is no power operator, write pow(x, y)");
+        if (c == '&' || c == '|')
+            throw CompileError(loc, std::string("stray character '") + char(c) + "': expected '" +
+                                        char(c) + char(c) + "'");
         char buf[64];
         if (c >= 0x21 && c < 0x7f)
             std::snprintf(buf, sizeof buf, "stray character '%c'", c);

@@ -173,8 +173,9 @@ private:
             } else if (isWord("vis")) {
                 Loc at = next().loc;
                 if (d->kind != TermKind::G)
-                    throw CompileError(at, "only G terms have a 'vis' form, this is a " +
-                                               std::string(termKindName(d->kind)) + " term");
+                    throw CompileError(at, std::string("only G terms have a 'vis' form, this is ") +
+                                               (d->kind == TermKind::F ? "an " : "a ") +
+                                               termKindName(d->kind) + " term");
                 if (!d->ret) throw CompileError(at, "expected 'return' before 'vis'");
                 if (d->vis) throw CompileError(at, "a term has one 'vis'");
                 d->vis = expr();
@@ -348,6 +349,19 @@ private:
         }
         ~DepthGuard() { --p.depth_; }
     };
+    // A chain `a + b + c ...` or `x.r.r ...` is built left-deep: each operator is one more level
+    // of the tree (the checker, lowering and the emitters recurse on it), counted here until the
+    // chain is complete.
+    struct ChainGuard {
+        Parser& p;
+        int levels = 0;
+        explicit ChainGuard(Parser& pp) : p(pp) {}
+        void add(const Loc& at, const char* what) {
+            ++levels;
+            if (++p.depth_ > kMaxDepth) throw CompileError(at, what);
+        }
+        ~ChainGuard() { p.depth_ -= levels; }
+    };
 
     ExprPtr expr() {
         DepthGuard g(*this, peek().loc);
@@ -377,9 +391,12 @@ private:
 
     ExprPtr binary(int min_prec) {
         ExprPtr lhs = unary();
+        ChainGuard chain(*this);
         for (;;) {
             int p = precedence(peek().kind);
             if (p < 0 || p < min_prec) break;
+            chain.add(peek().loc,
+                      "expression nested too deeply (more than 200 levels): split it with 'let'");
             const Token& op = next();
             auto e = mk(Expr::Kind::Binary, op.loc);
             e->name = op.text;
@@ -390,9 +407,11 @@ private:
         return lhs;
     }
 
+    // Each level of nesting counts once: expr() for parentheses, arguments and '?', unary() for
+    // each prefix operator.
     ExprPtr unary() {
-        DepthGuard g(*this, peek().loc);
         if (peek().kind == Tok::Minus || peek().kind == Tok::Bang) {
+            DepthGuard g(*this, peek().loc);
             const Token& op = next();
             auto e = mk(Expr::Kind::Unary, op.loc);
             e->name = op.text;
@@ -400,6 +419,7 @@ private:
             return e;
         }
         if (peek().kind == Tok::Plus) {
+            DepthGuard g(*this, peek().loc);
             next();
             return unary();
         }
@@ -408,7 +428,9 @@ private:
 
     ExprPtr postfix() {
         ExprPtr e = primary();
+        ChainGuard chain(*this);
         while (peek().kind == Tok::Dot) {
+            chain.add(peek().loc, "expression nested too deeply (more than 200 levels)");
             Loc at = next().loc;
             const Token& c = expect(Tok::Ident, "a channel ('r', 'g', 'b' or 'x', 'y', 'z') after '.'");
             auto m = mk(Expr::Kind::Member, at);

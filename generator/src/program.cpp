@@ -118,23 +118,42 @@ private:
     std::map<std::string, Loc> first_;
 };
 
+/// The error loadProgram throws: a CompileError that owns the failed program, so that the
+/// SourceFile its loc() points at lives as long as the exception (caught by reference).
+class LoadError : public CompileError {
+  public:
+    LoadError(const CompileError& e, std::unique_ptr<Program> p)
+        : CompileError(e), program_(std::move(p)) {}
+
+  private:
+    std::shared_ptr<const Program> program_;
+};
+
 }  // namespace
 
 std::unique_ptr<Program> loadProgram(const std::vector<std::string>& paths) {
     auto p = std::make_unique<Program>();
-    Loader l(*p);
-    l.stdlib();
-    for (const std::string& path : paths) l.path(path, Loc{});
-    check(*p);
+    try {
+        Loader l(*p);
+        l.stdlib();
+        for (const std::string& path : paths) l.path(path, Loc{});
+        check(*p);
+    } catch (const CompileError& e) {
+        throw LoadError(e, std::move(p));
+    }
     return p;
 }
 
 std::unique_ptr<Program> loadProgramFromText(const std::string& path, const std::string& text) {
     auto p = std::make_unique<Program>();
-    Loader l(*p);
-    l.stdlib();
-    l.text(path, text);
-    check(*p);
+    try {
+        Loader l(*p);
+        l.stdlib();
+        l.text(path, text);
+        check(*p);
+    } catch (const CompileError& e) {
+        throw LoadError(e, std::move(p));
+    }
     return p;
 }
 

@@ -19,9 +19,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         prog = facet::loadProgramFromText("fuzz.facet", text);
     } catch (const facet::CompileError& e) {
-        // Every diagnostic must format and point into the file (or at no file at all).
+        // Every diagnostic points into a file that is still alive (the exception keeps the
+        // program), at a line of it, or at no file at all.
         const facet::Loc& loc = e.loc();
-        if (loc.file && (loc.line == 0 || loc.col == 0)) __builtin_trap();
+        if (loc.file) {
+            if (loc.line == 0 || loc.col == 0 || loc.line > loc.file->line_starts.size())
+                __builtin_trap();
+            (void)loc.file->lineText(loc.line);
+        }
         (void)e.what();
         return 0;
     }

@@ -34,7 +34,8 @@ void collect(const fs::path& p, std::vector<Seed>& out) {
     if (fs::is_directory(p)) {
         std::vector<fs::path> files;
         for (const auto& e : fs::recursive_directory_iterator(p))
-            if (e.is_regular_file() && e.path().filename() != "README.md") files.push_back(e.path());
+            if (e.is_regular_file() && e.path().filename() != "README.md")
+                files.push_back(e.path());
         std::sort(files.begin(), files.end());
         for (const auto& f : files) collect(f, out);
         return;
@@ -76,7 +77,8 @@ std::string mutate(const std::string& s, Rng& rng) {
                 t.erase(pos, 1 + rng.below(16));
                 break;
             case 4: {  // duplicate a slice somewhere else
-                size_t len = std::min<size_t>(1 + rng.below(64), t.size() - std::min(pos, t.size()));
+                size_t len =
+                    std::min<size_t>(1 + rng.below(64), t.size() - std::min(pos, t.size()));
                 std::string slice = t.substr(pos, len);
                 t.insert(rng.below(t.size() + 1), slice);
                 break;
@@ -139,7 +141,7 @@ int main(int argc, char** argv) {
         const Seed& s = seeds[i % seeds.size()];
         ok = runOne(mutate(s.text, rng), "mutation " + std::to_string(i) + " of " + s.path);
     }
-    std::cout << "facet_fuzz_smoke: " << seeds.size() << " seed files, " << mutations << " mutations: "
-              << (ok ? "ok" : "FAILED") << "\n";
+    std::cout << "facet_fuzz_smoke: " << seeds.size() << " seed files, " << mutations
+              << " mutations: " << (ok ? "ok" : "FAILED") << "\n";
     return ok ? 0 : 1;
 }

@@ -54,7 +54,8 @@ TEST(Language, DocCommentsTravelIntoEveryTarget) {
     auto out = emitUnits(unitsOf(*p, false), {});
     ASSERT_FALSE(out.empty());
     for (const auto& f : out) {
-        if (f.path.find("velvet") != std::string::npos || f.path.find("doc") != std::string::npos) {
+        if ((f.path.find("velvet") != std::string::npos || f.path.find("doc") != std::string::npos) &&
+            f.path.find("_abi.cpp") == std::string::npos) {
             EXPECT_NE(f.contents.find("Sheen-less velvet"), std::string::npos) << f.path;
         }
     }

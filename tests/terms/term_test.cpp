@@ -34,18 +34,23 @@
 //        term's natural magnitude `scale` (1 for G and F, which are in [0, 1]; 1 for the
 //        rest too: the lobes' and D's large values are covered by rel, their tails being
 //        tiny in absolute terms).
-// extra  smith_beckmann in float: the f32 erf is Abramowitz-Stegun 7.1.26 (error <= 1.5e-7
+// extra  pow(x, n) terms (the lobes, blinn_phong_ndf): 8 u n |ref|, the base's own last
+//        roundings amplified n times, which no input perturbation sees where the base has a
+//        zero gradient (the ridge of heidrich_seidel), see kPowRoundings.
+//        smith_beckmann in float: the f32 erf is Abramowitz-Stegun 7.1.26 (error <= 1.5e-7
 //        absolute, not a rounding error, so no finite difference sees it), see kErfF32.
 //
 // Any NaN or Inf in the variant is a failure; so is one in the reference (a domain bug).
 //
 // Domain restrictions (besides NoL, NoV in (0.02, 1] for every term):
 //   smith_beckmann, smith_beckmann_rational: NoL, NoV <= 0.999. a = x / (alpha sqrt(1 - x^2))
-//     has a 0 / 0-like blow-up at x = 1, and a float cosine of unit-to-rounding vectors may
-//     exceed 1, where sqrt(1 - x^2) is NaN (guards come in a later issue). Nothing is lost:
+//     is infinite at x = 1, and a float cosine of unit-to-rounding vectors may exceed 1,
+//     where sqrt(1 - x^2) is NaN (guards come in a later issue). Nothing is lost:
 //     at x = 0.999, a >= 22 and both Λ are below 1e-200.
 //   heidrich_seidel: |LoT|, |VoT| <= 0.999, for the same sqrt(1 - x^2) at |x| -> 1 (the
 //     strand parallel to L or V).
+//   conductor: k >= 0.5 wherever n < 1 (two TESTs), where the closed form's
+//     sqrt((a^2 + b^2 + t0) / 2) cancels; see the conductor TESTs.
 //   The quotients phong / NoL, lommel_seeliger / (NoL + NoV), oren_nayar / max(NoL, NoV),
 //   microfacet-style / VoH: the 0.02 bound keeps them finite and no worse conditioned than
 //   1 / 0.02 = 50, which `sens` measures.
@@ -62,7 +67,10 @@
 #include <string>
 #include <vector>
 
-#include "facet_stdlib.h"
+#include "facet_stdlib.h"            // facet::Geometry, facet::f32
+#if __has_include("facet_stdlib_double.h")
+#include "facet_stdlib_double.h"     // facet::GeometryD, facet::f64 (emitted as a header of its own)
+#endif
 #include "term_domain.h"
 #include "term_reference.h"
 

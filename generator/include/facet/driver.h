@@ -17,7 +17,7 @@ struct OutputFile {
 
 struct EmitOptions {
     bool glsl = true;        // glsl/<unit>.glsl, glsl/<name>.comp, glsl/<name>.frag
-    bool cpp = true;         // cpp/<unit>.h
+    bool cpp = true;         // cpp/<unit>.h (and cpp/<unit>_abi.cpp with cpp_double)
     bool cpp_double = true;  // cpp-double/<unit>_double.h
 };
 

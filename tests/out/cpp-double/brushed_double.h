@@ -95,10 +95,14 @@ inline glm::dvec3 model_brushed(const facet::GeometryD& g, glm::dvec3 tint, doub
     const double t51 = (t48 * (t49 * t49));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
+    // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
+    const double sin_l = std::sqrt(facet::lib::max(0.0, 1.0 - (LoT * LoT)));
+    // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const double t81 = facet::lib::pow(facet::lib::max(0.0, (std::sqrt(1.0 - (LoT * LoT)) * std::sqrt(1.0 - (VoT * VoT))) - (LoT * VoT)), n);
-    return glm::dvec3(((tint.x + ((1.0 - tint.x) * t51)) * t81), ((tint.y + ((1.0 - tint.y) * t51)) * t81), ((tint.z + ((1.0 - tint.z) * t51)) * t81));
+    const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
+    const double t83 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n);
+    return glm::dvec3(((tint.x + ((1.0 - tint.x) * t51)) * t83), ((tint.y + ((1.0 - tint.y) * t51)) * t83), ((tint.z + ((1.0 - tint.z) * t51)) * t83));
 }
 
 /// Batched model_brushed: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -138,13 +142,17 @@ inline void model_brushed_batch(std::size_t count,
         const double t51 = (t48 * (t49 * t49));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
+        // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
+        const double sin_l = std::sqrt(facet::lib::max(0.0, 1.0 - (LoT * LoT)));
+        // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const double t81 = facet::lib::pow(facet::lib::max(0.0, (std::sqrt(1.0 - (LoT * LoT)) * std::sqrt(1.0 - (VoT * VoT))) - (LoT * VoT)), n[i]);
+        const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
+        const double t83 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n[i]);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? ((tint_r[i] + ((1.0 - tint_r[i]) * t51)) * t81) : 0.0;
-        out_g[i] = lit ? ((tint_g[i] + ((1.0 - tint_g[i]) * t51)) * t81) : 0.0;
-        out_b[i] = lit ? ((tint_b[i] + ((1.0 - tint_b[i]) * t51)) * t81) : 0.0;
+        out_r[i] = lit ? ((tint_r[i] + ((1.0 - tint_r[i]) * t51)) * t83) : 0.0;
+        out_g[i] = lit ? ((tint_g[i] + ((1.0 - tint_g[i]) * t51)) * t83) : 0.0;
+        out_b[i] = lit ? ((tint_b[i] + ((1.0 - tint_b[i]) * t51)) * t83) : 0.0;
     }
 }
 
@@ -169,17 +177,21 @@ inline glm::dvec3 material_brushed_aluminium(const facet::GeometryD& g) {
     const double t48 = (t45 * (t46 * t46));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
+    // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
+    const double sin_l = std::sqrt(facet::lib::max(0.0, 1.0 - (LoT * LoT)));
+    // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const double t75 = facet::lib::max(0.0, (std::sqrt(1.0 - (LoT * LoT)) * std::sqrt(1.0 - (VoT * VoT))) - (LoT * VoT));
-    const double t76 = (t75 * t75);
-    const double t77 = (t76 * t76);
+    const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
+    const double t77 = facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT));
     const double t78 = (t77 * t77);
     const double t79 = (t78 * t78);
     const double t80 = (t79 * t79);
+    const double t81 = (t80 * t80);
+    const double t82 = (t81 * t81);
     // brushed_aluminium
-    const double t82 = ((0.92 + (0.07999999999999996 * t48)) * t80);
-    return glm::dvec3(((0.91 + (0.08999999999999997 * t48)) * t80), t82, t82);
+    const double t84 = ((0.92 + (0.07999999999999996 * t48)) * t82);
+    return glm::dvec3(((0.91 + (0.08999999999999997 * t48)) * t82), t84, t84);
 }
 
 /// Batched material_brushed_aluminium: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -215,20 +227,24 @@ inline void material_brushed_aluminium_batch(std::size_t count,
         const double t48 = (t45 * (t46 * t46));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
+        // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
+        const double sin_l = std::sqrt(facet::lib::max(0.0, 1.0 - (LoT * LoT)));
+        // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const double t75 = facet::lib::max(0.0, (std::sqrt(1.0 - (LoT * LoT)) * std::sqrt(1.0 - (VoT * VoT))) - (LoT * VoT));
-        const double t76 = (t75 * t75);
-        const double t77 = (t76 * t76);
+        const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
+        const double t77 = facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT));
         const double t78 = (t77 * t77);
         const double t79 = (t78 * t78);
         const double t80 = (t79 * t79);
+        const double t81 = (t80 * t80);
+        const double t82 = (t81 * t81);
         // brushed_aluminium
-        const double t82 = ((0.92 + (0.07999999999999996 * t48)) * t80);
+        const double t84 = ((0.92 + (0.07999999999999996 * t48)) * t82);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? ((0.91 + (0.08999999999999997 * t48)) * t80) : 0.0;
-        out_g[i] = lit ? t82 : 0.0;
-        out_b[i] = lit ? t82 : 0.0;
+        out_r[i] = lit ? ((0.91 + (0.08999999999999997 * t48)) * t82) : 0.0;
+        out_g[i] = lit ? t84 : 0.0;
+        out_b[i] = lit ? t84 : 0.0;
     }
 }
 

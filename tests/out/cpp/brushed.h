@@ -96,10 +96,14 @@ inline glm::vec3 model_brushed(const facet::Geometry& g, glm::vec3 tint, float n
     const float t51 = (t48 * (t49 * t49));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
+    // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
+    const float sin_l = std::sqrt(facet::lib::max(0.0f, 1.0f - (LoT * LoT)));
+    // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const float t81 = facet::lib::pow(facet::lib::max(0.0f, (std::sqrt(1.0f - (LoT * LoT)) * std::sqrt(1.0f - (VoT * VoT))) - (LoT * VoT)), n);
-    return glm::vec3(((tint.x + ((1.0f - tint.x) * t51)) * t81), ((tint.y + ((1.0f - tint.y) * t51)) * t81), ((tint.z + ((1.0f - tint.z) * t51)) * t81));
+    const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
+    const float t83 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n);
+    return glm::vec3(((tint.x + ((1.0f - tint.x) * t51)) * t83), ((tint.y + ((1.0f - tint.y) * t51)) * t83), ((tint.z + ((1.0f - tint.z) * t51)) * t83));
 }
 
 /// Batched model_brushed: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -139,13 +143,17 @@ inline void model_brushed_batch(std::size_t count,
         const float t51 = (t48 * (t49 * t49));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
+        // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
+        const float sin_l = std::sqrt(facet::lib::max(0.0f, 1.0f - (LoT * LoT)));
+        // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const float t81 = facet::lib::pow(facet::lib::max(0.0f, (std::sqrt(1.0f - (LoT * LoT)) * std::sqrt(1.0f - (VoT * VoT))) - (LoT * VoT)), n[i]);
+        const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
+        const float t83 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n[i]);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? ((tint_r[i] + ((1.0f - tint_r[i]) * t51)) * t81) : 0.0f;
-        out_g[i] = lit ? ((tint_g[i] + ((1.0f - tint_g[i]) * t51)) * t81) : 0.0f;
-        out_b[i] = lit ? ((tint_b[i] + ((1.0f - tint_b[i]) * t51)) * t81) : 0.0f;
+        out_r[i] = lit ? ((tint_r[i] + ((1.0f - tint_r[i]) * t51)) * t83) : 0.0f;
+        out_g[i] = lit ? ((tint_g[i] + ((1.0f - tint_g[i]) * t51)) * t83) : 0.0f;
+        out_b[i] = lit ? ((tint_b[i] + ((1.0f - tint_b[i]) * t51)) * t83) : 0.0f;
     }
 }
 
@@ -170,17 +178,21 @@ inline glm::vec3 material_brushed_aluminium(const facet::Geometry& g) {
     const float t48 = (t45 * (t46 * t46));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
+    // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
+    const float sin_l = std::sqrt(facet::lib::max(0.0f, 1.0f - (LoT * LoT)));
+    // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const float t75 = facet::lib::max(0.0f, (std::sqrt(1.0f - (LoT * LoT)) * std::sqrt(1.0f - (VoT * VoT))) - (LoT * VoT));
-    const float t76 = (t75 * t75);
-    const float t77 = (t76 * t76);
+    const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
+    const float t77 = facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT));
     const float t78 = (t77 * t77);
     const float t79 = (t78 * t78);
     const float t80 = (t79 * t79);
+    const float t81 = (t80 * t80);
+    const float t82 = (t81 * t81);
     // brushed_aluminium
-    const float t82 = ((0.92f + (0.07999998f * t48)) * t80);
-    return glm::vec3(((0.91f + (0.089999974f * t48)) * t80), t82, t82);
+    const float t84 = ((0.92f + (0.07999998f * t48)) * t82);
+    return glm::vec3(((0.91f + (0.089999974f * t48)) * t82), t84, t84);
 }
 
 /// Batched material_brushed_aluminium: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -216,20 +228,24 @@ inline void material_brushed_aluminium_batch(std::size_t count,
         const float t48 = (t45 * (t46 * t46));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
+        // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
+        const float sin_l = std::sqrt(facet::lib::max(0.0f, 1.0f - (LoT * LoT)));
+        // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const float t75 = facet::lib::max(0.0f, (std::sqrt(1.0f - (LoT * LoT)) * std::sqrt(1.0f - (VoT * VoT))) - (LoT * VoT));
-        const float t76 = (t75 * t75);
-        const float t77 = (t76 * t76);
+        const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
+        const float t77 = facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT));
         const float t78 = (t77 * t77);
         const float t79 = (t78 * t78);
         const float t80 = (t79 * t79);
+        const float t81 = (t80 * t80);
+        const float t82 = (t81 * t81);
         // brushed_aluminium
-        const float t82 = ((0.92f + (0.07999998f * t48)) * t80);
+        const float t84 = ((0.92f + (0.07999998f * t48)) * t82);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? ((0.91f + (0.089999974f * t48)) * t80) : 0.0f;
-        out_g[i] = lit ? t82 : 0.0f;
-        out_b[i] = lit ? t82 : 0.0f;
+        out_r[i] = lit ? ((0.91f + (0.089999974f * t48)) * t82) : 0.0f;
+        out_g[i] = lit ? t84 : 0.0f;
+        out_b[i] = lit ? t84 : 0.0f;
     }
 }
 

@@ -63,10 +63,17 @@ vec3 facet_brushed(FacetGeometry g, vec3 tint, float n) {
     precise float t51 = (t48 * (t49 * t49));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
+    // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
+    precise float sin_l = sqrt(facet_max(0.0, 1.0 - (LoT * LoT)));
+    // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    precise float t81 = facet_pow(facet_max(0.0, (sqrt(1.0 - (LoT * LoT)) * sqrt(1.0 - (VoT * VoT))) - (LoT * VoT)), n);
-    return vec3(((tint.r + ((1.0 - tint.r) * t51)) * t81), ((tint.g + ((1.0 - tint.g) * t51)) * t81), ((tint.b + ((1.0 - tint.b) * t51)) * t81));
+    precise float sin_v = sqrt(facet_max(0.0, 1.0 - (VoT * VoT)));
+    precise float t83 = facet_pow(facet_max(0.0, (sin_l * sin_v) - (LoT * VoT)), n);
+    precise float facet_f_r = ((tint.r + ((1.0 - tint.r) * t51)) * t83);
+    precise float facet_f_g = ((tint.g + ((1.0 - tint.g) * t51)) * t83);
+    precise float facet_f_b = ((tint.b + ((1.0 - tint.b) * t51)) * t83);
+    return vec3(facet_f_r, facet_f_g, facet_f_b);
 }
 
 /// Material: model brushed with baked parameters.
@@ -90,17 +97,22 @@ vec3 facet_material_brushed_aluminium(FacetGeometry g) {
     precise float t48 = (t45 * (t46 * t46));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
+    // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
+    precise float sin_l = sqrt(facet_max(0.0, 1.0 - (LoT * LoT)));
+    // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    precise float t75 = facet_max(0.0, (sqrt(1.0 - (LoT * LoT)) * sqrt(1.0 - (VoT * VoT))) - (LoT * VoT));
-    precise float t76 = (t75 * t75);
-    precise float t77 = (t76 * t76);
+    precise float sin_v = sqrt(facet_max(0.0, 1.0 - (VoT * VoT)));
+    precise float t77 = facet_max(0.0, (sin_l * sin_v) - (LoT * VoT));
     precise float t78 = (t77 * t77);
     precise float t79 = (t78 * t78);
     precise float t80 = (t79 * t79);
+    precise float t81 = (t80 * t80);
+    precise float t82 = (t81 * t81);
     // brushed_aluminium
-    precise float t82 = ((0.92 + (0.07999998 * t48)) * t80);
-    return vec3(((0.91 + (0.089999974 * t48)) * t80), t82, t82);
+    precise float t84 = ((0.92 + (0.07999998 * t48)) * t82);
+    precise float facet_f_r = ((0.91 + (0.089999974 * t48)) * t82);
+    return vec3(facet_f_r, t84, t84);
 }
 
 #endif

@@ -55,7 +55,8 @@ float facet_term_cosine_lobe(FacetGeometry g, float m) {
     precise float NoH = (((g.N.x * H_x) + (g.N.y * H_y)) + (g.N.z * H_z));
     // D cosine_lobe: A user-defined D term: a clamped cosine lobe, to pin how a file's own terms are emitted.
     precise float c = facet_max(0.0, NoH);
-    return (((m + 2.0) / 6.2831855) * facet_pow(c, m));
+    precise float facet_f = (((m + 2.0) / 6.2831855) * facet_pow(c, m));
+    return facet_f;
 }
 
 /// A user-defined G term with a visibility form.
@@ -63,7 +64,8 @@ float facet_term_flat_vis(FacetGeometry g) {
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float NoL = (((g.N.x * g.L.x) + (g.N.y * g.L.y)) + (g.N.z * g.L.z));
     precise float NoV = (((g.N.x * g.V.x) + (g.N.y * g.V.y)) + (g.N.z * g.V.z));
-    return (NoL * NoV);
+    precise float facet_f = (NoL * NoV);
+    return facet_f;
 }
 
 /// A user-defined G term with a visibility form.
@@ -93,7 +95,10 @@ vec3 facet_toy(FacetGeometry g, float m, bool bright, vec3 tint) {
     precise float c = facet_max(0.0, NoH);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
     precise float t58 = (0.25 * (((m + 2.0) / 6.2831855) * facet_pow(c, m)));
-    return vec3(((tint.r * boost) * t58), ((tint.g * boost) * t58), ((tint.b * boost) * t58));
+    precise float facet_f_r = ((tint.r * boost) * t58);
+    precise float facet_f_g = ((tint.g * boost) * t58);
+    precise float facet_f_b = ((tint.b * boost) * t58);
+    return vec3(facet_f_r, facet_f_g, facet_f_b);
 }
 
 #endif

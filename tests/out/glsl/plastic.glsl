@@ -73,7 +73,10 @@ vec3 facet_plastic(FacetGeometry g, vec3 albedo, float roughness) {
     precise float t74 = (1.0 - a2);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
     precise float t86 = ((0.04 + (0.96 * (t65 * (t66 * t66)))) * ((0.5 / ((NoL * sqrt(((NoV * NoV) * t74) + a2)) + (NoV * sqrt(((NoL * NoL) * t74) + a2)))) * (a2 / ((3.1415927 * d) * d))));
-    return vec3(((albedo.r / 3.1415927) + t86), ((albedo.g / 3.1415927) + t86), ((albedo.b / 3.1415927) + t86));
+    precise float facet_f_r = ((albedo.r / 3.1415927) + t86);
+    precise float facet_f_g = ((albedo.g / 3.1415927) + t86);
+    precise float facet_f_b = ((albedo.b / 3.1415927) + t86);
+    return vec3(facet_f_r, facet_f_g, facet_f_b);
 }
 
 /// Rougher red plastic.
@@ -102,7 +105,8 @@ vec3 facet_material_red_plastic(FacetGeometry g) {
     precise float t80 = ((0.04 + (0.96 * (t59 * (t60 * t60)))) * ((0.5 / ((NoL * sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * sqrt(((NoL * NoL) * 0.9919) + 0.0081)))) * (0.0081 / ((3.1415927 * d) * d))));
     // red_plastic
     precise float t82 = (0.03183099 + t80);
-    return vec3((0.2546479 + t80), t82, t82);
+    precise float facet_f_r = (0.2546479 + t80);
+    return vec3(facet_f_r, t82, t82);
 }
 
 #endif

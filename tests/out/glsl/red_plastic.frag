@@ -76,7 +76,8 @@ vec3 facet_material_red_plastic(FacetGeometry g) {
     precise float t80 = ((0.04 + (0.96 * (t59 * (t60 * t60)))) * ((0.5 / ((NoL * sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * sqrt(((NoL * NoL) * 0.9919) + 0.0081)))) * (0.0081 / ((3.1415927 * d) * d))));
     // red_plastic
     precise float t82 = (0.03183099 + t80);
-    return vec3((0.2546479 + t80), t82, t82);
+    precise float facet_f_r = (0.2546479 + t80);
+    return vec3(facet_f_r, t82, t82);
 }
 
 void main() {

@@ -72,7 +72,10 @@ vec3 facet_toy(FacetGeometry g, float m, bool bright, vec3 tint) {
     precise float c = facet_max(0.0, NoH);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
     precise float t58 = (0.25 * (((m + 2.0) / 6.2831855) * facet_pow(c, m)));
-    return vec3(((tint.r * boost) * t58), ((tint.g * boost) * t58), ((tint.b * boost) * t58));
+    precise float facet_f_r = ((tint.r * boost) * t58);
+    precise float facet_f_g = ((tint.g * boost) * t58);
+    precise float facet_f_b = ((tint.b * boost) * t58);
+    return vec3(facet_f_r, facet_f_g, facet_f_b);
 }
 
 void main() {

@@ -1,0 +1,176 @@
+// facet eval, facet check, facet devices: the runners behind the command line.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "facet/driver.h"
+#include "facet/program.h"
+#include "facet/runtime/check.h"
+
+namespace {
+
+int usage(const std::string& msg) {
+    std::cerr << "facet: " << msg << "\nrun 'facet --help' for usage\n";
+    return 2;
+}
+
+int fail(const std::string& msg) {
+    std::cerr << "facet: error: " << msg << "\n";
+    return 1;
+}
+
+struct Args {
+    std::vector<std::string> files;
+    std::string model, samples, backend, out, json, device, seed, count;
+    bool no_vulkan = false, validation = false;
+};
+
+/// Parses the options shared by eval and check; returns 0 or a usage exit status.
+int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a) {
+    struct Opt {
+        const char* name;
+        std::string* value;
+    };
+    Opt opts[] = {{"--model", &a->model},   {"--samples", &a->samples}, {"--backend", &a->backend},
+                  {"-o", &a->out},          {"--output", &a->out},      {"--json", &a->json},
+                  {"--device", &a->device}, {"--seed", &a->seed},       {"--count", &a->count}};
+    for (size_t i = 0; i < args.size(); ++i) {
+        const std::string& s = args[i];
+        bool matched = false;
+        for (const Opt& o : opts)
+            if (s == o.name) {
+                if (i + 1 >= args.size()) return usage("'" + s + "' needs a value");
+                *o.value = args[++i];
+                matched = true;
+            }
+        if (matched) continue;
+        if (s == "--no-vulkan") a->no_vulkan = true;
+        else if (s == "--validation") a->validation = true;
+        else if (s.size() > 1 && s[0] == '-') return usage("unknown option '" + s + "' for '" + cmd + "'");
+        else a->files.push_back(s);
+    }
+    if (a->files.size() > 1) return usage("'" + cmd + "' takes at most one FILE");
+    return 0;
+}
+
+bool parseCount(const std::string& s, size_t* out) {
+    if (s.empty()) return true;
+    char* end = nullptr;
+    unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+    if (*end != 0 || v == 0 || s[0] == '-') return false;
+    *out = static_cast<size_t>(v);
+    return true;
+}
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+}  // namespace
+
+int cmdDevices() {
+    std::vector<facet::rt::DeviceInfo> devs;
+    std::string err;
+    if (!facet::rt::VulkanContext::listDevices(&devs, &err)) return fail(err);
+    for (const auto& d : devs) std::cout << d.index << ": " << d.name << " (" << d.type << ", " << d.driver << ")\n";
+    return 0;
+}
+
+int cmdEval(const std::vector<std::string>& args) {
+    Args a;
+    if (int rc = parse(args, "eval", &a)) return rc;
+    if (a.model.empty() || a.samples.empty() || a.backend.empty() || a.out.empty())
+        return usage("'eval' needs --model NAME, --samples IN.csv, --backend vulkan|cpu|reference and -o OUT.csv");
+    if (a.backend != "vulkan" && a.backend != "cpu" && a.backend != "reference")
+        return usage("unknown backend '" + a.backend + "' (vulkan, cpu or reference)");
+    auto prog = facet::loadProgram(a.files);
+    std::vector<facet::Unit> units = facet::unitsOf(*prog, a.files.empty());
+    facet::rt::CheckOptions opts;
+    opts.use_vulkan = a.backend == "vulkan";
+    opts.vulkan.device = a.device;
+    std::string err;
+    for (const facet::Unit& u : units) {
+        facet::rt::UnitCode code;
+        if (!facet::rt::prepareUnit(u, a.files.empty(), "", &code, &err)) return fail(err);
+        for (size_t i = 0; i < code.f32.size(); ++i) {
+            if (code.f32[i].name != a.model) continue;
+            facet::rt::SampleSet s;
+            if (!facet::rt::readSamplesCsv(a.samples, facet::rt::paramSpecs(code.f32[i]),
+                                           facet::rt::needsTangent(code.f32[i]), &s, &err))
+                return fail(err);
+            auto checker = facet::rt::Checker::create(opts, &err);
+            if (!checker) return fail(err);
+            std::vector<double> f;
+            if (!checker->eval(code, i, s, a.backend, &f, &err)) return fail(err);
+            std::string csv = facet::rt::formatResultsCsv(s, f.data(), a.backend == "reference" ? 17 : 9);
+            if (!facet::writeFileAtomic(a.out, csv, &err)) return fail(err);
+            std::cout << "facet: " << s.count() << " samples of " << a.model << " on " << a.backend << " -> " << a.out << "\n";
+            return 0;
+        }
+    }
+    return fail("no model or material '" + a.model + "'" + (a.files.empty() ? " in the standard library" : " in " + a.files[0]));
+}
+
+int cmdCheck(const std::vector<std::string>& args) {
+    Args a;
+    if (int rc = parse(args, "check", &a)) return rc;
+    facet::rt::CheckOptions opts;
+    if (!parseCount(a.count, &opts.count)) return usage("--count needs a positive integer, found '" + a.count + "'");
+    size_t seed = 1;
+    if (!parseCount(a.seed.empty() ? "1" : a.seed, &seed)) return usage("--seed needs a positive integer");
+    opts.seed = seed;
+    opts.samples_csv = a.samples;
+    opts.use_vulkan = !a.no_vulkan;
+    opts.vulkan.device = a.device;
+    opts.vulkan.validation = a.validation;
+
+    double t0 = now();
+    auto prog = facet::loadProgram(a.files);
+    std::vector<facet::Unit> units = facet::unitsOf(*prog, a.files.empty());
+    std::string err;
+    auto checker = facet::rt::Checker::create(opts, &err);
+    if (!checker) return fail(err + "\n(run with --no-vulkan to check the CPU variants alone)");
+    std::vector<facet::rt::ModelCheck> checks;
+    double compile_s = 0;
+    bool cache_hit = true;
+    for (const facet::Unit& u : units) {
+        facet::rt::UnitCode code;
+        if (!facet::rt::prepareUnit(u, a.files.empty(), "", &code, &err)) return fail(err);
+        compile_s += code.compile.seconds;
+        if (!a.files.empty()) cache_hit = cache_hit && code.compile.cache_hit;
+        for (size_t i = 0; i < code.f32.size(); ++i) {
+            if (!a.model.empty() && code.f32[i].name != a.model) continue;
+            facet::rt::ModelCheck c;
+            if (!checker->check(code, i, &c, &err)) return fail(c.name + ": " + err);
+            checks.push_back(std::move(c));
+        }
+    }
+    if (checks.empty()) return fail(a.model.empty() ? "nothing to check: no model or material" : "no model or material '" + a.model + "'");
+    std::cout << facet::rt::formatCheckTable(checks);
+    bool all = true;
+    for (const auto& c : checks) {
+        all = all && c.pass();
+        std::cout << facet::rt::formatWorstSamples(c);
+    }
+    if (checker->vulkan())
+        std::cout << "vulkan: " << checker->vulkan()->device().name << " (" << checker->vulkan()->device().driver
+                  << "), start-up " << checker->vulkanStartSeconds() << " s\n";
+    if (a.validation && checker->vulkan()) {
+        size_t n = checker->vulkan()->validationMessageCount();
+        std::cout << "validation layer: " << n << " messages\n";
+        for (const std::string& m : checker->vulkan()->validationMessages()) std::cout << "  " << m << "\n";
+        if (n) all = false;
+    }
+    std::cout << "cpu: " << facet::rt::cpuCompileCommand();
+    if (!a.files.empty()) std::cout << (cache_hit ? " (cached)" : " (compiled in " + std::to_string(compile_s) + " s)");
+    std::cout << "\n";
+    if (!a.json.empty()) {
+        std::string json = facet::rt::checkReportJson(checks, *checker, facet::rt::cpuCompileCommand());
+        if (!facet::writeFileAtomic(a.json, json, &err)) return fail(err);
+        std::cout << "report: " << a.json << "\n";
+    }
+    std::cout << (all ? "all backends agree" : "backends DISAGREE") << " (" << checks.size() << " models, "
+              << now() - t0 << " s)\n";
+    return all ? 0 : 1;
+}

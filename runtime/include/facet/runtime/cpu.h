@@ -1,0 +1,76 @@
+// The CPU runner: models compiled from emitted C++ (linked in for the standard library, or
+// compiled into a cached shared object and loaded for a user's file), run over sample sets.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "facet_abi.h"
+#include "facet/runtime/samples.h"
+
+namespace facet::rt {
+
+struct CpuModel {
+    std::string name;
+    std::string kind;  // "model" or "material"
+    uint32_t record_floats = 0;
+    FacetBatchF32 f32 = nullptr;
+    FacetBatchF64 f64 = nullptr;
+};
+
+/// A set of compiled models: one unit's ABI table.
+class CpuLibrary {
+public:
+    /// The standard library, compiled at build time and linked in.
+    static const CpuLibrary& builtin();
+    /// Loads a shared object and its unit's table (the function `symbol`, facet::abiSymbol).
+    /// Null with *error on failure.
+    static std::unique_ptr<CpuLibrary> load(const std::string& so_path, const std::string& symbol, std::string* error);
+    ~CpuLibrary();
+    CpuLibrary(const CpuLibrary&) = delete;
+    CpuLibrary& operator=(const CpuLibrary&) = delete;
+
+    const CpuModel* find(const std::string& name) const;
+    const std::vector<CpuModel>& models() const { return models_; }
+
+private:
+    CpuLibrary() = default;
+    void* handle_ = nullptr;
+    std::vector<CpuModel> models_;
+};
+
+/// What to compile: the files of one unit as `facet emit` writes them (cpp/<unit>.h,
+/// cpp-double/<unit>_double.h, cpp/<unit>_abi.cpp), by relative path.
+struct CpuSources {
+    std::string unit;
+    std::string symbol;  // of the ABI table (facet::abiSymbol(unit))
+    std::vector<std::pair<std::string, std::string>> files;
+};
+
+struct CpuCompileInfo {
+    bool cache_hit = false;
+    double seconds = 0;      // compile time (0 on a cache hit)
+    std::string so_path;
+    std::string command;     // the compiler command line
+};
+
+/// The compiler command the CPU runner uses, without file names. The flags are part of the
+/// agreement contract: -ffp-contract=off (GCC contracts a*b+c into FMA by default, lavapipe never
+/// fuses), -fno-math-errno (lets loops with sqrt vectorize; results unchanged), no -ffast-math.
+std::string cpuCompileCommand();
+
+/// The cache folder: $FACET_CACHE, else $XDG_CACHE_HOME/facet, else ~/.cache/facet.
+std::string defaultCacheDir();
+
+/// Compiles `src` into a shared object under `cache_dir`, named by a hash of the sources and
+/// the command (so a hit needs no compiler), and loads it. Null with *error on failure.
+std::unique_ptr<CpuLibrary> compileCpuLibrary(const CpuSources& src, const std::string& cache_dir,
+                                              CpuCompileInfo* info, std::string* error);
+
+/// Runs the float variant over every sample; `out` gets count * 3 values (r, g, b).
+void runCpuF32(const CpuModel& m, const SampleSet& s, std::vector<float>* out);
+/// Runs the double reference on the same (float) inputs; `out` gets count * 3 values.
+void runCpuF64(const CpuModel& m, const SampleSet& s, std::vector<double>* out);
+
+}  // namespace facet::rt

@@ -1,0 +1,130 @@
+// facet check as a library: every standard model agrees on lavapipe, CPU and reference, with
+// the validation layer on; and deliberate mistakes in the C++ variant are caught.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+
+#include "facet/emit.h"
+#include "facet/runtime/check.h"
+
+namespace facet::rt {
+namespace {
+
+std::string tempDir() {
+    char t[] = "/tmp/facet_check_XXXXXX";
+    return mkdtemp(t);
+}
+
+CheckOptions smallRun(size_t count) {
+    CheckOptions o;
+    o.count = count;
+    o.vulkan.validation = true;
+    return o;
+}
+
+TEST(Check, EveryStandardModelAgreesOnEveryBackend) {
+    auto prog = loadProgram({});
+    std::string err;
+    auto checker = Checker::create(smallRun(20000), &err);
+    ASSERT_TRUE(checker) << err;
+    UnitCode code;
+    ASSERT_TRUE(prepareUnit(unitsOf(*prog, true)[0], true, "", &code, &err)) << err;
+    ASSERT_GE(code.f32.size(), 15u);
+    for (size_t i = 0; i < code.f32.size(); ++i) {
+        ModelCheck c;
+        ASSERT_TRUE(checker->check(code, i, &c, &err)) << err;
+        EXPECT_TRUE(c.pass()) << c.name << "\n" << formatWorstSamples(c);
+        if (!c.transcendental) {
+            EXPECT_EQ(c.vulkan_cpu.max_ulp, 0u) << c.name << ": + - * / sqrt must agree exactly";
+        }
+        EXPECT_EQ(c.vulkan_cpu.nonfinite_mismatch, 0u) << c.name;
+        EXPECT_LT(c.spirv_optimized, c.spirv_unoptimized) << c.name;
+    }
+    EXPECT_EQ(checker->vulkan()->validationMessageCount(), 0u);
+    for (const std::string& m : checker->vulkan()->validationMessages()) ADD_FAILURE() << m;
+}
+
+/// The unit of a text file, its CPU code compiled from (possibly different) C++ text.
+struct Tampered {
+    std::unique_ptr<Program> prog;
+    UnitCode code;
+};
+
+void prepareFrom(const std::string& text, const std::string& cache, Tampered* t, std::string* err) {
+    std::string dir = tempDir();
+    std::string path = dir + "/tamper.facet";
+    FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+    t->prog = loadProgram({path});
+    ASSERT_TRUE(prepareUnit(unitsOf(*t->prog, false)[0], false, cache, &t->code, err)) << *err;
+}
+
+const char* kPlastic =
+    "model plastic { param albedo: rgb in [0, 1] = (0.8, 0.1, 0.1)\n param roughness: float in [0.045, 1] = 0.4\n"
+    "  let alpha = roughness * roughness\n"
+    "  brdf = lambert(albedo) + microfacet(ggx(alpha), smith_ggx_correlated(alpha), schlick(0.04)) }\n";
+
+TEST(Check, ConstantOneUlpOffInTheCppVariantIsCaught) {
+    std::string err, cache = tempDir();
+    Tampered good;
+    prepareFrom(kPlastic, cache, &good, &err);
+    // Rebuild the CPU code with π one ulp too large (0x40490FDB -> 0x40490FDC) in the float header.
+    std::vector<OutputFile> files = emitUnits({good.code.unit}, EmitOptions{false, true, true});
+    CpuSources src{good.code.unit.name, abiSymbol(good.code.unit.name), {}};
+    size_t replaced = 0;
+    for (OutputFile& f : files) {
+        if (f.path == "cpp/tamper.h")
+            for (size_t p = f.contents.find("3.1415927f"); p != std::string::npos; p = f.contents.find("3.1415927f", p))
+                f.contents.replace(p, 10, "3.14159298f"), ++replaced;
+        src.files.push_back({f.path, f.contents});
+    }
+    ASSERT_GT(replaced, 0u);
+    CpuCompileInfo info;
+    auto lib = compileCpuLibrary(src, cache, &info, &err);
+    ASSERT_TRUE(lib) << err;
+    good.code.cpu = lib.get();
+    CheckOptions o = smallRun(4000);
+    auto checker = Checker::create(o, &err);
+    ASSERT_TRUE(checker) << err;
+    ModelCheck c;
+    ASSERT_TRUE(checker->check(good.code, 0, &c, &err)) << err;
+    EXPECT_FALSE(c.vulkan_cpu.pass());
+    EXPECT_GT(c.vulkan_cpu.over_tolerance, 0u);
+    ASSERT_FALSE(c.vulkan_cpu.worst.empty());
+    std::string text = formatWorstSamples(c);
+    EXPECT_NE(text.find("sample " + std::to_string(c.vulkan_cpu.worst[0].sample)), std::string::npos) << text;
+    // One ulp in π is far inside the rounding bound against the reference: only the exact
+    // comparison with lavapipe sees it.
+    EXPECT_TRUE(c.cpu_reference.pass());
+}
+
+TEST(Check, SwappedTermInTheCppVariantIsCaught) {
+    std::string err, cache = tempDir();
+    Tampered good, swapped;
+    prepareFrom(kPlastic, cache, &good, &err);
+    std::string text = kPlastic;
+    text.replace(text.find("schlick(0.04)"), 13, "one()");
+    prepareFrom(text, cache, &swapped, &err);
+    good.code.cpu = swapped.code.cpu;  // GLSL from the model, C++ from the swapped one
+    auto checker = Checker::create(smallRun(4000), &err);
+    ASSERT_TRUE(checker) << err;
+    ModelCheck c;
+    ASSERT_TRUE(checker->check(good.code, 0, &c, &err)) << err;
+    EXPECT_FALSE(c.vulkan_cpu.pass());
+    EXPECT_FALSE(formatWorstSamples(c).empty());
+}
+
+TEST(Check, CompiledUserFilesAreCachedByContent) {
+    std::string err, cache = tempDir();
+    Tampered a, b;
+    prepareFrom(kPlastic, cache, &a, &err);
+    EXPECT_FALSE(a.code.compile.cache_hit);
+    prepareFrom(kPlastic, cache, &b, &err);
+    EXPECT_TRUE(b.code.compile.cache_hit);
+    EXPECT_EQ(a.code.compile.so_path, b.code.compile.so_path);
+}
+
+}  // namespace
+}  // namespace facet::rt

@@ -1,0 +1,144 @@
+// facet eval and facet check through the command line: round trips, bad CSV, no device.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "facet/runtime/check.h"
+
+namespace facet::rt {
+namespace {
+
+std::string tempDir() {
+    char t[] = "/tmp/facet_cli_XXXXXX";
+    return mkdtemp(t);
+}
+
+int run(const std::string& cmd, std::string* out) {
+    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+    char buf[4096];
+    size_t n;
+    out->clear();
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) out->append(buf, n);
+    int st = pclose(p);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+const char* kHeader = "n.x,n.y,n.z,l.x,l.y,l.z,v.x,v.y,v.z,base_color.r,base_color.g,base_color.b,metallic,roughness\n";
+
+std::string goodCsv() {
+    return std::string(kHeader) +
+           "0,0,1,0.6,0,0.8,0,0.6,0.8,0.9,0.5,0.1,0,0.5\n"
+           "0,0,1,0,0,1,0,0,1,0.5,0.5,0.5,1,0.045\n"
+           "0,0,1,0.8,0,0.6,-0.8,0,0.6,0.2,0.3,0.4,0.5,1\n"
+           "0,0,1,0.6,0,0.8,0,0.6,-0.8,0.9,0.5,0.1,0,0.5\n";
+}
+
+TEST(Cli, EvalWritesWhatReadsBackForEveryBackend) {
+    std::string dir = tempDir(), out;
+    std::ofstream(dir + "/in.csv") << goodCsv();
+    for (const char* backend : {"cpu", "reference", "vulkan"}) {
+        std::string o = dir + "/" + backend + ".csv";
+        ASSERT_EQ(run(std::string(FACET_BINARY) + " eval --model standard --samples " + dir + "/in.csv --backend " +
+                          backend + " -o " + o,
+                      &out),
+                  0)
+            << out;
+        std::vector<double> f;
+        std::string err;
+        ASSERT_TRUE(parseResultsCsv(o, slurp(o), &f, &err)) << err;
+        ASSERT_EQ(f.size(), 12u);
+        EXPECT_EQ(f[9], 0.0) << "the horizon rule: V below the surface";
+        EXPECT_GT(f[0], 0.0);
+        // Written with round-trip precision: the value read back equals the evaluation.
+        SampleSet s;
+        auto prog = loadProgram({});
+        UnitCode code;
+        ASSERT_TRUE(prepareUnit(unitsOf(*prog, true)[0], true, "", &code, &err));
+        size_t idx = 0;
+        while (code.f32[idx].name != "standard") ++idx;
+        ASSERT_TRUE(parseSamplesCsv("in.csv", goodCsv(), paramSpecs(code.f32[idx]), false, &s, &err)) << err;
+        CheckOptions opts;
+        opts.use_vulkan = std::string(backend) == "vulkan";
+        auto checker = Checker::create(opts, &err);
+        ASSERT_TRUE(checker) << err;
+        std::vector<double> direct;
+        ASSERT_TRUE(checker->eval(code, idx, s, backend, &direct, &err)) << err;
+        // Float results are written with 9 digits (exactly enough to read back the same float),
+        // the reference's with 17.
+        bool is_float = std::string(backend) != "reference";
+        for (size_t i = 0; i < f.size(); ++i) {
+            if (is_float) {
+                EXPECT_EQ(static_cast<float>(f[i]), static_cast<float>(direct[i])) << backend << " value " << i;
+            } else {
+                EXPECT_EQ(f[i], direct[i]) << backend << " value " << i;
+            }
+        }
+    }
+}
+
+TEST(Cli, MalformedCsvGivesLineAndColumn) {
+    std::string dir = tempDir(), out;
+    struct Case {
+        std::string text, expect;
+    } cases[] = {
+        {"n.x,n.y,n.z,l.x,l.y,l.z,v.x,v.y\n0,0,1,0,0,1,0,0\n", ":1:"},                      // missing column
+        {std::string(kHeader) + "0,0,1,0.6,0,0.8,0,0.6,0.8,0.9,0.5,x1,0,0.5\n", ":2:"},   // non-numeric
+        {std::string(kHeader) + "0,0,1,0.6,0,0.8,0,0.6,0.8,0.9,0.5,0.1,0\n", ":2:"},      // too few cells
+        {"n.x,n.y,n.z,l.x,l.y,l.z,v.x,v.y,v.z,shininess\n0,0,1,0,0,1,0,0,1,3\n", ":1:"},  // unknown parameter
+    };
+    for (const Case& c : cases) {
+        std::ofstream(dir + "/bad.csv") << c.text;
+        int rc = run(std::string(FACET_BINARY) + " eval --model standard --samples " + dir + "/bad.csv --backend cpu -o " +
+                         dir + "/o.csv",
+                     &out);
+        EXPECT_EQ(rc, 1) << out;
+        EXPECT_NE(out.find("bad.csv" + c.expect), std::string::npos) << out;
+        EXPECT_NE(access((dir + "/o.csv").c_str(), F_OK), 0) << "no output on error";
+    }
+}
+
+TEST(Cli, NoVulkanDeviceIsAPlainErrorAndTheCpuStillWorks) {
+    std::string dir = tempDir(), out;
+    std::ofstream(dir + "/in.csv") << goodCsv();
+    std::string env = "VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json ";
+    int rc = run(env + FACET_BINARY + " check --model standard --count 100", &out);
+    EXPECT_NE(rc, 0);
+    EXPECT_NE(out.find("facet: error:"), std::string::npos) << out;
+    EXPECT_EQ(out.find("internal error"), std::string::npos) << out;
+    rc = run(env + FACET_BINARY + " eval --model standard --samples " + dir + "/in.csv --backend cpu -o " + dir + "/o.csv",
+             &out);
+    EXPECT_EQ(rc, 0) << out;
+    rc = run(env + FACET_BINARY + " check --model standard --count 100 --no-vulkan", &out);
+    EXPECT_EQ(rc, 0) << out;
+}
+
+TEST(Cli, CheckAUserFileCompilesItsCppAndPasses) {
+    std::string dir = tempDir(), out;
+    int rc = run("FACET_CACHE=" + dir + " " + FACET_BINARY + " check " + FACET_TESTS_DIR + "/in/plastic.facet --count 5000 --json " +
+                     dir + "/r.json",
+                 &out);
+    EXPECT_EQ(rc, 0) << out;
+    EXPECT_NE(out.find("red_plastic"), std::string::npos) << out;
+    EXPECT_NE(slurp(dir + "/r.json").find("\"vulkan_cpu\""), std::string::npos);
+}
+
+TEST(Cli, CheckUsageErrors) {
+    std::string out;
+    EXPECT_EQ(run(std::string(FACET_BINARY) + " check --count zero", &out), 2) << out;
+    EXPECT_EQ(run(std::string(FACET_BINARY) + " eval --model standard", &out), 2) << out;
+    EXPECT_EQ(run(std::string(FACET_BINARY) + " check --model no_such_model --no-vulkan --count 10", &out), 1) << out;
+}
+
+}  // namespace
+}  // namespace facet::rt
