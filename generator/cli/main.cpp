@@ -9,6 +9,7 @@
 #include "facet/program.h"
 
 #ifndef FACET_BOOTSTRAP
+bool addSpirv(std::vector<facet::OutputFile>* outs, std::string* summary, std::string* error);
 int cmdEval(const std::vector<std::string>& args);
 int cmdCheck(const std::vector<std::string>& args);
 int cmdDevices();
@@ -73,6 +74,16 @@ int cmdEmit(const std::vector<std::string>& args) {
     auto prog = facet::loadProgram(files);
     // Everything is generated in memory first: an error leaves no file behind.
     std::vector<facet::OutputFile> outs = facet::emitUnits(facet::unitsOf(*prog, files.empty()), opts);
+    std::string summary;
+#ifndef FACET_BOOTSTRAP
+    // With the GLSL target, every shader is also compiled to SPIR-V (glslang, validated,
+    // optimized): spirv/<name>.spv and one header of uint32_t arrays per unit.
+    std::string spirv_error;
+    if (opts.glsl && !addSpirv(&outs, &summary, &spirv_error)) {
+        std::cerr << "facet: error: " << spirv_error << "\n";
+        return 1;
+    }
+#endif
     size_t bytes = 0;
     for (const auto& f : outs) {
         std::string err;
@@ -82,7 +93,7 @@ int cmdEmit(const std::vector<std::string>& args) {
         }
         bytes += f.contents.size();
     }
-    std::cout << "facet: wrote " << outs.size() << " files (" << bytes << " bytes) to " << out_dir << "\n";
+    std::cout << summary << "facet: wrote " << outs.size() << " files (" << bytes << " bytes) to " << out_dir << "\n";
     return 0;
 }
 

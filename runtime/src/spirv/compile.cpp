@@ -55,12 +55,15 @@ bool compileGlsl(const std::string& source, const std::string& name, bool optimi
     initializeGlslangOnce();
     const EShMessages messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
 
-    glslang::TShader shader(EShLangCompute);
+    // The stage follows the name: a ".frag" name is a fragment shader, anything else compute.
+    const bool frag = name.size() > 5 && name.compare(name.size() - 5, 5, ".frag") == 0;
+    const EShLanguage stage = frag ? EShLangFragment : EShLangCompute;
+    glslang::TShader shader(stage);
     const char* text = source.c_str();
     const int length = static_cast<int>(source.size());
     const char* names = name.c_str();
     shader.setStringsWithLengthsAndNames(&text, &length, &names, 1);
-    shader.setEnvInput(glslang::EShSourceGlsl, EShLangCompute, glslang::EShClientVulkan, 100);
+    shader.setEnvInput(glslang::EShSourceGlsl, stage, glslang::EShClientVulkan, 100);
     shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_1);
     shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_3);
     const bool parsed = shader.parse(GetDefaultResources(), 450, false, messages);
@@ -82,7 +85,7 @@ bool compileGlsl(const std::string& source, const std::string& name, bool optimi
     glslang::SpvOptions options;
     options.disableOptimizer = true;  // spirv-opt runs below, under our control
     options.validate = false;         // likewise the validator
-    glslang::GlslangToSpv(*program.getIntermediate(EShLangCompute), module.words, &logger,
+    glslang::GlslangToSpv(*program.getIntermediate(stage), module.words, &logger,
                           &options);
     const std::string log = logger.getAllMessages();
     if (!log.empty()) {

@@ -25,6 +25,7 @@ struct SpirvModule {
 // warning-free). The result is validated, and with `optimize` run through spirv-opt's
 // performance passes and validated again. On failure returns false and sets *error to the
 // glslang info log or the validator's message (lines as "name:LINE: ..."); *out is untouched.
+// The stage follows `name`: "*.frag" compiles a fragment shader, any other name a compute one.
 bool compileGlsl(const std::string& source, const std::string& name, bool optimize,
                  SpirvModule* out, std::string* error);
 
