@@ -85,8 +85,11 @@ std::string listProgram(const Program& p, bool stdlib_only) {
     for (const TermDecl* t : p.term_order) {
         if (!keep(t->loc.file)) continue;
         out << "  " << termKindName(t->kind) << "  " << t->name << "(";
-        for (size_t i = 0; i < t->params.size(); ++i)
-            out << (i ? ", " : "") << t->params[i].name << ": " << typeName(t->params[i].type);
+        for (size_t i = 0; i < t->params.size(); ++i) {
+            const TermParam& tp = t->params[i];
+            out << (i ? ", " : "") << tp.name << ": " << typeName(tp.type);
+            if (tp.has_range) out << " in [" << num(tp.lo) << ", " << num(tp.hi) << "]";
+        }
         out << ") -> " << typeName(t->type) << (t->vis ? "  [vis]" : "") << "\n";
         if (!t->doc.empty()) out << "        " << firstLine(t->doc) << "\n";
     }

@@ -130,7 +130,9 @@ std::string batchFunction(const Function& fn) {
         for (int c = 0; c < 3; ++c)
             out += std::string("        out_") + kChan[c] + "[i] = lit ? " + body.ref(fn.outputs[c]) + " : " + zero + ";\n";
     } else {
-        for (int c = 0; c < 3; ++c) out += std::string("        out_") + kChan[c] + "[i] = " + body.ref(fn.outputs[c]) + ";\n";
+        // A float term fills all three channels.
+        for (int c = 0; c < 3; ++c)
+            out += std::string("        out_") + kChan[c] + "[i] = " + body.ref(fn.outputs[fn.outputs.size() == 3 ? c : 0]) + ";\n";
     }
     out += "    }\n}\n";
     return out;
@@ -157,7 +159,7 @@ std::string emitCppHeader(const std::string& unit, const std::vector<Function>& 
     out += std::string("namespace facet::") + (f32 ? "f32" : "f64") + " {\n\n";
     for (const Function& fn : fns) {
         out += scalarFunction(fn) + "\n";
-        if (fn.kind == Function::Kind::Model || fn.kind == Function::Kind::Material) out += batchFunction(fn) + "\n";
+        out += batchFunction(fn) + "\n";
     }
     out += std::string("}  // namespace facet::") + (f32 ? "f32" : "f64") + "\n";
     return out;
@@ -182,7 +184,6 @@ std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32
     std::string table;
     for (size_t k = 0; k < f32.size(); ++k) {
         const Function& fn = f32[k];
-        if (fn.kind != Function::Kind::Model && fn.kind != Function::Kind::Material) continue;
         uint32_t cols = recordFloats(fn);
         std::string name = cppFunctionName(fn);
         for (int prec = 0; prec < 2; ++prec) {
@@ -194,7 +195,10 @@ std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32
             out += ", out[0], out[1], out[2]);\n}\n\n";
         }
         (void)f64;
-        table += "    {\"" + fn.name + "\", \"" + (fn.kind == Function::Kind::Model ? "model" : "material") + "\", " +
+        const char* kind = fn.kind == Function::Kind::Model      ? "model"
+                           : fn.kind == Function::Kind::Material ? "material"
+                                                                 : "term";
+        table += "    {\"" + fn.name + "\", \"" + kind + "\", " +
                  std::to_string(cols) + "u, " + name + "_f32, " + name + "_f64},\n";
     }
     out += "const FacetAbiEntry kEntries[] = {\n" + table + "    {nullptr, nullptr, 0u, nullptr, nullptr},\n};\n\n";

@@ -75,7 +75,8 @@ std::string callOf(const Function& fn) {
     std::vector<std::string> pnames = paramNames(fn);
     std::string call = glslFunctionName(fn) + "(g";
     for (const std::string& n : pnames) call += ", " + n;
-    return call + ")";
+    call += ")";
+    return fn.outputs.size() == 1 ? "vec3(" + call + ")" : call;  // a float term fills all three
 }
 
 }  // namespace

@@ -394,6 +394,11 @@ Function lowerTerm(const TermDecl& term, Precision p, bool vis) {
         IrParam ip;
         ip.name = tp.name;
         ip.type = tp.type;
+        ip.has_range = tp.has_range;
+        ip.lo = tp.lo;
+        ip.hi = tp.hi;
+        // A default for probing the term alone: the middle of its range (or 0.5).
+        for (double& d : ip.default_value) d = tp.has_range ? 0.5 * (tp.lo + tp.hi) : 0.5;
         fn.params.push_back(ip);
     }
     Lowerer lw(fn);

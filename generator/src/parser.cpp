@@ -151,7 +151,20 @@ private:
                 for (;;) {
                     const Token& p = name("a parameter name");
                     expect(Tok::Colon, "':' and the parameter's type");
-                    d->params.push_back({p.text, type(), p.loc});
+                    TermParam tp{p.text, type(), p.loc};
+                    if (isWord("in")) {
+                        next();
+                        Loc at = expect(Tok::LBracket, "'[' to open the range").loc;
+                        tp.has_range = true;
+                        tp.lo = signedNumber("the range's lower bound (a number)");
+                        expect(Tok::Comma, "',' between the range's bounds");
+                        tp.hi = signedNumber("the range's upper bound (a number)");
+                        expect(Tok::RBracket, "']' to close the range");
+                        if (!(tp.lo <= tp.hi))
+                            throw CompileError(at, "empty range: the lower bound is above the upper bound");
+                        if (tp.type == Type::Bool) throw CompileError(at, "a bool parameter has no range");
+                    }
+                    d->params.push_back(tp);
                     if (peek().kind == Tok::Comma) {
                         next();
                         continue;

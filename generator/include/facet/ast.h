@@ -49,6 +49,8 @@ struct TermParam {
     std::string name;
     Type type;
     Loc loc;
+    bool has_range = false;  // the domain the term is defined on (sampling, the lab)
+    double lo = 0, hi = 0;
 };
 
 struct TermDecl {

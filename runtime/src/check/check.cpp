@@ -34,12 +34,13 @@ bool needsTangent(const Function& fn) {
     return used[9] || used[10] || used[11];
 }
 
-bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out, std::string* error) {
+bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out, std::string* error,
+                 bool with_terms) {
     out->unit = u;
-    auto keep = [](std::vector<Function> fns) {
+    auto keep = [&](std::vector<Function> fns) {
         std::vector<Function> r;
         for (Function& f : fns)
-            if (f.kind == Function::Kind::Model || f.kind == Function::Kind::Material) r.push_back(std::move(f));
+            if (with_terms || f.kind == Function::Kind::Model || f.kind == Function::Kind::Material) r.push_back(std::move(f));
         return r;
     };
     out->f32 = keep(functionsOf(u, Precision::F32));

@@ -76,21 +76,20 @@ double opError(const Node& n, double v, double y, const UlpTable& t) {
     return ulps * ulpOf(static_cast<float>(v)) + extra + (flushes && t.ftz ? std::ldexp(1.0, -126) : 0);
 }
 
-}  // namespace
+size_t recordFloatsOf(const Function& fn) {
+    size_t n = kGeomFloats;
+    for (const IrParam& p : fn.params) n += p.lanes();
+    return n;
+}
 
-void evaluateWithBounds(const Function& fn, const float* record, const UlpTable* tables[2], LaneBounds* out) {
-    // Forward running error analysis: with each node's double value v[k] goes, for each error
-    // table, a bound e[k] on |float evaluation - v[k]| to first order. A comparison whose operands
-    // are closer than their bounds is unstable: a select on it may take either branch, so its
-    // bound covers both values.
+/// The double value of every node of `fn` on a record.
+void forwardValues(const Function& fn, const double* record, std::vector<double>* values) {
     const size_t n = fn.nodes.size();
-    std::vector<double> v(n, 0);
-    std::vector<double> e[2] = {std::vector<double>(n, 0), std::vector<double>(n, 0)};
-    std::vector<uint8_t> unstable[2] = {std::vector<uint8_t>(n, 0), std::vector<uint8_t>(n, 0)};
+    std::vector<double>& v = *values;
+    v.assign(n, 0);
     std::vector<uint32_t> param_col(fn.params.size());
     for (size_t i = 0, c = kGeomFloats; i < fn.params.size(); c += fn.params[i].lanes(), ++i)
         param_col[i] = static_cast<uint32_t>(c);
-    auto times = [](double d, double err) { return err == 0 ? 0.0 : std::fabs(d) * err; };
     for (size_t k = 0; k < n; ++k) {
         const Node& nd = fn.nodes[k];
         const double x = nd.a != kNone ? v[nd.a] : 0, y = nd.b != kNone ? v[nd.b] : 0;
@@ -128,6 +127,27 @@ void evaluateWithBounds(const Function& fn, const float* record, const UlpTable*
             case Op::Not: r = x == 0; break;
             case Op::Select: r = x != 0 ? y : v[nd.c]; break;
         }
+    }
+}
+
+}  // namespace
+
+void evaluateWithBounds(const Function& fn, const float* record, const UlpTable* tables[2], LaneBounds* out) {
+    // Forward running error analysis: with each node's double value v[k] goes, for each error
+    // table, a bound e[k] on |float evaluation - v[k]| to first order. A comparison whose operands
+    // are closer than their bounds is unstable: a select on it may take either branch, so its
+    // bound covers both values.
+    const size_t n = fn.nodes.size();
+    const std::vector<double> rec(record, record + recordFloatsOf(fn));
+    std::vector<double> v;
+    forwardValues(fn, rec.data(), &v);
+    std::vector<double> e[2] = {std::vector<double>(n, 0), std::vector<double>(n, 0)};
+    std::vector<uint8_t> unstable[2] = {std::vector<uint8_t>(n, 0), std::vector<uint8_t>(n, 0)};
+    auto times = [](double d, double err) { return err == 0 ? 0.0 : std::fabs(d) * err; };
+    for (size_t k = 0; k < n; ++k) {
+        const Node& nd = fn.nodes[k];
+        const double x = nd.a != kNone ? v[nd.a] : 0, y = nd.b != kNone ? v[nd.b] : 0;
+        const double r = v[k];
         for (int t = 0; t < 2; ++t) {
             const std::vector<double>& E = e[t];
             const double ea = nd.a != kNone ? E[nd.a] : 0, eb = nd.b != kNone ? E[nd.b] : 0;
@@ -194,6 +214,16 @@ void evaluateWithBounds(const Function& fn, const float* record, const UlpTable*
             out->bound[t][lane] = std::isnan(b) ? std::numeric_limits<double>::infinity() : b;
             out->unstable[t] = out->unstable[t] || flip || unstable[t][o];
         }
+    }
+}
+
+void evaluateF64(const Function& fn, const double* record, double out[3]) {
+    std::vector<double> v;
+    forwardValues(fn, record, &v);
+    const bool lit = fn.guard == kNone || v[fn.guard] != 0;
+    for (size_t lane = 0; lane < 3; ++lane) {
+        size_t o = std::min(lane, fn.outputs.size() - 1);
+        out[lane] = lit ? v[fn.outputs[o]] : 0;
     }
 }
 

@@ -90,6 +90,40 @@ inline double term_cosine_lobe(const facet::GeometryD& g, double m) {
     return (((m + 2.0) / 6.283185307179586) * facet::lib::pow(c, m));
 }
 
+/// Batched term_cosine_lobe: structure of arrays, one element per sample (bool parameters as 0/1).
+inline void term_cosine_lobe_batch(std::size_t count,
+    const double* __restrict N_x,
+    const double* __restrict N_y,
+    const double* __restrict N_z,
+    const double* __restrict L_x,
+    const double* __restrict L_y,
+    const double* __restrict L_z,
+    const double* __restrict V_x,
+    const double* __restrict V_y,
+    const double* __restrict V_z,
+    const double* __restrict /*T_x*/,
+    const double* __restrict /*T_y*/,
+    const double* __restrict /*T_z*/,
+    const double* __restrict m,
+    double* __restrict out_r, double* __restrict out_g, double* __restrict out_b) {
+    for (std::size_t i = 0; i < count; ++i) {
+        // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
+        const double t8 = (L_z[i] + V_z[i]);
+        const double t9 = (L_y[i] + V_y[i]);
+        const double t10 = (L_x[i] + V_x[i]);
+        const double len_H = std::sqrt(((t10 * t10) + (t9 * t9)) + (t8 * t8));
+        const double H_x = (t10 / len_H);
+        const double H_y = (t9 / len_H);
+        const double H_z = (t8 / len_H);
+        const double NoH = (((N_x[i] * H_x) + (N_y[i] * H_y)) + (N_z[i] * H_z));
+        // D cosine_lobe: A user-defined D term: a clamped cosine lobe, to pin how a file's own terms are emitted.
+        const double c = facet::lib::max(0.0, NoH);
+        out_r[i] = (((m[i] + 2.0) / 6.283185307179586) * facet::lib::pow(c, m[i]));
+        out_g[i] = (((m[i] + 2.0) / 6.283185307179586) * facet::lib::pow(c, m[i]));
+        out_b[i] = (((m[i] + 2.0) / 6.283185307179586) * facet::lib::pow(c, m[i]));
+    }
+}
+
 /// A user-defined G term with a visibility form.
 inline double term_flat_vis(const facet::GeometryD& g) {
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
@@ -98,9 +132,56 @@ inline double term_flat_vis(const facet::GeometryD& g) {
     return (NoL * NoV);
 }
 
+/// Batched term_flat_vis: structure of arrays, one element per sample (bool parameters as 0/1).
+inline void term_flat_vis_batch(std::size_t count,
+    const double* __restrict N_x,
+    const double* __restrict N_y,
+    const double* __restrict N_z,
+    const double* __restrict L_x,
+    const double* __restrict L_y,
+    const double* __restrict L_z,
+    const double* __restrict V_x,
+    const double* __restrict V_y,
+    const double* __restrict V_z,
+    const double* __restrict /*T_x*/,
+    const double* __restrict /*T_y*/,
+    const double* __restrict /*T_z*/,
+    double* __restrict out_r, double* __restrict out_g, double* __restrict out_b) {
+    for (std::size_t i = 0; i < count; ++i) {
+        // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
+        const double NoL = (((N_x[i] * L_x[i]) + (N_y[i] * L_y[i])) + (N_z[i] * L_z[i]));
+        const double NoV = (((N_x[i] * V_x[i]) + (N_y[i] * V_y[i])) + (N_z[i] * V_z[i]));
+        out_r[i] = (NoL * NoV);
+        out_g[i] = (NoL * NoV);
+        out_b[i] = (NoL * NoV);
+    }
+}
+
 /// A user-defined G term with a visibility form.
 inline double term_flat_vis_vis(const facet::GeometryD& /*g*/) {
     return 0.25;
+}
+
+/// Batched term_flat_vis_vis: structure of arrays, one element per sample (bool parameters as 0/1).
+inline void term_flat_vis_vis_batch(std::size_t count,
+    const double* __restrict /*N_x*/,
+    const double* __restrict /*N_y*/,
+    const double* __restrict /*N_z*/,
+    const double* __restrict /*L_x*/,
+    const double* __restrict /*L_y*/,
+    const double* __restrict /*L_z*/,
+    const double* __restrict /*V_x*/,
+    const double* __restrict /*V_y*/,
+    const double* __restrict /*V_z*/,
+    const double* __restrict /*T_x*/,
+    const double* __restrict /*T_y*/,
+    const double* __restrict /*T_z*/,
+    double* __restrict out_r, double* __restrict out_g, double* __restrict out_b) {
+    for (std::size_t i = 0; i < count; ++i) {
+        out_r[i] = 0.25;
+        out_g[i] = 0.25;
+        out_b[i] = 0.25;
+    }
 }
 
 /// Two-sided toggle, a bool parameter and a conditional.

@@ -91,6 +91,40 @@ inline float term_cosine_lobe(const facet::Geometry& g, float m) {
     return (((m + 2.0f) / 6.2831855f) * facet::lib::pow(c, m));
 }
 
+/// Batched term_cosine_lobe: structure of arrays, one element per sample (bool parameters as 0/1).
+inline void term_cosine_lobe_batch(std::size_t count,
+    const float* __restrict N_x,
+    const float* __restrict N_y,
+    const float* __restrict N_z,
+    const float* __restrict L_x,
+    const float* __restrict L_y,
+    const float* __restrict L_z,
+    const float* __restrict V_x,
+    const float* __restrict V_y,
+    const float* __restrict V_z,
+    const float* __restrict /*T_x*/,
+    const float* __restrict /*T_y*/,
+    const float* __restrict /*T_z*/,
+    const float* __restrict m,
+    float* __restrict out_r, float* __restrict out_g, float* __restrict out_b) {
+    for (std::size_t i = 0; i < count; ++i) {
+        // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
+        const float t8 = (L_z[i] + V_z[i]);
+        const float t9 = (L_y[i] + V_y[i]);
+        const float t10 = (L_x[i] + V_x[i]);
+        const float len_H = std::sqrt(((t10 * t10) + (t9 * t9)) + (t8 * t8));
+        const float H_x = (t10 / len_H);
+        const float H_y = (t9 / len_H);
+        const float H_z = (t8 / len_H);
+        const float NoH = (((N_x[i] * H_x) + (N_y[i] * H_y)) + (N_z[i] * H_z));
+        // D cosine_lobe: A user-defined D term: a clamped cosine lobe, to pin how a file's own terms are emitted.
+        const float c = facet::lib::max(0.0f, NoH);
+        out_r[i] = (((m[i] + 2.0f) / 6.2831855f) * facet::lib::pow(c, m[i]));
+        out_g[i] = (((m[i] + 2.0f) / 6.2831855f) * facet::lib::pow(c, m[i]));
+        out_b[i] = (((m[i] + 2.0f) / 6.2831855f) * facet::lib::pow(c, m[i]));
+    }
+}
+
 /// A user-defined G term with a visibility form.
 inline float term_flat_vis(const facet::Geometry& g) {
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
@@ -99,9 +133,56 @@ inline float term_flat_vis(const facet::Geometry& g) {
     return (NoL * NoV);
 }
 
+/// Batched term_flat_vis: structure of arrays, one element per sample (bool parameters as 0/1).
+inline void term_flat_vis_batch(std::size_t count,
+    const float* __restrict N_x,
+    const float* __restrict N_y,
+    const float* __restrict N_z,
+    const float* __restrict L_x,
+    const float* __restrict L_y,
+    const float* __restrict L_z,
+    const float* __restrict V_x,
+    const float* __restrict V_y,
+    const float* __restrict V_z,
+    const float* __restrict /*T_x*/,
+    const float* __restrict /*T_y*/,
+    const float* __restrict /*T_z*/,
+    float* __restrict out_r, float* __restrict out_g, float* __restrict out_b) {
+    for (std::size_t i = 0; i < count; ++i) {
+        // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
+        const float NoL = (((N_x[i] * L_x[i]) + (N_y[i] * L_y[i])) + (N_z[i] * L_z[i]));
+        const float NoV = (((N_x[i] * V_x[i]) + (N_y[i] * V_y[i])) + (N_z[i] * V_z[i]));
+        out_r[i] = (NoL * NoV);
+        out_g[i] = (NoL * NoV);
+        out_b[i] = (NoL * NoV);
+    }
+}
+
 /// A user-defined G term with a visibility form.
 inline float term_flat_vis_vis(const facet::Geometry& /*g*/) {
     return 0.25f;
+}
+
+/// Batched term_flat_vis_vis: structure of arrays, one element per sample (bool parameters as 0/1).
+inline void term_flat_vis_vis_batch(std::size_t count,
+    const float* __restrict /*N_x*/,
+    const float* __restrict /*N_y*/,
+    const float* __restrict /*N_z*/,
+    const float* __restrict /*L_x*/,
+    const float* __restrict /*L_y*/,
+    const float* __restrict /*L_z*/,
+    const float* __restrict /*V_x*/,
+    const float* __restrict /*V_y*/,
+    const float* __restrict /*V_z*/,
+    const float* __restrict /*T_x*/,
+    const float* __restrict /*T_y*/,
+    const float* __restrict /*T_z*/,
+    float* __restrict out_r, float* __restrict out_g, float* __restrict out_b) {
+    for (std::size_t i = 0; i < count; ++i) {
+        out_r[i] = 0.25f;
+        out_g[i] = 0.25f;
+        out_b[i] = 0.25f;
+    }
 }
 
 /// Two-sided toggle, a bool parameter and a conditional.

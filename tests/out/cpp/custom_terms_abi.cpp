@@ -20,7 +20,7 @@ typedef void (*FacetBatchF64)(std::size_t count, const double* const* in, double
 
 struct FacetAbiEntry {
     const char* name;
-    const char* kind;  // "model" or "material"
+    const char* kind;  // "model", "material" or "term" (a term alone: no horizon rule)
     unsigned record_floats;
     FacetBatchF32 f32;
     FacetBatchF64 f64;
@@ -34,6 +34,30 @@ struct FacetAbiEntry {
 
 namespace {
 
+void term_cosine_lobe_f32(std::size_t count, const float* const* in, float* const* out) {
+    facet::f32::term_cosine_lobe_batch(count, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10], in[11], in[12], out[0], out[1], out[2]);
+}
+
+void term_cosine_lobe_f64(std::size_t count, const double* const* in, double* const* out) {
+    facet::f64::term_cosine_lobe_batch(count, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10], in[11], in[12], out[0], out[1], out[2]);
+}
+
+void term_flat_vis_f32(std::size_t count, const float* const* in, float* const* out) {
+    facet::f32::term_flat_vis_batch(count, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10], in[11], out[0], out[1], out[2]);
+}
+
+void term_flat_vis_f64(std::size_t count, const double* const* in, double* const* out) {
+    facet::f64::term_flat_vis_batch(count, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10], in[11], out[0], out[1], out[2]);
+}
+
+void term_flat_vis_vis_f32(std::size_t count, const float* const* in, float* const* out) {
+    facet::f32::term_flat_vis_vis_batch(count, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10], in[11], out[0], out[1], out[2]);
+}
+
+void term_flat_vis_vis_f64(std::size_t count, const double* const* in, double* const* out) {
+    facet::f64::term_flat_vis_vis_batch(count, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10], in[11], out[0], out[1], out[2]);
+}
+
 void model_toy_f32(std::size_t count, const float* const* in, float* const* out) {
     facet::f32::model_toy_batch(count, in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7], in[8], in[9], in[10], in[11], in[12], in[13], in[14], in[15], in[16], out[0], out[1], out[2]);
 }
@@ -43,6 +67,9 @@ void model_toy_f64(std::size_t count, const double* const* in, double* const* ou
 }
 
 const FacetAbiEntry kEntries[] = {
+    {"cosine_lobe", "term", 13u, term_cosine_lobe_f32, term_cosine_lobe_f64},
+    {"flat_vis", "term", 12u, term_flat_vis_f32, term_flat_vis_f64},
+    {"flat_vis_vis", "term", 12u, term_flat_vis_vis_f32, term_flat_vis_vis_f64},
     {"toy", "model", 17u, model_toy_f32, model_toy_f64},
     {nullptr, nullptr, 0u, nullptr, nullptr},
 };

@@ -20,7 +20,7 @@ typedef void (*FacetBatchF64)(std::size_t count, const double* const* in, double
 
 struct FacetAbiEntry {
     const char* name;
-    const char* kind;  // "model" or "material"
+    const char* kind;  // "model", "material" or "term" (a term alone: no horizon rule)
     unsigned record_floats;
     FacetBatchF32 f32;
     FacetBatchF64 f64;

@@ -48,7 +48,7 @@ struct ModelCheck {
 /// code of the unit lives.
 struct UnitCode {
     Unit unit;
-    std::vector<Function> f32, f64;  // models and materials only
+    std::vector<Function> f32, f64;  // models and materials (and terms, if asked for)
     const CpuLibrary* cpu = nullptr;
     std::unique_ptr<CpuLibrary> owned;  // a compiled user file
     CpuCompileInfo compile;
@@ -56,7 +56,8 @@ struct UnitCode {
 
 /// Lowers a unit and finds or builds its CPU code: the built-in library for the standard
 /// library, a compiled (cached) shared object otherwise.
-bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out, std::string* error);
+bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out, std::string* error,
+                 bool with_terms = false);
 
 /// Parameter specifications of a function, for the sample generator and CSV reader.
 std::vector<ParamSpec> paramSpecs(const Function& fn);

@@ -47,6 +47,11 @@ struct LaneBounds {
 /// `fn` is an F64 lowering; `record` is a sample record in the function's layout.
 void evaluateWithBounds(const Function& fn, const float* record, const UlpTable* tables[2], LaneBounds* out);
 
+/// The double value of each output lane of `fn` (an F64 lowering) on one record, by the IR
+/// interpreter (the same operations as the emitted double reference); lanes beyond the
+/// function's outputs repeat its last lane.
+void evaluateF64(const Function& fn, const double* record, double out[3]);
+
 /// Distance in ulps between two floats (0 for two NaNs; UINT64_MAX when exactly one is NaN).
 uint64_t ulpDistance(float a, float b);
 /// One ulp of `v` (the gap to the next float away from zero; 2^-149 at zero).
