@@ -1,11 +1,20 @@
 #!/usr/bin/env bash
-# The main job on the built-in default: the standard model library, emitted for every target.
-# Installs what is missing and builds first. Output goes to out/ (or the folder given).
+# The main job on the built-in default: every standard model run on lavapipe, on the CPU (float)
+# and as the double reference, compared (1M samples each), with the report and chart; and the
+# library emitted for every target. Installs what is missing and builds first.
+# Usage: ./run.sh [OUT_DIR] (default out/); FACET_COUNT overrides the sample count.
 set -euo pipefail
 cd "$(dirname "$0")"
 scripts/setup.sh
 build=${FACET_BUILD_DIR:-build}
 out=${1:-out}
+mkdir -p "$out"
 "$build/bin/facet" emit -o "$out/emit"
 "$build/bin/facet" list > "$out/library.txt"
-echo "facet: the standard library's terms and models are listed in $out/library.txt"
+set +e
+"$build/bin/facet" check --count "${FACET_COUNT:-1000000}" --json "$out/report.json" --chart "$out/chart.svg" \
+  | tee "$out/check.txt"
+rc=${PIPESTATUS[0]}
+set -e
+echo "facet: report $out/report.json, chart $out/chart.svg, table $out/check.txt, library $out/library.txt"
+exit "$rc"

@@ -27,7 +27,7 @@ const char* kUsage =
 #ifndef FACET_BOOTSTRAP
     "  eval [FILE] --model NAME --samples IN.csv --backend B -o OUT.csv\n"
     "                                     evaluate one model; B: vulkan | cpu | reference\n"
-    "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT]\n"
+    "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
     "        [--device NAME|INDEX] [--no-vulkan] [--validation] [--seed S]\n"
     "                                     run every backend and compare; exit 1 if they disagree\n"
     "  devices                            the Vulkan devices facet can see\n"

@@ -25,7 +25,7 @@ int fail(const std::string& msg) {
 
 struct Args {
     std::vector<std::string> files;
-    std::string model, samples, backend, out, json, device, seed, count;
+    std::string model, samples, backend, out, json, device, seed, count, chart;
     bool no_vulkan = false, validation = false;
 };
 
@@ -37,7 +37,8 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
     };
     Opt opts[] = {{"--model", &a->model},   {"--samples", &a->samples}, {"--backend", &a->backend},
                   {"-o", &a->out},          {"--output", &a->out},      {"--json", &a->json},
-                  {"--device", &a->device}, {"--seed", &a->seed},       {"--count", &a->count}};
+                  {"--device", &a->device}, {"--seed", &a->seed},       {"--count", &a->count},
+                  {"--chart", &a->chart}};
     for (size_t i = 0; i < args.size(); ++i) {
         const std::string& s = args[i];
         bool matched = false;
@@ -162,6 +163,7 @@ int cmdCheck(const std::vector<std::string>& args) {
     double t0 = now();
     auto prog = facet::loadProgram(a.files);
     std::vector<facet::Unit> units = facet::unitsOf(*prog, a.files.empty());
+    const double load_s = now() - t0;
     std::string err;
     auto checker = facet::rt::Checker::create(opts, &err);
     if (!checker) return fail(err + "\n(run with --no-vulkan to check the CPU variants alone)");
@@ -196,6 +198,17 @@ int cmdCheck(const std::vector<std::string>& args) {
         for (const std::string& m : checker->vulkan()->validationMessages()) std::cout << "  " << m << "\n";
         if (n) all = false;
     }
+    facet::rt::CheckTimes sum;
+    for (const auto& c : checks) {
+        sum.samples += c.times.samples, sum.glslang += c.times.glslang, sum.pipeline += c.times.pipeline, sum.vulkan_run += c.times.vulkan_run;
+        sum.vulkan_gpu += c.times.vulkan_gpu, sum.cpu_run += c.times.cpu_run, sum.reference_run += c.times.reference_run;
+        sum.bounds += c.times.bounds;
+    }
+    std::printf("times (s): load %.3f, vulkan start-up %.3f, glslang+spirv-val+spirv-opt %.3f, vulkan pipeline %.3f, c++ build %.3f%s, samples %.3f, "
+                "vulkan run %.3f (gpu %.3f), cpu run %.3f, reference run %.3f, error bounds %.3f\n",
+                load_s, checker->vulkanStartSeconds(), sum.glslang, sum.pipeline, compile_s,
+                a.files.empty() ? " (built in)" : (cache_hit ? " (cached)" : ""), sum.samples, sum.vulkan_run,
+                sum.vulkan_gpu, sum.cpu_run, sum.reference_run, sum.bounds);
     std::cout << "cpu: " << facet::rt::cpuCompileCommand();
     if (!a.files.empty()) std::cout << (cache_hit ? " (cached)" : " (compiled in " + std::to_string(compile_s) + " s)");
     std::cout << "\n";
@@ -203,6 +216,10 @@ int cmdCheck(const std::vector<std::string>& args) {
         std::string json = facet::rt::checkReportJson(checks, *checker, facet::rt::cpuCompileCommand());
         if (!facet::writeFileAtomic(a.json, json, &err)) return fail(err);
         std::cout << "report: " << a.json << "\n";
+    }
+    if (!a.chart.empty()) {
+        if (!facet::writeFileAtomic(a.chart, facet::rt::checkChartSvg(checks), &err)) return fail(err);
+        std::cout << "chart: " << a.chart << "\n";
     }
     std::cout << (all ? "all backends agree" : "backends DISAGREE") << " (" << checks.size() << " models, "
               << now() - t0 << " s)\n";

@@ -77,6 +77,7 @@ bool Checker::runVulkan(const Function& fn, const SampleSet& s, std::vector<floa
     double t0 = now();
     SpirvModule mod;
     if (!compileGlsl(emitGlslCompute(fn), fn.name + ".comp", true, &mod, error)) return false;
+    double tk = now();
     std::unique_ptr<Kernel> k = vk_->createKernel(mod.words, error);
     if (!k) return false;
     double t1 = now();
@@ -86,7 +87,8 @@ bool Checker::runVulkan(const Function& fn, const SampleSet& s, std::vector<floa
     if (info) {
         info->spirv_unoptimized = mod.instructions_unoptimized;
         info->spirv_optimized = mod.instructions;
-        info->times.glslang = t1 - t0;
+        info->times.glslang = tk - t0;
+        info->times.pipeline = t1 - tk;
         info->times.vulkan_run = now() - t1;
         info->times.vulkan_gpu = stats.gpu_ns * 1e-9;
     }

@@ -108,7 +108,7 @@ std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker
         nlohmann::ordered_json m = {{"name", c.name}, {"kind", c.kind}, {"samples", c.samples},
                                     {"transcendental", c.transcendental}, {"pass", c.pass()},
                                     {"spirv_instructions", {{"unoptimized", c.spirv_unoptimized}, {"optimized", c.spirv_optimized}}},
-                                    {"seconds", {{"samples", c.times.samples}, {"glslang", c.times.glslang},
+                                    {"seconds", {{"samples", c.times.samples}, {"glslang", c.times.glslang}, {"pipeline", c.times.pipeline},
                                                  {"vulkan_run", c.times.vulkan_run}, {"vulkan_gpu", c.times.vulkan_gpu},
                                                  {"cpu_run", c.times.cpu_run}, {"reference_run", c.times.reference_run},
                                                  {"bounds", c.times.bounds}}},

@@ -26,7 +26,7 @@ struct CheckOptions {
 
 /// Timings of one model's check, in seconds.
 struct CheckTimes {
-    double glslang = 0, samples = 0, vulkan_run = 0, vulkan_gpu = 0, cpu_run = 0, reference_run = 0, bounds = 0;
+    double glslang = 0, pipeline = 0, samples = 0, vulkan_run = 0, vulkan_gpu = 0, cpu_run = 0, reference_run = 0, bounds = 0;
 };
 
 struct ModelCheck {
@@ -92,6 +92,9 @@ private:
 std::string formatCheckTable(const std::vector<ModelCheck>& checks);
 /// The worst samples of failing comparisons, with their inputs (a reproducible CSV row).
 std::string formatWorstSamples(const ModelCheck& c);
+/// An SVG chart: per model, the float backends' error against the reference, and the
+/// lavapipe–CPU distance.
+std::string checkChartSvg(const std::vector<ModelCheck>& checks);
 /// The JSON report.
 std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker& checker, const std::string& cpu_command);
 
