@@ -53,3 +53,6 @@ add_library(facet::check ALIAS facet_check)
 target_include_directories(facet_check PUBLIC include)
 target_link_libraries(facet_check PUBLIC facet::judge facet::cpu facet::vulkan facet::spirv facet::samples
                       facet::generator PRIVATE nlohmann_json::nlohmann_json)
+
+# The accuracy and stability lab (issue 4).
+include(src/lab/sources.cmake)

@@ -40,7 +40,8 @@ const char* kUsage =
     "exit status: 0 success, 1 an error in the input, 2 a usage error\n";
 
 int usageError(const std::string& msg) {
-    std::cerr << "facet: " << msg << "\n" << "run 'facet --help' for usage\n";
+    std::cerr << "facet: " << msg << "\n"
+              << "run 'facet --help' for usage\n";
     return 2;
 }
 
@@ -66,14 +67,19 @@ int cmdEmit(const std::vector<std::string>& args) {
     }
     if (out_dir.empty()) return usageError("'emit' needs an output folder: -o DIR");
     facet::EmitOptions opts;
-    if (target == "glsl") opts = {true, false, false};
-    else if (target == "cpp") opts = {false, true, false};
-    else if (target == "cpp-double") opts = {false, false, true};
-    else if (target != "all") return usageError("unknown target '" + target + "' (glsl, cpp, cpp-double or all)");
+    if (target == "glsl")
+        opts = {true, false, false};
+    else if (target == "cpp")
+        opts = {false, true, false};
+    else if (target == "cpp-double")
+        opts = {false, false, true};
+    else if (target != "all")
+        return usageError("unknown target '" + target + "' (glsl, cpp, cpp-double or all)");
 
     auto prog = facet::loadProgram(files);
     // Everything is generated in memory first: an error leaves no file behind.
-    std::vector<facet::OutputFile> outs = facet::emitUnits(facet::unitsOf(*prog, files.empty()), opts);
+    std::vector<facet::OutputFile> outs =
+        facet::emitUnits(facet::unitsOf(*prog, files.empty()), opts);
     std::string summary;
 #ifndef FACET_BOOTSTRAP
     // With the GLSL target, every shader is also compiled to SPIR-V (glslang, validated,
@@ -93,7 +99,8 @@ int cmdEmit(const std::vector<std::string>& args) {
         }
         bytes += f.contents.size();
     }
-    std::cout << summary << "facet: wrote " << outs.size() << " files (" << bytes << " bytes) to " << out_dir << "\n";
+    std::cout << summary << "facet: wrote " << outs.size() << " files (" << bytes << " bytes) to "
+              << out_dir << "\n";
     return 0;
 }
 

@@ -35,9 +35,13 @@ struct Scope {
     }
 };
 
-Type join(Type a, Type b) { return (a == Type::Rgb || b == Type::Rgb) ? Type::Rgb : Type::Float; }
+Type join(Type a, Type b) {
+    return (a == Type::Rgb || b == Type::Rgb) ? Type::Rgb : Type::Float;
+}
 
-bool numeric(Type t) { return t == Type::Float || t == Type::Rgb; }
+bool numeric(Type t) {
+    return t == Type::Float || t == Type::Rgb;
+}
 
 /// "a D", "an F", "a diffuse": the kind with its article.
 std::string aTermKind(TermKind k) {
@@ -45,7 +49,7 @@ std::string aTermKind(TermKind k) {
 }
 
 class Checker {
-public:
+  public:
     explicit Checker(Program& p) : p_(p) {}
 
     void run() {
@@ -55,11 +59,12 @@ public:
         for (const SceneDecl* s : p_.scene_order) scene(*s);
     }
 
-private:
+  private:
     void bindName(Scope& s, const std::string& name, const Loc& loc, Type t, Ref ref, int slot) {
         if (const Scope::Entry* e = s.find(name))
             throw CompileError(loc, "duplicate definition of '" + name + "': first defined at " +
-                                        std::to_string(e->loc.line) + ":" + std::to_string(e->loc.col));
+                                        std::to_string(e->loc.line) + ":" +
+                                        std::to_string(e->loc.col));
         if (inputByName(name) >= 0 || name == "PI")
             throw CompileError(loc, "'" + name + "' is a built-in input and cannot be redefined");
         s.entries.push_back({name, t, ref, slot, loc});
@@ -68,17 +73,19 @@ private:
     void term(TermDecl& t) {
         Scope s;
         for (size_t i = 0; i < t.params.size(); ++i)
-            bindName(s, t.params[i].name, t.params[i].loc, t.params[i].type, Ref::Param, static_cast<int>(i));
+            bindName(s, t.params[i].name, t.params[i].loc, t.params[i].type, Ref::Param,
+                     static_cast<int>(i));
         lets(s, t.lets, /*in_term=*/true);
         t.type = expr(*t.ret, s, true);
         auto requireFloat = [&](Expr& e, const char* what) {
             if (e.type != Type::Float)
-                throw CompileError(e.loc, std::string("a ") + termKindName(t.kind) + " term's " + what +
-                                              " is a float, found " + typeName(e.type));
+                throw CompileError(e.loc, std::string("a ") + termKindName(t.kind) + " term's " +
+                                              what + " is a float, found " + typeName(e.type));
         };
         if (t.kind == TermKind::D || t.kind == TermKind::G) requireFloat(*t.ret, "value");
         if (!numeric(t.type))
-            throw CompileError(t.ret->loc, std::string("a term's value is float or rgb, found ") + typeName(t.type));
+            throw CompileError(t.ret->loc, std::string("a term's value is float or rgb, found ") +
+                                               typeName(t.type));
         if (t.vis) {
             expr(*t.vis, s, true);
             requireFloat(*t.vis, "'vis' form");
@@ -107,7 +114,9 @@ private:
         lets(s, m.lets, false);
         Type bt = expr(*m.brdf, s, false);
         if (!numeric(bt))
-            throw CompileError(m.brdf->loc, std::string("expected an rgb or float value for 'brdf', found ") + typeName(bt));
+            throw CompileError(
+                m.brdf->loc,
+                std::string("expected an rgb or float value for 'brdf', found ") + typeName(bt));
     }
 
     /// `e` is the value's expression: for an rgb tuple the error points at the component.
@@ -124,13 +133,16 @@ private:
 
     void coerce(const Expr& e, Type have, Type want, const std::string& what) {
         if (have == want || (have == Type::Float && want == Type::Rgb)) return;
-        throw CompileError(e.loc, "wrong type for " + what + ": expected " + typeName(want) + ", found " + typeName(have));
+        throw CompileError(e.loc, "wrong type for " + what + ": expected " + typeName(want) +
+                                      ", found " + typeName(have));
     }
 
     void material(MaterialDecl& m) {
         auto it = p_.models.find(m.model);
         if (it == p_.models.end()) {
-            std::string hint = p_.terms.count(m.model) ? " ('" + m.model + "' is a term, a material needs a model)" : "";
+            std::string hint = p_.terms.count(m.model)
+                                   ? " ('" + m.model + "' is a term, a material needs a model)"
+                                   : "";
             throw CompileError(m.model_loc, "unknown model '" + m.model + "'" + hint);
         }
         m.resolved = it->second;
@@ -138,15 +150,18 @@ private:
         for (size_t i = 0; i < m.args.size(); ++i) {
             MaterialArg& a = m.args[i];
             for (size_t j = 0; j < i; ++j)
-                if (m.args[j].name == a.name) throw CompileError(a.loc, "parameter '" + a.name + "' is given twice");
+                if (m.args[j].name == a.name)
+                    throw CompileError(a.loc, "parameter '" + a.name + "' is given twice");
             for (size_t k = 0; k < model.params.size(); ++k)
                 if (model.params[k].name == a.name) a.param = static_cast<int>(k);
             if (a.param < 0)
-                throw CompileError(a.loc, "model '" + model.name + "' has no parameter '" + a.name + "'");
+                throw CompileError(a.loc,
+                                   "model '" + model.name + "' has no parameter '" + a.name + "'");
             const ModelParam& p = model.params[a.param];
             Type t = constValue(*a.value, a.evaluated);
             coerce(*a.value, t, p.type, "parameter '" + a.name + "'");
-            if (t == Type::Float && p.type == Type::Rgb) a.evaluated[1] = a.evaluated[2] = a.evaluated[0];
+            if (t == Type::Float && p.type == Type::Rgb)
+                a.evaluated[1] = a.evaluated[2] = a.evaluated[0];
             checkRange(p, a.evaluated, *a.value, "value");
         }
     }
@@ -160,14 +175,19 @@ private:
                                            : "";
                 throw CompileError(loc, "unknown material '" + name + "'" + hint);
             }
-        if (s.materials.empty()) throw CompileError(s.loc, "scene '" + s.name + "' lists no materials");
+        if (s.materials.empty())
+            throw CompileError(s.loc, "scene '" + s.name + "' lists no materials");
     }
 
     /// Evaluates a constant expression (numbers, rgb tuples, PI, true/false, + - * /).
     Type constValue(const Expr& e, double* out) {
         switch (e.kind) {
-            case Expr::Kind::Number: out[0] = e.number; return Type::Float;
-            case Expr::Kind::Bool: out[0] = e.boolean ? 1 : 0; return Type::Bool;
+            case Expr::Kind::Number:
+                out[0] = e.number;
+                return Type::Float;
+            case Expr::Kind::Bool:
+                out[0] = e.boolean ? 1 : 0;
+                return Type::Bool;
             case Expr::Kind::Name:
                 if (e.name == "PI") return out[0] = M_PI, Type::Float;
                 break;
@@ -175,7 +195,8 @@ private:
                 for (int c = 0; c < 3; ++c) {
                     double v[3];
                     if (constValue(*e.args[c], v) != Type::Float)
-                        throw CompileError(e.args[c]->loc, "expected a number for an rgb component");
+                        throw CompileError(e.args[c]->loc,
+                                           "expected a number for an rgb component");
                     out[c] = v[0];
                 }
                 return Type::Rgb;
@@ -196,18 +217,29 @@ private:
                 if (tb == Type::Float) b[1] = b[2] = b[0];
                 for (int c = 0; c < 3; ++c) {
                     switch (e.name[0]) {
-                        case '+': out[c] = a[c] + b[c]; break;
-                        case '-': out[c] = a[c] - b[c]; break;
-                        case '*': out[c] = a[c] * b[c]; break;
-                        default: out[c] = a[c] / b[c]; break;
+                        case '+':
+                            out[c] = a[c] + b[c];
+                            break;
+                        case '-':
+                            out[c] = a[c] - b[c];
+                            break;
+                        case '*':
+                            out[c] = a[c] * b[c];
+                            break;
+                        default:
+                            out[c] = a[c] / b[c];
+                            break;
                     }
-                    if (!std::isfinite(out[c])) throw CompileError(e.loc, "constant value is not finite");
+                    if (!std::isfinite(out[c]))
+                        throw CompileError(e.loc, "constant value is not finite");
                 }
                 return join(ta, tb);
             }
-            default: break;
+            default:
+                break;
         }
-        throw CompileError(e.loc, "expected a constant value (a number, an rgb value (r, g, b) or true/false)");
+        throw CompileError(
+            e.loc, "expected a constant value (a number, an rgb value (r, g, b) or true/false)");
     }
 
     Type expr(Expr& e, const Scope& s, bool in_term) {
@@ -217,8 +249,10 @@ private:
 
     Type exprImpl(Expr& e, const Scope& s, bool in_term) {
         switch (e.kind) {
-            case Expr::Kind::Number: return Type::Float;
-            case Expr::Kind::Bool: return Type::Bool;
+            case Expr::Kind::Number:
+                return Type::Float;
+            case Expr::Kind::Bool:
+                return Type::Bool;
             case Expr::Kind::Name: {
                 if (const Scope::Entry* en = s.find(e.name)) {
                     e.ref = en->ref;
@@ -236,16 +270,24 @@ private:
                     return Type::Float;
                 }
                 if (p_.terms.count(e.name) || builtinByName(e.name))
-                    throw CompileError(e.loc, "'" + e.name + "' is a function: expected a call '" + e.name + "(...)'");
+                    throw CompileError(e.loc, "'" + e.name + "' is a function: expected a call '" +
+                                                  e.name + "(...)'");
                 throw CompileError(e.loc, "undefined name '" + e.name + "'");
             }
             case Expr::Kind::Unary: {
                 Type t = expr(*e.args[0], s, in_term);
                 if (e.name == "!") {
-                    if (t != Type::Bool) throw CompileError(e.args[0]->loc, std::string("wrong type for '!': expected bool, found ") + typeName(t));
+                    if (t != Type::Bool)
+                        throw CompileError(
+                            e.args[0]->loc,
+                            std::string("wrong type for '!': expected bool, found ") + typeName(t));
                     return Type::Bool;
                 }
-                if (!numeric(t)) throw CompileError(e.args[0]->loc, std::string("wrong type for '-': expected float or rgb, found ") + typeName(t));
+                if (!numeric(t))
+                    throw CompileError(
+                        e.args[0]->loc,
+                        std::string("wrong type for '-': expected float or rgb, found ") +
+                            typeName(t));
                 return t;
             }
             case Expr::Kind::Binary: {
@@ -254,58 +296,84 @@ private:
                 if (op == "&&" || op == "||") {
                     for (int i = 0; i < 2; ++i)
                         if (e.args[i]->type != Type::Bool)
-                            throw CompileError(e.args[i]->loc, "wrong type for '" + op + "': expected bool, found " + typeName(e.args[i]->type));
+                            throw CompileError(e.args[i]->loc, "wrong type for '" + op +
+                                                                   "': expected bool, found " +
+                                                                   typeName(e.args[i]->type));
                     return Type::Bool;
                 }
-                if (op == "<" || op == "<=" || op == ">" || op == ">=" || op == "==" || op == "!=") {
+                if (op == "<" || op == "<=" || op == ">" || op == ">=" || op == "==" ||
+                    op == "!=") {
                     for (int i = 0; i < 2; ++i)
                         if (e.args[i]->type != Type::Float)
-                            throw CompileError(e.args[i]->loc, "wrong type for '" + op + "': expected float, found " + typeName(e.args[i]->type));
+                            throw CompileError(e.args[i]->loc, "wrong type for '" + op +
+                                                                   "': expected float, found " +
+                                                                   typeName(e.args[i]->type));
                     return Type::Bool;
                 }
                 for (int i = 0; i < 2; ++i)
                     if (!numeric(e.args[i]->type))
-                        throw CompileError(e.args[i]->loc, "wrong type for '" + op + "': expected float or rgb, found " + typeName(e.args[i]->type));
+                        throw CompileError(e.args[i]->loc, "wrong type for '" + op +
+                                                               "': expected float or rgb, found " +
+                                                               typeName(e.args[i]->type));
                 return join(a, b);
             }
             case Expr::Kind::Ternary: {
                 Type c = expr(*e.args[0], s, in_term);
-                if (c != Type::Bool) throw CompileError(e.args[0]->loc, std::string("wrong type for the condition of '?': expected bool, found ") + typeName(c));
+                if (c != Type::Bool)
+                    throw CompileError(
+                        e.args[0]->loc,
+                        std::string("wrong type for the condition of '?': expected bool, found ") +
+                            typeName(c));
                 Type a = expr(*e.args[1], s, in_term), b = expr(*e.args[2], s, in_term);
                 if (a == Type::Bool && b == Type::Bool) return Type::Bool;
                 if (!numeric(a) || !numeric(b))
-                    throw CompileError(e.loc, std::string("the branches of '?' have different types: ") + typeName(a) + " and " + typeName(b));
+                    throw CompileError(e.loc,
+                                       std::string("the branches of '?' have different types: ") +
+                                           typeName(a) + " and " + typeName(b));
                 return join(a, b);
             }
             case Expr::Kind::Tuple:
                 for (auto& a : e.args) {
                     Type t = expr(*a, s, in_term);
-                    if (t != Type::Float) throw CompileError(a->loc, std::string("wrong type for an rgb component: expected float, found ") + typeName(t));
+                    if (t != Type::Float)
+                        throw CompileError(
+                            a->loc,
+                            std::string("wrong type for an rgb component: expected float, found ") +
+                                typeName(t));
                 }
                 return Type::Rgb;
             case Expr::Kind::Member: {
                 Type t = expr(*e.args[0], s, in_term);
                 static const char* chans = "rgbxyz";
                 const char* p = e.name.size() == 1 ? std::strchr(chans, e.name[0]) : nullptr;
-                if (!p) throw CompileError(e.loc, "expected a channel ('r', 'g', 'b', 'x', 'y' or 'z'), found '" + e.name + "'");
-                if (t != Type::Rgb) throw CompileError(e.loc, std::string("wrong type for '.") + e.name + "': expected rgb, found " + typeName(t));
+                if (!p)
+                    throw CompileError(
+                        e.loc, "expected a channel ('r', 'g', 'b', 'x', 'y' or 'z'), found '" +
+                                   e.name + "'");
+                if (t != Type::Rgb)
+                    throw CompileError(e.loc, std::string("wrong type for '.") + e.name +
+                                                  "': expected rgb, found " + typeName(t));
                 e.slot = static_cast<int>(p - chans) % 3;
                 return Type::Float;
             }
-            case Expr::Kind::Call: return call(e, s, in_term);
+            case Expr::Kind::Call:
+                return call(e, s, in_term);
         }
         return Type::Error;
     }
 
     void arity(const Expr& e, size_t want, const std::string& what) {
         if (e.args.size() != want)
-            throw CompileError(e.loc, "wrong number of arguments for " + what + ": expected " + std::to_string(want) +
-                                          ", found " + std::to_string(e.args.size()));
+            throw CompileError(e.loc, "wrong number of arguments for " + what + ": expected " +
+                                          std::to_string(want) + ", found " +
+                                          std::to_string(e.args.size()));
     }
 
     Type call(Expr& e, const Scope& s, bool in_term) {
         if (e.name == "microfacet") {
-            if (in_term) throw CompileError(e.loc, "'microfacet' combines terms in a model, not inside a term");
+            if (in_term)
+                throw CompileError(e.loc,
+                                   "'microfacet' combines terms in a model, not inside a term");
             arity(e, 3, "'microfacet(D, G, F)'");
             static const TermKind kinds[3] = {TermKind::D, TermKind::G, TermKind::F};
             for (int i = 0; i < 3; ++i) {
@@ -333,36 +401,49 @@ private:
                 Type t = expr(*e.args[i], s, in_term);
                 bool cond = b->kind == BuiltinKind::Select && i == 0;
                 if (cond) {
-                    if (t != Type::Bool) throw CompileError(e.args[i]->loc, "wrong type for argument 1 of 'select': expected bool, found " + std::string(typeName(t)));
+                    if (t != Type::Bool)
+                        throw CompileError(
+                            e.args[i]->loc,
+                            "wrong type for argument 1 of 'select': expected bool, found " +
+                                std::string(typeName(t)));
                     continue;
                 }
                 if (!numeric(t))
-                    throw CompileError(e.args[i]->loc, "wrong type for argument " + std::to_string(i + 1) + " of '" + e.name +
-                                                           "': expected float or rgb, found " + typeName(t));
+                    throw CompileError(e.args[i]->loc,
+                                       "wrong type for argument " + std::to_string(i + 1) +
+                                           " of '" + e.name + "': expected float or rgb, found " +
+                                           typeName(t));
                 result = join(result, t);
             }
             e.ref = Ref::Builtin;
             e.slot = static_cast<int>(b - builtins());
             switch (b->kind) {
                 case BuiltinKind::Dot:
-                case BuiltinKind::Length: return Type::Float;
+                case BuiltinKind::Length:
+                    return Type::Float;
                 case BuiltinKind::Cross:
-                case BuiltinKind::Normalize: return Type::Rgb;
-                default: return result;
+                case BuiltinKind::Normalize:
+                    return Type::Rgb;
+                default:
+                    return result;
             }
         }
         auto it = p_.terms.find(e.name);
         if (it == p_.terms.end()) {
             if (p_.models.count(e.name))
-                throw CompileError(e.loc, "'" + e.name + "' is a model: a brdf can call terms, not models");
+                throw CompileError(
+                    e.loc, "'" + e.name + "' is a model: a brdf can call terms, not models");
             throw CompileError(e.loc, "unknown term or function '" + e.name + "'");
         }
-        if (in_term) throw CompileError(e.loc, "a term cannot call another term ('" + e.name + "'): write it in the model");
+        if (in_term)
+            throw CompileError(
+                e.loc, "a term cannot call another term ('" + e.name + "'): write it in the model");
         const TermDecl& t = *it->second;
         arity(e, t.params.size(), "term '" + t.name + "'");
         for (size_t i = 0; i < e.args.size(); ++i) {
             Type have = expr(*e.args[i], s, in_term);
-            coerce(*e.args[i], have, t.params[i].type, "argument '" + t.params[i].name + "' of '" + t.name + "'");
+            coerce(*e.args[i], have, t.params[i].type,
+                   "argument '" + t.params[i].name + "' of '" + t.name + "'");
         }
         e.ref = Ref::Term;
         e.term = &t;
@@ -374,6 +455,8 @@ private:
 
 }  // namespace
 
-void check(Program& p) { Checker(p).run(); }
+void check(Program& p) {
+    Checker(p).run();
+}
 
 }  // namespace facet

@@ -55,21 +55,26 @@ std::vector<OutputFile> emitUnits(const std::vector<Unit>& units, const EmitOpti
             if (opts.glsl) {
                 out.push_back({"glsl/" + u.name + ".glsl", emitGlslLibrary(u.name, f32)});
                 for (const Function& fn : f32) {
-                    if (fn.kind != Function::Kind::Model && fn.kind != Function::Kind::Material) continue;
+                    if (fn.kind != Function::Kind::Model && fn.kind != Function::Kind::Material)
+                        continue;
                     out.push_back({"glsl/" + fn.name + ".comp", emitGlslCompute(fn)});
                     out.push_back({"glsl/" + fn.name + ".frag", emitGlslFragment(fn)});
                 }
             }
             if (opts.cpp) out.push_back({"cpp/" + u.name + ".h", emitCppHeader(u.name, f32)});
-            if (opts.cpp && opts.cpp_double) out.push_back({"cpp/" + u.name + "_abi.cpp", emitCppAbi(u.name, f32, {})});
+            if (opts.cpp && opts.cpp_double)
+                out.push_back({"cpp/" + u.name + "_abi.cpp", emitCppAbi(u.name, f32, {})});
         }
         if (opts.cpp_double)
-            out.push_back({"cpp-double/" + u.name + "_double.h", emitCppHeader(u.name, functionsOf(u, Precision::F64))});
+            out.push_back({"cpp-double/" + u.name + "_double.h",
+                           emitCppHeader(u.name, functionsOf(u, Precision::F64))});
     }
     return out;
 }
 
-static std::string firstLine(const std::string& s) { return s.substr(0, s.find('\n')); }
+static std::string firstLine(const std::string& s) {
+    return s.substr(0, s.find('\n'));
+}
 
 static std::string num(double v) {
     std::ostringstream s;
@@ -103,7 +108,8 @@ std::string listProgram(const Program& p, bool stdlib_only) {
             if (mp.has_range) out << " in [" << num(mp.lo) << ", " << num(mp.hi) << "]";
             out << " = ";
             if (mp.type == Type::Rgb)
-                out << "(" << num(mp.value[0]) << ", " << num(mp.value[1]) << ", " << num(mp.value[2]) << ")";
+                out << "(" << num(mp.value[0]) << ", " << num(mp.value[1]) << ", "
+                    << num(mp.value[2]) << ")";
             else if (mp.type == Type::Bool)
                 out << (mp.value[0] != 0 ? "true" : "false");
             else

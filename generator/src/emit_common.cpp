@@ -31,26 +31,189 @@ std::string floatLiteral(double v, Precision p, bool glsl) {
 namespace {
 const char* kReserved[] = {
     // GLSL keywords and built-in names a temporary could shadow.
-    "attribute", "const", "uniform", "varying", "buffer", "shared", "coherent", "volatile", "restrict",
-    "readonly", "writeonly", "layout", "centroid", "flat", "smooth", "noperspective", "patch", "sample",
-    "break", "continue", "do", "for", "while", "switch", "case", "default", "if", "else", "subroutine",
-    "in", "out", "inout", "float", "double", "int", "void", "bool", "true", "false", "invariant",
-    "precise", "discard", "return", "mat2", "mat3", "mat4", "vec2", "vec3", "vec4", "ivec2", "ivec3",
-    "ivec4", "bvec2", "bvec3", "bvec4", "uint", "uvec2", "uvec3", "uvec4", "lowp", "mediump", "highp",
-    "precision", "struct", "common", "partition", "active", "asm", "class", "union", "enum", "typedef",
-    "template", "this", "resource", "goto", "inline", "noinline", "public", "static", "extern",
-    "external", "interface", "long", "short", "half", "fixed", "unsigned", "superp", "input", "output",
-    "hvec2", "hvec3", "hvec4", "fvec2", "fvec3", "fvec4", "filter", "sizeof", "cast", "namespace",
-    "using", "sqrt", "exp", "exp2", "log", "log2", "pow", "abs", "min", "max", "clamp", "mix", "dot",
-    "cross", "normalize", "length", "sign", "floor", "ceil", "fract", "mod", "step", "sin", "cos",
-    "tan", "radians", "degrees", "reflect", "refract", "distance", "all", "any", "not",
+    "attribute",
+    "const",
+    "uniform",
+    "varying",
+    "buffer",
+    "shared",
+    "coherent",
+    "volatile",
+    "restrict",
+    "readonly",
+    "writeonly",
+    "layout",
+    "centroid",
+    "flat",
+    "smooth",
+    "noperspective",
+    "patch",
+    "sample",
+    "break",
+    "continue",
+    "do",
+    "for",
+    "while",
+    "switch",
+    "case",
+    "default",
+    "if",
+    "else",
+    "subroutine",
+    "in",
+    "out",
+    "inout",
+    "float",
+    "double",
+    "int",
+    "void",
+    "bool",
+    "true",
+    "false",
+    "invariant",
+    "precise",
+    "discard",
+    "return",
+    "mat2",
+    "mat3",
+    "mat4",
+    "vec2",
+    "vec3",
+    "vec4",
+    "ivec2",
+    "ivec3",
+    "ivec4",
+    "bvec2",
+    "bvec3",
+    "bvec4",
+    "uint",
+    "uvec2",
+    "uvec3",
+    "uvec4",
+    "lowp",
+    "mediump",
+    "highp",
+    "precision",
+    "struct",
+    "common",
+    "partition",
+    "active",
+    "asm",
+    "class",
+    "union",
+    "enum",
+    "typedef",
+    "template",
+    "this",
+    "resource",
+    "goto",
+    "inline",
+    "noinline",
+    "public",
+    "static",
+    "extern",
+    "external",
+    "interface",
+    "long",
+    "short",
+    "half",
+    "fixed",
+    "unsigned",
+    "superp",
+    "input",
+    "output",
+    "hvec2",
+    "hvec3",
+    "hvec4",
+    "fvec2",
+    "fvec3",
+    "fvec4",
+    "filter",
+    "sizeof",
+    "cast",
+    "namespace",
+    "using",
+    "sqrt",
+    "exp",
+    "exp2",
+    "log",
+    "log2",
+    "pow",
+    "abs",
+    "min",
+    "max",
+    "clamp",
+    "mix",
+    "dot",
+    "cross",
+    "normalize",
+    "length",
+    "sign",
+    "floor",
+    "ceil",
+    "fract",
+    "mod",
+    "step",
+    "sin",
+    "cos",
+    "tan",
+    "radians",
+    "degrees",
+    "reflect",
+    "refract",
+    "distance",
+    "all",
+    "any",
+    "not",
     // C++ keywords.
-    "alignas", "alignof", "and", "and_eq", "auto", "bitand", "bitor", "catch", "char", "compl",
-    "constexpr", "const_cast", "decltype", "delete", "dynamic_cast", "explicit", "export", "friend",
-    "mutable", "new", "noexcept", "not_eq", "nullptr", "operator", "or", "or_eq", "private",
-    "protected", "register", "reinterpret_cast", "signed", "static_assert", "static_cast", "throw",
-    "try", "typeid", "typename", "virtual", "wchar_t", "xor", "xor_eq", "char16_t", "char32_t",
-    "thread_local", "std", "glm", "facet", "erf",
+    "alignas",
+    "alignof",
+    "and",
+    "and_eq",
+    "auto",
+    "bitand",
+    "bitor",
+    "catch",
+    "char",
+    "compl",
+    "constexpr",
+    "const_cast",
+    "decltype",
+    "delete",
+    "dynamic_cast",
+    "explicit",
+    "export",
+    "friend",
+    "mutable",
+    "new",
+    "noexcept",
+    "not_eq",
+    "nullptr",
+    "operator",
+    "or",
+    "or_eq",
+    "private",
+    "protected",
+    "register",
+    "reinterpret_cast",
+    "signed",
+    "static_assert",
+    "static_cast",
+    "throw",
+    "try",
+    "typeid",
+    "typename",
+    "virtual",
+    "wchar_t",
+    "xor",
+    "xor_eq",
+    "char16_t",
+    "char32_t",
+    "thread_local",
+    "std",
+    "glm",
+    "facet",
+    "erf",
 };
 }  // namespace
 
@@ -65,8 +228,10 @@ std::string Namer::sanitize(const std::string& s) {
         if (!(c == '_' && !collapsed.empty() && collapsed.back() == '_')) collapsed += c;
     while (!collapsed.empty() && collapsed.front() == '_') collapsed.erase(0, 1);
     while (!collapsed.empty() && collapsed.back() == '_') collapsed.pop_back();
-    if (collapsed.empty() || std::isdigit(static_cast<unsigned char>(collapsed[0]))) collapsed = "v_" + collapsed;
-    if (collapsed.compare(0, 3, "gl_") == 0 || collapsed.compare(0, 6, "facet_") == 0) collapsed = "u_" + collapsed;
+    if (collapsed.empty() || std::isdigit(static_cast<unsigned char>(collapsed[0])))
+        collapsed = "v_" + collapsed;
+    if (collapsed.compare(0, 3, "gl_") == 0 || collapsed.compare(0, 6, "facet_") == 0)
+        collapsed = "u_" + collapsed;
     for (const char* r : kReserved)
         if (collapsed == r) return collapsed + "_v";
     return collapsed;
@@ -85,9 +250,15 @@ std::string Namer::unique(const std::string& wanted) {
     return name;
 }
 
-BodyPrinter::BodyPrinter(const Function& fn, const Syntax& syn, const std::vector<std::string>& taken)
-    : fn_(fn), syn_(syn), namer_(taken), uses_(fn.nodes.size(), 0), names_(fn.nodes.size()),
-      temp_(fn.nodes.size(), false), done_(fn.nodes.size(), false) {
+BodyPrinter::BodyPrinter(const Function& fn, const Syntax& syn,
+                         const std::vector<std::string>& taken)
+    : fn_(fn),
+      syn_(syn),
+      namer_(taken),
+      uses_(fn.nodes.size(), 0),
+      names_(fn.nodes.size()),
+      temp_(fn.nodes.size(), false),
+      done_(fn.nodes.size(), false) {
     for (const Node& n : fn.nodes)
         for (uint32_t o : {n.a, n.b, n.c})
             if (o != kNone) ++uses_[o];
@@ -119,15 +290,20 @@ std::string BodyPrinter::statements(const std::vector<uint32_t>& roots) {
             last_origin_ = n.origin;
             for (const Origin& o : fn_.origins)
                 if (o.term == n.origin)
-                    out += syn_.indent + "// " + o.kind + " " + o.term + (o.doc.empty() ? "" : ": " + o.doc) + "\n";
-            if (n.origin == "microfacet") out += syn_.indent + "// microfacet: F * G * D / (4 NoL NoV), or F * Vis * D\n";
-            if (n.origin == "geometry") out += syn_.indent + "// geometry: H = normalize(L + V), R = 2 NoL N - L, cosines\n";
+                    out += syn_.indent + "// " + o.kind + " " + o.term +
+                           (o.doc.empty() ? "" : ": " + o.doc) + "\n";
+            if (n.origin == "microfacet")
+                out += syn_.indent + "// microfacet: F * G * D / (4 NoL NoV), or F * Vis * D\n";
+            if (n.origin == "geometry")
+                out +=
+                    syn_.indent + "// geometry: H = normalize(L + V), R = 2 NoL N - L, cosines\n";
             if (n.origin.empty()) out += syn_.indent + "// " + fn_.name + "\n";
         }
         std::string expr = inlineExpr(static_cast<uint32_t>(i));
         std::string name = namer_.unique(n.name.empty() ? "t" + std::to_string(i) : n.name);
         std::string type = n.is_bool ? "bool" : syn_.float_type;
-        std::string decl = syn_.glsl ? (n.is_bool ? "bool " : "precise " + type + " ") : "const " + type + " ";
+        std::string decl =
+            syn_.glsl ? (n.is_bool ? "bool " : "precise " + type + " ") : "const " + type + " ";
         out += syn_.indent + decl + name + " = " + expr + ";\n";
         names_[i] = name;
         done_[i] = true;
@@ -158,48 +334,78 @@ std::string BodyPrinter::inlineExpr(uint32_t i) {
         return std::string(syn_.glsl ? glsl : cpp) + "(" + stripParens(r(n.a)) + ")";
     };
     auto fn2 = [&](const char* glsl, const char* cpp) {
-        return std::string(syn_.glsl ? glsl : cpp) + "(" + stripParens(r(n.a)) + ", " + stripParens(r(n.b)) + ")";
+        return std::string(syn_.glsl ? glsl : cpp) + "(" + stripParens(r(n.a)) + ", " +
+               stripParens(r(n.b)) + ")";
     };
     auto bin = [&](const char* op) { return "(" + r(n.a) + " " + op + " " + r(n.b) + ")"; };
     switch (n.op) {
         case Op::Const:
             if (n.is_bool) return n.value != 0 ? "true" : "false";
             return floatLiteral(n.value, syn_.precision, syn_.glsl);
-        case Op::Param: return syn_.param(n.index / 3, n.index % 3);
-        case Op::Input: return syn_.input(n.index);
-        case Op::Add: return bin("+");
-        case Op::Sub: return bin("-");
-        case Op::Mul: return bin("*");
-        case Op::Div: return bin("/");
-        case Op::Neg: return "(-" + r(n.a) + ")";
-        case Op::Sqrt: return fn1("sqrt", "std::sqrt");
-        case Op::Exp: return fn1("exp", "std::exp");
-        case Op::Exp2: return fn1("exp2", "std::exp2");
-        case Op::Log: return fn1("log", "std::log");
-        case Op::Log2: return fn1("log2", "std::log2");
-        case Op::Pow: return fn2("facet_pow", "facet::lib::pow");
-        case Op::Erf: return fn1("facet_erf", "facet::lib::erf");
-        case Op::Abs: return fn1("abs", "std::fabs");
-        case Op::Min: return fn2("facet_min", "facet::lib::min");
-        case Op::Max: return fn2("facet_max", "facet::lib::max");
-        case Op::Lt: return bin("<");
-        case Op::Le: return bin("<=");
-        case Op::Gt: return bin(">");
-        case Op::Ge: return bin(">=");
-        case Op::Eq: return bin("==");
-        case Op::Ne: return bin("!=");
-        case Op::And: return bin("&&");
-        case Op::Or: return bin("||");
-        case Op::Not: return "(!" + r(n.a) + ")";
-        case Op::Select: return "(" + r(n.a) + " ? " + r(n.b) + " : " + r(n.c) + ")";
+        case Op::Param:
+            return syn_.param(n.index / 3, n.index % 3);
+        case Op::Input:
+            return syn_.input(n.index);
+        case Op::Add:
+            return bin("+");
+        case Op::Sub:
+            return bin("-");
+        case Op::Mul:
+            return bin("*");
+        case Op::Div:
+            return bin("/");
+        case Op::Neg:
+            return "(-" + r(n.a) + ")";
+        case Op::Sqrt:
+            return fn1("sqrt", "std::sqrt");
+        case Op::Exp:
+            return fn1("exp", "std::exp");
+        case Op::Exp2:
+            return fn1("exp2", "std::exp2");
+        case Op::Log:
+            return fn1("log", "std::log");
+        case Op::Log2:
+            return fn1("log2", "std::log2");
+        case Op::Pow:
+            return fn2("facet_pow", "facet::lib::pow");
+        case Op::Erf:
+            return fn1("facet_erf", "facet::lib::erf");
+        case Op::Abs:
+            return fn1("abs", "std::fabs");
+        case Op::Min:
+            return fn2("facet_min", "facet::lib::min");
+        case Op::Max:
+            return fn2("facet_max", "facet::lib::max");
+        case Op::Lt:
+            return bin("<");
+        case Op::Le:
+            return bin("<=");
+        case Op::Gt:
+            return bin(">");
+        case Op::Ge:
+            return bin(">=");
+        case Op::Eq:
+            return bin("==");
+        case Op::Ne:
+            return bin("!=");
+        case Op::And:
+            return bin("&&");
+        case Op::Or:
+            return bin("||");
+        case Op::Not:
+            return "(!" + r(n.a) + ")";
+        case Op::Select:
+            return "(" + r(n.a) + " ? " + r(n.b) + " : " + r(n.c) + ")";
     }
     return "0";
 }
 
-std::string fillTemplate(std::string text, const std::vector<std::pair<std::string, std::string>>& subst) {
+std::string fillTemplate(std::string text,
+                         const std::vector<std::pair<std::string, std::string>>& subst) {
     for (const auto& [key, value] : subst) {
         std::string k = "{{" + key + "}}";
-        for (size_t pos = text.find(k); pos != std::string::npos; pos = text.find(k, pos + value.size()))
+        for (size_t pos = text.find(k); pos != std::string::npos;
+             pos = text.find(k, pos + value.size()))
             text.replace(pos, k.size(), value);
     }
     return text;

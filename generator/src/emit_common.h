@@ -21,29 +21,28 @@ struct Syntax {
     std::string indent = "    ";
 };
 
-
 /// Makes an identifier safe and unique in a function (reserved words of GLSL and C++,
 /// names the scaffolding uses).
 class Namer {
-public:
+  public:
     explicit Namer(const std::vector<std::string>& taken);
     std::string unique(const std::string& wanted);
     static std::string sanitize(const std::string& s);
 
-private:
+  private:
     std::vector<std::string> used_;
 };
 
 /// Prints a function's body as a list of statements and gives the expression text of any node.
 class BodyPrinter {
-public:
+  public:
     BodyPrinter(const Function& fn, const Syntax& syn, const std::vector<std::string>& taken);
     /// Statements computing every temporary the set `roots` needs that is not yet printed.
     std::string statements(const std::vector<uint32_t>& roots);
     /// The expression text of node `i` (a temporary's name, or the inlined expression).
     std::string ref(uint32_t i);
 
-private:
+  private:
     std::string inlineExpr(uint32_t i);
     const Function& fn_;
     const Syntax& syn_;
@@ -56,7 +55,8 @@ private:
 };
 
 /// `value` with each `{{KEY}}` replaced.
-std::string fillTemplate(std::string text, const std::vector<std::pair<std::string, std::string>>& subst);
+std::string fillTemplate(std::string text,
+                         const std::vector<std::pair<std::string, std::string>>& subst);
 
 /// The embedded text of a file under templates/ (e.g. "glsl/compute.glsl").
 const std::string& templateText(const std::string& name);

@@ -35,7 +35,9 @@ std::string scalarFunction(const Function& fn) {
     Syntax syn;
     syn.precision = fn.precision;
     syn.float_type = ty.f;
-    syn.input = [](uint32_t idx) { return std::string("g.") + kVec[idx / 3] + "." + kLane[idx % 3]; };
+    syn.input = [](uint32_t idx) {
+        return std::string("g.") + kVec[idx / 3] + "." + kLane[idx % 3];
+    };
     syn.param = [&](uint32_t p, uint32_t lane) {
         return fn.params[p].type == Type::Rgb ? pnames[p] + "." + kLane[lane] : pnames[p];
     };
@@ -51,24 +53,27 @@ std::string scalarFunction(const Function& fn) {
         if (n.op == Op::Param) read[n.index / 3] = true;
         if (n.op == Op::Input) reads_geometry = true;
     }
-    auto spell = [](const std::string& name, bool used) { return used ? name : "/*" + name + "*/"; };
-    out += "inline " + (rgb ? ty.vec : ty.f) + " " + cppFunctionName(fn) + "(const " + ty.geom + "& " +
-           spell("g", reads_geometry);
+    auto spell = [](const std::string& name, bool used) {
+        return used ? name : "/*" + name + "*/";
+    };
+    out += "inline " + (rgb ? ty.vec : ty.f) + " " + cppFunctionName(fn) + "(const " + ty.geom +
+           "& " + spell("g", reads_geometry);
     for (size_t i = 0; i < fn.params.size(); ++i) {
         Type t = fn.params[i].type;
-        out += ", " + (t == Type::Rgb ? ty.vec : (t == Type::Bool ? std::string("bool") : ty.f)) + " " +
-               spell(pnames[i], read[i]);
+        out += ", " + (t == Type::Rgb ? ty.vec : (t == Type::Bool ? std::string("bool") : ty.f)) +
+               " " + spell(pnames[i], read[i]);
     }
     out += ") {\n";
     if (fn.guard != kNone) {
         out += body.statements({fn.guard});
         out += "    // The horizon rule: no light from below, none seen from below.\n";
-        out += "    if (!" + body.ref(fn.guard) + ") return " + ty.vec + "(" + floatLiteral(0, fn.precision, false) + ");\n";
+        out += "    if (!" + body.ref(fn.guard) + ") return " + ty.vec + "(" +
+               floatLiteral(0, fn.precision, false) + ");\n";
     }
     out += body.statements(fn.outputs);
     if (rgb)
-        out += "    return " + ty.vec + "(" + body.ref(fn.outputs[0]) + ", " + body.ref(fn.outputs[1]) + ", " +
-               body.ref(fn.outputs[2]) + ");\n";
+        out += "    return " + ty.vec + "(" + body.ref(fn.outputs[0]) + ", " +
+               body.ref(fn.outputs[1]) + ", " + body.ref(fn.outputs[2]) + ");\n";
     else
         out += "    return " + body.ref(fn.outputs[0]) + ";\n";
     return out + "}\n";
@@ -108,7 +113,9 @@ std::string batchFunction(const Function& fn) {
     syn.input = [&](uint32_t idx) { return cols[idx] + "[i]"; };
     syn.param = [&](uint32_t p, uint32_t lane) {
         std::string col = cols[param_col[p] + lane] + "[i]";
-        return fn.params[p].type == Type::Bool ? "(" + col + " != " + floatLiteral(0, fn.precision, false) + ")" : col;
+        return fn.params[p].type == Type::Bool
+                   ? "(" + col + " != " + floatLiteral(0, fn.precision, false) + ")"
+                   : col;
     };
     std::vector<std::string> taken = cols;
     for (const char* s : {"i", "count", "out_r", "out_g", "out_b", "lit"}) taken.push_back(s);
@@ -118,8 +125,10 @@ std::string batchFunction(const Function& fn) {
                       ": structure of arrays, one element per sample (bool parameters as 0/1).\n";
     out += "inline void " + cppFunctionName(fn) + "_batch(std::size_t count";
     for (size_t k = 0; k < cols.size(); ++k)
-        out += ",\n    const " + ty.f + "* __restrict " + (used_col[k] ? cols[k] : "/*" + cols[k] + "*/");
-    out += ",\n    " + ty.f + "* __restrict out_r, " + ty.f + "* __restrict out_g, " + ty.f + "* __restrict out_b) {\n";
+        out += ",\n    const " + ty.f + "* __restrict " +
+               (used_col[k] ? cols[k] : "/*" + cols[k] + "*/");
+    out += ",\n    " + ty.f + "* __restrict out_r, " + ty.f + "* __restrict out_g, " + ty.f +
+           "* __restrict out_b) {\n";
     out += "    for (std::size_t i = 0; i < count; ++i) {\n";
     std::vector<uint32_t> roots = fn.outputs;
     if (fn.guard != kNone) roots.push_back(fn.guard);
@@ -128,11 +137,13 @@ std::string batchFunction(const Function& fn) {
     if (fn.guard != kNone) {
         out += "        const bool lit = " + body.ref(fn.guard) + ";\n";
         for (int c = 0; c < 3; ++c)
-            out += std::string("        out_") + kChan[c] + "[i] = lit ? " + body.ref(fn.outputs[c]) + " : " + zero + ";\n";
+            out += std::string("        out_") + kChan[c] + "[i] = lit ? " +
+                   body.ref(fn.outputs[c]) + " : " + zero + ";\n";
     } else {
         // A float term fills all three channels.
         for (int c = 0; c < 3; ++c)
-            out += std::string("        out_") + kChan[c] + "[i] = " + body.ref(fn.outputs[fn.outputs.size() == 3 ? c : 0]) + ";\n";
+            out += std::string("        out_") + kChan[c] +
+                   "[i] = " + body.ref(fn.outputs[fn.outputs.size() == 3 ? c : 0]) + ";\n";
     }
     out += "    }\n}\n";
     return out;
@@ -142,16 +153,20 @@ std::string batchFunction(const Function& fn) {
 
 std::string cppFunctionName(const Function& fn) {
     switch (fn.kind) {
-        case Function::Kind::Model: return "model_" + Namer::sanitize(fn.name);
-        case Function::Kind::Material: return "material_" + Namer::sanitize(fn.name);
-        default: return "term_" + Namer::sanitize(fn.name);
+        case Function::Kind::Model:
+            return "model_" + Namer::sanitize(fn.name);
+        case Function::Kind::Material:
+            return "material_" + Namer::sanitize(fn.name);
+        default:
+            return "term_" + Namer::sanitize(fn.name);
     }
 }
 
 std::string emitCppHeader(const std::string& unit, const std::vector<Function>& fns) {
     bool f32 = fns.empty() || fns[0].precision == Precision::F32;
     std::string out = generatedBanner("//", unit);
-    out += f32 ? "// Float variant. Compile with -ffp-contract=off: the GLSL is emitted with `precise`, and\n"
+    out += f32 ? "// Float variant. Compile with -ffp-contract=off: the GLSL is emitted with "
+                 "`precise`, and\n"
                  "// only unfused arithmetic on both sides rounds the same.\n"
                : "// Double-precision reference: the same formulas, evaluated in double.\n";
     out += "#pragma once\n\n";
@@ -175,9 +190,12 @@ std::string abiSymbol(const std::string& unit) {
     return s;
 }
 
-std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32, const std::vector<Function>& f64) {
+std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32,
+                       const std::vector<Function>& f64) {
     std::string out = generatedBanner("//", unit);
-    out += "// The unit's ABI table for the CPU runner. Compile with the flags of facet_abi.h's users:\n";
+    out +=
+        "// The unit's ABI table for the CPU runner. Compile with the flags of facet_abi.h's "
+        "users:\n";
     out += "// -O2 -ffp-contract=off -fno-math-errno.\n";
     out += templateText("cpp/facet_abi.h") + "\n";
     out += "#include \"" + unit + ".h\"\n#include \"" + unit + "_double.h\"\n\nnamespace {\n\n";
@@ -188,9 +206,10 @@ std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32
         std::string name = cppFunctionName(fn);
         for (int prec = 0; prec < 2; ++prec) {
             std::string t = prec == 0 ? "float" : "double";
-            out += "void " + name + (prec == 0 ? "_f32" : "_f64") + "(std::size_t count, const " + t +
-                   "* const* in, " + t + "* const* out) {\n";
-            out += std::string("    facet::") + (prec == 0 ? "f32" : "f64") + "::" + name + "_batch(count";
+            out += "void " + name + (prec == 0 ? "_f32" : "_f64") + "(std::size_t count, const " +
+                   t + "* const* in, " + t + "* const* out) {\n";
+            out += std::string("    facet::") + (prec == 0 ? "f32" : "f64") + "::" + name +
+                   "_batch(count";
             for (uint32_t c = 0; c < cols; ++c) out += ", in[" + std::to_string(c) + "]";
             out += ", out[0], out[1], out[2]);\n}\n\n";
         }
@@ -198,10 +217,11 @@ std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32
         const char* kind = fn.kind == Function::Kind::Model      ? "model"
                            : fn.kind == Function::Kind::Material ? "material"
                                                                  : "term";
-        table += "    {\"" + fn.name + "\", \"" + kind + "\", " +
-                 std::to_string(cols) + "u, " + name + "_f32, " + name + "_f64},\n";
+        table += "    {\"" + fn.name + "\", \"" + kind + "\", " + std::to_string(cols) + "u, " +
+                 name + "_f32, " + name + "_f64},\n";
     }
-    out += "const FacetAbiEntry kEntries[] = {\n" + table + "    {nullptr, nullptr, 0u, nullptr, nullptr},\n};\n\n";
+    out += "const FacetAbiEntry kEntries[] = {\n" + table +
+           "    {nullptr, nullptr, 0u, nullptr, nullptr},\n};\n\n";
     out += "}  // namespace\n\n";
     out += "extern \"C\" const FacetAbiEntry* " + abiSymbol(unit) + "(std::size_t* count) {\n";
     out += "    *count = sizeof kEntries / sizeof kEntries[0] - 1;\n    return kEntries;\n}\n";

@@ -10,7 +10,8 @@ namespace facet {
 
 namespace {
 
-const std::vector<std::string> kHarnessNames = {"g", "i", "b", "o", "f", "t", "tl", "r2", "nol", "main"};
+const std::vector<std::string> kHarnessNames = {"g", "i",  "b",  "o",   "f",
+                                                "t", "tl", "r2", "nol", "main"};
 
 std::vector<std::string> paramNames(const Function& fn) {
     Namer namer(kHarnessNames);
@@ -19,7 +20,9 @@ std::vector<std::string> paramNames(const Function& fn) {
     return names;
 }
 
-const char* glslType(Type t) { return t == Type::Rgb ? "vec3" : (t == Type::Bool ? "bool" : "float"); }
+const char* glslType(Type t) {
+    return t == Type::Rgb ? "vec3" : (t == Type::Bool ? "bool" : "float");
+}
 
 std::string glslFunction(const Function& fn) {
     std::vector<std::string> pnames = paramNames(fn);
@@ -43,7 +46,8 @@ std::string glslFunction(const Function& fn) {
     bool rgb = fn.outputs.size() == 3;
     std::string out = docComment(fn.doc, "");
     out += std::string(rgb ? "vec3 " : "float ") + glslFunctionName(fn) + "(FacetGeometry g";
-    for (size_t i = 0; i < fn.params.size(); ++i) out += std::string(", ") + glslType(fn.params[i].type) + " " + pnames[i];
+    for (size_t i = 0; i < fn.params.size(); ++i)
+        out += std::string(", ") + glslType(fn.params[i].type) + " " + pnames[i];
     out += ") {\n";
     if (fn.guard != kNone) {
         out += body.statements({fn.guard});
@@ -58,7 +62,9 @@ std::string glslFunction(const Function& fn) {
     for (size_t c = 0; c < fn.outputs.size(); ++c) {
         std::string e = body.ref(fn.outputs[c]);
         bool plain = true;
-        for (char ch : e) plain = plain && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.');
+        for (char ch : e)
+            plain =
+                plain && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.');
         if (!plain) {
             std::string name = std::string("facet_") + (rgb ? lanes[c] : "f");
             out += "    precise float " + name + " = " + e + ";\n";
@@ -83,9 +89,12 @@ std::string callOf(const Function& fn) {
 
 std::string glslFunctionName(const Function& fn) {
     switch (fn.kind) {
-        case Function::Kind::Model: return "facet_" + Namer::sanitize(fn.name);
-        case Function::Kind::Material: return "facet_material_" + Namer::sanitize(fn.name);
-        default: return "facet_term_" + Namer::sanitize(fn.name);
+        case Function::Kind::Model:
+            return "facet_" + Namer::sanitize(fn.name);
+        case Function::Kind::Material:
+            return "facet_material_" + Namer::sanitize(fn.name);
+        default:
+            return "facet_term_" + Namer::sanitize(fn.name);
     }
 }
 
@@ -145,13 +154,14 @@ std::string emitGlslCompute(const Function& fn) {
 }
 
 std::string emitGlslFragment(const Function& fn) {
-    std::string text = fillTemplate(templateText("glsl/fragment.glsl"),
-                                    {{"NAME", fn.name},
-                                     {"PARAM_SLOTS", std::to_string(fn.params.empty() ? 1 : fn.params.size())},
-                                     {"PRELUDE", templateText("glsl/prelude.glsl")},
-                                     {"FUNCTION", glslFunction(fn)},
-                                     {"LOAD_PARAMS", loadParams(fn, true)},
-                                     {"CALL", callOf(fn)}});
+    std::string text =
+        fillTemplate(templateText("glsl/fragment.glsl"),
+                     {{"NAME", fn.name},
+                      {"PARAM_SLOTS", std::to_string(fn.params.empty() ? 1 : fn.params.size())},
+                      {"PRELUDE", templateText("glsl/prelude.glsl")},
+                      {"FUNCTION", glslFunction(fn)},
+                      {"LOAD_PARAMS", loadParams(fn, true)},
+                      {"CALL", callOf(fn)}});
     size_t nl = text.find('\n');
     return text.substr(0, nl + 1) + generatedBanner("//", fn.name) + text.substr(nl + 1);
 }

@@ -9,32 +9,56 @@
 namespace facet {
 
 const char* opName(Op op) {
-    static const char* names[] = {"const", "param", "input", "add", "sub", "mul", "div", "neg",
-                                  "sqrt",  "exp",   "exp2",  "log", "log2", "pow", "erf", "abs",
-                                  "min",   "max",   "lt",    "le",  "gt",  "ge",  "eq",  "ne",
-                                  "and",   "or",    "not",   "select"};
+    static const char* names[] = {"const", "param", "input", "add",  "sub", "mul",  "div",
+                                  "neg",   "sqrt",  "exp",   "exp2", "log", "log2", "pow",
+                                  "erf",   "abs",   "min",   "max",  "lt",  "le",   "gt",
+                                  "ge",    "eq",    "ne",    "and",  "or",  "not",  "select"};
     return names[static_cast<int>(op)];
 }
 
 int opArity(Op op) {
     switch (op) {
-        case Op::Const: case Op::Param: case Op::Input: return 0;
-        case Op::Neg: case Op::Sqrt: case Op::Exp: case Op::Exp2: case Op::Log: case Op::Log2:
-        case Op::Erf: case Op::Abs: case Op::Not: return 1;
-        case Op::Select: return 3;
-        default: return 2;
+        case Op::Const:
+        case Op::Param:
+        case Op::Input:
+            return 0;
+        case Op::Neg:
+        case Op::Sqrt:
+        case Op::Exp:
+        case Op::Exp2:
+        case Op::Log:
+        case Op::Log2:
+        case Op::Erf:
+        case Op::Abs:
+        case Op::Not:
+            return 1;
+        case Op::Select:
+            return 3;
+        default:
+            return 2;
     }
 }
 
 bool opIsBool(Op op) {
     switch (op) {
-        case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Eq: case Op::Ne:
-        case Op::And: case Op::Or: case Op::Not: return true;
-        default: return false;
+        case Op::Lt:
+        case Op::Le:
+        case Op::Gt:
+        case Op::Ge:
+        case Op::Eq:
+        case Op::Ne:
+        case Op::And:
+        case Op::Or:
+        case Op::Not:
+            return true;
+        default:
+            return false;
     }
 }
 
-double roundTo(Precision p, double v) { return p == Precision::F32 ? static_cast<double>(static_cast<float>(v)) : v; }
+double roundTo(Precision p, double v) {
+    return p == Precision::F32 ? static_cast<double>(static_cast<float>(v)) : v;
+}
 
 std::vector<bool> Function::input_used() const {
     std::vector<bool> used(kGeomFloats, false);
@@ -107,8 +131,12 @@ uint32_t Builder::add(Node n) {
     if (fold_) {
         // Exact identities only: x*1, x/1, x-0, -(-x), and a select on a constant condition.
         const auto& ns = fn_.nodes;
-        auto isC = [&](uint32_t i, double v) { return i != kNone && ns[i].op == Op::Const && ns[i].value == v && !std::signbit(ns[i].value); };
-        if (n.op == Op::Select && n.a != kNone && ns[n.a].op == Op::Const) return ns[n.a].value != 0 ? n.b : n.c;
+        auto isC = [&](uint32_t i, double v) {
+            return i != kNone && ns[i].op == Op::Const && ns[i].value == v &&
+                   !std::signbit(ns[i].value);
+        };
+        if (n.op == Op::Select && n.a != kNone && ns[n.a].op == Op::Const)
+            return ns[n.a].value != 0 ? n.b : n.c;
         if (n.op == Op::Mul && isC(n.b, 1)) return n.a;
         if (n.op == Op::Mul && isC(n.a, 1)) return n.b;
         if (n.op == Op::Div && isC(n.b, 1)) return n.a;
@@ -122,7 +150,8 @@ uint32_t Builder::add(Node n) {
             for (uint32_t o : {n.a, n.b})
                 if (o != kNone && ns[o].op != Op::Const) allc = false;
             if (allc) {
-                double r = evalOp(fn_.precision, n.op, ns[n.a].value, n.b != kNone ? ns[n.b].value : 0);
+                double r =
+                    evalOp(fn_.precision, n.op, ns[n.a].value, n.b != kNone ? ns[n.b].value : 0);
                 n = Node{};
                 n.op = Op::Const;
                 n.value = r;
@@ -178,7 +207,8 @@ std::string printIr(const Function& fn) {
     std::ostringstream out;
     out.precision(17);
     out << "function " << fn.name << (fn.precision == Precision::F32 ? " f32" : " f64") << "\n";
-    for (const IrParam& p : fn.params) out << "  param " << p.name << ": " << typeName(p.type) << "\n";
+    for (const IrParam& p : fn.params)
+        out << "  param " << p.name << ": " << typeName(p.type) << "\n";
     for (size_t i = 0; i < fn.nodes.size(); ++i) {
         const Node& n = fn.nodes[i];
         out << "  %" << i << " = " << opName(n.op);

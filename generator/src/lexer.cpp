@@ -8,35 +8,64 @@ namespace facet {
 
 const char* tokName(Tok t) {
     switch (t) {
-        case Tok::End: return "end of file";
-        case Tok::Ident: return "a name";
-        case Tok::Number: return "a number";
-        case Tok::DocComment: return "a doc comment";
-        case Tok::LParen: return "'('";
-        case Tok::RParen: return "')'";
-        case Tok::LBrace: return "'{'";
-        case Tok::RBrace: return "'}'";
-        case Tok::LBracket: return "'['";
-        case Tok::RBracket: return "']'";
-        case Tok::Comma: return "','";
-        case Tok::Colon: return "':'";
-        case Tok::Dot: return "'.'";
-        case Tok::Question: return "'?'";
-        case Tok::Assign: return "'='";
-        case Tok::Plus: return "'+'";
-        case Tok::Minus: return "'-'";
-        case Tok::Star: return "'*'";
-        case Tok::Slash: return "'/'";
-        case Tok::Bang: return "'!'";
-        case Tok::Less: return "'<'";
-        case Tok::LessEq: return "'<='";
-        case Tok::Greater: return "'>'";
-        case Tok::GreaterEq: return "'>='";
-        case Tok::EqEq: return "'=='";
-        case Tok::NotEq: return "'!='";
-        case Tok::AndAnd: return "'&&'";
-        case Tok::OrOr: return "'||'";
-        case Tok::String: return "a string";
+        case Tok::End:
+            return "end of file";
+        case Tok::Ident:
+            return "a name";
+        case Tok::Number:
+            return "a number";
+        case Tok::DocComment:
+            return "a doc comment";
+        case Tok::LParen:
+            return "'('";
+        case Tok::RParen:
+            return "')'";
+        case Tok::LBrace:
+            return "'{'";
+        case Tok::RBrace:
+            return "'}'";
+        case Tok::LBracket:
+            return "'['";
+        case Tok::RBracket:
+            return "']'";
+        case Tok::Comma:
+            return "','";
+        case Tok::Colon:
+            return "':'";
+        case Tok::Dot:
+            return "'.'";
+        case Tok::Question:
+            return "'?'";
+        case Tok::Assign:
+            return "'='";
+        case Tok::Plus:
+            return "'+'";
+        case Tok::Minus:
+            return "'-'";
+        case Tok::Star:
+            return "'*'";
+        case Tok::Slash:
+            return "'/'";
+        case Tok::Bang:
+            return "'!'";
+        case Tok::Less:
+            return "'<'";
+        case Tok::LessEq:
+            return "'<='";
+        case Tok::Greater:
+            return "'>'";
+        case Tok::GreaterEq:
+            return "'>='";
+        case Tok::EqEq:
+            return "'=='";
+        case Tok::NotEq:
+            return "'!='";
+        case Tok::AndAnd:
+            return "'&&'";
+        case Tok::OrOr:
+            return "'||'";
+        case Tok::String:
+            return "a string";
     }
     return "?";
 }
@@ -44,7 +73,7 @@ const char* tokName(Tok t) {
 namespace {
 
 class Lexer {
-public:
+  public:
     explicit Lexer(const SourceFile& f) : file_(f), s_(f.text) {}
 
     std::vector<Token> run() {
@@ -75,7 +104,7 @@ public:
         }
     }
 
-private:
+  private:
     Loc here() const {
         Loc l;
         l.file = &file_;
@@ -92,7 +121,9 @@ private:
         }
         ++pos_;
     }
-    bool at(const char* lit) const { return s_.compare(pos_, std::char_traits<char>::length(lit), lit) == 0; }
+    bool at(const char* lit) const {
+        return s_.compare(pos_, std::char_traits<char>::length(lit), lit) == 0;
+    }
 
     void skipSpaceAndComments(std::vector<Token>& out) {
         while (pos_ < s_.size()) {
@@ -116,7 +147,8 @@ private:
                 advance();
                 while (pos_ < s_.size() && !at("*/")) advance();
                 if (pos_ >= s_.size())
-                    throw CompileError(loc, "unterminated comment: expected '*/' before end of file");
+                    throw CompileError(loc,
+                                       "unterminated comment: expected '*/' before end of file");
                 advance();
                 advance();
             } else {
@@ -147,8 +179,8 @@ private:
             if (pos_ < s_.size() && (s_[pos_] == '+' || s_[pos_] == '-')) advance();
             if (digits() == 0) invalid(loc, b, "expected a digit in the exponent");
         }
-        if (pos_ < s_.size() &&
-            (std::isalnum(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '_' || s_[pos_] == '.'))
+        if (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) ||
+                                 s_[pos_] == '_' || s_[pos_] == '.'))
             invalid(loc, b, std::string("unexpected '") + s_[pos_] + "' in a number");
         std::string text = s_.substr(b, pos_ - b);
         double v = std::strtod(text.c_str(), nullptr);
@@ -159,8 +191,8 @@ private:
 
     [[noreturn]] void invalid(Loc loc, size_t b, const std::string& why) {
         size_t e = pos_;
-        while (e < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[e])) || s_[e] == '.' ||
-                                 s_[e] == '_'))
+        while (e < s_.size() &&
+               (std::isalnum(static_cast<unsigned char>(s_[e])) || s_[e] == '.' || s_[e] == '_'))
             ++e;
         throw CompileError(loc, "invalid number '" + s_.substr(b, e - b) + "': " + why);
     }
@@ -223,6 +255,8 @@ private:
 
 }  // namespace
 
-std::vector<Token> lex(const SourceFile& file) { return Lexer(file).run(); }
+std::vector<Token> lex(const SourceFile& file) {
+    return Lexer(file).run();
+}
 
 }  // namespace facet

@@ -18,10 +18,12 @@ struct Val {
     uint32_t at(int c) const { return type == Type::Rgb ? lane[c] : lane[0]; }  // broadcast
 };
 
-std::string firstLine(const std::string& s) { return s.substr(0, s.find('\n')); }
+std::string firstLine(const std::string& s) {
+    return s.substr(0, s.find('\n'));
+}
 
 class Lowerer {
-public:
+  public:
     Lowerer(Function& fn) : fn_(fn), b_(fn, false, false) {}
 
     Builder& b() { return b_; }
@@ -56,7 +58,8 @@ public:
     }
     uint32_t dot(const Val& a, const Val& c) {
         // x·x + y·y + z·z, in that order, on every target.
-        uint32_t xy = b_.op(Op::Add, b_.op(Op::Mul, a.at(0), c.at(0)), b_.op(Op::Mul, a.at(1), c.at(1)));
+        uint32_t xy =
+            b_.op(Op::Add, b_.op(Op::Mul, a.at(0), c.at(0)), b_.op(Op::Mul, a.at(1), c.at(1)));
         return b_.op(Op::Add, xy, b_.op(Op::Mul, a.at(2), c.at(2)));
     }
     Val normalize(const Val& v, const std::string& name) {
@@ -68,7 +71,8 @@ public:
     }
     Val cross(const Val& a, const Val& c) {
         auto comp = [&](int i, int j) {
-            return b_.op(Op::Sub, b_.op(Op::Mul, a.at(i), c.at(j)), b_.op(Op::Mul, a.at(j), c.at(i)));
+            return b_.op(Op::Sub, b_.op(Op::Mul, a.at(i), c.at(j)),
+                         b_.op(Op::Mul, a.at(j), c.at(i)));
         };
         return vec(comp(1, 2), comp(2, 0), comp(0, 1));
     }
@@ -80,15 +84,26 @@ public:
         b_.origin = "geometry";  // inputs belong to the function, whichever term asked first
         Val v;
         switch (in) {
-            case Input::N: v = geomVector(GeomVector::N); break;
-            case Input::L: v = geomVector(GeomVector::L); break;
-            case Input::V: v = geomVector(GeomVector::V); break;
-            case Input::T: v = geomVector(GeomVector::T); break;
-            case Input::B: v = cross(input(Input::N), input(Input::T)); break;
+            case Input::N:
+                v = geomVector(GeomVector::N);
+                break;
+            case Input::L:
+                v = geomVector(GeomVector::L);
+                break;
+            case Input::V:
+                v = geomVector(GeomVector::V);
+                break;
+            case Input::T:
+                v = geomVector(GeomVector::T);
+                break;
+            case Input::B:
+                v = cross(input(Input::N), input(Input::T));
+                break;
             case Input::H: {
                 Val l = input(Input::L), w = input(Input::V);
-                Val s = vec(b_.op(Op::Add, l.lane[0], w.lane[0]), b_.op(Op::Add, l.lane[1], w.lane[1]),
-                            b_.op(Op::Add, l.lane[2], w.lane[2]));
+                Val s =
+                    vec(b_.op(Op::Add, l.lane[0], w.lane[0]), b_.op(Op::Add, l.lane[1], w.lane[1]),
+                        b_.op(Op::Add, l.lane[2], w.lane[2]));
                 v = normalize(s, "");
                 named("len_H", fn_.nodes[v.lane[0]].b);
                 break;
@@ -97,15 +112,17 @@ public:
                 Val n = input(Input::N), l = input(Input::L);
                 uint32_t two_nol = b_.op(Op::Mul, b_.constant(2.0), input(Input::NoL).lane[0]);
                 uint32_t r[3];
-                for (int c = 0; c < 3; ++c) r[c] = b_.op(Op::Sub, b_.op(Op::Mul, two_nol, n.lane[c]), l.lane[c]);
+                for (int c = 0; c < 3; ++c)
+                    r[c] = b_.op(Op::Sub, b_.op(Op::Mul, two_nol, n.lane[c]), l.lane[c]);
                 v = vec(r[0], r[1], r[2]);
                 break;
             }
             default: {
-                static const Input pairs[][2] = {{Input::N, Input::L}, {Input::N, Input::V}, {Input::N, Input::H},
-                                                 {Input::L, Input::H}, {Input::V, Input::H}, {Input::V, Input::R},
-                                                 {Input::L, Input::V}, {Input::L, Input::T}, {Input::V, Input::T},
-                                                 {Input::H, Input::T}, {Input::H, Input::B}};
+                static const Input pairs[][2] = {
+                    {Input::N, Input::L}, {Input::N, Input::V}, {Input::N, Input::H},
+                    {Input::L, Input::H}, {Input::V, Input::H}, {Input::V, Input::R},
+                    {Input::L, Input::V}, {Input::L, Input::T}, {Input::V, Input::T},
+                    {Input::H, Input::T}, {Input::H, Input::B}};
                 const Input* pr = pairs[i - static_cast<int>(Input::NoL)];
                 v = scalar(dot(input(pr[0]), input(pr[1])));
                 break;
@@ -145,7 +162,8 @@ public:
 
     Val expr(const Expr& e, const Env& env) {
         switch (e.kind) {
-            case Expr::Kind::Number: return broadcastConst(e.number);
+            case Expr::Kind::Number:
+                return broadcastConst(e.number);
             case Expr::Kind::Bool: {
                 Node n;
                 n.op = Op::Const;
@@ -157,11 +175,16 @@ public:
             }
             case Expr::Kind::Name:
                 switch (e.ref) {
-                    case Ref::Let: return env.lets[e.slot];
-                    case Ref::Param: return env.params[e.slot];
-                    case Ref::Input: return input(static_cast<Input>(e.slot));
-                    case Ref::Constant: return broadcastConst(M_PI);
-                    default: break;
+                    case Ref::Let:
+                        return env.lets[e.slot];
+                    case Ref::Param:
+                        return env.params[e.slot];
+                    case Ref::Input:
+                        return input(static_cast<Input>(e.slot));
+                    case Ref::Constant:
+                        return broadcastConst(M_PI);
+                    default:
+                        break;
                 }
                 break;
             case Expr::Kind::Unary: {
@@ -175,9 +198,9 @@ public:
                 static const struct {
                     const char* s;
                     Op op;
-                } ops[] = {{"+", Op::Add}, {"-", Op::Sub}, {"*", Op::Mul}, {"/", Op::Div},  {"<", Op::Lt},
-                           {"<=", Op::Le}, {">", Op::Gt},  {">=", Op::Ge}, {"==", Op::Eq}, {"!=", Op::Ne},
-                           {"&&", Op::And}, {"||", Op::Or}};
+                } ops[] = {{"+", Op::Add}, {"-", Op::Sub}, {"*", Op::Mul},  {"/", Op::Div},
+                           {"<", Op::Lt},  {"<=", Op::Le}, {">", Op::Gt},   {">=", Op::Ge},
+                           {"==", Op::Eq}, {"!=", Op::Ne}, {"&&", Op::And}, {"||", Op::Or}};
                 for (const auto& o : ops)
                     if (e.name == o.s) {
                         Val r = lanewise(x, y, o.op);
@@ -196,16 +219,21 @@ public:
                 for (int c = 0; c < 3; ++c) r.lane[c] = expr(*e.args[c], env).lane[0];
                 return r;
             }
-            case Expr::Kind::Member: return scalar(expr(*e.args[0], env).at(e.slot));
-            case Expr::Kind::Call: return call(e, env);
+            case Expr::Kind::Member:
+                return scalar(expr(*e.args[0], env).at(e.slot));
+            case Expr::Kind::Call:
+                return call(e, env);
         }
         return broadcastConst(0);
     }
 
     Val select(const Val& c, const Val& x, const Val& y) {
         Val r;
-        r.type = x.type == Type::Bool ? Type::Bool : ((x.type == Type::Rgb || y.type == Type::Rgb) ? Type::Rgb : Type::Float);
-        for (uint32_t k = 0; k < r.lanes(); ++k) r.lane[k] = b_.op(Op::Select, c.lane[0], x.at(k), y.at(k));
+        r.type = x.type == Type::Bool
+                     ? Type::Bool
+                     : ((x.type == Type::Rgb || y.type == Type::Rgb) ? Type::Rgb : Type::Float);
+        for (uint32_t k = 0; k < r.lanes(); ++k)
+            r.lane[k] = b_.op(Op::Select, c.lane[0], x.at(k), y.at(k));
         return r;
     }
 
@@ -216,28 +244,47 @@ public:
         std::vector<Val> a;
         for (const auto& arg : e.args) a.push_back(expr(*arg, env));
         switch (bi.kind) {
-            case BuiltinKind::Sqrt: return lanewise1(a[0], Op::Sqrt);
-            case BuiltinKind::Exp: return lanewise1(a[0], Op::Exp);
-            case BuiltinKind::Exp2: return lanewise1(a[0], Op::Exp2);
-            case BuiltinKind::Log: return lanewise1(a[0], Op::Log);
-            case BuiltinKind::Log2: return lanewise1(a[0], Op::Log2);
-            case BuiltinKind::Erf: return lanewise1(a[0], Op::Erf);
-            case BuiltinKind::Abs: return lanewise1(a[0], Op::Abs);
-            case BuiltinKind::Saturate: return lanewise(lanewise(a[0], broadcastConst(0), Op::Max), broadcastConst(1), Op::Min);
-            case BuiltinKind::Pow: return lanewise(a[0], a[1], Op::Pow);
-            case BuiltinKind::Min: return lanewise(a[0], a[1], Op::Min);
-            case BuiltinKind::Max: return lanewise(a[0], a[1], Op::Max);
-            case BuiltinKind::Clamp: return lanewise(lanewise(a[0], a[1], Op::Max), a[2], Op::Min);
+            case BuiltinKind::Sqrt:
+                return lanewise1(a[0], Op::Sqrt);
+            case BuiltinKind::Exp:
+                return lanewise1(a[0], Op::Exp);
+            case BuiltinKind::Exp2:
+                return lanewise1(a[0], Op::Exp2);
+            case BuiltinKind::Log:
+                return lanewise1(a[0], Op::Log);
+            case BuiltinKind::Log2:
+                return lanewise1(a[0], Op::Log2);
+            case BuiltinKind::Erf:
+                return lanewise1(a[0], Op::Erf);
+            case BuiltinKind::Abs:
+                return lanewise1(a[0], Op::Abs);
+            case BuiltinKind::Saturate:
+                return lanewise(lanewise(a[0], broadcastConst(0), Op::Max), broadcastConst(1),
+                                Op::Min);
+            case BuiltinKind::Pow:
+                return lanewise(a[0], a[1], Op::Pow);
+            case BuiltinKind::Min:
+                return lanewise(a[0], a[1], Op::Min);
+            case BuiltinKind::Max:
+                return lanewise(a[0], a[1], Op::Max);
+            case BuiltinKind::Clamp:
+                return lanewise(lanewise(a[0], a[1], Op::Max), a[2], Op::Min);
             case BuiltinKind::Mix: {
                 // a·(1 − t) + b·t: exact at t = 0 and t = 1.
                 Val one_minus = lanewise(broadcastConst(1), a[2], Op::Sub);
-                return lanewise(lanewise(a[0], one_minus, Op::Mul), lanewise(a[1], a[2], Op::Mul), Op::Add);
+                return lanewise(lanewise(a[0], one_minus, Op::Mul), lanewise(a[1], a[2], Op::Mul),
+                                Op::Add);
             }
-            case BuiltinKind::Select: return select(a[0], a[1], a[2]);
-            case BuiltinKind::Dot: return scalar(dot(a[0], a[1]));
-            case BuiltinKind::Cross: return cross(a[0], a[1]);
-            case BuiltinKind::Normalize: return normalize(a[0], "");
-            case BuiltinKind::Length: return scalar(b_.op(Op::Sqrt, dot(a[0], a[0])));
+            case BuiltinKind::Select:
+                return select(a[0], a[1], a[2]);
+            case BuiltinKind::Dot:
+                return scalar(dot(a[0], a[1]));
+            case BuiltinKind::Cross:
+                return cross(a[0], a[1]);
+            case BuiltinKind::Normalize:
+                return normalize(a[0], "");
+            case BuiltinKind::Length:
+                return scalar(b_.op(Op::Sqrt, dot(a[0], a[0])));
         }
         return broadcastConst(0);
     }
@@ -249,11 +296,13 @@ public:
     }
 
     /// Inlines a term call: returns (value, vis) — vis only when asked and present.
-    std::pair<Val, Val> term(const TermDecl& t, const Expr& call, const Env& caller, bool want_vis) {
+    std::pair<Val, Val> term(const TermDecl& t, const Expr& call, const Env& caller,
+                             bool want_vis) {
         Env env;
         for (size_t i = 0; i < t.params.size(); ++i) {
             Val v = expr(*call.args[i], caller);
-            if (t.params[i].type == Type::Rgb && v.type == Type::Float) v = vec(v.lane[0], v.lane[0], v.lane[0]);
+            if (t.params[i].type == Type::Rgb && v.type == Type::Float)
+                v = vec(v.lane[0], v.lane[0], v.lane[0]);
             env.params.push_back(v);
         }
         std::string saved = b_.origin;
@@ -298,8 +347,9 @@ public:
         } else {
             Val gv = term(g, *e.args[1], env, false).first;
             b_.origin = "microfacet";
-            uint32_t denom = b_.op(Op::Mul, b_.op(Op::Mul, b_.constant(4.0), input(Input::NoL).lane[0]),
-                                   input(Input::NoV).lane[0]);
+            uint32_t denom =
+                b_.op(Op::Mul, b_.op(Op::Mul, b_.constant(4.0), input(Input::NoL).lane[0]),
+                      input(Input::NoV).lane[0]);
             Val q = scalar(b_.op(Op::Div, b_.op(Op::Mul, gv.lane[0], d.lane[0]), denom));
             spec = lanewise(f, q, Op::Mul);
         }
@@ -380,7 +430,9 @@ Function lowerMaterial(const MaterialDecl& material, Precision p) {
     out.name = material.name;
     out.kind = Function::Kind::Material;
     out.model = material.resolved->name;
-    out.doc = material.doc.empty() ? "Material: model " + material.resolved->name + " with baked parameters." : material.doc;
+    out.doc = material.doc.empty()
+                  ? "Material: model " + material.resolved->name + " with baked parameters."
+                  : material.doc;
     return out;
 }
 

@@ -6,21 +6,30 @@ namespace facet {
 
 const char* typeName(Type t) {
     switch (t) {
-        case Type::Float: return "float";
-        case Type::Rgb: return "rgb";
-        case Type::Bool: return "bool";
-        case Type::Error: return "<error>";
+        case Type::Float:
+            return "float";
+        case Type::Rgb:
+            return "rgb";
+        case Type::Bool:
+            return "bool";
+        case Type::Error:
+            return "<error>";
     }
     return "?";
 }
 
 const char* termKindName(TermKind k) {
     switch (k) {
-        case TermKind::D: return "D";
-        case TermKind::G: return "G";
-        case TermKind::F: return "F";
-        case TermKind::Diffuse: return "diffuse";
-        case TermKind::Specular: return "specular";
+        case TermKind::D:
+            return "D";
+        case TermKind::G:
+            return "G";
+        case TermKind::F:
+            return "F";
+        case TermKind::Diffuse:
+            return "diffuse";
+        case TermKind::Specular:
+            return "specular";
     }
     return "?";
 }
@@ -31,7 +40,7 @@ namespace {
 constexpr int kMaxDepth = 200;
 
 class Parser {
-public:
+  public:
     explicit Parser(const SourceFile& f) : toks_(lex(f)) { module_.file = &f; }
 
     Module run() {
@@ -39,11 +48,13 @@ public:
             std::string doc = docs();
             const Token& t = peek();
             if (t.kind == Tok::End) {
-                if (!doc.empty()) throw CompileError(t.loc, "doc comment is not followed by a declaration");
+                if (!doc.empty())
+                    throw CompileError(t.loc, "doc comment is not followed by a declaration");
                 break;
             }
             if (isWord("import")) {
-                if (!doc.empty()) throw CompileError(t.loc, "a doc comment cannot document an import");
+                if (!doc.empty())
+                    throw CompileError(t.loc, "a doc comment cannot document an import");
                 next();
                 const Token& s = expect(Tok::String, "a quoted file path after 'import'");
                 module_.imports.push_back({s.text, s.loc});
@@ -56,14 +67,15 @@ public:
             } else if (isWord("scene")) {
                 module_.scenes.push_back(scene(doc));
             } else {
-                throw CompileError(t.loc, "expected 'import', 'term', 'model', 'material' or 'scene', found " +
-                                              describe(t));
+                throw CompileError(
+                    t.loc, "expected 'import', 'term', 'model', 'material' or 'scene', found " +
+                               describe(t));
             }
         }
         return std::move(module_);
     }
 
-private:
+  private:
     const Token& peek(size_t ahead = 0) const {
         size_t i = pos_ + ahead;
         return i < toks_.size() ? toks_[i] : toks_.back();
@@ -79,12 +91,18 @@ private:
     }
     static std::string describe(const Token& t) {
         switch (t.kind) {
-            case Tok::Ident: return "'" + t.text + "'";
-            case Tok::Number: return "number '" + t.text + "'";
-            case Tok::String: return "string \"" + t.text + "\"";
-            case Tok::DocComment: return "a doc comment";
-            case Tok::End: return "end of file";
-            default: return tokName(t.kind);
+            case Tok::Ident:
+                return "'" + t.text + "'";
+            case Tok::Number:
+                return "number '" + t.text + "'";
+            case Tok::String:
+                return "string \"" + t.text + "\"";
+            case Tok::DocComment:
+                return "a doc comment";
+            case Tok::End:
+                return "end of file";
+            default:
+                return tokName(t.kind);
         }
     }
     const Token& expect(Tok k, const std::string& what) {
@@ -93,14 +111,17 @@ private:
         return next();
     }
     void expectWord(const char* w, const std::string& what) {
-        if (!isWord(w)) throw CompileError(peek().loc, "expected " + what + ", found " + describe(peek()));
+        if (!isWord(w))
+            throw CompileError(peek().loc, "expected " + what + ", found " + describe(peek()));
         next();
     }
     const Token& name(const std::string& what) {
         const Token& t = peek();
-        if (t.kind != Tok::Ident) throw CompileError(t.loc, "expected " + what + ", found " + describe(t));
-        static const char* reserved[] = {"import", "term", "model", "material", "scene", "param",
-                                         "let", "return", "vis", "brdf", "in", "true", "false"};
+        if (t.kind != Tok::Ident)
+            throw CompileError(t.loc, "expected " + what + ", found " + describe(t));
+        static const char* reserved[] = {"import", "term", "model",  "material", "scene",
+                                         "param",  "let",  "return", "vis",      "brdf",
+                                         "in",     "true", "false"};
         for (const char* r : reserved)
             if (t.text == r)
                 throw CompileError(t.loc, "expected " + what + ", found keyword '" + t.text + "'");
@@ -115,7 +136,9 @@ private:
         return doc;
     }
     void noDoc(const std::string& doc, const Loc& at) {
-        if (!doc.empty()) throw CompileError(at, "a doc comment cannot stand here: it documents a declaration or a param");
+        if (!doc.empty())
+            throw CompileError(
+                at, "a doc comment cannot stand here: it documents a declaration or a param");
     }
 
     Type type() {
@@ -125,7 +148,8 @@ private:
             if (t.text == "rgb" || t.text == "vec3") return next(), Type::Rgb;
             if (t.text == "bool") return next(), Type::Bool;
         }
-        throw CompileError(t.loc, "expected a type ('float', 'rgb' or 'bool'), found " + describe(t));
+        throw CompileError(t.loc,
+                           "expected a type ('float', 'rgb' or 'bool'), found " + describe(t));
     }
 
     std::unique_ptr<TermDecl> term(const std::string& doc) {
@@ -134,13 +158,23 @@ private:
         d->doc = doc;
         const Token& k = peek();
         if (k.kind != Tok::Ident)
-            throw CompileError(k.loc, "expected a term kind ('D', 'G', 'F', 'diffuse' or 'specular'), found " + describe(k));
-        if (k.text == "D") d->kind = TermKind::D;
-        else if (k.text == "G") d->kind = TermKind::G;
-        else if (k.text == "F") d->kind = TermKind::F;
-        else if (k.text == "diffuse") d->kind = TermKind::Diffuse;
-        else if (k.text == "specular") d->kind = TermKind::Specular;
-        else throw CompileError(k.loc, "expected a term kind ('D', 'G', 'F', 'diffuse' or 'specular'), found " + describe(k));
+            throw CompileError(
+                k.loc, "expected a term kind ('D', 'G', 'F', 'diffuse' or 'specular'), found " +
+                           describe(k));
+        if (k.text == "D")
+            d->kind = TermKind::D;
+        else if (k.text == "G")
+            d->kind = TermKind::G;
+        else if (k.text == "F")
+            d->kind = TermKind::F;
+        else if (k.text == "diffuse")
+            d->kind = TermKind::Diffuse;
+        else if (k.text == "specular")
+            d->kind = TermKind::Specular;
+        else
+            throw CompileError(
+                k.loc, "expected a term kind ('D', 'G', 'F', 'diffuse' or 'specular'), found " +
+                           describe(k));
         next();
         const Token& n = name("the term's name");
         d->name = n.text;
@@ -161,8 +195,10 @@ private:
                         tp.hi = signedNumber("the range's upper bound (a number)");
                         expect(Tok::RBracket, "']' to close the range");
                         if (!(tp.lo <= tp.hi))
-                            throw CompileError(at, "empty range: the lower bound is above the upper bound");
-                        if (tp.type == Type::Bool) throw CompileError(at, "a bool parameter has no range");
+                            throw CompileError(
+                                at, "empty range: the lower bound is above the upper bound");
+                        if (tp.type == Type::Bool)
+                            throw CompileError(at, "a bool parameter has no range");
                     }
                     d->params.push_back(tp);
                     if (peek().kind == Tok::Comma) {
@@ -193,11 +229,13 @@ private:
                 if (d->vis) throw CompileError(at, "a term has one 'vis'");
                 d->vis = expr();
             } else if (peek().kind == Tok::RBrace) {
-                if (!d->ret) throw CompileError(peek().loc, "expected 'return' in term '" + d->name + "'");
+                if (!d->ret)
+                    throw CompileError(peek().loc, "expected 'return' in term '" + d->name + "'");
                 next();
                 break;
             } else {
-                throw CompileError(peek().loc, "expected 'let', 'return', 'vis' or '}', found " + describe(peek()));
+                throw CompileError(peek().loc, "expected 'let', 'return', 'vis' or '}', found " +
+                                                   describe(peek()));
             }
         }
         return d;
@@ -250,7 +288,8 @@ private:
                     p.hi = signedNumber("the range's upper bound (a number)");
                     expect(Tok::RBracket, "']' to close the range");
                     if (!(p.lo <= p.hi))
-                        throw CompileError(p.range_loc, "empty range: the lower bound is above the upper bound");
+                        throw CompileError(p.range_loc,
+                                           "empty range: the lower bound is above the upper bound");
                 }
                 expect(Tok::Assign, "'=' and the parameter's default value");
                 p.default_value = expr();
@@ -267,11 +306,14 @@ private:
                 m->brdf_loc = at;
                 m->brdf = expr();
             } else if (peek().kind == Tok::RBrace) {
-                if (!m->brdf) throw CompileError(peek().loc, "expected 'brdf = ...' in model '" + m->name + "'");
+                if (!m->brdf)
+                    throw CompileError(peek().loc,
+                                       "expected 'brdf = ...' in model '" + m->name + "'");
                 next();
                 break;
             } else {
-                throw CompileError(peek().loc, "expected 'param', 'let', 'brdf' or '}', found " + describe(peek()));
+                throw CompileError(peek().loc, "expected 'param', 'let', 'brdf' or '}', found " +
+                                                   describe(peek()));
             }
         }
         return m;
@@ -346,7 +388,8 @@ private:
                 if (!(s->tolerance > 0))
                     throw CompileError(s->tolerance_loc, "the tolerance must be a positive number");
             } else {
-                throw CompileError(peek().loc, "expected 'materials', 'tolerance' or '}', found " + describe(peek()));
+                throw CompileError(peek().loc, "expected 'materials', 'tolerance' or '}', found " +
+                                                   describe(peek()));
             }
         }
         return s;
@@ -358,7 +401,8 @@ private:
     struct DepthGuard {
         Parser& p;
         explicit DepthGuard(Parser& pp, const Loc& at) : p(pp) {
-            if (++p.depth_ > kMaxDepth) throw CompileError(at, "expression nested too deeply (more than 200 levels)");
+            if (++p.depth_ > kMaxDepth)
+                throw CompileError(at, "expression nested too deeply (more than 200 levels)");
         }
         ~DepthGuard() { --p.depth_; }
     };
@@ -392,13 +436,26 @@ private:
 
     static int precedence(Tok t) {
         switch (t) {
-            case Tok::OrOr: return 1;
-            case Tok::AndAnd: return 2;
-            case Tok::EqEq: case Tok::NotEq: return 3;
-            case Tok::Less: case Tok::LessEq: case Tok::Greater: case Tok::GreaterEq: return 4;
-            case Tok::Plus: case Tok::Minus: return 5;
-            case Tok::Star: case Tok::Slash: return 6;
-            default: return -1;
+            case Tok::OrOr:
+                return 1;
+            case Tok::AndAnd:
+                return 2;
+            case Tok::EqEq:
+            case Tok::NotEq:
+                return 3;
+            case Tok::Less:
+            case Tok::LessEq:
+            case Tok::Greater:
+            case Tok::GreaterEq:
+                return 4;
+            case Tok::Plus:
+            case Tok::Minus:
+                return 5;
+            case Tok::Star:
+            case Tok::Slash:
+                return 6;
+            default:
+                return -1;
         }
     }
 
@@ -445,7 +502,8 @@ private:
         while (peek().kind == Tok::Dot) {
             chain.add(peek().loc, "expression nested too deeply (more than 200 levels)");
             Loc at = next().loc;
-            const Token& c = expect(Tok::Ident, "a channel ('r', 'g', 'b' or 'x', 'y', 'z') after '.'");
+            const Token& c =
+                expect(Tok::Ident, "a channel ('r', 'g', 'b' or 'x', 'y', 'z') after '.'");
             auto m = mk(Expr::Kind::Member, at);
             m->name = c.text;
             m->args.push_back(std::move(e));
@@ -524,6 +582,8 @@ private:
 
 }  // namespace
 
-Module parse(const SourceFile& file) { return Parser(file).run(); }
+Module parse(const SourceFile& file) {
+    return Parser(file).run();
+}
 
 }  // namespace facet

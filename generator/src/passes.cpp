@@ -41,50 +41,57 @@ uint32_t copyNode(Builder& b, const Node& n, const std::vector<uint32_t>& map) {
 }  // namespace
 
 Function specializeParams(const Function& fn, const std::vector<double>& values) {
-    Function out = rebuild(fn, false, false, [&](Builder& b, const Node& n, const std::vector<uint32_t>& map) {
-        if (n.op == Op::Param) {
-            Node c;
-            c.op = Op::Const;
-            c.value = values.at(n.index);
-            c.is_bool = n.is_bool;
-            return b.add(c);
-        }
-        return copyNode(b, n, map);
-    });
+    Function out =
+        rebuild(fn, false, false, [&](Builder& b, const Node& n, const std::vector<uint32_t>& map) {
+            if (n.op == Op::Param) {
+                Node c;
+                c.op = Op::Const;
+                c.value = values.at(n.index);
+                c.is_bool = n.is_bool;
+                return b.add(c);
+            }
+            return copyNode(b, n, map);
+        });
     out.params.clear();  // the values are baked in: the signature has no parameters left
     return out;
 }
 
-Function foldConstants(const Function& fn) { return rebuild(fn, false, true, copyNode); }
-
-Function lowerIntegerPowers(const Function& fn) {
-    return rebuild(fn, false, false, [&](Builder& b, const Node& n, const std::vector<uint32_t>& map) {
-        if (n.op != Op::Pow) return copyNode(b, n, map);
-        const Node& e = fn.nodes[n.b];
-        if (e.op != Op::Const || e.value != std::floor(e.value) || std::fabs(e.value) > 64)
-            return copyNode(b, n, map);
-        long k = static_cast<long>(std::fabs(e.value));
-        std::string name = b.name;
-        b.name.clear();
-        uint32_t x = map[n.a];
-        if (k == 0) {
-            b.name = name;
-            return b.constant(1.0);
-        }
-        // Binary powering: square the base, multiply in the set bits, low bit first.
-        uint32_t result = kNone, base = x;
-        while (k > 0) {
-            if (k & 1) result = result == kNone ? base : b.op(Op::Mul, result, base);
-            k >>= 1;
-            if (k > 0) base = b.op(Op::Mul, base, base);
-        }
-        if (e.value < 0) result = b.op(Op::Div, b.constant(1.0), result);
-        if (!name.empty() && b.fn().nodes[result].name.empty()) b.fn().nodes[result].name = name;
-        return result;
-    });
+Function foldConstants(const Function& fn) {
+    return rebuild(fn, false, true, copyNode);
 }
 
-Function eliminateCommonSubexpressions(const Function& fn) { return rebuild(fn, true, false, copyNode); }
+Function lowerIntegerPowers(const Function& fn) {
+    return rebuild(
+        fn, false, false, [&](Builder& b, const Node& n, const std::vector<uint32_t>& map) {
+            if (n.op != Op::Pow) return copyNode(b, n, map);
+            const Node& e = fn.nodes[n.b];
+            if (e.op != Op::Const || e.value != std::floor(e.value) || std::fabs(e.value) > 64)
+                return copyNode(b, n, map);
+            long k = static_cast<long>(std::fabs(e.value));
+            std::string name = b.name;
+            b.name.clear();
+            uint32_t x = map[n.a];
+            if (k == 0) {
+                b.name = name;
+                return b.constant(1.0);
+            }
+            // Binary powering: square the base, multiply in the set bits, low bit first.
+            uint32_t result = kNone, base = x;
+            while (k > 0) {
+                if (k & 1) result = result == kNone ? base : b.op(Op::Mul, result, base);
+                k >>= 1;
+                if (k > 0) base = b.op(Op::Mul, base, base);
+            }
+            if (e.value < 0) result = b.op(Op::Div, b.constant(1.0), result);
+            if (!name.empty() && b.fn().nodes[result].name.empty())
+                b.fn().nodes[result].name = name;
+            return result;
+        });
+}
+
+Function eliminateCommonSubexpressions(const Function& fn) {
+    return rebuild(fn, true, false, copyNode);
+}
 
 Function eliminateDeadCode(const Function& fn) {
     std::vector<bool> live(fn.nodes.size(), false);

@@ -12,7 +12,9 @@ const char* inputName(Input i) {
     return names[static_cast<int>(i)];
 }
 
-bool inputIsVector(Input i) { return i <= Input::R; }
+bool inputIsVector(Input i) {
+    return i <= Input::R;
+}
 
 bool Program::isStdlib(const SourceFile* file) const {
     for (const auto& m : modules)
@@ -37,8 +39,10 @@ std::string normalizePath(const std::string& path) {
         if (j == std::string::npos) j = path.size();
         std::string part = path.substr(i, j - i);
         if (part == "..") {
-            if (!parts.empty() && parts.back() != "..") parts.pop_back();
-            else if (!absolute) parts.push_back(part);
+            if (!parts.empty() && parts.back() != "..")
+                parts.pop_back();
+            else if (!absolute)
+                parts.push_back(part);
         } else if (!part.empty() && part != ".") {
             parts.push_back(part);
         }
@@ -50,12 +54,13 @@ std::string normalizePath(const std::string& path) {
 }
 
 class Loader {
-public:
+  public:
     explicit Loader(Program& p) : p_(p) {}
 
     void stdlib() {
         for (const auto& [name, text] : stdlibSources()) {
-            auto& file = p_.files.emplace_back(std::make_unique<SourceFile>("<stdlib>/" + name, text));
+            auto& file =
+                p_.files.emplace_back(std::make_unique<SourceFile>("<stdlib>/" + name, text));
             addModule(*file, true);
         }
     }
@@ -74,7 +79,8 @@ public:
         stack_.push_back(path);
         Module& m = addModule(*file, false);
         for (const ImportDecl& imp : m.imports) {
-            std::string target = imp.path.empty() || imp.path[0] == '/' ? imp.path : dirOf(path) + imp.path;
+            std::string target =
+                imp.path.empty() || imp.path[0] == '/' ? imp.path : dirOf(path) + imp.path;
             this->path(target, imp.loc);
         }
         stack_.pop_back();
@@ -85,20 +91,27 @@ public:
         auto& file = p_.files.emplace_back(std::make_unique<SourceFile>(path, text));
         Module& m = addModule(*file, false);
         if (!m.imports.empty())
-            throw CompileError(m.imports[0].loc, "imports are not available for text given in memory");
+            throw CompileError(m.imports[0].loc,
+                               "imports are not available for text given in memory");
     }
 
-private:
+  private:
     Module& addModule(const SourceFile& file, bool is_stdlib) {
         auto m = std::make_unique<Module>(parse(file));
         m->is_stdlib = is_stdlib;
         Module& ref = *m;
         p_.modules.push_back(std::move(m));
-        for (auto& t : ref.terms) declare(t->name, t->loc), p_.terms[t->name] = t.get(), p_.term_order.push_back(t.get());
-        for (auto& d : ref.models) declare(d->name, d->loc), p_.models[d->name] = d.get(), p_.model_order.push_back(d.get());
+        for (auto& t : ref.terms)
+            declare(t->name, t->loc), p_.terms[t->name] = t.get(), p_.term_order.push_back(t.get());
+        for (auto& d : ref.models)
+            declare(d->name, d->loc), p_.models[d->name] = d.get(),
+                                      p_.model_order.push_back(d.get());
         for (auto& d : ref.materials)
-            declare(d->name, d->loc), p_.materials[d->name] = d.get(), p_.material_order.push_back(d.get());
-        for (auto& d : ref.scenes) declare(d->name, d->loc), p_.scenes[d->name] = d.get(), p_.scene_order.push_back(d.get());
+            declare(d->name, d->loc), p_.materials[d->name] = d.get(),
+                                      p_.material_order.push_back(d.get());
+        for (auto& d : ref.scenes)
+            declare(d->name, d->loc), p_.scenes[d->name] = d.get(),
+                                      p_.scene_order.push_back(d.get());
         return ref;
     }
 
@@ -106,8 +119,9 @@ private:
         auto it = first_.find(name);
         if (it != first_.end()) {
             const Loc& f = it->second;
-            throw CompileError(loc, "duplicate definition of '" + name + "': first defined at " + f.file->path + ":" +
-                                        std::to_string(f.line) + ":" + std::to_string(f.col));
+            throw CompileError(loc, "duplicate definition of '" + name + "': first defined at " +
+                                        f.file->path + ":" + std::to_string(f.line) + ":" +
+                                        std::to_string(f.col));
         }
         first_[name] = loc;
     }

@@ -1,12 +1,13 @@
 // facet check as a library: every standard model agrees on lavapipe, CPU and reference, with
 // the validation layer on; and deliberate mistakes in the C++ variant are caught.
+#include "facet/runtime/check.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdlib>
 
 #include "facet/emit.h"
-#include "facet/runtime/check.h"
 
 namespace facet::rt {
 namespace {
@@ -62,9 +63,11 @@ void prepareFrom(const std::string& text, const std::string& cache, Tampered* t,
 }
 
 const char* kPlastic =
-    "model plastic { param albedo: rgb in [0, 1] = (0.8, 0.1, 0.1)\n param roughness: float in [0.045, 1] = 0.4\n"
+    "model plastic { param albedo: rgb in [0, 1] = (0.8, 0.1, 0.1)\n param roughness: float in "
+    "[0.045, 1] = 0.4\n"
     "  let alpha = roughness * roughness\n"
-    "  brdf = lambert(albedo) + microfacet(ggx(alpha), smith_ggx_correlated(alpha), schlick(0.04)) }\n";
+    "  brdf = lambert(albedo) + microfacet(ggx(alpha), smith_ggx_correlated(alpha), schlick(0.04)) "
+    "}\n";
 
 TEST(Check, ConstantOneUlpOffInTheCppVariantIsCaught) {
     std::string err, cache = tempDir();
@@ -76,7 +79,8 @@ TEST(Check, ConstantOneUlpOffInTheCppVariantIsCaught) {
     size_t replaced = 0;
     for (OutputFile& f : files) {
         if (f.path == "cpp/tamper.h")
-            for (size_t p = f.contents.find("3.1415927f"); p != std::string::npos; p = f.contents.find("3.1415927f", p))
+            for (size_t p = f.contents.find("3.1415927f"); p != std::string::npos;
+                 p = f.contents.find("3.1415927f", p))
                 f.contents.replace(p, 10, "3.14159298f"), ++replaced;
         src.files.push_back({f.path, f.contents});
     }
@@ -94,7 +98,9 @@ TEST(Check, ConstantOneUlpOffInTheCppVariantIsCaught) {
     EXPECT_GT(c.vulkan_cpu.over_tolerance, 0u);
     ASSERT_FALSE(c.vulkan_cpu.worst.empty());
     std::string text = formatWorstSamples(c);
-    EXPECT_NE(text.find("sample " + std::to_string(c.vulkan_cpu.worst[0].sample)), std::string::npos) << text;
+    EXPECT_NE(text.find("sample " + std::to_string(c.vulkan_cpu.worst[0].sample)),
+              std::string::npos)
+        << text;
     // One ulp in π is far inside the rounding bound against the reference: only the exact
     // comparison with lavapipe sees it.
     EXPECT_TRUE(c.cpu_reference.pass());

@@ -34,7 +34,9 @@ std::string slurp(const std::string& path) {
     return s.str();
 }
 
-const char* kHeader = "n.x,n.y,n.z,l.x,l.y,l.z,v.x,v.y,v.z,base_color.r,base_color.g,base_color.b,metallic,roughness\n";
+const char* kHeader =
+    "n.x,n.y,n.z,l.x,l.y,l.z,v.x,v.y,v.z,base_color.r,base_color.g,base_color.b,metallic,"
+    "roughness\n";
 
 std::string goodCsv() {
     return std::string(kHeader) +
@@ -49,8 +51,8 @@ TEST(Cli, EvalWritesWhatReadsBackForEveryBackend) {
     std::ofstream(dir + "/in.csv") << goodCsv();
     for (const char* backend : {"cpu", "reference", "vulkan"}) {
         std::string o = dir + "/" + backend + ".csv";
-        ASSERT_EQ(run(std::string(FACET_BINARY) + " eval --model standard --samples " + dir + "/in.csv --backend " +
-                          backend + " -o " + o,
+        ASSERT_EQ(run(std::string(FACET_BINARY) + " eval --model standard --samples " + dir +
+                          "/in.csv --backend " + backend + " -o " + o,
                       &out),
                   0)
             << out;
@@ -67,7 +69,9 @@ TEST(Cli, EvalWritesWhatReadsBackForEveryBackend) {
         ASSERT_TRUE(prepareUnit(unitsOf(*prog, true)[0], true, "", &code, &err));
         size_t idx = 0;
         while (code.f32[idx].name != "standard") ++idx;
-        ASSERT_TRUE(parseSamplesCsv("in.csv", goodCsv(), paramSpecs(code.f32[idx]), false, &s, &err)) << err;
+        ASSERT_TRUE(
+            parseSamplesCsv("in.csv", goodCsv(), paramSpecs(code.f32[idx]), false, &s, &err))
+            << err;
         CheckOptions opts;
         opts.use_vulkan = std::string(backend) == "vulkan";
         auto checker = Checker::create(opts, &err);
@@ -79,7 +83,8 @@ TEST(Cli, EvalWritesWhatReadsBackForEveryBackend) {
         bool is_float = std::string(backend) != "reference";
         for (size_t i = 0; i < f.size(); ++i) {
             if (is_float) {
-                EXPECT_EQ(static_cast<float>(f[i]), static_cast<float>(direct[i])) << backend << " value " << i;
+                EXPECT_EQ(static_cast<float>(f[i]), static_cast<float>(direct[i]))
+                    << backend << " value " << i;
             } else {
                 EXPECT_EQ(f[i], direct[i]) << backend << " value " << i;
             }
@@ -92,15 +97,18 @@ TEST(Cli, MalformedCsvGivesLineAndColumn) {
     struct Case {
         std::string text, expect;
     } cases[] = {
-        {"n.x,n.y,n.z,l.x,l.y,l.z,v.x,v.y\n0,0,1,0,0,1,0,0\n", ":1:"},                      // missing column
-        {std::string(kHeader) + "0,0,1,0.6,0,0.8,0,0.6,0.8,0.9,0.5,x1,0,0.5\n", ":2:"},   // non-numeric
-        {std::string(kHeader) + "0,0,1,0.6,0,0.8,0,0.6,0.8,0.9,0.5,0.1,0\n", ":2:"},      // too few cells
-        {"n.x,n.y,n.z,l.x,l.y,l.z,v.x,v.y,v.z,shininess\n0,0,1,0,0,1,0,0,1,3\n", ":1:"},  // unknown parameter
+        {"n.x,n.y,n.z,l.x,l.y,l.z,v.x,v.y\n0,0,1,0,0,1,0,0\n", ":1:"},  // missing column
+        {std::string(kHeader) + "0,0,1,0.6,0,0.8,0,0.6,0.8,0.9,0.5,x1,0,0.5\n",
+         ":2:"},  // non-numeric
+        {std::string(kHeader) + "0,0,1,0.6,0,0.8,0,0.6,0.8,0.9,0.5,0.1,0\n",
+         ":2:"},  // too few cells
+        {"n.x,n.y,n.z,l.x,l.y,l.z,v.x,v.y,v.z,shininess\n0,0,1,0,0,1,0,0,1,3\n",
+         ":1:"},  // unknown parameter
     };
     for (const Case& c : cases) {
         std::ofstream(dir + "/bad.csv") << c.text;
-        int rc = run(std::string(FACET_BINARY) + " eval --model standard --samples " + dir + "/bad.csv --backend cpu -o " +
-                         dir + "/o.csv",
+        int rc = run(std::string(FACET_BINARY) + " eval --model standard --samples " + dir +
+                         "/bad.csv --backend cpu -o " + dir + "/o.csv",
                      &out);
         EXPECT_EQ(rc, 1) << out;
         EXPECT_NE(out.find("bad.csv" + c.expect), std::string::npos) << out;
@@ -111,12 +119,14 @@ TEST(Cli, MalformedCsvGivesLineAndColumn) {
 TEST(Cli, NoVulkanDeviceIsAPlainErrorAndTheCpuStillWorks) {
     std::string dir = tempDir(), out;
     std::ofstream(dir + "/in.csv") << goodCsv();
-    std::string env = "VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json ";
+    std::string env =
+        "VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json ";
     int rc = run(env + FACET_BINARY + " check --model standard --count 100", &out);
     EXPECT_NE(rc, 0);
     EXPECT_NE(out.find("facet: error:"), std::string::npos) << out;
     EXPECT_EQ(out.find("internal error"), std::string::npos) << out;
-    rc = run(env + FACET_BINARY + " eval --model standard --samples " + dir + "/in.csv --backend cpu -o " + dir + "/o.csv",
+    rc = run(env + FACET_BINARY + " eval --model standard --samples " + dir +
+                 "/in.csv --backend cpu -o " + dir + "/o.csv",
              &out);
     EXPECT_EQ(rc, 0) << out;
     rc = run(env + FACET_BINARY + " check --model standard --count 100 --no-vulkan", &out);
@@ -125,8 +135,8 @@ TEST(Cli, NoVulkanDeviceIsAPlainErrorAndTheCpuStillWorks) {
 
 TEST(Cli, CheckAUserFileCompilesItsCppAndPasses) {
     std::string dir = tempDir(), out;
-    int rc = run("FACET_CACHE=" + dir + " " + FACET_BINARY + " check " + FACET_TESTS_DIR + "/in/plastic.facet --count 5000 --json " +
-                     dir + "/r.json",
+    int rc = run("FACET_CACHE=" + dir + " " + FACET_BINARY + " check " + FACET_TESTS_DIR +
+                     "/in/plastic.facet --count 5000 --json " + dir + "/r.json",
                  &out);
     EXPECT_EQ(rc, 0) << out;
     EXPECT_NE(out.find("red_plastic"), std::string::npos) << out;
@@ -137,7 +147,10 @@ TEST(Cli, CheckUsageErrors) {
     std::string out;
     EXPECT_EQ(run(std::string(FACET_BINARY) + " check --count zero", &out), 2) << out;
     EXPECT_EQ(run(std::string(FACET_BINARY) + " eval --model standard", &out), 2) << out;
-    EXPECT_EQ(run(std::string(FACET_BINARY) + " check --model no_such_model --no-vulkan --count 10", &out), 1) << out;
+    EXPECT_EQ(run(std::string(FACET_BINARY) + " check --model no_such_model --no-vulkan --count 10",
+                  &out),
+              1)
+        << out;
 }
 
 }  // namespace

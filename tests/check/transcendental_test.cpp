@@ -76,7 +76,8 @@ TEST(Transcendentals, LavapipeWithinItsTable) {
             if (f == 3) log2_abs = std::max(log2_abs, err);
             if ((f == 2 || f == 3) && std::fabs(exact[f]) < 1) continue;
             if (f == 4) {
-                double allowed = t.pow * ulpOf(want) + std::fabs(exact[f]) * M_LN2 * std::fabs(a) * t.log2_abs;
+                double allowed =
+                    t.pow * ulpOf(want) + std::fabs(exact[f]) * M_LN2 * std::fabs(a) * t.log2_abs;
                 pow_over += err > allowed;
                 continue;
             }
@@ -84,10 +85,11 @@ TEST(Transcendentals, LavapipeWithinItsTable) {
         }
     }
     RecordProperty("exp_ulp", std::to_string(worst[0]));
-        std::printf("lavapipe max ulp: exp %llu, exp2 %llu, log %llu, log2 %llu; log abs %.3g, log2 abs %.3g; "
-                "pow values over its bound: %zu; subnormal results flushed: %zu\n",
-                (unsigned long long)worst[0], (unsigned long long)worst[1], (unsigned long long)worst[2],
-                (unsigned long long)worst[3], log_abs, log2_abs, pow_over, flushed);
+    std::printf(
+        "lavapipe max ulp: exp %llu, exp2 %llu, log %llu, log2 %llu; log abs %.3g, log2 abs %.3g; "
+        "pow values over its bound: %zu; subnormal results flushed: %zu\n",
+        (unsigned long long)worst[0], (unsigned long long)worst[1], (unsigned long long)worst[2],
+        (unsigned long long)worst[3], log_abs, log2_abs, pow_over, flushed);
     EXPECT_LE(log_abs, t.log_abs);
     EXPECT_LE(log2_abs, t.log2_abs);
     EXPECT_EQ(pow_over, 0u);
@@ -106,10 +108,11 @@ TEST(Transcendentals, GlibcWithinItsTable) {
         return static_cast<double>(s >> 11) / 9007199254740992.0;
     };
     for (int i = 0; i < (1 << 20); ++i) {
-        float a = static_cast<float>(-80 + 160 * next()), b = static_cast<float>(std::exp2(-20 + 23 * next()));
+        float a = static_cast<float>(-80 + 160 * next()),
+              b = static_cast<float>(std::exp2(-20 + 23 * next()));
         float got[5] = {std::exp(a), std::exp2(a), std::log(b), std::log2(b), std::pow(b, a)};
-        double exact[5] = {std::exp(double(a)), std::exp2(double(a)), std::log(double(b)), std::log2(double(b)),
-                           std::pow(double(b), double(a))};
+        double exact[5] = {std::exp(double(a)), std::exp2(double(a)), std::log(double(b)),
+                           std::log2(double(b)), std::pow(double(b), double(a))};
         for (int f = 0; f < 5; ++f) {
             float want = static_cast<float>(exact[f]);
             if (!std::isfinite(want) || std::fabs(exact[f]) < 1.1754944e-38) continue;

@@ -57,7 +57,9 @@ TEST(EmitCompile, EveryShaderCompilesWithoutWarnings) {
         if (!comp && !frag) continue;
         ++shaders;
         std::string out;
-        int rc = run(std::string(FACET_GLSLANG_VALIDATOR) + " -V " + dir + "/" + f.path + " -o " + dir + "/x.spv", &out);
+        int rc = run(std::string(FACET_GLSLANG_VALIDATOR) + " -V " + dir + "/" + f.path + " -o " +
+                         dir + "/x.spv",
+                     &out);
         EXPECT_EQ(rc, 0) << f.path << "\n" << out;
         EXPECT_EQ(out.find("WARNING"), std::string::npos) << f.path << "\n" << out;
     }
@@ -70,18 +72,22 @@ TEST(EmitCompile, GlslLibraryCompilesInsideAShader) {
                                         "#extension GL_GOOGLE_include_directive : require\n"
                                         "#include \"glsl/facet_stdlib.glsl\"\nvoid main() {}\n";
     std::string out;
-    int rc = run(std::string(FACET_GLSLANG_VALIDATOR) + " -V " + dir + "/lib.comp -o " + dir + "/lib.spv", &out);
+    int rc = run(
+        std::string(FACET_GLSLANG_VALIDATOR) + " -V " + dir + "/lib.comp -o " + dir + "/lib.spv",
+        &out);
     EXPECT_EQ(rc, 0) << out;
     EXPECT_EQ(out.find("WARNING"), std::string::npos) << out;
 }
 
 TEST(EmitCompile, CppHeadersCompileWarningFreePedantic) {
     std::string dir = writeAll(stdlibOutput());
-    std::ofstream(dir + "/both.cpp") << "#include \"cpp/facet_stdlib.h\"\n#include \"cpp-double/facet_stdlib_double.h\"\n"
-                                        "int main() { facet::Geometry g{}; return facet::f32::model_standard(g, "
-                                        "glm::vec3(0.5f), 0.0f, 0.5f).x > 0.0f; }\n";
+    std::ofstream(dir + "/both.cpp")
+        << "#include \"cpp/facet_stdlib.h\"\n#include \"cpp-double/facet_stdlib_double.h\"\n"
+           "int main() { facet::Geometry g{}; return facet::f32::model_standard(g, "
+           "glm::vec3(0.5f), 0.0f, 0.5f).x > 0.0f; }\n";
     std::string out;
-    int rc = run(std::string(FACET_CXX) + " -std=c++17 -Wall -Wextra -Werror -pedantic -ffp-contract=off -c " + dir +
+    int rc = run(std::string(FACET_CXX) +
+                     " -std=c++17 -Wall -Wextra -Werror -pedantic -ffp-contract=off -c " + dir +
                      "/both.cpp -I" + dir + " -o " + dir + "/both.o",
                  &out);
     EXPECT_EQ(rc, 0) << out;
@@ -90,7 +96,8 @@ TEST(EmitCompile, CppHeadersCompileWarningFreePedantic) {
 TEST(EmitCompile, EmissionIsDeterministic) {
     auto a = loadProgram({});
     auto b = loadProgram({});
-    std::vector<OutputFile> x = emitUnits(unitsOf(*a, true), {}), y = emitUnits(unitsOf(*b, true), {});
+    std::vector<OutputFile> x = emitUnits(unitsOf(*a, true), {}),
+                            y = emitUnits(unitsOf(*b, true), {});
     ASSERT_EQ(x.size(), y.size());
     for (size_t i = 0; i < x.size(); ++i) {
         EXPECT_EQ(x[i].path, y[i].path);
@@ -103,15 +110,18 @@ TEST(EmitCompile, TwoCliRunsWriteByteIdenticalTrees) {
     ASSERT_EQ(run(std::string(FACET_BINARY) + " emit -o " + d1, &out), 0) << out;
     ASSERT_EQ(run(std::string(FACET_BINARY) + " emit -o " + d2, &out), 0) << out;
     EXPECT_EQ(run("diff -r " + d1 + " " + d2, &out), 0) << out;
-    EXPECT_EQ(run("ls -R " + d1 + " | grep -c '\\.tmp\\.'", &out), 1) << "a temporary file was left behind";
+    EXPECT_EQ(run("ls -R " + d1 + " | grep -c '\\.tmp\\.'", &out), 1)
+        << "a temporary file was left behind";
 }
 
 TEST(EmitCompile, ListShowsEveryStandardModel) {
     std::string out;
     ASSERT_EQ(run(std::string(FACET_BINARY) + " list", &out), 0) << out;
     auto prog = loadProgram({});
-    for (const auto& [name, m] : prog->models) EXPECT_NE(out.find("  " + name + "\n"), std::string::npos) << name;
-    for (const auto& [name, t] : prog->terms) EXPECT_NE(out.find(" " + name + "("), std::string::npos) << name;
+    for (const auto& [name, m] : prog->models)
+        EXPECT_NE(out.find("  " + name + "\n"), std::string::npos) << name;
+    for (const auto& [name, t] : prog->terms)
+        EXPECT_NE(out.find(" " + name + "("), std::string::npos) << name;
 }
 
 }  // namespace

@@ -20,7 +20,8 @@ std::vector<std::string> inputs() {
     if (DIR* d = opendir(dir.c_str())) {
         while (dirent* e = readdir(d)) {
             std::string n = e->d_name;
-            if (n.size() > 6 && n.substr(n.size() - 6) == ".facet") names.push_back(n.substr(0, n.size() - 6));
+            if (n.size() > 6 && n.substr(n.size() - 6) == ".facet")
+                names.push_back(n.substr(0, n.size() - 6));
         }
         closedir(d);
     }
@@ -51,7 +52,8 @@ TEST_P(Golden, MatchesEveryTarget) {
             continue;
         }
         std::string expected = slurp(expected_path);
-        ASSERT_FALSE(expected.empty()) << "missing " << expected_path << " (run with FACET_UPDATE_GOLDEN=1)";
+        ASSERT_FALSE(expected.empty())
+            << "missing " << expected_path << " (run with FACET_UPDATE_GOLDEN=1)";
         EXPECT_EQ(f.contents, expected) << "differs from " << expected_path;
     }
 }
@@ -59,7 +61,9 @@ TEST_P(Golden, MatchesEveryTarget) {
 INSTANTIATE_TEST_SUITE_P(In, Golden, ::testing::ValuesIn(inputs()),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
-TEST(Golden, InputsExist) { EXPECT_GE(inputs().size(), 3u); }
+TEST(Golden, InputsExist) {
+    EXPECT_GE(inputs().size(), 3u);
+}
 
 }  // namespace
 }  // namespace facet

@@ -1,4 +1,6 @@
 // The IR passes, one behaviour each, on small programs written in the language.
+#include "facet/passes.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,13 +10,14 @@
 #include "facet/driver.h"
 #include "facet/emit.h"
 #include "facet/lower.h"
-#include "facet/passes.h"
 #include "facet_prelude.h"
 
 namespace facet {
 namespace {
 
-std::unique_ptr<Program> load(const std::string& text) { return loadProgramFromText("test.facet", text); }
+std::unique_ptr<Program> load(const std::string& text) {
+    return loadProgramFromText("test.facet", text);
+}
 
 size_t count(const Function& fn, Op op) {
     size_t n = 0;
@@ -36,8 +39,9 @@ TEST(Passes, IntegerPowerBecomesMultiplications) {
 }
 
 TEST(Passes, MaterialSpecializationBakesExponentIntoProducts) {
-    auto p = load("model m { param n: float in [1, 100] = 5\n brdf = pow(max(0, NoH), n) }\n"
-                  "material shiny = m(n = 32)");
+    auto p = load(
+        "model m { param n: float in [1, 100] = 5\n brdf = pow(max(0, NoH), n) }\n"
+        "material shiny = m(n = 32)");
     Function fn = optimize(lowerMaterial(*p->materials.at("shiny"), Precision::F32));
     EXPECT_EQ(count(fn, Op::Pow), 0u) << printIr(fn);
     EXPECT_EQ(count(fn, Op::Param), 0u);
@@ -68,8 +72,9 @@ TEST(Passes, ConstantFoldingInFloatRoundsEachStep) {
 
 TEST(Passes, CseMergesDuplicatedTermWork) {
     // Two GGX calls with the same alpha compute NoH² and alpha² once.
-    auto p = load("model m { param r: float in [0.05, 1] = 0.5\n let a = r * r\n"
-                  "brdf = ggx(a) + ggx(a) }");
+    auto p = load(
+        "model m { param r: float in [0.05, 1] = 0.5\n let a = r * r\n"
+        "brdf = ggx(a) + ggx(a) }");
     Function once = model(*p, "m");
     auto q = load("model m { param r: float in [0.05, 1] = 0.5\n let a = r * r\n brdf = ggx(a) }");
     Function single = model(*q, "m");
@@ -86,7 +91,8 @@ TEST(Passes, DeadCodePrunesUnusedGeometry) {
 }
 
 TEST(Passes, VisibilityFormIsUsedWhenTheGTermHasOne) {
-    auto with_vis = load("model m { brdf = microfacet(ggx(0.5), smith_ggx_correlated(0.5), schlick(0.04)) }");
+    auto with_vis =
+        load("model m { brdf = microfacet(ggx(0.5), smith_ggx_correlated(0.5), schlick(0.04)) }");
     auto without = load("model m { brdf = microfacet(ggx(0.5), smith_ggx(0.5), schlick(0.04)) }");
     Function a = model(*with_vis, "m"), b = model(*without, "m");
     // The quotient form divides by 4·NoL·NoV; the Vis form has no such product.
@@ -132,7 +138,8 @@ TEST(Semantics, ErfApproximationWithinItsStatedBound) {
     double worst = 0;
     for (int i = -4000; i <= 4000; ++i) {
         double x = i / 1000.0;
-        worst = std::max(worst, std::fabs(lib::erf(static_cast<float>(x)) - std::erf(static_cast<double>(static_cast<float>(x)))));
+        worst = std::max(worst, std::fabs(lib::erf(static_cast<float>(x)) -
+                                          std::erf(static_cast<double>(static_cast<float>(x)))));
     }
     EXPECT_LT(worst, 1.5e-7 + 4 * 1.1920929e-7);
 }
@@ -171,7 +178,9 @@ TEST(Emit, CppFloatVariantHasNoDoubleLiterals) {
             !std::isdigit(static_cast<unsigned char>(h[i - 1])))
             continue;
         size_t j = i + 1;
-        while (j < h.size() && (std::isalnum(static_cast<unsigned char>(h[j])) || h[j] == '-' || h[j] == '+')) ++j;
+        while (j < h.size() &&
+               (std::isalnum(static_cast<unsigned char>(h[j])) || h[j] == '-' || h[j] == '+'))
+            ++j;
         size_t line_start = h.rfind('\n', i);
         std::string line = h.substr(line_start + 1, h.find('\n', i) - line_start - 1);
         bool comment = line.find("//") != std::string::npos && line.find("//") < i - line_start;

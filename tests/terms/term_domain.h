@@ -38,7 +38,7 @@ using facet_ref::RefGeometry;
 
 /// SplitMix64 (Steele, Lea & Flood 2014): a counter through an integer finalizer.
 class Rng {
-public:
+  public:
     explicit Rng(std::uint64_t seed) : state_(seed) {}
     std::uint64_t next_u64() {
         std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
@@ -50,7 +50,7 @@ public:
     Real uniform() { return static_cast<Real>(next_u64() >> 11) * 0x1p-53L; }
     Real uniform(Real lo, Real hi) { return lo + (hi - lo) * uniform(); }
 
-private:
+  private:
     std::uint64_t state_;
 };
 
@@ -73,20 +73,24 @@ struct ParamRange {
     Spread spread = Spread::linear;
 };
 
-inline ParamRange float_in(Real lo, Real hi, Spread s = Spread::linear) { return {false, lo, hi, s}; }
-inline ParamRange rgb_in(Real lo, Real hi, Spread s = Spread::linear) { return {true, lo, hi, s}; }
+inline ParamRange float_in(Real lo, Real hi, Spread s = Spread::linear) {
+    return {false, lo, hi, s};
+}
+inline ParamRange rgb_in(Real lo, Real hi, Spread s = Spread::linear) {
+    return {true, lo, hi, s};
+}
 
 /// The region of directions and parameters a term is tested in.
 struct Domain {
     std::vector<ParamRange> params;
-    Real cos_min = 0.02L;          // NoL, NoV > cos_min
-    Real cos_max = 1;              // NoL, NoV <= cos_max
-    Real tangent_cos_max = 1;      // |LoT|, |VoT| <= tangent_cos_max
-    std::size_t count = 2048;      // points (at least 1000 per term)
+    Real cos_min = 0.02L;      // NoL, NoV > cos_min
+    Real cos_max = 1;          // NoL, NoV <= cos_max
+    Real tangent_cos_max = 1;  // |LoT|, |VoT| <= tangent_cos_max
+    std::size_t count = 2048;  // points (at least 1000 per term)
 };
 
 constexpr int kMaxParams = 4;
-using ParamValue = std::array<Real, 3>;   // a float parameter uses [0] (and is broadcast)
+using ParamValue = std::array<Real, 3>;  // a float parameter uses [0] (and is broadcast)
 
 struct Sample {
     RefGeometry g;
@@ -98,11 +102,21 @@ namespace detail {
 struct V3 {
     Real x, y, z;
 };
-inline V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline V3 operator*(Real s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
-inline Real dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-inline V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-inline V3 unit(V3 a) { return (1 / std::sqrt(dot(a, a))) * a; }
+inline V3 operator+(V3 a, V3 b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline V3 operator*(Real s, V3 a) {
+    return {s * a.x, s * a.y, s * a.z};
+}
+inline Real dot(V3 a, V3 b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+inline V3 cross(V3 a, V3 b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline V3 unit(V3 a) {
+    return (1 / std::sqrt(dot(a, a))) * a;
+}
 
 constexpr Real kPi = facet_ref::kPi;
 
@@ -159,7 +173,8 @@ inline std::vector<Sample> generate(const Domain& d, std::uint64_t seed) {
             }
             case 1: {  // specular: H near N, L the mirror image of V about H
                 const Real u = rng.uniform();
-                const V3 h = from_frame(n, t, b, std::cos(kPi / 2 * u * u * u), rng.uniform(0, 2 * kPi));
+                const V3 h =
+                    from_frame(n, t, b, std::cos(kPi / 2 * u * u * u), rng.uniform(0, 2 * kPi));
                 v = from_frame(n, t, b, rng.uniform(lo, hi), rng.uniform(0, 2 * kPi));
                 l = (2 * dot(v, h)) * h + (-1 * v);
                 l = unit(l);
@@ -167,7 +182,8 @@ inline std::vector<Sample> generate(const Domain& d, std::uint64_t seed) {
             }
             case 2: {  // retro: L within 0.3 u^2 rad of V
                 v = from_frame(n, t, b, rng.uniform(lo, hi), rng.uniform(0, 2 * kPi));
-                const V3 side = unit(cross(v, from_frame(n, t, b, rng.uniform(-1, 1), rng.uniform(0, 2 * kPi))));
+                const V3 side = unit(
+                    cross(v, from_frame(n, t, b, rng.uniform(-1, 1), rng.uniform(0, 2 * kPi))));
                 const Real u = rng.uniform();
                 const Real ang = 0.3L * u * u;
                 l = unit(std::cos(ang) * v + std::sin(ang) * side);
@@ -192,14 +208,16 @@ inline std::vector<Sample> generate(const Domain& d, std::uint64_t seed) {
             }
         }
         if (!cos_in_range(dot(n, l)) || !cos_in_range(dot(n, v))) continue;
-        if (std::fabs(dot(l, t)) > d.tangent_cos_max || std::fabs(dot(v, t)) > d.tangent_cos_max) continue;
+        if (std::fabs(dot(l, t)) > d.tangent_cos_max || std::fabs(dot(v, t)) > d.tangent_cos_max)
+            continue;
 
         Sample s{};
         store(s.g.n, n);
         store(s.g.l, l);
         store(s.g.v, v);
         store(s.g.t, t);
-        for (std::size_t i = 0; i < d.params.size() && i < static_cast<std::size_t>(kMaxParams); ++i) {
+        for (std::size_t i = 0; i < d.params.size() && i < static_cast<std::size_t>(kMaxParams);
+             ++i) {
             const ParamRange& r = d.params[i];
             if (r.rgb) {
                 for (int c = 0; c < 3; ++c) s.p[i][c] = draw_param(rng, r);

@@ -36,14 +36,24 @@ struct Vec {
     Real x, y, z;
 };
 
-inline Vec vec(const long double (&a)[3]) { return {a[0], a[1], a[2]}; }
-inline Real dot(const Vec& a, const Vec& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec vec(const long double (&a)[3]) {
+    return {a[0], a[1], a[2]};
+}
+inline Real dot(const Vec& a, const Vec& b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
 inline Vec cross(const Vec& a, const Vec& b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-inline Vec add(const Vec& a, const Vec& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-inline Vec scale(const Vec& a, Real s) { return {a.x * s, a.y * s, a.z * s}; }
-inline Vec normalize(const Vec& a) { return scale(a, 1 / std::sqrt(dot(a, a))); }
+inline Vec add(const Vec& a, const Vec& b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline Vec scale(const Vec& a, Real s) {
+    return {a.x * s, a.y * s, a.z * s};
+}
+inline Vec normalize(const Vec& a) {
+    return scale(a, 1 / std::sqrt(dot(a, a)));
+}
 
 /// The derived vectors and cosines of TERMS.md's conventions, in long double.
 struct Frame {
@@ -57,8 +67,8 @@ inline Frame frame(const RefGeometry& g) {
     f.L = vec(g.l);
     f.V = vec(g.v);
     f.T = vec(g.t);
-    f.B = cross(f.N, f.T);                        // B = cross(N, T)
-    f.H = normalize(add(f.L, f.V));               // H = normalize(L + V)
+    f.B = cross(f.N, f.T);           // B = cross(N, T)
+    f.H = normalize(add(f.L, f.V));  // H = normalize(L + V)
     f.NoL = dot(f.N, f.L);
     f.R = add(scale(f.N, 2 * f.NoL), scale(f.L, -1));  // R = 2 NoL N - L
     f.NoV = dot(f.N, f.V);
@@ -74,9 +84,15 @@ inline Frame frame(const RefGeometry& g) {
     return f;
 }
 
-inline Real sq(Real x) { return x * x; }
-inline Real pw(Real x, Real n) { return std::pow(x, n); }
-inline Rgb rgb(Real x) { return {x, x, x}; }
+inline Real sq(Real x) {
+    return x * x;
+}
+inline Real pw(Real x, Real n) {
+    return std::pow(x, n);
+}
+inline Rgb rgb(Real x) {
+    return {x, x, x};
+}
 
 // ---------------------------------------------------------------------------------------
 // Diffuse (TERMS.md "Diffuse"): f_r per channel.
@@ -99,8 +115,7 @@ inline Rgb oren_nayar(const RefGeometry& g, const Rgb& albedo, Real sigma) {
     const Real s2 = sigma * sigma;
     const Real A = 1 - 0.5L * s2 / (s2 + 0.33L);
     const Real B = 0.45L * s2 / (s2 + 0.09L);
-    const Real shape =
-        A + B * std::max<Real>(0, f.LoV - f.NoL * f.NoV) / std::max(f.NoL, f.NoV);
+    const Real shape = A + B * std::max<Real>(0, f.LoV - f.NoL * f.NoV) / std::max(f.NoL, f.NoV);
     Rgb r{};
     for (int c = 0; c < 3; ++c) r[c] = albedo[c] / kPi * shape;
     return r;
@@ -158,8 +173,7 @@ inline Real blinn_phong_ndf(const RefGeometry& g, Real n) {
 
 inline Real beckmann(const RefGeometry& g, Real alpha) {
     const Frame f = frame(g);
-    return std::exp((sq(f.NoH) - 1) / (sq(alpha) * sq(f.NoH))) /
-           (kPi * sq(alpha) * pw(f.NoH, 4));
+    return std::exp((sq(f.NoH) - 1) / (sq(alpha) * sq(f.NoH))) / (kPi * sq(alpha) * pw(f.NoH, 4));
 }
 
 inline Real ggx(const RefGeometry& g, Real alpha) {
@@ -169,8 +183,8 @@ inline Real ggx(const RefGeometry& g, Real alpha) {
 
 inline Real ggx_aniso(const RefGeometry& g, Real alpha_t, Real alpha_b) {
     const Frame f = frame(g);
-    return 1 / (kPi * alpha_t * alpha_b *
-                sq(sq(f.HoT / alpha_t) + sq(f.HoB / alpha_b) + sq(f.NoH)));
+    return 1 /
+           (kPi * alpha_t * alpha_b * sq(sq(f.HoT / alpha_t) + sq(f.HoB / alpha_b) + sq(f.NoH)));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -185,7 +199,9 @@ inline Real implicit(const RefGeometry& g) {
     const Frame f = frame(g);
     return f.NoL * f.NoV;
 }
-inline Real implicit_vis(const RefGeometry& g) { return vis_of(g, implicit(g)); }
+inline Real implicit_vis(const RefGeometry& g) {
+    return vis_of(g, implicit(g));
+}
 
 inline Real cook_torrance(const RefGeometry& g) {
     const Frame f = frame(g);
@@ -196,14 +212,18 @@ inline Real kelemen(const RefGeometry& g) {
     const Frame f = frame(g);
     return f.NoL * f.NoV / sq(f.VoH);
 }
-inline Real kelemen_vis(const RefGeometry& g) { return vis_of(g, kelemen(g)); }
+inline Real kelemen_vis(const RefGeometry& g) {
+    return vis_of(g, kelemen(g));
+}
 
 inline Real neumann(const RefGeometry& g) {
     const Frame f = frame(g);
     return f.NoL * f.NoV / std::max(f.NoL, f.NoV);
 }
 
-inline Real schlick_g1(Real x, Real k) { return x / (x * (1 - k) + k); }
+inline Real schlick_g1(Real x, Real k) {
+    return x / (x * (1 - k) + k);
+}
 
 inline Real schlick_beckmann(const RefGeometry& g, Real alpha) {
     const Frame f = frame(g);
@@ -218,7 +238,9 @@ inline Real schlick_ggx(const RefGeometry& g, Real alpha) {
 }
 
 /// a = x / (alpha sqrt(1 - x^2)), the argument of the Beckmann Λ.
-inline Real beckmann_a(Real x, Real alpha) { return x / (alpha * std::sqrt(1 - sq(x))); }
+inline Real beckmann_a(Real x, Real alpha) {
+    return x / (alpha * std::sqrt(1 - sq(x)));
+}
 
 inline Real lambda_beckmann(Real a) {
     return (std::erf(a) - 1) / 2 + std::exp(-sq(a)) / (2 * a * std::sqrt(kPi));
@@ -274,12 +296,18 @@ inline Real smith_ggx_correlated_fast(const RefGeometry& g, Real alpha) {
 // ---------------------------------------------------------------------------------------
 // F — Fresnel reflectance (TERMS.md "F"), c = LoH.
 
-inline Real one(const RefGeometry&) { return 1; }
+inline Real one(const RefGeometry&) {
+    return 1;
+}
 
-inline Real constant(const RefGeometry&, Real c) { return c; }
+inline Real constant(const RefGeometry&, Real c) {
+    return c;
+}
 
 /// Schlick's formula at a given cosine (TERMS.md's schlick_at).
-inline Real schlick_at(Real f0, Real c) { return f0 + (1 - f0) * pw(1 - c, 5); }
+inline Real schlick_at(Real f0, Real c) {
+    return f0 + (1 - f0) * pw(1 - c, 5);
+}
 
 inline Rgb schlick(const RefGeometry& g, const Rgb& f0) {
     const Frame f = frame(g);
@@ -311,7 +339,9 @@ inline Real dielectric_at(Real ior, Real c) {
     return 0.5L * sq((g - c) / (g + c)) * (1 + sq((c * (g + c) - 1) / (c * (g - c) + 1)));
 }
 
-inline Real dielectric(const RefGeometry& g, Real ior) { return dielectric_at(ior, frame(g).LoH); }
+inline Real dielectric(const RefGeometry& g, Real ior) {
+    return dielectric_at(ior, frame(g).LoH);
+}
 
 /// Exact unpolarized Fresnel reflectance from air onto a medium of complex index
 /// eta = n + i k, from the amplitude coefficients (Born & Wolf):
@@ -351,6 +381,8 @@ inline Rgb f82(const RefGeometry& g, const Rgb& f0, const Rgb& f82v) {
 }
 
 /// f0 from an index of refraction: ((ior - 1) / (ior + 1))^2.
-inline Real f0_from_ior(Real ior) { return sq((ior - 1) / (ior + 1)); }
+inline Real f0_from_ior(Real ior) {
+    return sq((ior - 1) / (ior + 1));
+}
 
 }  // namespace facet_ref

@@ -67,9 +67,9 @@
 #include <string>
 #include <vector>
 
-#include "facet_stdlib.h"            // facet::Geometry, facet::f32
+#include "facet_stdlib.h"  // facet::Geometry, facet::f32
 #if __has_include("facet_stdlib_double.h")
-#include "facet_stdlib_double.h"     // facet::GeometryD, facet::f64 (emitted as a header of its own)
+#include "facet_stdlib_double.h"  // facet::GeometryD, facet::f64 (emitted as a header of its own)
 #endif
 #include "term_domain.h"
 #include "term_reference.h"
@@ -92,12 +92,24 @@ struct Value {
     std::array<Real, 3> v{};
 };
 
-inline Value value_of(Real x) { return Value{1, {x, 0, 0}}; }
-inline Value value_of(float x) { return value_of(static_cast<Real>(x)); }
-inline Value value_of(double x) { return value_of(static_cast<Real>(x)); }
-inline Value value_of(const Rgb& x) { return Value{3, x}; }
-inline Value value_of(const glm::vec3& x) { return Value{3, {Real(x.x), Real(x.y), Real(x.z)}}; }
-inline Value value_of(const glm::dvec3& x) { return Value{3, {Real(x.x), Real(x.y), Real(x.z)}}; }
+inline Value value_of(Real x) {
+    return Value{1, {x, 0, 0}};
+}
+inline Value value_of(float x) {
+    return value_of(static_cast<Real>(x));
+}
+inline Value value_of(double x) {
+    return value_of(static_cast<Real>(x));
+}
+inline Value value_of(const Rgb& x) {
+    return Value{3, x};
+}
+inline Value value_of(const glm::vec3& x) {
+    return Value{3, {Real(x.x), Real(x.y), Real(x.z)}};
+}
+inline Value value_of(const glm::dvec3& x) {
+    return Value{3, {Real(x.x), Real(x.y), Real(x.z)}};
+}
 
 using Params = std::array<ParamValue, facet_domain::kMaxParams>;
 using RefFn = std::function<Value(const RefGeometry&, const Params&)>;
@@ -105,7 +117,9 @@ using F32Fn = std::function<Value(const facet::Geometry&, const Params&)>;
 using F64Fn = std::function<Value(const facet::GeometryD&, const Params&)>;
 
 // Parameter conversions used inside the per-term lambdas: p[i] is parameter i.
-inline Rgb rgb(const ParamValue& p) { return {p[0], p[1], p[2]}; }
+inline Rgb rgb(const ParamValue& p) {
+    return {p[0], p[1], p[2]};
+}
 template <class V>
 V vec(const ParamValue& p) {
     using S = typename V::value_type;
@@ -125,10 +139,10 @@ constexpr Real kErfF32 = 1.5e-7L + 48 * kU32;
 
 struct Precision {
     const char* name;
-    Real u;        // unit roundoff, the size of the finite-difference steps
-    Real rel;      // relative part of the bound
-    Real floor;    // absolute floor (times the term's scale)
-    Real k_sens;   // multiple of the first-order input-rounding sensitivity
+    Real u;       // unit roundoff, the size of the finite-difference steps
+    Real rel;     // relative part of the bound
+    Real floor;   // absolute floor (times the term's scale)
+    Real k_sens;  // multiple of the first-order input-rounding sensitivity
 };
 constexpr Precision kF32{"f32", kU32, 256 * kU32, 64 * kU32, 32};
 constexpr Precision kF64{"f64", kU64, 1e-10L, 1e-12L, 32};
@@ -137,8 +151,8 @@ constexpr Precision kF64{"f64", kU64, 1e-10L, 1e-12L, 32};
 struct TermCheck {
     Domain domain;
     Real scale = 1;
-    bool erf_f32 = false;   // add the f32 erf approximation's error (smith_beckmann)
-    int exponent = -1;      // index of the exponent parameter n of a pow(x, n) term, or -1
+    bool erf_f32 = false;  // add the f32 erf approximation's error (smith_beckmann)
+    int exponent = -1;     // index of the exponent parameter n of a pow(x, n) term, or -1
 };
 
 /// A pow(x, n) term turns a relative error e of its base x into n e. Part of x's error is
@@ -148,7 +162,9 @@ struct TermCheck {
 /// kPowRoundings u n |ref|, i.e. 8 roundings of the base, amplified n times.
 constexpr Real kPowRoundings = 8;
 
-inline TermCheck check_in(Domain d) { return TermCheck{std::move(d)}; }
+inline TermCheck check_in(Domain d) {
+    return TermCheck{std::move(d)};
+}
 /// A pow(x, n) term whose exponent n is parameter `index`.
 inline TermCheck power_check(Domain d, int index = 0) {
     TermCheck c = check_in(std::move(d));
@@ -157,15 +173,23 @@ inline TermCheck power_check(Domain d, int index = 0) {
 }
 
 // The domains. NoL, NoV in (0.02, 1]; parameters as term_domain.h draws them.
-inline Domain geometry_only() { return Domain{}; }
+inline Domain geometry_only() {
+    return Domain{};
+}
 inline Domain with(std::vector<facet_domain::ParamRange> p) {
     Domain d;
     d.params = std::move(p);
     return d;
 }
-inline facet_domain::ParamRange exponent() { return float_in(1, 1000, Spread::log); }
-inline facet_domain::ParamRange alpha() { return float_in(0.02L, 1, Spread::log); }
-inline facet_domain::ParamRange unit_rgb() { return rgb_in(0, 1); }
+inline facet_domain::ParamRange exponent() {
+    return float_in(1, 1000, Spread::log);
+}
+inline facet_domain::ParamRange alpha() {
+    return float_in(0.02L, 1, Spread::log);
+}
+inline facet_domain::ParamRange unit_rgb() {
+    return rgb_in(0, 1);
+}
 
 template <class S>
 Real round_to(Real x) {
@@ -189,7 +213,7 @@ Sample rounded(const Sample& s) {
 template <class G, class V>
 G to_geometry(const RefGeometry& r) {
     using S = typename V::value_type;
-    const auto v3 = [](const long double (&a)[3]) {
+    const auto v3 = [](const long double(&a)[3]) {
         return V(static_cast<S>(a[0]), static_cast<S>(a[1]), static_cast<S>(a[2]));
     };
     G g{};
@@ -201,7 +225,8 @@ G to_geometry(const RefGeometry& r) {
 }
 
 /// First-order input-rounding sensitivity per channel (see the header comment).
-Value sensitivity(const RefFn& ref, const Sample& s, std::size_t n_params, Real u, const Value& at) {
+Value sensitivity(const RefFn& ref, const Sample& s, std::size_t n_params, Real u,
+                  const Value& at) {
     Value sens{at.channels, {0, 0, 0}};
     const auto accumulate = [&](const Sample& a, const Sample& b) {
         const Value fa = ref(a.g, a.p), fb = ref(b.g, b.p);
@@ -237,7 +262,7 @@ Value sensitivity(const RefFn& ref, const Sample& s, std::size_t n_params, Real 
 std::string describe(const Sample& s, std::size_t n_params) {
     std::ostringstream os;
     os.precision(9);
-    const auto v = [&](const char* name, const long double (&a)[3]) {
+    const auto v = [&](const char* name, const long double(&a)[3]) {
         os << name << "=(" << static_cast<double>(a[0]) << ", " << static_cast<double>(a[1]) << ", "
            << static_cast<double>(a[2]) << ") ";
     };
@@ -249,15 +274,17 @@ std::string describe(const Sample& s, std::size_t n_params) {
     os << "NoL=" << static_cast<double>(f.NoL) << " NoV=" << static_cast<double>(f.NoV)
        << " NoH=" << static_cast<double>(f.NoH) << " LoH=" << static_cast<double>(f.LoH);
     for (std::size_t k = 0; k < n_params; ++k)
-        os << " p" << k << "=(" << static_cast<double>(s.p[k][0]) << ", " << static_cast<double>(s.p[k][1])
-           << ", " << static_cast<double>(s.p[k][2]) << ")";
+        os << " p" << k << "=(" << static_cast<double>(s.p[k][0]) << ", "
+           << static_cast<double>(s.p[k][1]) << ", " << static_cast<double>(s.p[k][2]) << ")";
     return os.str();
 }
 
 /// Compare one variant against the reference over the term's sample set.
 template <class Fn, class G, class V, class S>
-void compare(const char* term, const TermCheck& check, const Precision& prec, const RefFn& ref, const Fn& fn) {
-    const std::vector<Sample> samples = facet_domain::generate(check.domain, facet_domain::seed_of(term));
+void compare(const char* term, const TermCheck& check, const Precision& prec, const RefFn& ref,
+             const Fn& fn) {
+    const std::vector<Sample> samples =
+        facet_domain::generate(check.domain, facet_domain::seed_of(term));
     ASSERT_GE(samples.size(), 1000u);
     const std::size_t n_params = check.domain.params.size();
     std::size_t failures = 0;
@@ -266,37 +293,41 @@ void compare(const char* term, const TermCheck& check, const Precision& prec, co
         const Sample s = rounded<S>(samples[i]);
         const Value want = ref(s.g, s.p);
         const Value got = fn(to_geometry<G, V>(s.g), s.p);
-        ASSERT_EQ(want.channels, got.channels) << term << ": reference and generated disagree on the type";
+        ASSERT_EQ(want.channels, got.channels)
+            << term << ": reference and generated disagree on the type";
         const Value sens = sensitivity(ref, s, n_params, prec.u, want);
         for (int c = 0; c < want.channels; ++c) {
             const Real r = want.v[c], x = got.v[c];
             if (!std::isfinite(r)) {
-                ADD_FAILURE() << term << " " << prec.name << ": reference not finite (domain bug) at sample " << i
-                              << ": " << describe(s, n_params);
+                ADD_FAILURE() << term << " " << prec.name
+                              << ": reference not finite (domain bug) at sample " << i << ": "
+                              << describe(s, n_params);
                 return;
             }
             Real tol = prec.rel * std::fabs(r) + prec.k_sens * sens.v[c] + prec.floor * check.scale;
             if (check.erf_f32 && prec.u == kU32) tol += kErfF32 * r * r;
-            if (check.exponent >= 0) tol += kPowRoundings * prec.u * s.p[check.exponent][0] * std::fabs(r);
+            if (check.exponent >= 0)
+                tol += kPowRoundings * prec.u * s.p[check.exponent][0] * std::fabs(r);
             const Real err = std::fabs(x - r);
             const bool ok = std::isfinite(x) && err <= tol;
             if (std::isfinite(x)) worst_ratio = std::max(worst_ratio, err / tol);
             if (!ok && ++failures <= 5) {
-                ADD_FAILURE() << term << " " << prec.name << " sample " << i << " channel " << c << ": got "
-                              << static_cast<double>(x) << ", reference " << static_cast<double>(r) << ", |error| "
-                              << static_cast<double>(err) << " > tolerance " << static_cast<double>(tol)
-                              << " (sensitivity " << static_cast<double>(sens.v[c]) << ")\n  "
-                              << describe(s, n_params);
+                ADD_FAILURE() << term << " " << prec.name << " sample " << i << " channel " << c
+                              << ": got " << static_cast<double>(x) << ", reference "
+                              << static_cast<double>(r) << ", |error| " << static_cast<double>(err)
+                              << " > tolerance " << static_cast<double>(tol) << " (sensitivity "
+                              << static_cast<double>(sens.v[c]) << ")\n  " << describe(s, n_params);
             }
         }
     }
-    EXPECT_EQ(failures, 0u) << term << " " << prec.name << ": " << failures << " failing channel values of "
-                            << samples.size() << " samples";
+    EXPECT_EQ(failures, 0u) << term << " " << prec.name << ": " << failures
+                            << " failing channel values of " << samples.size() << " samples";
     ::testing::Test::RecordProperty(std::string(prec.name) + "_worst_error_over_tolerance",
                                     std::to_string(static_cast<double>(worst_ratio)));
 }
 
-void run_term_check(const char* term, const TermCheck& check, const RefFn& ref, const F32Fn& f32, const F64Fn& f64) {
+void run_term_check(const char* term, const TermCheck& check, const RefFn& ref, const F32Fn& f32,
+                    const F64Fn& f64) {
     compare<F32Fn, facet::Geometry, glm::vec3, float>(term, check, kF32, ref, f32);
     compare<F64Fn, facet::GeometryD, glm::dvec3, double>(term, check, kF64, ref, f64);
 }
@@ -306,24 +337,28 @@ void run_term_check(const char* term, const TermCheck& check, const RefFn& ref, 
 // One TEST per term. REF is the reference call (g: RefGeometry, p: parameters); ARGS the
 // argument list of the generated facet::f32::term_<name> / facet::f64::term_<name>, in which
 // S is the variant's scalar type and V its vec3 type.
-#define FACET_TERM_TEST(Suite, name, CHECK, REF, ARGS)                                               \
-    TEST(Suite, name) {                                                                               \
-        run_term_check(                                                                               \
-            #name, CHECK, [](const RefGeometry& g, const Params& p) { (void)p; return value_of(REF); }, \
-            [](const facet::Geometry& g, const Params& p) {                                           \
-                using S = float;                                                                      \
-                using V = glm::vec3;                                                                  \
-                static_assert(sizeof(S) + sizeof(V) > 0, "S and V are used by ARGS");                 \
-                (void)p;                                                                              \
-                return value_of(facet::f32::term_##name ARGS);                                        \
-            },                                                                                        \
-            [](const facet::GeometryD& g, const Params& p) {                                          \
-                using S = double;                                                                     \
-                using V = glm::dvec3;                                                                 \
-                static_assert(sizeof(S) + sizeof(V) > 0, "S and V are used by ARGS");                 \
-                (void)p;                                                                              \
-                return value_of(facet::f64::term_##name ARGS);                                        \
-            });                                                                                       \
+#define FACET_TERM_TEST(Suite, name, CHECK, REF, ARGS)                                \
+    TEST(Suite, name) {                                                               \
+        run_term_check(                                                               \
+            #name, CHECK,                                                             \
+            [](const RefGeometry& g, const Params& p) {                               \
+                (void)p;                                                              \
+                return value_of(REF);                                                 \
+            },                                                                        \
+            [](const facet::Geometry& g, const Params& p) {                           \
+                using S = float;                                                      \
+                using V = glm::vec3;                                                  \
+                static_assert(sizeof(S) + sizeof(V) > 0, "S and V are used by ARGS"); \
+                (void)p;                                                              \
+                return value_of(facet::f32::term_##name ARGS);                        \
+            },                                                                        \
+            [](const facet::GeometryD& g, const Params& p) {                          \
+                using S = double;                                                     \
+                using V = glm::dvec3;                                                 \
+                static_assert(sizeof(S) + sizeof(V) > 0, "S and V are used by ARGS"); \
+                (void)p;                                                              \
+                return value_of(facet::f64::term_##name ARGS);                        \
+            });                                                                       \
     }
 
 #define P_FLOAT(i) static_cast<S>(p[i][0])
@@ -334,11 +369,13 @@ FACET_TERM_TEST(TermDiffuse, lambert, check_in(with({unit_rgb()})),
                 facet_ref::lambert(g, rgb(p[0])), (g, P_RGB(0)))
 FACET_TERM_TEST(TermDiffuse, lommel_seeliger, check_in(with({unit_rgb()})),
                 facet_ref::lommel_seeliger(g, rgb(p[0])), (g, P_RGB(0)))
-FACET_TERM_TEST(TermDiffuse, oren_nayar, check_in(with({unit_rgb(), float_in(0, facet_ref::kPi / 2)})),
+FACET_TERM_TEST(TermDiffuse, oren_nayar,
+                check_in(with({unit_rgb(), float_in(0, facet_ref::kPi / 2)})),
                 facet_ref::oren_nayar(g, rgb(p[0]), p[1][0]), (g, P_RGB(0), P_FLOAT(1)))
 
 // ---- Empirical specular lobes ---------------------------------------------------------
-FACET_TERM_TEST(TermLobe, phong, power_check(with({exponent()})), facet_ref::phong(g, p[0][0]), (g, P_FLOAT(0)))
+FACET_TERM_TEST(TermLobe, phong, power_check(with({exponent()})), facet_ref::phong(g, p[0][0]),
+                (g, P_FLOAT(0)))
 FACET_TERM_TEST(TermLobe, phong_normalized, power_check(with({exponent()})),
                 facet_ref::phong_normalized(g, p[0][0]), (g, P_FLOAT(0)))
 FACET_TERM_TEST(TermLobe, modified_phong, power_check(with({exponent()})),
@@ -348,8 +385,10 @@ FACET_TERM_TEST(TermLobe, blinn_phong, power_check(with({exponent()})),
 FACET_TERM_TEST(TermLobe, blinn_phong_normalized, power_check(with({exponent()})),
                 facet_ref::blinn_phong_normalized(g, p[0][0]), (g, P_FLOAT(0)))
 // k in [2, 8] continuously (the library's k in {2, 4, 8} are inside, and both ends are drawn).
-FACET_TERM_TEST(TermLobe, blinn_phong_normalized_approx, power_check(with({exponent(), float_in(2, 8)})),
-                facet_ref::blinn_phong_normalized_approx(g, p[0][0], p[1][0]), (g, P_FLOAT(0), P_FLOAT(1)))
+FACET_TERM_TEST(TermLobe, blinn_phong_normalized_approx,
+                power_check(with({exponent(), float_in(2, 8)})),
+                facet_ref::blinn_phong_normalized_approx(g, p[0][0], p[1][0]),
+                (g, P_FLOAT(0), P_FLOAT(1)))
 namespace {
 inline Domain strand_domain() {
     Domain d = with({exponent()});
@@ -363,7 +402,8 @@ FACET_TERM_TEST(TermLobe, heidrich_seidel, power_check(strand_domain()),
 // ---- D --------------------------------------------------------------------------------
 FACET_TERM_TEST(TermD, blinn_phong_ndf, power_check(with({exponent()})),
                 facet_ref::blinn_phong_ndf(g, p[0][0]), (g, P_FLOAT(0)))
-FACET_TERM_TEST(TermD, beckmann, check_in(with({alpha()})), facet_ref::beckmann(g, p[0][0]), (g, P_FLOAT(0)))
+FACET_TERM_TEST(TermD, beckmann, check_in(with({alpha()})), facet_ref::beckmann(g, p[0][0]),
+                (g, P_FLOAT(0)))
 FACET_TERM_TEST(TermD, ggx, check_in(with({alpha()})), facet_ref::ggx(g, p[0][0]), (g, P_FLOAT(0)))
 FACET_TERM_TEST(TermD, ggx_aniso, check_in(with({alpha(), alpha()})),
                 facet_ref::ggx_aniso(g, p[0][0], p[1][0]), (g, P_FLOAT(0), P_FLOAT(1)))
@@ -377,7 +417,8 @@ FACET_TERM_TEST(TermG, kelemen_vis, check_in(geometry_only()), facet_ref::keleme
 FACET_TERM_TEST(TermG, neumann, check_in(geometry_only()), facet_ref::neumann(g), (g))
 FACET_TERM_TEST(TermG, schlick_beckmann, check_in(with({alpha()})),
                 facet_ref::schlick_beckmann(g, p[0][0]), (g, P_FLOAT(0)))
-FACET_TERM_TEST(TermG, schlick_ggx, check_in(with({alpha()})), facet_ref::schlick_ggx(g, p[0][0]), (g, P_FLOAT(0)))
+FACET_TERM_TEST(TermG, schlick_ggx, check_in(with({alpha()})), facet_ref::schlick_ggx(g, p[0][0]),
+                (g, P_FLOAT(0)))
 namespace {
 inline TermCheck beckmann_smith_check(bool uses_erf) {
     Domain d = with({alpha()});
@@ -391,7 +432,8 @@ FACET_TERM_TEST(TermG, smith_beckmann, beckmann_smith_check(true),
                 facet_ref::smith_beckmann(g, p[0][0]), (g, P_FLOAT(0)))
 FACET_TERM_TEST(TermG, smith_beckmann_rational, beckmann_smith_check(false),
                 facet_ref::smith_beckmann_rational(g, p[0][0]), (g, P_FLOAT(0)))
-FACET_TERM_TEST(TermG, smith_ggx, check_in(with({alpha()})), facet_ref::smith_ggx(g, p[0][0]), (g, P_FLOAT(0)))
+FACET_TERM_TEST(TermG, smith_ggx, check_in(with({alpha()})), facet_ref::smith_ggx(g, p[0][0]),
+                (g, P_FLOAT(0)))
 FACET_TERM_TEST(TermG, smith_ggx_correlated, check_in(with({alpha()})),
                 facet_ref::smith_ggx_correlated(g, p[0][0]), (g, P_FLOAT(0)))
 FACET_TERM_TEST(TermG, smith_ggx_correlated_vis, check_in(with({alpha()})),
@@ -405,13 +447,14 @@ FACET_TERM_TEST(TermG, smith_ggx_correlated_fast_vis, check_in(with({alpha()})),
 FACET_TERM_TEST(TermF, one, check_in(geometry_only()), facet_ref::one(g), (g))
 FACET_TERM_TEST(TermF, constant, check_in(with({float_in(0, 1)})), facet_ref::constant(g, p[0][0]),
                 (g, P_FLOAT(0)))
-FACET_TERM_TEST(TermF, schlick, check_in(with({unit_rgb()})), facet_ref::schlick(g, rgb(p[0])), (g, P_RGB(0)))
+FACET_TERM_TEST(TermF, schlick, check_in(with({unit_rgb()})), facet_ref::schlick(g, rgb(p[0])),
+                (g, P_RGB(0)))
 FACET_TERM_TEST(TermF, schlick_f90, check_in(with({unit_rgb(), unit_rgb()})),
                 facet_ref::schlick_f90(g, rgb(p[0]), rgb(p[1])), (g, P_RGB(0), P_RGB(1)))
-FACET_TERM_TEST(TermF, schlick_sg, check_in(with({unit_rgb()})), facet_ref::schlick_sg(g, rgb(p[0])),
-                (g, P_RGB(0)))
-FACET_TERM_TEST(TermF, dielectric, check_in(with({float_in(1, 3)})), facet_ref::dielectric(g, p[0][0]),
-                (g, P_FLOAT(0)))
+FACET_TERM_TEST(TermF, schlick_sg, check_in(with({unit_rgb()})),
+                facet_ref::schlick_sg(g, rgb(p[0])), (g, P_RGB(0)))
+FACET_TERM_TEST(TermF, dielectric, check_in(with({float_in(1, 3)})),
+                facet_ref::dielectric(g, p[0][0]), (g, P_FLOAT(0)))
 // conductor() is tested in two parts of n in [0.1, 3], k in [0, 5]. The closed form's
 // a = sqrt((a^2 + b^2 + t0) / 2), t0 = n^2 - k^2 - s^2, cancels where t0 < 0 and n k is
 // small (a^2 + b^2 = |t0| + 2 n^2 k^2 / |t0| + ...): at n = 0.14, k = 0.005 float loses ~5
@@ -424,23 +467,29 @@ FACET_TERM_TEST(TermF, conductor, check_in(with({rgb_in(0.1L, 3), rgb_in(0.5L, 5
 TEST(TermF, conductor_low_k) {
     run_term_check(
         "conductor_low_k", check_in(with({rgb_in(1, 3), rgb_in(0, 0.5L)})),
-        [](const RefGeometry& g, const Params& p) { return value_of(facet_ref::conductor(g, rgb(p[0]), rgb(p[1]))); },
+        [](const RefGeometry& g, const Params& p) {
+            return value_of(facet_ref::conductor(g, rgb(p[0]), rgb(p[1])));
+        },
         [](const facet::Geometry& g, const Params& p) {
-            return value_of(facet::f32::term_conductor(g, vec<glm::vec3>(p[0]), vec<glm::vec3>(p[1])));
+            return value_of(
+                facet::f32::term_conductor(g, vec<glm::vec3>(p[0]), vec<glm::vec3>(p[1])));
         },
         [](const facet::GeometryD& g, const Params& p) {
-            return value_of(facet::f64::term_conductor(g, vec<glm::dvec3>(p[0]), vec<glm::dvec3>(p[1])));
+            return value_of(
+                facet::f64::term_conductor(g, vec<glm::dvec3>(p[0]), vec<glm::dvec3>(p[1])));
         });
 }
-FACET_TERM_TEST(TermF, f82, check_in(with({unit_rgb(), unit_rgb()})), facet_ref::f82(g, rgb(p[0]), rgb(p[1])),
-                (g, P_RGB(0), P_RGB(1)))
+FACET_TERM_TEST(TermF, f82, check_in(with({unit_rgb(), unit_rgb()})),
+                facet_ref::f82(g, rgb(p[0]), rgb(p[1])), (g, P_RGB(0), P_RGB(1)))
 
 // dielectric() below 1 (light inside the denser medium): total internal reflection, the
 // F = 1 branch, and the sqrt(g^2) edge at the critical angle, which `sens` measures.
 TEST(TermF, dielectric_inside) {
     run_term_check(
         "dielectric_inside", check_in(with({float_in(1.0L / 3, 1)})),
-        [](const RefGeometry& g, const Params& p) { return value_of(facet_ref::dielectric(g, p[0][0])); },
+        [](const RefGeometry& g, const Params& p) {
+            return value_of(facet_ref::dielectric(g, p[0][0]));
+        },
         [](const facet::Geometry& g, const Params& p) {
             return value_of(facet::f32::term_dielectric(g, static_cast<float>(p[0][0])));
         },
@@ -460,7 +509,8 @@ RefGeometry half_vector_geometry(Real theta, Real phi) {  // L = V = h, N = z, T
     RefGeometry g{};
     g.n[2] = 1;
     g.t[0] = 1;
-    const Real h[3] = {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+    const Real h[3] = {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                       std::cos(theta)};
     for (int i = 0; i < 3; ++i) g.l[i] = g.v[i] = h[i];
     return g;
 }
@@ -471,7 +521,8 @@ Real integrate_ndf(const D& d, int m, int azimuths) {
         const Real s = (i + 0.5L) / m, mu = 1 - s * s;
         for (int j = 0; j < azimuths; ++j) {
             const Real phi = (j + 0.5L) / azimuths * 2 * facet_ref::kPi;
-            sum += d(half_vector_geometry(std::acos(mu), phi)) * mu * (2 * s / m) * (2 * facet_ref::kPi / azimuths);
+            sum += d(half_vector_geometry(std::acos(mu), phi)) * mu * (2 * s / m) *
+                   (2 * facet_ref::kPi / azimuths);
         }
     }
     return sum;
@@ -480,12 +531,25 @@ Real integrate_ndf(const D& d, int m, int azimuths) {
 
 TEST(TermReference, distributions_are_normalized) {
     for (Real a : {0.05L, 0.2L, 0.6L, 1.0L}) {
-        EXPECT_NEAR(static_cast<double>(integrate_ndf([&](const RefGeometry& g) { return facet_ref::ggx(g, a); }, 20000, 1)), 1.0, 1e-6) << a;
-        EXPECT_NEAR(static_cast<double>(integrate_ndf([&](const RefGeometry& g) { return facet_ref::beckmann(g, a); }, 20000, 1)), 1.0, 1e-6) << a;
+        EXPECT_NEAR(static_cast<double>(integrate_ndf(
+                        [&](const RefGeometry& g) { return facet_ref::ggx(g, a); }, 20000, 1)),
+                    1.0, 1e-6)
+            << a;
+        EXPECT_NEAR(static_cast<double>(integrate_ndf(
+                        [&](const RefGeometry& g) { return facet_ref::beckmann(g, a); }, 20000, 1)),
+                    1.0, 1e-6)
+            << a;
     }
     for (Real n : {1.0L, 30.0L, 300.0L})
-        EXPECT_NEAR(static_cast<double>(integrate_ndf([&](const RefGeometry& g) { return facet_ref::blinn_phong_ndf(g, n); }, 20000, 1)), 1.0, 1e-6) << n;
-    EXPECT_NEAR(static_cast<double>(integrate_ndf([](const RefGeometry& g) { return facet_ref::ggx_aniso(g, 0.3L, 0.1L); }, 2000, 180)), 1.0, 1e-5);
+        EXPECT_NEAR(
+            static_cast<double>(integrate_ndf(
+                [&](const RefGeometry& g) { return facet_ref::blinn_phong_ndf(g, n); }, 20000, 1)),
+            1.0, 1e-6)
+            << n;
+    EXPECT_NEAR(
+        static_cast<double>(integrate_ndf(
+            [](const RefGeometry& g) { return facet_ref::ggx_aniso(g, 0.3L, 0.1L); }, 2000, 180)),
+        1.0, 1e-5);
 }
 
 TEST(TermReference, fresnel_identities) {
@@ -494,8 +558,10 @@ TEST(TermReference, fresnel_identities) {
     const Rgb s = facet_ref::schlick(normal, f0);
     for (int c = 0; c < 3; ++c) EXPECT_EQ(s[c], f0[c]);
     for (Real ior = 1; ior <= 3; ior += 0.125L) {
-        EXPECT_NEAR(static_cast<double>(facet_ref::dielectric(normal, ior)), static_cast<double>(facet_ref::f0_from_ior(ior)), 1e-15);
+        EXPECT_NEAR(static_cast<double>(facet_ref::dielectric(normal, ior)),
+                    static_cast<double>(facet_ref::f0_from_ior(ior)), 1e-15);
         for (Real c = 0.01L; c <= 1; c += 0.01L)
-            EXPECT_NEAR(static_cast<double>(facet_ref::conductor_at(ior, 0, c)), static_cast<double>(facet_ref::dielectric_at(ior, c)), 1e-15);
+            EXPECT_NEAR(static_cast<double>(facet_ref::conductor_at(ior, 0, c)),
+                        static_cast<double>(facet_ref::dielectric_at(ior, c)), 1e-15);
     }
 }

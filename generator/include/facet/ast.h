@@ -24,9 +24,9 @@ struct Expr {
     enum class Kind : uint8_t { Number, Bool, Name, Unary, Binary, Ternary, Call, Tuple, Member };
     Kind kind;
     Loc loc;
-    double number = 0;   // Number
+    double number = 0;     // Number
     bool boolean = false;  // Bool
-    std::string name;    // Name, Call (callee), Member (channel), Unary/Binary (operator)
+    std::string name;      // Name, Call (callee), Member (channel), Unary/Binary (operator)
     std::vector<std::unique_ptr<Expr>> args;
 
     // Filled by the checker.
@@ -61,7 +61,7 @@ struct TermDecl {
     std::vector<TermParam> params;
     std::vector<Let> lets;
     ExprPtr ret;
-    ExprPtr vis;  // G terms only: the visibility form G / (4 NoL NoV)
+    ExprPtr vis;              // G terms only: the visibility form G / (4 NoL NoV)
     Type type = Type::Error;  // of `ret`, filled by the checker
 };
 
@@ -92,7 +92,7 @@ struct MaterialArg {
     Loc loc;
     ExprPtr value;
     double evaluated[3] = {0, 0, 0};  // filled by the checker
-    int param = -1;                    // index into the model's params
+    int param = -1;                   // index into the model's params
 };
 
 struct MaterialDecl {

@@ -7,11 +7,24 @@
 namespace facet {
 
 enum class BuiltinKind : uint8_t {
-    Sqrt, Exp, Exp2, Log, Log2, Erf, Abs, Saturate,  // componentwise, one argument
-    Pow, Min, Max,                                   // componentwise, two arguments
-    Clamp, Mix,                                      // componentwise, three arguments
-    Select,                                          // select(bool, a, b)
-    Dot, Cross, Normalize, Length,                   // vector functions
+    Sqrt,
+    Exp,
+    Exp2,
+    Log,
+    Log2,
+    Erf,
+    Abs,
+    Saturate,  // componentwise, one argument
+    Pow,
+    Min,
+    Max,  // componentwise, two arguments
+    Clamp,
+    Mix,     // componentwise, three arguments
+    Select,  // select(bool, a, b)
+    Dot,
+    Cross,
+    Normalize,
+    Length,  // vector functions
 };
 
 struct Builtin {

@@ -19,11 +19,31 @@ enum class Op : uint8_t {
     Const,  // value
     Param,  // index = param * 3 + lane
     Input,  // index = vector * 3 + lane, vectors N L V T
-    Add, Sub, Mul, Div, Neg,
-    Sqrt, Exp, Exp2, Log, Log2, Pow, Erf, Abs, Min, Max,
-    Lt, Le, Gt, Ge, Eq, Ne,  // float x float -> bool
-    And, Or, Not,            // bool
-    Select,                  // a ? b : c
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Neg,
+    Sqrt,
+    Exp,
+    Exp2,
+    Log,
+    Log2,
+    Pow,
+    Erf,
+    Abs,
+    Min,
+    Max,
+    Lt,
+    Le,
+    Gt,
+    Ge,
+    Eq,
+    Ne,  // float x float -> bool
+    And,
+    Or,
+    Not,     // bool
+    Select,  // a ? b : c
 };
 const char* opName(Op op);
 int opArity(Op op);
@@ -81,7 +101,7 @@ struct Function {
 /// Appends nodes; with `cse` it returns an existing identical node instead of a new one,
 /// with `fold` it evaluates operations on constants (in the function's precision).
 class Builder {
-public:
+  public:
     Builder(Function& fn, bool cse, bool fold);
     uint32_t add(Node n);
     uint32_t constant(double v);
@@ -90,7 +110,7 @@ public:
     std::string origin;  // stamped on new nodes
     std::string name;    // stamped on the next new node only
 
-private:
+  private:
     bool tryFold(Node& n);
     Function& fn_;
     bool cse_, fold_;

@@ -12,8 +12,24 @@ namespace facet {
 
 /// Built-in geometric inputs (TERMS.md conventions).
 enum class Input : uint8_t {
-    N, L, V, T, B, H, R,  // vectors
-    NoL, NoV, NoH, LoH, VoH, VoR, LoV, LoT, VoT, HoT, HoB,  // cosines
+    N,
+    L,
+    V,
+    T,
+    B,
+    H,
+    R,  // vectors
+    NoL,
+    NoV,
+    NoH,
+    LoH,
+    VoH,
+    VoR,
+    LoV,
+    LoT,
+    VoT,
+    HoT,
+    HoB,  // cosines
     Count
 };
 const char* inputName(Input i);

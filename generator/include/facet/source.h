@@ -33,13 +33,13 @@ std::string formatDiagnostic(const Loc& loc, const std::string& message);
 
 /// Thrown for any error in the user's input; what() is the fully formatted diagnostic.
 class CompileError : public std::runtime_error {
-public:
+  public:
     CompileError(const Loc& loc, const std::string& message)
         : std::runtime_error(formatDiagnostic(loc, message)), loc_(loc), message_(message) {}
     const Loc& loc() const { return loc_; }
     const std::string& message() const { return message_; }
 
-private:
+  private:
     Loc loc_;
     std::string message_;
 };

@@ -12,7 +12,8 @@ namespace {
 
 std::string esc(const std::string& s) {
     std::string o;
-    for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+    for (char c : s)
+        o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
     return o;
 }
 
@@ -30,32 +31,37 @@ std::string checkChartSvg(const std::vector<ModelCheck>& checks) {
     };
     std::ostringstream s;
     s << "<svg xmlns='http://www.w3.org/2000/svg' width='" << width << "' height='" << height
-      << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' fill='white'/>\n";
-    s << "<text x='20' y='20' font-size='14'>facet check: max relative error against the double reference"
+      << "' font-family='sans-serif' font-size='12'>\n<rect width='100%' height='100%' "
+         "fill='white'/>\n";
+    s << "<text x='20' y='20' font-size='14'>facet check: max relative error against the double "
+         "reference"
       << " (values at unstable branches left out)</text>\n";
-    s << "<text x='" << left << "' y='38' fill='#1f77b4'>&#9632; CPU float</text><text x='" << left + 110
-      << "' y='38' fill='#d62728'>&#9632; lavapipe</text><text x='" << left + 220
+    s << "<text x='" << left << "' y='38' fill='#1f77b4'>&#9632; CPU float</text><text x='"
+      << left + 110 << "' y='38' fill='#d62728'>&#9632; lavapipe</text><text x='" << left + 220
       << "' y='38'>right: lavapipe vs CPU, max / p99 ulp; bold = failed</text>\n";
     for (int d = static_cast<int>(lo); d <= static_cast<int>(hi); ++d) {
         double px = x(std::pow(10.0, d));
         s << "<line x1='" << px << "' y1='" << top - 5 << "' x2='" << px << "' y2='" << height - 45
-          << "' stroke='#ddd'/><text x='" << px << "' y='" << height - 30 << "' text-anchor='middle'>1e" << d << "</text>\n";
+          << "' stroke='#ddd'/><text x='" << px << "' y='" << height - 30
+          << "' text-anchor='middle'>1e" << d << "</text>\n";
     }
     for (size_t i = 0; i < checks.size(); ++i) {
         const ModelCheck& c = checks[i];
         int y = top + static_cast<int>(i) * row;
-        s << "<text x='" << left - 8 << "' y='" << y + 14 << "' text-anchor='end'" << (c.pass() ? "" : " font-weight='bold'")
-          << ">" << esc(c.name) << "</text>\n";
-        s << "<rect x='" << left << "' y='" << y + 3 << "' width='" << x(c.cpu_reference.max_rel) - left
-          << "' height='7' fill='#1f77b4'/>\n";
+        s << "<text x='" << left - 8 << "' y='" << y + 14 << "' text-anchor='end'"
+          << (c.pass() ? "" : " font-weight='bold'") << ">" << esc(c.name) << "</text>\n";
+        s << "<rect x='" << left << "' y='" << y + 3 << "' width='"
+          << x(c.cpu_reference.max_rel) - left << "' height='7' fill='#1f77b4'/>\n";
         if (c.has_vulkan) {
-            s << "<rect x='" << left << "' y='" << y + 11 << "' width='" << x(c.vulkan_reference.max_rel) - left
-              << "' height='7' fill='#d62728'/>\n";
-            s << "<text x='" << width - 25 << "' y='" << y + 14 << "' text-anchor='end' font-size='10'>"
-              << c.vulkan_cpu.max_ulp << " / " << c.vulkan_cpu.p99_ulp << "</text>\n";
+            s << "<rect x='" << left << "' y='" << y + 11 << "' width='"
+              << x(c.vulkan_reference.max_rel) - left << "' height='7' fill='#d62728'/>\n";
+            s << "<text x='" << width - 25 << "' y='" << y + 14
+              << "' text-anchor='end' font-size='10'>" << c.vulkan_cpu.max_ulp << " / "
+              << c.vulkan_cpu.p99_ulp << "</text>\n";
         }
     }
-    s << "<text x='" << left + plot / 2 << "' y='" << height - 10 << "' text-anchor='middle'>relative error (log scale)</text>\n";
+    s << "<text x='" << left + plot / 2 << "' y='" << height - 10
+      << "' text-anchor='middle'>relative error (log scale)</text>\n";
     s << "</svg>\n";
     return s.str();
 }

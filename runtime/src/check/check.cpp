@@ -10,7 +10,10 @@ namespace facet::rt {
 
 namespace {
 
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+}
 
 }  // namespace
 
@@ -19,7 +22,9 @@ std::vector<ParamSpec> paramSpecs(const Function& fn) {
     for (const IrParam& p : fn.params) {
         ParamSpec s;
         s.name = p.name;
-        s.type = p.type == Type::Rgb ? ParamSpec::Type::Rgb : (p.type == Type::Bool ? ParamSpec::Type::Bool : ParamSpec::Type::Float);
+        s.type = p.type == Type::Rgb
+                     ? ParamSpec::Type::Rgb
+                     : (p.type == Type::Bool ? ParamSpec::Type::Bool : ParamSpec::Type::Float);
         s.has_range = p.has_range;
         s.lo = p.lo;
         s.hi = p.hi;
@@ -34,13 +39,14 @@ bool needsTangent(const Function& fn) {
     return used[9] || used[10] || used[11];
 }
 
-bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out, std::string* error,
-                 bool with_terms) {
+bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out,
+                 std::string* error, bool with_terms) {
     out->unit = u;
     auto keep = [&](std::vector<Function> fns) {
         std::vector<Function> r;
         for (Function& f : fns)
-            if (with_terms || f.kind == Function::Kind::Model || f.kind == Function::Kind::Material) r.push_back(std::move(f));
+            if (with_terms || f.kind == Function::Kind::Model || f.kind == Function::Kind::Material)
+                r.push_back(std::move(f));
         return r;
     };
     out->f32 = keep(functionsOf(u, Precision::F32));
@@ -52,8 +58,10 @@ bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, Unit
     CpuSources src;
     src.unit = u.name;
     src.symbol = abiSymbol(u.name);
-    for (OutputFile& f : emitUnits({u}, EmitOptions{false, true, true})) src.files.push_back({f.path, f.contents});
-    out->owned = compileCpuLibrary(src, cache_dir.empty() ? defaultCacheDir() : cache_dir, &out->compile, error);
+    for (OutputFile& f : emitUnits({u}, EmitOptions{false, true, true}))
+        src.files.push_back({f.path, f.contents});
+    out->owned = compileCpuLibrary(src, cache_dir.empty() ? defaultCacheDir() : cache_dir,
+                                   &out->compile, error);
     out->cpu = out->owned.get();
     return out->cpu != nullptr;
 }
@@ -72,8 +80,8 @@ std::unique_ptr<Checker> Checker::create(const CheckOptions& options, std::strin
 
 Checker::~Checker() = default;
 
-bool Checker::runVulkan(const Function& fn, const SampleSet& s, std::vector<float>* out, ModelCheck* info,
-                        std::string* error) {
+bool Checker::runVulkan(const Function& fn, const SampleSet& s, std::vector<float>* out,
+                        ModelCheck* info, std::string* error) {
     double t0 = now();
     SpirvModule mod;
     if (!compileGlsl(emitGlslCompute(fn), fn.name + ".comp", true, &mod, error)) return false;
@@ -83,7 +91,8 @@ bool Checker::runVulkan(const Function& fn, const SampleSet& s, std::vector<floa
     double t1 = now();
     out->assign(s.count() * 3, 0.0f);
     RunStats stats;
-    if (!vk_->run(*k, s.data.data(), s.stride, out->data(), 3, s.count(), &stats, error)) return false;
+    if (!vk_->run(*k, s.data.data(), s.stride, out->data(), 3, s.count(), &stats, error))
+        return false;
     if (info) {
         info->spirv_unoptimized = mod.instructions_unoptimized;
         info->spirv_optimized = mod.instructions;
@@ -101,8 +110,8 @@ static const CpuModel* cpuModel(const UnitCode& code, size_t index, std::string*
     return m;
 }
 
-bool Checker::eval(const UnitCode& code, size_t index, const SampleSet& samples, const std::string& backend,
-                   std::vector<double>* out, std::string* error) {
+bool Checker::eval(const UnitCode& code, size_t index, const SampleSet& samples,
+                   const std::string& backend, std::vector<double>* out, std::string* error) {
     const Function& fn = code.f32[index];
     if (backend == "vulkan") {
         if (!vk_) return *error = "Vulkan is not open", false;
@@ -135,7 +144,9 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     out->transcendental = usesTranscendentals(fn);
     double t0 = now();
     if (!opts_.samples_csv.empty()) {
-        if (!readSamplesCsv(opts_.samples_csv, paramSpecs(fn), needsTangent(fn), &out->sample_set, error)) return false;
+        if (!readSamplesCsv(opts_.samples_csv, paramSpecs(fn), needsTangent(fn), &out->sample_set,
+                            error))
+            return false;
     } else {
         out->sample_set = generateSamples(paramSpecs(fn), opts_.count, opts_.seed);
     }
@@ -157,8 +168,10 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
 
     // Per-value tolerances from first-order error bounds (judge.h).
     const UlpTable* tables[2] = {&glibcUlps(), &lavapipeUlps()};
-    std::vector<double> allow_cpu_ref(s.count() * 3), allow_vk_ref(s.count() * 3), allow_vk_cpu(s.count() * 3, 0.0);
-    std::vector<uint8_t> unstable_cpu(s.count() * 3), unstable_vk(s.count() * 3), unstable_both(s.count() * 3);
+    std::vector<double> allow_cpu_ref(s.count() * 3), allow_vk_ref(s.count() * 3),
+        allow_vk_cpu(s.count() * 3, 0.0);
+    std::vector<uint8_t> unstable_cpu(s.count() * 3), unstable_vk(s.count() * 3),
+        unstable_both(s.count() * 3);
     LaneBounds b;
     for (size_t i = 0; i < s.count(); ++i) {
         evaluateWithBounds(ref, s.record(i), tables, &b);
@@ -171,27 +184,33 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
             allow_vk_ref[i * 3 + c] = std::max(2 * b.bound[1][c], 1e-300);
             // Two float evaluations that differ only in their transcendentals: each is within
             // its own bound of the exact value.
-            if (out->transcendental) allow_vk_cpu[i * 3 + c] = std::max(2 * (b.bound[0][c] + b.bound[1][c]), 1e-300);
+            if (out->transcendental)
+                allow_vk_cpu[i * 3 + c] = std::max(2 * (b.bound[0][c] + b.bound[1][c]), 1e-300);
         }
     }
     out->times.bounds = now() - t3;
     std::vector<double> cpud(cpu.begin(), cpu.end());
-    const char* bound_words = "2 x first-order running error bound of the float evaluation (half an ulp per + - * / sqrt, "
-                              "table ulps per transcendental, constants' float representation error)";
-    out->cpu_reference = comparePair("cpu", "reference", cpud, refv, allow_cpu_ref, bound_words, &unstable_cpu);
+    const char* bound_words =
+        "2 x first-order running error bound of the float evaluation (half an ulp per + - * / "
+        "sqrt, "
+        "table ulps per transcendental, constants' float representation error)";
+    out->cpu_reference =
+        comparePair("cpu", "reference", cpud, refv, allow_cpu_ref, bound_words, &unstable_cpu);
     out->has_vulkan = vk_ != nullptr;
     if (vk_) {
         std::vector<float> vk;
         if (!runVulkan(fn, s, &vk, out, error)) return false;
         std::vector<double> vkd(vk.begin(), vk.end());
-        out->vulkan_cpu = comparePair("vulkan", "cpu", vkd, cpud, allow_vk_cpu,
-                                      out->transcendental
-                                          ? "sum of both targets' doubled running error bounds (transcendentals differ)"
-                                          : "0 ulp: only + - * / sqrt, select, min, max, all exactly rounded on both",
-                                      out->transcendental ? &unstable_both : nullptr);
-        out->vulkan_reference = comparePair("vulkan", "reference", vkd, refv, allow_vk_ref,
-                                            "2 x first-order running error bound with lavapipe's transcendental ulps",
-                                            &unstable_vk);
+        out->vulkan_cpu = comparePair(
+            "vulkan", "cpu", vkd, cpud, allow_vk_cpu,
+            out->transcendental
+                ? "sum of both targets' doubled running error bounds (transcendentals differ)"
+                : "0 ulp: only + - * / sqrt, select, min, max, all exactly rounded on both",
+            out->transcendental ? &unstable_both : nullptr);
+        out->vulkan_reference =
+            comparePair("vulkan", "reference", vkd, refv, allow_vk_ref,
+                        "2 x first-order running error bound with lavapipe's transcendental ulps",
+                        &unstable_vk);
     }
     return true;
 }

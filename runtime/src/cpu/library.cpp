@@ -20,7 +20,8 @@ namespace {
 
 std::vector<CpuModel> fromTable(const FacetAbiEntry* e, size_t n) {
     std::vector<CpuModel> out;
-    for (size_t i = 0; i < n; ++i) out.push_back({e[i].name, e[i].kind, e[i].record_floats, e[i].f32, e[i].f64});
+    for (size_t i = 0; i < n; ++i)
+        out.push_back({e[i].name, e[i].kind, e[i].record_floats, e[i].f32, e[i].f64});
     return out;
 }
 
@@ -60,7 +61,8 @@ const CpuLibrary& CpuLibrary::builtin() {
     return *lib;
 }
 
-std::unique_ptr<CpuLibrary> CpuLibrary::load(const std::string& so_path, const std::string& sym, std::string* error) {
+std::unique_ptr<CpuLibrary> CpuLibrary::load(const std::string& so_path, const std::string& sym,
+                                             std::string* error) {
     void* h = dlopen(so_path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!h) {
         *error = std::string("cannot load '") + so_path + "': " + dlerror();
@@ -140,7 +142,8 @@ std::unique_ptr<CpuLibrary> compileCpuLibrary(const CpuSources& src, const std::
     // half-written library where the cache looks.
     std::string tmp = so + ".tmp." + std::to_string(getpid());
     std::string log = dir + "/compile.log";
-    std::string full = cmd + " -I'" + dir + "/cpp' -I'" + dir + "/cpp-double' '" + abi + "' -o '" + tmp + "' > '" + log + "' 2>&1";
+    std::string full = cmd + " -I'" + dir + "/cpp' -I'" + dir + "/cpp-double' '" + abi + "' -o '" +
+                       tmp + "' > '" + log + "' 2>&1";
     auto t0 = std::chrono::steady_clock::now();
     int rc = std::system(full.c_str());
     info->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -34,8 +34,12 @@ void runBlocks(const CpuModel& m, const SampleSet& s, Fn fn, std::vector<T>* out
 
 }  // namespace
 
-void runCpuF32(const CpuModel& m, const SampleSet& s, std::vector<float>* out) { runBlocks<float>(m, s, m.f32, out); }
+void runCpuF32(const CpuModel& m, const SampleSet& s, std::vector<float>* out) {
+    runBlocks<float>(m, s, m.f32, out);
+}
 
-void runCpuF64(const CpuModel& m, const SampleSet& s, std::vector<double>* out) { runBlocks<double>(m, s, m.f64, out); }
+void runCpuF64(const CpuModel& m, const SampleSet& s, std::vector<double>* out) {
+    runBlocks<double>(m, s, m.f64, out);
+}
 
 }  // namespace facet::rt

@@ -24,10 +24,16 @@ const UlpTable& lavapipeUlps() {
 }
 
 bool usesTranscendentals(const Function& fn) {
-    for (const Node& n : fn.nodes)
-        switch (n.op) {
-            case Op::Exp: case Op::Exp2: case Op::Log: case Op::Log2: case Op::Pow: case Op::Erf: return true;
-            default: break;
+    for (const Node& n : fn.nodes) switch (n.op) {
+            case Op::Exp:
+            case Op::Exp2:
+            case Op::Log:
+            case Op::Log2:
+            case Op::Pow:
+            case Op::Erf:
+                return true;
+            default:
+                break;
         }
     return false;
 }
@@ -56,24 +62,52 @@ namespace {
 double opError(const Node& n, double v, double y, const UlpTable& t) {
     const double half_ulp = 0.5 * ulpOf(static_cast<float>(v));
     switch (n.op) {
-        case Op::Const: return std::fabs(static_cast<double>(static_cast<float>(n.value)) - n.value);
-        case Op::Param: case Op::Input: return 0;  // the records are floats: exact
-        case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Sqrt: return half_ulp;
-        case Op::Neg: case Op::Abs: case Op::Min: case Op::Max: case Op::Select: return 0;
-        default: break;
+        case Op::Const:
+            return std::fabs(static_cast<double>(static_cast<float>(n.value)) - n.value);
+        case Op::Param:
+        case Op::Input:
+            return 0;  // the records are floats: exact
+        case Op::Add:
+        case Op::Sub:
+        case Op::Mul:
+        case Op::Div:
+        case Op::Sqrt:
+            return half_ulp;
+        case Op::Neg:
+        case Op::Abs:
+        case Op::Min:
+        case Op::Max:
+        case Op::Select:
+            return 0;
+        default:
+            break;
     }
     double ulps = 0, extra = 0;
     bool flushes = false;
     switch (n.op) {
-        case Op::Exp: ulps = t.exp, flushes = true; break;
-        case Op::Exp2: ulps = t.exp2, flushes = true; break;
-        case Op::Log: ulps = t.log, extra = t.log_abs; break;
-        case Op::Log2: ulps = t.log2, extra = t.log2_abs; break;
-        case Op::Pow: ulps = t.pow, flushes = true, extra = std::fabs(v) * M_LN2 * std::fabs(y) * t.log2_abs; break;
-        case Op::Erf: ulps = 4 + t.exp; break;  // the emitted polynomial's own roundings + its exp
-        default: return 0;
+        case Op::Exp:
+            ulps = t.exp, flushes = true;
+            break;
+        case Op::Exp2:
+            ulps = t.exp2, flushes = true;
+            break;
+        case Op::Log:
+            ulps = t.log, extra = t.log_abs;
+            break;
+        case Op::Log2:
+            ulps = t.log2, extra = t.log2_abs;
+            break;
+        case Op::Pow:
+            ulps = t.pow, flushes = true, extra = std::fabs(v) * M_LN2 * std::fabs(y) * t.log2_abs;
+            break;
+        case Op::Erf:
+            ulps = 4 + t.exp;
+            break;  // the emitted polynomial's own roundings + its exp
+        default:
+            return 0;
     }
-    return ulps * ulpOf(static_cast<float>(v)) + extra + (flushes && t.ftz ? std::ldexp(1.0, -126) : 0);
+    return ulps * ulpOf(static_cast<float>(v)) + extra +
+           (flushes && t.ftz ? std::ldexp(1.0, -126) : 0);
 }
 
 size_t recordFloatsOf(const Function& fn) {
@@ -95,44 +129,99 @@ void forwardValues(const Function& fn, const double* record, std::vector<double>
         const double x = nd.a != kNone ? v[nd.a] : 0, y = nd.b != kNone ? v[nd.b] : 0;
         double& r = v[k];
         switch (nd.op) {
-            case Op::Const: r = nd.value; break;
+            case Op::Const:
+                r = nd.value;
+                break;
             case Op::Param:
                 r = record[param_col[nd.index / 3] + nd.index % 3];
                 if (nd.is_bool) r = r != 0;
                 break;
-            case Op::Input: r = record[nd.index]; break;
-            case Op::Add: r = x + y; break;
-            case Op::Sub: r = x - y; break;
-            case Op::Mul: r = x * y; break;
-            case Op::Div: r = x / y; break;
-            case Op::Neg: r = -x; break;
-            case Op::Sqrt: r = std::sqrt(x); break;
-            case Op::Exp: r = std::exp(x); break;
-            case Op::Exp2: r = std::exp2(x); break;
-            case Op::Log: r = std::log(x); break;
-            case Op::Log2: r = std::log2(x); break;
-            case Op::Pow: r = lib::pow(x, y); break;
-            case Op::Erf: r = std::erf(x); break;
-            case Op::Abs: r = std::fabs(x); break;
-            case Op::Min: r = lib::min(x, y); break;
-            case Op::Max: r = lib::max(x, y); break;
-            case Op::Lt: r = x < y; break;
-            case Op::Le: r = x <= y; break;
-            case Op::Gt: r = x > y; break;
-            case Op::Ge: r = x >= y; break;
-            case Op::Eq: r = x == y; break;
-            case Op::Ne: r = x != y; break;
-            case Op::And: r = (x != 0) && (y != 0); break;
-            case Op::Or: r = (x != 0) || (y != 0); break;
-            case Op::Not: r = x == 0; break;
-            case Op::Select: r = x != 0 ? y : v[nd.c]; break;
+            case Op::Input:
+                r = record[nd.index];
+                break;
+            case Op::Add:
+                r = x + y;
+                break;
+            case Op::Sub:
+                r = x - y;
+                break;
+            case Op::Mul:
+                r = x * y;
+                break;
+            case Op::Div:
+                r = x / y;
+                break;
+            case Op::Neg:
+                r = -x;
+                break;
+            case Op::Sqrt:
+                r = std::sqrt(x);
+                break;
+            case Op::Exp:
+                r = std::exp(x);
+                break;
+            case Op::Exp2:
+                r = std::exp2(x);
+                break;
+            case Op::Log:
+                r = std::log(x);
+                break;
+            case Op::Log2:
+                r = std::log2(x);
+                break;
+            case Op::Pow:
+                r = lib::pow(x, y);
+                break;
+            case Op::Erf:
+                r = std::erf(x);
+                break;
+            case Op::Abs:
+                r = std::fabs(x);
+                break;
+            case Op::Min:
+                r = lib::min(x, y);
+                break;
+            case Op::Max:
+                r = lib::max(x, y);
+                break;
+            case Op::Lt:
+                r = x < y;
+                break;
+            case Op::Le:
+                r = x <= y;
+                break;
+            case Op::Gt:
+                r = x > y;
+                break;
+            case Op::Ge:
+                r = x >= y;
+                break;
+            case Op::Eq:
+                r = x == y;
+                break;
+            case Op::Ne:
+                r = x != y;
+                break;
+            case Op::And:
+                r = (x != 0) && (y != 0);
+                break;
+            case Op::Or:
+                r = (x != 0) || (y != 0);
+                break;
+            case Op::Not:
+                r = x == 0;
+                break;
+            case Op::Select:
+                r = x != 0 ? y : v[nd.c];
+                break;
         }
     }
 }
 
 }  // namespace
 
-void evaluateWithBounds(const Function& fn, const float* record, const UlpTable* tables[2], LaneBounds* out) {
+void evaluateWithBounds(const Function& fn, const float* record, const UlpTable* tables[2],
+                        LaneBounds* out) {
     // Forward running error analysis: with each node's double value v[k] goes, for each error
     // table, a bound e[k] on |float evaluation - v[k]| to first order. A comparison whose operands
     // are closer than their bounds is unstable: a select on it may take either branch, so its
@@ -161,43 +250,80 @@ void evaluateWithBounds(const Function& fn, const float* record, const UlpTable*
                 return std::isnan(w) ? std::numeric_limits<double>::infinity() : w;
             };
             switch (nd.op) {
-                case Op::Add: case Op::Sub: prop = ea + eb; break;
-                case Op::Mul: prop = times(y, ea) + times(x, eb) + ea * eb; break;
-                case Op::Div:
-                    if (eb >= std::fabs(y)) prop = ea + eb > 0 ? std::numeric_limits<double>::infinity() : 0;
-                    else prop = (times(1, ea) + times(x / y, eb)) / (std::fabs(y) - eb);
+                case Op::Add:
+                case Op::Sub:
+                    prop = ea + eb;
                     break;
-                case Op::Neg: case Op::Abs: prop = ea; break;
-                case Op::Sqrt: prop = spread1([](double a) { return std::sqrt(std::max(a, 0.0)); }); break;
-                case Op::Exp: prop = spread1([](double a) { return std::exp(a); }); break;
-                case Op::Exp2: prop = spread1([](double a) { return std::exp2(a); }); break;
-                case Op::Log: prop = spread1([](double a) { return std::log(a); }); break;
-                case Op::Log2: prop = spread1([](double a) { return std::log2(a); }); break;
-                case Op::Erf: prop = spread1([](double a) { return std::erf(a); }); break;
+                case Op::Mul:
+                    prop = times(y, ea) + times(x, eb) + ea * eb;
+                    break;
+                case Op::Div:
+                    if (eb >= std::fabs(y))
+                        prop = ea + eb > 0 ? std::numeric_limits<double>::infinity() : 0;
+                    else
+                        prop = (times(1, ea) + times(x / y, eb)) / (std::fabs(y) - eb);
+                    break;
+                case Op::Neg:
+                case Op::Abs:
+                    prop = ea;
+                    break;
+                case Op::Sqrt:
+                    prop = spread1([](double a) { return std::sqrt(std::max(a, 0.0)); });
+                    break;
+                case Op::Exp:
+                    prop = spread1([](double a) { return std::exp(a); });
+                    break;
+                case Op::Exp2:
+                    prop = spread1([](double a) { return std::exp2(a); });
+                    break;
+                case Op::Log:
+                    prop = spread1([](double a) { return std::log(a); });
+                    break;
+                case Op::Log2:
+                    prop = spread1([](double a) { return std::log2(a); });
+                    break;
+                case Op::Erf:
+                    prop = spread1([](double a) { return std::erf(a); });
+                    break;
                 case Op::Pow: {
                     if (ea == 0 && eb == 0) break;
                     double w = 0;
                     for (double xa : {x - ea, x + ea})
-                        for (double yb : {y - eb, y + eb}) w = std::max(w, std::fabs(lib::pow(std::max(xa, 0.0), yb) - r));
+                        for (double yb : {y - eb, y + eb})
+                            w = std::max(w, std::fabs(lib::pow(std::max(xa, 0.0), yb) - r));
                     prop = std::isnan(w) ? std::numeric_limits<double>::infinity() : w;
                     break;
                 }
-                case Op::Min: case Op::Max:
+                case Op::Min:
+                case Op::Max:
                     prop = std::fabs(x - y) > ea + eb ? (r == x ? ea : eb) : std::max(ea, eb);
                     break;
-                case Op::Lt: case Op::Le: case Op::Gt: case Op::Ge: case Op::Eq: case Op::Ne:
+                case Op::Lt:
+                case Op::Le:
+                case Op::Gt:
+                case Op::Ge:
+                case Op::Eq:
+                case Op::Ne:
                     unstable[t][k] = std::fabs(x - y) <= ea + eb && (ea + eb) > 0;
                     break;
-                case Op::And: case Op::Or: unstable[t][k] = unstable[t][nd.a] || unstable[t][nd.b]; break;
-                case Op::Not: unstable[t][k] = unstable[t][nd.a]; break;
+                case Op::And:
+                case Op::Or:
+                    unstable[t][k] = unstable[t][nd.a] || unstable[t][nd.b];
+                    break;
+                case Op::Not:
+                    unstable[t][k] = unstable[t][nd.a];
+                    break;
                 case Op::Select: {
                     const double ec = E[nd.c];
-                    if (unstable[t][nd.a]) prop = std::max(eb, ec) + std::fabs(y - v[nd.c]);
-                    else prop = x != 0 ? eb : ec;
+                    if (unstable[t][nd.a])
+                        prop = std::max(eb, ec) + std::fabs(y - v[nd.c]);
+                    else
+                        prop = x != 0 ? eb : ec;
                     unstable[t][k] = unstable[t][nd.a] || unstable[t][x != 0 ? nd.b : nd.c];
                     break;
                 }
-                default: break;
+                default:
+                    break;
             }
             e[t][k] = prop + (nd.is_bool ? 0 : opError(nd, r, y, *tables[t]));
         }

@@ -5,9 +5,10 @@
 
 namespace facet::rt {
 
-PairReport comparePair(const std::string& name_a, const std::string& name_b, const std::vector<double>& a,
-                       const std::vector<double>& b, const std::vector<double>& allowed_abs,
-                       const std::string& tolerance_words, const std::vector<uint8_t>* unstable) {
+PairReport comparePair(const std::string& name_a, const std::string& name_b,
+                       const std::vector<double>& a, const std::vector<double>& b,
+                       const std::vector<double>& allowed_abs, const std::string& tolerance_words,
+                       const std::vector<uint8_t>* unstable) {
     PairReport r;
     r.a = name_a;
     r.b = name_b;
@@ -47,16 +48,18 @@ PairReport comparePair(const std::string& name_a, const std::string& name_b, con
     }
     if (!ulps.empty()) {
         std::vector<uint64_t> sorted = ulps;
-        size_t k = std::min(sorted.size() - 1, static_cast<size_t>(0.99 * static_cast<double>(sorted.size())));
+        size_t k = std::min(sorted.size() - 1,
+                            static_cast<size_t>(0.99 * static_cast<double>(sorted.size())));
         std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
         r.p99_ulp = sorted[k];
     }
     // Failures first (largest excess over the tolerance), then the largest distances.
-    std::sort(fails.begin(), fails.end(), [](const PairReport::Worst& x, const PairReport::Worst& y) {
-        double ex = std::fabs(x.a - x.b) - x.allowed, ey = std::fabs(y.a - y.b) - y.allowed;
-        if (std::isnan(ex) != std::isnan(ey)) return std::isnan(ex);
-        return ex > ey;
-    });
+    std::sort(
+        fails.begin(), fails.end(), [](const PairReport::Worst& x, const PairReport::Worst& y) {
+            double ex = std::fabs(x.a - x.b) - x.allowed, ey = std::fabs(y.a - y.b) - y.allowed;
+            if (std::isnan(ex) != std::isnan(ey)) return std::isnan(ex);
+            return ex > ey;
+        });
     for (size_t i = 0; i < fails.size() && r.worst.size() < 5; ++i) r.worst.push_back(fails[i]);
     if (r.worst.size() < 5) {
         std::vector<size_t> idx(a.size());
@@ -69,8 +72,11 @@ PairReport comparePair(const std::string& name_a, const std::string& name_b, con
             size_t i = idx[j];
             if (ulps[i] == 0) break;
             bool dup = false;
-            for (const auto& w : r.worst) dup |= w.sample == i / 3 && w.channel == static_cast<int>(i % 3);
-            if (!dup) r.worst.push_back({i / 3, static_cast<int>(i % 3), a[i], b[i], allowed_abs[i], ulps[i]});
+            for (const auto& w : r.worst)
+                dup |= w.sample == i / 3 && w.channel == static_cast<int>(i % 3);
+            if (!dup)
+                r.worst.push_back(
+                    {i / 3, static_cast<int>(i % 3), a[i], b[i], allowed_abs[i], ulps[i]});
         }
     }
     return r;

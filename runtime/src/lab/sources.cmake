@@ -7,3 +7,4 @@ target_include_directories(facet_lab PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/runtime/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(facet_lab PUBLIC facet::check PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(facet_lab PRIVATE -ffp-contract=off)  # deterministic sample generation

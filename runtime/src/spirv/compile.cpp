@@ -85,8 +85,7 @@ bool compileGlsl(const std::string& source, const std::string& name, bool optimi
     glslang::SpvOptions options;
     options.disableOptimizer = true;  // spirv-opt runs below, under our control
     options.validate = false;         // likewise the validator
-    glslang::GlslangToSpv(*program.getIntermediate(stage), module.words, &logger,
-                          &options);
+    glslang::GlslangToSpv(*program.getIntermediate(stage), module.words, &logger, &options);
     const std::string log = logger.getAllMessages();
     if (!log.empty()) {
         setError(error, name + ": SPIR-V generation: " + log);

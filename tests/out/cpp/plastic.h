@@ -12,9 +12,8 @@
 
 #include <cmath>
 #include <cstddef>
-#include <limits>
-
 #include <glm/vec3.hpp>
+#include <limits>
 
 namespace facet {
 
@@ -66,7 +65,9 @@ inline float erf(float x) {
 }
 
 /// erf in double: the C library's (the reference).
-inline double erf(double x) { return std::erf(x); }
+inline double erf(double x) {
+    return std::erf(x);
+}
 
 }  // namespace lib
 }  // namespace facet

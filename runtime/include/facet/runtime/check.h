@@ -16,17 +16,18 @@
 namespace facet::rt {
 
 struct CheckOptions {
-    size_t count = 1 << 20;     // generated samples per model
+    size_t count = 1 << 20;  // generated samples per model
     uint64_t seed = 1;
-    std::string samples_csv;    // instead of generated samples
+    std::string samples_csv;  // instead of generated samples
     VulkanOptions vulkan;
     bool use_vulkan = true;
-    std::string cache_dir;      // for compiled user files ("" = defaultCacheDir())
+    std::string cache_dir;  // for compiled user files ("" = defaultCacheDir())
 };
 
 /// Timings of one model's check, in seconds.
 struct CheckTimes {
-    double glslang = 0, pipeline = 0, samples = 0, vulkan_run = 0, vulkan_gpu = 0, cpu_run = 0, reference_run = 0, bounds = 0;
+    double glslang = 0, pipeline = 0, samples = 0, vulkan_run = 0, vulkan_gpu = 0, cpu_run = 0,
+           reference_run = 0, bounds = 0;
 };
 
 struct ModelCheck {
@@ -40,7 +41,8 @@ struct ModelCheck {
     CheckTimes times;
     SampleSet sample_set;  // kept to name the worst samples' inputs
     bool pass() const {
-        return cpu_reference.pass() && (!has_vulkan || (vulkan_cpu.pass() && vulkan_reference.pass()));
+        return cpu_reference.pass() &&
+               (!has_vulkan || (vulkan_cpu.pass() && vulkan_reference.pass()));
     }
 };
 
@@ -56,8 +58,8 @@ struct UnitCode {
 
 /// Lowers a unit and finds or builds its CPU code: the built-in library for the standard
 /// library, a compiled (cached) shared object otherwise.
-bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out, std::string* error,
-                 bool with_terms = false);
+bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out,
+                 std::string* error, bool with_terms = false);
 
 /// Parameter specifications of a function, for the sample generator and CSV reader.
 std::vector<ParamSpec> paramSpecs(const Function& fn);
@@ -65,7 +67,7 @@ std::vector<ParamSpec> paramSpecs(const Function& fn);
 bool needsTangent(const Function& fn);
 
 class Checker {
-public:
+  public:
     /// Opens Vulkan unless options.use_vulkan is false. Null with *error when it cannot.
     static std::unique_ptr<Checker> create(const CheckOptions& options, std::string* error);
     ~Checker();
@@ -74,15 +76,16 @@ public:
     bool check(const UnitCode& code, size_t index, ModelCheck* out, std::string* error);
 
     /// Evaluates one function on `samples` with one backend ("vulkan", "cpu", "reference").
-    bool eval(const UnitCode& code, size_t index, const SampleSet& samples, const std::string& backend,
-              std::vector<double>* out, std::string* error);
+    bool eval(const UnitCode& code, size_t index, const SampleSet& samples,
+              const std::string& backend, std::vector<double>* out, std::string* error);
 
     const VulkanContext* vulkan() const { return vk_.get(); }
     double vulkanStartSeconds() const { return vk_start_s_; }
 
-private:
+  private:
     Checker() = default;
-    bool runVulkan(const Function& fn, const SampleSet& s, std::vector<float>* out, ModelCheck* info, std::string* error);
+    bool runVulkan(const Function& fn, const SampleSet& s, std::vector<float>* out,
+                   ModelCheck* info, std::string* error);
     CheckOptions opts_;
     std::unique_ptr<VulkanContext> vk_;
     double vk_start_s_ = 0;
@@ -96,6 +99,7 @@ std::string formatWorstSamples(const ModelCheck& c);
 /// lavapipe–CPU distance.
 std::string checkChartSvg(const std::vector<ModelCheck>& checks);
 /// The JSON report.
-std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker& checker, const std::string& cpu_command);
+std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker& checker,
+                            const std::string& cpu_command);
 
 }  // namespace facet::rt

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "facet_abi.h"
 #include "facet/runtime/samples.h"
+#include "facet_abi.h"
 
 namespace facet::rt {
 
@@ -21,12 +21,13 @@ struct CpuModel {
 
 /// A set of compiled models: one unit's ABI table.
 class CpuLibrary {
-public:
+  public:
     /// The standard library, compiled at build time and linked in.
     static const CpuLibrary& builtin();
     /// Loads a shared object and its unit's table (the function `symbol`, facet::abiSymbol).
     /// Null with *error on failure.
-    static std::unique_ptr<CpuLibrary> load(const std::string& so_path, const std::string& symbol, std::string* error);
+    static std::unique_ptr<CpuLibrary> load(const std::string& so_path, const std::string& symbol,
+                                            std::string* error);
     ~CpuLibrary();
     CpuLibrary(const CpuLibrary&) = delete;
     CpuLibrary& operator=(const CpuLibrary&) = delete;
@@ -34,7 +35,7 @@ public:
     const CpuModel* find(const std::string& name) const;
     const std::vector<CpuModel>& models() const { return models_; }
 
-private:
+  private:
     CpuLibrary() = default;
     void* handle_ = nullptr;
     std::vector<CpuModel> models_;
@@ -50,9 +51,9 @@ struct CpuSources {
 
 struct CpuCompileInfo {
     bool cache_hit = false;
-    double seconds = 0;      // compile time (0 on a cache hit)
+    double seconds = 0;  // compile time (0 on a cache hit)
     std::string so_path;
-    std::string command;     // the compiler command line
+    std::string command;  // the compiler command line
 };
 
 /// The compiler command the CPU runner uses, without file names. The flags are part of the

@@ -45,7 +45,8 @@ struct LaneBounds {
     bool unstable[2] = {false, false};  // a branch (the horizon rule, a select) may go either way
 };
 /// `fn` is an F64 lowering; `record` is a sample record in the function's layout.
-void evaluateWithBounds(const Function& fn, const float* record, const UlpTable* tables[2], LaneBounds* out);
+void evaluateWithBounds(const Function& fn, const float* record, const UlpTable* tables[2],
+                        LaneBounds* out);
 
 /// The double value of each output lane of `fn` (an F64 lowering) on one record, by the IR
 /// interpreter (the same operations as the emitted double reference); lanes beyond the
@@ -59,29 +60,30 @@ double ulpOf(float v);
 
 /// The outcome of comparing two backends over a sample set.
 struct PairReport {
-    std::string a, b;             // backend names
-    std::string tolerance;        // how the tolerance was derived, in words
-    size_t values = 0;            // samples × 3 channels compared
+    std::string a, b;               // backend names
+    std::string tolerance;          // how the tolerance was derived, in words
+    size_t values = 0;              // samples × 3 channels compared
     size_t nonfinite_mismatch = 0;  // NaN/Inf in one but not the other (always a failure)
     size_t over_tolerance = 0;
-    size_t unstable = 0;          // values at an unstable branch: checked, but left out of the statistics
+    size_t unstable = 0;  // values at an unstable branch: checked, but left out of the statistics
     uint64_t max_ulp = 0, p99_ulp = 0;
-    double max_rel = 0;           // |a − b| / max(|b|, floor), floor = 1e-6 × the largest |b|
+    double max_rel = 0;  // |a − b| / max(|b|, floor), floor = 1e-6 × the largest |b|
     struct Worst {
         size_t sample = 0;
         int channel = 0;
         double a = 0, b = 0, allowed = 0;
         uint64_t ulp = 0;
     };
-    std::vector<Worst> worst;     // failures first, then the largest ulp distances (at most 5)
+    std::vector<Worst> worst;  // failures first, then the largest ulp distances (at most 5)
     bool pass() const { return nonfinite_mismatch == 0 && over_tolerance == 0; }
 };
 
 /// Compares a with b value by value. `allowed_abs[i]` is the absolute tolerance of value i
 /// (0 = the two must be identical floats). Values whose `unstable` flag is set (may be null)
 /// are checked but not counted in the ulp and relative-error statistics.
-PairReport comparePair(const std::string& name_a, const std::string& name_b, const std::vector<double>& a,
-                       const std::vector<double>& b, const std::vector<double>& allowed_abs,
-                       const std::string& tolerance_words, const std::vector<uint8_t>* unstable = nullptr);
+PairReport comparePair(const std::string& name_a, const std::string& name_b,
+                       const std::vector<double>& a, const std::vector<double>& b,
+                       const std::vector<double>& allowed_abs, const std::string& tolerance_words,
+                       const std::vector<uint8_t>* unstable = nullptr);
 
 }  // namespace facet::rt

@@ -1,0 +1,241 @@
+// Deterministic quadrature over the hemisphere for the energy lab: polar coordinates around a
+// lobe's centre, geometric panels, the horizon handled exactly ring by ring (see energy.h,
+// Lobe). The error of a value is stated as |E_2m - E_m|, the difference to the same rule with
+// the points doubled in theta and in phi.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include "facet/runtime/energy.h"
+
+namespace facet::energy {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Rule {
+    std::vector<double> x, w;  // on (0, 1)
+};
+
+// Gauss-Legendre nodes and weights on (0, 1): Newton's iteration on P_m from the Chebyshev
+// guesses (Golub-Welsch would do as well; this is exact to rounding for m <= a few hundred).
+const Rule& gaussLegendre(int m) {
+    static std::mutex mu;
+    static std::map<int, Rule> cache;
+    std::lock_guard<std::mutex> lock(mu);
+    auto it = cache.find(m);
+    if (it != cache.end()) return it->second;
+    Rule r;
+    r.x.resize(m);
+    r.w.resize(m);
+    for (int i = 0; i < m; ++i) {
+        double z = std::cos(kPi * (i + 0.75) / (m + 0.5)), dp = 0;
+        for (int it2 = 0; it2 < 100; ++it2) {
+            double p0 = 1, p1 = 0;
+            for (int j = 1; j <= m; ++j) {
+                double p2 = p1;
+                p1 = p0;
+                p0 = ((2.0 * j - 1) * z * p1 - (j - 1.0) * p2) / j;
+            }
+            dp = m * (z * p0 - p1) / (z * z - 1);
+            double dz = p0 / dp;
+            z -= dz;
+            if (std::fabs(dz) < 1e-16) break;
+        }
+        // Recompute the derivative at the converged node for the weight.
+        double p0 = 1, p1 = 0;
+        for (int j = 1; j <= m; ++j) {
+            double p2 = p1;
+            p1 = p0;
+            p0 = ((2.0 * j - 1) * z * p1 - (j - 1.0) * p2) / j;
+        }
+        dp = m * (z * p0 - p1) / (z * z - 1);
+        r.x[i] = 0.5 * (1 - z);
+        r.w[i] = 1.0 / ((1 - z * z) * dp * dp);  // 2 / ((1 - z^2) P'^2), halved for (0, 1)
+    }
+    return cache.emplace(m, std::move(r)).first->second;
+}
+
+Vec3 add(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+Vec3 mul(Vec3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+Vec3 normalize(Vec3 a) { return mul(a, 1 / std::sqrt(dot(a, a))); }
+
+// Polar coordinates around P: d = cos(t) P + sin(t) (cos(p) e1 + sin(p) e2). The support of a
+// ring is cos(kappa t) cos(te) + sin(kappa t) sin(te) cos(p) > 0: with kappa = 1 and te the
+// angle of P from N this is N.d > 0; with kappa = 2, P = N and te = theta_v it is NoL > 0 for
+// L = reflect(V) about h = d.
+struct Frame {
+    Vec3 P, e1, e2;
+    int kappa = 1;
+    double te = 0;          // the support's effective axis angle
+    double peak = 0;        // polar angle of the lobe's peak
+    double width = 1;
+};
+
+double halfArc(const Frame& f, double t) {
+    double a = std::cos(f.kappa * t) * std::cos(f.te);
+    double b = std::sin(f.kappa * t) * std::sin(f.te);
+    if (std::fabs(b) < 1e-300) return a > 0 ? kPi : 0;
+    double c = -a / b;
+    if (b < 0) return 0;  // not reached for kappa t, te in [0, pi]
+    if (c <= -1) return kPi;
+    if (c >= 1) return 0;
+    return std::acos(c);
+}
+
+std::vector<double> panels(const Frame& f) {
+    double tmax = std::min(kPi, (kPi / 2 + f.te) / f.kappa);
+    std::vector<double> b = {0, tmax, std::fabs(kPi / 2 - f.te) / f.kappa};
+    double w = std::max(f.width, 1e-9);
+    for (double s = w / 8; s < 2 * kPi; s *= 2) {
+        b.push_back(f.peak + s);
+        b.push_back(f.peak - s);
+    }
+    b.push_back(f.peak);
+    std::vector<double> out;
+    for (double x : b)
+        if (x >= 0 && x <= tmax) out.push_back(x);
+    std::sort(out.begin(), out.end());
+    std::vector<double> u;
+    for (double x : out)
+        if (u.empty() || x - u.back() > 1e-13) u.push_back(x);
+    return u;
+}
+
+// The nodes of the rule with m points per theta panel and m per phi sub-arc.
+void nodes(const Frame& f, int m, std::vector<Vec3>* dirs, std::vector<double>* weights) {
+    const Rule& r = gaussLegendre(m);
+    std::vector<double> br = panels(f);
+    for (size_t p = 0; p + 1 < br.size(); ++p) {
+        const double a = br[p], len = br[p + 1] - a;
+        for (int i = 0; i < m; ++i) {
+            const double s = r.x[i];
+            const double t = a + len * s * s * (3 - 2 * s);
+            const double wt = r.w[i] * len * 6 * s * (1 - s) * std::sin(t);
+            const double ph = halfArc(f, t);
+            if (ph <= 0 || wt == 0) continue;
+            std::vector<double> cuts = {-ph, ph};
+            for (double c : {-kPi / 2, 0.0, kPi / 2})
+                if (c > -ph && c < ph) cuts.push_back(c);
+            std::sort(cuts.begin(), cuts.end());
+            const double ct = std::cos(t), st = std::sin(t);
+            for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+                const double pa = cuts[k], pl = cuts[k + 1] - pa;
+                for (int j = 0; j < m; ++j) {
+                    const double phi = pa + pl * r.x[j];
+                    Vec3 d = add(mul(f.P, ct), mul(add(mul(f.e1, std::cos(phi)), mul(f.e2, std::sin(phi))), st));
+                    dirs->push_back(d);
+                    weights->push_back(wt * pl * r.w[j]);
+                }
+            }
+        }
+    }
+}
+
+// integral over the frame of g(d) dw, with g given for a batch of directions (values per
+// direction, the max over the three lanes is taken by the caller).
+template <class G>
+double integrate(const Frame& f, int m, G g) {
+    std::vector<Vec3> dirs;
+    std::vector<double> w;
+    nodes(f, m, &dirs, &w);
+    std::vector<double> v = g(dirs);
+    double sum = 0, comp = 0;  // Kahan summation: ~1e5 terms
+    for (size_t i = 0; i < w.size(); ++i) {
+        double y = w[i] * v[i] - comp;
+        double t = sum + y;
+        comp = (t - sum) - y;
+        sum = t;
+    }
+    return sum;
+}
+
+template <class G>
+double integrateWithError(const Frame& f, int m, G g, double* error) {
+    double coarse = integrate(f, m, g);
+    double fine = integrate(f, 2 * m, g);
+    if (error) *error = std::fabs(fine - coarse);
+    return fine;
+}
+
+Frame frameFor(const Lobe& lobe, double theta_v) {
+    const Vec3 N{0, 0, 1}, T{1, 0, 0};
+    const Vec3 V{std::sin(theta_v), 0, std::cos(theta_v)};
+    Frame f;
+    f.width = lobe.width;
+    switch (lobe.centre) {
+        case Lobe::Centre::Normal:
+            f.P = N, f.e1 = T, f.kappa = 1, f.te = 0;
+            break;
+        case Lobe::Centre::Mirror: {
+            f.P = {-V.x, -V.y, V.z};
+            f.kappa = 1, f.te = theta_v;
+            Vec3 t = add(N, mul(f.P, -f.P.z));
+            f.e1 = dot(t, t) > 1e-24 ? normalize(t) : T;
+            break;
+        }
+        case Lobe::Centre::HalfVector:
+            f.P = N, f.e1 = T, f.kappa = 2, f.te = theta_v;
+            break;
+        case Lobe::Centre::TangentCone:
+            f.P = T, f.e1 = N, f.kappa = 1, f.te = kPi / 2;
+            f.peak = kPi - std::acos(std::max(-1.0, std::min(1.0, dot(V, T))));
+            break;
+    }
+    f.e2 = cross(f.P, f.e1);
+    return f;
+}
+
+double maxLane(const double* v) { return std::max(v[0], std::max(v[1], v[2])); }
+
+}  // namespace
+
+double directionalAlbedo(const Library& lib, const Brdf& brdf, const Lobe& lobe, double theta_v,
+                         const QuadratureOptions& q, double* error) {
+    const Frame f = frameFor(lobe, theta_v);
+    const Vec3 V{std::sin(theta_v), 0, std::cos(theta_v)};
+    const bool half = lobe.centre == Lobe::Centre::HalfVector;
+    auto g = [&](const std::vector<Vec3>& dirs) {
+        const size_t n = dirs.size();
+        std::vector<Vec3> L(n), Vs(n, V);
+        std::vector<double> jac(n, 1.0);
+        for (size_t i = 0; i < n; ++i) {
+            if (half) {
+                const double voh = dot(V, dirs[i]);
+                L[i] = add(mul(dirs[i], 2 * voh), mul(V, -1));
+                jac[i] = 4 * voh;
+            } else {
+                L[i] = dirs[i];
+            }
+        }
+        std::vector<double> out(3 * n);
+        evaluateBrdf(lib, brdf, n, L.data(), Vs.data(), out.data());
+        std::vector<double> v(n);
+        for (size_t i = 0; i < n; ++i) v[i] = L[i].z > 0 ? maxLane(&out[3 * i]) * L[i].z * jac[i] : 0;
+        return v;
+    };
+    return integrateWithError(f, q.points, g, error);
+}
+
+double integrateD(const Library& lib, const Factor& d, double width, const QuadratureOptions& q, double* error) {
+    Lobe lobe{Lobe::Centre::Normal, width};
+    const Frame f = frameFor(lobe, 0);
+    Brdf b;
+    b.name = d.fn->name;
+    b.factors = {d};
+    auto g = [&](const std::vector<Vec3>& dirs) {
+        const size_t n = dirs.size();
+        std::vector<double> out(3 * n);
+        evaluateBrdf(lib, b, n, dirs.data(), dirs.data(), out.data());
+        std::vector<double> v(n);
+        for (size_t i = 0; i < n; ++i) v[i] = maxLane(&out[3 * i]) * dirs[i].z;
+        return v;
+    };
+    return integrateWithError(f, q.points, g, error);
+}
+
+}  // namespace facet::energy
