@@ -93,6 +93,15 @@ TEST(EmitCompile, CppHeadersCompileWarningFreePedantic) {
     EXPECT_EQ(rc, 0) << out;
 }
 
+TEST(EmitCompile, AbiSourceCompilesWarningFreePedantic) {
+    std::string dir = writeAll(stdlibOutput());
+    std::string out;
+    int rc = run(std::string(FACET_CXX) + " -std=c++17 -Wall -Wextra -Werror -pedantic -ffp-contract=off -c " + dir +
+                     "/cpp/facet_stdlib_abi.cpp -I" + dir + "/cpp -I" + dir + "/cpp-double -o " + dir + "/abi.o",
+                 &out);
+    EXPECT_EQ(rc, 0) << out;
+}
+
 TEST(EmitCompile, EmissionIsDeterministic) {
     auto a = loadProgram({});
     auto b = loadProgram({});

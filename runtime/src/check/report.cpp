@@ -16,6 +16,12 @@ std::string g9(double v) {
     return buf;
 }
 
+std::string g3(double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    return buf;
+}
+
 std::string ulpText(const PairReport& p) {
     return std::to_string(p.max_ulp) + " / " + std::to_string(p.p99_ulp);
 }
@@ -36,12 +42,10 @@ std::string formatCheckTable(const std::vector<ModelCheck>& checks) {
         if (c.has_vulkan)
             bad += c.vulkan_cpu.nonfinite_mismatch + c.vulkan_cpu.over_tolerance +
                    c.vulkan_reference.nonfinite_mismatch + c.vulkan_reference.over_tolerance;
-        std::snprintf(line, sizeof line, "%-40s %9zu %5s %14s %14s %11.3g %11s %7zu %s\n",
-                      c.name.c_str(), c.samples, c.transcendental ? "yes" : "no",
-                      c.has_vulkan ? ulpText(c.vulkan_cpu).c_str() : "-",
+        std::snprintf(line, sizeof line, "%-40s %9zu %5s %14s %14s %11.3g %11s %7zu %s\n", c.name.c_str(), c.samples,
+                      c.transcendental ? "yes" : "no", c.has_vulkan ? ulpText(c.vulkan_cpu).c_str() : "-",
                       ulpText(c.cpu_reference).c_str(), c.cpu_reference.max_rel,
-                      c.has_vulkan ? g9(c.vulkan_reference.max_rel).substr(0, 9).c_str() : "-", bad,
-                      c.pass() ? "ok" : "FAIL");
+                      c.has_vulkan ? g3(c.vulkan_reference.max_rel).c_str() : "-", bad, c.pass() ? "ok" : "FAIL");
         out << line;
     }
     return out.str();

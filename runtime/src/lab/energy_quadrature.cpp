@@ -74,6 +74,7 @@ struct Frame {
     double te = 0;          // the support's effective axis angle
     double peak = 0;        // polar angle of the lobe's peak
     double width = 1;
+    std::vector<double> kinks;  // polar angles where the integrand has a kink (panel breaks)
 };
 
 double halfArc(const Frame& f, double t) {
@@ -87,40 +88,72 @@ double halfArc(const Frame& f, double t) {
     return std::acos(c);
 }
 
-std::vector<double> panels(const Frame& f) {
-    double tmax = std::min(kPi, (kPi / 2 + f.te) / f.kappa);
-    std::vector<double> b = {0, tmax, std::fabs(kPi / 2 - f.te) / f.kappa};
+// A panel [a, b]; `sa` / `sb`: the arc length of the rings has a square-root behaviour at that
+// end (the ring starts or stops being clipped by the horizon), removed by theta = a + L s^2
+// (or its mirror image at b; both ends: the smoothstep a + L s^2 (3 - 2 s)).
+struct Panel {
+    double a, b;
+    bool sa, sb;
+};
+
+std::vector<Panel> panels(const Frame& f) {
+    const double tmax = std::min(kPi, (kPi / 2 + f.te) / f.kappa);
+    const double t1 = std::fabs(kPi / 2 - f.te) / f.kappa;
+    std::vector<double> b = {0, tmax, t1, f.peak};
+    for (double x : f.kinks) b.push_back(x);
     double w = std::max(f.width, 1e-9);
     for (double s = w / 8; s < 2 * kPi; s *= 2) {
         b.push_back(f.peak + s);
         b.push_back(f.peak - s);
     }
-    b.push_back(f.peak);
-    std::vector<double> out;
+    // Graded toward the ends of the support (features at the scale of a small NoV, or of NoL
+    // near the horizon, e.g. Lommel-Seeliger's NoL / (NoL + NoV) at grazing view).
+    for (double s = 1.0 / 64; s < 0.5; s *= 2) {
+        b.push_back(tmax - s * (tmax - t1));
+        if (t1 > 0) b.push_back(t1 * (1 - s));
+    }
+    std::vector<double> in;
     for (double x : b)
-        if (x >= 0 && x <= tmax) out.push_back(x);
-    std::sort(out.begin(), out.end());
+        if (x >= 0 && x <= tmax) in.push_back(x);
+    std::sort(in.begin(), in.end());
     std::vector<double> u;
-    for (double x : out)
+    for (double x : in)
         if (u.empty() || x - u.back() > 1e-13) u.push_back(x);
-    return u;
+    // Where the clipping of the rings starts or ends (none when every ring is a full circle
+    // or the support does not depend on phi).
+    const bool clipped = std::sin(f.te) > 1e-12 && std::fabs(std::cos(f.te)) > 1e-12;
+    auto singular = [&](double x) { return clipped && (std::fabs(x - t1) < 1e-12 || std::fabs(x - tmax) < 1e-12); };
+    std::vector<Panel> out;
+    for (size_t i = 0; i + 1 < u.size(); ++i) out.push_back({u[i], u[i + 1], singular(u[i]), singular(u[i + 1])});
+    return out;
 }
 
 // The nodes of the rule with m points per theta panel and m per phi sub-arc.
 void nodes(const Frame& f, int m, std::vector<Vec3>* dirs, std::vector<double>* weights) {
     const Rule& r = gaussLegendre(m);
-    std::vector<double> br = panels(f);
-    for (size_t p = 0; p + 1 < br.size(); ++p) {
-        const double a = br[p], len = br[p + 1] - a;
+    for (const Panel& p : panels(f)) {
+        const double a = p.a, len = p.b - p.a;
         for (int i = 0; i < m; ++i) {
             const double s = r.x[i];
-            const double t = a + len * s * s * (3 - 2 * s);
-            const double wt = r.w[i] * len * 6 * s * (1 - s) * std::sin(t);
+            double u = s, du = 1;  // the map s -> u on (0, 1)
+            if (p.sa && p.sb)
+                u = s * s * (3 - 2 * s), du = 6 * s * (1 - s);
+            else if (p.sa)
+                u = s * s, du = 2 * s;
+            else if (p.sb)
+                u = 1 - (1 - s) * (1 - s), du = 2 * (1 - s);
+            const double t = a + len * u;
+            const double wt = r.w[i] * len * du * std::sin(t);
             const double ph = halfArc(f, t);
             if (ph <= 0 || wt == 0) continue;
             std::vector<double> cuts = {-ph, ph};
             for (double c : {-kPi / 2, 0.0, kPi / 2})
                 if (c > -ph && c < ph) cuts.push_back(c);
+            if (ph < kPi)  // a clipped arc: graded toward the horizon at its ends
+                for (double g = 1.0 / 32; g < 0.5; g *= 2) {
+                    cuts.push_back(ph * (1 - g));
+                    cuts.push_back(-ph * (1 - g));
+                }
             std::sort(cuts.begin(), cuts.end());
             const double ct = std::cos(t), st = std::sin(t);
             for (size_t k = 0; k + 1 < cuts.size(); ++k) {
@@ -170,12 +203,14 @@ Frame frameFor(const Lobe& lobe, double theta_v) {
     switch (lobe.centre) {
         case Lobe::Centre::Normal:
             f.P = N, f.e1 = T, f.kappa = 1, f.te = 0;
+            f.kinks = {theta_v};  // max(NoL, NoV) (Oren-Nayar, Neumann)
             break;
         case Lobe::Centre::Mirror: {
             f.P = {-V.x, -V.y, V.z};
             f.kappa = 1, f.te = theta_v;
             Vec3 t = add(N, mul(f.P, -f.P.z));
             f.e1 = dot(t, t) > 1e-24 ? normalize(t) : T;
+            f.kinks = {kPi / 2};  // max(0, VoR)
             break;
         }
         case Lobe::Centre::HalfVector:
@@ -184,6 +219,7 @@ Frame frameFor(const Lobe& lobe, double theta_v) {
         case Lobe::Centre::TangentCone:
             f.P = T, f.e1 = N, f.kappa = 1, f.te = kPi / 2;
             f.peak = kPi - std::acos(std::max(-1.0, std::min(1.0, dot(V, T))));
+            f.kinks = {f.peak - kPi / 2, f.peak + kPi / 2};  // max(0, -cos(theta_l + theta_v))
             break;
     }
     f.e2 = cross(f.P, f.e1);
