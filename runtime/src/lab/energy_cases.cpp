@@ -209,7 +209,16 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
                 return single(*L, name, set);
             },
             centre));
-        if (it == modelSpecs().end()) cases.back().lobe = [](double) { return Lobe{C::HalfVector, 0.05}; };
+        if (name == "cook_torrance_beckmann")  // its G is cook_torrance: kinks across rings
+            for (size_t i = cases.size() - 2; i < cases.size(); ++i) {
+                auto base = cases[i].lobe;
+                cases[i].lobe = [base](double v) {
+                    Lobe l = base(v);
+                    l.phi_kinks = halfVectorKinks("cook_torrance");
+                    return l;
+                };
+            }
+        if (it == modelSpecs().end()) cases.back().lobe = [](double) { return Lobe(C::HalfVector, 0.05); };
     }
     if (!lib.find("lambert")) return cases;  // not the standard library: models only
 
@@ -320,7 +329,14 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
                     return b;
                 },
                 C::HalfVector));
-            if (aniso) cases.back().lobe = [](double v) { return Lobe{C::HalfVector, std::max(v / 2, 1e-4)}; };
+            auto kinks = halfVectorKinks(g);
+            auto base = cases.back().lobe;
+            cases.back().lobe = [base, kinks, aniso](double v) {
+                Lobe l = base(v);
+                if (aniso) l.width = std::max(v / 2, 1e-4);
+                l.phi_kinks = kinks;
+                return l;
+            };
         }
     }
     return cases;

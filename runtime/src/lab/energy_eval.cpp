@@ -69,7 +69,9 @@ void Library::evaluate(const Function& fn, size_t count, const double* const* co
     const size_t rs = recordSize(fn);
     if (compiled(fn)) {
         auto batch = reinterpret_cast<FacetBatchF64>(const_cast<void*>(batch_[&fn - fns_.data()]));
-        std::vector<double> r(count), g(count), b(count);
+        // Scratch reused across calls (thread_local: no allocation per batch).
+        thread_local std::vector<double> r, g, b;
+        r.resize(count), g.resize(count), b.resize(count);
         double* outs[3] = {r.data(), g.data(), b.data()};
         batch(count, columns, outs);
         for (size_t i = 0; i < count; ++i) {
@@ -107,7 +109,10 @@ bool setParam(const Function& fn, std::vector<double>& values, const std::string
 
 void evaluateBrdf(const Library& lib, const Brdf& brdf, size_t count, const Vec3* L, const Vec3* V, double* out) {
     // Geometry columns shared by every factor: N = (0, 0, 1), T = (1, 0, 0).
-    std::vector<std::vector<double>> geo(12, std::vector<double>(count));
+    thread_local std::vector<std::vector<double>> geo(12), pcols;
+    thread_local std::vector<double> tmp;
+    thread_local std::vector<const double*> cols;
+    for (auto& c : geo) c.resize(count);
     for (size_t i = 0; i < count; ++i) {
         geo[0][i] = 0, geo[1][i] = 0, geo[2][i] = 1;
         geo[3][i] = L[i].x, geo[4][i] = L[i].y, geo[5][i] = L[i].z;
@@ -115,13 +120,13 @@ void evaluateBrdf(const Library& lib, const Brdf& brdf, size_t count, const Vec3
         geo[9][i] = 1, geo[10][i] = 0, geo[11][i] = 0;
     }
     for (size_t i = 0; i < 3 * count; ++i) out[i] = brdf.scale;
-    std::vector<double> tmp(3 * count);
+    tmp.resize(3 * count);
     for (const Factor& f : brdf.factors) {
-        std::vector<std::vector<double>> pcols;
-        for (double v : f.params) pcols.emplace_back(count, v);
-        std::vector<const double*> cols;
+        if (pcols.size() < f.params.size()) pcols.resize(f.params.size());
+        for (size_t k = 0; k < f.params.size(); ++k) pcols[k].assign(count, f.params[k]);
+        cols.clear();
         for (auto& c : geo) cols.push_back(c.data());
-        for (auto& c : pcols) cols.push_back(c.data());
+        for (size_t k = 0; k < f.params.size(); ++k) cols.push_back(pcols[k].data());
         if (cols.size() != Library::recordSize(*f.fn))
             throw std::runtime_error("energy lab: wrong parameter count for " + f.fn->name);
         lib.evaluate(*f.fn, count, cols.data(), tmp.data());

@@ -75,6 +75,7 @@ struct Frame {
     double peak = 0;        // polar angle of the lobe's peak
     double width = 1;
     std::vector<double> kinks;  // polar angles where the integrand has a kink (panel breaks)
+    std::function<std::vector<double>(double)> phi_kinks;  // cos(phi) of kinks on ring theta
 };
 
 double halfArc(const Frame& f, double t) {
@@ -99,6 +100,9 @@ struct Panel {
 std::vector<Panel> panels(const Frame& f) {
     const double tmax = std::min(kPi, (kPi / 2 + f.te) / f.kappa);
     const double t1 = std::fabs(kPi / 2 - f.te) / f.kappa;
+    // Where the clipping of the rings starts or ends (none when every ring is a full circle
+    // or the support does not depend on phi): the arc length behaves like a square root there.
+    const bool clipped = std::sin(f.te) > 1e-12 && std::fabs(std::cos(f.te)) > 1e-12;
     std::vector<double> b = {0, tmax, t1, f.peak};
     for (double x : f.kinks) b.push_back(x);
     double w = std::max(f.width, 1e-9);
@@ -106,11 +110,49 @@ std::vector<Panel> panels(const Frame& f) {
         b.push_back(f.peak + s);
         b.push_back(f.peak - s);
     }
-    // Graded toward the ends of the support (features at the scale of a small NoV, or of NoL
-    // near the horizon, e.g. Lommel-Seeliger's NoL / (NoL + NoV) at grazing view).
-    for (double s = 1.0 / 64; s < 0.5; s *= 2) {
-        b.push_back(tmax - s * (tmax - t1));
-        if (t1 > 0) b.push_back(t1 * (1 - s));
+    // Where a kink curve enters or leaves the rings (cos(phi) = +-1 or the arc's end): scan
+    // and bisect.
+    if (f.phi_kinks) {
+        const int kScan = 1024;
+        auto gaps = [&](double t) {
+            std::vector<double> c = f.phi_kinks(t), g;
+            const double ca = std::cos(halfArc(f, t));
+            for (double x : c) {
+                g.push_back(x - 1);
+                g.push_back(x + 1);
+                g.push_back(x - ca);
+            }
+            return g;
+        };
+        std::vector<double> prev = gaps(tmax * 0.5 / kScan);
+        for (int i = 1; i < kScan; ++i) {
+            const double t0 = tmax * (i - 0.5) / kScan, t = tmax * (i + 0.5) / kScan;
+            std::vector<double> cur = gaps(t);
+            for (size_t k = 0; k < cur.size() && k < prev.size(); ++k) {
+                if (!(prev[k] * cur[k] < 0)) continue;
+                double lo = t0, hi = t;
+                for (int it = 0; it < 60; ++it) {
+                    double mid = 0.5 * (lo + hi);
+                    double gm = gaps(mid)[k];
+                    if ((gm < 0) == (prev[k] < 0)) lo = mid; else hi = mid;
+                }
+                b.push_back(0.5 * (lo + hi));
+            }
+            prev = std::move(cur);
+        }
+    }
+    // Graded geometrically on both sides of each square-root point, with nothing closer to it
+    // than the finest grading: no panel is much longer than its distance to the singularity.
+    std::vector<double> sing;
+    if (clipped) sing = {t1, tmax};
+    for (double sp : sing) {
+        const double up = tmax - sp, down = sp;
+        for (double g = 0.5; g > 1.0 / 128; g *= 0.5) {
+            if (up > 0) b.push_back(sp + g * up);
+            if (down > 0) b.push_back(sp - g * down);
+        }
+        for (double& x : b)
+            if (x != sp && std::fabs(x - sp) < (x > sp ? up : down) / 128) x = -1;
     }
     std::vector<double> in;
     for (double x : b)
@@ -119,17 +161,19 @@ std::vector<Panel> panels(const Frame& f) {
     std::vector<double> u;
     for (double x : in)
         if (u.empty() || x - u.back() > 1e-13) u.push_back(x);
-    // Where the clipping of the rings starts or ends (none when every ring is a full circle
-    // or the support does not depend on phi).
-    const bool clipped = std::sin(f.te) > 1e-12 && std::fabs(std::cos(f.te)) > 1e-12;
-    auto singular = [&](double x) { return clipped && (std::fabs(x - t1) < 1e-12 || std::fabs(x - tmax) < 1e-12); };
+    auto singular = [&](double x) {
+        for (double sp : sing)
+            if (std::fabs(x - sp) < 1e-12) return true;
+        return false;
+    };
     std::vector<Panel> out;
     for (size_t i = 0; i + 1 < u.size(); ++i) out.push_back({u[i], u[i + 1], singular(u[i]), singular(u[i + 1])});
     return out;
 }
 
 // The nodes of the rule with m points per theta panel and m per phi sub-arc.
-void nodes(const Frame& f, int m, std::vector<Vec3>* dirs, std::vector<double>* weights) {
+template <class Sink>
+void nodes(const Frame& f, int m, Sink&& sink) {
     const Rule& r = gaussLegendre(m);
     for (const Panel& p : panels(f)) {
         const double a = p.a, len = p.b - p.a;
@@ -154,6 +198,12 @@ void nodes(const Frame& f, int m, std::vector<Vec3>* dirs, std::vector<double>* 
                     cuts.push_back(ph * (1 - g));
                     cuts.push_back(-ph * (1 - g));
                 }
+            if (f.phi_kinks)
+                for (double c : f.phi_kinks(t))
+                    if (c > -1 && c < 1) {
+                        const double k = std::acos(c);
+                        if (k < ph) cuts.push_back(k), cuts.push_back(-k);
+                    }
             std::sort(cuts.begin(), cuts.end());
             const double ct = std::cos(t), st = std::sin(t);
             for (size_t k = 0; k + 1 < cuts.size(); ++k) {
@@ -161,29 +211,41 @@ void nodes(const Frame& f, int m, std::vector<Vec3>* dirs, std::vector<double>* 
                 for (int j = 0; j < m; ++j) {
                     const double phi = pa + pl * r.x[j];
                     Vec3 d = add(mul(f.P, ct), mul(add(mul(f.e1, std::cos(phi)), mul(f.e2, std::sin(phi))), st));
-                    dirs->push_back(d);
-                    weights->push_back(wt * pl * r.w[j]);
+                    sink(d, wt * pl * r.w[j]);
                 }
             }
         }
     }
 }
 
-// integral over the frame of g(d) dw, with g given for a batch of directions (values per
-// direction, the max over the three lanes is taken by the caller).
+// integral over the frame of g(d) dw, with g given for a batch of directions; evaluated in
+// chunks of 1024 directions (small buffers: no page faults from large allocations).
 template <class G>
 double integrate(const Frame& f, int m, G g) {
+    constexpr size_t kChunk = 1024;
     std::vector<Vec3> dirs;
     std::vector<double> w;
-    nodes(f, m, &dirs, &w);
-    std::vector<double> v = g(dirs);
+    dirs.reserve(kChunk);
+    w.reserve(kChunk);
     double sum = 0, comp = 0;  // Kahan summation: ~1e5 terms
-    for (size_t i = 0; i < w.size(); ++i) {
-        double y = w[i] * v[i] - comp;
-        double t = sum + y;
-        comp = (t - sum) - y;
-        sum = t;
-    }
+    auto flush = [&] {
+        if (dirs.empty()) return;
+        const std::vector<double> v = g(dirs);
+        for (size_t i = 0; i < w.size(); ++i) {
+            double y = w[i] * v[i] - comp;
+            double t = sum + y;
+            comp = (t - sum) - y;
+            sum = t;
+        }
+        dirs.clear();
+        w.clear();
+    };
+    nodes(f, m, [&](const Vec3& d, double wt) {
+        dirs.push_back(d);
+        w.push_back(wt);
+        if (dirs.size() == kChunk) flush();
+    });
+    flush();
     return sum;
 }
 
@@ -223,12 +285,40 @@ Frame frameFor(const Lobe& lobe, double theta_v) {
             break;
     }
     f.e2 = cross(f.P, f.e1);
+    if (lobe.phi_kinks) {
+        auto k = lobe.phi_kinks;
+        f.phi_kinks = [k, theta_v](double t) { return k(t, theta_v); };
+    }
     return f;
 }
 
 double maxLane(const double* v) { return std::max(v[0], std::max(v[1], v[2])); }
 
 }  // namespace
+
+std::function<std::vector<double>(double, double)> halfVectorKinks(const std::string& g) {
+    // h = (sin t cos p, sin t sin p, cos t), V = (sin tv, 0, cos tv):
+    // VoH = cos t cos tv + sin t sin tv cos p, NoL = 2 VoH cos t - cos tv.
+    if (g == "cook_torrance")
+        return [](double t, double tv) {
+            const double ct = std::cos(t), st = std::sin(t), cv = std::cos(tv), sv = std::sin(tv);
+            std::vector<double> c(2, NAN);
+            if (st * sv <= 0) return c;
+            c[0] = ct * cv / (st * sv);  // 2 NoH NoV = VoH
+            const double q = 4 * ct * ct - 1;  // 2 NoH NoL = VoH  <=>  VoH (4 NoH^2 - 1) = 2 NoH NoV
+            if (std::fabs(q) > 1e-12) c[1] = (2 * ct * cv / q - ct * cv) / (st * sv);
+            return c;
+        };
+    if (g == "neumann")
+        return [](double t, double tv) {
+            const double sv = std::sin(tv);
+            std::vector<double> c(1, NAN);
+            if (sv <= 0 || std::cos(t) <= 0) return c;
+            c[0] = std::tan(t) / std::tan(tv);  // NoL = NoV
+            return c;
+        };
+    return {};
+}
 
 double directionalAlbedo(const Library& lib, const Brdf& brdf, const Lobe& lobe, double theta_v,
                          const QuadratureOptions& q, double* error) {

@@ -91,9 +91,9 @@ inline glm::dvec3 model_brushed(const facet::GeometryD& g, glm::dvec3 tint, doub
     const double H_z = (t31 / len_H);
     const double LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const double t48 = (1.0 - LoH);
-    const double t49 = (t48 * t48);
-    const double t51 = (t48 * (t49 * t49));
+    const double t50 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+    const double t51 = (t50 * t50);
+    const double t53 = (t50 * (t51 * t51));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
@@ -102,8 +102,8 @@ inline glm::dvec3 model_brushed(const facet::GeometryD& g, glm::dvec3 tint, doub
     const double VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
     const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
-    const double t83 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n);
-    return glm::dvec3(((tint.x + ((1.0 - tint.x) * t51)) * t83), ((tint.y + ((1.0 - tint.y) * t51)) * t83), ((tint.z + ((1.0 - tint.z) * t51)) * t83));
+    const double t85 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n);
+    return glm::dvec3(((tint.x + ((1.0 - tint.x) * t53)) * t85), ((tint.y + ((1.0 - tint.y) * t53)) * t85), ((tint.z + ((1.0 - tint.z) * t53)) * t85));
 }
 
 /// Batched model_brushed: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -138,9 +138,9 @@ inline void model_brushed_batch(std::size_t count,
         const double H_z = (t31 / len_H);
         const double LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const double t48 = (1.0 - LoH);
-        const double t49 = (t48 * t48);
-        const double t51 = (t48 * (t49 * t49));
+        const double t50 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+        const double t51 = (t50 * t50);
+        const double t53 = (t50 * (t51 * t51));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
@@ -149,11 +149,11 @@ inline void model_brushed_batch(std::size_t count,
         const double VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
         const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
-        const double t83 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n[i]);
+        const double t85 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n[i]);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? ((tint_r[i] + ((1.0 - tint_r[i]) * t51)) * t83) : 0.0;
-        out_g[i] = lit ? ((tint_g[i] + ((1.0 - tint_g[i]) * t51)) * t83) : 0.0;
-        out_b[i] = lit ? ((tint_b[i] + ((1.0 - tint_b[i]) * t51)) * t83) : 0.0;
+        out_r[i] = lit ? ((tint_r[i] + ((1.0 - tint_r[i]) * t53)) * t85) : 0.0;
+        out_g[i] = lit ? ((tint_g[i] + ((1.0 - tint_g[i]) * t53)) * t85) : 0.0;
+        out_b[i] = lit ? ((tint_b[i] + ((1.0 - tint_b[i]) * t53)) * t85) : 0.0;
     }
 }
 
@@ -173,9 +173,9 @@ inline glm::dvec3 material_brushed_aluminium(const facet::GeometryD& g) {
     const double H_z = (t28 / len_H);
     const double LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const double t45 = (1.0 - LoH);
-    const double t46 = (t45 * t45);
-    const double t48 = (t45 * (t46 * t46));
+    const double t47 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+    const double t48 = (t47 * t47);
+    const double t50 = (t47 * (t48 * t48));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
@@ -184,15 +184,15 @@ inline glm::dvec3 material_brushed_aluminium(const facet::GeometryD& g) {
     const double VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
     const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
-    const double t77 = facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT));
-    const double t78 = (t77 * t77);
-    const double t79 = (t78 * t78);
+    const double t79 = facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT));
     const double t80 = (t79 * t79);
     const double t81 = (t80 * t80);
     const double t82 = (t81 * t81);
+    const double t83 = (t82 * t82);
+    const double t84 = (t83 * t83);
     // brushed_aluminium
-    const double t84 = ((0.92 + (0.07999999999999996 * t48)) * t82);
-    return glm::dvec3(((0.91 + (0.08999999999999997 * t48)) * t82), t84, t84);
+    const double t86 = ((0.92 + (0.07999999999999996 * t50)) * t84);
+    return glm::dvec3(((0.91 + (0.08999999999999997 * t50)) * t84), t86, t86);
 }
 
 /// Batched material_brushed_aluminium: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -223,9 +223,9 @@ inline void material_brushed_aluminium_batch(std::size_t count,
         const double H_z = (t28 / len_H);
         const double LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const double t45 = (1.0 - LoH);
-        const double t46 = (t45 * t45);
-        const double t48 = (t45 * (t46 * t46));
+        const double t47 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+        const double t48 = (t47 * t47);
+        const double t50 = (t47 * (t48 * t48));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
@@ -234,18 +234,18 @@ inline void material_brushed_aluminium_batch(std::size_t count,
         const double VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
         const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
-        const double t77 = facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT));
-        const double t78 = (t77 * t77);
-        const double t79 = (t78 * t78);
+        const double t79 = facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT));
         const double t80 = (t79 * t79);
         const double t81 = (t80 * t80);
         const double t82 = (t81 * t81);
+        const double t83 = (t82 * t82);
+        const double t84 = (t83 * t83);
         // brushed_aluminium
-        const double t84 = ((0.92 + (0.07999999999999996 * t48)) * t82);
+        const double t86 = ((0.92 + (0.07999999999999996 * t50)) * t84);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? ((0.91 + (0.08999999999999997 * t48)) * t82) : 0.0;
-        out_g[i] = lit ? t84 : 0.0;
-        out_b[i] = lit ? t84 : 0.0;
+        out_r[i] = lit ? ((0.91 + (0.08999999999999997 * t50)) * t84) : 0.0;
+        out_g[i] = lit ? t86 : 0.0;
+        out_b[i] = lit ? t86 : 0.0;
     }
 }
 

@@ -86,27 +86,30 @@ inline glm::dvec3 model_plastic(const facet::GeometryD& g, glm::dvec3 albedo, do
     const double alpha = (roughness * roughness);
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
     const double a2 = (alpha * alpha);
+    const double a2_2 = facet::lib::max(a2, 1.0e-18);
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-    const double t33 = (g.L.z + g.V.z);
-    const double t34 = (g.L.y + g.V.y);
-    const double t35 = (g.L.x + g.V.x);
-    const double len_H = std::sqrt(((t35 * t35) + (t34 * t34)) + (t33 * t33));
-    const double H_x = (t35 / len_H);
-    const double H_y = (t34 / len_H);
-    const double H_z = (t33 / len_H);
+    const double t35 = (g.L.z + g.V.z);
+    const double t36 = (g.L.y + g.V.y);
+    const double t37 = (g.L.x + g.V.x);
+    const double len_H = std::sqrt(((t37 * t37) + (t36 * t36)) + (t35 * t35));
+    const double H_x = (t37 / len_H);
+    const double H_y = (t36 / len_H);
+    const double H_z = (t35 / len_H);
     const double NoH = (((g.N.x * H_x) + (g.N.y * H_y)) + (g.N.z * H_z));
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
-    const double d = (((NoH * NoH) * (a2 - 1.0)) + 1.0);
+    const double c = facet::lib::min(facet::lib::max(NoH, 0.0), 1.0);
+    const double c2 = (c * c);
+    const double d = ((1.0 - c2) + (c2 * a2_2));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const double t65 = (1.0 - LoH);
-    const double t66 = (t65 * t65);
+    const double t71 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+    const double t72 = (t71 * t71);
     // G smith_ggx_correlated: Height-correlated Smith masking-shadowing for GGX: G = 1 / (1 + L(NoL) + L(NoV)),
-    const double t74 = (1.0 - a2);
+    const double t80 = (1.0 - a2);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    const double t86 = ((0.04 + (0.96 * (t65 * (t66 * t66)))) * ((0.5 / ((NoL * std::sqrt(((NoV * NoV) * t74) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t74) + a2)))) * (a2 / ((3.141592653589793 * d) * d))));
-    return glm::dvec3(((albedo.x / 3.141592653589793) + t86), ((albedo.y / 3.141592653589793) + t86), ((albedo.z / 3.141592653589793) + t86));
+    const double t94 = ((0.04 + (0.96 * (t71 * (t72 * t72)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t80) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t80) + a2)), 1.0e-20)) * (a2_2 / ((3.141592653589793 * d) * d))));
+    return glm::dvec3(((albedo.x / 3.141592653589793) + t94), ((albedo.y / 3.141592653589793) + t94), ((albedo.z / 3.141592653589793) + t94));
 }
 
 /// Batched model_plastic: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -136,30 +139,33 @@ inline void model_plastic_batch(std::size_t count,
         const double alpha = (roughness[i] * roughness[i]);
         // D ggx: Trowbridge-Reitz (GGX) normal distribution:
         const double a2 = (alpha * alpha);
+        const double a2_2 = facet::lib::max(a2, 1.0e-18);
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-        const double t33 = (L_z[i] + V_z[i]);
-        const double t34 = (L_y[i] + V_y[i]);
-        const double t35 = (L_x[i] + V_x[i]);
-        const double len_H = std::sqrt(((t35 * t35) + (t34 * t34)) + (t33 * t33));
-        const double H_x = (t35 / len_H);
-        const double H_y = (t34 / len_H);
-        const double H_z = (t33 / len_H);
+        const double t35 = (L_z[i] + V_z[i]);
+        const double t36 = (L_y[i] + V_y[i]);
+        const double t37 = (L_x[i] + V_x[i]);
+        const double len_H = std::sqrt(((t37 * t37) + (t36 * t36)) + (t35 * t35));
+        const double H_x = (t37 / len_H);
+        const double H_y = (t36 / len_H);
+        const double H_z = (t35 / len_H);
         const double NoH = (((N_x[i] * H_x) + (N_y[i] * H_y)) + (N_z[i] * H_z));
         // D ggx: Trowbridge-Reitz (GGX) normal distribution:
-        const double d = (((NoH * NoH) * (a2 - 1.0)) + 1.0);
+        const double c = facet::lib::min(facet::lib::max(NoH, 0.0), 1.0);
+        const double c2 = (c * c);
+        const double d = ((1.0 - c2) + (c2 * a2_2));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const double t65 = (1.0 - LoH);
-        const double t66 = (t65 * t65);
+        const double t71 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+        const double t72 = (t71 * t71);
         // G smith_ggx_correlated: Height-correlated Smith masking-shadowing for GGX: G = 1 / (1 + L(NoL) + L(NoV)),
-        const double t74 = (1.0 - a2);
+        const double t80 = (1.0 - a2);
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-        const double t86 = ((0.04 + (0.96 * (t65 * (t66 * t66)))) * ((0.5 / ((NoL * std::sqrt(((NoV * NoV) * t74) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t74) + a2)))) * (a2 / ((3.141592653589793 * d) * d))));
+        const double t94 = ((0.04 + (0.96 * (t71 * (t72 * t72)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t80) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t80) + a2)), 1.0e-20)) * (a2_2 / ((3.141592653589793 * d) * d))));
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? ((albedo_r[i] / 3.141592653589793) + t86) : 0.0;
-        out_g[i] = lit ? ((albedo_g[i] / 3.141592653589793) + t86) : 0.0;
-        out_b[i] = lit ? ((albedo_b[i] / 3.141592653589793) + t86) : 0.0;
+        out_r[i] = lit ? ((albedo_r[i] / 3.141592653589793) + t94) : 0.0;
+        out_g[i] = lit ? ((albedo_g[i] / 3.141592653589793) + t94) : 0.0;
+        out_b[i] = lit ? ((albedo_b[i] / 3.141592653589793) + t94) : 0.0;
     }
 }
 
@@ -179,17 +185,19 @@ inline glm::dvec3 material_red_plastic(const facet::GeometryD& g) {
     const double H_z = (t27 / len_H);
     const double NoH = (((g.N.x * H_x) + (g.N.y * H_y)) + (g.N.z * H_z));
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
-    const double d = (((NoH * NoH) * (-0.9919)) + 1.0);
+    const double c = facet::lib::min(facet::lib::max(NoH, 0.0), 1.0);
+    const double c2 = (c * c);
+    const double d = ((1.0 - c2) + (c2 * 0.0081));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const double t59 = (1.0 - LoH);
-    const double t60 = (t59 * t59);
+    const double t63 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+    const double t64 = (t63 * t63);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    const double t80 = ((0.04 + (0.96 * (t59 * (t60 * t60)))) * ((0.5 / ((NoL * std::sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919) + 0.0081)))) * (0.0081 / ((3.141592653589793 * d) * d))));
+    const double t86 = ((0.04 + (0.96 * (t63 * (t64 * t64)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919) + 0.0081)), 1.0e-20)) * (0.0081 / ((3.141592653589793 * d) * d))));
     // red_plastic
-    const double t82 = (0.03183098861837907 + t80);
-    return glm::dvec3((0.25464790894703254 + t80), t82, t82);
+    const double t88 = (0.03183098861837907 + t86);
+    return glm::dvec3((0.25464790894703254 + t86), t88, t88);
 }
 
 /// Batched material_red_plastic: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -220,20 +228,22 @@ inline void material_red_plastic_batch(std::size_t count,
         const double H_z = (t27 / len_H);
         const double NoH = (((N_x[i] * H_x) + (N_y[i] * H_y)) + (N_z[i] * H_z));
         // D ggx: Trowbridge-Reitz (GGX) normal distribution:
-        const double d = (((NoH * NoH) * (-0.9919)) + 1.0);
+        const double c = facet::lib::min(facet::lib::max(NoH, 0.0), 1.0);
+        const double c2 = (c * c);
+        const double d = ((1.0 - c2) + (c2 * 0.0081));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const double t59 = (1.0 - LoH);
-        const double t60 = (t59 * t59);
+        const double t63 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+        const double t64 = (t63 * t63);
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-        const double t80 = ((0.04 + (0.96 * (t59 * (t60 * t60)))) * ((0.5 / ((NoL * std::sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919) + 0.0081)))) * (0.0081 / ((3.141592653589793 * d) * d))));
+        const double t86 = ((0.04 + (0.96 * (t63 * (t64 * t64)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919) + 0.0081)), 1.0e-20)) * (0.0081 / ((3.141592653589793 * d) * d))));
         // red_plastic
-        const double t82 = (0.03183098861837907 + t80);
+        const double t88 = (0.03183098861837907 + t86);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? (0.25464790894703254 + t80) : 0.0;
-        out_g[i] = lit ? t82 : 0.0;
-        out_b[i] = lit ? t82 : 0.0;
+        out_r[i] = lit ? (0.25464790894703254 + t86) : 0.0;
+        out_g[i] = lit ? t88 : 0.0;
+        out_b[i] = lit ? t88 : 0.0;
     }
 }
 

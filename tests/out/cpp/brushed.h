@@ -92,9 +92,9 @@ inline glm::vec3 model_brushed(const facet::Geometry& g, glm::vec3 tint, float n
     const float H_z = (t31 / len_H);
     const float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const float t48 = (1.0f - LoH);
-    const float t49 = (t48 * t48);
-    const float t51 = (t48 * (t49 * t49));
+    const float t50 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+    const float t51 = (t50 * t50);
+    const float t53 = (t50 * (t51 * t51));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
@@ -103,8 +103,8 @@ inline glm::vec3 model_brushed(const facet::Geometry& g, glm::vec3 tint, float n
     const float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
     const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
-    const float t83 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n);
-    return glm::vec3(((tint.x + ((1.0f - tint.x) * t51)) * t83), ((tint.y + ((1.0f - tint.y) * t51)) * t83), ((tint.z + ((1.0f - tint.z) * t51)) * t83));
+    const float t85 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n);
+    return glm::vec3(((tint.x + ((1.0f - tint.x) * t53)) * t85), ((tint.y + ((1.0f - tint.y) * t53)) * t85), ((tint.z + ((1.0f - tint.z) * t53)) * t85));
 }
 
 /// Batched model_brushed: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -139,9 +139,9 @@ inline void model_brushed_batch(std::size_t count,
         const float H_z = (t31 / len_H);
         const float LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const float t48 = (1.0f - LoH);
-        const float t49 = (t48 * t48);
-        const float t51 = (t48 * (t49 * t49));
+        const float t50 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+        const float t51 = (t50 * t50);
+        const float t53 = (t50 * (t51 * t51));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
@@ -150,11 +150,11 @@ inline void model_brushed_batch(std::size_t count,
         const float VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
         const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
-        const float t83 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n[i]);
+        const float t85 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n[i]);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? ((tint_r[i] + ((1.0f - tint_r[i]) * t51)) * t83) : 0.0f;
-        out_g[i] = lit ? ((tint_g[i] + ((1.0f - tint_g[i]) * t51)) * t83) : 0.0f;
-        out_b[i] = lit ? ((tint_b[i] + ((1.0f - tint_b[i]) * t51)) * t83) : 0.0f;
+        out_r[i] = lit ? ((tint_r[i] + ((1.0f - tint_r[i]) * t53)) * t85) : 0.0f;
+        out_g[i] = lit ? ((tint_g[i] + ((1.0f - tint_g[i]) * t53)) * t85) : 0.0f;
+        out_b[i] = lit ? ((tint_b[i] + ((1.0f - tint_b[i]) * t53)) * t85) : 0.0f;
     }
 }
 
@@ -174,9 +174,9 @@ inline glm::vec3 material_brushed_aluminium(const facet::Geometry& g) {
     const float H_z = (t28 / len_H);
     const float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const float t45 = (1.0f - LoH);
-    const float t46 = (t45 * t45);
-    const float t48 = (t45 * (t46 * t46));
+    const float t47 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+    const float t48 = (t47 * t47);
+    const float t50 = (t47 * (t48 * t48));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
@@ -185,15 +185,15 @@ inline glm::vec3 material_brushed_aluminium(const facet::Geometry& g) {
     const float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
     const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
-    const float t77 = facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT));
-    const float t78 = (t77 * t77);
-    const float t79 = (t78 * t78);
+    const float t79 = facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT));
     const float t80 = (t79 * t79);
     const float t81 = (t80 * t80);
     const float t82 = (t81 * t81);
+    const float t83 = (t82 * t82);
+    const float t84 = (t83 * t83);
     // brushed_aluminium
-    const float t84 = ((0.92f + (0.07999998f * t48)) * t82);
-    return glm::vec3(((0.91f + (0.089999974f * t48)) * t82), t84, t84);
+    const float t86 = ((0.92f + (0.07999998f * t50)) * t84);
+    return glm::vec3(((0.91f + (0.089999974f * t50)) * t84), t86, t86);
 }
 
 /// Batched material_brushed_aluminium: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -224,9 +224,9 @@ inline void material_brushed_aluminium_batch(std::size_t count,
         const float H_z = (t28 / len_H);
         const float LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const float t45 = (1.0f - LoH);
-        const float t46 = (t45 * t45);
-        const float t48 = (t45 * (t46 * t46));
+        const float t47 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+        const float t48 = (t47 * t47);
+        const float t50 = (t47 * (t48 * t48));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
@@ -235,18 +235,18 @@ inline void material_brushed_aluminium_batch(std::size_t count,
         const float VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
         const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
-        const float t77 = facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT));
-        const float t78 = (t77 * t77);
-        const float t79 = (t78 * t78);
+        const float t79 = facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT));
         const float t80 = (t79 * t79);
         const float t81 = (t80 * t80);
         const float t82 = (t81 * t81);
+        const float t83 = (t82 * t82);
+        const float t84 = (t83 * t83);
         // brushed_aluminium
-        const float t84 = ((0.92f + (0.07999998f * t48)) * t82);
+        const float t86 = ((0.92f + (0.07999998f * t50)) * t84);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? ((0.91f + (0.089999974f * t48)) * t82) : 0.0f;
-        out_g[i] = lit ? t84 : 0.0f;
-        out_b[i] = lit ? t84 : 0.0f;
+        out_r[i] = lit ? ((0.91f + (0.089999974f * t50)) * t84) : 0.0f;
+        out_g[i] = lit ? t86 : 0.0f;
+        out_b[i] = lit ? t86 : 0.0f;
     }
 }
 

@@ -87,27 +87,30 @@ inline glm::vec3 model_plastic(const facet::Geometry& g, glm::vec3 albedo, float
     const float alpha = (roughness * roughness);
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
     const float a2 = (alpha * alpha);
+    const float a2_2 = facet::lib::max(a2, 1.0e-18f);
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-    const float t33 = (g.L.z + g.V.z);
-    const float t34 = (g.L.y + g.V.y);
-    const float t35 = (g.L.x + g.V.x);
-    const float len_H = std::sqrt(((t35 * t35) + (t34 * t34)) + (t33 * t33));
-    const float H_x = (t35 / len_H);
-    const float H_y = (t34 / len_H);
-    const float H_z = (t33 / len_H);
+    const float t35 = (g.L.z + g.V.z);
+    const float t36 = (g.L.y + g.V.y);
+    const float t37 = (g.L.x + g.V.x);
+    const float len_H = std::sqrt(((t37 * t37) + (t36 * t36)) + (t35 * t35));
+    const float H_x = (t37 / len_H);
+    const float H_y = (t36 / len_H);
+    const float H_z = (t35 / len_H);
     const float NoH = (((g.N.x * H_x) + (g.N.y * H_y)) + (g.N.z * H_z));
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
-    const float d = (((NoH * NoH) * (a2 - 1.0f)) + 1.0f);
+    const float c = facet::lib::min(facet::lib::max(NoH, 0.0f), 1.0f);
+    const float c2 = (c * c);
+    const float d = ((1.0f - c2) + (c2 * a2_2));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const float t65 = (1.0f - LoH);
-    const float t66 = (t65 * t65);
+    const float t71 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+    const float t72 = (t71 * t71);
     // G smith_ggx_correlated: Height-correlated Smith masking-shadowing for GGX: G = 1 / (1 + L(NoL) + L(NoV)),
-    const float t74 = (1.0f - a2);
+    const float t80 = (1.0f - a2);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    const float t86 = ((0.04f + (0.96f * (t65 * (t66 * t66)))) * ((0.5f / ((NoL * std::sqrt(((NoV * NoV) * t74) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t74) + a2)))) * (a2 / ((3.1415927f * d) * d))));
-    return glm::vec3(((albedo.x / 3.1415927f) + t86), ((albedo.y / 3.1415927f) + t86), ((albedo.z / 3.1415927f) + t86));
+    const float t94 = ((0.04f + (0.96f * (t71 * (t72 * t72)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t80) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t80) + a2)), 1.0e-20f)) * (a2_2 / ((3.1415927f * d) * d))));
+    return glm::vec3(((albedo.x / 3.1415927f) + t94), ((albedo.y / 3.1415927f) + t94), ((albedo.z / 3.1415927f) + t94));
 }
 
 /// Batched model_plastic: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -137,30 +140,33 @@ inline void model_plastic_batch(std::size_t count,
         const float alpha = (roughness[i] * roughness[i]);
         // D ggx: Trowbridge-Reitz (GGX) normal distribution:
         const float a2 = (alpha * alpha);
+        const float a2_2 = facet::lib::max(a2, 1.0e-18f);
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-        const float t33 = (L_z[i] + V_z[i]);
-        const float t34 = (L_y[i] + V_y[i]);
-        const float t35 = (L_x[i] + V_x[i]);
-        const float len_H = std::sqrt(((t35 * t35) + (t34 * t34)) + (t33 * t33));
-        const float H_x = (t35 / len_H);
-        const float H_y = (t34 / len_H);
-        const float H_z = (t33 / len_H);
+        const float t35 = (L_z[i] + V_z[i]);
+        const float t36 = (L_y[i] + V_y[i]);
+        const float t37 = (L_x[i] + V_x[i]);
+        const float len_H = std::sqrt(((t37 * t37) + (t36 * t36)) + (t35 * t35));
+        const float H_x = (t37 / len_H);
+        const float H_y = (t36 / len_H);
+        const float H_z = (t35 / len_H);
         const float NoH = (((N_x[i] * H_x) + (N_y[i] * H_y)) + (N_z[i] * H_z));
         // D ggx: Trowbridge-Reitz (GGX) normal distribution:
-        const float d = (((NoH * NoH) * (a2 - 1.0f)) + 1.0f);
+        const float c = facet::lib::min(facet::lib::max(NoH, 0.0f), 1.0f);
+        const float c2 = (c * c);
+        const float d = ((1.0f - c2) + (c2 * a2_2));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const float t65 = (1.0f - LoH);
-        const float t66 = (t65 * t65);
+        const float t71 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+        const float t72 = (t71 * t71);
         // G smith_ggx_correlated: Height-correlated Smith masking-shadowing for GGX: G = 1 / (1 + L(NoL) + L(NoV)),
-        const float t74 = (1.0f - a2);
+        const float t80 = (1.0f - a2);
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-        const float t86 = ((0.04f + (0.96f * (t65 * (t66 * t66)))) * ((0.5f / ((NoL * std::sqrt(((NoV * NoV) * t74) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t74) + a2)))) * (a2 / ((3.1415927f * d) * d))));
+        const float t94 = ((0.04f + (0.96f * (t71 * (t72 * t72)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t80) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t80) + a2)), 1.0e-20f)) * (a2_2 / ((3.1415927f * d) * d))));
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? ((albedo_r[i] / 3.1415927f) + t86) : 0.0f;
-        out_g[i] = lit ? ((albedo_g[i] / 3.1415927f) + t86) : 0.0f;
-        out_b[i] = lit ? ((albedo_b[i] / 3.1415927f) + t86) : 0.0f;
+        out_r[i] = lit ? ((albedo_r[i] / 3.1415927f) + t94) : 0.0f;
+        out_g[i] = lit ? ((albedo_g[i] / 3.1415927f) + t94) : 0.0f;
+        out_b[i] = lit ? ((albedo_b[i] / 3.1415927f) + t94) : 0.0f;
     }
 }
 
@@ -180,17 +186,19 @@ inline glm::vec3 material_red_plastic(const facet::Geometry& g) {
     const float H_z = (t27 / len_H);
     const float NoH = (((g.N.x * H_x) + (g.N.y * H_y)) + (g.N.z * H_z));
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
-    const float d = (((NoH * NoH) * (-0.9919f)) + 1.0f);
+    const float c = facet::lib::min(facet::lib::max(NoH, 0.0f), 1.0f);
+    const float c2 = (c * c);
+    const float d = ((1.0f - c2) + (c2 * 0.0081f));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const float t59 = (1.0f - LoH);
-    const float t60 = (t59 * t59);
+    const float t63 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+    const float t64 = (t63 * t63);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    const float t80 = ((0.04f + (0.96f * (t59 * (t60 * t60)))) * ((0.5f / ((NoL * std::sqrt(((NoV * NoV) * 0.9919f) + 0.0081f)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919f) + 0.0081f)))) * (0.0081f / ((3.1415927f * d) * d))));
+    const float t86 = ((0.04f + (0.96f * (t63 * (t64 * t64)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * 0.9919f) + 0.0081f)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919f) + 0.0081f)), 1.0e-20f)) * (0.0081f / ((3.1415927f * d) * d))));
     // red_plastic
-    const float t82 = (0.03183099f + t80);
-    return glm::vec3((0.2546479f + t80), t82, t82);
+    const float t88 = (0.03183099f + t86);
+    return glm::vec3((0.2546479f + t86), t88, t88);
 }
 
 /// Batched material_red_plastic: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -221,20 +229,22 @@ inline void material_red_plastic_batch(std::size_t count,
         const float H_z = (t27 / len_H);
         const float NoH = (((N_x[i] * H_x) + (N_y[i] * H_y)) + (N_z[i] * H_z));
         // D ggx: Trowbridge-Reitz (GGX) normal distribution:
-        const float d = (((NoH * NoH) * (-0.9919f)) + 1.0f);
+        const float c = facet::lib::min(facet::lib::max(NoH, 0.0f), 1.0f);
+        const float c2 = (c * c);
+        const float d = ((1.0f - c2) + (c2 * 0.0081f));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const float t59 = (1.0f - LoH);
-        const float t60 = (t59 * t59);
+        const float t63 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+        const float t64 = (t63 * t63);
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-        const float t80 = ((0.04f + (0.96f * (t59 * (t60 * t60)))) * ((0.5f / ((NoL * std::sqrt(((NoV * NoV) * 0.9919f) + 0.0081f)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919f) + 0.0081f)))) * (0.0081f / ((3.1415927f * d) * d))));
+        const float t86 = ((0.04f + (0.96f * (t63 * (t64 * t64)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * 0.9919f) + 0.0081f)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919f) + 0.0081f)), 1.0e-20f)) * (0.0081f / ((3.1415927f * d) * d))));
         // red_plastic
-        const float t82 = (0.03183099f + t80);
+        const float t88 = (0.03183099f + t86);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? (0.2546479f + t80) : 0.0f;
-        out_g[i] = lit ? t82 : 0.0f;
-        out_b[i] = lit ? t82 : 0.0f;
+        out_r[i] = lit ? (0.2546479f + t86) : 0.0f;
+        out_g[i] = lit ? t88 : 0.0f;
+        out_b[i] = lit ? t88 : 0.0f;
     }
 }
 

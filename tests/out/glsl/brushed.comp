@@ -67,9 +67,9 @@ vec3 facet_brushed(FacetGeometry g, vec3 tint, float n) {
     precise float H_z = (t31 / len_H);
     precise float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    precise float t48 = (1.0 - LoH);
-    precise float t49 = (t48 * t48);
-    precise float t51 = (t48 * (t49 * t49));
+    precise float t50 = (1.0 - facet_min(facet_max(LoH, 0.0), 1.0));
+    precise float t51 = (t50 * t50);
+    precise float t53 = (t50 * (t51 * t51));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
@@ -78,10 +78,10 @@ vec3 facet_brushed(FacetGeometry g, vec3 tint, float n) {
     precise float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
     precise float sin_v = sqrt(facet_max(0.0, 1.0 - (VoT * VoT)));
-    precise float t83 = facet_pow(facet_max(0.0, (sin_l * sin_v) - (LoT * VoT)), n);
-    precise float facet_f_r = ((tint.r + ((1.0 - tint.r) * t51)) * t83);
-    precise float facet_f_g = ((tint.g + ((1.0 - tint.g) * t51)) * t83);
-    precise float facet_f_b = ((tint.b + ((1.0 - tint.b) * t51)) * t83);
+    precise float t85 = facet_pow(facet_max(0.0, (sin_l * sin_v) - (LoT * VoT)), n);
+    precise float facet_f_r = ((tint.r + ((1.0 - tint.r) * t53)) * t85);
+    precise float facet_f_g = ((tint.g + ((1.0 - tint.g) * t53)) * t85);
+    precise float facet_f_b = ((tint.b + ((1.0 - tint.b) * t53)) * t85);
     return vec3(facet_f_r, facet_f_g, facet_f_b);
 }
 

@@ -67,9 +67,9 @@ vec3 facet_material_brushed_aluminium(FacetGeometry g) {
     precise float H_z = (t28 / len_H);
     precise float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    precise float t45 = (1.0 - LoH);
-    precise float t46 = (t45 * t45);
-    precise float t48 = (t45 * (t46 * t46));
+    precise float t47 = (1.0 - facet_min(facet_max(LoH, 0.0), 1.0));
+    precise float t48 = (t47 * t47);
+    precise float t50 = (t47 * (t48 * t48));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
@@ -78,16 +78,16 @@ vec3 facet_material_brushed_aluminium(FacetGeometry g) {
     precise float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
     precise float sin_v = sqrt(facet_max(0.0, 1.0 - (VoT * VoT)));
-    precise float t77 = facet_max(0.0, (sin_l * sin_v) - (LoT * VoT));
-    precise float t78 = (t77 * t77);
-    precise float t79 = (t78 * t78);
+    precise float t79 = facet_max(0.0, (sin_l * sin_v) - (LoT * VoT));
     precise float t80 = (t79 * t79);
     precise float t81 = (t80 * t80);
     precise float t82 = (t81 * t81);
+    precise float t83 = (t82 * t82);
+    precise float t84 = (t83 * t83);
     // brushed_aluminium
-    precise float t84 = ((0.92 + (0.07999998 * t48)) * t82);
-    precise float facet_f_r = ((0.91 + (0.089999974 * t48)) * t82);
-    return vec3(facet_f_r, t84, t84);
+    precise float t86 = ((0.92 + (0.07999998 * t50)) * t84);
+    precise float facet_f_r = ((0.91 + (0.089999974 * t50)) * t84);
+    return vec3(facet_f_r, t86, t86);
 }
 
 void main() {

@@ -62,29 +62,32 @@ vec3 facet_plastic(FacetGeometry g, vec3 albedo, float roughness) {
     precise float alpha = (roughness * roughness);
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
     precise float a2 = (alpha * alpha);
+    precise float a2_2 = facet_max(a2, 1.0e-18);
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-    precise float t33 = (g.L.z + g.V.z);
-    precise float t34 = (g.L.y + g.V.y);
-    precise float t35 = (g.L.x + g.V.x);
-    precise float len_H = sqrt(((t35 * t35) + (t34 * t34)) + (t33 * t33));
-    precise float H_x = (t35 / len_H);
-    precise float H_y = (t34 / len_H);
-    precise float H_z = (t33 / len_H);
+    precise float t35 = (g.L.z + g.V.z);
+    precise float t36 = (g.L.y + g.V.y);
+    precise float t37 = (g.L.x + g.V.x);
+    precise float len_H = sqrt(((t37 * t37) + (t36 * t36)) + (t35 * t35));
+    precise float H_x = (t37 / len_H);
+    precise float H_y = (t36 / len_H);
+    precise float H_z = (t35 / len_H);
     precise float NoH = (((g.N.x * H_x) + (g.N.y * H_y)) + (g.N.z * H_z));
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
-    precise float d = (((NoH * NoH) * (a2 - 1.0)) + 1.0);
+    precise float c = facet_min(facet_max(NoH, 0.0), 1.0);
+    precise float c2 = (c * c);
+    precise float d = ((1.0 - c2) + (c2 * a2_2));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    precise float t65 = (1.0 - LoH);
-    precise float t66 = (t65 * t65);
+    precise float t71 = (1.0 - facet_min(facet_max(LoH, 0.0), 1.0));
+    precise float t72 = (t71 * t71);
     // G smith_ggx_correlated: Height-correlated Smith masking-shadowing for GGX: G = 1 / (1 + L(NoL) + L(NoV)),
-    precise float t74 = (1.0 - a2);
+    precise float t80 = (1.0 - a2);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    precise float t86 = ((0.04 + (0.96 * (t65 * (t66 * t66)))) * ((0.5 / ((NoL * sqrt(((NoV * NoV) * t74) + a2)) + (NoV * sqrt(((NoL * NoL) * t74) + a2)))) * (a2 / ((3.1415927 * d) * d))));
-    precise float facet_f_r = ((albedo.r / 3.1415927) + t86);
-    precise float facet_f_g = ((albedo.g / 3.1415927) + t86);
-    precise float facet_f_b = ((albedo.b / 3.1415927) + t86);
+    precise float t94 = ((0.04 + (0.96 * (t71 * (t72 * t72)))) * ((0.5 / facet_max((NoL * sqrt(((NoV * NoV) * t80) + a2)) + (NoV * sqrt(((NoL * NoL) * t80) + a2)), 1.0e-20)) * (a2_2 / ((3.1415927 * d) * d))));
+    precise float facet_f_r = ((albedo.r / 3.1415927) + t94);
+    precise float facet_f_g = ((albedo.g / 3.1415927) + t94);
+    precise float facet_f_b = ((albedo.b / 3.1415927) + t94);
     return vec3(facet_f_r, facet_f_g, facet_f_b);
 }
 

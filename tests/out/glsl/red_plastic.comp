@@ -67,18 +67,20 @@ vec3 facet_material_red_plastic(FacetGeometry g) {
     precise float H_z = (t27 / len_H);
     precise float NoH = (((g.N.x * H_x) + (g.N.y * H_y)) + (g.N.z * H_z));
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
-    precise float d = (((NoH * NoH) * (-0.9919)) + 1.0);
+    precise float c = facet_min(facet_max(NoH, 0.0), 1.0);
+    precise float c2 = (c * c);
+    precise float d = ((1.0 - c2) + (c2 * 0.0081));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    precise float t59 = (1.0 - LoH);
-    precise float t60 = (t59 * t59);
+    precise float t63 = (1.0 - facet_min(facet_max(LoH, 0.0), 1.0));
+    precise float t64 = (t63 * t63);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    precise float t80 = ((0.04 + (0.96 * (t59 * (t60 * t60)))) * ((0.5 / ((NoL * sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * sqrt(((NoL * NoL) * 0.9919) + 0.0081)))) * (0.0081 / ((3.1415927 * d) * d))));
+    precise float t86 = ((0.04 + (0.96 * (t63 * (t64 * t64)))) * ((0.5 / facet_max((NoL * sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * sqrt(((NoL * NoL) * 0.9919) + 0.0081)), 1.0e-20)) * (0.0081 / ((3.1415927 * d) * d))));
     // red_plastic
-    precise float t82 = (0.03183099 + t80);
-    precise float facet_f_r = (0.2546479 + t80);
-    return vec3(facet_f_r, t82, t82);
+    precise float t88 = (0.03183099 + t86);
+    precise float facet_f_r = (0.2546479 + t86);
+    return vec3(facet_f_r, t88, t88);
 }
 
 void main() {

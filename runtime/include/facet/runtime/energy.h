@@ -95,6 +95,9 @@ void evaluateBrdf(const Library& lib, const Brdf& brdf, size_t count, const Vec3
 /// the unclipped arc of each ring in phi (split at multiples of pi/2, where Oren-Nayar's
 /// max(0, cos(phi)) has its kink).
 struct Lobe {
+    enum class Centre;
+    Lobe() = default;
+    Lobe(Centre c, double w) : centre(c), width(w) {}
     enum class Centre {
         Normal,       // L around N (diffuse lobes)
         Mirror,       // L around the mirror direction of V, 2 NoV N - V (Phong lobes)
@@ -102,10 +105,19 @@ struct Lobe {
         TangentCone,  // L around T at the angle pi - angle(V, T) (Heidrich-Seidel strands)
     } centre = Centre::HalfVector;
     double width = 1;  // radians: the lobe's angular scale (1/sqrt(n), alpha, ...)
+    /// Kinks of the integrand across rings (a min or max of two smooth expressions), as
+    /// cos(phi) on the ring at polar angle theta for view angle theta_v, one value per kink
+    /// curve (NaN where the curve does not exist). The rule splits each ring there, and the
+    /// theta panels where a curve enters or leaves a ring. Empty: none.
+    std::function<std::vector<double>(double theta, double theta_v)> phi_kinks;
 };
+/// The kink curves of the furnace integrand in half-vector coordinates for the G terms with a
+/// min or max: cook_torrance (2 NoH NoV = VoH and 2 NoH NoL = VoH) and neumann (NoL = NoV).
+/// Empty for any other G.
+std::function<std::vector<double>(double, double)> halfVectorKinks(const std::string& g);
 
 struct QuadratureOptions {
-    int points = 8;       // Gauss-Legendre points per theta panel; phi gets 2x per quarter arc
+    int points = 8;       // Gauss-Legendre points per theta panel and per phi sub-arc
     double tolerance = 1e-6;  // the stated quadrature error must stay below this (absolute)
 };
 
