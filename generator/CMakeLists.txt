@@ -33,7 +33,7 @@ target_link_libraries(facet-bootstrap PRIVATE facet_generator)
 target_compile_definitions(facet-bootstrap PRIVATE FACET_BOOTSTRAP=1)
 
 add_executable(facet cli/main.cpp cli/run_commands.cpp)
-target_link_libraries(facet PRIVATE facet_generator facet_check)
+target_link_libraries(facet PRIVATE facet_generator facet_check facet_lab)
 set_target_properties(facet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 # The standard library, generated at build time for the CPU runner and the tests:

@@ -13,6 +13,7 @@ bool addSpirv(std::vector<facet::OutputFile>* outs, std::string* summary, std::s
 int cmdEval(const std::vector<std::string>& args);
 int cmdCheck(const std::vector<std::string>& args);
 int cmdDevices();
+int cmdLab(const std::vector<std::string>& args);
 #endif
 
 namespace {
@@ -30,6 +31,9 @@ const char* kUsage =
     "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
     "        [--device NAME|INDEX] [--no-vulkan] [--validation] [--seed S]\n"
     "                                     run every backend and compare; exit 1 if they disagree\n"
+    "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N]\n"
+    "                                     where each method fails: the stability matrix and heat\n"
+    "                                     maps, energy, reciprocity, approximation errors\n"
     "  devices                            the Vulkan devices facet can see\n"
 #endif
     "\n"
@@ -135,6 +139,7 @@ int main(int argc, char** argv) {
         if (cmd == "eval") return cmdEval(rest);
         if (cmd == "check") return cmdCheck(rest);
         if (cmd == "devices") return cmdDevices();
+        if (cmd == "lab") return cmdLab(rest);
 #endif
         return usageError("unknown command '" + cmd + "'");
     } catch (const facet::CompileError& e) {

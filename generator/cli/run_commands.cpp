@@ -9,7 +9,9 @@
 #include "facet/driver.h"
 #include "facet/program.h"
 #include "facet/runtime/check.h"
+#include "facet/runtime/energy.h"
 #include "facet/runtime/spirv.h"
+#include "facet/runtime/stability.h"
 
 namespace {
 
@@ -25,7 +27,7 @@ int fail(const std::string& msg) {
 
 struct Args {
     std::vector<std::string> files;
-    std::string model, samples, backend, out, json, device, seed, count, chart;
+    std::string model, samples, backend, out, json, device, seed, count, chart, per_region;
     bool no_vulkan = false, validation = false;
 };
 
@@ -38,7 +40,7 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
     Opt opts[] = {{"--model", &a->model},   {"--samples", &a->samples}, {"--backend", &a->backend},
                   {"-o", &a->out},          {"--output", &a->out},      {"--json", &a->json},
                   {"--device", &a->device}, {"--seed", &a->seed},       {"--count", &a->count},
-                  {"--chart", &a->chart}};
+                  {"--chart", &a->chart},   {"--samples-per-region", &a->per_region}};
     for (size_t i = 0; i < args.size(); ++i) {
         const std::string& s = args[i];
         bool matched = false;
@@ -254,4 +256,67 @@ int cmdCheck(const std::vector<std::string>& args) {
     std::cout << (all ? "all backends agree" : "backends DISAGREE") << " (" << checks.size()
               << " models, " << now() - t0 << " s)\n";
     return all ? 0 : 1;
+}
+
+int cmdLab(const std::vector<std::string>& args) {
+    Args a;
+    if (int rc = parse(args, "lab", &a)) return rc;
+    if (a.out.empty()) return usage("'lab' needs an output folder: -o DIR");
+    facet::rt::StabilityOptions sopts;
+    if (!parseCount(a.per_region, &sopts.samples_per_region))
+        return usage("--samples-per-region needs a positive integer, found '" + a.per_region + "'");
+    if (!a.model.empty()) sopts.only = {a.model};
+    facet::rt::CheckOptions copts;
+    copts.use_vulkan = !a.no_vulkan;
+    copts.vulkan.device = a.device;
+    double t0 = now();
+    auto prog = facet::loadProgram(a.files);
+    const bool stdlib = a.files.empty();
+    std::string err;
+    auto checker = facet::rt::Checker::create(copts, &err);
+    if (!checker) return fail(err + "\n(run with --no-vulkan to study the CPU variants alone)");
+    if (!checker->vulkan()) sopts.backends = {"cpu", "reference"};
+
+    // 1. The stability matrix and the heat maps of the terms.
+    size_t failing = 0, cells = 0;
+    for (const facet::Unit& u : facet::unitsOf(*prog, stdlib)) {
+        facet::rt::UnitCode code;
+        if (!facet::rt::prepareUnit(u, stdlib, "", &code, &err, /*with_terms=*/true)) return fail(err);
+        facet::rt::StabilityMatrix m;
+        if (!facet::rt::runStability(*checker, code, sopts, &m, &err)) return fail(err);
+        std::vector<facet::rt::HeatMap> maps;
+        for (size_t i = 0; i < code.f32.size(); ++i) {
+            const facet::Function& fn = code.f32[i];
+            if (fn.kind != facet::Function::Kind::Term && fn.kind != facet::Function::Kind::TermVis) continue;
+            if (!a.model.empty() && fn.name != a.model) continue;
+            facet::rt::HeatMap h;
+            if (!facet::rt::stabilityHeatMap(code, i, &h, &err)) return fail(err);
+            maps.push_back(std::move(h));
+        }
+        std::string dir = a.out + "/stability" + (stdlib ? "" : "/" + u.name);
+        if (!facet::rt::writeStabilityReport(dir, m, maps, &err)) return fail(err);
+        cells += m.cells.size();
+        for (const facet::rt::StabilityCell* c : m.failures()) {
+            bool unguarded = c->function.find("_unguarded") != std::string::npos;
+            if (!unguarded) {
+                ++failing;
+                std::cout << "  unstable: " << c->function << " [" << c->region << "] on " << c->backend << ": " << c->nan
+                          << " NaN, " << c->inf << " Inf, " << c->negative << " negative\n";
+            }
+        }
+        std::cout << "stability: " << m.cells.size() << " cells (" << m.failures().size() << " with NaN, Inf or negative "
+                  << "values, " << failing << " of them in guarded functions), " << maps.size() << " heat maps -> " << dir
+                  << "\n";
+    }
+
+    // 2. Energy, reciprocity, non-negativity and the approximations against their physical
+    // references, in double.
+    auto lib = facet::energy::Library::fromProgram(facet::loadProgram(a.files), stdlib);
+    facet::energy::EnergyLabOptions eopts;
+    facet::energy::EnergyReport er = facet::energy::runEnergyLab(*lib, eopts);
+    if (!facet::energy::writeEnergyReport(er, a.out + "/energy", &err)) return fail(err);
+    std::cout << "energy: " << er.energy.size() << " cases, " << er.approximations.size()
+              << " approximations against their references (" << er.seconds << " s) -> " << a.out << "/energy\n";
+    std::cout << "lab: " << cells << " stability cells, " << now() - t0 << " s\n";
+    return failing == 0 ? 0 : 1;
 }

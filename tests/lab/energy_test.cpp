@@ -1,27 +1,400 @@
+// The energy lab (issue 4): white-furnace albedo with its quadrature error, the seed's
+// normalization identities, D normalization, reciprocity, non-negativity, and the
+// approximation errors against independent checks. Each expected value names its source.
 #include <gtest/gtest.h>
-#include <chrono>
-#include <cstdio>
+
+#include <cmath>
+#include <complex>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
 #include "facet/runtime/energy.h"
+
 using namespace facet::energy;
-TEST(EnergyProbe, Probe) {
-    auto lib = Library::standard();
-    QuadratureOptions q;
-    auto cases = standardEnergyCases(*lib);
-    printf("%zu cases\n", cases.size());
-    for (auto& c : cases) { if (getenv("CASE") && c.name.find(getenv("CASE")) == std::string::npos) continue;
-        auto t0 = std::chrono::steady_clock::now();
-        auto r = runEnergyCase(*lib, c, standardThetas(), q);
-        double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        for (auto& cv : r.curves) for (size_t i = 0; i < cv.E.size(); ++i) if (cv.error[i] > 1e-6) printf("   sweep %g th %g E %.8f err %.2e\n", cv.sweep_value, r.theta_deg[i], cv.E[i], cv.error[i]);
-        printf("%-45s %-14s maxE %.6f (sweep %g th %g) minE %.6f err %.2e %s %.2fs\n", r.name.c_str(), claimName(r.claim), r.max_E, r.max_E_sweep, r.max_E_theta, r.min_E, r.max_error, r.conserves ? "ok" : "GAINS", s);
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+const Library& lib() {
+    static std::unique_ptr<Library> l = Library::standard();
+    return *l;
+}
+
+// The test's own view angles (the report uses 20): enough to see the grazing behaviour.
+const std::vector<double> kThetas = {0, 30, 60, 80, 89};
+
+const std::vector<EnergyCase>& cases() {
+    static std::vector<EnergyCase> c = standardEnergyCases(lib());
+    return c;
+}
+
+const EnergyResult& result(const std::string& name) {
+    static std::map<std::string, EnergyResult> done;
+    auto it = done.find(name);
+    if (it != done.end()) return it->second;
+    for (const EnergyCase& c : cases())
+        if (c.name == name) return done[name] = runEnergyCase(lib(), c, kThetas, QuadratureOptions{});
+    ADD_FAILURE() << "no energy case " << name;
+    static EnergyResult none;
+    return none;
+}
+
+Brdf single(const std::string& name, const std::map<std::string, double>& set) {
+    const facet::Function* fn = lib().find(name);
+    EXPECT_NE(fn, nullptr) << name;
+    Factor f{fn, defaultsOf(*fn)};
+    for (auto& [k, v] : set) EXPECT_TRUE(setParam(*fn, f.params, k, v)) << name << "." << k;
+    Brdf b;
+    b.name = name;
+    b.factors = {f};
+    return b;
+}
+
+double albedo(const std::string& name, const std::map<std::string, double>& set, Lobe lobe, double theta_deg,
+              double* err) {
+    return directionalAlbedo(lib(), single(name, set), lobe, theta_deg * kPi / 180, QuadratureOptions{}, err);
+}
+
+// The test's own Fresnel equations (amplitude coefficients rs, rp; Born & Wolf, Principles of
+// Optics, 1.5.2), written here independently of the library and of references.cpp.
+double fresnelGlass(double ci, double eta) {
+    const double st = std::sqrt(1 - ci * ci) / eta;
+    const double ct = std::sqrt(1 - st * st);
+    const double rs = (ci - eta * ct) / (ci + eta * ct), rp = (ct - eta * ci) / (ct + eta * ci);
+    return (rs * rs + rp * rp) / 2;
+}
+
+double termAt(const std::string& name, const std::vector<double>& params, Vec3 L, Vec3 V, int lane = 0) {
+    const facet::Function* fn = lib().find(name);
+    Brdf b;
+    b.name = name;
+    b.factors = {Factor{fn, params}};
+    double out[3];
+    evaluateBrdf(lib(), b, 1, &L, &V, out);
+    return out[lane];
+}
+
+Vec3 dir(double cos_theta, double phi) {
+    const double s = std::sqrt(1 - cos_theta * cos_theta);
+    return {s * std::cos(phi), s * std::sin(phi), cos_theta};
+}
+
+}  // namespace
+
+// ∫ D(h) NoH dω_h = 1 for every D (Walter et al. 2007, eq. 4: the projected microfacet area
+// equals the macro-surface's).
+TEST(EnergyLab, DistributionsAreNormalized) {
+    const auto d = dNormalizationChecks(lib(), QuadratureOptions{});
+    ASSERT_GE(d.size(), 30u);
+    std::set<std::string> names;
+    for (const DNormalization& x : d) {
+        names.insert(x.d);
+        EXPECT_LT(x.error, 1e-6) << x.d << " " << x.value;  // anisotropic GGX: ~9e-7 (phi resolution)
+        EXPECT_NEAR(x.integral, 1.0, 1e-9 + 4 * x.error) << x.d << " " << x.param << " = " << x.value;
+    }
+    EXPECT_EQ(names, (std::set<std::string>{"beckmann", "blinn_phong_ndf", "ggx", "ggx_aniso"}));
+}
+
+// The quadrature itself against closed forms: Lambert's E = 1, and Lommel-Seeliger's
+// E(mu) = (1 - mu ln(1 + 1/mu)) / 2 (integrate mu_l / (4 pi (mu_l + mu)) over the hemisphere).
+TEST(EnergyLab, QuadratureMatchesClosedForms) {
+    for (double t : {0.0, 30.0, 60.0, 85.0, 89.0}) {
+        double err = 0;
+        EXPECT_NEAR(albedo("lambert", {{"albedo", 1}}, Lobe(Lobe::Centre::Normal, 1), t, &err), 1.0, 1e-13);
+        const double mu = std::cos(t * kPi / 180);
+        const double ls = (1 - mu * std::log(1 + 1 / mu)) / 2;
+        EXPECT_NEAR(albedo("lommel_seeliger", {{"albedo", 1}}, Lobe(Lobe::Centre::Normal, 1), t, &err), ls, 1e-10) << t;
+        EXPECT_LT(err, 1e-9);
+    }
+    // Unnormalized Phong at V = N: E = 2 pi / (n + 1) (integral of cos^n over the hemisphere).
+    for (double n : {1.0, 10.0, 1000.0, 10000.0}) {
+        double err = 0;
+        const double e = albedo("phong", {{"n", n}}, Lobe(Lobe::Centre::Mirror, 1 / std::sqrt(n)), 0, &err);
+        EXPECT_NEAR(e, 2 * kPi / (n + 1), 1e-10 * 2 * kPi / (n + 1) + 4 * err) << n;
     }
 }
-TEST(EnergyProbe, Lambert) {
-    auto lib = Library::standard();
-    for (int m : {4, 8, 16, 32}) {
-        QuadratureOptions q; q.points = m;
-        Brdf b; b.name = "l"; Factor f; f.fn = lib->find("lambert"); f.params = {1, 1, 1}; b.factors = {f};
-        double err; double e = directionalAlbedo(*lib, b, Lobe{Lobe::Centre::Normal, 1}, 0.3, q, &err);
-        printf("m %d E-1 %.3e err %.3e\n", m, e - 1, err);
+
+// The seed's factors at normal incidence, each under its own convention (TERMS.md errata):
+// Phong's (n + 1)/(2 pi) without the cosine, Blinn-Phong's (n+2)(n+4)/(8 pi (2^(-n/2) + n)) with
+// it; Lafortune & Willems' (n + 2)/(2 pi) with it. The approximations (n + k)/(8 pi) give the
+// closed-form ratio of the factors (k = 2, 4 under-shoot for every n; k = 8 over-shoots, most
+// near n = 10: 18 / (14 * 12 / 10.03125) - 1 = +7.48%).
+TEST(EnergyLab, SeedNormalizationIdentities) {
+    const std::vector<double> ns = {1, 2, 5, 10, 20, 100, 1000, 10000};
+    const auto checks = normalizationChecks(lib(), ns, QuadratureOptions{}, kThetas);
+    ASSERT_EQ(checks.size(), 8 * ns.size());
+    for (const NormalizationCheck& c : checks) {
+        EXPECT_LT(c.error, 1e-8) << c.lobe << " n " << c.n;
+        EXPECT_NEAR(c.integral, c.expected, 1e-9 * c.expected + 4 * c.error) << c.lobe << " n " << c.n;
+        if (c.lobe == "phong_normalized" || c.lobe == "modified_phong" || c.lobe == "blinn_phong_normalized") {
+            EXPECT_NEAR(c.integral, 1.0, 1e-9) << c.lobe << " n " << c.n;
+            // Away from normal incidence the exact lobes lose energy.
+            EXPECT_LE(c.max_E, 1 + 1e-9) << c.lobe << " n " << c.n;
+        }
+        if (c.lobe == "blinn_phong_normalized_approx k=2" || c.lobe == "blinn_phong_normalized_approx k=4") {
+            EXPECT_LT(c.integral, 1.0) << c.lobe << " n " << c.n;
+        }
+        if (c.lobe == "blinn_phong_normalized_approx k=8") {
+            EXPECT_GT(c.integral, 1.0) << c.n;
+        }
     }
+    EXPECT_NEAR(blinnPhongApproxRatio(10, 8), 18 * 10.03125 / (12 * 14), 1e-15);
+    EXPECT_NEAR(blinnPhongApproxRatio(10, 8) - 1, 0.07478, 1e-5);
+    double worst = 0, at = 0;
+    for (double n = 1; n <= 100; n += 0.25)
+        if (blinnPhongApproxRatio(n, 8) > worst) worst = blinnPhongApproxRatio(n, 8), at = n;
+    EXPECT_NEAR(at, 10, 3);
+    EXPECT_LT(worst, 1.076);
+}
+
+// E <= 1 + eps for every case that claims it, each value's quadrature error stated and below
+// the tolerance (1e-6); every case's error below 1e-4.
+TEST(EnergyLab, ClaimedConservationHolds) {
+    size_t claims = 0;
+    for (const EnergyCase& c : cases()) {
+        if (c.claim != Claim::Conserves) continue;
+        ++claims;
+        const EnergyResult& r = result(c.name);
+        EXPECT_TRUE(r.error_ok) << c.name << " error " << r.max_error;
+        EXPECT_LE(r.max_E, 1 + r.eps) << c.name << " at " << c.sweep << " = " << r.max_E_sweep << ", theta "
+                                      << r.max_E_theta;
+        EXPECT_GT(r.min_E, 0) << c.name;
+    }
+    EXPECT_GE(claims, 20u);
+}
+
+// What does not conserve, by how much (values from the closed forms or this lab's report).
+TEST(EnergyLab, ReportedGainsAndLosses) {
+    // Unnormalized lobes gain at n = 1: Phong 2 pi / 2 = pi, Blinn-Phong 8 pi (1 + 2^-0.5) / 15.
+    EXPECT_NEAR(result("phong").max_E, kPi, 1e-9);
+    EXPECT_NEAR(result("blinn_phong").max_E, 8 * kPi * (1 + std::sqrt(0.5)) / 15, 1e-9);
+    // (n + 8)/(8 pi) gains 7.48% at n = 10, normal incidence (the closed-form factor ratio).
+    const EnergyResult& k8 = result("blinn_phong_normalized_approx k=8");
+    EXPECT_NEAR(k8.max_E, blinnPhongApproxRatio(10, 8), 1e-8);
+    EXPECT_EQ(k8.max_E_sweep, 10);
+    EXPECT_LE(result("blinn_phong_normalized_approx k=2").max_E, 1.0);
+    EXPECT_LE(result("blinn_phong_normalized_approx k=4").max_E, 1.0);
+    // Lambert plus a specular lobe without (1 - F) weighting: E(0) = 1 + the specular albedo.
+    EXPECT_GT(result("standard (dielectric, base_color 1)").min_E, 1.0);
+    // The qualitative Oren-Nayar model gains a little at grazing view (sigma = 0.2: +1.4%, this
+    // lab's measurement); Kelemen, Schlick-GGX and the fast correlated Smith stay below 1.
+    const EnergyResult& on = result("oren_nayar");
+    EXPECT_GT(on.max_E, 1.01);
+    EXPECT_LT(on.max_E, 1.02);
+    EXPECT_LE(result("ggx + kelemen").max_E, 1.0);
+    EXPECT_LE(result("ggx + schlick_ggx").max_E, 1.0);
+}
+
+// Reciprocity: the only non-reciprocal functions are the Phong lobes written as BRDFs
+// (max(0, VoR)^n / NoL) and the models built on them; Lommel-Seeliger is reciprocal.
+TEST(EnergyLab, ReciprocityAndNonNegativity) {
+    const auto props = functionProperties(lib());
+    std::set<std::string> non;
+    size_t n = 0;
+    for (const FunctionProperties& p : props) {
+        ++n;
+        if (!p.reciprocal) non.insert(p.name);
+        EXPECT_EQ(p.negative, 0u) << p.name;
+        EXPECT_EQ(p.nan, 0u) << p.name;
+        EXPECT_EQ(p.inf, 0u) << p.name;
+        EXPECT_GE(p.min_value, 0) << p.name;
+        if (p.name == "lommel_seeliger" || p.name == "moon" || p.name == "oren_nayar" || p.name == "heidrich_seidel") {
+            EXPECT_TRUE(p.reciprocal) << p.name << " " << p.max_rel_asymmetry;
+        }
+    }
+    EXPECT_EQ(n, lib().functions().size());
+    for (const char* name : {"phong", "phong_normalized", "lambert_phong", "lambert_phong_normalized"})
+        EXPECT_EQ(non.count(name), 1u) << name;
+    for (const std::string& name : non)  // and nothing else (their unguarded variants aside)
+        EXPECT_TRUE(name.rfind("phong", 0) == 0 || name.rfind("lambert_phong", 0) == 0) << name;
+    for (const FunctionProperties& p : props)
+        if (non.count(p.name)) {
+            EXPECT_GT(p.max_rel_asymmetry, 0.1) << p.name;  // NoL / NoV, not rounding
+        }
+}
+
+// Physical references: the library's exact Fresnel against the test's own equations, Schlick
+// at normal incidence equal to f0, Schlick's error for glass (ior 1.5) recomputed here from the
+// test's own Fresnel equations (0.0357 absolute, near grazing, LoH ~ 0.05),
+// F82 through its anchor, the G approximations' errors against an independent Lambda.
+TEST(EnergyLab, ApproximationErrorsMatchIndependentChecks) {
+    const auto errs = approximationErrors(lib());
+    auto row = [&](const std::string& a, const std::string& domain_prefix) -> const ApproximationError& {
+        for (const ApproximationError& e : errs)
+            if (e.approximation == a && e.domain.rfind(domain_prefix, 0) == 0) return e;
+        ADD_FAILURE() << "no row " << a << " / " << domain_prefix;
+        static ApproximationError none;
+        return none;
+    };
+    // The references are exact: to rounding against independent complex Snell's law.
+    EXPECT_LT(row("dielectric(ior) (library)", "").max_abs, 1e-14);
+    EXPECT_LT(row("conductor(n, k) (library)", "").max_abs, 1e-13);
+    for (double ior : {1.33, 1.5, 2.4})
+        for (double c : {0.05, 0.3, 0.7, 1.0})
+            EXPECT_NEAR(termAt("dielectric", {ior}, dir(c, 0), {-std::sqrt(1 - c * c), 0, c}), fresnelGlass(c, ior), 1e-15);
+
+    // Schlick at normal incidence is f0 exactly (Schlick 1994, eq. 24 at cos = 1).
+    for (double f0 : {0.02, 0.04, 0.5, 0.9})
+        EXPECT_EQ(termAt("schlick", {f0, f0, f0}, {0, 0, 1}, {0, 0, 1}), f0);
+    // Schlick against the exact dielectric for glass: recompute the max over a fine grid here.
+    const double f0 = 0.04;  // ((1.5 - 1) / (1.5 + 1))^2
+    double worst = 0;
+    for (int i = 1; i <= 20000; ++i) {
+        const double c = i / 20000.0;
+        worst = std::max(worst, std::fabs(f0 + (1 - f0) * std::pow(1 - c, 5) - fresnelGlass(c, 1.5)));
+    }
+    const ApproximationError& glass = row("schlick(f0)", "ior = 1.50");
+    EXPECT_NEAR(glass.max_abs, worst, 2e-4);  // the report's 257-point grid against 20000 points
+    EXPECT_GT(glass.max_abs, 0.03);
+    EXPECT_LT(glass.max_abs, 0.04);
+    EXPECT_LT(glass.rms_abs, glass.max_abs);
+    EXPECT_GE(glass.rounding_max_abs, 0);
+    EXPECT_LT(glass.rounding_max_abs, 1e-6);  // float rounding, far below the approximation error
+
+    // F82: through f0 at cos = 1 and through the exact conductor's value at cos = 1/7 (Hoffman
+    // 2019: the F82 anchor), for gold's red channel.
+    const Metal& au = metals()[0];
+    const double au_f0 = fresnelConductorExact(1, au.n[0], au.k[0]);
+    const double au_f82 = fresnelConductorExact(1.0 / 7, au.n[0], au.k[0]);
+    const double c7 = 1.0 / 7, s7 = std::sqrt(1 - c7 * c7);
+    EXPECT_NEAR(termAt("f82", {au_f0, au_f0, au_f0, au_f82, au_f82, au_f82}, {s7, 0, c7}, {-s7, 0, c7}), au_f82, 1e-15);
+    EXPECT_NEAR(termAt("f82", {au_f0, au_f0, au_f0, au_f82, au_f82, au_f82}, {0, 0, 1}, {0, 0, 1}), au_f0, 1e-15);
+    // Gold's red f0 (Tungsten's n, k): ((n-1)^2 + k^2) / ((n+1)^2 + k^2).
+    const double n = au.n[0], k = au.k[0];
+    EXPECT_NEAR(au_f0, ((n - 1) * (n - 1) + k * k) / ((n + 1) * (n + 1) + k * k), 1e-15);
+    EXPECT_GT(au_f0, 0.9);
+    // F82 is exact at its anchors, so it beats Schlick on every metal.
+    for (const Metal& m : metals())
+        EXPECT_LT(row("f82(f0, f82)", m.name).max_abs, row("schlick(f0)", m.name).max_abs) << m.name;
+
+    // Smith: the library's exact G against Lambda written here (Heitz 2014, eqs. 72 and 86).
+    for (double alpha : {0.05, 0.3, 1.0})
+        for (double ml : {0.01, 0.3, 0.9})
+            for (double mv : {0.02, 0.5, 0.99}) {
+                auto lg = [&](double x) { return (std::sqrt(1 + alpha * alpha * (1 - x * x) / (x * x)) - 1) / 2; };
+                auto lb = [&](double x) {
+                    const double a = x / (alpha * std::sqrt(1 - x * x));
+                    return (std::erf(a) - 1) / 2 + std::exp(-a * a) / (2 * a * std::sqrt(kPi));
+                };
+                const Vec3 L = dir(ml, 0), V = dir(mv, 2.0);
+                EXPECT_NEAR(termAt("smith_ggx_correlated", {alpha}, L, V), 1 / (1 + lg(ml) + lg(mv)), 1e-14);
+                EXPECT_NEAR(termAt("smith_beckmann", {alpha}, L, V), 1 / (1 + lb(ml) + lb(mv)), 1e-13);
+            }
+    // The separable form never exceeds the correlated one (Heitz 2014, sec. 6): its error is
+    // one-signed, and the report's max is the max of (correlated - separable) on its grid.
+    double sep = 0;
+    for (int ia = 0; ia < 20; ++ia)
+        for (int i = 0; i < 48; ++i)
+            for (int j = 0; j < 48; ++j) {
+                const double alpha = (ia + 0.5) / 20, ml = (i + 0.5) / 48, mv = (j + 0.5) / 48, a2 = alpha * alpha;
+                auto g1 = [&](double x) { return 2 * x / (x + std::sqrt(a2 + (1 - a2) * x * x)); };
+                auto lg = [&](double x) { return (std::sqrt(1 + a2 * (1 - x * x) / (x * x)) - 1) / 2; };
+                const double d = 1 / (1 + lg(ml) + lg(mv)) - g1(ml) * g1(mv);
+                EXPECT_GE(d, -1e-15);
+                sep = std::max(sep, d);
+            }
+    EXPECT_NEAR(row("smith_ggx", "").max_abs, sep, 1e-12);
+    // The approximate Blinn-Phong factors: their relative error is the closed-form ratio - 1.
+    EXPECT_NEAR(row("blinn_phong_normalized_approx k=8", "").max_rel, blinnPhongApproxRatio(10, 8) - 1, 2e-3);
+    for (const ApproximationError& e : errs) {
+        EXPECT_GT(e.samples, 0u) << e.approximation;
+        EXPECT_LE(e.rms_abs, e.max_abs + 1e-300) << e.approximation;
+    }
+}
+
+// The compiled double batch and the IR interpreter agree (the same IR, the same operations).
+TEST(EnergyLab, CompiledAndInterpretedAgree) {
+    auto interp = Library::standard();
+    interp->setInterpretOnly(true);
+    std::vector<Vec3> L, V;
+    for (double cl : {0.01, 0.4, 0.9})
+        for (double cv : {0.05, 0.6, 1.0})
+            for (double p : {0.0, 1.0, 2.5}) L.push_back(dir(cl, 0)), V.push_back(dir(cv, p));
+    size_t compiled = 0;
+    for (const facet::Function& fn : lib().functions()) {
+        if (lib().compiled(fn)) ++compiled;
+        const facet::Function* other = interp->find(fn.name);
+        ASSERT_NE(other, nullptr);
+        EXPECT_FALSE(interp->compiled(*other));
+        Brdf a, b;
+        a.factors = {Factor{&fn, defaultsOf(fn)}};
+        b.factors = {Factor{other, defaultsOf(*other)}};
+        std::vector<double> oa(3 * L.size()), ob(3 * L.size());
+        evaluateBrdf(lib(), a, L.size(), L.data(), V.data(), oa.data());
+        evaluateBrdf(*interp, b, L.size(), L.data(), V.data(), ob.data());
+        for (size_t i = 0; i < oa.size(); ++i)
+            EXPECT_NEAR(oa[i], ob[i], 1e-13 * std::fabs(ob[i]) + 1e-300) << fn.name << " sample " << i / 3;
+    }
+    EXPECT_EQ(compiled, lib().functions().size());  // the whole standard library runs compiled
+}
+
+// The report: Markdown, JSON and one SVG per plotted case (a coarse run: the full one is
+// `facet lab` / DISABLED_WriteFullReport below).
+TEST(EnergyLab, WritesReport) {
+    EnergyLabOptions o;
+    o.theta_deg = {0, 45, 85};
+    o.exponents = {1, 10};
+    o.quadrature.points = 4;
+    const EnergyReport r = runEnergyLab(lib(), o);
+    const std::string dir = ::testing::TempDir() + "facet-energy-report";
+    std::string error;
+    ASSERT_TRUE(writeEnergyReport(r, dir, &error)) << error;
+    std::ifstream md(dir + "/energy.md"), js(dir + "/energy.json");
+    ASSERT_TRUE(md.good() && js.good());
+    std::stringstream ms;
+    ms << md.rdbuf();
+    EXPECT_NE(ms.str().find("## White-furnace directional albedo"), std::string::npos);
+    EXPECT_NE(ms.str().find("**Not reciprocal:**"), std::string::npos);
+    const nlohmann::json j = nlohmann::json::parse(js);
+    EXPECT_EQ(j["energy"].size(), r.energy.size());
+    size_t svgs = 0;
+    for (const auto& e : j["energy"])
+        if (e.contains("svg")) {
+            ++svgs;
+            std::ifstream f(dir + "/" + e["svg"].get<std::string>());
+            std::stringstream s;
+            s << f.rdbuf();
+            EXPECT_EQ(s.str().rfind("<svg", 0), 0u) << e["svg"];
+            EXPECT_NE(s.str().find("view angle theta_v (degrees)"), std::string::npos);
+        }
+    EXPECT_GE(svgs, 40u);
+}
+
+TEST(EnergyLab, SvgChartHasAxesTicksLabelsAndLegend) {
+    SvgChart c;
+    c.title = "t<1>";
+    c.x_label = "x";
+    c.y_label = "y";
+    c.x_min = 0, c.x_max = 90;
+    c.series = {{"a", {0, 45, 90}, {1, 0.5, 0.2}}, {"b", {0, 90}, {0.9, 1.1}}};
+    const std::string s = svgLineChart(c);
+    EXPECT_EQ(s.rfind("<svg", 0), 0u);
+    EXPECT_NE(s.find("t&lt;1&gt;"), std::string::npos);
+    EXPECT_EQ(std::count(s.begin(), s.end(), '\n') > 20, true);
+    size_t polylines = 0;
+    for (size_t p = s.find("<polyline"); p != std::string::npos; p = s.find("<polyline", p + 1)) ++polylines;
+    EXPECT_EQ(polylines, 2u);
+    EXPECT_NE(s.find(">90<"), std::string::npos);  // an x tick label
+    EXPECT_NE(s.find("stroke-dasharray"), std::string::npos);  // the E = 1 line
+}
+
+// The full report (about a minute): run with --gtest_also_run_disabled_tests; writes to
+// $FACET_ENERGY_REPORT_DIR (default: the test temp folder).
+TEST(EnergyLab, DISABLED_WriteFullReport) {
+    const char* d = std::getenv("FACET_ENERGY_REPORT_DIR");
+    const std::string dir = d ? d : ::testing::TempDir() + "facet-energy-full";
+    const EnergyReport r = runEnergyLab(lib(), EnergyLabOptions{});
+    std::string error;
+    ASSERT_TRUE(writeEnergyReport(r, dir, &error)) << error;
+    for (const EnergyResult& e : r.energy)
+        if (e.claim == Claim::Conserves) {
+            EXPECT_TRUE(e.conserves) << e.name;
+            EXPECT_TRUE(e.error_ok) << e.name << " " << e.max_error;
+        }
+    std::printf("wrote %s in %.1f s\n", dir.c_str(), r.seconds);
 }

@@ -329,12 +329,12 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
                     return b;
                 },
                 C::HalfVector));
-            auto kinks = halfVectorKinks(g);
             auto base = cases.back().lobe;
-            cases.back().lobe = [base, kinks, aniso](double v) {
+            cases.back().lobe = [base, g, aniso, bp](double v) {
                 Lobe l = base(v);
                 if (aniso) l.width = std::max(v / 2, 1e-4);
-                l.phi_kinks = kinks;
+                const double alpha = bp ? std::sqrt(2 / (v + 2)) : aniso ? v / std::sqrt(2.0) : v;
+                l.phi_kinks = halfVectorKinks(g, alpha);
                 return l;
             };
         }
@@ -379,7 +379,7 @@ EnergyResult runEnergyCase(const Library& lib, const EnergyCase& c, const std::v
 }
 
 std::vector<NormalizationCheck> normalizationChecks(const Library& lib, const std::vector<double>& exponents,
-                                                    const QuadratureOptions& q) {
+                                                    const QuadratureOptions& q, const std::vector<double>& thetas) {
     using C = Lobe::Centre;
     struct Spec {
         const char* name;
@@ -398,7 +398,6 @@ std::vector<NormalizationCheck> normalizationChecks(const Library& lib, const st
         {"phong", 0, C::Mirror, "unnormalized: E(0) = 2pi/(n+1)"},
         {"blinn_phong", 0, C::HalfVector, "unnormalized: E(0) = 8pi (n + 2^(-n/2)) / ((n+2)(n+4))"},
     };
-    const std::vector<double> thetas = standardThetas();
     std::vector<NormalizationCheck> out;
     for (const Spec& s : specs) {
         if (!lib.find(s.name)) continue;

@@ -143,16 +143,16 @@ std::vector<Panel> panels(const Frame& f) {
     }
     // Graded geometrically on both sides of each square-root point, with nothing closer to it
     // than the finest grading: no panel is much longer than its distance to the singularity.
+    // (Also where nothing is clipped: features at the scale of a small NoV or NoL near the
+    // horizon, e.g. Lommel-Seeliger's NoL / (NoL + NoV) at grazing view.)
     std::vector<double> sing;
     if (clipped) sing = {t1, tmax};
-    for (double sp : sing) {
+    for (double sp : {t1, tmax}) {
         const double up = tmax - sp, down = sp;
         for (double g = 0.5; g > 1.0 / 128; g *= 0.5) {
             if (up > 0) b.push_back(sp + g * up);
             if (down > 0) b.push_back(sp - g * down);
         }
-        for (double& x : b)
-            if (x != sp && std::fabs(x - sp) < (x > sp ? up : down) / 128) x = -1;
     }
     std::vector<double> in;
     for (double x : b)
@@ -161,6 +161,24 @@ std::vector<Panel> panels(const Frame& f) {
     std::vector<double> u;
     for (double x : in)
         if (u.empty() || x - u.back() > 1e-13) u.push_back(x);
+    // No panel longer than its distance to a square-root point (GL converges slowly on a
+    // panel with a singularity just outside it): split such panels geometrically.
+    for (double sp : sing) {
+        std::vector<double> v;
+        for (size_t i = 0; i + 1 < u.size(); ++i) {
+            double a = u[i], c = u[i + 1];
+            v.push_back(a);
+            if (a >= sp + 1e-13)
+                for (double x = sp + 2 * (a - sp); x < c - 1e-13; x = sp + 2 * (x - sp)) v.push_back(x);
+            else if (c <= sp - 1e-13) {
+                std::vector<double> w;
+                for (double x = sp - 2 * (sp - c); x > a + 1e-13; x = sp - 2 * (sp - x)) w.push_back(x);
+                v.insert(v.end(), w.rbegin(), w.rend());
+            }
+        }
+        v.push_back(u.back());
+        u = std::move(v);
+    }
     auto singular = [&](double x) {
         for (double sp : sing)
             if (std::fabs(x - sp) < 1e-12) return true;
@@ -296,25 +314,41 @@ double maxLane(const double* v) { return std::max(v[0], std::max(v[1], v[2])); }
 
 }  // namespace
 
-std::function<std::vector<double>(double, double)> halfVectorKinks(const std::string& g) {
+std::function<std::vector<double>(double, double)> halfVectorKinks(const std::string& g, double alpha) {
     // h = (sin t cos p, sin t sin p, cos t), V = (sin tv, 0, cos tv):
     // VoH = cos t cos tv + sin t sin tv cos p, NoL = 2 VoH cos t - cos tv.
     if (g == "cook_torrance")
         return [](double t, double tv) {
             const double ct = std::cos(t), st = std::sin(t), cv = std::cos(tv), sv = std::sin(tv);
-            std::vector<double> c(2, NAN);
-            if (st * sv <= 0) return c;
-            c[0] = ct * cv / (st * sv);  // 2 NoH NoV = VoH
+            // At normal view (sv = 0) the curves become rings: the huge values change sign there
+            // (2 NoH NoL = VoH at theta = 30 degrees), which the theta scan finds.
+            const double d = std::max(st * sv, 1e-300);
+            std::vector<double> c(3, NAN);
+            c[0] = ct * cv / d;  // 2 NoH NoV = VoH
+            if (ct > 0) c[2] = std::tan(t) / std::max(std::tan(tv), 1e-300);  // NoL = NoV (the two meet)
             const double q = 4 * ct * ct - 1;  // 2 NoH NoL = VoH  <=>  VoH (4 NoH^2 - 1) = 2 NoH NoV
-            if (std::fabs(q) > 1e-12) c[1] = (2 * ct * cv / q - ct * cv) / (st * sv);
+            if (std::fabs(q) > 1e-12) c[1] = (2 * ct * cv / q - ct * cv) / d;
             return c;
         };
+    if (g == "smith_beckmann_rational" && alpha > 0) {
+        // Walter's fit (1 - 1.259 a + 0.396 a^2) / (3.535 a + 2.181 a^2) reaches 0 at the smaller
+        // root a0 of its numerator and is clamped there: a kink at NoL = mu0, a = mu / (alpha
+        // sqrt(1 - mu^2)). NoL = mu0 on the ring: 2 VoH cos t - cos tv = mu0.
+        const double a0 = (1.259 - std::sqrt(1.259 * 1.259 - 4 * 0.396)) / (2 * 0.396);
+        const double mu0 = a0 * alpha / std::sqrt(1 + a0 * a0 * alpha * alpha);
+        return [mu0](double t, double tv) {
+            const double ct = std::cos(t), st = std::sin(t), cv = std::cos(tv), sv = std::sin(tv);
+            std::vector<double> c(1, NAN);
+            if (ct <= 0) return c;
+            c[0] = ((cv + mu0) / (2 * ct) - ct * cv) / std::max(st * sv, 1e-300);
+            return c;
+        };
+    }
     if (g == "neumann")
         return [](double t, double tv) {
-            const double sv = std::sin(tv);
             std::vector<double> c(1, NAN);
-            if (sv <= 0 || std::cos(t) <= 0) return c;
-            c[0] = std::tan(t) / std::tan(tv);  // NoL = NoV
+            if (std::cos(t) <= 0) return c;
+            c[0] = std::tan(t) / std::max(std::tan(tv), 1e-300);  // NoL = NoV
             return c;
         };
     return {};

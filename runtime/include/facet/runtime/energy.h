@@ -88,12 +88,13 @@ void evaluateBrdf(const Library& lib, const Brdf& brdf, size_t count, const Vec3
 // Quadrature
 
 /// Where a BRDF's lobe is and how wide it is: the quadrature integrates in polar coordinates
-/// around the lobe's centre (in L, or in the half vector h with dw_l = 4 VoH dw_h), on panels
-/// that grow geometrically (ratio 2) from width/8 away from the peak, split where the horizon
-/// starts clipping a ring, each panel a Gauss-Legendre rule in theta (through a smoothstep map
-/// that removes the square-root behaviour of the clipped arc length) times Gauss-Legendre on
-/// the unclipped arc of each ring in phi (split at multiples of pi/2, where Oren-Nayar's
-/// max(0, cos(phi)) has its kink).
+/// around the lobe's centre (in L, or in the half vector h with dw_l = 4 VoH dw_h), on theta
+/// panels that grow geometrically (ratio 2) from width/8 away from the peak and toward the
+/// ends of the support, broken at the integrand's kinks and where the horizon starts and stops
+/// clipping the rings; the arc length has a square-root behaviour there, removed by a
+/// quadratic map on the adjacent panel, and no panel is longer than its distance to such a
+/// point. Each ring is integrated exactly over its unclipped arc (Gauss-Legendre, split at
+/// multiples of pi/2, at `phi_kinks`, and graded toward the horizon at the arc's ends).
 struct Lobe {
     enum class Centre;
     Lobe() = default;
@@ -112,9 +113,10 @@ struct Lobe {
     std::function<std::vector<double>(double theta, double theta_v)> phi_kinks;
 };
 /// The kink curves of the furnace integrand in half-vector coordinates for the G terms with a
-/// min or max: cook_torrance (2 NoH NoV = VoH and 2 NoH NoL = VoH) and neumann (NoL = NoV).
-/// Empty for any other G.
-std::function<std::vector<double>(double, double)> halfVectorKinks(const std::string& g);
+/// min, max or clamp: cook_torrance (2 NoH NoV = VoH, 2 NoH NoL = VoH, NoL = NoV), neumann
+/// (NoL = NoV), smith_beckmann_rational (NoL where the clamped fit of Lambda reaches 0, for
+/// its `alpha`). Empty for any other G.
+std::function<std::vector<double>(double, double)> halfVectorKinks(const std::string& g, double alpha = 0);
 
 struct QuadratureOptions {
     int points = 8;       // Gauss-Legendre points per theta panel and per phi sub-arc
@@ -194,8 +196,10 @@ struct NormalizationCheck {
     double expected = 1;     // 1 for an exact factor; the closed-form ratio for an approximation
     double max_E = 0;        // max over view angles of E(theta_v) (the lobe away from normal)
 };
+/// max_E is taken over `theta_deg`.
 std::vector<NormalizationCheck> normalizationChecks(const Library& lib, const std::vector<double>& exponents,
-                                                    const QuadratureOptions& q);
+                                                    const QuadratureOptions& q,
+                                                    const std::vector<double>& theta_deg = standardThetas());
 /// The closed-form factor ratio (n + k)/(8 pi) over the exact (n+2)(n+4)/(8 pi (2^(-n/2) + n)).
 double blinnPhongApproxRatio(double n, double k);
 

@@ -1,0 +1,342 @@
+// Physical references behind every approximation, in double: exact Fresnel (dielectric; a
+// conductor with complex index n + ik) behind Schlick, Schlick-SG and F82; the exact Smith
+// Lambda behind every G approximation; the exact Blinn-Phong normalization behind its
+// approximations. The approximation error (double against double) is kept apart from the
+// rounding error (the float variant against the double of the same formula).
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <stdexcept>
+
+#include "facet/runtime/cpu.h"
+#include "facet/runtime/energy.h"
+
+namespace facet::energy {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, f, a, b, c);
+    return buf;
+}
+
+// One evaluation point: the geometry (L, V; N = z, T = x) and a function's parameters.
+struct Point {
+    Vec3 L, V;
+};
+
+// Evaluates `name` with `params` at every point (lane `lane`).
+std::vector<double> eval(const Library& lib, const std::string& name, const std::vector<double>& params,
+                         const std::vector<Point>& pts, int lane) {
+    const Function* fn = lib.find(name);
+    if (!fn) throw std::runtime_error("references: no function '" + name + "'");
+    Brdf b;
+    b.name = name;
+    b.factors = {Factor{fn, params}};
+    std::vector<Vec3> L, V;
+    for (const Point& p : pts) L.push_back(p.L), V.push_back(p.V);
+    std::vector<double> out(3 * pts.size());
+    evaluateBrdf(lib, b, pts.size(), L.data(), V.data(), out.data());
+    std::vector<double> v(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) v[i] = out[3 * i + lane];
+    return v;
+}
+
+// The rounding error of the standard library's float variant of `name` against its double on
+// the same (float-rounded) inputs; -1 when the function is not compiled in.
+double roundingError(const std::string& name, const std::vector<double>& params, const std::vector<Point>& pts,
+                     int lane) {
+    const rt::CpuModel* m = rt::CpuLibrary::builtin().find(name);
+    if (!m || !m->f32 || !m->f64 || m->record_floats != 12 + params.size()) return -1;
+    const size_t n = pts.size(), rs = m->record_floats;
+    std::vector<std::vector<float>> cf(rs, std::vector<float>(n));
+    std::vector<std::vector<double>> cd(rs, std::vector<double>(n));
+    for (size_t i = 0; i < n; ++i) {
+        const double rec[12] = {0, 0, 1, pts[i].L.x, pts[i].L.y, pts[i].L.z, pts[i].V.x, pts[i].V.y, pts[i].V.z, 1, 0, 0};
+        for (size_t c = 0; c < rs; ++c) {
+            const float x = static_cast<float>(c < 12 ? rec[c] : params[c - 12]);
+            cf[c][i] = x;
+            cd[c][i] = x;
+        }
+    }
+    std::vector<const float*> pf;
+    std::vector<const double*> pd;
+    for (size_t c = 0; c < rs; ++c) pf.push_back(cf[c].data()), pd.push_back(cd[c].data());
+    std::vector<float> of[3] = {std::vector<float>(n), std::vector<float>(n), std::vector<float>(n)};
+    std::vector<double> od[3] = {std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
+    float* pof[3] = {of[0].data(), of[1].data(), of[2].data()};
+    double* pod[3] = {od[0].data(), od[1].data(), od[2].data()};
+    m->f32(n, pf.data(), pof);
+    m->f64(n, pd.data(), pod);
+    double worst = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const double d = std::fabs(static_cast<double>(of[lane][i]) - od[lane][i]);
+        if (std::isfinite(d)) worst = std::max(worst, d);
+    }
+    return worst;
+}
+
+struct Accum {
+    ApproximationError e;
+    double sum2 = 0;
+    void add(double approx, double ref, const std::string& where) {
+        const double d = std::fabs(approx - ref);
+        if (!std::isfinite(d)) return;
+        ++e.samples;
+        sum2 += d * d;
+        if (d > e.max_abs || e.samples == 1) {
+            e.max_abs = d;
+            e.worst = where;
+        }
+        if (std::fabs(ref) > 1e-6) e.max_rel = std::max(e.max_rel, d / std::fabs(ref));
+    }
+    ApproximationError done() {
+        e.rms_abs = e.samples ? std::sqrt(sum2 / e.samples) : 0;
+        return e;
+    }
+};
+
+// LoH = c exactly: L and V mirror images about N, H = N.
+std::vector<Point> fresnelPoints(std::vector<double>* cs) {
+    std::vector<Point> p;
+    const int n = 256;
+    for (int i = 0; i <= n; ++i) {
+        const double c = i < n ? (i + 0.5) / n : 1.0;  // midpoints of (0, 1], and 1 exactly
+        const double s = std::sqrt(1 - c * c);
+        p.push_back({{s, 0, c}, {-s, 0, c}});
+        cs->push_back(c);
+    }
+    return p;
+}
+
+// (NoL, NoV) on a midpoint grid in the cosines, V at relative azimuth phi.
+std::vector<Point> smithPoints(int n, const std::vector<double>& phis, std::vector<std::pair<double, double>>* cos) {
+    std::vector<Point> p;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (double phi : phis) {
+                const double ml = (i + 0.5) / n, mv = (j + 0.5) / n;
+                const double sl = std::sqrt(1 - ml * ml), sv = std::sqrt(1 - mv * mv);
+                p.push_back({{sl, 0, ml}, {-sv * std::cos(phi), sv * std::sin(phi), mv}});
+                cos->push_back({ml, mv});
+            }
+    return p;
+}
+
+}  // namespace
+
+const std::vector<Metal>& metals() {
+    // Complex refractive index n + ik at the R, G, B primaries, from the Tungsten renderer's
+    // table src/core/bsdfs/ComplexIorData.hpp (Benedikt Bitterli, zlib licence), which
+    // integrates the spectral n, k data that Mitsuba and pbrt-v3 ship (measured optical
+    // constants, Palik, "Handbook of Optical Constants of Solids", 1985) against the sRGB
+    // primaries. Aluminium's k (6.3 to 9.2) lies outside the conductor term's declared domain
+    // k in [0, 5]; it is evaluated anyway (in double the formula holds for any k >= 0).
+    static const std::vector<Metal> m = {
+        {"gold (Au)", {0.1431189557, 0.3749570432, 1.4424785571}, {3.9831604247, 2.3857207478, 1.6032152899}},
+        {"silver (Ag)", {0.1552646489, 0.1167232965, 0.1383806959}, {4.8283433224, 3.1222459278, 2.1469504455}},
+        {"copper (Cu)", {0.2004376970, 0.9240334304, 1.1022119527}, {3.9129485033, 2.4528477015, 2.1421879552}},
+        {"aluminium (Al)", {1.6574599595, 0.8803689579, 0.5212287346}, {9.2238691996, 6.2695232477, 4.8370012281}},
+    };
+    return m;
+}
+
+double fresnelDielectricExact(double ci, double eta) {
+    // Snell: sin t = sin i / eta; rs, rp amplitude coefficients (Born & Wolf 1.5.2).
+    const double si2 = std::max(0.0, 1 - ci * ci);
+    const double st2 = si2 / (eta * eta);
+    if (st2 >= 1) return 1;
+    const double ct = std::sqrt(1 - st2);
+    const double rs = (ci - eta * ct) / (ci + eta * ct);
+    const double rp = (eta * ci - ct) / (eta * ci + ct);
+    return 0.5 * (rs * rs + rp * rp);
+}
+
+double fresnelConductorExact(double ci, double n, double k) {
+    // Complex Snell's law and Fresnel coefficients with eta = n + ik (from air).
+    using C = std::complex<double>;
+    const C eta(n, k);
+    const C si2(std::max(0.0, 1 - ci * ci), 0);
+    const C ct = std::sqrt(C(1, 0) - si2 / (eta * eta));
+    const C rs = (C(ci, 0) - eta * ct) / (C(ci, 0) + eta * ct);
+    const C rp = (eta * C(ci, 0) - ct) / (eta * C(ci, 0) + ct);
+    return 0.5 * (std::norm(rs) + std::norm(rp));
+}
+
+std::vector<ApproximationError> approximationErrors(const Library& lib) {
+    std::vector<ApproximationError> out;
+    std::vector<double> cs;
+    const std::vector<Point> fp = fresnelPoints(&cs);
+    auto have = [&](std::initializer_list<const char*> names) {
+        for (const char* n : names)
+            if (!lib.find(n)) return false;
+        return true;
+    };
+
+    // The references themselves against independent formulas (complex Snell's law).
+    if (have({"dielectric", "conductor"})) {
+        Accum d;
+        d.e = {"dielectric(ior) (library)", "Fresnel equations (independent, Snell's law)", "ior in {1.33, 1.5, 2.4}, LoH in (0, 1]",
+               "abs F", 0, 0, 0, 0, "", -1};
+        for (double ior : {1.33, 1.5, 2.4}) {
+            std::vector<double> v = eval(lib, "dielectric", {ior}, fp, 0);
+            for (size_t i = 0; i < fp.size(); ++i) d.add(v[i], fresnelDielectricExact(cs[i], ior), fmt("ior %.2f, LoH %.4f", ior, cs[i]));
+        }
+        out.push_back(d.done());
+        Accum c;
+        c.e = {"conductor(n, k) (library)", "Fresnel equations (independent, complex Snell's law)", "Au, Ag, Cu, Al (R, G, B), LoH in (0, 1]",
+               "abs F", 0, 0, 0, 0, "", -1};
+        for (const Metal& m : metals()) {
+            std::vector<double> p = {m.n[0], m.n[1], m.n[2], m.k[0], m.k[1], m.k[2]};
+            for (int ch = 0; ch < 3; ++ch) {
+                std::vector<double> v = eval(lib, "conductor", p, fp, ch);
+                for (size_t i = 0; i < fp.size(); ++i)
+                    c.add(v[i], fresnelConductorExact(cs[i], m.n[ch], m.k[ch]),
+                          std::string(m.name) + fmt(" ch %.0f, LoH %.4f", ch, cs[i]));
+            }
+        }
+        out.push_back(c.done());
+    }
+
+    // Schlick and Schlick-SG against the exact dielectric, f0 = ((ior - 1) / (ior + 1))^2.
+    for (const char* approx : {"schlick", "schlick_sg"}) {
+        if (!have({approx, "dielectric"})) continue;
+        std::vector<double> iors = {1.33, 1.5, 1.7, 2.0, 2.4};
+        Accum all;
+        all.e = {std::string(approx) + "(f0)", "dielectric(ior)", "ior in [1, 3] by 0.05, LoH in (0, 1]", "abs F", 0, 0, 0, 0, "", -1};
+        double rounding = 0;
+        for (int g = 0; g <= 40; ++g) iors.push_back(1 + 0.05 * g);
+        for (size_t k = 0; k < iors.size(); ++k) {
+            const double ior = iors[k], f0 = std::pow((ior - 1) / (ior + 1), 2);
+            std::vector<double> a = eval(lib, approx, {f0, f0, f0}, fp, 0);
+            std::vector<double> r = eval(lib, "dielectric", {ior}, fp, 0);
+            if (k < 5) {
+                Accum one;
+                one.e = {std::string(approx) + "(f0)", "dielectric(ior)", fmt("ior = %.2f (f0 = %.4f), LoH in (0, 1]", ior, f0),
+                         "abs F", 0, 0, 0, 0, "", -1};
+                for (size_t i = 0; i < fp.size(); ++i) one.add(a[i], r[i], fmt("LoH %.4f", cs[i]));
+                one.e.rounding_max_abs = roundingError(approx, {f0, f0, f0}, fp, 0);
+                out.push_back(one.done());
+            } else {
+                for (size_t i = 0; i < fp.size(); ++i) all.add(a[i], r[i], fmt("ior %.2f, LoH %.4f", ior, cs[i]));
+                rounding = std::max(rounding, roundingError(approx, {f0, f0, f0}, fp, 0));
+            }
+        }
+        all.e.rounding_max_abs = rounding;
+        out.push_back(all.done());
+    }
+
+    // Schlick, Schlick-SG and F82 against the exact conductor, per metal (worst channel):
+    // f0 = the exact F at LoH = 1, f82 = the exact F at LoH = 1/7.
+    for (const char* approx : {"schlick", "schlick_sg", "f82"}) {
+        if (!have({approx, "conductor"})) continue;
+        for (const Metal& m : metals()) {
+            std::vector<double> p = {m.n[0], m.n[1], m.n[2], m.k[0], m.k[1], m.k[2]};
+            double f0[3], f82[3];
+            for (int ch = 0; ch < 3; ++ch) {
+                f0[ch] = fresnelConductorExact(1.0, m.n[ch], m.k[ch]);
+                f82[ch] = fresnelConductorExact(1.0 / 7, m.n[ch], m.k[ch]);
+            }
+            std::vector<double> ap = {f0[0], f0[1], f0[2]};
+            if (std::string(approx) == "f82") ap.insert(ap.end(), {f82[0], f82[1], f82[2]});
+            Accum acc;
+            acc.e = {std::string(approx) == "f82" ? "f82(f0, f82)" : std::string(approx) + "(f0)", "conductor(n, k)",
+                     std::string(m.name) + fmt(": f0 = (%.3f, %.3f, %.3f)", f0[0], f0[1], f0[2]) + ", LoH in (0, 1]",
+                     "abs F", 0, 0, 0, 0, "", -1};
+            double rounding = 0;
+            for (int ch = 0; ch < 3; ++ch) {
+                std::vector<double> a = eval(lib, approx, ap, fp, ch);
+                std::vector<double> r = eval(lib, "conductor", p, fp, ch);
+                for (size_t i = 0; i < fp.size(); ++i) acc.add(a[i], r[i], fmt("channel %.0f, LoH %.4f", ch, cs[i]));
+                rounding = std::max(rounding, roundingError(approx, ap, fp, ch));
+            }
+            acc.e.rounding_max_abs = rounding;
+            out.push_back(acc.done());
+        }
+    }
+
+    // G approximations against the exact Smith G of their distribution (TERMS.md pairs them),
+    // and Kelemen against Cook-Torrance: NoL, NoV on a 48 x 48 midpoint grid, alpha on a
+    // 20-point midpoint grid of (0, 1] (the G terms that take alpha), relative azimuth of V
+    // 0 to 180 degrees by 30 for the terms that depend on H.
+    struct Pair {
+        const char* approx;
+        const char* ref;
+        bool alpha;
+    };
+    const Pair pairs[] = {
+        {"smith_ggx_correlated_fast", "smith_ggx_correlated", true},
+        {"schlick_ggx", "smith_ggx_correlated", true},
+        {"smith_ggx", "smith_ggx_correlated", true},
+        {"schlick_beckmann", "smith_beckmann", true},
+        {"smith_beckmann_rational", "smith_beckmann", true},
+        {"kelemen", "cook_torrance", false},
+    };
+    for (const Pair& pr : pairs) {
+        if (!have({pr.approx, pr.ref})) continue;
+        std::vector<std::pair<double, double>> mu;
+        std::vector<double> phis = {kPi / 2};
+        if (!pr.alpha)
+            for (int k = 0; k <= 6; ++k) phis.push_back(k * kPi / 6);
+        const std::vector<Point> gp = smithPoints(48, pr.alpha ? std::vector<double>{kPi / 2} : phis, &mu);
+        Accum acc;
+        acc.e = {pr.approx, pr.ref,
+                 pr.alpha ? "alpha in (0, 1] (20 midpoints), NoL, NoV in (0, 1) (48 x 48 midpoints)"
+                          : "NoL, NoV in (0, 1) (48 x 48 midpoints), relative azimuth 0..180 by 30",
+                 "abs G", 0, 0, 0, 0, "", -1};
+        double rounding = 0;
+        const int na = pr.alpha ? 20 : 1;
+        for (int ia = 0; ia < na; ++ia) {
+            const double alpha = (ia + 0.5) / na;
+            std::vector<double> prm;
+            if (pr.alpha) prm = {alpha};
+            std::vector<double> a = eval(lib, pr.approx, prm, gp, 0);
+            std::vector<double> r = eval(lib, pr.ref, prm, gp, 0);
+            for (size_t i = 0; i < gp.size(); ++i)
+                acc.add(a[i], r[i],
+                        pr.alpha ? fmt("alpha %.3f, NoL %.4f, NoV %.4f", alpha, mu[i].first, mu[i].second)
+                                 : fmt("NoL %.4f, NoV %.4f", mu[i].first, mu[i].second));
+            rounding = std::max(rounding, roundingError(pr.approx, prm, gp, 0));
+        }
+        acc.e.rounding_max_abs = rounding;
+        out.push_back(acc.done());
+    }
+
+    // The approximate Blinn-Phong normalizations against the exact factor: the relative error
+    // of the factor (constant over the geometry), n log-uniform over [1, 10^4] (201 points),
+    // evaluated at the peak (L = V = N, NoH = 1) where f is the factor itself.
+    if (have({"blinn_phong_normalized_approx", "blinn_phong_normalized"})) {
+        const std::vector<Point> peak = {{{0, 0, 1}, {0, 0, 1}}};
+        for (double k : {2.0, 4.0, 8.0}) {
+            Accum acc;
+            acc.e = {fmt("blinn_phong_normalized_approx k=%.0f", k), "blinn_phong_normalized",
+                     "n in [1, 10^4] log-uniform (201 points), factor at NoH = 1", "rel factor", 0, 0, 0, 0, "", -1};
+            double signed_worst = 0;
+            double rounding = 0;
+            for (int i = 0; i <= 200; ++i) {
+                const double n = std::pow(10.0, 4.0 * i / 200);
+                const double a = eval(lib, "blinn_phong_normalized_approx", {n, k}, peak, 0)[0];
+                const double r = eval(lib, "blinn_phong_normalized", {n}, peak, 0)[0];
+                const double rel = a / r - 1;
+                acc.add(a / r, 1.0, fmt("n %.4g (%+.4f)", n, rel));
+                if (std::fabs(rel) > std::fabs(signed_worst)) signed_worst = rel;
+                const double re = roundingError("blinn_phong_normalized_approx", {n, k}, peak, 0);
+                if (re >= 0) rounding = std::max(rounding, re / r);
+            }
+            acc.e.rounding_max_abs = rounding;
+            ApproximationError e = acc.done();
+            e.max_rel = std::fabs(signed_worst);
+            e.worst += signed_worst > 0 ? ": overshoots" : ": undershoots";
+            out.push_back(e);
+        }
+    }
+    return out;
+}
+
+}  // namespace facet::energy
