@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the built-in default: every standard model run on lavapipe, on the CPU (float)
-# and as the double reference, compared (1M samples each), with the report and chart; and the
-# library emitted for every target. Installs what is missing and builds first.
+# and as the double reference, compared (1M samples each), with the report and chart; the lab
+# (stability matrix, heat maps, energy); and the library emitted for every target. Installs what is missing and builds first.
 # Usage: ./run.sh [OUT_DIR] (default out/); FACET_COUNT overrides the sample count.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -15,6 +15,8 @@ set +e
 "$build/bin/facet" check --count "${FACET_COUNT:-1000000}" --json "$out/report.json" --chart "$out/chart.svg" \
   | tee "$out/check.txt"
 rc=${PIPESTATUS[0]}
+"$build/bin/facet" lab -o "$out/lab" | tee "$out/lab.txt"
+[ "${PIPESTATUS[0]}" -eq 0 ] || rc=1
 set -e
-echo "facet: report $out/report.json, chart $out/chart.svg, table $out/check.txt, library $out/library.txt"
+echo "facet: report $out/report.json, chart $out/chart.svg, table $out/check.txt, lab $out/lab/, library $out/library.txt"
 exit "$rc"
