@@ -37,10 +37,17 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
         const char* name;
         std::string* value;
     };
-    Opt opts[] = {{"--model", &a->model},   {"--samples", &a->samples}, {"--backend", &a->backend},
-                  {"-o", &a->out},          {"--output", &a->out},      {"--json", &a->json},
-                  {"--device", &a->device}, {"--seed", &a->seed},       {"--count", &a->count},
-                  {"--chart", &a->chart},   {"--samples-per-region", &a->per_region}};
+    Opt opts[] = {{"--model", &a->model},
+                  {"--samples", &a->samples},
+                  {"--backend", &a->backend},
+                  {"-o", &a->out},
+                  {"--output", &a->out},
+                  {"--json", &a->json},
+                  {"--device", &a->device},
+                  {"--seed", &a->seed},
+                  {"--count", &a->count},
+                  {"--chart", &a->chart},
+                  {"--samples-per-region", &a->per_region}};
     for (size_t i = 0; i < args.size(); ++i) {
         const std::string& s = args[i];
         bool matched = false;
@@ -281,13 +288,15 @@ int cmdLab(const std::vector<std::string>& args) {
     size_t failing = 0, cells = 0;
     for (const facet::Unit& u : facet::unitsOf(*prog, stdlib)) {
         facet::rt::UnitCode code;
-        if (!facet::rt::prepareUnit(u, stdlib, "", &code, &err, /*with_terms=*/true)) return fail(err);
+        if (!facet::rt::prepareUnit(u, stdlib, "", &code, &err, /*with_terms=*/true))
+            return fail(err);
         facet::rt::StabilityMatrix m;
         if (!facet::rt::runStability(*checker, code, sopts, &m, &err)) return fail(err);
         std::vector<facet::rt::HeatMap> maps;
         for (size_t i = 0; i < code.f32.size(); ++i) {
             const facet::Function& fn = code.f32[i];
-            if (fn.kind != facet::Function::Kind::Term && fn.kind != facet::Function::Kind::TermVis) continue;
+            if (fn.kind != facet::Function::Kind::Term && fn.kind != facet::Function::Kind::TermVis)
+                continue;
             if (!a.model.empty() && fn.name != a.model) continue;
             facet::rt::HeatMap h;
             if (!facet::rt::stabilityHeatMap(code, i, &h, &err)) return fail(err);
@@ -300,23 +309,27 @@ int cmdLab(const std::vector<std::string>& args) {
             bool unguarded = c->function.find("_unguarded") != std::string::npos;
             if (!unguarded) {
                 ++failing;
-                std::cout << "  unstable: " << c->function << " [" << c->region << "] on " << c->backend << ": " << c->nan
-                          << " NaN, " << c->inf << " Inf, " << c->negative << " negative\n";
+                std::cout << "  unstable: " << c->function << " [" << c->region << "] on "
+                          << c->backend << ": " << c->nan << " NaN, " << c->inf << " Inf, "
+                          << c->negative << " negative\n";
             }
         }
-        std::cout << "stability: " << m.cells.size() << " cells (" << m.failures().size() << " with NaN, Inf or negative "
-                  << "values, " << failing << " of them in guarded functions), " << maps.size() << " heat maps -> " << dir
-                  << "\n";
+        std::cout << "stability: " << m.cells.size() << " cells (" << m.failures().size()
+                  << " with NaN, Inf or negative "
+                  << "values, " << failing << " of them in guarded functions), " << maps.size()
+                  << " heat maps -> " << dir << "\n";
     }
 
     // 2. Energy, reciprocity, non-negativity and the approximations against their physical
     // references, in double.
     auto lib = facet::energy::Library::fromProgram(facet::loadProgram(a.files), stdlib);
     facet::energy::EnergyLabOptions eopts;
+    eopts.only = a.model;
     facet::energy::EnergyReport er = facet::energy::runEnergyLab(*lib, eopts);
     if (!facet::energy::writeEnergyReport(er, a.out + "/energy", &err)) return fail(err);
     std::cout << "energy: " << er.energy.size() << " cases, " << er.approximations.size()
-              << " approximations against their references (" << er.seconds << " s) -> " << a.out << "/energy\n";
+              << " approximations against their references (" << er.seconds << " s) -> " << a.out
+              << "/energy\n";
     std::cout << "lab: " << cells << " stability cells, " << now() - t0 << " s\n";
     return failing == 0 ? 0 : 1;
 }

@@ -143,6 +143,21 @@ TEST(Cli, CheckAUserFileCompilesItsCppAndPasses) {
     EXPECT_NE(slurp(dir + "/r.json").find("\"vulkan_cpu\""), std::string::npos);
 }
 
+TEST(Cli, LabWritesTheStabilityMatrixHeatMapsAndEnergy) {
+    std::string dir = tempDir(), out;
+    int rc =
+        run(std::string(FACET_BINARY) + " lab --model ggx --samples-per-region 32 -o " + dir, &out);
+    EXPECT_EQ(rc, 0) << out;
+    EXPECT_NE(out.find("0 of them in guarded functions"), std::string::npos) << out;
+    for (const char* f :
+         {"/stability/stability.md", "/stability/stability.json", "/stability/heatmaps/ggx.png",
+          "/energy/energy.md", "/energy/energy.json"})
+        EXPECT_EQ(access((dir + f).c_str(), F_OK), 0) << f << "\n" << out;
+    EXPECT_NE(slurp(dir + "/stability/stability.md").find("ggx"), std::string::npos);
+    EXPECT_EQ(run(std::string(FACET_BINARY) + " lab --model ggx", &out), 2)
+        << "no -o: a usage error";
+}
+
 TEST(Cli, CheckUsageErrors) {
     std::string out;
     EXPECT_EQ(run(std::string(FACET_BINARY) + " check --count zero", &out), 2) << out;

@@ -1,6 +1,8 @@
 // The energy lab (issue 4): white-furnace albedo with its quadrature error, the seed's
 // normalization identities, D normalization, reciprocity, non-negativity, and the
 // approximation errors against independent checks. Each expected value names its source.
+#include "facet/runtime/energy.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,8 +13,6 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-
-#include "facet/runtime/energy.h"
 
 using namespace facet::energy;
 
@@ -38,7 +38,8 @@ const EnergyResult& result(const std::string& name) {
     auto it = done.find(name);
     if (it != done.end()) return it->second;
     for (const EnergyCase& c : cases())
-        if (c.name == name) return done[name] = runEnergyCase(lib(), c, kThetas, QuadratureOptions{});
+        if (c.name == name)
+            return done[name] = runEnergyCase(lib(), c, kThetas, QuadratureOptions{});
     ADD_FAILURE() << "no energy case " << name;
     static EnergyResult none;
     return none;
@@ -55,9 +56,10 @@ Brdf single(const std::string& name, const std::map<std::string, double>& set) {
     return b;
 }
 
-double albedo(const std::string& name, const std::map<std::string, double>& set, Lobe lobe, double theta_deg,
-              double* err) {
-    return directionalAlbedo(lib(), single(name, set), lobe, theta_deg * kPi / 180, QuadratureOptions{}, err);
+double albedo(const std::string& name, const std::map<std::string, double>& set, Lobe lobe,
+              double theta_deg, double* err) {
+    return directionalAlbedo(lib(), single(name, set), lobe, theta_deg * kPi / 180,
+                             QuadratureOptions{}, err);
 }
 
 // The test's own Fresnel equations (amplitude coefficients rs, rp; Born & Wolf, Principles of
@@ -69,7 +71,8 @@ double fresnelGlass(double ci, double eta) {
     return (rs * rs + rp * rp) / 2;
 }
 
-double termAt(const std::string& name, const std::vector<double>& params, Vec3 L, Vec3 V, int lane = 0) {
+double termAt(const std::string& name, const std::vector<double>& params, Vec3 L, Vec3 V,
+              int lane = 0) {
     const facet::Function* fn = lib().find(name);
     Brdf b;
     b.name = name;
@@ -94,8 +97,10 @@ TEST(EnergyLab, DistributionsAreNormalized) {
     std::set<std::string> names;
     for (const DNormalization& x : d) {
         names.insert(x.d);
-        EXPECT_LT(x.error, 1e-6) << x.d << " " << x.value;  // anisotropic GGX: ~9e-7 (phi resolution)
-        EXPECT_NEAR(x.integral, 1.0, 1e-9 + 4 * x.error) << x.d << " " << x.param << " = " << x.value;
+        EXPECT_LT(x.error, 1e-6) << x.d << " "
+                                 << x.value;  // anisotropic GGX: ~9e-7 (phi resolution)
+        EXPECT_NEAR(x.integral, 1.0, 1e-9 + 4 * x.error)
+            << x.d << " " << x.param << " = " << x.value;
     }
     EXPECT_EQ(names, (std::set<std::string>{"beckmann", "blinn_phong_ndf", "ggx", "ggx_aniso"}));
 }
@@ -105,16 +110,21 @@ TEST(EnergyLab, DistributionsAreNormalized) {
 TEST(EnergyLab, QuadratureMatchesClosedForms) {
     for (double t : {0.0, 30.0, 60.0, 85.0, 89.0}) {
         double err = 0;
-        EXPECT_NEAR(albedo("lambert", {{"albedo", 1}}, Lobe(Lobe::Centre::Normal, 1), t, &err), 1.0, 1e-13);
+        EXPECT_NEAR(albedo("lambert", {{"albedo", 1}}, Lobe(Lobe::Centre::Normal, 1), t, &err), 1.0,
+                    1e-13);
         const double mu = std::cos(t * kPi / 180);
         const double ls = (1 - mu * std::log(1 + 1 / mu)) / 2;
-        EXPECT_NEAR(albedo("lommel_seeliger", {{"albedo", 1}}, Lobe(Lobe::Centre::Normal, 1), t, &err), ls, 1e-10) << t;
+        EXPECT_NEAR(
+            albedo("lommel_seeliger", {{"albedo", 1}}, Lobe(Lobe::Centre::Normal, 1), t, &err), ls,
+            1e-10)
+            << t;
         EXPECT_LT(err, 1e-9);
     }
     // Unnormalized Phong at V = N: E = 2 pi / (n + 1) (integral of cos^n over the hemisphere).
     for (double n : {1.0, 10.0, 1000.0, 10000.0}) {
         double err = 0;
-        const double e = albedo("phong", {{"n", n}}, Lobe(Lobe::Centre::Mirror, 1 / std::sqrt(n)), 0, &err);
+        const double e =
+            albedo("phong", {{"n", n}}, Lobe(Lobe::Centre::Mirror, 1 / std::sqrt(n)), 0, &err);
         EXPECT_NEAR(e, 2 * kPi / (n + 1), 1e-10 * 2 * kPi / (n + 1) + 4 * err) << n;
     }
 }
@@ -130,13 +140,16 @@ TEST(EnergyLab, SeedNormalizationIdentities) {
     ASSERT_EQ(checks.size(), 8 * ns.size());
     for (const NormalizationCheck& c : checks) {
         EXPECT_LT(c.error, 1e-8) << c.lobe << " n " << c.n;
-        EXPECT_NEAR(c.integral, c.expected, 1e-9 * c.expected + 4 * c.error) << c.lobe << " n " << c.n;
-        if (c.lobe == "phong_normalized" || c.lobe == "modified_phong" || c.lobe == "blinn_phong_normalized") {
+        EXPECT_NEAR(c.integral, c.expected, 1e-9 * c.expected + 4 * c.error)
+            << c.lobe << " n " << c.n;
+        if (c.lobe == "phong_normalized" || c.lobe == "modified_phong" ||
+            c.lobe == "blinn_phong_normalized") {
             EXPECT_NEAR(c.integral, 1.0, 1e-9) << c.lobe << " n " << c.n;
             // Away from normal incidence the exact lobes lose energy.
             EXPECT_LE(c.max_E, 1 + 1e-9) << c.lobe << " n " << c.n;
         }
-        if (c.lobe == "blinn_phong_normalized_approx k=2" || c.lobe == "blinn_phong_normalized_approx k=4") {
+        if (c.lobe == "blinn_phong_normalized_approx k=2" ||
+            c.lobe == "blinn_phong_normalized_approx k=4") {
             EXPECT_LT(c.integral, 1.0) << c.lobe << " n " << c.n;
         }
         if (c.lobe == "blinn_phong_normalized_approx k=8") {
@@ -161,8 +174,8 @@ TEST(EnergyLab, ClaimedConservationHolds) {
         ++claims;
         const EnergyResult& r = result(c.name);
         EXPECT_TRUE(r.error_ok) << c.name << " error " << r.max_error;
-        EXPECT_LE(r.max_E, 1 + r.eps) << c.name << " at " << c.sweep << " = " << r.max_E_sweep << ", theta "
-                                      << r.max_E_theta;
+        EXPECT_LE(r.max_E, 1 + r.eps)
+            << c.name << " at " << c.sweep << " = " << r.max_E_sweep << ", theta " << r.max_E_theta;
         EXPECT_GT(r.min_E, 0) << c.name;
     }
     EXPECT_GE(claims, 20u);
@@ -203,12 +216,14 @@ TEST(EnergyLab, ReciprocityAndNonNegativity) {
         EXPECT_EQ(p.nan, 0u) << p.name;
         EXPECT_EQ(p.inf, 0u) << p.name;
         EXPECT_GE(p.min_value, 0) << p.name;
-        if (p.name == "lommel_seeliger" || p.name == "moon" || p.name == "oren_nayar" || p.name == "heidrich_seidel") {
+        if (p.name == "lommel_seeliger" || p.name == "moon" || p.name == "oren_nayar" ||
+            p.name == "heidrich_seidel") {
             EXPECT_TRUE(p.reciprocal) << p.name << " " << p.max_rel_asymmetry;
         }
     }
     EXPECT_EQ(n, lib().functions().size());
-    for (const char* name : {"phong", "phong_normalized", "lambert_phong", "lambert_phong_normalized"})
+    for (const char* name :
+         {"phong", "phong_normalized", "lambert_phong", "lambert_phong_normalized"})
         EXPECT_EQ(non.count(name), 1u) << name;
     for (const std::string& name : non)  // and nothing else (their unguarded variants aside)
         EXPECT_TRUE(name.rfind("phong", 0) == 0 || name.rfind("lambert_phong", 0) == 0) << name;
@@ -224,7 +239,8 @@ TEST(EnergyLab, ReciprocityAndNonNegativity) {
 // F82 through its anchor, the G approximations' errors against an independent Lambda.
 TEST(EnergyLab, ApproximationErrorsMatchIndependentChecks) {
     const auto errs = approximationErrors(lib());
-    auto row = [&](const std::string& a, const std::string& domain_prefix) -> const ApproximationError& {
+    auto row = [&](const std::string& a,
+                   const std::string& domain_prefix) -> const ApproximationError& {
         for (const ApproximationError& e : errs)
             if (e.approximation == a && e.domain.rfind(domain_prefix, 0) == 0) return e;
         ADD_FAILURE() << "no row " << a << " / " << domain_prefix;
@@ -236,7 +252,8 @@ TEST(EnergyLab, ApproximationErrorsMatchIndependentChecks) {
     EXPECT_LT(row("conductor(n, k) (library)", "").max_abs, 1e-13);
     for (double ior : {1.33, 1.5, 2.4})
         for (double c : {0.05, 0.3, 0.7, 1.0})
-            EXPECT_NEAR(termAt("dielectric", {ior}, dir(c, 0), {-std::sqrt(1 - c * c), 0, c}), fresnelGlass(c, ior), 1e-15);
+            EXPECT_NEAR(termAt("dielectric", {ior}, dir(c, 0), {-std::sqrt(1 - c * c), 0, c}),
+                        fresnelGlass(c, ior), 1e-15);
 
     // Schlick at normal incidence is f0 exactly (Schlick 1994, eq. 24 at cos = 1).
     for (double f0 : {0.02, 0.04, 0.5, 0.9})
@@ -246,7 +263,8 @@ TEST(EnergyLab, ApproximationErrorsMatchIndependentChecks) {
     double worst = 0;
     for (int i = 1; i <= 20000; ++i) {
         const double c = i / 20000.0;
-        worst = std::max(worst, std::fabs(f0 + (1 - f0) * std::pow(1 - c, 5) - fresnelGlass(c, 1.5)));
+        worst =
+            std::max(worst, std::fabs(f0 + (1 - f0) * std::pow(1 - c, 5) - fresnelGlass(c, 1.5)));
     }
     const ApproximationError& glass = row("schlick(f0)", "ior = 1.50");
     EXPECT_NEAR(glass.max_abs, worst, 2e-4);  // the report's 257-point grid against 20000 points
@@ -262,28 +280,36 @@ TEST(EnergyLab, ApproximationErrorsMatchIndependentChecks) {
     const double au_f0 = fresnelConductorExact(1, au.n[0], au.k[0]);
     const double au_f82 = fresnelConductorExact(1.0 / 7, au.n[0], au.k[0]);
     const double c7 = 1.0 / 7, s7 = std::sqrt(1 - c7 * c7);
-    EXPECT_NEAR(termAt("f82", {au_f0, au_f0, au_f0, au_f82, au_f82, au_f82}, {s7, 0, c7}, {-s7, 0, c7}), au_f82, 1e-15);
-    EXPECT_NEAR(termAt("f82", {au_f0, au_f0, au_f0, au_f82, au_f82, au_f82}, {0, 0, 1}, {0, 0, 1}), au_f0, 1e-15);
+    EXPECT_NEAR(
+        termAt("f82", {au_f0, au_f0, au_f0, au_f82, au_f82, au_f82}, {s7, 0, c7}, {-s7, 0, c7}),
+        au_f82, 1e-15);
+    EXPECT_NEAR(termAt("f82", {au_f0, au_f0, au_f0, au_f82, au_f82, au_f82}, {0, 0, 1}, {0, 0, 1}),
+                au_f0, 1e-15);
     // Gold's red f0 (Tungsten's n, k): ((n-1)^2 + k^2) / ((n+1)^2 + k^2).
     const double n = au.n[0], k = au.k[0];
     EXPECT_NEAR(au_f0, ((n - 1) * (n - 1) + k * k) / ((n + 1) * (n + 1) + k * k), 1e-15);
     EXPECT_GT(au_f0, 0.9);
     // F82 is exact at its anchors, so it beats Schlick on every metal.
     for (const Metal& m : metals())
-        EXPECT_LT(row("f82(f0, f82)", m.name).max_abs, row("schlick(f0)", m.name).max_abs) << m.name;
+        EXPECT_LT(row("f82(f0, f82)", m.name).max_abs, row("schlick(f0)", m.name).max_abs)
+            << m.name;
 
     // Smith: the library's exact G against Lambda written here (Heitz 2014, eqs. 72 and 86).
     for (double alpha : {0.05, 0.3, 1.0})
         for (double ml : {0.01, 0.3, 0.9})
             for (double mv : {0.02, 0.5, 0.99}) {
-                auto lg = [&](double x) { return (std::sqrt(1 + alpha * alpha * (1 - x * x) / (x * x)) - 1) / 2; };
+                auto lg = [&](double x) {
+                    return (std::sqrt(1 + alpha * alpha * (1 - x * x) / (x * x)) - 1) / 2;
+                };
                 auto lb = [&](double x) {
                     const double a = x / (alpha * std::sqrt(1 - x * x));
                     return (std::erf(a) - 1) / 2 + std::exp(-a * a) / (2 * a * std::sqrt(kPi));
                 };
                 const Vec3 L = dir(ml, 0), V = dir(mv, 2.0);
-                EXPECT_NEAR(termAt("smith_ggx_correlated", {alpha}, L, V), 1 / (1 + lg(ml) + lg(mv)), 1e-14);
-                EXPECT_NEAR(termAt("smith_beckmann", {alpha}, L, V), 1 / (1 + lb(ml) + lb(mv)), 1e-13);
+                EXPECT_NEAR(termAt("smith_ggx_correlated", {alpha}, L, V),
+                            1 / (1 + lg(ml) + lg(mv)), 1e-14);
+                EXPECT_NEAR(termAt("smith_beckmann", {alpha}, L, V), 1 / (1 + lb(ml) + lb(mv)),
+                            1e-13);
             }
     // The separable form never exceeds the correlated one (Heitz 2014, sec. 6): its error is
     // one-signed, and the report's max is the max of (correlated - separable) on its grid.
@@ -291,16 +317,20 @@ TEST(EnergyLab, ApproximationErrorsMatchIndependentChecks) {
     for (int ia = 0; ia < 20; ++ia)
         for (int i = 0; i < 48; ++i)
             for (int j = 0; j < 48; ++j) {
-                const double alpha = (ia + 0.5) / 20, ml = (i + 0.5) / 48, mv = (j + 0.5) / 48, a2 = alpha * alpha;
+                const double alpha = (ia + 0.5) / 20, ml = (i + 0.5) / 48, mv = (j + 0.5) / 48,
+                             a2 = alpha * alpha;
                 auto g1 = [&](double x) { return 2 * x / (x + std::sqrt(a2 + (1 - a2) * x * x)); };
-                auto lg = [&](double x) { return (std::sqrt(1 + a2 * (1 - x * x) / (x * x)) - 1) / 2; };
+                auto lg = [&](double x) {
+                    return (std::sqrt(1 + a2 * (1 - x * x) / (x * x)) - 1) / 2;
+                };
                 const double d = 1 / (1 + lg(ml) + lg(mv)) - g1(ml) * g1(mv);
                 EXPECT_GE(d, -1e-15);
                 sep = std::max(sep, d);
             }
     EXPECT_NEAR(row("smith_ggx", "").max_abs, sep, 1e-12);
     // The approximate Blinn-Phong factors: their relative error is the closed-form ratio - 1.
-    EXPECT_NEAR(row("blinn_phong_normalized_approx k=8", "").max_rel, blinnPhongApproxRatio(10, 8) - 1, 2e-3);
+    EXPECT_NEAR(row("blinn_phong_normalized_approx k=8", "").max_rel,
+                blinnPhongApproxRatio(10, 8) - 1, 2e-3);
     for (const ApproximationError& e : errs) {
         EXPECT_GT(e.samples, 0u) << e.approximation;
         EXPECT_LE(e.rms_abs, e.max_abs + 1e-300) << e.approximation;
@@ -328,7 +358,8 @@ TEST(EnergyLab, CompiledAndInterpretedAgree) {
         evaluateBrdf(lib(), a, L.size(), L.data(), V.data(), oa.data());
         evaluateBrdf(*interp, b, L.size(), L.data(), V.data(), ob.data());
         for (size_t i = 0; i < oa.size(); ++i)
-            EXPECT_NEAR(oa[i], ob[i], 1e-13 * std::fabs(ob[i]) + 1e-300) << fn.name << " sample " << i / 3;
+            EXPECT_NEAR(oa[i], ob[i], 1e-13 * std::fabs(ob[i]) + 1e-300)
+                << fn.name << " sample " << i / 3;
     }
     EXPECT_EQ(compiled, lib().functions().size());  // the whole standard library runs compiled
 }
@@ -377,9 +408,10 @@ TEST(EnergyLab, SvgChartHasAxesTicksLabelsAndLegend) {
     EXPECT_NE(s.find("t&lt;1&gt;"), std::string::npos);
     EXPECT_EQ(std::count(s.begin(), s.end(), '\n') > 20, true);
     size_t polylines = 0;
-    for (size_t p = s.find("<polyline"); p != std::string::npos; p = s.find("<polyline", p + 1)) ++polylines;
+    for (size_t p = s.find("<polyline"); p != std::string::npos; p = s.find("<polyline", p + 1))
+        ++polylines;
     EXPECT_EQ(polylines, 2u);
-    EXPECT_NE(s.find(">90<"), std::string::npos);  // an x tick label
+    EXPECT_NE(s.find(">90<"), std::string::npos);              // an x tick label
     EXPECT_NE(s.find("stroke-dasharray"), std::string::npos);  // the E = 1 line
 }
 

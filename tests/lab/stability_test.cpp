@@ -2,6 +2,8 @@
 // every failure of an unguarded variant is reproduced on the backend where it occurs; what
 // each guard costs in SPIR-V instructions. FACET_STABILITY_OUT=DIR also writes the report
 // (stability.md, stability.json, heatmaps/*.png).
+#include "facet/runtime/stability.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -15,7 +17,6 @@
 #include "../../runtime/src/lab/png.h"
 #include "facet/emit.h"
 #include "facet/runtime/spirv.h"
-#include "facet/runtime/stability.h"
 
 namespace facet::rt {
 namespace {
@@ -55,7 +56,9 @@ Lab& lab() {
     return *l;
 }
 
-bool isUnguarded(const std::string& name) { return name.find("_unguarded") != std::string::npos; }
+bool isUnguarded(const std::string& name) {
+    return name.find("_unguarded") != std::string::npos;
+}
 
 TEST(Stability, GuardedLibraryIsClean) {
     Lab& l = lab();
@@ -66,8 +69,9 @@ TEST(Stability, GuardedLibraryIsClean) {
         if (isUnguarded(c.function)) continue;
         ++cells;
         models += c.kind == "model";
-        EXPECT_TRUE(c.clean()) << c.function << " " << c.region << " " << c.backend << ": " << c.nan << " NaN, " << c.inf
-                               << " Inf, " << c.negative << " negative of " << c.values;
+        EXPECT_TRUE(c.clean()) << c.function << " " << c.region << " " << c.backend << ": " << c.nan
+                               << " NaN, " << c.inf << " Inf, " << c.negative << " negative of "
+                               << c.values;
         EXPECT_EQ(c.samples, 256u);
     }
     EXPECT_GT(cells, 2000u);
@@ -206,15 +210,16 @@ TEST(Stability, EveryUnguardedFailureIsReproduced) {
             listed.insert(std::string(e.function) + " " + e.region + " " + b);
             const StabilityCell* c = l.matrix.find(e.function, e.region, b);
             ASSERT_NE(c, nullptr) << e.function << " " << e.region << " " << b;
-            EXPECT_EQ(kindsOf(*c), words(e.kinds)) << e.function << " " << e.region << " on " << b << ": " << c->nan
-                                                   << " NaN, " << c->inf << " Inf, " << c->negative << " negative";
+            EXPECT_EQ(kindsOf(*c), words(e.kinds))
+                << e.function << " " << e.region << " on " << b << ": " << c->nan << " NaN, "
+                << c->inf << " Inf, " << c->negative << " negative";
         }
     }
     // And nothing fails that the table does not list.
     for (const StabilityCell* c : l.matrix.failures())
         EXPECT_TRUE(listed.count(c->function + " " + c->region + " " + c->backend))
-            << "unlisted failure: " << c->function << " " << c->region << " " << c->backend << ": " << c->nan
-            << " NaN, " << c->inf << " Inf, " << c->negative << " negative";
+            << "unlisted failure: " << c->function << " " << c->region << " " << c->backend << ": "
+            << c->nan << " NaN, " << c->inf << " Inf, " << c->negative << " negative";
 }
 
 // Every guarded term keeps its unguarded form, with the same parameters.
@@ -229,7 +234,8 @@ TEST(Stability, EveryGuardKeepsItsUnguardedForm) {
         std::string g = u.substr(0, u.find("_unguarded")) + u.substr(u.find("_unguarded") + 10);
         ASSERT_TRUE(byName.count(g)) << g;
         ASSERT_EQ(byName[g]->params.size(), byName[u]->params.size()) << g;
-        for (size_t p = 0; p < byName[g]->params.size(); ++p) EXPECT_EQ(byName[g]->params[p].name, byName[u]->params[p].name);
+        for (size_t p = 0; p < byName[g]->params.size(); ++p)
+            EXPECT_EQ(byName[g]->params[p].name, byName[u]->params[p].name);
         ++pairs;
     }
     EXPECT_GT(pairs, 20u);
@@ -276,7 +282,8 @@ TEST(Stability, UnguardedModelsFail) {
     const Expected expected[] = {
         {"standard_unguarded", "alpha_0", "vulkan cpu reference", "nan"},
         {"standard_unguarded", "alpha_1e-10", "vulkan cpu reference", "inf"},
-        {"standard_unguarded", "alpha_1e-4", "vulkan cpu", "inf"},  // float only: alpha^2 - 1 rounds to -1
+        {"standard_unguarded", "alpha_1e-4", "vulkan cpu",
+         "inf"},  // float only: alpha^2 - 1 rounds to -1
         {"standard_unguarded", "mirror", "vulkan cpu reference", "nan"},
         {"cook_torrance_beckmann_unguarded", "alpha_0", "vulkan cpu reference", "nan inf"},
         {"cook_torrance_beckmann_unguarded", "alpha_1e-10", "vulkan cpu reference", "inf"},
@@ -295,7 +302,9 @@ TEST(Stability, UnguardedModelsFail) {
         }
     for (const StabilityCell* c : m.failures())
         EXPECT_TRUE(listed.count(c->function + " " + c->region + " " + c->backend))
-            << "unlisted failure: " << c->function << " " << c->region << " " << c->backend << ": " << c->nan << " NaN, " << c->inf << " Inf, " << c->negative << " negative; first at " << c->first_failure_value;
+            << "unlisted failure: " << c->function << " " << c->region << " " << c->backend << ": "
+            << c->nan << " NaN, " << c->inf << " Inf, " << c->negative << " negative; first at "
+            << c->first_failure_value;
 }
 
 // What each guard costs: the compute harness of a model that is the guarded term alone
@@ -311,10 +320,12 @@ TEST(Stability, GuardCostInSpirv) {
         for (const TermParam& p : t.params) {
             double lo = p.has_range ? p.lo : 0, hi = p.has_range ? p.hi : 1;
             double mid = 0.5 * (lo + hi);
-            text << "    param " << p.name << ": " << (p.type == Type::Rgb ? "rgb" : "float") << " in [" << lo << ", " << hi
-                 << "] = ";
-            if (p.type == Type::Rgb) text << "(" << mid << ", " << mid << ", " << mid << ")\n";
-            else text << mid << "\n";
+            text << "    param " << p.name << ": " << (p.type == Type::Rgb ? "rgb" : "float")
+                 << " in [" << lo << ", " << hi << "] = ";
+            if (p.type == Type::Rgb)
+                text << "(" << mid << ", " << mid << ", " << mid << ")\n";
+            else
+                text << mid << "\n";
         }
         text << "    brdf = " << call << "\n}\n";
     };
@@ -327,7 +338,8 @@ TEST(Stability, GuardCostInSpirv) {
         model("cost_" + t->name + "_unguarded", *t, call(t->name + "_unguarded"));
         pairs.push_back({"cost_" + t->name, "cost_" + t->name + "_unguarded"});
         if (t->kind == TermKind::G && t->vis) {  // the visibility form, as microfacet() uses it
-            model("cost_" + t->name + "_vis", *t, "microfacet(ggx_unguarded(0.5), " + call(t->name) + ", one())");
+            model("cost_" + t->name + "_vis", *t,
+                  "microfacet(ggx_unguarded(0.5), " + call(t->name) + ", one())");
             model("cost_" + t->name + "_vis_unguarded", *t,
                   "microfacet(ggx_unguarded(0.5), " + call(t->name + "_unguarded") + ", one())");
             pairs.push_back({"cost_" + t->name + "_vis", "cost_" + t->name + "_vis_unguarded"});
@@ -346,17 +358,21 @@ TEST(Stability, GuardCostInSpirv) {
     auto count = [&](const std::string& name, SpirvModule* mod) {
         ASSERT_TRUE(fns.count(name)) << name;
         std::string err;
-        ASSERT_TRUE(compileGlsl(emitGlslCompute(fns[name]), name + ".comp", true, mod, &err)) << err;
+        ASSERT_TRUE(compileGlsl(emitGlslCompute(fns[name]), name + ".comp", true, mod, &err))
+            << err;
     };
-    std::printf("%-44s %22s %22s\n", "guard cost (SPIR-V instructions)", "glslang (guarded/not)", "optimized (guarded/not)");
+    std::printf("%-44s %22s %22s\n", "guard cost (SPIR-V instructions)", "glslang (guarded/not)",
+                "optimized (guarded/not)");
     for (const auto& [g, u] : pairs) {
         SpirvModule mg, mu;
         count(g, &mg);
         count(u, &mu);
-        std::printf("%-44s %10zu / %-10zu %10zu / %-10zu %+d\n", g.c_str(), mg.instructions_unoptimized,
-                    mu.instructions_unoptimized, mg.instructions, mu.instructions,
+        std::printf("%-44s %10zu / %-10zu %10zu / %-10zu %+d\n", g.c_str(),
+                    mg.instructions_unoptimized, mu.instructions_unoptimized, mg.instructions,
+                    mu.instructions,
                     static_cast<int>(mg.instructions) - static_cast<int>(mu.instructions));
-        EXPECT_LE(mg.instructions, mu.instructions + 40) << g << ": a guard should cost a few instructions";
+        EXPECT_LE(mg.instructions, mu.instructions + 40)
+            << g << ": a guard should cost a few instructions";
     }
 }
 
@@ -365,7 +381,8 @@ TEST(Stability, PngEncoder) {
     const uint8_t abc[] = {'a', 'b', 'c'};
     EXPECT_EQ(png::crc32(abc, 3), 0x352441C2u);
     const std::string wiki = "Wikipedia";
-    EXPECT_EQ(png::adler32(reinterpret_cast<const uint8_t*>(wiki.data()), wiki.size()), 0x11E60398u);
+    EXPECT_EQ(png::adler32(reinterpret_cast<const uint8_t*>(wiki.data()), wiki.size()),
+              0x11E60398u);
     std::vector<uint8_t> rgb(2 * 2 * 3, 255);
     std::string p = encodePng(2, 2, rgb);
     ASSERT_GT(p.size(), 8u + 25 + 12);

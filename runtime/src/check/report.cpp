@@ -42,10 +42,12 @@ std::string formatCheckTable(const std::vector<ModelCheck>& checks) {
         if (c.has_vulkan)
             bad += c.vulkan_cpu.nonfinite_mismatch + c.vulkan_cpu.over_tolerance +
                    c.vulkan_reference.nonfinite_mismatch + c.vulkan_reference.over_tolerance;
-        std::snprintf(line, sizeof line, "%-40s %9zu %5s %14s %14s %11.3g %11s %7zu %s\n", c.name.c_str(), c.samples,
-                      c.transcendental ? "yes" : "no", c.has_vulkan ? ulpText(c.vulkan_cpu).c_str() : "-",
+        std::snprintf(line, sizeof line, "%-40s %9zu %5s %14s %14s %11.3g %11s %7zu %s\n",
+                      c.name.c_str(), c.samples, c.transcendental ? "yes" : "no",
+                      c.has_vulkan ? ulpText(c.vulkan_cpu).c_str() : "-",
                       ulpText(c.cpu_reference).c_str(), c.cpu_reference.max_rel,
-                      c.has_vulkan ? g3(c.vulkan_reference.max_rel).c_str() : "-", bad, c.pass() ? "ok" : "FAIL");
+                      c.has_vulkan ? g3(c.vulkan_reference.max_rel).c_str() : "-", bad,
+                      c.pass() ? "ok" : "FAIL");
         out << line;
     }
     return out.str();

@@ -25,7 +25,8 @@ const Function& need(const Library& lib, const std::string& name) {
     return *f;
 }
 
-Factor factor(const Library& lib, const std::string& name, const std::map<std::string, double>& set = {}) {
+Factor factor(const Library& lib, const std::string& name,
+              const std::map<std::string, double>& set = {}) {
     Factor f;
     f.fn = &need(lib, name);
     f.params = defaultsOf(*f.fn);
@@ -35,7 +36,8 @@ Factor factor(const Library& lib, const std::string& name, const std::map<std::s
     return f;
 }
 
-Brdf single(const Library& lib, const std::string& name, const std::map<std::string, double>& set = {}) {
+Brdf single(const Library& lib, const std::string& name,
+            const std::map<std::string, double>& set = {}) {
     Brdf b;
     b.name = name;
     b.factors = {factor(lib, name, set)};
@@ -70,8 +72,8 @@ std::vector<double> sweepValues(const std::string& sweep) {
     return {0};
 }
 
-EnergyCase makeCase(std::string name, std::string group, std::string sweep, Claim claim, std::string why,
-                    std::function<Brdf(double)> make, Lobe::Centre centre) {
+EnergyCase makeCase(std::string name, std::string group, std::string sweep, Claim claim,
+                    std::string why, std::function<Brdf(double)> make, Lobe::Centre centre) {
     EnergyCase c;
     c.name = std::move(name);
     c.group = std::move(group);
@@ -97,42 +99,92 @@ struct ModelSpec {
 const std::map<std::string, ModelSpec>& modelSpecs() {
     using C = Lobe::Centre;
     static const std::map<std::string, ModelSpec> m = {
-        {"lambert_diffuse", {{{"albedo", 1}}, "", C::Normal, Claim::Conserves, "Lambert: E = albedo exactly"}},
+        {"lambert_diffuse",
+         {{{"albedo", 1}}, "", C::Normal, Claim::Conserves, "Lambert: E = albedo exactly"}},
         {"lambert_phong",
-         {{{"albedo", 0}, {"ks", 1}}, "n", C::Mirror, Claim::None, "unnormalized Phong lobe: E(0) = 2 pi / (n + 1)"}},
+         {{{"albedo", 0}, {"ks", 1}},
+          "n",
+          C::Mirror,
+          Claim::None,
+          "unnormalized Phong lobe: E(0) = 2 pi / (n + 1)"}},
         {"lambert_blinn_phong",
-         {{{"albedo", 0}, {"ks", 1}}, "n", C::HalfVector, Claim::None,
+         {{{"albedo", 0}, {"ks", 1}},
+          "n",
+          C::HalfVector,
+          Claim::None,
           "unnormalized Blinn-Phong lobe: E(0) = 8 pi (n + 2^(-n/2)) / ((n + 2)(n + 4))"}},
         {"lambert_phong_normalized",
-         {{{"albedo", 0}, {"ks", 1}}, "n", C::Mirror, Claim::Conserves,
+         {{{"albedo", 0}, {"ks", 1}},
+          "n",
+          C::Mirror,
+          Claim::Conserves,
           "(n + 1)/(2 pi) normalizes the lobe without the cosine; f NoL is the normalized lobe"}},
         {"lambert_blinn_phong_normalized",
-         {{{"albedo", 0}, {"ks", 1}}, "n", C::HalfVector, Claim::Conserves,
+         {{{"albedo", 0}, {"ks", 1}},
+          "n",
+          C::HalfVector,
+          Claim::Conserves,
           "exact factor: E(0) = 1 with the cosine (Giesen 2009)"}},
         {"lambert_blinn_phong_normalized_approx2",
-         {{{"albedo", 0}, {"ks", 1}}, "n", C::HalfVector, Claim::Approximation, "factor (n + 2)/(8 pi)"}},
+         {{{"albedo", 0}, {"ks", 1}},
+          "n",
+          C::HalfVector,
+          Claim::Approximation,
+          "factor (n + 2)/(8 pi)"}},
         {"lambert_blinn_phong_normalized_approx4",
-         {{{"albedo", 0}, {"ks", 1}}, "n", C::HalfVector, Claim::Approximation, "factor (n + 4)/(8 pi)"}},
+         {{{"albedo", 0}, {"ks", 1}},
+          "n",
+          C::HalfVector,
+          Claim::Approximation,
+          "factor (n + 4)/(8 pi)"}},
         {"lambert_blinn_phong_normalized_approx8",
-         {{{"albedo", 0}, {"ks", 1}}, "n", C::HalfVector, Claim::Approximation, "factor (n + 8)/(8 pi)"}},
+         {{{"albedo", 0}, {"ks", 1}},
+          "n",
+          C::HalfVector,
+          Claim::Approximation,
+          "factor (n + 8)/(8 pi)"}},
         {"heidrich_seidel_aniso",
-         {{{"albedo", 0}, {"ks", 1}}, "n", C::TangentCone, Claim::None, "unnormalized strand lobe"}},
+         {{{"albedo", 0}, {"ks", 1}},
+          "n",
+          C::TangentCone,
+          Claim::None,
+          "unnormalized strand lobe"}},
         {"cook_torrance_beckmann",
-         {{{"albedo", 0}, {"f0", 1}}, "roughness", C::HalfVector, Claim::Conserves,
+         {{{"albedo", 0}, {"f0", 1}},
+          "roughness",
+          C::HalfVector,
+          Claim::Conserves,
           "V-cavity G with a normalized D (Heitz 2014): single scattering, E <= 1"}},
         {"blinn_phong_fudge",
-         {{{"albedo", 0}}, "n", C::HalfVector, Claim::Conserves, "0.2 x the exact normalized Blinn-Phong"}},
+         {{{"albedo", 0}},
+          "n",
+          C::HalfVector,
+          Claim::Conserves,
+          "0.2 x the exact normalized Blinn-Phong"}},
         {"blinn_phong_schlick",
-         {{{"albedo", 0}, {"f0", 1}}, "n", C::HalfVector, Claim::Conserves,
+         {{{"albedo", 0}, {"f0", 1}},
+          "n",
+          C::HalfVector,
+          Claim::Conserves,
           "exact normalized Blinn-Phong, F = 1 at f0 = 1"}},
         {"standard",
-         {{{"base_color", 1}, {"metallic", 1}}, "roughness", C::HalfVector, Claim::Conserves,
+         {{{"base_color", 1}, {"metallic", 1}},
+          "roughness",
+          C::HalfVector,
+          Claim::Conserves,
           "metal (f0 = 1): GGX with height-correlated Smith, single scattering, E <= 1"}},
         {"oren_nayar_diffuse",
-         {{{"albedo", 1}}, "sigma", C::Normal, Claim::Approximation,
-          "the qualitative model approximates the full Oren-Nayar model (no interreflection term)"}},
+         {{{"albedo", 1}},
+          "sigma",
+          C::Normal,
+          Claim::Approximation,
+          "the qualitative model approximates the full Oren-Nayar model (no interreflection "
+          "term)"}},
         {"moon",
-         {{{"albedo", 1}}, "", C::Normal, Claim::Conserves,
+         {{{"albedo", 1}},
+          "",
+          C::Normal,
+          Claim::Conserves,
           "Lommel-Seeliger: E = (1 - mu ln(1 + 1/mu)) / 2 <= 1/2, mu = cos theta_v"}},
     };
     return m;
@@ -149,9 +201,12 @@ std::string firstSweepParam(const Function& fn) {
 
 const char* claimName(Claim c) {
     switch (c) {
-        case Claim::Conserves: return "conserves";
-        case Claim::Approximation: return "approximation";
-        case Claim::None: return "none";
+        case Claim::Conserves:
+            return "conserves";
+        case Claim::Approximation:
+            return "approximation";
+        case Claim::None:
+            return "none";
     }
     return "?";
 }
@@ -218,20 +273,31 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
                     return l;
                 };
             }
-        if (it == modelSpecs().end()) cases.back().lobe = [](double) { return Lobe(C::HalfVector, 0.05); };
+        if (it == modelSpecs().end())
+            cases.back().lobe = [](double) { return Lobe(C::HalfVector, 0.05); };
     }
     if (!lib.find("lambert")) return cases;  // not the standard library: models only
 
     // Diffuse terms, albedo 1.
-    cases.push_back(makeCase("lambert", "diffuse", "", Claim::Conserves, "E = 1 exactly",
-                             [L](double) { return single(*L, "lambert", {{"albedo", 1}}); }, C::Normal));
-    cases.push_back(makeCase("lommel_seeliger", "diffuse", "", Claim::Conserves,
-                             "E = (1 - mu ln(1 + 1/mu)) / 2 <= 1/2",
-                             [L](double) { return single(*L, "lommel_seeliger", {{"albedo", 1}}); }, C::Normal));
-    cases.push_back(makeCase("oren_nayar", "diffuse", "sigma", Claim::Approximation,
-                             "qualitative model (no interreflection term)",
-                             [L](double v) { return single(*L, "oren_nayar", {{"albedo", 1}, {"sigma", v}}); },
-                             C::Normal));
+    cases.push_back(makeCase(
+        "lambert", "diffuse", "", Claim::Conserves, "E = 1 exactly",
+        [L](double) {
+            return single(*L, "lambert", {{"albedo", 1}});
+        },
+        C::Normal));
+    cases.push_back(makeCase(
+        "lommel_seeliger", "diffuse", "", Claim::Conserves, "E = (1 - mu ln(1 + 1/mu)) / 2 <= 1/2",
+        [L](double) {
+            return single(*L, "lommel_seeliger", {{"albedo", 1}});
+        },
+        C::Normal));
+    cases.push_back(makeCase(
+        "oren_nayar", "diffuse", "sigma", Claim::Approximation,
+        "qualitative model (no interreflection term)",
+        [L](double v) {
+            return single(*L, "oren_nayar", {{"albedo", 1}, {"sigma", v}});
+        },
+        C::Normal));
 
     // Lobe terms alone.
     struct LobeSpec {
@@ -243,10 +309,13 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
     };
     const LobeSpec lobes[] = {
         {"phong", 0, C::Mirror, Claim::None, "unnormalized: E(0) = 2 pi / (n + 1)"},
-        {"phong_normalized", 0, C::Mirror, Claim::Conserves, "(n + 1)/(2 pi): exact without the cosine"},
-        {"modified_phong", 0, C::Mirror, Claim::Conserves, "(n + 2)/(2 pi): exact with the cosine (Lafortune)"},
+        {"phong_normalized", 0, C::Mirror, Claim::Conserves,
+         "(n + 1)/(2 pi): exact without the cosine"},
+        {"modified_phong", 0, C::Mirror, Claim::Conserves,
+         "(n + 2)/(2 pi): exact with the cosine (Lafortune)"},
         {"blinn_phong", 0, C::HalfVector, Claim::None, "unnormalized"},
-        {"blinn_phong_normalized", 0, C::HalfVector, Claim::Conserves, "exact factor, with the cosine"},
+        {"blinn_phong_normalized", 0, C::HalfVector, Claim::Conserves,
+         "exact factor, with the cosine"},
         {"blinn_phong_normalized_approx", 2, C::HalfVector, Claim::Approximation, "(n + 2)/(8 pi)"},
         {"blinn_phong_normalized_approx", 4, C::HalfVector, Claim::Approximation, "(n + 4)/(8 pi)"},
         {"blinn_phong_normalized_approx", 8, C::HalfVector, Claim::Approximation, "(n + 8)/(8 pi)"},
@@ -256,13 +325,14 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
         std::string name = s.name;
         double k = s.k;
         std::string label = k > 0 ? name + " k=" + std::to_string(static_cast<int>(k)) : name;
-        cases.push_back(makeCase(label, "lobe", "n", s.claim, s.why,
-                                 [L, name, k](double v) {
-                                     std::map<std::string, double> set = {{"n", v}};
-                                     if (k > 0) set["k"] = k;
-                                     return single(*L, name, set);
-                                 },
-                                 s.centre));
+        cases.push_back(makeCase(
+            label, "lobe", "n", s.claim, s.why,
+            [L, name, k](double v) {
+                std::map<std::string, double> set = {{"n", v}};
+                if (k > 0) set["k"] = k;
+                return single(*L, name, set);
+            },
+            s.centre));
     }
 
     // Microfacet D x G with F = 1. G takes the D's alpha (Blinn-Phong: alpha = sqrt(2/(n + 2)),
@@ -271,11 +341,15 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
         const char* name;
         const char* family;
     };
-    const DSpec ds[] = {{"ggx", "ggx"}, {"beckmann", "beckmann"}, {"blinn_phong_ndf", "beckmann"},
+    const DSpec ds[] = {{"ggx", "ggx"},
+                        {"beckmann", "beckmann"},
+                        {"blinn_phong_ndf", "beckmann"},
                         {"ggx_aniso", "ggx"}};
     const char* generic[] = {"implicit", "cook_torrance", "kelemen", "neumann"};
-    const char* ggx_family[] = {"smith_ggx_correlated", "smith_ggx", "smith_ggx_correlated_fast", "schlick_ggx"};
-    const char* beckmann_family[] = {"smith_beckmann", "smith_beckmann_rational", "schlick_beckmann"};
+    const char* ggx_family[] = {"smith_ggx_correlated", "smith_ggx", "smith_ggx_correlated_fast",
+                                "schlick_ggx"};
+    const char* beckmann_family[] = {"smith_beckmann", "smith_beckmann_rational",
+                                     "schlick_beckmann"};
     for (const DSpec& d : ds) {
         std::vector<std::string> gs(std::begin(generic), std::end(generic));
         if (std::string(d.family) == "ggx")
@@ -342,8 +416,8 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
     return cases;
 }
 
-EnergyResult runEnergyCase(const Library& lib, const EnergyCase& c, const std::vector<double>& theta_deg,
-                           const QuadratureOptions& q) {
+EnergyResult runEnergyCase(const Library& lib, const EnergyCase& c,
+                           const std::vector<double>& theta_deg, const QuadratureOptions& q) {
     EnergyResult r;
     r.name = c.name, r.group = c.group, r.sweep = c.sweep, r.why = c.why, r.claim = c.claim;
     r.theta_deg = theta_deg;
@@ -378,8 +452,10 @@ EnergyResult runEnergyCase(const Library& lib, const EnergyCase& c, const std::v
     return r;
 }
 
-std::vector<NormalizationCheck> normalizationChecks(const Library& lib, const std::vector<double>& exponents,
-                                                    const QuadratureOptions& q, const std::vector<double>& thetas) {
+std::vector<NormalizationCheck> normalizationChecks(const Library& lib,
+                                                    const std::vector<double>& exponents,
+                                                    const QuadratureOptions& q,
+                                                    const std::vector<double>& thetas) {
     using C = Lobe::Centre;
     struct Spec {
         const char* name;
@@ -388,8 +464,10 @@ std::vector<NormalizationCheck> normalizationChecks(const Library& lib, const st
         const char* convention;
     };
     const Spec specs[] = {
-        {"phong_normalized", 0, C::Mirror, "without the cosine: integral of (n+1)/(2pi) VoR^n dw = 1"},
-        {"modified_phong", 0, C::Mirror, "with the cosine: integral of (n+2)/(2pi) VoR^n NoL dw = 1"},
+        {"phong_normalized", 0, C::Mirror,
+         "without the cosine: integral of (n+1)/(2pi) VoR^n dw = 1"},
+        {"modified_phong", 0, C::Mirror,
+         "with the cosine: integral of (n+2)/(2pi) VoR^n NoL dw = 1"},
         {"blinn_phong_normalized", 0, C::HalfVector,
          "with the cosine: integral of f NoL dw = 1 (the 2^(-n/2) term is the horizon clipping)"},
         {"blinn_phong_normalized_approx", 2, C::HalfVector, "(n+2)/(8pi) over the exact factor"},
@@ -403,7 +481,8 @@ std::vector<NormalizationCheck> normalizationChecks(const Library& lib, const st
         if (!lib.find(s.name)) continue;
         for (double n : exponents) {
             NormalizationCheck c;
-            c.lobe = s.k > 0 ? std::string(s.name) + " k=" + std::to_string(static_cast<int>(s.k)) : s.name;
+            c.lobe = s.k > 0 ? std::string(s.name) + " k=" + std::to_string(static_cast<int>(s.k))
+                             : s.name;
             c.convention = s.convention;
             c.n = n;
             std::map<std::string, double> set = {{"n", n}};
@@ -430,8 +509,8 @@ std::vector<NormalizationCheck> normalizationChecks(const Library& lib, const st
 
 std::vector<DNormalization> dNormalizationChecks(const Library& lib, const QuadratureOptions& q) {
     std::vector<DNormalization> out;
-    auto one = [&](const std::string& d, const std::string& label, double v, const std::map<std::string, double>& set,
-                   double width) {
+    auto one = [&](const std::string& d, const std::string& label, double v,
+                   const std::map<std::string, double>& set, double width) {
         if (!lib.find(d)) return;
         DNormalization r;
         r.d = d, r.param = label, r.value = v;
@@ -442,7 +521,8 @@ std::vector<DNormalization> dNormalizationChecks(const Library& lib, const Quadr
     for (double a : kAlphas) one("beckmann", "alpha", a, {{"alpha", a}}, a);
     for (double a : kAlphas) one("ggx", "alpha", a, {{"alpha", a}}, a);
     for (double a : kAlphas)
-        one("ggx_aniso", "alpha_t (alpha_b = alpha_t / 2)", a, {{"alpha_t", a}, {"alpha_b", a / 2}}, a / 2);
+        one("ggx_aniso", "alpha_t (alpha_b = alpha_t / 2)", a, {{"alpha_t", a}, {"alpha_b", a / 2}},
+            a / 2);
     return out;
 }
 

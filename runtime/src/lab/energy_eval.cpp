@@ -14,19 +14,25 @@ namespace {
 
 const char* abiKind(const Function& fn) {
     switch (fn.kind) {
-        case Function::Kind::Model: return "model";
-        case Function::Kind::Material: return "material";
+        case Function::Kind::Model:
+            return "model";
+        case Function::Kind::Material:
+            return "material";
         case Function::Kind::Term:
-        case Function::Kind::TermVis: return "term";
+        case Function::Kind::TermVis:
+            return "term";
     }
     return "?";
 }
 
 }  // namespace
 
-std::unique_ptr<Library> Library::standard() { return fromProgram(loadProgram({}), true); }
+std::unique_ptr<Library> Library::standard() {
+    return fromProgram(loadProgram({}), true);
+}
 
-std::unique_ptr<Library> Library::fromProgram(std::unique_ptr<Program> prog, bool stdlib, size_t unit) {
+std::unique_ptr<Library> Library::fromProgram(std::unique_ptr<Program> prog, bool stdlib,
+                                              size_t unit) {
     std::vector<Unit> units = unitsOf(*prog, stdlib);
     if (unit >= units.size()) throw std::runtime_error("energy lab: no such unit");
     std::unique_ptr<Library> lib(new Library());
@@ -65,7 +71,8 @@ bool Library::compiled(const Function& fn) const {
     return i < fns_.size() && batch_[i] != nullptr;
 }
 
-void Library::evaluate(const Function& fn, size_t count, const double* const* columns, double* out) const {
+void Library::evaluate(const Function& fn, size_t count, const double* const* columns,
+                       double* out) const {
     const size_t rs = recordSize(fn);
     if (compiled(fn)) {
         auto batch = reinterpret_cast<FacetBatchF64>(const_cast<void*>(batch_[&fn - fns_.data()]));
@@ -107,7 +114,8 @@ bool setParam(const Function& fn, std::vector<double>& values, const std::string
     return false;
 }
 
-void evaluateBrdf(const Library& lib, const Brdf& brdf, size_t count, const Vec3* L, const Vec3* V, double* out) {
+void evaluateBrdf(const Library& lib, const Brdf& brdf, size_t count, const Vec3* L, const Vec3* V,
+                  double* out) {
     // Geometry columns shared by every factor: N = (0, 0, 1), T = (1, 0, 0).
     thread_local std::vector<std::vector<double>> geo(12), pcols;
     thread_local std::vector<double> tmp;

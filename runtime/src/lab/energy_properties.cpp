@@ -41,10 +41,14 @@ std::vector<double> paramPoints(const IrParam& p) {
 
 const char* kindName(const Function& fn) {
     switch (fn.kind) {
-        case Function::Kind::Model: return "model";
-        case Function::Kind::Material: return "material";
-        case Function::Kind::Term: return "term";
-        case Function::Kind::TermVis: return "term vis";
+        case Function::Kind::Model:
+            return "model";
+        case Function::Kind::Material:
+            return "material";
+        case Function::Kind::Term:
+            return "term";
+        case Function::Kind::TermVis:
+            return "term vis";
     }
     return "?";
 }
@@ -93,8 +97,14 @@ std::vector<FunctionProperties> functionProperties(const Library& lib) {
         bool first = true;
         for (size_t i = 0; i < all_a.size(); ++i)
             for (double x : {all_a[i], all_b[i]}) {
-                if (std::isnan(x)) { ++r.nan; continue; }
-                if (std::isinf(x)) { ++r.inf; continue; }
+                if (std::isnan(x)) {
+                    ++r.nan;
+                    continue;
+                }
+                if (std::isinf(x)) {
+                    ++r.inf;
+                    continue;
+                }
                 if (x < 0) ++r.negative;
                 if (first || x < r.min_value) r.min_value = x;
                 first = false;

@@ -58,11 +58,21 @@ const Rule& gaussLegendre(int m) {
     return cache.emplace(m, std::move(r)).first->second;
 }
 
-Vec3 add(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-Vec3 mul(Vec3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-Vec3 normalize(Vec3 a) { return mul(a, 1 / std::sqrt(dot(a, a))); }
+Vec3 add(Vec3 a, Vec3 b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+Vec3 mul(Vec3 a, double s) {
+    return {a.x * s, a.y * s, a.z * s};
+}
+double dot(Vec3 a, Vec3 b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+Vec3 cross(Vec3 a, Vec3 b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+Vec3 normalize(Vec3 a) {
+    return mul(a, 1 / std::sqrt(dot(a, a)));
+}
 
 // Polar coordinates around P: d = cos(t) P + sin(t) (cos(p) e1 + sin(p) e2). The support of a
 // ring is cos(kappa t) cos(te) + sin(kappa t) sin(te) cos(p) > 0: with kappa = 1 and te the
@@ -71,8 +81,8 @@ Vec3 normalize(Vec3 a) { return mul(a, 1 / std::sqrt(dot(a, a))); }
 struct Frame {
     Vec3 P, e1, e2;
     int kappa = 1;
-    double te = 0;          // the support's effective axis angle
-    double peak = 0;        // polar angle of the lobe's peak
+    double te = 0;    // the support's effective axis angle
+    double peak = 0;  // polar angle of the lobe's peak
     double width = 1;
     std::vector<double> kinks;  // polar angles where the integrand has a kink (panel breaks)
     std::function<std::vector<double>(double)> phi_kinks;  // cos(phi) of kinks on ring theta
@@ -134,7 +144,10 @@ std::vector<Panel> panels(const Frame& f) {
                 for (int it = 0; it < 60; ++it) {
                     double mid = 0.5 * (lo + hi);
                     double gm = gaps(mid)[k];
-                    if ((gm < 0) == (prev[k] < 0)) lo = mid; else hi = mid;
+                    if ((gm < 0) == (prev[k] < 0))
+                        lo = mid;
+                    else
+                        hi = mid;
                 }
                 b.push_back(0.5 * (lo + hi));
             }
@@ -169,10 +182,12 @@ std::vector<Panel> panels(const Frame& f) {
             double a = u[i], c = u[i + 1];
             v.push_back(a);
             if (a >= sp + 1e-13)
-                for (double x = sp + 2 * (a - sp); x < c - 1e-13; x = sp + 2 * (x - sp)) v.push_back(x);
+                for (double x = sp + 2 * (a - sp); x < c - 1e-13; x = sp + 2 * (x - sp))
+                    v.push_back(x);
             else if (c <= sp - 1e-13) {
                 std::vector<double> w;
-                for (double x = sp - 2 * (sp - c); x > a + 1e-13; x = sp - 2 * (sp - x)) w.push_back(x);
+                for (double x = sp - 2 * (sp - c); x > a + 1e-13; x = sp - 2 * (sp - x))
+                    w.push_back(x);
                 v.insert(v.end(), w.rbegin(), w.rend());
             }
         }
@@ -185,7 +200,8 @@ std::vector<Panel> panels(const Frame& f) {
         return false;
     };
     std::vector<Panel> out;
-    for (size_t i = 0; i + 1 < u.size(); ++i) out.push_back({u[i], u[i + 1], singular(u[i]), singular(u[i + 1])});
+    for (size_t i = 0; i + 1 < u.size(); ++i)
+        out.push_back({u[i], u[i + 1], singular(u[i]), singular(u[i + 1])});
     return out;
 }
 
@@ -228,7 +244,8 @@ void nodes(const Frame& f, int m, Sink&& sink) {
                 const double pa = cuts[k], pl = cuts[k + 1] - pa;
                 for (int j = 0; j < m; ++j) {
                     const double phi = pa + pl * r.x[j];
-                    Vec3 d = add(mul(f.P, ct), mul(add(mul(f.e1, std::cos(phi)), mul(f.e2, std::sin(phi))), st));
+                    Vec3 d = add(mul(f.P, ct),
+                                 mul(add(mul(f.e1, std::cos(phi)), mul(f.e2, std::sin(phi))), st));
                     sink(d, wt * pl * r.w[j]);
                 }
             }
@@ -310,11 +327,14 @@ Frame frameFor(const Lobe& lobe, double theta_v) {
     return f;
 }
 
-double maxLane(const double* v) { return std::max(v[0], std::max(v[1], v[2])); }
+double maxLane(const double* v) {
+    return std::max(v[0], std::max(v[1], v[2]));
+}
 
 }  // namespace
 
-std::function<std::vector<double>(double, double)> halfVectorKinks(const std::string& g, double alpha) {
+std::function<std::vector<double>(double, double)> halfVectorKinks(const std::string& g,
+                                                                   double alpha) {
     // h = (sin t cos p, sin t sin p, cos t), V = (sin tv, 0, cos tv):
     // VoH = cos t cos tv + sin t sin tv cos p, NoL = 2 VoH cos t - cos tv.
     if (g == "cook_torrance")
@@ -325,8 +345,10 @@ std::function<std::vector<double>(double, double)> halfVectorKinks(const std::st
             const double d = std::max(st * sv, 1e-300);
             std::vector<double> c(3, NAN);
             c[0] = ct * cv / d;  // 2 NoH NoV = VoH
-            if (ct > 0) c[2] = std::tan(t) / std::max(std::tan(tv), 1e-300);  // NoL = NoV (the two meet)
-            const double q = 4 * ct * ct - 1;  // 2 NoH NoL = VoH  <=>  VoH (4 NoH^2 - 1) = 2 NoH NoV
+            if (ct > 0)
+                c[2] = std::tan(t) / std::max(std::tan(tv), 1e-300);  // NoL = NoV (the two meet)
+            const double q =
+                4 * ct * ct - 1;  // 2 NoH NoL = VoH  <=>  VoH (4 NoH^2 - 1) = 2 NoH NoV
             if (std::fabs(q) > 1e-12) c[1] = (2 * ct * cv / q - ct * cv) / d;
             return c;
         };
@@ -375,13 +397,15 @@ double directionalAlbedo(const Library& lib, const Brdf& brdf, const Lobe& lobe,
         std::vector<double> out(3 * n);
         evaluateBrdf(lib, brdf, n, L.data(), Vs.data(), out.data());
         std::vector<double> v(n);
-        for (size_t i = 0; i < n; ++i) v[i] = L[i].z > 0 ? maxLane(&out[3 * i]) * L[i].z * jac[i] : 0;
+        for (size_t i = 0; i < n; ++i)
+            v[i] = L[i].z > 0 ? maxLane(&out[3 * i]) * L[i].z * jac[i] : 0;
         return v;
     };
     return integrateWithError(f, q.points, g, error);
 }
 
-double integrateD(const Library& lib, const Factor& d, double width, const QuadratureOptions& q, double* error) {
+double integrateD(const Library& lib, const Factor& d, double width, const QuadratureOptions& q,
+                  double* error) {
     Lobe lobe{Lobe::Centre::Normal, width};
     const Frame f = frameFor(lobe, 0);
     Brdf b;

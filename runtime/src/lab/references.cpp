@@ -32,8 +32,9 @@ struct Point {
 };
 
 // Evaluates `name` with `params` at every point (lane `lane`).
-std::vector<double> eval(const Library& lib, const std::string& name, const std::vector<double>& params,
-                         const std::vector<Point>& pts, int lane) {
+std::vector<double> eval(const Library& lib, const std::string& name,
+                         const std::vector<double>& params, const std::vector<Point>& pts,
+                         int lane) {
     const Function* fn = lib.find(name);
     if (!fn) throw std::runtime_error("references: no function '" + name + "'");
     Brdf b;
@@ -50,15 +51,17 @@ std::vector<double> eval(const Library& lib, const std::string& name, const std:
 
 // The rounding error of the standard library's float variant of `name` against its double on
 // the same (float-rounded) inputs; -1 when the function is not compiled in.
-double roundingError(const std::string& name, const std::vector<double>& params, const std::vector<Point>& pts,
-                     int lane) {
+double roundingError(const std::string& name, const std::vector<double>& params,
+                     const std::vector<Point>& pts, int lane) {
     const rt::CpuModel* m = rt::CpuLibrary::builtin().find(name);
     if (!m || !m->f32 || !m->f64 || m->record_floats != 12 + params.size()) return -1;
     const size_t n = pts.size(), rs = m->record_floats;
     std::vector<std::vector<float>> cf(rs, std::vector<float>(n));
     std::vector<std::vector<double>> cd(rs, std::vector<double>(n));
     for (size_t i = 0; i < n; ++i) {
-        const double rec[12] = {0, 0, 1, pts[i].L.x, pts[i].L.y, pts[i].L.z, pts[i].V.x, pts[i].V.y, pts[i].V.z, 1, 0, 0};
+        const double rec[12] = {0,          0,          1,          pts[i].L.x,
+                                pts[i].L.y, pts[i].L.z, pts[i].V.x, pts[i].V.y,
+                                pts[i].V.z, 1,          0,          0};
         for (size_t c = 0; c < rs; ++c) {
             const float x = static_cast<float>(c < 12 ? rec[c] : params[c - 12]);
             cf[c][i] = x;
@@ -68,8 +71,10 @@ double roundingError(const std::string& name, const std::vector<double>& params,
     std::vector<const float*> pf;
     std::vector<const double*> pd;
     for (size_t c = 0; c < rs; ++c) pf.push_back(cf[c].data()), pd.push_back(cd[c].data());
-    std::vector<float> of[3] = {std::vector<float>(n), std::vector<float>(n), std::vector<float>(n)};
-    std::vector<double> od[3] = {std::vector<double>(n), std::vector<double>(n), std::vector<double>(n)};
+    std::vector<float> of[3] = {std::vector<float>(n), std::vector<float>(n),
+                                std::vector<float>(n)};
+    std::vector<double> od[3] = {std::vector<double>(n), std::vector<double>(n),
+                                 std::vector<double>(n)};
     float* pof[3] = {of[0].data(), of[1].data(), of[2].data()};
     double* pod[3] = {od[0].data(), od[1].data(), od[2].data()};
     m->f32(n, pf.data(), pof);
@@ -116,7 +121,8 @@ std::vector<Point> fresnelPoints(std::vector<double>* cs) {
 }
 
 // (NoL, NoV) on a midpoint grid in the cosines, V at relative azimuth phi.
-std::vector<Point> smithPoints(int n, const std::vector<double>& phis, std::vector<std::pair<double, double>>* cos) {
+std::vector<Point> smithPoints(int n, const std::vector<double>& phis,
+                               std::vector<std::pair<double, double>>* cos) {
     std::vector<Point> p;
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)
@@ -139,10 +145,18 @@ const std::vector<Metal>& metals() {
     // primaries. Aluminium's k (6.3 to 9.2) lies outside the conductor term's declared domain
     // k in [0, 5]; it is evaluated anyway (in double the formula holds for any k >= 0).
     static const std::vector<Metal> m = {
-        {"gold (Au)", {0.1431189557, 0.3749570432, 1.4424785571}, {3.9831604247, 2.3857207478, 1.6032152899}},
-        {"silver (Ag)", {0.1552646489, 0.1167232965, 0.1383806959}, {4.8283433224, 3.1222459278, 2.1469504455}},
-        {"copper (Cu)", {0.2004376970, 0.9240334304, 1.1022119527}, {3.9129485033, 2.4528477015, 2.1421879552}},
-        {"aluminium (Al)", {1.6574599595, 0.8803689579, 0.5212287346}, {9.2238691996, 6.2695232477, 4.8370012281}},
+        {"gold (Au)",
+         {0.1431189557, 0.3749570432, 1.4424785571},
+         {3.9831604247, 2.3857207478, 1.6032152899}},
+        {"silver (Ag)",
+         {0.1552646489, 0.1167232965, 0.1383806959},
+         {4.8283433224, 3.1222459278, 2.1469504455}},
+        {"copper (Cu)",
+         {0.2004376970, 0.9240334304, 1.1022119527},
+         {3.9129485033, 2.4528477015, 2.1421879552}},
+        {"aluminium (Al)",
+         {1.6574599595, 0.8803689579, 0.5212287346},
+         {9.2238691996, 6.2695232477, 4.8370012281}},
     };
     return m;
 }
@@ -182,16 +196,34 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
     // The references themselves against independent formulas (complex Snell's law).
     if (have({"dielectric", "conductor"})) {
         Accum d;
-        d.e = {"dielectric(ior) (library)", "Fresnel equations (independent, Snell's law)", "ior in {1.33, 1.5, 2.4}, LoH in (0, 1]",
-               "abs F", 0, 0, 0, 0, "", -1};
+        d.e = {"dielectric(ior) (library)",
+               "Fresnel equations (independent, Snell's law)",
+               "ior in {1.33, 1.5, 2.4}, LoH in (0, 1]",
+               "abs F",
+               0,
+               0,
+               0,
+               0,
+               "",
+               -1};
         for (double ior : {1.33, 1.5, 2.4}) {
             std::vector<double> v = eval(lib, "dielectric", {ior}, fp, 0);
-            for (size_t i = 0; i < fp.size(); ++i) d.add(v[i], fresnelDielectricExact(cs[i], ior), fmt("ior %.2f, LoH %.4f", ior, cs[i]));
+            for (size_t i = 0; i < fp.size(); ++i)
+                d.add(v[i], fresnelDielectricExact(cs[i], ior),
+                      fmt("ior %.2f, LoH %.4f", ior, cs[i]));
         }
         out.push_back(d.done());
         Accum c;
-        c.e = {"conductor(n, k) (library)", "Fresnel equations (independent, complex Snell's law)", "Au, Ag, Cu, Al (R, G, B), LoH in (0, 1]",
-               "abs F", 0, 0, 0, 0, "", -1};
+        c.e = {"conductor(n, k) (library)",
+               "Fresnel equations (independent, complex Snell's law)",
+               "Au, Ag, Cu, Al (R, G, B), LoH in (0, 1]",
+               "abs F",
+               0,
+               0,
+               0,
+               0,
+               "",
+               -1};
         for (const Metal& m : metals()) {
             std::vector<double> p = {m.n[0], m.n[1], m.n[2], m.k[0], m.k[1], m.k[2]};
             for (int ch = 0; ch < 3; ++ch) {
@@ -209,7 +241,16 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
         if (!have({approx, "dielectric"})) continue;
         std::vector<double> iors = {1.33, 1.5, 1.7, 2.0, 2.4};
         Accum all;
-        all.e = {std::string(approx) + "(f0)", "dielectric(ior)", "ior in [1, 3] by 0.05, LoH in (0, 1]", "abs F", 0, 0, 0, 0, "", -1};
+        all.e = {std::string(approx) + "(f0)",
+                 "dielectric(ior)",
+                 "ior in [1, 3] by 0.05, LoH in (0, 1]",
+                 "abs F",
+                 0,
+                 0,
+                 0,
+                 0,
+                 "",
+                 -1};
         double rounding = 0;
         for (int g = 0; g <= 40; ++g) iors.push_back(1 + 0.05 * g);
         for (size_t k = 0; k < iors.size(); ++k) {
@@ -218,13 +259,22 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
             std::vector<double> r = eval(lib, "dielectric", {ior}, fp, 0);
             if (k < 5) {
                 Accum one;
-                one.e = {std::string(approx) + "(f0)", "dielectric(ior)", fmt("ior = %.2f (f0 = %.4f), LoH in (0, 1]", ior, f0),
-                         "abs F", 0, 0, 0, 0, "", -1};
+                one.e = {std::string(approx) + "(f0)",
+                         "dielectric(ior)",
+                         fmt("ior = %.2f (f0 = %.4f), LoH in (0, 1]", ior, f0),
+                         "abs F",
+                         0,
+                         0,
+                         0,
+                         0,
+                         "",
+                         -1};
                 for (size_t i = 0; i < fp.size(); ++i) one.add(a[i], r[i], fmt("LoH %.4f", cs[i]));
                 one.e.rounding_max_abs = roundingError(approx, {f0, f0, f0}, fp, 0);
                 out.push_back(one.done());
             } else {
-                for (size_t i = 0; i < fp.size(); ++i) all.add(a[i], r[i], fmt("ior %.2f, LoH %.4f", ior, cs[i]));
+                for (size_t i = 0; i < fp.size(); ++i)
+                    all.add(a[i], r[i], fmt("ior %.2f, LoH %.4f", ior, cs[i]));
                 rounding = std::max(rounding, roundingError(approx, {f0, f0, f0}, fp, 0));
             }
         }
@@ -246,14 +296,23 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
             std::vector<double> ap = {f0[0], f0[1], f0[2]};
             if (std::string(approx) == "f82") ap.insert(ap.end(), {f82[0], f82[1], f82[2]});
             Accum acc;
-            acc.e = {std::string(approx) == "f82" ? "f82(f0, f82)" : std::string(approx) + "(f0)", "conductor(n, k)",
-                     std::string(m.name) + fmt(": f0 = (%.3f, %.3f, %.3f)", f0[0], f0[1], f0[2]) + ", LoH in (0, 1]",
-                     "abs F", 0, 0, 0, 0, "", -1};
+            acc.e = {std::string(approx) == "f82" ? "f82(f0, f82)" : std::string(approx) + "(f0)",
+                     "conductor(n, k)",
+                     std::string(m.name) + fmt(": f0 = (%.3f, %.3f, %.3f)", f0[0], f0[1], f0[2]) +
+                         ", LoH in (0, 1]",
+                     "abs F",
+                     0,
+                     0,
+                     0,
+                     0,
+                     "",
+                     -1};
             double rounding = 0;
             for (int ch = 0; ch < 3; ++ch) {
                 std::vector<double> a = eval(lib, approx, ap, fp, ch);
                 std::vector<double> r = eval(lib, "conductor", p, fp, ch);
-                for (size_t i = 0; i < fp.size(); ++i) acc.add(a[i], r[i], fmt("channel %.0f, LoH %.4f", ch, cs[i]));
+                for (size_t i = 0; i < fp.size(); ++i)
+                    acc.add(a[i], r[i], fmt("channel %.0f, LoH %.4f", ch, cs[i]));
                 rounding = std::max(rounding, roundingError(approx, ap, fp, ch));
             }
             acc.e.rounding_max_abs = rounding;
@@ -284,12 +343,20 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
         std::vector<double> phis = {kPi / 2};
         if (!pr.alpha)
             for (int k = 0; k <= 6; ++k) phis.push_back(k * kPi / 6);
-        const std::vector<Point> gp = smithPoints(48, pr.alpha ? std::vector<double>{kPi / 2} : phis, &mu);
+        const std::vector<Point> gp =
+            smithPoints(48, pr.alpha ? std::vector<double>{kPi / 2} : phis, &mu);
         Accum acc;
-        acc.e = {pr.approx, pr.ref,
+        acc.e = {pr.approx,
+                 pr.ref,
                  pr.alpha ? "alpha in (0, 1] (20 midpoints), NoL, NoV in (0, 1) (48 x 48 midpoints)"
                           : "NoL, NoV in (0, 1) (48 x 48 midpoints), relative azimuth 0..180 by 30",
-                 "abs G", 0, 0, 0, 0, "", -1};
+                 "abs G",
+                 0,
+                 0,
+                 0,
+                 0,
+                 "",
+                 -1};
         double rounding = 0;
         const int na = pr.alpha ? 20 : 1;
         for (int ia = 0; ia < na; ++ia) {
@@ -300,7 +367,8 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
             std::vector<double> r = eval(lib, pr.ref, prm, gp, 0);
             for (size_t i = 0; i < gp.size(); ++i)
                 acc.add(a[i], r[i],
-                        pr.alpha ? fmt("alpha %.3f, NoL %.4f, NoV %.4f", alpha, mu[i].first, mu[i].second)
+                        pr.alpha ? fmt("alpha %.3f, NoL %.4f, NoV %.4f", alpha, mu[i].first,
+                                       mu[i].second)
                                  : fmt("NoL %.4f, NoV %.4f", mu[i].first, mu[i].second));
             rounding = std::max(rounding, roundingError(pr.approx, prm, gp, 0));
         }
@@ -315,8 +383,16 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
         const std::vector<Point> peak = {{{0, 0, 1}, {0, 0, 1}}};
         for (double k : {2.0, 4.0, 8.0}) {
             Accum acc;
-            acc.e = {fmt("blinn_phong_normalized_approx k=%.0f", k), "blinn_phong_normalized",
-                     "n in [1, 10^4] log-uniform (201 points), factor at NoH = 1", "rel factor", 0, 0, 0, 0, "", -1};
+            acc.e = {fmt("blinn_phong_normalized_approx k=%.0f", k),
+                     "blinn_phong_normalized",
+                     "n in [1, 10^4] log-uniform (201 points), factor at NoH = 1",
+                     "rel factor",
+                     0,
+                     0,
+                     0,
+                     0,
+                     "",
+                     -1};
             double signed_worst = 0;
             double rounding = 0;
             for (int i = 0; i <= 200; ++i) {

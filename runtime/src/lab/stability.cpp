@@ -9,7 +9,10 @@ namespace facet::rt {
 
 namespace {
 
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+}
 
 bool wanted(const StabilityOptions& o, const std::string& name) {
     return o.only.empty() || std::find(o.only.begin(), o.only.end(), name) != o.only.end();
@@ -19,10 +22,14 @@ bool wanted(const StabilityOptions& o, const std::string& name) {
 
 std::string stabilityKind(const UnitCode& code, const Function& fn) {
     switch (fn.kind) {
-        case Function::Kind::Model: return "model";
-        case Function::Kind::Material: return "material";
-        case Function::Kind::TermVis: return "G-vis";
-        case Function::Kind::Term: break;
+        case Function::Kind::Model:
+            return "model";
+        case Function::Kind::Material:
+            return "material";
+        case Function::Kind::TermVis:
+            return "G-vis";
+        case Function::Kind::Term:
+            break;
     }
     for (const TermDecl* t : code.unit.terms)
         if (t->name == fn.name) return termKindName(t->kind);
@@ -43,8 +50,8 @@ const StabilityCell* StabilityMatrix::find(const std::string& function, const st
     return nullptr;
 }
 
-bool runStability(Checker& checker, const UnitCode& code, const StabilityOptions& opts, StabilityMatrix* out,
-                  std::string* error) {
+bool runStability(Checker& checker, const UnitCode& code, const StabilityOptions& opts,
+                  StabilityMatrix* out, std::string* error) {
     double t0 = now();
     out->cells.clear();
     out->backends.clear();
@@ -73,7 +80,8 @@ bool runStability(Checker& checker, const UnitCode& code, const StabilityOptions
         }
         begin.push_back(all.count());
         std::vector<double> ref;
-        if (!checker.eval(code, i, all, "reference", &ref, error)) return *error = fn.name + ": " + *error, false;
+        if (!checker.eval(code, i, all, "reference", &ref, error))
+            return *error = fn.name + ": " + *error, false;
         const size_t lanes = std::min<size_t>(3, std::max<size_t>(1, fn.outputs.size()));
         const std::string kind = stabilityKind(code, fn);
         std::vector<std::vector<StabilityCell>> grid(regions.size());  // [region][backend]
@@ -98,9 +106,12 @@ bool runStability(Checker& checker, const UnitCode& code, const StabilityOptions
                         double a = got[k * 3 + ch], e = ref[k * 3 + ch];
                         ++c.values;
                         bool bad = false;
-                        if (std::isnan(a)) ++c.nan, bad = true;
-                        else if (std::isinf(a)) ++c.inf, bad = true;
-                        else if (a < 0) ++c.negative, bad = true;
+                        if (std::isnan(a))
+                            ++c.nan, bad = true;
+                        else if (std::isinf(a))
+                            ++c.inf, bad = true;
+                        else if (a < 0)
+                            ++c.negative, bad = true;
                         if (bad && !failed) failed = true, failed_value = a;
                         if (!std::isfinite(a) || !std::isfinite(e)) continue;
                         ++c.compared;

@@ -15,20 +15,25 @@ constexpr double kLogMin = -9;  // log10 of the smallest relative error with its
 struct Rgb {
     uint8_t r, g, b;
 };
-constexpr Rgb kNan{255, 0, 255}, kInf{255, 255, 0}, kNeg{0, 255, 255}, kRefBad{128, 128, 128}, kExact{0, 0, 0},
-    kOver{255, 255, 255};
+constexpr Rgb kNan{255, 0, 255}, kInf{255, 255, 0}, kNeg{0, 255, 255}, kRefBad{128, 128, 128},
+    kExact{0, 0, 0}, kOver{255, 255, 255};
 
 // log10(relative error) in [kLogMin, 0] -> dark blue, blue, green, orange, red.
 Rgb ramp(double l) {
-    static const double stops[5][3] = {{0, 0, 96}, {0, 64, 255}, {0, 192, 96}, {255, 140, 0}, {220, 0, 0}};
+    static const double stops[5][3] = {
+        {0, 0, 96}, {0, 64, 255}, {0, 192, 96}, {255, 140, 0}, {220, 0, 0}};
     double t = std::clamp((l - kLogMin) / -kLogMin, 0.0, 1.0) * 4;
     int i = std::min(3, static_cast<int>(t));
     double f = t - i;
-    auto ch = [&](int c) { return static_cast<uint8_t>(std::lround(stops[i][c] + (stops[i + 1][c] - stops[i][c]) * f)); };
+    auto ch = [&](int c) {
+        return static_cast<uint8_t>(std::lround(stops[i][c] + (stops[i + 1][c] - stops[i][c]) * f));
+    };
     return {ch(0), ch(1), ch(2)};
 }
 
-bool isAlpha(const std::string& n) { return n == "alpha" || n == "alpha_t" || n == "alpha_b"; }
+bool isAlpha(const std::string& n) {
+    return n == "alpha" || n == "alpha_t" || n == "alpha_b";
+}
 
 double middle(const IrParam& p, int lane) {
     if (isAlpha(p.name)) return 0.3;
@@ -41,19 +46,28 @@ void put(float* p, double x, double y, double z) {
     p[0] = static_cast<float>(x), p[1] = static_cast<float>(y), p[2] = static_cast<float>(z);
 }
 
-std::string degrees(const char* what) { return std::string(what) + " in [0, 90] degrees"; }
+std::string degrees(const char* what) {
+    return std::string(what) + " in [0, 90] degrees";
+}
 
 }  // namespace
 
 std::string heatMapLegend() {
-    return "Each heat map is 128 x 128 pixels, x left to right and y bottom to top, both axes sampled "
-           "at their endpoints inclusive; colour = log10 of the CPU float relative error against the "
-           "double reference, from -9 (dark blue) through blue, green, orange to 0 (red); white where "
-           "the relative error is >= 1, black where the float value is exact. Magenta: NaN; yellow: "
-           "Inf; cyan: negative; grey: only the reference is not finite. Axes by kind: D theta_h vs "
+    return "Each heat map is 128 x 128 pixels, x left to right and y bottom to top, both axes "
+           "sampled "
+           "at their endpoints inclusive; colour = log10 of the CPU float relative error against "
+           "the "
+           "double reference, from -9 (dark blue) through blue, green, orange to 0 (red); white "
+           "where "
+           "the relative error is >= 1, black where the float value is exact. Magenta: NaN; "
+           "yellow: "
+           "Inf; cyan: negative; grey: only the reference is not finite. Axes by kind: D theta_h "
+           "vs "
            "alpha (blinn_phong_ndf: log10 n), L and V 20 degrees either side of H; G theta_l vs "
-           "theta_v, L and V on opposite sides of N in one plane; F theta_d (LoH = cos theta_d) vs the "
-           "first parameter over its range, H = N; specular lobes theta_l vs theta_v in the plane of "
+           "theta_v, L and V on opposite sides of N in one plane; F theta_d (LoH = cos theta_d) vs "
+           "the "
+           "first parameter over its range, H = N; specular lobes theta_l vs theta_v in the plane "
+           "of "
            "incidence, V on the mirror side, T in that plane; diffuse theta_l vs theta_v, V on the "
            "same side as L. Other parameters at the middle of their ranges (alpha 0.3, n 32).";
 }
@@ -85,17 +99,23 @@ bool stabilityHeatMap(const UnitCode& code, size_t index, HeatMap* out, std::str
     double ylo = 0, yhi = 90;
     if (y_param >= 0) {
         const IrParam& p = fn.params[y_param];
-        if (y_log_n) ylo = 0, yhi = 4;
-        else if (p.has_range) ylo = p.lo, yhi = p.hi;
-        else ylo = 0.5 * p.default_value[0], yhi = 1.5 * p.default_value[0];
+        if (y_log_n)
+            ylo = 0, yhi = 4;
+        else if (p.has_range)
+            ylo = p.lo, yhi = p.hi;
+        else
+            ylo = 0.5 * p.default_value[0], yhi = 1.5 * p.default_value[0];
     }
     if (kind == "D") {
         out->x_axis = degrees("theta_h");
-        out->y_axis = y_param < 0 ? "none" : y_log_n ? "log10 n in [0, 4]" : "alpha in [0, 1] (every alpha parameter)";
+        out->y_axis = y_param < 0 ? "none"
+                      : y_log_n   ? "log10 n in [0, 4]"
+                                  : "alpha in [0, 1] (every alpha parameter)";
     } else if (kind == "F") {
         out->x_axis = degrees("theta_d (LoH = cos theta_d)");
         char b[96];
-        if (y_param >= 0) std::snprintf(b, sizeof b, "%s in [%g, %g]", fn.params[0].name.c_str(), ylo, yhi);
+        if (y_param >= 0)
+            std::snprintf(b, sizeof b, "%s in [%g, %g]", fn.params[0].name.c_str(), ylo, yhi);
         out->y_axis = y_param >= 0 ? b : "none";
     } else {
         out->x_axis = degrees("theta_l");
@@ -115,7 +135,8 @@ bool stabilityHeatMap(const UnitCode& code, size_t index, HeatMap* out, std::str
             float* rec = s.data.data() + (static_cast<size_t>(row) * W + col) * stride;
             for (size_t p = 0; p < fn.params.size(); ++p)
                 for (uint32_t c = 0; c < fn.params[p].lanes(); ++c)
-                    rec[offset[p] + c] = static_cast<float>(middle(fn.params[p], static_cast<int>(c)));
+                    rec[offset[p] + c] =
+                        static_cast<float>(middle(fn.params[p], static_cast<int>(c)));
             double ax = fx * kPi / 2, ay = fy * kPi / 2;
             put(rec + 0, 0, 0, 1);
             put(rec + 9, 1, 0, 0);
@@ -138,7 +159,8 @@ bool stabilityHeatMap(const UnitCode& code, size_t index, HeatMap* out, std::str
                     for (size_t p = 0; p < fn.params.size(); ++p)
                         if (isAlpha(fn.params[p].name)) rec[offset[p]] = static_cast<float>(y);
                 } else {
-                    for (uint32_t c = 0; c < fn.params[y_param].lanes(); ++c) rec[offset[y_param] + c] = static_cast<float>(y);
+                    for (uint32_t c = 0; c < fn.params[y_param].lanes(); ++c)
+                        rec[offset[y_param] + c] = static_cast<float>(y);
                 }
             }
         }
@@ -163,14 +185,21 @@ bool stabilityHeatMap(const UnitCode& code, size_t index, HeatMap* out, std::str
             double a = cpu[i * 3 + c], e = ref[i * 3 + c];
             int sv = std::isnan(a) ? 4 : std::isinf(a) ? 3 : a < 0 ? 2 : !std::isfinite(e) ? 1 : 0;
             severity = std::max(severity, sv);
-            if (sv == 0) rel = std::max(rel, e != 0 ? std::abs(a - e) / std::abs(e) : (a != 0 ? 1.0 : 0.0));
+            if (sv == 0)
+                rel = std::max(rel, e != 0 ? std::abs(a - e) / std::abs(e) : (a != 0 ? 1.0 : 0.0));
         }
-        if (severity == 4) px = kNan, ++out->nan;
-        else if (severity == 3) px = kInf, ++out->inf;
-        else if (severity == 2) px = kNeg, ++out->negative;
-        else if (severity == 1) px = kRefBad;
-        else if (rel >= 1) px = kOver;
-        else if (rel > 0) px = ramp(std::log10(rel));
+        if (severity == 4)
+            px = kNan, ++out->nan;
+        else if (severity == 3)
+            px = kInf, ++out->inf;
+        else if (severity == 2)
+            px = kNeg, ++out->negative;
+        else if (severity == 1)
+            px = kRefBad;
+        else if (rel >= 1)
+            px = kOver;
+        else if (rel > 0)
+            px = ramp(std::log10(rel));
         if (severity == 0) out->max_rel = std::max(out->max_rel, rel);
         out->rgb[i * 3 + 0] = px.r, out->rgb[i * 3 + 1] = px.g, out->rgb[i * 3 + 2] = px.b;
     }

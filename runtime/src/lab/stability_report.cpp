@@ -54,11 +54,13 @@ std::string stabilityMarkdown(const StabilityMatrix& m) {
     std::ostringstream o;
     o << "# Stability matrix\n\n";
     o << m.samples_per_region << " samples per region, seed " << m.seed << "; backends:";
-    for (const std::string& b : m.backends) o << " " << b << (b == "vulkan" && !m.device.empty() ? " (" + m.device + ")" : "");
+    for (const std::string& b : m.backends)
+        o << " " << b << (b == "vulkan" && !m.device.empty() ? " (" + m.device + ")" : "");
     o << "; " << num(m.seconds) << " s.\n\n";
     o << "Errors: " << kErrorWords << ".\n\n";
     o << "## Regions\n\n| region | samples |\n|---|---|\n";
-    for (const std::string& r : stabilityRegionNames()) o << "| `" << r << "` | " << stabilityRegionDescription(r) << " |\n";
+    for (const std::string& r : stabilityRegionNames())
+        o << "| `" << r << "` | " << stabilityRegionDescription(r) << " |\n";
     o << "\n## Heat maps\n\n" << heatMapLegend() << "\n\n";
 
     std::vector<const StabilityCell*> fails = m.failures();
@@ -66,11 +68,13 @@ std::string stabilityMarkdown(const StabilityMatrix& m) {
     if (fails.empty()) {
         o << "None: no NaN, Inf or negative value anywhere.\n";
     } else {
-        o << "| function | kind | region | backend | what | of values | first failing record (N L V T params) | value |\n"
+        o << "| function | kind | region | backend | what | of values | first failing record (N L "
+             "V T params) | value |\n"
           << "|---|---|---|---|---|---|---|---|\n";
         for (const StabilityCell* c : fails)
-            o << "| `" << c->function << "` | " << c->kind << " | " << c->region << " | " << c->backend << " | " << counts(*c)
-              << " | " << c->values << " | `" << record(c->first_failure) << "` | " << c->first_failure_value << " |\n";
+            o << "| `" << c->function << "` | " << c->kind << " | " << c->region << " | "
+              << c->backend << " | " << counts(*c) << " | " << c->values << " | `"
+              << record(c->first_failure) << "` | " << c->first_failure_value << " |\n";
     }
 
     // The whole matrix: one row per (function, region), a column pair per backend.
@@ -84,7 +88,8 @@ std::string stabilityMarkdown(const StabilityMatrix& m) {
         o << "| `" << first.function << "` | " << first.kind << " | " << first.region << " |";
         for (size_t b = 0; b < m.backends.size() && i + b < m.cells.size(); ++b) {
             const StabilityCell& c = m.cells[i + b];
-            o << " " << counts(c) << " | " << (c.backend == "reference" ? "-" : num(c.max_rel)) << " |";
+            o << " " << counts(c) << " | " << (c.backend == "reference" ? "-" : num(c.max_rel))
+              << " |";
         }
         o << "\n";
     }
@@ -124,28 +129,34 @@ std::string stabilityJson(const StabilityMatrix& m) {
         if (!c.first_failure.empty()) {
             e["first_failure"] = c.first_failure;
             double v = c.first_failure_value;
-            if (std::isfinite(v)) e["first_failure_value"] = v;
-            else e["first_failure_value"] = std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+            if (std::isfinite(v))
+                e["first_failure_value"] = v;
+            else
+                e["first_failure_value"] = std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
         }
         nan += c.nan, inf += c.inf, neg += c.negative;
         cells.push_back(e);
     }
-    j["totals"] = {{"nan", nan}, {"inf", inf}, {"negative", neg}, {"failing_cells", m.failures().size()}};
+    j["totals"] = {
+        {"nan", nan}, {"inf", inf}, {"negative", neg}, {"failing_cells", m.failures().size()}};
     j["cells"] = cells;
     return j.dump(1) + "\n";
 }
 
-bool writeStabilityReport(const std::string& dir, const StabilityMatrix& m, const std::vector<HeatMap>& maps,
-                          std::string* error) {
+bool writeStabilityReport(const std::string& dir, const StabilityMatrix& m,
+                          const std::vector<HeatMap>& maps, std::string* error) {
     std::string md = stabilityMarkdown(m);
     nlohmann::ordered_json j = nlohmann::ordered_json::parse(stabilityJson(m));
     nlohmann::ordered_json hm = nlohmann::ordered_json::array();
     if (!maps.empty()) {
-        md += "\n## Heat maps\n\n| term | kind | x | y | NaN | Inf | neg | max rel |\n|---|---|---|---|---|---|---|---|\n";
+        md +=
+            "\n## Heat maps\n\n| term | kind | x | y | NaN | Inf | neg | max rel "
+            "|\n|---|---|---|---|---|---|---|---|\n";
         for (const HeatMap& h : maps) {
-            md += "| [`" + h.function + "`](heatmaps/" + h.function + ".png) | " + h.kind + " | " + h.x_axis + " | " +
-                  h.y_axis + " | " + std::to_string(h.nan) + " | " + std::to_string(h.inf) + " | " +
-                  std::to_string(h.negative) + " | " + num(h.max_rel) + " |\n";
+            md += "| [`" + h.function + "`](heatmaps/" + h.function + ".png) | " + h.kind + " | " +
+                  h.x_axis + " | " + h.y_axis + " | " + std::to_string(h.nan) + " | " +
+                  std::to_string(h.inf) + " | " + std::to_string(h.negative) + " | " +
+                  num(h.max_rel) + " |\n";
             hm.push_back({{"function", h.function},
                           {"kind", h.kind},
                           {"file", "heatmaps/" + h.function + ".png"},
@@ -157,7 +168,8 @@ bool writeStabilityReport(const std::string& dir, const StabilityMatrix& m, cons
                           {"inf", h.inf},
                           {"negative", h.negative},
                           {"max_rel", h.max_rel}});
-            if (!writeFileAtomic(dir + "/heatmaps/" + h.function + ".png", encodePng(h.width, h.height, h.rgb), error))
+            if (!writeFileAtomic(dir + "/heatmaps/" + h.function + ".png",
+                                 encodePng(h.width, h.height, h.rgb), error))
                 return false;
         }
     }

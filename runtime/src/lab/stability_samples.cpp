@@ -14,11 +14,21 @@ using detail::Rng;
 struct V3 {
     double x = 0, y = 0, z = 0;
 };
-V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-V3 operator*(double s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
-V3 neg(V3 a) { return {-a.x, -a.y, -a.z}; }
-double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+V3 operator+(V3 a, V3 b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+V3 operator*(double s, V3 a) {
+    return {s * a.x, s * a.y, s * a.z};
+}
+V3 neg(V3 a) {
+    return {-a.x, -a.y, -a.z};
+}
+double dot(V3 a, V3 b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+V3 cross(V3 a, V3 b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 V3 normalize(V3 a) {
     double len = std::sqrt(dot(a, a));
     return {a.x / len, a.y / len, a.z / len};
@@ -33,7 +43,9 @@ V3 randomUnit(Rng& rng) {
     }
 }
 // (cos phi, sin phi) for a uniform phi.
-void randomAzimuth(Rng& rng, double* c, double* s) { detail::sinCos2Pi(rng.open01(), s, c); }
+void randomAzimuth(Rng& rng, double* c, double* s) {
+    detail::sinCos2Pi(rng.open01(), s, c);
+}
 
 // A local direction (z along N) with cos theta = z exactly and a random azimuth.
 V3 withCos(Rng& rng, double z) {
@@ -43,7 +55,9 @@ V3 withCos(Rng& rng, double z) {
     return {r * c, r * s, z};
 }
 // A local direction uniform over the upper hemisphere, cos theta in [1e-5, 1].
-V3 upper(Rng& rng) { return withCos(rng, 1e-5 + (1 - 1e-5) * rng.open01()); }
+V3 upper(Rng& rng) {
+    return withCos(rng, 1e-5 + (1 - 1e-5) * rng.open01());
+}
 
 struct Frame {
     V3 t, b, n;
@@ -73,7 +87,9 @@ void store(float* p, V3 a) {
     p[0] = static_cast<float>(a.x), p[1] = static_cast<float>(a.y), p[2] = static_cast<float>(a.z);
 }
 
-bool isAlpha(const std::string& n) { return n == "alpha" || n == "alpha_t" || n == "alpha_b"; }
+bool isAlpha(const std::string& n) {
+    return n == "alpha" || n == "alpha_t" || n == "alpha_b";
+}
 
 struct Layout {
     std::vector<uint32_t> offset;  // per parameter, its first lane in the record
@@ -107,7 +123,8 @@ struct RegionInfo {
     const char* what;
 };
 const RegionInfo kRegions[] = {
-    {"random", "no constraint: directions uniform over the upper hemisphere, parameters over their ranges"},
+    {"random",
+     "no constraint: directions uniform over the upper hemisphere, parameters over their ranges"},
     {"nol_0", "NoL = 0 exactly (in the axis-aligned half; to rounding in the random frames)"},
     {"nol_1e-7", "NoL = 1e-7"},
     {"nol_1e-4", "NoL = 1e-4"},
@@ -117,8 +134,11 @@ const RegionInfo kRegions[] = {
     {"nov_1e-4", "NoV = 1e-4"},
     {"nov_neg", "NoV = -1e-7"},
     {"both_0", "NoL = NoV = 0"},
-    {"alpha_0", "alpha (alpha_t, alpha_b) = 0, a model's roughness = 0; half the samples a tilted mirror V = reflect(L)"},
-    {"alpha_1e-10", "alpha = 1e-10 (alpha^2 subnormal in float), roughness = 1e-5; half a tilted mirror"},
+    {"alpha_0",
+     "alpha (alpha_t, alpha_b) = 0, a model's roughness = 0; half the samples a tilted mirror V = "
+     "reflect(L)"},
+    {"alpha_1e-10",
+     "alpha = 1e-10 (alpha^2 subnormal in float), roughness = 1e-5; half a tilted mirror"},
     {"alpha_1e-4", "alpha = 1e-4, roughness = 1e-2; half a tilted mirror"},
     {"alpha_1", "alpha = 1, roughness = 1; half a tilted mirror"},
     {"alpha_lo", "a model's roughness at the low end of its range; half a tilted mirror"},
@@ -128,13 +148,17 @@ const RegionInfo kRegions[] = {
     {"n_1000", "n = 1000; half near the peak"},
     {"n_10000", "n = 10000; half near the peak"},
     {"mirror", "L = V = N (half the samples with the alpha parameters at 0)"},
-    {"opposite", "L = -V exactly (half; a quarter on the horizon) and 1e-6 apart (half; a quarter both just above the horizon)"},
+    {"opposite",
+     "L = -V exactly (half; a quarter on the horizon) and 1e-6 apart (half; a quarter both just "
+     "above the horizon)"},
     {"tangent_l", "T parallel to L: L = T, L = -T (a quarter each), or L in the plane of N and T"},
     {"tangent_v", "T parallel to V likewise"},
     {"f0_0", "f0 = 0 (every channel)"},
     {"f0_1", "f0 = 1"},
     {"ior_1", "ior = 1 (half the samples with LoH near 0: V within 1e-6..1e-2 of -L)"},
-    {"colour_0", "every rgb parameter whose range starts at 0 (albedo, f0, ks, ...) at 0: channel r, g, b in turn, or all three"},
+    {"colour_0",
+     "every rgb parameter whose range starts at 0 (albedo, f0, ks, ...) at 0: channel r, g, b in "
+     "turn, or all three"},
 };
 
 bool hasAlphaParam(const Function& fn) {
@@ -142,13 +166,17 @@ bool hasAlphaParam(const Function& fn) {
         if (isAlpha(p.name) && p.type == Type::Float) return true;
     return false;
 }
-bool isModel(const Function& fn) { return fn.kind == Function::Kind::Model || fn.kind == Function::Kind::Material; }
+bool isModel(const Function& fn) {
+    return fn.kind == Function::Kind::Model || fn.kind == Function::Kind::Material;
+}
 int paramIndex(const Function& fn, const std::string& name, Type type) {
     for (size_t i = 0; i < fn.params.size(); ++i)
         if (fn.params[i].name == name && fn.params[i].type == type) return static_cast<int>(i);
     return -1;
 }
-int roughnessParam(const Function& fn) { return isModel(fn) ? paramIndex(fn, "roughness", Type::Float) : -1; }
+int roughnessParam(const Function& fn) {
+    return isModel(fn) ? paramIndex(fn, "roughness", Type::Float) : -1;
+}
 bool hasColourZero(const Function& fn) {
     for (const IrParam& p : fn.params)
         if (p.type == Type::Rgb && p.has_range && p.lo <= 0 && p.hi >= 0) return true;
@@ -197,7 +225,8 @@ std::vector<std::string> stabilityRegions(const Function& fn) {
     return out;
 }
 
-SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t count, uint64_t seed) {
+SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t count,
+                           uint64_t seed) {
     SampleSet s;
     std::vector<std::string> applies = stabilityRegions(fn);
     if (std::find(applies.begin(), applies.end(), region) == applies.end()) return s;
@@ -207,7 +236,8 @@ SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t
     s.data.assign(count * s.stride, 0.0f);
     s.region.assign(count, static_cast<uint8_t>(Region::User));
     size_t region_index = static_cast<size_t>(
-        std::find(stabilityRegionNames().begin(), stabilityRegionNames().end(), region) - stabilityRegionNames().begin());
+        std::find(stabilityRegionNames().begin(), stabilityRegionNames().end(), region) -
+        stabilityRegionNames().begin());
     const int rough = roughnessParam(fn);
     const int n_param = paramIndex(fn, "n", Type::Float);
 
@@ -219,7 +249,8 @@ SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t
         // Parameters first (some regions override them below).
         for (size_t p = 0; p < fn.params.size(); ++p)
             for (uint32_t c = 0; c < fn.params[p].lanes(); ++c)
-                rec[lay.offset[p] + c] = static_cast<float>(randomParam(rng, fn.params[p], static_cast<int>(c)));
+                rec[lay.offset[p] + c] =
+                    static_cast<float>(randomParam(rng, fn.params[p], static_cast<int>(c)));
         auto setAlpha = [&](double alpha) {
             for (size_t p = 0; p < fn.params.size(); ++p)
                 if (isAlpha(fn.params[p].name) && fn.params[p].type == Type::Float)
@@ -229,7 +260,8 @@ SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t
         auto setNamed = [&](const char* name, double value) {
             for (size_t p = 0; p < fn.params.size(); ++p)
                 if (fn.params[p].name == name)
-                    for (uint32_t c = 0; c < fn.params[p].lanes(); ++c) rec[lay.offset[p] + c] = static_cast<float>(value);
+                    for (uint32_t c = 0; c < fn.params[p].lanes(); ++c)
+                        rec[lay.offset[p] + c] = static_cast<float>(value);
         };
         auto mirrorOf = [](V3 a) { return V3{-a.x, -a.y, a.z}; };
         // Near the peak of a lobe: the mirror direction of L moved by up to ~0.02 rad.
@@ -257,20 +289,25 @@ SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t
             }
             if (k % 4 < 2) v = mirrorOf(l);
         } else if (region.rfind("n_", 0) == 0) {
-            rec[lay.offset[n_param]] = static_cast<float>(std::stod(region.substr(2)));  // n_1 .. n_10000
+            rec[lay.offset[n_param]] =
+                static_cast<float>(std::stod(region.substr(2)));  // n_1 .. n_10000
             if (k % 4 < 2) v = nearMirror(l);
         } else if (region == "mirror") {
             l = v = V3{0, 0, 1};
             if (k % 4 < 2) setAlpha(0);
         } else if (region == "opposite") {
             switch (k % 8 / 2) {
-                case 0: v = neg(l); break;
+                case 0:
+                    v = neg(l);
+                    break;
                 case 1: {
                     l = withCos(rng, 0);
                     v = neg(l);
                     break;
                 }
-                case 2: v = normalize(neg(l) + 1e-6 * randomUnit(rng)); break;
+                case 2:
+                    v = normalize(neg(l) + 1e-6 * randomUnit(rng));
+                    break;
                 default: {
                     double c, sn;
                     randomAzimuth(rng, &c, &sn);
@@ -282,8 +319,12 @@ SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t
         } else if (region == "tangent_l" || region == "tangent_v") {
             V3& d = region == "tangent_l" ? l : v;
             switch (k % 8 / 2) {
-                case 0: d = {1, 0, 0}; break;
-                case 1: d = {-1, 0, 0}; break;
+                case 0:
+                    d = {1, 0, 0};
+                    break;
+                case 1:
+                    d = {-1, 0, 0};
+                    break;
                 default: {
                     double c, sn;
                     randomAzimuth(rng, &c, &sn);  // theta over the whole upper half of the plane
@@ -295,7 +336,9 @@ SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t
             setNamed("f0", region == "f0_0" ? 0.0 : 1.0);
         } else if (region == "ior_1") {
             setNamed("ior", 1.0);
-            if (k % 4 < 2) v = normalize(neg(l) + (1e-6 * detail::exp2Det(rng.open01() * 13.3)) * randomUnit(rng));
+            if (k % 4 < 2)
+                v = normalize(neg(l) +
+                              (1e-6 * detail::exp2Det(rng.open01() * 13.3)) * randomUnit(rng));
         } else if (region == "colour_0") {
             int mode = static_cast<int>(k % 4);  // 0, 1, 2: that channel; 3: all
             for (size_t p = 0; p < fn.params.size(); ++p) {

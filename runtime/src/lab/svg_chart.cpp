@@ -13,11 +13,16 @@ namespace {
 std::string esc(const std::string& s) {
     std::string o;
     for (char c : s) {
-        if (c == '<') o += "&lt;";
-        else if (c == '>') o += "&gt;";
-        else if (c == '&') o += "&amp;";
-        else if (c == '"') o += "&quot;";
-        else o += c;
+        if (c == '<')
+            o += "&lt;";
+        else if (c == '>')
+            o += "&gt;";
+        else if (c == '&')
+            o += "&amp;";
+        else if (c == '"')
+            o += "&quot;";
+        else
+            o += c;
     }
     return o;
 }
@@ -51,8 +56,8 @@ double niceStep(double span, int n) {
     return 10 * p;
 }
 
-const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
-                          "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                          "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
 }  // namespace
 
@@ -65,7 +70,8 @@ std::string svgLineChart(const SvgChart& c) {
         for (const SvgSeries& s : c.series)
             for (double y : s.y)
                 if (std::isfinite(y)) y0 = std::min(y0, y), y1 = std::max(y1, y);
-        if (std::isfinite(c.reference_y)) y0 = std::min(y0, c.reference_y), y1 = std::max(y1, c.reference_y);
+        if (std::isfinite(c.reference_y))
+            y0 = std::min(y0, c.reference_y), y1 = std::max(y1, c.reference_y);
         if (!std::isfinite(y0)) y0 = 0, y1 = 1;
         y0 = std::min(y0, 0.0);
         const double pad = 0.05 * (y1 - y0 > 0 ? y1 - y0 : 1);
@@ -77,39 +83,41 @@ std::string svgLineChart(const SvgChart& c) {
     auto Y = [&](double y) { return top + (1 - (y - y0) / (y1 - y0)) * ph; };
 
     std::ostringstream o;
-    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W
-      << ' ' << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
+      << "\" viewBox=\"0 0 " << W << ' ' << H
+      << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
     o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-    o << "<text x=\"" << num(left + pw / 2) << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << esc(c.title)
-      << "</text>\n";
+    o << "<text x=\"" << num(left + pw / 2)
+      << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << esc(c.title) << "</text>\n";
     // Grid, ticks and labels.
     const double xs = niceStep(x1 - x0, 9), ys = niceStep(y1 - y0, 8);
     for (double x = std::ceil(x0 / xs - 1e-9) * xs; x <= x1 + 1e-9 * xs; x += xs) {
-        o << "<line x1=\"" << num(X(x)) << "\" y1=\"" << num(top) << "\" x2=\"" << num(X(x)) << "\" y2=\""
-          << num(top + ph) << "\" stroke=\"#e8e8e8\"/>\n";
-        o << "<line x1=\"" << num(X(x)) << "\" y1=\"" << num(top + ph) << "\" x2=\"" << num(X(x)) << "\" y2=\""
-          << num(top + ph + 5) << "\" stroke=\"black\"/>\n";
-        o << "<text x=\"" << num(X(x)) << "\" y=\"" << num(top + ph + 18) << "\" text-anchor=\"middle\">"
-          << tickLabel(x, xs) << "</text>\n";
+        o << "<line x1=\"" << num(X(x)) << "\" y1=\"" << num(top) << "\" x2=\"" << num(X(x))
+          << "\" y2=\"" << num(top + ph) << "\" stroke=\"#e8e8e8\"/>\n";
+        o << "<line x1=\"" << num(X(x)) << "\" y1=\"" << num(top + ph) << "\" x2=\"" << num(X(x))
+          << "\" y2=\"" << num(top + ph + 5) << "\" stroke=\"black\"/>\n";
+        o << "<text x=\"" << num(X(x)) << "\" y=\"" << num(top + ph + 18)
+          << "\" text-anchor=\"middle\">" << tickLabel(x, xs) << "</text>\n";
     }
     for (double y = std::ceil(y0 / ys - 1e-9) * ys; y <= y1 + 1e-9 * ys; y += ys) {
-        o << "<line x1=\"" << num(left) << "\" y1=\"" << num(Y(y)) << "\" x2=\"" << num(left + pw) << "\" y2=\""
-          << num(Y(y)) << "\" stroke=\"#e8e8e8\"/>\n";
-        o << "<line x1=\"" << num(left - 5) << "\" y1=\"" << num(Y(y)) << "\" x2=\"" << num(left) << "\" y2=\""
-          << num(Y(y)) << "\" stroke=\"black\"/>\n";
-        o << "<text x=\"" << num(left - 8) << "\" y=\"" << num(Y(y) + 4) << "\" text-anchor=\"end\">"
-          << tickLabel(y, ys) << "</text>\n";
+        o << "<line x1=\"" << num(left) << "\" y1=\"" << num(Y(y)) << "\" x2=\"" << num(left + pw)
+          << "\" y2=\"" << num(Y(y)) << "\" stroke=\"#e8e8e8\"/>\n";
+        o << "<line x1=\"" << num(left - 5) << "\" y1=\"" << num(Y(y)) << "\" x2=\"" << num(left)
+          << "\" y2=\"" << num(Y(y)) << "\" stroke=\"black\"/>\n";
+        o << "<text x=\"" << num(left - 8) << "\" y=\"" << num(Y(y) + 4)
+          << "\" text-anchor=\"end\">" << tickLabel(y, ys) << "</text>\n";
     }
     // Axes and their labels.
-    o << "<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(pw) << "\" height=\"" << num(ph)
-      << "\" fill=\"none\" stroke=\"black\"/>\n";
-    o << "<text x=\"" << num(left + pw / 2) << "\" y=\"" << num(H - 12) << "\" text-anchor=\"middle\">"
-      << esc(c.x_label) << "</text>\n";
-    o << "<text transform=\"translate(18 " << num(top + ph / 2) << ") rotate(-90)\" text-anchor=\"middle\">"
-      << esc(c.y_label) << "</text>\n";
+    o << "<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(pw)
+      << "\" height=\"" << num(ph) << "\" fill=\"none\" stroke=\"black\"/>\n";
+    o << "<text x=\"" << num(left + pw / 2) << "\" y=\"" << num(H - 12)
+      << "\" text-anchor=\"middle\">" << esc(c.x_label) << "</text>\n";
+    o << "<text transform=\"translate(18 " << num(top + ph / 2)
+      << ") rotate(-90)\" text-anchor=\"middle\">" << esc(c.y_label) << "</text>\n";
     if (std::isfinite(c.reference_y) && c.reference_y >= y0 && c.reference_y <= y1)
-        o << "<line x1=\"" << num(left) << "\" y1=\"" << num(Y(c.reference_y)) << "\" x2=\"" << num(left + pw)
-          << "\" y2=\"" << num(Y(c.reference_y)) << "\" stroke=\"black\" stroke-dasharray=\"6 4\"/>\n";
+        o << "<line x1=\"" << num(left) << "\" y1=\"" << num(Y(c.reference_y)) << "\" x2=\""
+          << num(left + pw) << "\" y2=\"" << num(Y(c.reference_y))
+          << "\" stroke=\"black\" stroke-dasharray=\"6 4\"/>\n";
     // Series and legend.
     for (size_t i = 0; i < c.series.size(); ++i) {
         const SvgSeries& s = c.series[i];
@@ -122,9 +130,11 @@ std::string svgLineChart(const SvgChart& c) {
         }
         o << "\"/>\n";
         const double ly = top + 10 + 18 * i;
-        o << "<line x1=\"" << num(left + pw + 12) << "\" y1=\"" << num(ly) << "\" x2=\"" << num(left + pw + 36)
-          << "\" y2=\"" << num(ly) << "\" stroke=\"" << col << "\" stroke-width=\"2\"/>\n";
-        o << "<text x=\"" << num(left + pw + 42) << "\" y=\"" << num(ly + 4) << "\">" << esc(s.label) << "</text>\n";
+        o << "<line x1=\"" << num(left + pw + 12) << "\" y1=\"" << num(ly) << "\" x2=\""
+          << num(left + pw + 36) << "\" y2=\"" << num(ly) << "\" stroke=\"" << col
+          << "\" stroke-width=\"2\"/>\n";
+        o << "<text x=\"" << num(left + pw + 42) << "\" y=\"" << num(ly + 4) << "\">"
+          << esc(s.label) << "</text>\n";
     }
     o << "</svg>\n";
     return o.str();

@@ -31,11 +31,12 @@ struct Vec3 {
 /// same IR printed as C++; found by name, kind and record size) and the IR interpreter
 /// (facet::rt::evaluateF64) otherwise.
 class Library {
-public:
+  public:
     /// The standard library (templates/terms/*.facet).
     static std::unique_ptr<Library> standard();
     /// The user's files of `prog` (unitsOf(prog, false)[unit]) or, with stdlib, the library.
-    static std::unique_ptr<Library> fromProgram(std::unique_ptr<Program> prog, bool stdlib, size_t unit = 0);
+    static std::unique_ptr<Library> fromProgram(std::unique_ptr<Program> prog, bool stdlib,
+                                                size_t unit = 0);
 
     const std::vector<Function>& functions() const { return fns_; }
     /// Null when the unit has no function of that name.
@@ -45,13 +46,14 @@ public:
     /// Evaluates `fn` on `count` records given as columns (recordSize(fn) pointers, each to
     /// `count` doubles); out gets count * 3 values (r, g, b per record). Models apply the
     /// horizon rule; terms return their raw value (a float term repeated in 3 lanes).
-    void evaluate(const Function& fn, size_t count, const double* const* columns, double* out) const;
+    void evaluate(const Function& fn, size_t count, const double* const* columns,
+                  double* out) const;
     /// True if `fn` runs compiled (the standard library's double batch), false if interpreted.
     bool compiled(const Function& fn) const;
     /// Forces the interpreter (to cross-check the compiled path).
     void setInterpretOnly(bool v) { interpret_only_ = v; }
 
-private:
+  private:
     std::unique_ptr<Program> prog_;
     std::vector<Function> fns_;
     std::vector<const void*> batch_;  // per function: the compiled FacetBatchF64, or null
@@ -82,7 +84,8 @@ struct Brdf {
 };
 
 /// Evaluates `brdf` for count pairs (L[i], V[i]) in the lab's frame; out gets count * 3.
-void evaluateBrdf(const Library& lib, const Brdf& brdf, size_t count, const Vec3* L, const Vec3* V, double* out);
+void evaluateBrdf(const Library& lib, const Brdf& brdf, size_t count, const Vec3* L, const Vec3* V,
+                  double* out);
 
 // ---------------------------------------------------------------------------------------------
 // Quadrature
@@ -116,10 +119,11 @@ struct Lobe {
 /// min, max or clamp: cook_torrance (2 NoH NoV = VoH, 2 NoH NoL = VoH, NoL = NoV), neumann
 /// (NoL = NoV), smith_beckmann_rational (NoL where the clamped fit of Lambda reaches 0, for
 /// its `alpha`). Empty for any other G.
-std::function<std::vector<double>(double, double)> halfVectorKinks(const std::string& g, double alpha = 0);
+std::function<std::vector<double>(double, double)> halfVectorKinks(const std::string& g,
+                                                                   double alpha = 0);
 
 struct QuadratureOptions {
-    int points = 8;       // Gauss-Legendre points per theta panel and per phi sub-arc
+    int points = 8;           // Gauss-Legendre points per theta panel and per phi sub-arc
     double tolerance = 1e-6;  // the stated quadrature error must stay below this (absolute)
 };
 
@@ -130,7 +134,8 @@ double directionalAlbedo(const Library& lib, const Brdf& brdf, const Lobe& lobe,
                          const QuadratureOptions& q, double* error);
 
 /// integral of D(h) NoH dw_h over the upper hemisphere, with L = V = h (so that H = h).
-double integrateD(const Library& lib, const Factor& d, double width, const QuadratureOptions& q, double* error);
+double integrateD(const Library& lib, const Factor& d, double width, const QuadratureOptions& q,
+                  double* error);
 
 // ---------------------------------------------------------------------------------------------
 // Energy
@@ -143,20 +148,20 @@ enum class Claim {
 const char* claimName(Claim c);
 
 struct EnergyCase {
-    std::string name;    // e.g. "ggx + smith_ggx_correlated", "model standard (metal)"
-    std::string group;   // "model", "model defaults", "diffuse", "lobe", "microfacet"
-    std::string sweep;   // the parameter swept ("n", "alpha", "roughness", "sigma"); "" = none
+    std::string name;   // e.g. "ggx + smith_ggx_correlated", "model standard (metal)"
+    std::string group;  // "model", "model defaults", "diffuse", "lobe", "microfacet"
+    std::string sweep;  // the parameter swept ("n", "alpha", "roughness", "sigma"); "" = none
     std::vector<double> sweep_values;  // one curve each ({0} when there is no sweep)
     Claim claim = Claim::None;
-    std::string why;     // the reason for the claim, or what is known about it
-    std::function<Brdf(double)> make;   // the BRDF at one sweep value
-    std::function<Lobe(double)> lobe;   // its lobe at that value
+    std::string why;                   // the reason for the claim, or what is known about it
+    std::function<Brdf(double)> make;  // the BRDF at one sweep value
+    std::function<Lobe(double)> lobe;  // its lobe at that value
 };
 
 struct EnergyCurve {
     double sweep_value = 0;
-    std::vector<double> E;        // per view angle
-    std::vector<double> error;    // quadrature error estimate per view angle
+    std::vector<double> E;      // per view angle
+    std::vector<double> error;  // quadrature error estimate per view angle
     double max_E = 0, min_E = 0, max_error = 0;
 };
 
@@ -165,13 +170,13 @@ struct EnergyResult {
     Claim claim = Claim::None;
     std::vector<double> theta_deg;
     std::vector<EnergyCurve> curves;
-    double max_E = 0;         // over all curves and angles
+    double max_E = 0;  // over all curves and angles
     double max_E_sweep = 0, max_E_theta = 0;
     double min_E = 0;
-    double max_error = 0;     // the largest stated quadrature error
-    double eps = 0;           // bound used in E <= 1 + eps: 4 x max_error + 1e-12
-    bool conserves = false;   // max_E <= 1 + eps
-    bool error_ok = false;    // max_error <= tolerance
+    double max_error = 0;    // the largest stated quadrature error
+    double eps = 0;          // bound used in E <= 1 + eps: 4 x max_error + 1e-12
+    bool conserves = false;  // max_E <= 1 + eps
+    bool error_ok = false;   // max_error <= tolerance
 };
 
 /// Standard view angles: 0 to 85 degrees by 5, then 87 and 89.
@@ -180,8 +185,8 @@ std::vector<double> standardThetas();
 /// lobe alone with colour 1, or its diffuse lobe with albedo 1) and at its defaults, every
 /// diffuse term and lobe term alone, and every D x G combination (F = 1).
 std::vector<EnergyCase> standardEnergyCases(const Library& lib);
-EnergyResult runEnergyCase(const Library& lib, const EnergyCase& c, const std::vector<double>& theta_deg,
-                           const QuadratureOptions& q);
+EnergyResult runEnergyCase(const Library& lib, const EnergyCase& c,
+                           const std::vector<double>& theta_deg, const QuadratureOptions& q);
 
 /// The seed's normalization factors against the integral at normal incidence (V = N), each
 /// under its own convention: Phong's (n + 1)/(2 pi) normalizes the lobe without the cosine
@@ -191,15 +196,15 @@ struct NormalizationCheck {
     std::string lobe;        // "phong_normalized", "blinn_phong_normalized_approx k=8", ...
     std::string convention;  // in words
     double n = 0;
-    double integral = 0;     // the quadrature value
-    double error = 0;        // its stated quadrature error
-    double expected = 1;     // 1 for an exact factor; the closed-form ratio for an approximation
-    double max_E = 0;        // max over view angles of E(theta_v) (the lobe away from normal)
+    double integral = 0;  // the quadrature value
+    double error = 0;     // its stated quadrature error
+    double expected = 1;  // 1 for an exact factor; the closed-form ratio for an approximation
+    double max_E = 0;     // max over view angles of E(theta_v) (the lobe away from normal)
 };
 /// max_E is taken over `theta_deg`.
-std::vector<NormalizationCheck> normalizationChecks(const Library& lib, const std::vector<double>& exponents,
-                                                    const QuadratureOptions& q,
-                                                    const std::vector<double>& theta_deg = standardThetas());
+std::vector<NormalizationCheck> normalizationChecks(
+    const Library& lib, const std::vector<double>& exponents, const QuadratureOptions& q,
+    const std::vector<double>& theta_deg = standardThetas());
 /// The closed-form factor ratio (n + k)/(8 pi) over the exact (n+2)(n+4)/(8 pi (2^(-n/2) + n)).
 double blinnPhongApproxRatio(double n, double k);
 
@@ -216,11 +221,11 @@ std::vector<DNormalization> dNormalizationChecks(const Library& lib, const Quadr
 
 struct FunctionProperties {
     std::string name;
-    std::string kind;          // "model", "material", "term", "term vis"
-    size_t samples = 0;        // (L, V, parameter) samples evaluated both ways
+    std::string kind;              // "model", "material", "term", "term vis"
+    size_t samples = 0;            // (L, V, parameter) samples evaluated both ways
     double max_rel_asymmetry = 0;  // max |f(L,V) - f(V,L)| / max(|f(L,V)|, |f(V,L)|, floor)
-    bool reciprocal = false;   // max_rel_asymmetry <= 1e-9
-    Vec3 worst_l, worst_v;     // where the asymmetry is largest
+    bool reciprocal = false;       // max_rel_asymmetry <= 1e-9
+    Vec3 worst_l, worst_v;         // where the asymmetry is largest
     size_t negative = 0, nan = 0, inf = 0;  // over all samples and lanes
     double min_value = 0;
 };
@@ -264,6 +269,8 @@ struct EnergyLabOptions {
     QuadratureOptions quadrature;
     std::vector<double> theta_deg = standardThetas();
     std::vector<double> exponents = {1, 2, 5, 10, 20, 50, 100, 1000, 10000};
+    /// Only the energy cases whose name starts with this ("" = all), e.g. `facet lab --model`.
+    std::string only;
 };
 struct EnergyReport {
     std::vector<EnergyResult> energy;

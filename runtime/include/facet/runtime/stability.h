@@ -53,7 +53,8 @@ std::string stabilityRegionDescription(const std::string& region);
 std::vector<std::string> stabilityRegions(const Function& fn);
 /// The samples of one region for `fn`: exactly `count` records in fn's layout, the same on
 /// every machine for the same arguments. Empty if the region does not apply.
-SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t count, uint64_t seed);
+SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t count,
+                           uint64_t seed);
 
 struct StabilityOptions {
     size_t samples_per_region = 256;
@@ -68,11 +69,11 @@ struct StabilityOptions {
 /// One cell of the matrix.
 struct StabilityCell {
     std::string function;
-    std::string kind;     // D, G, G-vis, F, diffuse, specular, model, material
+    std::string kind;  // D, G, G-vis, F, diffuse, specular, model, material
     std::string region;
     std::string backend;  // vulkan, cpu, reference
     size_t samples = 0;
-    size_t values = 0;    // samples x output lanes
+    size_t values = 0;  // samples x output lanes
     size_t nan = 0, inf = 0, negative = 0;
     size_t compared = 0;  // values where backend and reference are both finite
     double max_abs = 0, max_rel = 0;
@@ -87,12 +88,13 @@ struct StabilityMatrix {
     std::vector<std::string> backends;  // those that ran
     size_t samples_per_region = 0;
     uint64_t seed = 0;
-    std::string device;                 // the Vulkan device's name ("" without Vulkan)
-    std::vector<StabilityCell> cells;   // function order, then region, then backend
+    std::string device;                // the Vulkan device's name ("" without Vulkan)
+    std::vector<StabilityCell> cells;  // function order, then region, then backend
     double seconds = 0;
     /// Cells with any NaN, Inf or negative value.
     std::vector<const StabilityCell*> failures() const;
-    const StabilityCell* find(const std::string& function, const std::string& region, const std::string& backend) const;
+    const StabilityCell* find(const std::string& function, const std::string& region,
+                              const std::string& backend) const;
 };
 
 /// The term kind of a function of `code` ("D", "G", "G-vis", "F", "diffuse", "specular",
@@ -100,8 +102,8 @@ struct StabilityMatrix {
 std::string stabilityKind(const UnitCode& code, const Function& fn);
 
 /// Runs the matrix. `checker` needs Vulkan only when "vulkan" is among the backends.
-bool runStability(Checker& checker, const UnitCode& code, const StabilityOptions& opts, StabilityMatrix* out,
-                  std::string* error);
+bool runStability(Checker& checker, const UnitCode& code, const StabilityOptions& opts,
+                  StabilityMatrix* out, std::string* error);
 
 /// The Markdown report: a legend, the failures (cell by cell), and per function the worst
 /// errors over its regions.
@@ -116,9 +118,9 @@ struct HeatMap {
     std::string kind;
     std::string x_axis, y_axis;  // what each axis is, with its range
     int width = 128, height = 128;
-    std::vector<uint8_t> rgb;    // width * height * 3, row 0 at the top (y axis maximum)
+    std::vector<uint8_t> rgb;  // width * height * 3, row 0 at the top (y axis maximum)
     size_t nan = 0, inf = 0, negative = 0;
-    double max_rel = 0;          // over the finite pixels
+    double max_rel = 0;  // over the finite pixels
 };
 
 /// The heat map's axes by term kind (x left to right, y bottom to top):
@@ -139,8 +141,8 @@ std::string heatMapLegend();
 
 /// Writes stability.md, stability.json and heatmaps/<function>.png under `dir` (each file
 /// atomically; the folder is created).
-bool writeStabilityReport(const std::string& dir, const StabilityMatrix& m, const std::vector<HeatMap>& maps,
-                          std::string* error);
+bool writeStabilityReport(const std::string& dir, const StabilityMatrix& m,
+                          const std::vector<HeatMap>& maps, std::string* error);
 
 /// A PNG file (8-bit RGB, no interlace, zlib with stored deflate blocks) of `rgb`
 /// (width * height * 3 bytes, rows top to bottom).
