@@ -11,28 +11,11 @@ namespace {
 
 using detail::Rng;
 
-struct V3 {
-    double x = 0, y = 0, z = 0;
-};
-V3 operator+(V3 a, V3 b) {
-    return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-V3 operator*(double s, V3 a) {
-    return {s * a.x, s * a.y, s * a.z};
-}
-V3 neg(V3 a) {
-    return {-a.x, -a.y, -a.z};
-}
-double dot(V3 a, V3 b) {
-    return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-V3 cross(V3 a, V3 b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-V3 normalize(V3 a) {
-    double len = std::sqrt(dot(a, a));
-    return {a.x / len, a.y / len, a.z / len};
-}
+using detail::cross;
+using detail::dot;
+using detail::neg;
+using detail::normalize;
+using detail::V3;
 
 // A unit vector uniform on the sphere: rejection in the cube (sqrt only, so deterministic).
 V3 randomUnit(Rng& rng) {

@@ -98,4 +98,28 @@ inline double exp2Det(double y) {
     return std::ldexp(p, static_cast<int>(n));
 }
 
+/// A double vector for building sample directions (not the generated code's types).
+struct V3 {
+    double x = 0, y = 0, z = 0;
+};
+inline V3 operator+(V3 a, V3 b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline V3 operator*(double s, V3 a) {
+    return {s * a.x, s * a.y, s * a.z};
+}
+inline V3 neg(V3 a) {
+    return {-a.x, -a.y, -a.z};
+}
+inline double dot(V3 a, V3 b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+inline V3 cross(V3 a, V3 b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline V3 normalize(V3 a) {
+    const double len = std::sqrt(dot(a, a));
+    return {a.x / len, a.y / len, a.z / len};
+}
+
 }  // namespace facet::rt::detail
