@@ -20,7 +20,7 @@ std::string esc(const std::string& s) {
 }  // namespace
 
 std::string checkChartSvg(const std::vector<ModelCheck>& checks) {
-    const int row = 22, left = 290, width = 900, plot = width - left - 30, top = 60;
+    const int row = 22, left = 290, width = 1000, plot = width - left - 150, top = 60;
     const int height = top + static_cast<int>(checks.size()) * row + 60;
     // x axis: log10 of the relative error, from 1e-9 to 1.
     const double lo = -9, hi = 0;
@@ -55,7 +55,7 @@ std::string checkChartSvg(const std::vector<ModelCheck>& checks) {
         if (c.has_vulkan) {
             s << "<rect x='" << left << "' y='" << y + 11 << "' width='"
               << x(c.vulkan_reference.max_rel) - left << "' height='7' fill='#d62728'/>\n";
-            s << "<text x='" << width - 25 << "' y='" << y + 14
+            s << "<text x='" << width - 10 << "' y='" << y + 14
               << "' text-anchor='end' font-size='10'>" << c.vulkan_cpu.max_ulp << " / "
               << c.vulkan_cpu.p99_ulp << "</text>\n";
         }
