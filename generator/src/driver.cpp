@@ -63,7 +63,7 @@ std::vector<OutputFile> emitUnits(const std::vector<Unit>& units, const EmitOpti
             }
             if (opts.cpp) out.push_back({"cpp/" + u.name + ".h", emitCppHeader(u.name, f32)});
             if (opts.cpp && opts.cpp_double)
-                out.push_back({"cpp/" + u.name + "_abi.cpp", emitCppAbi(u.name, f32, {})});
+                out.push_back({"cpp/" + u.name + "_abi.cpp", emitCppAbi(u.name, f32)});
         }
         if (opts.cpp_double)
             out.push_back({"cpp-double/" + u.name + "_double.h",

@@ -190,8 +190,7 @@ std::string abiSymbol(const std::string& unit) {
     return s;
 }
 
-std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32,
-                       const std::vector<Function>& f64) {
+std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32) {
     std::string out = generatedBanner("//", unit);
     out +=
         "// The unit's ABI table for the CPU runner. Compile with the flags of facet_abi.h's "
@@ -213,7 +212,6 @@ std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32
             for (uint32_t c = 0; c < cols; ++c) out += ", in[" + std::to_string(c) + "]";
             out += ", out[0], out[1], out[2]);\n}\n\n";
         }
-        (void)f64;
         const char* kind = fn.kind == Function::Kind::Model      ? "model"
                            : fn.kind == Function::Kind::Material ? "material"
                                                                  : "term";

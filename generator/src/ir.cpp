@@ -109,14 +109,10 @@ bool Builder::tryFold(Node& n) {
     auto isConst = [&](uint32_t i) { return i != kNone && ns[i].op == Op::Const; };
     auto val = [&](uint32_t i) { return ns[i].value; };
     int ar = opArity(n.op);
-    if (n.op == Op::Select && isConst(n.a)) {
-        // Nothing to build: the caller returns the chosen operand.
-        return false;
-    }
-    if (ar == 0 || opIsBool(n.op)) return false;
+    // Selects on a constant condition are resolved by add(); bools are folded there too.
+    if (ar == 0 || opIsBool(n.op) || n.op == Op::Select) return false;
     for (uint32_t o : {n.a, n.b, n.c})
         if (o != kNone && !isConst(o)) return false;
-    if (n.op == Op::Select) return false;
     double x = val(n.a), y = ar > 1 ? val(n.b) : 0;
     double r = evalOp(fn_.precision, n.op, x, y);
     if (!std::isfinite(r)) return false;  // keep the operation: no literal spells Inf or NaN

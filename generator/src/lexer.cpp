@@ -167,12 +167,10 @@ class Lexer {
             }
             return n;
         };
-        size_t whole = digits();
+        digits();  // the whole part (may be empty: ".5")
         if (pos_ < s_.size() && s_[pos_] == '.') {
             advance();
-            size_t frac = digits();
-            if (frac == 0) invalid(loc, b, "expected a digit after '.'");
-            (void)whole;
+            if (digits() == 0) invalid(loc, b, "expected a digit after '.'");
         }
         if (pos_ < s_.size() && (s_[pos_] == 'e' || s_[pos_] == 'E')) {
             advance();

@@ -45,14 +45,12 @@ class Lowerer {
         return node;
     }
     Val geomVector(GeomVector g) {
-        static const char* names[] = {"N", "L", "V", "T"};
         uint32_t l[3];
         for (int c = 0; c < 3; ++c) {
             Node n;
             n.op = Op::Input;
             n.index = static_cast<uint32_t>(g) * 3 + c;
             l[c] = b_.add(n);
-            (void)names;
         }
         return vec(l[0], l[1], l[2]);
     }

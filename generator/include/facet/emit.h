@@ -43,8 +43,7 @@ namespace facet {
 /// A C++ source defining the unit's ABI table (templates/cpp/facet_abi.h) over the batched
 /// forms of its models and materials: `extern "C" const FacetAbiEntry* facet_abi_<unit>(size_t*)`.
 /// It includes `<unit>.h` and `<unit>_double.h`.
-std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32,
-                       const std::vector<Function>& f64);
+std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32);
 
 /// The symbol of a unit's ABI table.
 std::string abiSymbol(const std::string& unit);

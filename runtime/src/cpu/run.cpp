@@ -11,7 +11,7 @@ namespace {
 constexpr size_t kBlock = 4096;
 
 template <typename T, typename Fn>
-void runBlocks(const CpuModel& m, const SampleSet& s, Fn fn, std::vector<T>* out) {
+void runBlocks(const SampleSet& s, Fn fn, std::vector<T>* out) {
     const size_t n = s.count(), stride = s.stride;
     out->assign(n * 3, T(0));
     std::vector<T> cols(stride * kBlock), res(3 * kBlock);
@@ -29,17 +29,16 @@ void runBlocks(const CpuModel& m, const SampleSet& s, Fn fn, std::vector<T>* out
         for (size_t i = 0; i < len; ++i)
             for (int c = 0; c < 3; ++c) (*out)[(b + i) * 3 + c] = res[c * kBlock + i];
     }
-    (void)m;
 }
 
 }  // namespace
 
 void runCpuF32(const CpuModel& m, const SampleSet& s, std::vector<float>* out) {
-    runBlocks<float>(m, s, m.f32, out);
+    runBlocks<float>(s, m.f32, out);
 }
 
 void runCpuF64(const CpuModel& m, const SampleSet& s, std::vector<double>* out) {
-    runBlocks<double>(m, s, m.f64, out);
+    runBlocks<double>(s, m.f64, out);
 }
 
 }  // namespace facet::rt
