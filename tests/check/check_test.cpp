@@ -7,15 +7,11 @@
 
 #include <cstdlib>
 
+#include "../support/test_util.h"
 #include "facet/emit.h"
 
 namespace facet::rt {
 namespace {
-
-std::string tempDir() {
-    char t[] = "/tmp/facet_check_XXXXXX";
-    return mkdtemp(t);
-}
 
 CheckOptions smallRun(size_t count) {
     CheckOptions o;
@@ -53,11 +49,9 @@ struct Tampered {
 };
 
 void prepareFrom(const std::string& text, const std::string& cache, Tampered* t, std::string* err) {
-    std::string dir = tempDir();
+    std::string dir = test::makeTempDir("facet_check");
     std::string path = dir + "/tamper.facet";
-    FILE* f = std::fopen(path.c_str(), "w");
-    std::fputs(text.c_str(), f);
-    std::fclose(f);
+    ASSERT_TRUE(test::writeText(path, text));
     t->prog = loadProgram({path});
     ASSERT_TRUE(prepareUnit(unitsOf(*t->prog, false)[0], false, cache, &t->code, err)) << *err;
 }
@@ -70,7 +64,7 @@ const char* kPlastic =
     "}\n";
 
 TEST(Check, ConstantOneUlpOffInTheCppVariantIsCaught) {
-    std::string err, cache = tempDir();
+    std::string err, cache = test::makeTempDir("facet_check");
     Tampered good;
     prepareFrom(kPlastic, cache, &good, &err);
     // Rebuild the CPU code with π one ulp too large (0x40490FDB -> 0x40490FDC) in the float header.
@@ -107,7 +101,7 @@ TEST(Check, ConstantOneUlpOffInTheCppVariantIsCaught) {
 }
 
 TEST(Check, SwappedTermInTheCppVariantIsCaught) {
-    std::string err, cache = tempDir();
+    std::string err, cache = test::makeTempDir("facet_check");
     Tampered good, swapped;
     prepareFrom(kPlastic, cache, &good, &err);
     std::string text = kPlastic;
@@ -123,7 +117,7 @@ TEST(Check, SwappedTermInTheCppVariantIsCaught) {
 }
 
 TEST(Check, CompiledUserFilesAreCachedByContent) {
-    std::string err, cache = tempDir();
+    std::string err, cache = test::makeTempDir("facet_check");
     Tampered a, b;
     prepareFrom(kPlastic, cache, &a, &err);
     EXPECT_FALSE(a.code.compile.cache_hit);

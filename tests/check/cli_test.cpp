@@ -7,32 +7,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/test_util.h"
 #include "facet/runtime/check.h"
 
 namespace facet::rt {
 namespace {
-
-std::string tempDir() {
-    char t[] = "/tmp/facet_cli_XXXXXX";
-    return mkdtemp(t);
-}
-
-int run(const std::string& cmd, std::string* out) {
-    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-    char buf[4096];
-    size_t n;
-    out->clear();
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) out->append(buf, n);
-    int st = pclose(p);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 const char* kHeader =
     "n.x,n.y,n.z,l.x,l.y,l.z,v.x,v.y,v.z,base_color.r,base_color.g,base_color.b,metallic,"
@@ -47,18 +26,18 @@ std::string goodCsv() {
 }
 
 TEST(Cli, EvalWritesWhatReadsBackForEveryBackend) {
-    std::string dir = tempDir(), out;
+    std::string dir = test::makeTempDir("facet_cli"), out;
     std::ofstream(dir + "/in.csv") << goodCsv();
     for (const char* backend : {"cpu", "reference", "vulkan"}) {
         std::string o = dir + "/" + backend + ".csv";
-        ASSERT_EQ(run(std::string(FACET_BINARY) + " eval --model standard --samples " + dir +
-                          "/in.csv --backend " + backend + " -o " + o,
-                      &out),
+        ASSERT_EQ(test::runCommand(std::string(FACET_BINARY) + " eval --model standard --samples " +
+                                       dir + "/in.csv --backend " + backend + " -o " + o,
+                                   &out),
                   0)
             << out;
         std::vector<double> f;
         std::string err;
-        ASSERT_TRUE(parseResultsCsv(o, slurp(o), &f, &err)) << err;
+        ASSERT_TRUE(parseResultsCsv(o, test::readText(o), &f, &err)) << err;
         ASSERT_EQ(f.size(), 12u);
         EXPECT_EQ(f[9], 0.0) << "the horizon rule: V below the surface";
         EXPECT_GT(f[0], 0.0);
@@ -93,7 +72,7 @@ TEST(Cli, EvalWritesWhatReadsBackForEveryBackend) {
 }
 
 TEST(Cli, MalformedCsvGivesLineAndColumn) {
-    std::string dir = tempDir(), out;
+    std::string dir = test::makeTempDir("facet_cli"), out;
     struct Case {
         std::string text, expect;
     } cases[] = {
@@ -107,9 +86,9 @@ TEST(Cli, MalformedCsvGivesLineAndColumn) {
     };
     for (const Case& c : cases) {
         std::ofstream(dir + "/bad.csv") << c.text;
-        int rc = run(std::string(FACET_BINARY) + " eval --model standard --samples " + dir +
-                         "/bad.csv --backend cpu -o " + dir + "/o.csv",
-                     &out);
+        int rc = test::runCommand(std::string(FACET_BINARY) + " eval --model standard --samples " +
+                                      dir + "/bad.csv --backend cpu -o " + dir + "/o.csv",
+                                  &out);
         EXPECT_EQ(rc, 1) << out;
         EXPECT_NE(out.find("bad.csv" + c.expect), std::string::npos) << out;
         EXPECT_NE(access((dir + "/o.csv").c_str(), F_OK), 0) << "no output on error";
@@ -117,52 +96,56 @@ TEST(Cli, MalformedCsvGivesLineAndColumn) {
 }
 
 TEST(Cli, NoVulkanDeviceIsAPlainErrorAndTheCpuStillWorks) {
-    std::string dir = tempDir(), out;
+    std::string dir = test::makeTempDir("facet_cli"), out;
     std::ofstream(dir + "/in.csv") << goodCsv();
     std::string env =
         "VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json ";
-    int rc = run(env + FACET_BINARY + " check --model standard --count 100", &out);
+    int rc = test::runCommand(env + FACET_BINARY + " check --model standard --count 100", &out);
     EXPECT_NE(rc, 0);
     EXPECT_NE(out.find("facet: error:"), std::string::npos) << out;
     EXPECT_EQ(out.find("internal error"), std::string::npos) << out;
-    rc = run(env + FACET_BINARY + " eval --model standard --samples " + dir +
-                 "/in.csv --backend cpu -o " + dir + "/o.csv",
-             &out);
+    rc = test::runCommand(env + FACET_BINARY + " eval --model standard --samples " + dir +
+                              "/in.csv --backend cpu -o " + dir + "/o.csv",
+                          &out);
     EXPECT_EQ(rc, 0) << out;
-    rc = run(env + FACET_BINARY + " check --model standard --count 100 --no-vulkan", &out);
+    rc = test::runCommand(env + FACET_BINARY + " check --model standard --count 100 --no-vulkan",
+                          &out);
     EXPECT_EQ(rc, 0) << out;
 }
 
 TEST(Cli, CheckAUserFileCompilesItsCppAndPasses) {
-    std::string dir = tempDir(), out;
-    int rc = run("FACET_CACHE=" + dir + " " + FACET_BINARY + " check " + FACET_TESTS_DIR +
-                     "/in/plastic.facet --count 5000 --json " + dir + "/r.json",
-                 &out);
+    std::string dir = test::makeTempDir("facet_cli"), out;
+    int rc =
+        test::runCommand("FACET_CACHE=" + dir + " " + FACET_BINARY + " check " + FACET_TESTS_DIR +
+                             "/in/plastic.facet --count 5000 --json " + dir + "/r.json",
+                         &out);
     EXPECT_EQ(rc, 0) << out;
     EXPECT_NE(out.find("red_plastic"), std::string::npos) << out;
-    EXPECT_NE(slurp(dir + "/r.json").find("\"vulkan_cpu\""), std::string::npos);
+    EXPECT_NE(test::readText(dir + "/r.json").find("\"vulkan_cpu\""), std::string::npos);
 }
 
 TEST(Cli, LabWritesTheStabilityMatrixHeatMapsAndEnergy) {
-    std::string dir = tempDir(), out;
-    int rc =
-        run(std::string(FACET_BINARY) + " lab --model ggx --samples-per-region 32 -o " + dir, &out);
+    std::string dir = test::makeTempDir("facet_cli"), out;
+    int rc = test::runCommand(
+        std::string(FACET_BINARY) + " lab --model ggx --samples-per-region 32 -o " + dir, &out);
     EXPECT_EQ(rc, 0) << out;
     EXPECT_NE(out.find("0 of them in guarded functions"), std::string::npos) << out;
     for (const char* f :
          {"/stability/stability.md", "/stability/stability.json", "/stability/heatmaps/ggx.png",
           "/energy/energy.md", "/energy/energy.json"})
         EXPECT_EQ(access((dir + f).c_str(), F_OK), 0) << f << "\n" << out;
-    EXPECT_NE(slurp(dir + "/stability/stability.md").find("ggx"), std::string::npos);
-    EXPECT_EQ(run(std::string(FACET_BINARY) + " lab --model ggx", &out), 2)
+    EXPECT_NE(test::readText(dir + "/stability/stability.md").find("ggx"), std::string::npos);
+    EXPECT_EQ(test::runCommand(std::string(FACET_BINARY) + " lab --model ggx", &out), 2)
         << "no -o: a usage error";
 }
 
 TEST(Cli, CheckUsageErrors) {
     std::string out;
-    EXPECT_EQ(run(std::string(FACET_BINARY) + " check --count zero", &out), 2) << out;
-    EXPECT_EQ(run(std::string(FACET_BINARY) + " eval --model standard", &out), 2) << out;
-    EXPECT_EQ(run(std::string(FACET_BINARY) + " check --model no_such_model --no-vulkan --count 10",
+    EXPECT_EQ(test::runCommand(std::string(FACET_BINARY) + " check --count zero", &out), 2) << out;
+    EXPECT_EQ(test::runCommand(std::string(FACET_BINARY) + " eval --model standard", &out), 2)
+        << out;
+    EXPECT_EQ(test::runCommand(
+                  std::string(FACET_BINARY) + " check --model no_such_model --no-vulkan --count 10",
                   &out),
               1)
         << out;

@@ -9,27 +9,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/test_util.h"
 #include "facet/driver.h"
 
 namespace facet {
 namespace {
-
-std::string tempDir() {
-    char tmpl[] = "/tmp/facet_emit_XXXXXX";
-    return mkdtemp(tmpl);
-}
-
-/// Runs a shell command; returns its exit status and puts stdout+stderr in `out`.
-int run(const std::string& cmd, std::string* out) {
-    FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-    if (!p) return -1;
-    char buf[4096];
-    size_t n;
-    out->clear();
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) out->append(buf, n);
-    int st = pclose(p);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
 
 std::vector<OutputFile> stdlibOutput() {
     static std::vector<OutputFile> out = [] {
@@ -40,7 +24,7 @@ std::vector<OutputFile> stdlibOutput() {
 }
 
 std::string writeAll(const std::vector<OutputFile>& files) {
-    std::string dir = tempDir();
+    std::string dir = test::makeTempDir("facet_emit");
     for (const OutputFile& f : files) {
         std::string err;
         EXPECT_TRUE(writeFileAtomic(dir + "/" + f.path, f.contents, &err)) << err;
@@ -57,9 +41,9 @@ TEST(EmitCompile, EveryShaderCompilesWithoutWarnings) {
         if (!comp && !frag) continue;
         ++shaders;
         std::string out;
-        int rc = run(std::string(FACET_GLSLANG_VALIDATOR) + " -V " + dir + "/" + f.path + " -o " +
-                         dir + "/x.spv",
-                     &out);
+        int rc = test::runCommand(std::string(FACET_GLSLANG_VALIDATOR) + " -V " + dir + "/" +
+                                      f.path + " -o " + dir + "/x.spv",
+                                  &out);
         EXPECT_EQ(rc, 0) << f.path << "\n" << out;
         EXPECT_EQ(out.find("WARNING"), std::string::npos) << f.path << "\n" << out;
     }
@@ -72,7 +56,7 @@ TEST(EmitCompile, GlslLibraryCompilesInsideAShader) {
                                         "#extension GL_GOOGLE_include_directive : require\n"
                                         "#include \"glsl/facet_stdlib.glsl\"\nvoid main() {}\n";
     std::string out;
-    int rc = run(
+    int rc = test::runCommand(
         std::string(FACET_GLSLANG_VALIDATOR) + " -V " + dir + "/lib.comp -o " + dir + "/lib.spv",
         &out);
     EXPECT_EQ(rc, 0) << out;
@@ -86,19 +70,23 @@ TEST(EmitCompile, CppHeadersCompileWarningFreePedantic) {
            "int main() { facet::Geometry g{}; return facet::f32::model_standard(g, "
            "glm::vec3(0.5f), 0.0f, 0.5f).x > 0.0f; }\n";
     std::string out;
-    int rc = run(std::string(FACET_CXX) +
-                     " -std=c++17 -Wall -Wextra -Werror -pedantic -ffp-contract=off -c " + dir +
-                     "/both.cpp -I" + dir + " -o " + dir + "/both.o",
-                 &out);
+    int rc =
+        test::runCommand(std::string(FACET_CXX) +
+                             " -std=c++17 -Wall -Wextra -Werror -pedantic -ffp-contract=off -c " +
+                             dir + "/both.cpp -I" + dir + " -o " + dir + "/both.o",
+                         &out);
     EXPECT_EQ(rc, 0) << out;
 }
 
 TEST(EmitCompile, AbiSourceCompilesWarningFreePedantic) {
     std::string dir = writeAll(stdlibOutput());
     std::string out;
-    int rc = run(std::string(FACET_CXX) + " -std=c++17 -Wall -Wextra -Werror -pedantic -ffp-contract=off -c " + dir +
-                     "/cpp/facet_stdlib_abi.cpp -I" + dir + "/cpp -I" + dir + "/cpp-double -o " + dir + "/abi.o",
-                 &out);
+    int rc =
+        test::runCommand(std::string(FACET_CXX) +
+                             " -std=c++17 -Wall -Wextra -Werror -pedantic -ffp-contract=off -c " +
+                             dir + "/cpp/facet_stdlib_abi.cpp -I" + dir + "/cpp -I" + dir +
+                             "/cpp-double -o " + dir + "/abi.o",
+                         &out);
     EXPECT_EQ(rc, 0) << out;
 }
 
@@ -115,17 +103,17 @@ TEST(EmitCompile, EmissionIsDeterministic) {
 }
 
 TEST(EmitCompile, TwoCliRunsWriteByteIdenticalTrees) {
-    std::string d1 = tempDir(), d2 = tempDir(), out;
-    ASSERT_EQ(run(std::string(FACET_BINARY) + " emit -o " + d1, &out), 0) << out;
-    ASSERT_EQ(run(std::string(FACET_BINARY) + " emit -o " + d2, &out), 0) << out;
-    EXPECT_EQ(run("diff -r " + d1 + " " + d2, &out), 0) << out;
-    EXPECT_EQ(run("ls -R " + d1 + " | grep -c '\\.tmp\\.'", &out), 1)
+    std::string d1 = test::makeTempDir("facet_emit"), d2 = test::makeTempDir("facet_emit"), out;
+    ASSERT_EQ(test::runCommand(std::string(FACET_BINARY) + " emit -o " + d1, &out), 0) << out;
+    ASSERT_EQ(test::runCommand(std::string(FACET_BINARY) + " emit -o " + d2, &out), 0) << out;
+    EXPECT_EQ(test::runCommand("diff -r " + d1 + " " + d2, &out), 0) << out;
+    EXPECT_EQ(test::runCommand("ls -R " + d1 + " | grep -c '\\.tmp\\.'", &out), 1)
         << "a temporary file was left behind";
 }
 
 TEST(EmitCompile, ListShowsEveryStandardModel) {
     std::string out;
-    ASSERT_EQ(run(std::string(FACET_BINARY) + " list", &out), 0) << out;
+    ASSERT_EQ(test::runCommand(std::string(FACET_BINARY) + " list", &out), 0) << out;
     auto prog = loadProgram({});
     for (const auto& [name, m] : prog->models)
         EXPECT_NE(out.find("  " + name + "\n"), std::string::npos) << name;

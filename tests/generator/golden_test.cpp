@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../support/test_util.h"
 #include "facet/driver.h"
 
 namespace facet {
@@ -29,13 +30,6 @@ std::vector<std::string> inputs() {
     return names;
 }
 
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 class Golden : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Golden, MatchesEveryTarget) {
@@ -51,7 +45,7 @@ TEST_P(Golden, MatchesEveryTarget) {
             ASSERT_TRUE(writeFileAtomic(expected_path, f.contents, &err)) << err;
             continue;
         }
-        std::string expected = slurp(expected_path);
+        std::string expected = test::readText(expected_path);
         ASSERT_FALSE(expected.empty())
             << "missing " << expected_path << " (run with FACET_UPDATE_GOLDEN=1)";
         EXPECT_EQ(f.contents, expected) << "differs from " << expected_path;

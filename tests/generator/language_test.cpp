@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "../support/test_util.h"
 #include "facet/driver.h"
 #include "facet/emit.h"
 #include "facet/lower.h"
@@ -13,15 +14,6 @@
 
 namespace facet {
 namespace {
-
-std::string tempDir() {
-    char tmpl[] = "/tmp/facet_lang_XXXXXX";
-    return mkdtemp(tmpl);
-}
-
-void write(const std::string& path, const std::string& text) {
-    std::ofstream(path) << text;
-}
 
 TEST(Language, StandardLibraryLoadsWithEveryTermOfTermsMd) {
     auto p = loadProgram({});
@@ -64,17 +56,18 @@ TEST(Language, StandardLibraryLoadsWithEveryTermOfTermsMd) {
 }
 
 TEST(Language, ImportsResolveRelativeToTheImportingFile) {
-    std::string dir = tempDir();
+    std::string dir = test::makeTempDir("facet_lang");
     mkdir((dir + "/lib").c_str(), 0777);
-    write(dir + "/lib/my_terms.facet",
-          "/// A flat lobe.\nterm specular flat(k: float) { return k }\n");
-    write(dir + "/main.facet", "import \"lib/my_terms.facet\"\nmodel m { brdf = flat(0.5) }\n");
+    test::writeText(dir + "/lib/my_terms.facet",
+                    "/// A flat lobe.\nterm specular flat(k: float) { return k }\n");
+    test::writeText(dir + "/main.facet",
+                    "import \"lib/my_terms.facet\"\nmodel m { brdf = flat(0.5) }\n");
     auto p = loadProgram({dir + "/main.facet"});
     EXPECT_TRUE(p->terms.count("flat"));
     EXPECT_TRUE(p->models.count("m"));
     // Importing the same file twice (by two spellings) loads it once: no duplicate definition.
-    write(dir + "/twice.facet",
-          "import \"lib/my_terms.facet\"\nimport \"./lib/../lib/my_terms.facet\"\n");
+    test::writeText(dir + "/twice.facet",
+                    "import \"lib/my_terms.facet\"\nimport \"./lib/../lib/my_terms.facet\"\n");
     EXPECT_NO_THROW(loadProgram({dir + "/twice.facet"}));
 }
 

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "../../runtime/src/lab/png.h"
+#include "../support/test_util.h"
 #include "facet/emit.h"
 #include "facet/runtime/spirv.h"
 
@@ -266,13 +267,10 @@ model cook_torrance_beckmann_unguarded {
 TEST(Stability, UnguardedModelsFail) {
     Lab& l = lab();
     ASSERT_TRUE(l.error.empty()) << l.error;
-    char dir[] = "/tmp/facet_stability_XXXXXX";
-    ASSERT_NE(mkdtemp(dir), nullptr);
-    std::string path = std::string(dir) + "/unguarded_models.facet";
-    FILE* f = std::fopen(path.c_str(), "w");
-    ASSERT_NE(f, nullptr);
-    std::fputs(kUnguardedModels, f);
-    std::fclose(f);
+    const std::string dir = test::makeTempDir("facet_stability");
+    ASSERT_FALSE(dir.empty());
+    std::string path = dir + "/unguarded_models.facet";
+    ASSERT_TRUE(test::writeText(path, kUnguardedModels));
     auto prog = loadProgram({path});
     UnitCode code;
     std::string err;
