@@ -3,14 +3,11 @@
 #include <cctype>
 
 #include "context_impl.h"
+#include "errors.h"
 #include "instance.h"
 
 namespace facet::rt {
 namespace {
-
-void setError(std::string* error, std::string text) {
-    if (error) *error = std::move(text);
-}
 
 std::string lower(std::string text) {
     std::transform(text.begin(), text.end(), text.begin(),

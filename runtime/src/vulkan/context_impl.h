@@ -59,4 +59,11 @@ bool createSharedObjects(VulkanContext::Impl* context, std::string* error);
 // "what: VK_ERROR_..." for a failed call.
 std::string vkFailure(const char* what, VkResult result);
 
+// True on VK_SUCCESS; otherwise sets *error (if not null) to vkFailure(what, result).
+inline bool check(VkResult result, const char* what, std::string* error) {
+    if (result == VK_SUCCESS) return true;
+    if (error) *error = vkFailure(what, result);
+    return false;
+}
+
 }  // namespace facet::rt

@@ -4,14 +4,12 @@
 #include <algorithm>
 #include <cstring>
 
+#include "errors.h"
+
 namespace facet::rt {
 namespace {
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
-
-void setError(std::string* error, std::string text) {
-    if (error) *error = std::move(text);
-}
 
 const char* severityName(VkDebugUtilsMessageSeverityFlagBitsEXT severity) {
     if (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) return "ERROR";

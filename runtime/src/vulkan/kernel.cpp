@@ -1,20 +1,11 @@
 // Kernels: the objects every kernel shares (layouts, pools) and the compute pipelines.
 #include "context_impl.h"
+#include "errors.h"
 
 namespace facet::rt {
 namespace {
 
 constexpr uint32_t kPushConstantBytes = 3 * sizeof(uint32_t);  // count, in_stride, out_stride
-
-void setError(std::string* error, std::string text) {
-    if (error) *error = std::move(text);
-}
-
-bool check(VkResult result, const char* what, std::string* error) {
-    if (result == VK_SUCCESS) return true;
-    setError(error, vkFailure(what, result));
-    return false;
-}
 
 bool createLayouts(VulkanContext::Impl* c, std::string* error) {
     VkDescriptorSetLayoutBinding bindings[2]{};

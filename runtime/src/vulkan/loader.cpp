@@ -3,14 +3,12 @@
 
 #include <dlfcn.h>
 
+#include "errors.h"
+
 namespace facet::rt::vk {
 namespace {
 
 constexpr const char* kDefaultLoader = "libvulkan.so.1";
-
-void setError(std::string* error, std::string text) {
-    if (error) *error = std::move(text);
-}
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "context_impl.h"
+#include "errors.h"
 
 namespace facet::rt {
 namespace {
@@ -13,16 +14,6 @@ using Clock = std::chrono::steady_clock;
 
 double nanosSince(Clock::time_point start) {
     return std::chrono::duration<double, std::nano>(Clock::now() - start).count();
-}
-
-void setError(std::string* error, std::string text) {
-    if (error) *error = std::move(text);
-}
-
-bool check(VkResult result, const char* what, std::string* error) {
-    if (result == VK_SUCCESS) return true;
-    setError(error, vkFailure(what, result));
-    return false;
 }
 
 // A host-visible buffer, mapped for its whole life.
