@@ -322,7 +322,8 @@ int cmdLab(const std::vector<std::string>& args) {
 
     // 2. Energy, reciprocity, non-negativity and the approximations against their physical
     // references, in double.
-    auto lib = facet::energy::Library::fromProgram(facet::loadProgram(a.files), stdlib);
+    // The stability pass is done with the program: the energy library takes it over.
+    auto lib = facet::energy::Library::fromProgram(std::move(prog), stdlib);
     facet::energy::EnergyLabOptions eopts;
     eopts.only = a.model;
     facet::energy::EnergyReport er = facet::energy::runEnergyLab(*lib, eopts);
