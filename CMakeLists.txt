@@ -30,10 +30,13 @@ find_package(glm CONFIG QUIET)
 find_package(GTest REQUIRED)
 find_package(benchmark CONFIG QUIET)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_program(FACET_GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 add_subdirectory(generator)
 add_subdirectory(runtime)
+add_subdirectory(lab)
+add_subdirectory(cli)
 
 enable_testing()
 add_subdirectory(tests)

@@ -1,5 +1,6 @@
-# The compiler: lexer, parser, checker, IR, passes, emitters (library facet_generator) and the
-# facet command line.
+# The compiler: lexer, parser, type checker, IR, passes, emitters (library facet_generator), and
+# the build-time tool that emits the standard library. Nothing here depends on runtime/, lab/ or
+# cli/ (tests/layering enforces it).
 
 # The standard library and the scaffolding travel inside the binary.
 file(GLOB_RECURSE FACET_TEMPLATE_FILES RELATIVE ${PROJECT_SOURCE_DIR}/templates CONFIGURE_DEPENDS
@@ -19,22 +20,18 @@ add_custom_command(
   VERBATIM)
 
 add_library(facet_generator STATIC
-  src/source.cpp src/lexer.cpp src/parser.cpp src/program.cpp src/builtins.cpp src/check.cpp
+  src/source.cpp src/lexer.cpp src/parser.cpp src/program.cpp src/builtins.cpp src/typecheck.cpp
   src/ir.cpp src/semantics.cpp src/lower.cpp src/passes.cpp src/emit_common.cpp
-  src/emit_glsl.cpp src/emit_cpp.cpp src/driver.cpp src/templates.cpp ${FACET_EMBEDDED})
+  src/emit_glsl.cpp src/emit_cpp.cpp src/driver.cpp src/templates.cpp src/files.cpp
+  ${FACET_EMBEDDED})
 add_library(facet::generator ALIAS facet_generator)
 target_include_directories(facet_generator PUBLIC include PRIVATE src ${PROJECT_SOURCE_DIR}/templates/cpp)
 target_compile_definitions(facet_generator PUBLIC FACET_VERSION="${PROJECT_VERSION}")
 
-# facet-bootstrap: the command line without the runners (list, emit). It generates the standard
-# library at build time, which the full `facet` (with check and eval) then links in.
-add_executable(facet-bootstrap cli/main.cpp)
-target_link_libraries(facet-bootstrap PRIVATE facet_generator)
-target_compile_definitions(facet-bootstrap PRIVATE FACET_BOOTSTRAP=1)
-
-add_executable(facet cli/main.cpp cli/run_commands.cpp)
-target_link_libraries(facet PRIVATE facet_generator facet_check facet_lab)
-set_target_properties(facet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# facet-emit-stdlib: the standard library for every generator target, at build time; the
+# runtime's CPU runner links its C++ in.
+add_executable(facet-emit-stdlib tools/emit_stdlib.cpp)
+target_link_libraries(facet-emit-stdlib PRIVATE facet_generator)
 
 # The standard library, generated at build time for the CPU runner and the tests:
 # facet::stdlib_cpp gives the include paths of facet_stdlib.h (float) and facet_stdlib_double.h.
@@ -42,8 +39,8 @@ set(FACET_STDLIB_OUT ${PROJECT_BINARY_DIR}/stdlib)
 add_custom_command(
   OUTPUT ${FACET_STDLIB_OUT}/cpp/facet_stdlib.h ${FACET_STDLIB_OUT}/cpp-double/facet_stdlib_double.h
          ${FACET_STDLIB_OUT}/glsl/facet_stdlib.glsl ${FACET_STDLIB_OUT}/cpp/facet_stdlib_abi.cpp
-  COMMAND facet-bootstrap emit -o ${FACET_STDLIB_OUT}
-  DEPENDS facet-bootstrap
+  COMMAND facet-emit-stdlib ${FACET_STDLIB_OUT}
+  DEPENDS facet-emit-stdlib
   COMMENT "Generating the standard library (GLSL, C++ float, C++ double)"
   VERBATIM)
 add_custom_target(facet_stdlib_generated DEPENDS ${FACET_STDLIB_OUT}/cpp/facet_stdlib.h

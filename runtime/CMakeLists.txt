@@ -1,4 +1,5 @@
-# Running and judging: SPIR-V compilation, Vulkan and CPU runners, samples, comparison.
+# Running and judging: SPIR-V compilation, Vulkan and CPU runners, samples, comparison. Depends on
+# generator/ only; nothing here includes lab/ or cli/ (tests/layering enforces it).
 
 # GLSL -> SPIR-V (glslang), validation and optimization (SPIRV-Tools).
 add_library(facet_spirv STATIC
@@ -30,9 +31,13 @@ target_include_directories(facet_vulkan PUBLIC
 target_link_libraries(facet_vulkan PRIVATE Vulkan::Headers ${CMAKE_DL_LIBS})
 
 # Sample sets: deterministic generation and CSV files.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/samples/sources.cmake)
-  include(src/samples/sources.cmake)
-endif()
+add_library(facet_samples STATIC src/samples/generate.cpp src/samples/csv.cpp)
+add_library(facet::samples ALIAS facet_samples)
+target_include_directories(facet_samples PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+# The generator's output must be the same bits everywhere: no fused multiply-add.
+target_compile_options(facet_samples PRIVATE -ffp-contract=off)
 
 # The CPU runner: the standard library linked in, user files compiled into cached shared objects.
 add_library(facet_cpu STATIC src/cpu/library.cpp src/cpu/run.cpp)
@@ -47,12 +52,8 @@ target_include_directories(facet_judge PUBLIC include PRIVATE ${PROJECT_SOURCE_D
 target_link_libraries(facet_judge PUBLIC facet::generator)
 
 # facet check / facet eval: the backends run side by side and judged.
-find_package(nlohmann_json 3 REQUIRED)
 add_library(facet_check STATIC src/check/check.cpp src/check/report.cpp src/check/chart.cpp)
 add_library(facet::check ALIAS facet_check)
 target_include_directories(facet_check PUBLIC include)
 target_link_libraries(facet_check PUBLIC facet::judge facet::cpu facet::vulkan facet::spirv facet::samples
                       facet::generator PRIVATE nlohmann_json::nlohmann_json)
-
-# The accuracy and stability lab (issue 4).
-include(src/lab/sources.cmake)

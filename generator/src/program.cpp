@@ -151,7 +151,7 @@ std::unique_ptr<Program> loadProgram(const std::vector<std::string>& paths) {
         Loader l(*p);
         l.stdlib();
         for (const std::string& path : paths) l.path(path, Loc{});
-        check(*p);
+        typeCheck(*p);
     } catch (const CompileError& e) {
         throw LoadError(e, std::move(p));
     }
@@ -164,7 +164,7 @@ std::unique_ptr<Program> loadProgramFromText(const std::string& path, const std:
         Loader l(*p);
         l.stdlib();
         l.text(path, text);
-        check(*p);
+        typeCheck(*p);
     } catch (const CompileError& e) {
         throw LoadError(e, std::move(p));
     }

@@ -11,6 +11,7 @@
 
 #include "../support/test_util.h"
 #include "facet/driver.h"
+#include "facet/files.h"
 
 namespace facet {
 namespace {

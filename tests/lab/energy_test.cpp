@@ -1,7 +1,7 @@
 // The energy lab (issue 4): white-furnace albedo with its quadrature error, the seed's
 // normalization identities, D normalization, reciprocity, non-negativity, and the
 // approximation errors against independent checks. Each expected value names its source.
-#include "facet/runtime/energy.h"
+#include "facet/lab/energy.h"
 
 #include <gtest/gtest.h>
 

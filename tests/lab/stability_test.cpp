@@ -2,7 +2,7 @@
 // every failure of an unguarded variant is reproduced on the backend where it occurs; what
 // each guard costs in SPIR-V instructions. FACET_STABILITY_OUT=DIR also writes the report
 // (stability.md, stability.json, heatmaps/*.png).
-#include "facet/runtime/stability.h"
+#include "facet/lab/stability.h"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include <sstream>
 #include <string>
 
-#include "../../runtime/src/lab/png.h"
+#include "../../lab/src/png.h"
 #include "../support/test_util.h"
 #include "facet/emit.h"
 #include "facet/runtime/spirv.h"

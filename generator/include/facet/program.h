@@ -67,6 +67,6 @@ std::unique_ptr<Program> loadProgram(const std::vector<std::string>& paths);
 std::unique_ptr<Program> loadProgramFromText(const std::string& path, const std::string& text);
 
 /// Type-checks and resolves every declaration of `p` (called by loadProgram).
-void check(Program& p);
+void typeCheck(Program& p);
 
 }  // namespace facet

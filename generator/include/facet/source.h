@@ -47,8 +47,4 @@ class CompileError : public std::runtime_error {
 /// Reads a whole file; throws CompileError at `from` (the import, or none) when it cannot.
 std::string readFile(const std::string& path, const Loc& from);
 
-/// Writes `contents` to `path` atomically (temporary file in the same folder, then rename),
-/// creating parent folders. Returns false and sets `error` on failure.
-bool writeFileAtomic(const std::string& path, const std::string& contents, std::string* error);
-
 }  // namespace facet

@@ -2,7 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "detmath.h"
+#include "facet/runtime/detmath.h"
 #include "facet/runtime/samples.h"
 
 namespace facet::rt {

@@ -9,7 +9,8 @@
 #include <sstream>
 #include <thread>
 
-#include "facet/runtime/energy.h"
+#include "facet/files.h"
+#include "facet/lab/energy.h"
 #include "facet/source.h"
 
 namespace facet::energy {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "facet/runtime/stability.h"
+#include "facet/lab/stability.h"
 
 namespace facet::rt {
 

@@ -6,7 +6,7 @@
 #include <array>
 #include <vector>
 
-#include "facet/runtime/stability.h"
+#include "facet/lab/stability.h"
 
 namespace facet::rt {
 namespace png {

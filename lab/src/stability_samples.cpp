@@ -3,8 +3,8 @@
 #include <cmath>
 #include <map>
 
-#include "../samples/detmath.h"
-#include "facet/runtime/stability.h"
+#include "facet/lab/stability.h"
+#include "facet/runtime/detmath.h"
 
 namespace facet::rt {
 namespace {

@@ -11,8 +11,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "facet/lab/energy.h"
 #include "facet/runtime/cpu.h"
-#include "facet/runtime/energy.h"
 
 namespace facet::energy {
 

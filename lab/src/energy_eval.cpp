@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "facet/driver.h"
+#include "facet/lab/energy.h"
 #include "facet/runtime/cpu.h"
-#include "facet/runtime/energy.h"
 #include "facet/runtime/judge.h"
 
 namespace facet::energy {

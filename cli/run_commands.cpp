@@ -7,11 +7,12 @@
 #include <vector>
 
 #include "facet/driver.h"
+#include "facet/files.h"
+#include "facet/lab/energy.h"
+#include "facet/lab/stability.h"
 #include "facet/program.h"
 #include "facet/runtime/check.h"
-#include "facet/runtime/energy.h"
 #include "facet/runtime/spirv.h"
-#include "facet/runtime/stability.h"
 
 namespace {
 

@@ -48,9 +48,9 @@ std::string aTermKind(TermKind k) {
     return std::string(k == TermKind::F ? "an " : "a ") + termKindName(k);
 }
 
-class Checker {
+class TypeChecker {
   public:
-    explicit Checker(Program& p) : p_(p) {}
+    explicit TypeChecker(Program& p) : p_(p) {}
 
     void run() {
         for (const TermDecl* t : p_.term_order) term(const_cast<TermDecl&>(*t));
@@ -455,8 +455,8 @@ class Checker {
 
 }  // namespace
 
-void check(Program& p) {
-    Checker(p).run();
+void typeCheck(Program& p) {
+    TypeChecker(p).run();
 }
 
 }  // namespace facet

@@ -1,5 +1,5 @@
 // The stability matrix: every function over every region on every backend (stability.h).
-#include "facet/runtime/stability.h"
+#include "facet/lab/stability.h"
 
 #include <algorithm>
 #include <chrono>

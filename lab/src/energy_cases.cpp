@@ -5,7 +5,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "facet/runtime/energy.h"
+#include "facet/lab/energy.h"
 
 namespace facet::energy {
 

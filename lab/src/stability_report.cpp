@@ -5,7 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "facet/runtime/stability.h"
+#include "facet/files.h"
+#include "facet/lab/stability.h"
 #include "facet/source.h"
 
 namespace facet::rt {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "facet/runtime/energy.h"
+#include "facet/lab/energy.h"
 
 namespace facet::energy {
 

@@ -7,7 +7,7 @@
 #include <map>
 #include <mutex>
 
-#include "facet/runtime/energy.h"
+#include "facet/lab/energy.h"
 
 namespace facet::energy {
 

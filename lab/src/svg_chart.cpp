@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "facet/runtime/energy.h"
+#include "facet/lab/energy.h"
 
 namespace facet::energy {
 

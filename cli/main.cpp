@@ -1,4 +1,4 @@
-// facet: the command line over the generator library (thin: parse arguments, call, report).
+// facet: the command line over the libraries (thin: parse arguments, call, report).
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -6,15 +6,14 @@
 #include <vector>
 
 #include "facet/driver.h"
+#include "facet/files.h"
 #include "facet/program.h"
 
-#ifndef FACET_BOOTSTRAP
 bool addSpirv(std::vector<facet::OutputFile>* outs, std::string* summary, std::string* error);
 int cmdEval(const std::vector<std::string>& args);
 int cmdCheck(const std::vector<std::string>& args);
 int cmdDevices();
 int cmdLab(const std::vector<std::string>& args);
-#endif
 
 namespace {
 
@@ -25,7 +24,6 @@ const char* kUsage =
     "  list [FILE...]                     every term and model (parameters, ranges, references)\n"
     "  emit [FILE...] [--target T] -o DIR emit GLSL and C++ (no FILE: the standard library)\n"
     "                                     T: glsl | cpp | cpp-double | all (default all)\n"
-#ifndef FACET_BOOTSTRAP
     "  eval [FILE] --model NAME --samples IN.csv --backend B -o OUT.csv\n"
     "                                     evaluate one model; B: vulkan | cpu | reference\n"
     "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
@@ -35,7 +33,6 @@ const char* kUsage =
     "                                     where each method fails: the stability matrix and heat\n"
     "                                     maps, energy, reciprocity, approximation errors\n"
     "  devices                            the Vulkan devices facet can see\n"
-#endif
     "\n"
     "options:\n"
     "  -h, --help       this text\n"
@@ -85,7 +82,6 @@ int cmdEmit(const std::vector<std::string>& args) {
     std::vector<facet::OutputFile> outs =
         facet::emitUnits(facet::unitsOf(*prog, files.empty()), opts);
     std::string summary;
-#ifndef FACET_BOOTSTRAP
     // With the GLSL target, every shader is also compiled to SPIR-V (glslang, validated,
     // optimized): spirv/<name>.spv and one header of uint32_t arrays per unit.
     std::string spirv_error;
@@ -93,7 +89,6 @@ int cmdEmit(const std::vector<std::string>& args) {
         std::cerr << "facet: error: " << spirv_error << "\n";
         return 1;
     }
-#endif
     size_t bytes = 0;
     for (const auto& f : outs) {
         std::string err;
@@ -135,12 +130,10 @@ int main(int argc, char** argv) {
             return cmdList(rest);
         }
         if (cmd == "emit") return cmdEmit(rest);
-#ifndef FACET_BOOTSTRAP
         if (cmd == "eval") return cmdEval(rest);
         if (cmd == "check") return cmdCheck(rest);
         if (cmd == "devices") return cmdDevices();
         if (cmd == "lab") return cmdLab(rest);
-#endif
         return usageError("unknown command '" + cmd + "'");
     } catch (const facet::CompileError& e) {
         std::cerr << e.what() << "\n";

@@ -1,0 +1,2 @@
+// Planted: the generator reaching up into the runtime.
+#include "facet/runtime/check.h"

@@ -1,0 +1,2 @@
+// Planted: a private header of another library.
+#include "../samples/detmath.h"
