@@ -1,4 +1,5 @@
 // facet: the command line over the libraries (thin: parse arguments, call, report).
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -8,8 +9,9 @@
 #include "facet/driver.h"
 #include "facet/files.h"
 #include "facet/program.h"
+#include "facet/runtime/spirv.h"
+#include "facet/target.h"
 
-bool addSpirv(std::vector<facet::OutputFile>* outs, std::string* summary, std::string* error);
 int cmdEval(const std::vector<std::string>& args);
 int cmdCheck(const std::vector<std::string>& args);
 int cmdDevices();
@@ -22,8 +24,9 @@ const char* kUsage =
     "\n"
     "commands:\n"
     "  list [FILE...]                     every term and model (parameters, ranges, references)\n"
-    "  emit [FILE...] [--target T] -o DIR emit GLSL and C++ (no FILE: the standard library)\n"
-    "                                     T: glsl | cpp | cpp-double | all (default all)\n"
+    "  emit [FILE...] [--target T[,T...]] -o DIR\n"
+    "                                     emit every target (no FILE: the standard library);\n"
+    "                                     T: glsl | cpp | cpp-double | spirv | all (default)\n"
     "  eval [FILE] --model NAME --samples IN.csv --backend B -o OUT.csv\n"
     "                                     evaluate one model; B: vulkan | cpu | reference\n"
     "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
@@ -68,25 +71,27 @@ int cmdEmit(const std::vector<std::string>& args) {
     }
     if (out_dir.empty()) return usageError("'emit' needs an output folder: -o DIR");
     facet::EmitOptions opts;
-    if (target == "glsl")
-        opts = {true, false, false};
-    else if (target == "cpp")
-        opts = {false, true, false};
-    else if (target == "cpp-double")
-        opts = {false, false, true};
-    else if (target != "all")
-        return usageError("unknown target '" + target + "' (glsl, cpp, cpp-double or all)");
+    if (target != "all") {
+        // A comma-separated list of registered targets.
+        for (size_t b = 0; b <= target.size();) {
+            size_t e = std::min(target.find(',', b), target.size());
+            std::string name = target.substr(b, e - b);
+            if (!facet::findTarget(name))
+                return usageError("unknown target '" + name + "' (" + facet::targetNames() +
+                                  ", or all)");
+            opts.targets.push_back(name);
+            b = e + 1;
+        }
+    }
 
     auto prog = facet::loadProgram(files);
     // Everything is generated in memory first: an error leaves no file behind.
-    std::vector<facet::OutputFile> outs =
-        facet::emitUnits(facet::unitsOf(*prog, files.empty()), opts);
     std::string summary;
-    // With the GLSL target, every shader is also compiled to SPIR-V (glslang, validated,
-    // optimized): spirv/<name>.spv and one header of uint32_t arrays per unit.
-    std::string spirv_error;
-    if (opts.glsl && !addSpirv(&outs, &summary, &spirv_error)) {
-        std::cerr << "facet: error: " << spirv_error << "\n";
+    std::vector<facet::OutputFile> outs;
+    try {
+        outs = facet::emitUnits(facet::unitsOf(*prog, files.empty()), opts, &summary);
+    } catch (const std::runtime_error& e) {
+        std::cerr << "facet: error: " << e.what() << "\n";
         return 1;
     }
     size_t bytes = 0;
@@ -106,6 +111,7 @@ int cmdEmit(const std::vector<std::string>& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    facet::rt::registerSpirvTarget();
     std::vector<std::string> args(argv + 1, argv + argc);
     if (args.empty()) {
         std::cerr << kUsage;

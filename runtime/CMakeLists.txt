@@ -4,12 +4,13 @@
 # GLSL -> SPIR-V (glslang), validation and optimization (SPIRV-Tools).
 add_library(facet_spirv STATIC
   src/spirv/compile.cpp
+  src/spirv/target.cpp
   src/spirv/tools.cpp)
 add_library(facet::spirv ALIAS facet_spirv)
 target_include_directories(facet_spirv PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(facet_spirv PRIVATE
+target_link_libraries(facet_spirv PUBLIC facet::generator PRIVATE
   glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
   SPIRV-Tools-opt SPIRV-Tools-static)
 # glslang is built without RTTI, which UBSan's vptr check needs for glslang's classes.

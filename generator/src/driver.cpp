@@ -47,31 +47,6 @@ std::vector<Function> functionsOf(const Unit& u, Precision prec) {
     return fns;
 }
 
-std::vector<OutputFile> emitUnits(const std::vector<Unit>& units, const EmitOptions& opts) {
-    std::vector<OutputFile> out;
-    for (const Unit& u : units) {
-        if (opts.glsl || opts.cpp) {
-            std::vector<Function> f32 = functionsOf(u, Precision::F32);
-            if (opts.glsl) {
-                out.push_back({"glsl/" + u.name + ".glsl", emitGlslLibrary(u.name, f32)});
-                for (const Function& fn : f32) {
-                    if (fn.kind != Function::Kind::Model && fn.kind != Function::Kind::Material)
-                        continue;
-                    out.push_back({"glsl/" + fn.name + ".comp", emitGlslCompute(fn)});
-                    out.push_back({"glsl/" + fn.name + ".frag", emitGlslFragment(fn)});
-                }
-            }
-            if (opts.cpp) out.push_back({"cpp/" + u.name + ".h", emitCppHeader(u.name, f32)});
-            if (opts.cpp && opts.cpp_double)
-                out.push_back({"cpp/" + u.name + "_abi.cpp", emitCppAbi(u.name, f32)});
-        }
-        if (opts.cpp_double)
-            out.push_back({"cpp-double/" + u.name + "_double.h",
-                           emitCppHeader(u.name, functionsOf(u, Precision::F64))});
-    }
-    return out;
-}
-
 static std::string firstLine(const std::string& s) {
     return s.substr(0, s.find('\n'));
 }

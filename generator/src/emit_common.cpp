@@ -6,10 +6,11 @@
 #include <stdexcept>
 
 #include "facet/program.h"
+#include "facet/target.h"
 
 namespace facet {
 
-std::string floatLiteral(double v, Precision p, bool glsl) {
+std::string floatLiteral(double v, Precision p, const char* f32_suffix) {
     char buf[64];
     for (int prec = 1; prec <= 17; ++prec) {
         std::snprintf(buf, sizeof buf, "%.*g", prec, v);
@@ -23,199 +24,10 @@ std::string floatLiteral(double v, Precision p, bool glsl) {
         size_t e = s.find('e');
         s.insert(e, ".0");
     }
-    if (p == Precision::F32 && !glsl) s += "f";
+    if (p == Precision::F32) s += f32_suffix;
     if (v < 0 || (v == 0 && std::signbit(v))) s = "(" + s + ")";
     return s;
 }
-
-namespace {
-const char* kReserved[] = {
-    // GLSL keywords and built-in names a temporary could shadow.
-    "attribute",
-    "const",
-    "uniform",
-    "varying",
-    "buffer",
-    "shared",
-    "coherent",
-    "volatile",
-    "restrict",
-    "readonly",
-    "writeonly",
-    "layout",
-    "centroid",
-    "flat",
-    "smooth",
-    "noperspective",
-    "patch",
-    "sample",
-    "break",
-    "continue",
-    "do",
-    "for",
-    "while",
-    "switch",
-    "case",
-    "default",
-    "if",
-    "else",
-    "subroutine",
-    "in",
-    "out",
-    "inout",
-    "float",
-    "double",
-    "int",
-    "void",
-    "bool",
-    "true",
-    "false",
-    "invariant",
-    "precise",
-    "discard",
-    "return",
-    "mat2",
-    "mat3",
-    "mat4",
-    "vec2",
-    "vec3",
-    "vec4",
-    "ivec2",
-    "ivec3",
-    "ivec4",
-    "bvec2",
-    "bvec3",
-    "bvec4",
-    "uint",
-    "uvec2",
-    "uvec3",
-    "uvec4",
-    "lowp",
-    "mediump",
-    "highp",
-    "precision",
-    "struct",
-    "common",
-    "partition",
-    "active",
-    "asm",
-    "class",
-    "union",
-    "enum",
-    "typedef",
-    "template",
-    "this",
-    "resource",
-    "goto",
-    "inline",
-    "noinline",
-    "public",
-    "static",
-    "extern",
-    "external",
-    "interface",
-    "long",
-    "short",
-    "half",
-    "fixed",
-    "unsigned",
-    "superp",
-    "input",
-    "output",
-    "hvec2",
-    "hvec3",
-    "hvec4",
-    "fvec2",
-    "fvec3",
-    "fvec4",
-    "filter",
-    "sizeof",
-    "cast",
-    "namespace",
-    "using",
-    "sqrt",
-    "exp",
-    "exp2",
-    "log",
-    "log2",
-    "pow",
-    "abs",
-    "min",
-    "max",
-    "clamp",
-    "mix",
-    "dot",
-    "cross",
-    "normalize",
-    "length",
-    "sign",
-    "floor",
-    "ceil",
-    "fract",
-    "mod",
-    "step",
-    "sin",
-    "cos",
-    "tan",
-    "radians",
-    "degrees",
-    "reflect",
-    "refract",
-    "distance",
-    "all",
-    "any",
-    "not",
-    // C++ keywords.
-    "alignas",
-    "alignof",
-    "and",
-    "and_eq",
-    "auto",
-    "bitand",
-    "bitor",
-    "catch",
-    "char",
-    "compl",
-    "constexpr",
-    "const_cast",
-    "decltype",
-    "delete",
-    "dynamic_cast",
-    "explicit",
-    "export",
-    "friend",
-    "mutable",
-    "new",
-    "noexcept",
-    "not_eq",
-    "nullptr",
-    "operator",
-    "or",
-    "or_eq",
-    "private",
-    "protected",
-    "register",
-    "reinterpret_cast",
-    "signed",
-    "static_assert",
-    "static_cast",
-    "throw",
-    "try",
-    "typeid",
-    "typename",
-    "virtual",
-    "wchar_t",
-    "xor",
-    "xor_eq",
-    "char16_t",
-    "char32_t",
-    "thread_local",
-    "std",
-    "glm",
-    "facet",
-    "erf",
-};
-}  // namespace
 
 Namer::Namer(const std::vector<std::string>& taken) : used_(taken) {}
 
@@ -232,8 +44,9 @@ std::string Namer::sanitize(const std::string& s) {
         collapsed = "v_" + collapsed;
     if (collapsed.compare(0, 3, "gl_") == 0 || collapsed.compare(0, 6, "facet_") == 0)
         collapsed = "u_" + collapsed;
-    for (const char* r : kReserved)
-        if (collapsed == r) return collapsed + "_v";
+    for (const Target& t : targets())
+        for (const std::string& r : t.reserved)
+            if (collapsed == r) return collapsed + "_v";
     return collapsed;
 }
 
@@ -302,9 +115,8 @@ std::string BodyPrinter::statements(const std::vector<uint32_t>& roots) {
         std::string expr = inlineExpr(static_cast<uint32_t>(i));
         std::string name = namer_.unique(n.name.empty() ? "t" + std::to_string(i) : n.name);
         std::string type = n.is_bool ? "bool" : syn_.float_type;
-        std::string decl =
-            syn_.glsl ? (n.is_bool ? "bool " : "precise " + type + " ") : "const " + type + " ";
-        out += syn_.indent + decl + name + " = " + expr + ";\n";
+        out += syn_.indent + syn_.spelling->declare(n.is_bool, syn_.float_type) + name + " = " +
+               expr + ";\n";
         names_[i] = name;
         done_[i] = true;
     }
@@ -330,18 +142,16 @@ static std::string stripParens(const std::string& s) {
 std::string BodyPrinter::inlineExpr(uint32_t i) {
     const Node& n = fn_.nodes[i];
     auto r = [&](uint32_t k) { return ref(k); };
-    auto fn1 = [&](const char* glsl, const char* cpp) {
-        return std::string(syn_.glsl ? glsl : cpp) + "(" + stripParens(r(n.a)) + ")";
-    };
-    auto fn2 = [&](const char* glsl, const char* cpp) {
-        return std::string(syn_.glsl ? glsl : cpp) + "(" + stripParens(r(n.a)) + ", " +
-               stripParens(r(n.b)) + ")";
+    const char* call = syn_.spelling->call[static_cast<int>(n.op)];
+    auto fn1 = [&] { return std::string(call) + "(" + stripParens(r(n.a)) + ")"; };
+    auto fn2 = [&] {
+        return std::string(call) + "(" + stripParens(r(n.a)) + ", " + stripParens(r(n.b)) + ")";
     };
     auto bin = [&](const char* op) { return "(" + r(n.a) + " " + op + " " + r(n.b) + ")"; };
     switch (n.op) {
         case Op::Const:
             if (n.is_bool) return n.value != 0 ? "true" : "false";
-            return floatLiteral(n.value, syn_.precision, syn_.glsl);
+            return floatLiteral(n.value, syn_.precision, syn_.spelling->f32_suffix);
         case Op::Param:
             return syn_.param(n.index / 3, n.index % 3);
         case Op::Input:
@@ -357,25 +167,25 @@ std::string BodyPrinter::inlineExpr(uint32_t i) {
         case Op::Neg:
             return "(-" + r(n.a) + ")";
         case Op::Sqrt:
-            return fn1("sqrt", "std::sqrt");
+            return fn1();
         case Op::Exp:
-            return fn1("exp", "std::exp");
+            return fn1();
         case Op::Exp2:
-            return fn1("exp2", "std::exp2");
+            return fn1();
         case Op::Log:
-            return fn1("log", "std::log");
+            return fn1();
         case Op::Log2:
-            return fn1("log2", "std::log2");
+            return fn1();
         case Op::Pow:
-            return fn2("facet_pow", "facet::lib::pow");
+            return fn2();
         case Op::Erf:
-            return fn1("facet_erf", "facet::lib::erf");
+            return fn1();
         case Op::Abs:
-            return fn1("abs", "std::fabs");
+            return fn1();
         case Op::Min:
-            return fn2("facet_min", "facet::lib::min");
+            return fn2();
         case Op::Max:
-            return fn2("facet_max", "facet::lib::max");
+            return fn2();
         case Op::Lt:
             return bin("<");
         case Op::Le:

@@ -10,9 +10,26 @@
 
 namespace facet {
 
-/// How a target spells the pieces of an expression.
+/// How a language spells the operations of the IR: each target's emitter defines one
+/// (glslSpelling() in emit_glsl.cpp, cppSpelling() in emit_cpp.cpp).
+struct Spelling {
+    /// The function called for each function-like op (Sqrt ... Max); operators (+ - * / < ...
+    /// && || ! ?:) are spelled alike in every target.
+    const char* call[static_cast<int>(Op::Select) + 1] = {};
+    const char* f32_suffix = "";  // after a float literal ("f" in C++)
+    /// The declaration of a temporary: "precise float " (GLSL: no fusing), "const float ".
+    std::function<std::string(bool is_bool, const std::string& float_type)> declare;
+};
+
+const Spelling& glslSpelling();
+const Spelling& cppSpelling();
+const std::vector<std::string>& glslReservedWords();
+const std::vector<std::string>& cppReservedWords();
+
+/// How one function's body is printed: the language, its precision and how it reaches its
+/// inputs and parameters.
 struct Syntax {
-    bool glsl = false;
+    const Spelling* spelling = nullptr;
     Precision precision = Precision::F32;
     std::string float_type;  // "float" / "double"
     // Spells a reference to an input (vector*3 + lane) or a parameter lane.
@@ -21,8 +38,8 @@ struct Syntax {
     std::string indent = "    ";
 };
 
-/// Makes an identifier safe and unique in a function (reserved words of GLSL and C++,
-/// names the scaffolding uses).
+/// Makes an identifier safe and unique in a function (every registered target's reserved
+/// words, names the scaffolding uses).
 class Namer {
   public:
     explicit Namer(const std::vector<std::string>& taken);

@@ -8,6 +8,39 @@
 
 namespace facet {
 
+const Spelling& cppSpelling() {
+    static const Spelling s = [] {
+        Spelling x;
+        auto set = [&](Op op, const char* f) { x.call[static_cast<int>(op)] = f; };
+        set(Op::Sqrt, "std::sqrt"), set(Op::Exp, "std::exp"), set(Op::Exp2, "std::exp2");
+        set(Op::Log, "std::log"), set(Op::Log2, "std::log2"), set(Op::Abs, "std::fabs");
+        // The shared semantics (facet_prelude.h): the same rules as the GLSL prelude's.
+        set(Op::Pow, "facet::lib::pow"), set(Op::Erf, "facet::lib::erf");
+        set(Op::Min, "facet::lib::min"), set(Op::Max, "facet::lib::max");
+        x.f32_suffix = "f";  // 1.0 is a double in C++
+        x.declare = [](bool is_bool, const std::string& type) {
+            return "const " + (is_bool ? std::string("bool") : type) + " ";
+        };
+        return x;
+    }();
+    return s;
+}
+
+const std::vector<std::string>& cppReservedWords() {
+    // C++17 keywords and the namespaces and helpers the generated code uses.
+    static const std::vector<std::string> words = {
+        "alignas",  "alignof",       "and",          "and_eq",    "auto",      "bitand",
+        "bitor",    "catch",         "char",         "compl",     "constexpr", "const_cast",
+        "decltype", "delete",        "dynamic_cast", "explicit",  "export",    "friend",
+        "mutable",  "new",           "noexcept",     "not_eq",    "nullptr",   "operator",
+        "or",       "or_eq",         "private",      "protected", "register",  "reinterpret_cast",
+        "signed",   "static_assert", "static_cast",  "throw",     "try",       "typeid",
+        "typename", "virtual",       "wchar_t",      "xor",       "xor_eq",    "char16_t",
+        "char32_t", "thread_local",  "std",          "glm",       "facet",     "erf",
+    };
+    return words;
+}
+
 namespace {
 
 const char* kLane[] = {"x", "y", "z"};
@@ -33,6 +66,7 @@ std::string scalarFunction(const Function& fn) {
     CppTypes ty = typesOf(fn.precision);
     std::vector<std::string> pnames = paramNames(fn);
     Syntax syn;
+    syn.spelling = &cppSpelling();
     syn.precision = fn.precision;
     syn.float_type = ty.f;
     syn.input = [](uint32_t idx) {
@@ -68,7 +102,7 @@ std::string scalarFunction(const Function& fn) {
         out += body.statements({fn.guard});
         out += "    // The horizon rule: no light from below, none seen from below.\n";
         out += "    if (!" + body.ref(fn.guard) + ") return " + ty.vec + "(" +
-               floatLiteral(0, fn.precision, false) + ");\n";
+               floatLiteral(0, fn.precision, "f") + ");\n";
     }
     out += body.statements(fn.outputs);
     if (rgb)
@@ -107,6 +141,7 @@ std::string batchFunction(const Function& fn) {
         if (n.op == Op::Param) used_col[param_col[n.index / 3] + n.index % 3] = true;
 
     Syntax syn;
+    syn.spelling = &cppSpelling();
     syn.precision = fn.precision;
     syn.float_type = ty.f;
     syn.indent = "        ";
@@ -114,7 +149,7 @@ std::string batchFunction(const Function& fn) {
     syn.param = [&](uint32_t p, uint32_t lane) {
         std::string col = cols[param_col[p] + lane] + "[i]";
         return fn.params[p].type == Type::Bool
-                   ? "(" + col + " != " + floatLiteral(0, fn.precision, false) + ")"
+                   ? "(" + col + " != " + floatLiteral(0, fn.precision, "f") + ")"
                    : col;
     };
     std::vector<std::string> taken = cols;
@@ -133,7 +168,7 @@ std::string batchFunction(const Function& fn) {
     std::vector<uint32_t> roots = fn.outputs;
     if (fn.guard != kNone) roots.push_back(fn.guard);
     out += body.statements(roots);
-    std::string zero = floatLiteral(0, fn.precision, false);
+    std::string zero = floatLiteral(0, fn.precision, "f");
     if (fn.guard != kNone) {
         out += "        const bool lit = " + body.ref(fn.guard) + ";\n";
         for (int c = 0; c < 3; ++c)

@@ -8,6 +8,54 @@
 
 namespace facet {
 
+const Spelling& glslSpelling() {
+    static const Spelling s = [] {
+        Spelling x;
+        auto set = [&](Op op, const char* f) { x.call[static_cast<int>(op)] = f; };
+        set(Op::Sqrt, "sqrt"), set(Op::Exp, "exp"), set(Op::Exp2, "exp2"), set(Op::Log, "log");
+        set(Op::Log2, "log2"), set(Op::Abs, "abs");
+        // The shared semantics (prelude.glsl): NaN-ignoring min/max, pow(0, 0) = 1, one erf.
+        set(Op::Pow, "facet_pow"), set(Op::Erf, "facet_erf"), set(Op::Min, "facet_min");
+        set(Op::Max, "facet_max");
+        x.f32_suffix = "";
+        x.declare = [](bool is_bool, const std::string& type) {
+            return is_bool ? std::string("bool ") : "precise " + type + " ";
+        };
+        return x;
+    }();
+    return s;
+}
+
+const std::vector<std::string>& glslReservedWords() {
+    // GLSL 4.50 keywords, reserved words and the built-in functions a temporary could shadow.
+    static const std::vector<std::string> words = {
+        "attribute", "const",     "uniform",   "varying",       "buffer",     "shared",
+        "coherent",  "volatile",  "restrict",  "readonly",      "writeonly",  "layout",
+        "centroid",  "flat",      "smooth",    "noperspective", "patch",      "sample",
+        "break",     "continue",  "do",        "for",           "while",      "switch",
+        "case",      "default",   "if",        "else",          "subroutine", "in",
+        "out",       "inout",     "float",     "double",        "int",        "void",
+        "bool",      "true",      "false",     "invariant",     "precise",    "discard",
+        "return",    "mat2",      "mat3",      "mat4",          "vec2",       "vec3",
+        "vec4",      "ivec2",     "ivec3",     "ivec4",         "bvec2",      "bvec3",
+        "bvec4",     "uint",      "uvec2",     "uvec3",         "uvec4",      "lowp",
+        "mediump",   "highp",     "precision", "struct",        "common",     "partition",
+        "active",    "asm",       "class",     "union",         "enum",       "typedef",
+        "template",  "this",      "resource",  "goto",          "inline",     "noinline",
+        "public",    "static",    "extern",    "external",      "interface",  "long",
+        "short",     "half",      "fixed",     "unsigned",      "superp",     "input",
+        "output",    "hvec2",     "hvec3",     "hvec4",         "fvec2",      "fvec3",
+        "fvec4",     "filter",    "sizeof",    "cast",          "namespace",  "using",
+        "sqrt",      "exp",       "exp2",      "log",           "log2",       "pow",
+        "abs",       "min",       "max",       "clamp",         "mix",        "dot",
+        "cross",     "normalize", "length",    "sign",          "floor",      "ceil",
+        "fract",     "mod",       "step",      "sin",           "cos",        "tan",
+        "radians",   "degrees",   "reflect",   "refract",       "distance",   "all",
+        "any",       "not",
+    };
+    return words;
+}
+
 namespace {
 
 const std::vector<std::string> kHarnessNames = {"g", "i",  "b",  "o",   "f",
@@ -27,7 +75,7 @@ const char* glslType(Type t) {
 std::string glslFunction(const Function& fn) {
     std::vector<std::string> pnames = paramNames(fn);
     Syntax syn;
-    syn.glsl = true;
+    syn.spelling = &glslSpelling();
     syn.precision = Precision::F32;
     syn.float_type = "float";
     syn.input = [](uint32_t idx) {

@@ -68,7 +68,7 @@ TEST(Check, ConstantOneUlpOffInTheCppVariantIsCaught) {
     Tampered good;
     prepareFrom(kPlastic, cache, &good, &err);
     // Rebuild the CPU code with π one ulp too large (0x40490FDB -> 0x40490FDC) in the float header.
-    std::vector<OutputFile> files = emitUnits({good.code.unit}, EmitOptions{false, true, true});
+    std::vector<OutputFile> files = emitUnits({good.code.unit}, EmitOptions{{"cpp", "cpp-double"}});
     CpuSources src{good.code.unit.name, abiSymbol(good.code.unit.name), {}};
     size_t replaced = 0;
     for (OutputFile& f : files) {

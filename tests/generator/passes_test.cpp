@@ -153,22 +153,22 @@ TEST(Emit, FloatLiteralsRoundTrip) {
         float f;
         std::memcpy(&f, &bits, sizeof f);
         if (!std::isfinite(f)) continue;
-        std::string s = floatLiteral(f, Precision::F32, true);
+        std::string s = floatLiteral(f, Precision::F32, "");
         std::string t = s[0] == '(' ? s.substr(1, s.size() - 2) : s;
         EXPECT_EQ(std::strtof(t.c_str(), nullptr), f) << s;
         EXPECT_NE(t.find_first_of(".e"), std::string::npos);
-        std::string c = floatLiteral(f, Precision::F32, false);
+        std::string c = floatLiteral(f, Precision::F32, "f");
         EXPECT_EQ(c.back() == ')' ? c[c.size() - 2] : c.back(), 'f') << c;
     }
-    EXPECT_EQ(floatLiteral(1.0, Precision::F32, false), "1.0f");
-    EXPECT_EQ(floatLiteral(1.0, Precision::F64, false), "1.0");
-    EXPECT_EQ(floatLiteral(0.1, Precision::F64, false), "0.1");  // shortest that reads back
-    EXPECT_EQ(floatLiteral(-2.5, Precision::F32, true), "(-2.5)");
+    EXPECT_EQ(floatLiteral(1.0, Precision::F32, "f"), "1.0f");
+    EXPECT_EQ(floatLiteral(1.0, Precision::F64, "f"), "1.0");
+    EXPECT_EQ(floatLiteral(0.1, Precision::F64, "f"), "0.1");  // shortest that reads back
+    EXPECT_EQ(floatLiteral(-2.5, Precision::F32, ""), "(-2.5)");
 }
 
 TEST(Emit, CppFloatVariantHasNoDoubleLiterals) {
     auto prog = loadProgram({});
-    std::vector<OutputFile> out = emitUnits(unitsOf(*prog, true), {false, true, false});
+    std::vector<OutputFile> out = emitUnits(unitsOf(*prog, true), {{"cpp"}});
     ASSERT_EQ(out.size(), 1u);
     const std::string& h = out[0].contents;
     // A digit followed by '.', digits, and then no 'f' would be a double literal.

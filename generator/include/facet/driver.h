@@ -15,10 +15,9 @@ struct OutputFile {
     std::string contents;
 };
 
+/// Which targets to emit (names of facet/target.h's registry); empty: every registered one.
 struct EmitOptions {
-    bool glsl = true;        // glsl/<unit>.glsl, glsl/<name>.comp, glsl/<name>.frag
-    bool cpp = true;         // cpp/<unit>.h (and cpp/<unit>_abi.cpp with cpp_double)
-    bool cpp_double = true;  // cpp-double/<unit>_double.h
+    std::vector<std::string> targets;
 };
 
 /// A unit of output: the declarations of one source file (or the whole standard library).
@@ -33,11 +32,15 @@ struct Unit {
 std::vector<Unit> unitsOf(const Program& p, bool stdlib);
 
 /// Lowers and optimizes every function of a unit in precision `prec`: terms (and G terms'
-/// visibility forms), models, materials, in declaration order.
+/// visibility forms), models, materials, in declaration order. (UnitFunctions in
+/// facet/target.h keeps the result for several users.)
 std::vector<Function> functionsOf(const Unit& u, Precision prec);
 
 /// Everything `facet emit` writes for these units, in memory (nothing is written on error).
-std::vector<OutputFile> emitUnits(const std::vector<Unit>& units, const EmitOptions& opts);
+/// Throws std::invalid_argument for a target name that is not registered.
+/// A target may add a line to `summary` (the SPIR-V instruction counts).
+std::vector<OutputFile> emitUnits(const std::vector<Unit>& units, const EmitOptions& opts,
+                                  std::string* summary = nullptr);
 
 /// The text `facet list` prints.
 std::string listProgram(const Program& p, bool stdlib_only);

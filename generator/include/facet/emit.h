@@ -29,9 +29,9 @@ std::string cppFunctionName(const Function& fn);
 /// The number of floats in one sample record of `fn` (12 geometry floats + parameter lanes).
 uint32_t recordFloats(const Function& fn);
 
-/// A floating-point literal that reads back as exactly `v` in precision `p` (C++ floats carry
-/// their `f`; negative values are parenthesized).
-std::string floatLiteral(double v, Precision p, bool glsl);
+/// A floating-point literal that reads back as exactly `v` in precision `p`; a float literal
+/// carries `f32_suffix` ("f" in C++, "" in GLSL); negative values are parenthesized.
+std::string floatLiteral(double v, Precision p, const char* f32_suffix);
 
 /// The common first lines of every generated file.
 std::string generatedBanner(const std::string& comment, const std::string& unit);

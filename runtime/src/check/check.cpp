@@ -58,7 +58,7 @@ bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, Unit
     CpuSources src;
     src.unit = u.name;
     src.symbol = abiSymbol(u.name);
-    for (OutputFile& f : emitUnits({u}, EmitOptions{false, true, true}))
+    for (OutputFile& f : emitUnits({u}, EmitOptions{{"cpp", "cpp-double"}}))
         src.files.push_back({f.path, f.contents});
     out->owned = compileCpuLibrary(src, cache_dir.empty() ? defaultCacheDir() : cache_dir,
                                    &out->compile, error);

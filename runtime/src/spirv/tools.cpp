@@ -52,21 +52,22 @@ std::string disassemble(const std::vector<uint32_t>& words) {
     return text;
 }
 
-std::string spirvHeader(const std::string& symbol, const std::vector<uint32_t>& words) {
+std::string spirvArray(const std::string& symbol, const std::vector<uint32_t>& words) {
     constexpr size_t kPerLine = 8;
-    std::string text;
-    text +=
-        "// SPIR-V module, " + std::to_string(words.size()) + " words. Generated; do not edit.\n";
-    text += "#pragma once\n\n#include <cstdint>\n\n";
-    text += "inline constexpr std::uint32_t " + symbol + "[] = {";
+    std::string text = "inline constexpr std::uint32_t " + symbol + "[] = {";
     char word[16];
     for (size_t i = 0; i < words.size(); ++i) {
         text += i % kPerLine == 0 ? "\n    " : " ";
         std::snprintf(word, sizeof word, "0x%08xu,", static_cast<unsigned>(words[i]));
         text += word;
     }
-    text += "\n};\n";
-    return text;
+    return text + "\n};\n";
+}
+
+std::string spirvHeader(const std::string& symbol, const std::vector<uint32_t>& words) {
+    return "// SPIR-V module, " + std::to_string(words.size()) +
+           " words. Generated; do not edit.\n#pragma once\n\n#include <cstdint>\n\n" +
+           spirvArray(symbol, words);
 }
 
 }  // namespace facet::rt

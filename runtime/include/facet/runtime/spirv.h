@@ -42,5 +42,11 @@ std::string disassemble(const std::vector<uint32_t>& words);
 //   inline constexpr std::uint32_t <symbol>[] = {0x07230203u, ...};
 // eight words a line. `symbol` is used as given (a C++ identifier).
 std::string spirvHeader(const std::string& symbol, const std::vector<uint32_t>& words);
+// Just the array definition of spirvHeader (for a header holding several modules).
+std::string spirvArray(const std::string& symbol, const std::vector<uint32_t>& words);
+
+// Registers the `spirv` generator target (facet/target.h): every shader of the glsl target
+// compiled, validated and optimized, as spirv/<shader>.spv and spirv/<unit>_spirv.h.
+void registerSpirvTarget();
 
 }  // namespace facet::rt
