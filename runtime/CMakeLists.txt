@@ -37,6 +37,7 @@ add_library(facet::samples ALIAS facet_samples)
 target_include_directories(facet_samples PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+target_link_libraries(facet_samples PUBLIC facet::generator)
 # The generator's output must be the same bits everywhere: no fused multiply-add.
 target_compile_options(facet_samples PRIVATE -ffp-contract=off)
 

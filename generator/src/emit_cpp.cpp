@@ -5,6 +5,7 @@
 
 #include "emit_common.h"
 #include "facet/emit.h"
+#include "facet/layout.h"
 
 namespace facet {
 
@@ -113,7 +114,8 @@ std::string scalarFunction(const Function& fn) {
     return out + "}\n";
 }
 
-/// The column names of the batched form: the 12 geometry floats, then parameter lanes.
+/// The column names of the batched form, one per record float (facet/layout.h): the geometry
+/// floats, then parameter lanes.
 std::vector<std::string> batchColumns(const Function& fn, const std::vector<std::string>& pnames) {
     std::vector<std::string> cols;
     for (int v = 0; v < 4; ++v)
@@ -131,9 +133,8 @@ std::string batchFunction(const Function& fn) {
     CppTypes ty = typesOf(fn.precision);
     std::vector<std::string> pnames = paramNames(fn);
     std::vector<std::string> cols = batchColumns(fn, pnames);
-    std::vector<uint32_t> param_col(fn.params.size());
-    for (size_t i = 0, c = kGeomFloats; i < fn.params.size(); c += fn.params[i].lanes(), ++i)
-        param_col[i] = static_cast<uint32_t>(c);
+    const RecordLayout layout = RecordLayout::of(fn);
+    const std::vector<uint32_t>& param_col = layout.offset;
     std::vector<bool> used_in = fn.input_used();
     std::vector<bool> used_col(cols.size(), false);
     for (uint32_t k = 0; k < kGeomFloats; ++k) used_col[k] = used_in[k];
@@ -236,7 +237,7 @@ std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32
     std::string table;
     for (size_t k = 0; k < f32.size(); ++k) {
         const Function& fn = f32[k];
-        uint32_t cols = recordFloats(fn);
+        uint32_t cols = RecordLayout::of(fn).floats;
         std::string name = cppFunctionName(fn);
         for (int prec = 0; prec < 2; ++prec) {
             std::string t = prec == 0 ? "float" : "double";

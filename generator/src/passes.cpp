@@ -3,6 +3,8 @@
 #include <cmath>
 #include <functional>
 
+#include "facet/verify.h"
+
 namespace facet {
 
 namespace {
@@ -120,21 +122,36 @@ Function eliminateDeadCode(const Function& fn) {
     return out;
 }
 
+namespace {
+
+const std::pair<const char*, Function (*)(const Function&)> kPipeline[] = {
+    {"fold-constants", foldConstants}, {"lower-integer-powers", lowerIntegerPowers},
+    {"fold-constants", foldConstants}, {"cse", eliminateCommonSubexpressions},
+    {"dce", eliminateDeadCode},
+};
+
+}  // namespace
+
 Function optimize(const Function& fn) {
     // Fold first so that exponents computed from constants (a material's values) are constants
     // by the time integer powers are lowered; fold again to fold powers of constants; CSE then
     // merges what term inlining duplicated (the cosines, alpha²); DCE last drops what folding
     // and merging left unused, including the geometric inputs nobody reads.
-    Function f = foldConstants(fn);
-    f = lowerIntegerPowers(f);
-    f = foldConstants(f);
-    f = eliminateCommonSubexpressions(f);
-    f = eliminateDeadCode(f);
+    // The verifier runs on the input and after every pass: it is linear, and a pass that breaks
+    // an invariant then fails at the pass, not as a wrong value three stages later.
+    verifyOrThrow(fn, "lowering");
+    Function f = fn;
+    for (const auto& [name, pass] : kPipeline) {
+        f = pass(f);
+        verifyOrThrow(f, name);
+    }
     return f;
 }
 
 std::vector<std::string> passNames() {
-    return {"fold-constants", "lower-integer-powers", "fold-constants", "cse", "dce"};
+    std::vector<std::string> names;
+    for (const auto& p : kPipeline) names.push_back(p.first);
+    return names;
 }
 
 }  // namespace facet

@@ -10,7 +10,7 @@ namespace facet {
 namespace {
 
 template <typename T>
-double eval(Op op, T x, T y) {
+double eval(Op op, T x, T y, T z) {
     switch (op) {
         case Op::Add:
             return x + y;
@@ -58,6 +58,8 @@ double eval(Op op, T x, T y) {
             return (x != 0) || (y != 0);
         case Op::Not:
             return x == 0;
+        case Op::Select:
+            return x != 0 ? y : z;
         default:
             return std::numeric_limits<double>::quiet_NaN();
     }
@@ -65,13 +67,13 @@ double eval(Op op, T x, T y) {
 
 }  // namespace
 
-double evalOp(Precision p, Op op, double x, double y) {
+double evalOp(Precision p, Op op, double x, double y, double z) {
     if (p == Precision::F32) {
         if (op == Op::Erf) return lib::erf(static_cast<float>(x));
-        return eval<float>(op, static_cast<float>(x), static_cast<float>(y));
+        return eval<float>(op, static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
     }
     if (op == Op::Erf) return lib::erf(x);
-    return eval<double>(op, x, y);
+    return eval<double>(op, x, y, z);
 }
 
 }  // namespace facet

@@ -5,6 +5,7 @@
 
 #include "facet/driver.h"
 #include "facet/lab/energy.h"
+#include "facet/layout.h"
 #include "facet/runtime/cpu.h"
 #include "facet/runtime/judge.h"
 
@@ -60,9 +61,7 @@ const Function* Library::find(const std::string& name) const {
 }
 
 size_t Library::recordSize(const Function& fn) {
-    size_t n = 12;
-    for (const IrParam& p : fn.params) n += p.lanes();
-    return n;
+    return RecordLayout::of(fn).floats;
 }
 
 bool Library::compiled(const Function& fn) const {
@@ -117,7 +116,7 @@ bool setParam(const Function& fn, std::vector<double>& values, const std::string
 void evaluateBrdf(const Library& lib, const Brdf& brdf, size_t count, const Vec3* L, const Vec3* V,
                   double* out) {
     // Geometry columns shared by every factor: N = (0, 0, 1), T = (1, 0, 0).
-    thread_local std::vector<std::vector<double>> geo(12), pcols;
+    thread_local std::vector<std::vector<double>> geo(RecordLayout::kGeometry), pcols;
     thread_local std::vector<double> tmp;
     thread_local std::vector<const double*> cols;
     for (auto& c : geo) c.resize(count);

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "facet/lab/energy.h"
+#include "facet/layout.h"
 #include "facet/runtime/cpu.h"
 
 namespace facet::energy {
@@ -54,16 +55,18 @@ std::vector<double> eval(const Library& lib, const std::string& name,
 double roundingError(const std::string& name, const std::vector<double>& params,
                      const std::vector<Point>& pts, int lane) {
     const rt::CpuModel* m = rt::CpuLibrary::builtin().find(name);
-    if (!m || !m->f32 || !m->f64 || m->record_floats != 12 + params.size()) return -1;
+    if (!m || !m->f32 || !m->f64 || m->record_floats != RecordLayout::kGeometry + params.size())
+        return -1;
     const size_t n = pts.size(), rs = m->record_floats;
     std::vector<std::vector<float>> cf(rs, std::vector<float>(n));
     std::vector<std::vector<double>> cd(rs, std::vector<double>(n));
     for (size_t i = 0; i < n; ++i) {
-        const double rec[12] = {0,          0,          1,          pts[i].L.x,
-                                pts[i].L.y, pts[i].L.z, pts[i].V.x, pts[i].V.y,
-                                pts[i].V.z, 1,          0,          0};
+        const double rec[RecordLayout::kGeometry] = {0,          0,          1,          pts[i].L.x,
+                                                     pts[i].L.y, pts[i].L.z, pts[i].V.x, pts[i].V.y,
+                                                     pts[i].V.z, 1,          0,          0};
         for (size_t c = 0; c < rs; ++c) {
-            const float x = static_cast<float>(c < 12 ? rec[c] : params[c - 12]);
+            const float x = static_cast<float>(
+                c < RecordLayout::kGeometry ? rec[c] : params[c - RecordLayout::kGeometry]);
             cf[c][i] = x;
             cd[c][i] = x;
         }

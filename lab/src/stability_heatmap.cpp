@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "facet/lab/stability.h"
+#include "facet/layout.h"
 
 namespace facet::rt {
 
@@ -80,9 +81,9 @@ bool stabilityHeatMap(const UnitCode& code, size_t index, HeatMap* out, std::str
     out->width = W, out->height = H;
     const std::string& kind = out->kind;
 
-    std::vector<uint32_t> offset;
-    uint32_t stride = 12;
-    for (const IrParam& p : fn.params) offset.push_back(stride), stride += p.lanes();
+    const RecordLayout layout = RecordLayout::of(fn);
+    const std::vector<uint32_t>& offset = layout.offset;
+    const uint32_t stride = layout.floats;
 
     // The parameter that the y axis sweeps (D and F), if any, and how.
     int y_param = -1;

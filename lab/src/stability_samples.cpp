@@ -4,6 +4,7 @@
 #include <map>
 
 #include "facet/lab/stability.h"
+#include "facet/layout.h"
 #include "facet/runtime/detmath.h"
 
 namespace facet::rt {
@@ -74,31 +75,10 @@ bool isAlpha(const std::string& n) {
     return n == "alpha" || n == "alpha_t" || n == "alpha_b";
 }
 
-struct Layout {
-    std::vector<uint32_t> offset;  // per parameter, its first lane in the record
-    uint32_t stride = 12;
-};
-Layout layoutOf(const Function& fn) {
-    Layout l;
-    for (const IrParam& p : fn.params) {
-        l.offset.push_back(l.stride);
-        l.stride += p.lanes();
-    }
-    return l;
-}
-
-// A parameter lane over its range (log-uniform where lo > 0 and hi / lo > 100), as samples.h.
+// A parameter lane at random over its range (the one sampler of samples.h).
 double randomParam(Rng& rng, const IrParam& p, int lane) {
     if (p.type == Type::Bool) return rng.next() & 1 ? 1.0 : 0.0;
-    double lo = p.lo, hi = p.hi;
-    if (!p.has_range) {
-        double d = p.default_value[lane];
-        lo = d == 0 ? 0 : 0.5 * d, hi = d == 0 ? 1 : 1.5 * d;
-        if (lo > hi) std::swap(lo, hi);
-    }
-    double u = rng.open01();
-    if (lo > 0 && hi / lo > 100) return lo * detail::exp2Det(u * detail::log2Det(hi / lo));
-    return lo + (hi - lo) * u;
+    return sampleParamLane(p, lane, rng.open01());
 }
 
 struct RegionInfo {
@@ -213,8 +193,8 @@ SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t
     SampleSet s;
     std::vector<std::string> applies = stabilityRegions(fn);
     if (std::find(applies.begin(), applies.end(), region) == applies.end()) return s;
-    Layout lay = layoutOf(fn);
-    s.stride = lay.stride;
+    const RecordLayout lay = RecordLayout::of(fn);
+    s.stride = lay.floats;
     s.columns = sampleColumns(paramSpecs(fn));
     s.data.assign(count * s.stride, 0.0f);
     s.region.assign(count, static_cast<uint8_t>(Region::User));

@@ -13,13 +13,11 @@
 namespace facet::rt {
 namespace {
 
-using Type = ParamSpec::Type;
-
 ParamSpec param(const char* name, Type type, double d0, double d1 = 0, double d2 = 0) {
     ParamSpec p;
     p.name = name;
     p.type = type;
-    p.def[0] = d0, p.def[1] = d1, p.def[2] = d2;
+    p.default_value[0] = d0, p.default_value[1] = d1, p.default_value[2] = d2;
     return p;
 }
 

@@ -11,8 +11,6 @@
 namespace facet::rt {
 namespace {
 
-using Type = ParamSpec::Type;
-
 ParamSpec param(const char* name, Type type, bool ranged, double lo, double hi, double d0,
                 double d1 = 0, double d2 = 0) {
     ParamSpec p;
@@ -20,7 +18,7 @@ ParamSpec param(const char* name, Type type, bool ranged, double lo, double hi, 
     p.type = type;
     p.has_range = ranged;
     p.lo = lo, p.hi = hi;
-    p.def[0] = d0, p.def[1] = d1, p.def[2] = d2;
+    p.default_value[0] = d0, p.default_value[1] = d1, p.default_value[2] = d2;
     return p;
 }
 

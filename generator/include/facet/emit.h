@@ -26,9 +26,6 @@ std::string emitCppHeader(const std::string& unit, const std::vector<Function>& 
 /// The name of a function in C++ (model_<name>, term_<name>, material_<name>).
 std::string cppFunctionName(const Function& fn);
 
-/// The number of floats in one sample record of `fn` (12 geometry floats + parameter lanes).
-uint32_t recordFloats(const Function& fn);
-
 /// A floating-point literal that reads back as exactly `v` in precision `p`; a float literal
 /// carries `f32_suffix` ("f" in C++, "" in GLSL); negative values are parenthesized.
 std::string floatLiteral(double v, Precision p, const char* f32_suffix);

@@ -7,7 +7,10 @@
 
 namespace facet {
 
-/// Evaluates `op` on constants in precision `p` (bool results are 0 or 1).
-double evalOp(Precision p, Op op, double x, double y);
+/// Evaluates `op` on operands x, y (and z, a Select's third) in precision `p`; bool operands
+/// and results are 0 or 1. The one implementation of the ops' semantics: the constant folder
+/// (F32 and F64) and the double interpreter behind the error bounds (F64) both call it.
+/// Leaf ops (Const, Param, Input) have no value here (NaN).
+double evalOp(Precision p, Op op, double x, double y, double z = 0);
 
 }  // namespace facet

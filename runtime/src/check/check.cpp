@@ -18,25 +18,11 @@ double now() {
 }  // namespace
 
 std::vector<ParamSpec> paramSpecs(const Function& fn) {
-    std::vector<ParamSpec> out;
-    for (const IrParam& p : fn.params) {
-        ParamSpec s;
-        s.name = p.name;
-        s.type = p.type == Type::Rgb
-                     ? ParamSpec::Type::Rgb
-                     : (p.type == Type::Bool ? ParamSpec::Type::Bool : ParamSpec::Type::Float);
-        s.has_range = p.has_range;
-        s.lo = p.lo;
-        s.hi = p.hi;
-        for (int c = 0; c < 3; ++c) s.def[c] = p.default_value[c];
-        out.push_back(s);
-    }
-    return out;
+    return fn.params;
 }
 
 bool needsTangent(const Function& fn) {
-    std::vector<bool> used = fn.input_used();
-    return used[9] || used[10] || used[11];
+    return RecordLayout::of(fn).reads_tangent;
 }
 
 bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out,

@@ -3,7 +3,9 @@
 #include <cstring>
 #include <limits>
 
+#include "facet/layout.h"
 #include "facet/runtime/judge.h"
+#include "facet/semantics.h"
 #include "facet_prelude.h"
 
 namespace facet::rt {
@@ -110,110 +112,29 @@ double opError(const Node& n, double v, double y, const UlpTable& t) {
            (flushes && t.ftz ? std::ldexp(1.0, -126) : 0);
 }
 
-size_t recordFloatsOf(const Function& fn) {
-    size_t n = kGeomFloats;
-    for (const IrParam& p : fn.params) n += p.lanes();
-    return n;
-}
-
-/// The double value of every node of `fn` on a record.
-void forwardValues(const Function& fn, const double* record, std::vector<double>* values) {
+/// The double value of every node of `fn` on a record: the generator's one op evaluator
+/// (facet/semantics.h) in double, over the record layout of facet/layout.h.
+void forwardValues(const Function& fn, const RecordLayout& layout, const double* record,
+                   std::vector<double>* values) {
     const size_t n = fn.nodes.size();
     std::vector<double>& v = *values;
     v.assign(n, 0);
-    std::vector<uint32_t> param_col(fn.params.size());
-    for (size_t i = 0, c = kGeomFloats; i < fn.params.size(); c += fn.params[i].lanes(), ++i)
-        param_col[i] = static_cast<uint32_t>(c);
     for (size_t k = 0; k < n; ++k) {
         const Node& nd = fn.nodes[k];
-        const double x = nd.a != kNone ? v[nd.a] : 0, y = nd.b != kNone ? v[nd.b] : 0;
-        double& r = v[k];
         switch (nd.op) {
             case Op::Const:
-                r = nd.value;
+                v[k] = nd.value;
                 break;
             case Op::Param:
-                r = record[param_col[nd.index / 3] + nd.index % 3];
-                if (nd.is_bool) r = r != 0;
+                v[k] = record[layout.paramLane(nd.index)];
+                if (nd.is_bool) v[k] = v[k] != 0;
                 break;
             case Op::Input:
-                r = record[nd.index];
+                v[k] = record[nd.index];
                 break;
-            case Op::Add:
-                r = x + y;
-                break;
-            case Op::Sub:
-                r = x - y;
-                break;
-            case Op::Mul:
-                r = x * y;
-                break;
-            case Op::Div:
-                r = x / y;
-                break;
-            case Op::Neg:
-                r = -x;
-                break;
-            case Op::Sqrt:
-                r = std::sqrt(x);
-                break;
-            case Op::Exp:
-                r = std::exp(x);
-                break;
-            case Op::Exp2:
-                r = std::exp2(x);
-                break;
-            case Op::Log:
-                r = std::log(x);
-                break;
-            case Op::Log2:
-                r = std::log2(x);
-                break;
-            case Op::Pow:
-                r = lib::pow(x, y);
-                break;
-            case Op::Erf:
-                r = std::erf(x);
-                break;
-            case Op::Abs:
-                r = std::fabs(x);
-                break;
-            case Op::Min:
-                r = lib::min(x, y);
-                break;
-            case Op::Max:
-                r = lib::max(x, y);
-                break;
-            case Op::Lt:
-                r = x < y;
-                break;
-            case Op::Le:
-                r = x <= y;
-                break;
-            case Op::Gt:
-                r = x > y;
-                break;
-            case Op::Ge:
-                r = x >= y;
-                break;
-            case Op::Eq:
-                r = x == y;
-                break;
-            case Op::Ne:
-                r = x != y;
-                break;
-            case Op::And:
-                r = (x != 0) && (y != 0);
-                break;
-            case Op::Or:
-                r = (x != 0) || (y != 0);
-                break;
-            case Op::Not:
-                r = x == 0;
-                break;
-            case Op::Select:
-                r = x != 0 ? y : v[nd.c];
-                break;
+            default:
+                v[k] = evalOp(Precision::F64, nd.op, nd.a != kNone ? v[nd.a] : 0,
+                              nd.b != kNone ? v[nd.b] : 0, nd.c != kNone ? v[nd.c] : 0);
         }
     }
 }
@@ -227,9 +148,10 @@ void evaluateWithBounds(const Function& fn, const float* record, const UlpTable*
     // are closer than their bounds is unstable: a select on it may take either branch, so its
     // bound covers both values.
     const size_t n = fn.nodes.size();
-    const std::vector<double> rec(record, record + recordFloatsOf(fn));
+    const RecordLayout layout = RecordLayout::of(fn);
+    const std::vector<double> rec(record, record + layout.floats);
     std::vector<double> v;
-    forwardValues(fn, rec.data(), &v);
+    forwardValues(fn, layout, rec.data(), &v);
     std::vector<double> e[2] = {std::vector<double>(n, 0), std::vector<double>(n, 0)};
     std::vector<uint8_t> unstable[2] = {std::vector<uint8_t>(n, 0), std::vector<uint8_t>(n, 0)};
     auto times = [](double d, double err) { return err == 0 ? 0.0 : std::fabs(d) * err; };
@@ -345,7 +267,7 @@ void evaluateWithBounds(const Function& fn, const float* record, const UlpTable*
 
 void evaluateF64(const Function& fn, const double* record, double out[3]) {
     std::vector<double> v;
-    forwardValues(fn, record, &v);
+    forwardValues(fn, RecordLayout::of(fn), record, &v);
     const bool lit = fn.guard == kNone || v[fn.guard] != 0;
     for (size_t lane = 0; lane < 3; ++lane) {
         size_t o = std::min(lane, fn.outputs.size() - 1);

@@ -139,7 +139,7 @@ void appendNumber(std::string* out, double value, int digits, bool as_float) {
 // A column name's place: a record offset, or -1 for a result column (ignored).
 struct Known {
     int offset = -1;
-    size_t param = 0;  // the parameter, for offset >= 12
+    size_t param = 0;  // the parameter, for offset >= RecordLayout::kGeometry
 };
 
 struct Group {
@@ -191,12 +191,13 @@ bool parseSamplesCsv(const std::string& path, const std::string& text,
     set.stride = static_cast<uint32_t>(set.columns.size());
     std::map<std::string, Known, std::less<>> known;
     std::vector<Group> groups = {{{"t.x", "t.y", "t.z"}}};
-    for (int k = 0; k < 12; ++k) known[set.columns[k]] = {k, 0};
+    for (int k = 0; k < static_cast<int>(RecordLayout::kGeometry); ++k)
+        known[set.columns[k]] = {k, 0};
     std::map<std::string, size_t, std::less<>> rgb_names;  // base name of an rgb parameter
-    int offset = 12;
+    int offset = RecordLayout::kGeometry;
     for (size_t q = 0; q < params.size(); ++q) {
         const ParamSpec& p = params[q];
-        if (p.type == ParamSpec::Type::Rgb) {
+        if (p.type == Type::Rgb) {
             groups.push_back({{p.name + ".r", p.name + ".g", p.name + ".b"}});
             for (const std::string& name : groups.back().names) {
                 known[name] = {offset++, q};
@@ -220,7 +221,7 @@ bool parseSamplesCsv(const std::string& path, const std::string& text,
         if (it == known.end()) {
             std::string what = "expected a column name (n.x ... v.z, t.x t.y t.z, f.r f.g f.b";
             for (const ParamSpec& p : params) {
-                what += ", " + (p.type == ParamSpec::Type::Rgb ? p.name + ".r/g/b" : p.name);
+                what += ", " + (p.type == Type::Rgb ? p.name + ".r/g/b" : p.name);
             }
             what += "), found " + quoted(cell.text);
             if (rgb_names.count(cell.text)) {
@@ -238,7 +239,8 @@ bool parseSamplesCsv(const std::string& path, const std::string& text,
         columns.push_back(it->second);
     }
     const size_t header_end = lines[0].text.size() + 1;
-    for (int k = 0; k < (needs_tangent ? 12 : 9); ++k) {
+    for (int k = 0;
+         k < static_cast<int>(needs_tangent ? RecordLayout::kGeometry : RecordLayout::kT); ++k) {
         if (!seen.count(set.columns[k])) {
             return fail(error, path, 1, header_end,
                         "expected a column '" + set.columns[k] + "'" +
@@ -265,10 +267,10 @@ bool parseSamplesCsv(const std::string& path, const std::string& text,
 
     // Defaults of a record.
     std::vector<float> defaults(set.stride, 0.0f);
-    offset = 12;
+    offset = RecordLayout::kGeometry;
     for (const ParamSpec& p : params) {
         for (uint32_t lane = 0; lane < p.lanes(); ++lane) {
-            defaults[offset++] = static_cast<float>(p.def[lane]);
+            defaults[offset++] = static_cast<float>(p.default_value[lane]);
         }
     }
 
@@ -296,8 +298,8 @@ bool parseSamplesCsv(const std::string& path, const std::string& text,
                 return fail(error, path, line.number, cells[c].col,
                             "expected a number, found " + quoted(cells[c].text));
             }
-            if (columns[c].offset >= 12 && params[columns[c].param].type == ParamSpec::Type::Bool &&
-                value != 0 && value != 1) {
+            if (columns[c].offset >= static_cast<int>(RecordLayout::kGeometry) &&
+                params[columns[c].param].type == Type::Bool && value != 0 && value != 1) {
                 return fail(error, path, line.number, cells[c].col,
                             "expected 0 or 1 for the bool parameter '" +
                                 params[columns[c].param].name + "', found " +

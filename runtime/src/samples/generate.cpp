@@ -32,7 +32,8 @@ void copy3(float* dst, const float* src, float sign) {
 }
 
 // Record offsets.
-constexpr int kN = 0, kL = 3, kV = 6, kT = 9, kParams = 12;
+constexpr int kN = RecordLayout::kN, kL = RecordLayout::kL, kV = RecordLayout::kV,
+              kT = RecordLayout::kT, kParams = RecordLayout::kGeometry;
 
 // Lower bound of cos theta for stratified and random directions: NoL, NoV stay > 0 after the
 // vectors are rounded to float (the rounding moves a cosine by at most about 2e-7).
@@ -124,17 +125,18 @@ bool logUniform(const ParamSpec& p) {
            p.hi / p.lo > 100;
 }
 double lowEnd(const ParamSpec& p, int lane) {
-    if (p.type == ParamSpec::Type::Bool) return 0;
+    if (p.type == Type::Bool) return 0;
     if (p.has_range) return p.lo;
-    return p.def[lane] == 0 ? 0 : 0.5 * p.def[lane];
+    return p.default_value[lane] == 0 ? 0 : 0.5 * p.default_value[lane];
 }
 double highEnd(const ParamSpec& p, int lane) {
-    if (p.type == ParamSpec::Type::Bool) return 1;
+    if (p.type == Type::Bool) return 1;
     if (p.has_range) return p.hi;
-    return p.def[lane] == 0 ? 1 : 1.5 * p.def[lane];
+    return p.default_value[lane] == 0 ? 1 : 1.5 * p.default_value[lane];
 }
-// A non-bool lane at u in (0, 1).
-double paramAt(const ParamSpec& p, int lane, double u) {
+}  // namespace
+
+double sampleParamLane(const ParamSpec& p, int lane, double u) {
     const double lo = lowEnd(p, lane), hi = highEnd(p, lane);
     double v = 0;
     if (logUniform(p)) {
@@ -144,6 +146,8 @@ double paramAt(const ParamSpec& p, int lane, double u) {
     }
     return std::min(std::max(v, std::min(lo, hi)), std::max(lo, hi));
 }
+
+namespace {
 
 // Edge cases: a region and its variant; the table cycles through the regions round-robin.
 struct EdgeCase {
@@ -194,10 +198,10 @@ class Generator {
         int bools = 0;
         for (const ParamSpec& p : params_) {
             for (uint32_t lane = 0; lane < p.lanes(); ++lane) {
-                if (p.type == ParamSpec::Type::Bool) {
+                if (p.type == Type::Bool) {
                     *out++ = static_cast<float>((k >> (bools++ % 32)) & 1);
                 } else {
-                    *out++ = static_cast<float>(paramAt(p, static_cast<int>(lane), u()));
+                    *out++ = static_cast<float>(sampleParamLane(p, static_cast<int>(lane), u()));
                 }
             }
         }
@@ -265,10 +269,11 @@ class Generator {
         float* out = rec + kParams;
         for (const ParamSpec& p : params_) {
             for (uint32_t lane = 0; lane < p.lanes(); ++lane) {
-                if (p.type == ParamSpec::Type::Bool) {
+                if (p.type == Type::Bool) {
                     *out++ = static_cast<float>(rng.next() >> 63);
                 } else {
-                    *out++ = static_cast<float>(paramAt(p, static_cast<int>(lane), rng.open01()));
+                    *out++ = static_cast<float>(
+                        sampleParamLane(p, static_cast<int>(lane), rng.open01()));
                 }
             }
         }
@@ -353,19 +358,6 @@ const char* regionName(Region r) {
             return "user";
     }
     return "?";
-}
-
-std::vector<std::string> sampleColumns(const std::vector<ParamSpec>& params) {
-    std::vector<std::string> columns = {"n.x", "n.y", "n.z", "l.x", "l.y", "l.z",
-                                        "v.x", "v.y", "v.z", "t.x", "t.y", "t.z"};
-    for (const ParamSpec& p : params) {
-        if (p.type == ParamSpec::Type::Rgb) {
-            for (const char* ch : {".r", ".g", ".b"}) columns.push_back(p.name + ch);
-        } else {
-            columns.push_back(p.name);
-        }
-    }
-    return columns;
 }
 
 SampleSet generateSamples(const std::vector<ParamSpec>& params, size_t count, uint64_t seed) {

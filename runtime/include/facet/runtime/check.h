@@ -61,7 +61,7 @@ struct UnitCode {
 bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out,
                  std::string* error, bool with_terms = false);
 
-/// Parameter specifications of a function, for the sample generator and CSV reader.
+/// A function's parameters (its IrParams), for the sample generator and CSV reader.
 std::vector<ParamSpec> paramSpecs(const Function& fn);
 /// True if the function reads T (an anisotropic model).
 bool needsTangent(const Function& fn);

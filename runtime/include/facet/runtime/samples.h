@@ -20,17 +20,14 @@
 #include <string>
 #include <vector>
 
+#include "facet/ir.h"
+#include "facet/layout.h"
+
 namespace facet::rt {
 
-// One model parameter.
-struct ParamSpec {
-    std::string name;
-    enum class Type { Float, Rgb, Bool } type = Type::Float;
-    bool has_range = false;  // [lo, hi]; applies to each channel of an rgb parameter
-    double lo = 0, hi = 0;
-    double def[3] = {0, 0, 0};  // default (bool: 0/1; float and bool: def[0])
-    uint32_t lanes() const { return type == Type::Rgb ? 3u : 1u; }
-};
+// One model parameter: the generator's one description of it (facet/ir.h: name, type, range,
+// default, doc); its place in the record is facet/layout.h's.
+using ParamSpec = IrParam;
 
 struct SampleSet {
     uint32_t stride = 12;  // floats per record: N.xyz L.xyz V.xyz T.xyz, then parameter lanes
@@ -74,8 +71,16 @@ const char* regionName(Region r);
 // Every direction is normalized in double, then rounded to float.
 SampleSet generateSamples(const std::vector<ParamSpec>& params, size_t count, uint64_t seed);
 
-// The record's column names: n.x ... t.z, then the parameters (rgb as name.r, name.g, name.b).
-std::vector<std::string> sampleColumns(const std::vector<ParamSpec>& params);
+// The record's column names (RecordLayout::columns): n.x ... t.z, then the parameters (rgb as
+// name.r, name.g, name.b).
+inline std::vector<std::string> sampleColumns(const std::vector<ParamSpec>& params) {
+    return RecordLayout::columns(params);
+}
+
+// A non-bool parameter lane at u in [0, 1]: uniform over its range, log-uniform where lo > 0 and
+// hi / lo > 100; without a range, its default times [0.5, 1.5] (or [0, 1] for a 0 default).
+// The one parameter sampler: the sample generator and the lab's sweeps both use it.
+double sampleParamLane(const ParamSpec& p, int lane, double u);
 
 // A user's samples (see the CSV format above). Directions are used as given (not renormalized);
 // without t.* columns, T is a unit vector perpendicular to N chosen deterministically. Missing
