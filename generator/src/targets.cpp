@@ -81,6 +81,16 @@ void registerTarget(Target t) {
     registry().push_back(std::move(t));
 }
 
+bool unregisterTarget(const std::string& name) {
+    auto& r = registry();
+    for (auto it = r.begin(); it != r.end(); ++it)
+        if (it->name == name) {
+            r.erase(it);
+            return true;
+        }
+    return false;
+}
+
 const Target* findTarget(const std::string& name) {
     for (const Target& t : registry())
         if (t.name == name) return &t;

@@ -47,6 +47,8 @@ const std::vector<Target>& targets();
 /// Registers a target defined above the generator; a second target of one name replaces the
 /// first (registering twice is harmless).
 void registerTarget(Target t);
+/// Removes a registered target; false if there was none of that name.
+bool unregisterTarget(const std::string& name);
 /// The target named `name`, or null.
 const Target* findTarget(const std::string& name);
 /// The registered names, as "a, b, c" (for messages).
