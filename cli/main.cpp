@@ -32,6 +32,8 @@ const char* kUsage =
     "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
     "        [--device NAME|INDEX] [--no-vulkan] [--validation] [--seed S]\n"
     "                                     run every backend and compare; exit 1 if they disagree\n"
+    "  eval, check with --samples:        [--allow-nonfinite] accept NaN and infinities,\n"
+    "                                     [--renormalize] normalize non-unit directions\n"
     "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N]\n"
     "                                     where each method fails: the stability matrix and heat\n"
     "                                     maps, energy, reciprocity, approximation errors\n"
@@ -94,14 +96,17 @@ int cmdEmit(const std::vector<std::string>& args) {
         std::cerr << "facet: error: " << e.what() << "\n";
         return 1;
     }
+    // The whole set appears at once, or not at all (files.h, writeFileSetAtomic).
     size_t bytes = 0;
-    for (const auto& f : outs) {
-        std::string err;
-        if (!facet::writeFileAtomic(out_dir + "/" + f.path, f.contents, &err)) {
-            std::cerr << "facet: error: " << err << "\n";
-            return 1;
-        }
+    std::vector<facet::FileContents> set;
+    for (auto& f : outs) {
         bytes += f.contents.size();
+        set.push_back({std::move(f.path), std::move(f.contents)});
+    }
+    std::string err;
+    if (!facet::writeFileSetAtomic(out_dir, set, &err)) {
+        std::cerr << "facet: error: " << err << "\n";
+        return 1;
     }
     std::cout << summary << "facet: wrote " << outs.size() << " files (" << bytes << " bytes) to "
               << out_dir << "\n";

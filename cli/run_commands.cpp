@@ -1,5 +1,7 @@
 // facet eval, facet check, facet devices: the runners behind the command line.
+#include <cerrno>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -22,7 +24,9 @@ int usage(const std::string& msg) {
 }
 
 int fail(const std::string& msg) {
-    std::cerr << "facet: error: " << msg << "\n";
+    // A positioned message ("in.csv:2:7: error: ...") is printed as it is.
+    const bool positioned = msg.find(": error: ") != std::string::npos;
+    std::cerr << (positioned ? "" : "facet: error: ") << msg << "\n";
     return 1;
 }
 
@@ -30,6 +34,7 @@ struct Args {
     std::vector<std::string> files;
     std::string model, samples, backend, out, json, device, seed, count, chart, per_region;
     bool no_vulkan = false, validation = false;
+    facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
 };
 
 /// Parses the options shared by eval and check; returns 0 or a usage exit status.
@@ -61,6 +66,10 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
         if (matched) continue;
         if (s == "--no-vulkan")
             a->no_vulkan = true;
+        else if (s == "--allow-nonfinite")
+            a->csv.allow_nonfinite = true;
+        else if (s == "--renormalize")
+            a->csv.renormalize = true;
         else if (s == "--validation")
             a->validation = true;
         else if (s.size() > 1 && s[0] == '-')
@@ -75,10 +84,28 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
 bool parseCount(const std::string& s, size_t* out) {
     if (s.empty()) return true;
     char* end = nullptr;
+    errno = 0;
     unsigned long long v = std::strtoull(s.c_str(), &end, 10);
-    if (*end != 0 || v == 0 || s[0] == '-') return false;
+    if (*end != 0 || v == 0 || s[0] == '-' || errno == ERANGE || v > SIZE_MAX) return false;
     *out = static_cast<size_t>(v);
     return true;
+}
+
+/// 0 if `count` samples of `stride` floats (the `models`-th model kept) fit in the memory
+/// available (rt::estimateCheckMemory); else a usage message and exit status 2.
+int countFits(size_t count, uint32_t stride, size_t models) {
+    const size_t need = facet::rt::estimateCheckMemory(count, stride, models);
+    const size_t have = facet::rt::availableMemory();
+    if (need <= have) return 0;
+    auto gib = [](size_t b) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.1f GiB", static_cast<double>(b) / (1ull << 30));
+        return std::string(buf);
+    };
+    return usage("--count " + std::to_string(count) + " needs about " +
+                 (need == SIZE_MAX ? std::string("more memory than can be addressed")
+                                   : gib(need) + " of memory") +
+                 ", more than the " + gib(have) + " available; use a smaller --count");
 }
 
 double now() {
@@ -119,7 +146,7 @@ int cmdEval(const std::vector<std::string>& args) {
             if (code.f32[i].name != a.model) continue;
             facet::rt::SampleSet s;
             if (!facet::rt::readSamplesCsv(a.samples, facet::rt::paramSpecs(code.f32[i]),
-                                           facet::rt::needsTangent(code.f32[i]), &s, &err))
+                                           facet::rt::needsTangent(code.f32[i]), &s, &err, a.csv))
                 return fail(err);
             auto checker = facet::rt::Checker::create(opts, &err);
             if (!checker) return fail(err);
@@ -142,12 +169,16 @@ int cmdCheck(const std::vector<std::string>& args) {
     if (int rc = parse(args, "check", &a)) return rc;
     facet::rt::CheckOptions opts;
     if (!parseCount(a.count, &opts.count))
-        return usage("--count needs a positive integer, found '" + a.count + "'");
+        return usage("--count needs a positive integer of at most " + std::to_string(SIZE_MAX) +
+                     ", found '" + a.count + "'");
+    if (a.samples.empty())
+        if (int rc = countFits(opts.count, 12, 1)) return rc;
     size_t seed = 1;
     if (!parseCount(a.seed.empty() ? "1" : a.seed, &seed))
         return usage("--seed needs a positive integer");
     opts.seed = seed;
     opts.samples_csv = a.samples;
+    opts.csv = a.csv;
     opts.use_vulkan = !a.no_vulkan;
     opts.vulkan.device = a.device;
     opts.vulkan.validation = a.validation;
@@ -169,6 +200,13 @@ int cmdCheck(const std::vector<std::string>& args) {
         if (!a.files.empty()) cache_hit = cache_hit && code.compile.cache_hit;
         for (size_t i = 0; i < code.f32.size(); ++i) {
             if (!a.model.empty() && code.f32[i].name != a.model) continue;
+            if (a.samples.empty())
+                if (int rc = countFits(
+                        opts.count,
+                        static_cast<uint32_t>(
+                            facet::rt::sampleColumns(facet::rt::paramSpecs(code.f32[i])).size()),
+                        checks.size() + 1))
+                    return rc;
             facet::rt::ModelCheck c;
             if (!checker->check(code, i, &c, &err)) return fail(c.name + ": " + err);
             checks.push_back(std::move(c));

@@ -32,7 +32,8 @@ target_include_directories(facet_vulkan PUBLIC
 target_link_libraries(facet_vulkan PRIVATE Vulkan::Headers ${CMAKE_DL_LIBS})
 
 # Sample sets: deterministic generation and CSV files.
-add_library(facet_samples STATIC src/samples/generate.cpp src/samples/csv.cpp)
+add_library(facet_samples STATIC src/samples/generate.cpp src/samples/csv.cpp
+  src/samples/memory.cpp)
 add_library(facet::samples ALIAS facet_samples)
 target_include_directories(facet_samples PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -78,6 +78,8 @@ class Lexer {
 
     std::vector<Token> run() {
         std::vector<Token> out;
+        // A UTF-8 byte order mark is skipped; columns of line 1 count from after it.
+        if (s_.compare(0, 3, "\xEF\xBB\xBF") == 0) pos_ = 3;
         for (;;) {
             skipSpaceAndComments(out);
             Loc loc = here();

@@ -1,5 +1,6 @@
 #include "facet/source.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -45,16 +46,77 @@ std::string formatDiagnostic(const Loc& loc, const std::string& message) {
     return out.str();
 }
 
-std::string readFile(const std::string& path, const Loc& from) {
+namespace {
+
+const char* fileKind(mode_t m) {
+    if (S_ISDIR(m)) return "a folder";
+    if (S_ISCHR(m)) return "a character device";
+    if (S_ISBLK(m)) return "a block device";
+    if (S_ISFIFO(m)) return "a pipe (FIFO)";
+    if (S_ISSOCK(m)) return "a socket";
+    return "not a regular file";
+}
+
+}  // namespace
+
+bool readRegularFile(const std::string& path, size_t limit, std::string* out, std::string* error) {
+    // O_NONBLOCK: opening a FIFO must not wait for a writer; fstat then tells what was opened.
+    const int fd = open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
+        *error = "cannot open '" + path + "': " + std::strerror(errno);
+        return false;
+    }
     struct stat st {};
-    if (stat(path.c_str(), &st) != 0)
-        throw CompileError(from, "cannot open '" + path + "': " + std::strerror(errno));
-    if (S_ISDIR(st.st_mode)) throw CompileError(from, "'" + path + "' is a folder, not a file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw CompileError(from, "cannot open '" + path + "'");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    if (fstat(fd, &st) != 0) {
+        *error = "cannot open '" + path + "': " + std::strerror(errno);
+        close(fd);
+        return false;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        *error = "'" + path + "' is " + fileKind(st.st_mode) +
+                 (S_ISDIR(st.st_mode) ? ", not a file" : ", not a regular file");
+        close(fd);
+        return false;
+    }
+    auto tooLarge = [&] {
+        *error =
+            "'" + path + "' is larger than the limit of " + std::to_string(limit >> 20) + " MiB";
+        close(fd);
+        return false;
+    };
+    if (static_cast<unsigned long long>(st.st_size) > limit) return tooLarge();
+    std::string text;
+    text.resize(static_cast<size_t>(st.st_size));
+    size_t got = 0;
+    char extra[4096];
+    for (;;) {
+        // Read into the string while it has room, then into `extra`: the file may grow.
+        char* at = got < text.size() ? &text[got] : extra;
+        const size_t room = got < text.size() ? text.size() - got : sizeof extra;
+        const ssize_t n = read(fd, at, room);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            *error = "cannot read '" + path + "': " + std::strerror(errno);
+            close(fd);
+            return false;
+        }
+        if (n == 0) break;
+        if (at == extra) {
+            if (got + static_cast<size_t>(n) > limit) return tooLarge();
+            text.append(extra, static_cast<size_t>(n));
+        }
+        got += static_cast<size_t>(n);
+    }
+    close(fd);
+    text.resize(got);
+    *out = std::move(text);
+    return true;
+}
+
+std::string readFile(const std::string& path, const Loc& from) {
+    std::string text, error;
+    if (!readRegularFile(path, kMaxSourceBytes, &text, &error)) throw CompileError(from, error);
+    return text;
 }
 
 }  // namespace facet

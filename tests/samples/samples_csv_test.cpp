@@ -43,6 +43,19 @@ std::string parseError(const std::string& text, bool needs_tangent = false) {
     return error;
 }
 
+// params() without ranges, for round trips of values outside them.
+std::vector<ParamSpec> unrangedParams() {
+    std::vector<ParamSpec> p = params();
+    for (ParamSpec& q : p) q.has_range = false;
+    return p;
+}
+
+CsvOptions allowNonfinite() {
+    CsvOptions o;
+    o.allow_nonfinite = true;
+    return o;
+}
+
 TEST(SamplesCsv, FormatThenParseIsBitExact) {
     SampleSet in = generateSamples(params(), 3000, 5);
     const float specials[] = {std::numeric_limits<float>::quiet_NaN(),
@@ -60,9 +73,11 @@ TEST(SamplesCsv, FormatThenParseIsBitExact) {
                               16777217.0f,
                               1e-7f};
     const size_t nspecial = sizeof specials / sizeof specials[0];
+    // In the parameters alpha and albedo (offsets 12-15; not the bool "metal" at 16): the
+    // directions must stay unit vectors.
     for (size_t i = 0; i < 200; ++i) {
         const size_t at = i * 7 % in.data.size();
-        if (at % in.stride != 16) in.data[at] = specials[i % nspecial];  // not the bool "metal"
+        if (at % in.stride >= 12 && at % in.stride < 16) in.data[at] = specials[i % nspecial];
     }
     std::vector<double> f(in.count() * 3);
     for (size_t i = 0; i < f.size(); ++i)
@@ -71,7 +86,9 @@ TEST(SamplesCsv, FormatThenParseIsBitExact) {
 
     SampleSet out;
     std::string error;
-    ASSERT_TRUE(parseSamplesCsv("r.csv", text, params(), true, &out, &error)) << error;
+    ASSERT_TRUE(
+        parseSamplesCsv("r.csv", text, unrangedParams(), true, &out, &error, allowNonfinite()))
+        << error;
     EXPECT_EQ(out.columns, in.columns);
     EXPECT_EQ(out.stride, in.stride);
     ASSERT_EQ(out.data.size(), in.data.size());
@@ -139,16 +156,17 @@ TEST(SamplesCsv, SpecialValuesAreWrittenByName) {
 TEST(SamplesCsv, ColumnsInAnyOrderDefaultsAndDerivedTangent) {
     const std::string text =
         "albedo.b, v.z,v.y,v.x,l.z,l.y,l.x,n.z,n.y,n.x ,albedo.g,albedo.r\r\n"
-        "0.125,0.8,0.6,0,0.8,0,0.6,0,0,2,0.25,1e0\r\n"
-        "\t-0 , inf,-inf,nan,+1,1e-50,1e50,0.5,0.5,0.5,0,1\r\n"
+        "0.125,0.8,0.6,0,0.8,0,0.6,0,0,1,0.25,1e0\r\n"
+        "\t-0 , inf,-inf,nan,+1,1e-50,1e50,0.8,0,0.6,0,1\r\n"
         "\r\n"
         "  \n";
     SampleSet s;
     std::string error;
-    ASSERT_TRUE(parseSamplesCsv("in.csv", text, params(), false, &s, &error)) << error;
+    ASSERT_TRUE(parseSamplesCsv("in.csv", text, params(), false, &s, &error, allowNonfinite()))
+        << error;
     ASSERT_EQ(s.count(), 2u);
     const float* r = s.record(0);
-    const float want[] = {2, 0, 0, 0.6f, 0, 0.8f, 0, 0.6f, 0.8f};  // N used as given: |N| = 2
+    const float want[] = {1, 0, 0, 0.6f, 0, 0.8f, 0, 0.6f, 0.8f};
     for (int k = 0; k < 9; ++k) EXPECT_EQ(r[k], want[k]) << k;
     // T derived: unit, perpendicular to N.
     EXPECT_NEAR(r[9] * r[9] + r[10] * r[10] + r[11] * r[11], 1, 1e-6);
@@ -159,7 +177,7 @@ TEST(SamplesCsv, ColumnsInAnyOrderDefaultsAndDerivedTangent) {
     EXPECT_EQ(r[15], 0.125f);  // albedo.b
     EXPECT_EQ(r[16], 1.0f);    // metal: default
     const float* q = s.record(1);
-    EXPECT_TRUE(bitsEqual(q[0], 0.5f));
+    EXPECT_TRUE(bitsEqual(q[0], 0.6f));
     EXPECT_EQ(q[3], std::numeric_limits<float>::infinity());  // 1e50 rounds to float inf
     EXPECT_TRUE(bitsEqual(q[4], 0.0f));                       // 1e-50 rounds to 0
     EXPECT_EQ(q[5], 1.0f);
@@ -170,12 +188,13 @@ TEST(SamplesCsv, ColumnsInAnyOrderDefaultsAndDerivedTangent) {
     EXPECT_EQ(s.region, std::vector<uint8_t>(2, uint8_t(Region::User)));
 }
 
-TEST(SamplesCsv, OutOfDoubleRangeNumbers) {
+TEST(SamplesCsv, OutOfDoubleRangeNumbersWithAllowNonfinite) {
     SampleSet s;
     std::string error;
     const std::string text = std::string(kDirs) + ",alpha\n" + kRow + ",1e400\n" + kRow +
                              ",-0.001e-400\n" + kRow + ",-123.5e307\n";
-    ASSERT_TRUE(parseSamplesCsv("in.csv", text, params(), false, &s, &error)) << error;
+    ASSERT_TRUE(parseSamplesCsv("in.csv", text, params(), false, &s, &error, allowNonfinite()))
+        << error;
     EXPECT_EQ(s.record(0)[12], std::numeric_limits<float>::infinity());
     EXPECT_TRUE(bitsEqual(s.record(1)[12], -0.0f));
     EXPECT_EQ(s.record(2)[12], -std::numeric_limits<float>::infinity());
@@ -196,6 +215,158 @@ TEST(SamplesCsv, ReadsAFile) {
     std::remove(path.c_str());
     EXPECT_FALSE(readSamplesCsv(path, params(), true, &s, &error));
     EXPECT_EQ(error, path + ": error: cannot read the file (No such file or directory)");
+}
+
+// Values a model cannot be judged on: each reported at its cell (issue 13, part 4).
+
+TEST(SamplesCsvValues, NonFiniteCells) {
+    const std::string tail = " (--allow-nonfinite accepts NaN and infinities)";
+    EXPECT_EQ(parseError(std::string(kDirs) + "\n" + kRow + "\n0,0,1,nan,0,0.8,0,0.6,0.8\n"),
+              "in.csv:3:7: error: expected a finite number, found 'nan'" + tail);
+    EXPECT_EQ(parseError(std::string(kDirs) + ",alpha\n" + kRow + ", -inf\n"),
+              "in.csv:2:28: error: expected a finite number, found '-inf'" + tail);
+    EXPECT_EQ(parseError(std::string(kDirs) + "\n0,0,+inf,0.6,0,0.8,0,0.6,0.8\n"),
+              "in.csv:2:5: error: expected a finite number, found '+inf'" + tail);
+}
+
+TEST(SamplesCsvValues, NumbersOutsideFloatsRange) {
+    // FLT_MAX = 3.40282347e38; the smallest subnormal 2^-149 = 1.4e-45 (half of it rounds to 0).
+    const std::string tail = " (--allow-nonfinite accepts NaN and infinities)";
+    const std::string head = std::string(kDirs) + ",albedo.r,albedo.g,albedo.b\n" + kRow + ",";
+    EXPECT_EQ(parseError(head + "1e300,0,0\n"),
+              "in.csv:2:27: error: expected a number within float's range (magnitude at most "
+              "3.40282347e38), found '1e300', which would become inf" +
+                  tail);
+    EXPECT_EQ(parseError(head + "0,-3.5e38,0\n"),
+              "in.csv:2:29: error: expected a number within float's range (magnitude at most "
+              "3.40282347e38), found '-3.5e38', which would become -inf" +
+                  tail);
+    EXPECT_EQ(parseError(head + "0,0,1e400\n"),
+              "in.csv:2:31: error: expected a number within float's range (magnitude at most "
+              "3.40282347e38), found '1e400', which would become inf" +
+                  tail);
+    EXPECT_EQ(parseError(head + "1e-400,0,0\n"),
+              "in.csv:2:27: error: expected a number within float's range (a nonzero magnitude "
+              "at least 1.4e-45), found '1e-400', which would become 0" +
+                  tail);
+    EXPECT_EQ(parseError(head + "0.7e-45,0,0\n").substr(0, 30), "in.csv:2:27: error: expected a");
+    // Representable: the largest float, a subnormal, and zero written in many ways.
+    SampleSet s;
+    std::string error;
+    ASSERT_TRUE(parseSamplesCsv("in.csv", head + "3.40282347e38,1e-40,-0.0e-999\n", params(), false,
+                                &s, &error))
+        << error;
+    EXPECT_EQ(s.record(0)[13], std::numeric_limits<float>::max());
+    EXPECT_EQ(s.record(0)[14], 1e-40f);
+    EXPECT_GT(s.record(0)[14], 0.0f);
+    EXPECT_TRUE(bitsEqual(s.record(0)[15], -0.0f));
+}
+
+TEST(SamplesCsvValues, ParameterOutsideItsDeclaredRange) {
+    // alpha in [0.01, 1].
+    EXPECT_EQ(parseError(std::string(kDirs) + ",alpha\n" + kRow + ",5\n"),
+              "in.csv:2:27: error: expected alpha in [0.01, 1] (its declared range), found '5'");
+    EXPECT_EQ(parseError(std::string(kDirs) + ",alpha\n" + kRow + ",0.5\n" + kRow + ",0.0099\n"),
+              "in.csv:3:27: error: expected alpha in [0.01, 1] (its declared range), found "
+              "'0.0099'");
+    std::vector<ParamSpec> p = params();
+    p[1].has_range = true, p[1].lo = 0, p[1].hi = 1;  // albedo: each channel
+    SampleSet s;
+    std::string error;
+    EXPECT_FALSE(parseSamplesCsv(
+        "in.csv", std::string(kDirs) + ",albedo.r,albedo.g,albedo.b\n" + kRow + ",0,1,-0.25\n", p,
+        false, &s, &error));
+    EXPECT_EQ(error,
+              "in.csv:2:31: error: expected albedo.b in [0, 1] (its declared range), found "
+              "'-0.25'");
+    // The endpoints themselves (as floats) are inside; NaN with --allow-nonfinite skips it.
+    ASSERT_TRUE(parseSamplesCsv(
+        "in.csv",
+        std::string(kDirs) + ",alpha\n" + kRow + ",0.01\n" + kRow + ",1\n" + kRow + ",nan\n",
+        params(), false, &s, &error, allowNonfinite()))
+        << error;
+    EXPECT_EQ(s.record(0)[12], 0.01f);
+    EXPECT_TRUE(std::isnan(s.record(2)[12]));
+}
+
+TEST(SamplesCsvValues, DirectionsMustBeUnitVectors) {
+    const std::string tail = " (|length - 1| > 1e-5; --renormalize normalizes such vectors)";
+    EXPECT_EQ(parseError(std::string(kDirs) + "\n0,0,2,0.6,0,0.8,0,0.6,0.8\n"),
+              "in.csv:2:1: error: expected a unit vector n (n.x, n.y, n.z), found one of length 2" +
+                  tail);
+    // The cell of the vector's x component, wherever it is.
+    EXPECT_EQ(parseError("v.x,v.y,v.z,n.x,n.y,n.z,l.z,l.y,l.x\n0,0.6,0.8,0,0,1,0.8,0,0.5\n")
+                  .substr(0, 60),
+              "in.csv:2:23: error: expected a unit vector l (l.x, l.y, l.z)");
+    // The threshold: |len - 1| <= 1e-5 passes, 1.1e-5 does not (float(1.0000089) ~ 1.0000089).
+    SampleSet s;
+    std::string error;
+    EXPECT_TRUE(parseSamplesCsv("in.csv",
+                                std::string(kDirs) + "\n0,0,1.0000089,0.6,0,0.8,0,0.6,0.8\n",
+                                params(), false, &s, &error))
+        << error;
+    EXPECT_EQ(parseError(std::string(kDirs) + "\n0,0,1,0.6,0,0.8,0,0,0.999989\n").substr(0, 60),
+              "in.csv:2:17: error: expected a unit vector v (v.x, v.y, v.z)");
+    EXPECT_EQ(parseError(std::string(kDirs) + "\n0,0,1,0,0,0,0,0.6,0.8\n"),
+              "in.csv:2:7: error: expected a unit vector l (l.x, l.y, l.z), found a zero vector");
+    EXPECT_EQ(parseError(std::string(kDirs) + ",t.x,t.y,t.z\n" + kRow + ",0,0,0\n", true),
+              "in.csv:2:27: error: expected a unit vector t (t.x, t.y, t.z), found a zero vector");
+}
+
+TEST(SamplesCsvValues, RenormalizeWithAWarning) {
+    CsvOptions o;
+    o.renormalize = true;
+    SampleSet s;
+    std::string error;
+    std::vector<std::string> warnings;
+    ASSERT_TRUE(parseSamplesCsv("in.csv",
+                                std::string(kDirs) + "\n" + kRow + "\n0,0,2,3,0,4,0,0.6,0.8\n",
+                                params(), false, &s, &error, o, &warnings))
+        << error;
+    // (0,0,2)/2 and (3,0,4)/5, exactly: 0.6 and 0.8 are their float roundings.
+    const float want[] = {0, 0, 1, 0.6f, 0, 0.8f};
+    for (int k = 0; k < 6; ++k) EXPECT_EQ(s.record(1)[k], want[k]) << k;
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_EQ(warnings[0],
+              "in.csv:3:1: warning: n has length 2; renormalized it and 1 more vectors of this "
+              "file whose length differed from 1 by more than 1e-5");
+    // A zero vector has no direction: an error still.
+    EXPECT_FALSE(parseSamplesCsv("in.csv", std::string(kDirs) + "\n0,0,0,0.6,0,0.8,0,0.6,0.8\n",
+                                 params(), false, &s, &error, o, &warnings));
+    EXPECT_EQ(error,
+              "in.csv:2:1: error: expected a unit vector n (n.x, n.y, n.z), found a zero vector");
+}
+
+TEST(SamplesCsvValues, HeaderOnlyIsAnError) {
+    EXPECT_EQ(parseError(std::string(kDirs) + "\n"),
+              "in.csv:2:1: error: expected a row of sample values after the header, found none");
+    EXPECT_EQ(parseError(std::string(kDirs) + "\r\n\r\n\n"),
+              "in.csv:2:1: error: expected a row of sample values after the header, found none");
+}
+
+TEST(SamplesCsvValues, AByteOrderMarkIsSkipped) {
+    const std::string bom = "\xEF\xBB\xBF";
+    SampleSet s;
+    std::string error;
+    ASSERT_TRUE(
+        parseSamplesCsv("in.csv", bom + kDirs + "\n" + kRow + "\n", params(), false, &s, &error))
+        << error;
+    EXPECT_EQ(s.count(), 1u);
+    // Columns of line 1 count from after the mark, as if it were not there.
+    EXPECT_EQ(parseError(bom + "n.x,n.y,roughness\n"),
+              parseError(std::string("n.x,n.y,roughness\n")));
+    std::vector<double> f;
+    ASSERT_TRUE(parseResultsCsv("r.csv", bom + "f.r,f.g,f.b\n1,2,3\n", &f, &error)) << error;
+    EXPECT_EQ(f, (std::vector<double>{1, 2, 3}));
+}
+
+TEST(SamplesCsvValues, ReadingAFolderOrADeviceFailsPlainly) {
+    SampleSet s;
+    std::string error;
+    EXPECT_FALSE(readSamplesCsv("/dev/zero", params(), false, &s, &error));
+    EXPECT_EQ(error, "/dev/zero: error: cannot read the file (not a regular file)");
+    EXPECT_FALSE(readSamplesCsv("/tmp", params(), false, &s, &error));
+    EXPECT_EQ(error, "/tmp: error: cannot read the file (not a regular file)");
 }
 
 // Errors, one per kind.

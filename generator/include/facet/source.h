@@ -44,7 +44,17 @@ class CompileError : public std::runtime_error {
     std::string message_;
 };
 
-/// Reads a whole file; throws CompileError at `from` (the import, or none) when it cannot.
+/// The largest source file facet reads (docs/LANGUAGE.md, "Files").
+inline constexpr size_t kMaxSourceBytes = size_t(16) << 20;
+
+/// Reads a whole regular file of at most `limit` bytes. A folder, device, FIFO or socket is
+/// refused before anything is read (no wait for a FIFO's writer). False with *error
+/// ("cannot open 'P': ...", "'P' is a character device, not a regular file", "'P' is larger
+/// than the limit of N MiB") otherwise.
+bool readRegularFile(const std::string& path, size_t limit, std::string* out, std::string* error);
+
+/// Reads a whole source file (readRegularFile, kMaxSourceBytes); throws CompileError at `from`
+/// (the import, or none) when it cannot.
 std::string readFile(const std::string& path, const Loc& from);
 
 }  // namespace facet

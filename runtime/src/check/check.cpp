@@ -131,7 +131,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     double t0 = now();
     if (!opts_.samples_csv.empty()) {
         if (!readSamplesCsv(opts_.samples_csv, paramSpecs(fn), needsTangent(fn), &out->sample_set,
-                            error))
+                            error, opts_.csv))
             return false;
     } else {
         out->sample_set = generateSamples(paramSpecs(fn), opts_.count, opts_.seed);

@@ -1,7 +1,12 @@
 // Sample and result CSV files: parsing with positioned errors, and formatting.
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <charconv>
+#include <climits>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -23,6 +28,19 @@ struct Line {
     size_t number = 0;      // 1-based
     std::string_view text;  // without the line end
 };
+
+// A UTF-8 byte order mark at the start is not part of the text (columns count from after it).
+std::string_view withoutBom(std::string_view text) {
+    if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+    return text;
+}
+
+// A bound or a length for a message: the shortest form that reads back the same.
+std::string shortNumber(double v) {
+    char buffer[32];
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+    return std::string(buffer, r.ptr);
+}
 
 bool isBlank(std::string_view s) {
     return s.find_first_not_of(" \t") == std::string_view::npos;
@@ -84,8 +102,10 @@ bool fail(std::string* error, const std::string& path, size_t line, size_t col,
 }
 
 // Exact decimal (or inf/nan) to double, like strtod but locale-independent; a leading '+' is
-// allowed. Out of double's range: +-inf on overflow, +-0 on underflow.
-bool parseNumber(std::string_view s, double* value) {
+// allowed. Out of double's range: +-inf on overflow, +-0 on underflow; *range (if given) is
+// then +1 or -1, else 0.
+bool parseNumber(std::string_view s, double* value, int* range = nullptr) {
+    if (range) *range = 0;
     if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
     const char* end = s.data() + s.size();
     const auto result = std::from_chars(s.data(), end, *value, std::chars_format::general);
@@ -113,8 +133,14 @@ bool parseNumber(std::string_view s, double* value) {
     for (size_t k = i + 1; k < s.size(); ++k) {
         if (s[k] >= '0' && s[k] <= '9' && exp10 < 100000000) exp10 = exp10 * 10 + (s[k] - '0');
     }
-    const double magnitude = lead + (exp_negative ? -exp10 : exp10) > 0 ? HUGE_VAL : 0.0;
+    if (!seen_digit) {  // a zero with a huge exponent: zero
+        *value = negative ? -0.0 : 0.0;
+        return true;
+    }
+    const bool overflow = lead + (exp_negative ? -exp10 : exp10) > 0;
+    const double magnitude = overflow ? HUGE_VAL : 0.0;
     *value = negative ? -magnitude : magnitude;
+    if (range) *range = overflow ? 1 : -1;
     return true;
 }
 
@@ -175,8 +201,9 @@ std::string joined(const std::vector<std::string>& names) {
 
 bool parseSamplesCsv(const std::string& path, const std::string& text,
                      const std::vector<ParamSpec>& params, bool needs_tangent, SampleSet* out,
-                     std::string* error) {
-    const std::vector<Line> lines = splitLines(text);
+                     std::string* error, const CsvOptions& options,
+                     std::vector<std::string>* warnings) {
+    const std::vector<Line> lines = splitLines(withoutBom(text));
     if (lines.empty()) {
         return fail(error, path, 1, 1,
                     "expected a header row of column names, found an empty file");
@@ -212,6 +239,7 @@ bool parseSamplesCsv(const std::string& path, const std::string& text,
     // Header: column index -> Known; where each known column was first seen.
     const std::vector<Cell> header = splitCells(lines[0].text);
     std::vector<Known> columns;
+    std::vector<std::string_view> column_names;
     std::map<std::string, size_t, std::less<>> seen;  // name -> column position
     for (const Cell& cell : header) {
         if (cell.text.empty()) {
@@ -237,6 +265,7 @@ bool parseSamplesCsv(const std::string& path, const std::string& text,
                             " again (first at column " + std::to_string(prev->second) + ")");
         }
         columns.push_back(it->second);
+        column_names.push_back(cell.text);
     }
     const size_t header_end = lines[0].text.size() + 1;
     for (int k = 0;
@@ -274,6 +303,17 @@ bool parseSamplesCsv(const std::string& path, const std::string& text,
         }
     }
 
+    if (lines.size() == 1) {
+        return fail(error, path, lines[0].number + 1, 1,
+                    "expected a row of sample values after the header, found none");
+    }
+    // The record offset of each vector's first component -> the column of its x cell.
+    std::vector<size_t> column_of(set.stride, SIZE_MAX);
+    for (size_t c = 0; c < columns.size(); ++c)
+        if (columns[c].offset >= 0) column_of[columns[c].offset] = c;
+    size_t renormalized = 0;
+    std::string first_renormalized;
+
     set.data.reserve((lines.size() - 1) * set.stride);
     for (size_t r = 1; r < lines.size(); ++r) {
         const Line& line = lines[r];
@@ -294,9 +334,42 @@ bool parseSamplesCsv(const std::string& path, const std::string& text,
         for (size_t c = 0; c < cells.size(); ++c) {
             if (columns[c].offset < 0) continue;
             double value = 0;
-            if (!parseNumber(cells[c].text, &value)) {
+            int range = 0;
+            if (!parseNumber(cells[c].text, &value, &range)) {
                 return fail(error, path, line.number, cells[c].col,
                             "expected a number, found " + quoted(cells[c].text));
+            }
+            const float rounded = static_cast<float>(value);
+            const bool flushed = rounded == 0 && (value != 0 || range < 0);
+            if (!options.allow_nonfinite) {
+                std::string what;
+                if (std::isnan(value) || (std::isinf(value) && range == 0))
+                    what = "expected a finite number, found " + quoted(cells[c].text);
+                else if (std::isinf(rounded))
+                    what =
+                        "expected a number within float's range (magnitude at most "
+                        "3.40282347e38), found " +
+                        quoted(cells[c].text) + ", which would become " +
+                        (rounded < 0 ? "-inf" : "inf");
+                else if (flushed)
+                    what =
+                        "expected a number within float's range (a nonzero magnitude at "
+                        "least 1.4e-45), found " +
+                        quoted(cells[c].text) + ", which would become 0";
+                if (!what.empty()) {
+                    return fail(error, path, line.number, cells[c].col,
+                                what + " (--allow-nonfinite accepts NaN and infinities)");
+                }
+            }
+            if (columns[c].offset >= static_cast<int>(RecordLayout::kGeometry)) {
+                const ParamSpec& p = params[columns[c].param];
+                if (p.has_range && std::isfinite(rounded) && !flushed &&
+                    !(rounded >= static_cast<float>(p.lo) && rounded <= static_cast<float>(p.hi))) {
+                    return fail(error, path, line.number, cells[c].col,
+                                "expected " + std::string(column_names[c]) + " in [" +
+                                    shortNumber(p.lo) + ", " + shortNumber(p.hi) +
+                                    "] (its declared range), found " + quoted(cells[c].text));
+                }
             }
             if (columns[c].offset >= static_cast<int>(RecordLayout::kGeometry) &&
                 params[columns[c].param].type == Type::Bool && value != 0 && value != 1) {
@@ -307,7 +380,40 @@ bool parseSamplesCsv(const std::string& path, const std::string& text,
             }
             rec[columns[c].offset] = static_cast<float>(value);
         }
+        for (int v = 0; v < (has_tangent ? 4 : 3); ++v) {
+            float* x = rec + 3 * v;
+            const Cell& cell = cells[column_of[3 * v]];
+            const char* name = "n\0l\0v\0t" + 2 * v;
+            if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2])) continue;
+            const double len =
+                std::sqrt(double(x[0]) * x[0] + double(x[1]) * x[1] + double(x[2]) * x[2]);
+            if (len == 0) {
+                return fail(error, path, line.number, cell.col,
+                            std::string("expected a unit vector ") + name + " (" + name + ".x, " +
+                                name + ".y, " + name + ".z), found a zero vector");
+            }
+            if (std::fabs(len - 1) <= kUnitTolerance) continue;
+            if (!options.renormalize) {
+                return fail(error, path, line.number, cell.col,
+                            std::string("expected a unit vector ") + name + " (" + name + ".x, " +
+                                name + ".y, " + name + ".z), found one of length " +
+                                shortNumber(len) +
+                                " (|length - 1| > 1e-5; --renormalize normalizes such vectors)");
+            }
+            for (int k = 0; k < 3; ++k) x[k] = static_cast<float>(x[k] / len);
+            if (renormalized++ == 0) {
+                first_renormalized = path + ":" + std::to_string(line.number) + ":" +
+                                     std::to_string(cell.col) + ": warning: " + name +
+                                     " has length " + shortNumber(len);
+            }
+        }
         if (!has_tangent) perpendicular(rec, rec + 9);
+    }
+    if (renormalized && warnings) {
+        warnings->push_back(first_renormalized + "; renormalized it and " +
+                            std::to_string(renormalized - 1) +
+                            " more vectors of this file whose length differed from 1 by more "
+                            "than 1e-5");
     }
     set.region.assign(set.count(), static_cast<uint8_t>(Region::User));
     *out = std::move(set);
@@ -315,7 +421,20 @@ bool parseSamplesCsv(const std::string& path, const std::string& text,
 }
 
 bool readSamplesCsv(const std::string& path, const std::vector<ParamSpec>& params,
-                    bool needs_tangent, SampleSet* out, std::string* error) {
+                    bool needs_tangent, SampleSet* out, std::string* error,
+                    const CsvOptions& options) {
+    struct stat st {};
+    if (stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+        if (error) *error = path + ": error: cannot read the file (not a regular file)";
+        return false;
+    }
+    if (stat(path.c_str(), &st) == 0 &&
+        static_cast<unsigned long long>(st.st_size) > kMaxCsvBytes) {
+        if (error)
+            *error = path + ": error: the file is larger than the limit of " +
+                     std::to_string(kMaxCsvBytes >> 20) + " MiB";
+        return false;
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) {
         if (error) *error = path + ": error: cannot read the file (" + std::strerror(errno) + ")";
@@ -327,7 +446,11 @@ bool readSamplesCsv(const std::string& path, const std::vector<ParamSpec>& param
         if (error) *error = path + ": error: cannot read the file";
         return false;
     }
-    return parseSamplesCsv(path, text.str(), params, needs_tangent, out, error);
+    std::vector<std::string> warnings;
+    if (!parseSamplesCsv(path, text.str(), params, needs_tangent, out, error, options, &warnings))
+        return false;
+    for (const std::string& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
+    return true;
 }
 
 std::string formatResultsCsv(const SampleSet& in, const double* f, int digits) {
@@ -352,7 +475,7 @@ std::string formatResultsCsv(const SampleSet& in, const double* f, int digits) {
 
 bool parseResultsCsv(const std::string& path, const std::string& text, std::vector<double>* f,
                      std::string* error) {
-    const std::vector<Line> lines = splitLines(text);
+    const std::vector<Line> lines = splitLines(withoutBom(text));
     if (lines.empty()) {
         return fail(error, path, 1, 1,
                     "expected a header row of column names, found an empty file");

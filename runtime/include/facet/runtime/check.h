@@ -19,6 +19,7 @@ struct CheckOptions {
     size_t count = 1 << 20;  // generated samples per model
     uint64_t seed = 1;
     std::string samples_csv;  // instead of generated samples
+    CsvOptions csv;           // how strictly samples_csv is checked
     VulkanOptions vulkan;
     bool use_vulkan = true;
     std::string cache_dir;  // for compiled user files ("" = defaultCacheDir())

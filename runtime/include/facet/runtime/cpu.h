@@ -66,6 +66,12 @@ std::string defaultCacheDir();
 
 /// Compiles `src` into a shared object under `cache_dir`, named by a hash of the sources and
 /// the command (so a hit needs no compiler), and loads it. Null with *error on failure.
+/// The entry <cache_dir>/<hash>/ is built in a temporary folder and renamed into place, under an
+/// flock on <cache_dir>/<hash>.lock (a concurrent process waits, then uses the entry); a hit is
+/// verified against the manifest written with it (size and content hash of the shared object)
+/// before dlopen, and a damaged entry is reported on stderr ("facet: warning: ...") and rebuilt.
+/// The compiler runs in its own process group, killed when this process dies; temporaries of a
+/// killed run are removed by the next compile into the same cache.
 std::unique_ptr<CpuLibrary> compileCpuLibrary(const CpuSources& src, const std::string& cache_dir,
                                               CpuCompileInfo* info, std::string* error);
 

@@ -82,17 +82,52 @@ inline std::vector<std::string> sampleColumns(const std::vector<ParamSpec>& para
 // The one parameter sampler: the sample generator and the lab's sweeps both use it.
 double sampleParamLane(const ParamSpec& p, int lane, double u);
 
-// A user's samples (see the CSV format above). Directions are used as given (not renormalized);
-// without t.* columns, T is a unit vector perpendicular to N chosen deterministically. Missing
-// parameters take their defaults. Numbers are parsed exactly to double (inf, -inf, nan
-// accepted), then rounded to float. Bool cells must be 0 or 1. Every region is User.
-// False with *error on a malformed file; *out is unchanged then.
+// How strictly a user's samples are checked.
+struct CsvOptions {
+    // Accept NaN, inf and numbers that become inf or 0 in float (stability experiments). Such
+    // values skip the range and unit-length checks.
+    bool allow_nonfinite = false;
+    // Renormalize direction vectors whose length differs from 1 by more than kUnitTolerance
+    // (one warning per file) instead of rejecting them. A zero vector is always an error.
+    bool renormalize = false;
+};
+
+// |length - 1| of a direction (n, l, v, and t when given), computed in double from the float
+// components, may be at most this (float rounding of a unit vector's components gives ~1e-7).
+inline constexpr double kUnitTolerance = 1e-5;
+// The largest samples file read (a million samples with ten parameters is ~150 MB).
+inline constexpr unsigned long long kMaxCsvBytes = 1ull << 30;
+
+// A user's samples (see the CSV format above). A UTF-8 byte order mark is skipped. At least one
+// sample row is required. Numbers are parsed exactly to double, then rounded to float; unless
+// options.allow_nonfinite, a cell is an error when it is nan, inf or -inf, or would become
+// +-inf (|x| > 3.40282347e38) or 0 (a nonzero |x| below float's smallest subnormal) in float.
+// A parameter with a declared range must lie in it (compared in float: [float(lo), float(hi)]);
+// bool cells must be 0 or 1. Directions must be unit vectors (see kUnitTolerance) unless
+// options.renormalize; zero vectors are errors. Without t.* columns, T is a unit vector
+// perpendicular to N chosen deterministically. Missing parameters take their defaults. Every
+// region is User. Errors are "PATH:LINE:COL: error: expected ..., found ..." at the offending
+// cell (a vector's at its x cell). False with *error on a malformed file; *out is unchanged
+// then. Warnings ("PATH:LINE:COL: warning: ...") are appended to *warnings when given.
 bool parseSamplesCsv(const std::string& path_for_messages, const std::string& text,
                      const std::vector<ParamSpec>& params, bool needs_tangent, SampleSet* out,
-                     std::string* error);
-// parseSamplesCsv on the file's contents; "PATH: error: cannot read ..." when it cannot be read.
+                     std::string* error, const CsvOptions& options = {},
+                     std::vector<std::string>* warnings = nullptr);
+// parseSamplesCsv on the file's contents, warnings printed to stderr; "PATH: error: cannot read
+// ..." when it cannot be read (also for a folder, device or FIFO), and an error for a file over
+// kMaxCsvBytes.
 bool readSamplesCsv(const std::string& path, const std::vector<ParamSpec>& params,
-                    bool needs_tangent, SampleSet* out, std::string* error);
+                    bool needs_tangent, SampleSet* out, std::string* error,
+                    const CsvOptions& options = {});
+
+// Bytes `facet check` needs for `count` generated samples of records of `stride` floats, for
+// `models` models whose sample sets are kept until the report (an estimate of the peak: the
+// records, the float and double results, the per-value tolerances and the comparison's
+// scratch). SIZE_MAX when the product overflows.
+size_t estimateCheckMemory(size_t count, uint32_t stride, size_t models);
+// Memory this process can still use, in bytes: MemAvailable of /proc/meminfo, else
+// sysconf(_SC_AVPHYS_PAGES) * page size; at most RLIMIT_AS when one is set.
+size_t availableMemory();
 
 // `in`'s columns plus f.r, f.g, f.b from f (count() * 3 values). Inputs with 9 significant
 // digits (round-trips a float); results with `digits` (9 for float results, 17 for double).
