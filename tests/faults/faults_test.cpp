@@ -208,7 +208,7 @@ TEST(FaultsCache, TruncatedEmptyAndGarbageEntriesAreRebuiltWithAWarning) {
         EXPECT_EQ(results(again), want) << d.name;
         EXPECT_NE(again.find("(cached)"), std::string::npos) << again;
         EXPECT_EQ(again.find("warning"), std::string::npos) << again;
-        EXPECT_EQ(test::readText(so), good) << d.name << ": rebuilt to the same bytes";
+        EXPECT_TRUE(test::readText(so) == good) << d.name << ": rebuilt to the same bytes";
     }
     EXPECT_TRUE(strays(cache).empty());
     // A manifest that no longer matches is damage too (here: an entry of an older facet).
@@ -220,19 +220,21 @@ TEST(FaultsCache, TruncatedEmptyAndGarbageEntriesAreRebuiltWithAWarning) {
 TEST(FaultsKill, EmitKilledAtRandomMomentsLeavesTheOldOrTheNewSet) {
     const std::string dir = test::makeTempDir("facet_faults");
     std::string out;
-    // The old set: another file's; the new set: the standard library's (all targets).
-    const std::string old_cmd = kFacet + " emit " + FACET_TESTS_DIR + "/in/plastic.facet -o ";
-    const std::string new_cmd = kFacet + " emit -o ";
+    // The old set: one file's, the new set: another's (all targets: GLSL, SPIR-V, C++; 13 files
+    // each, written in a third of the standard library's time, which keeps the suite short).
+    const std::string old_cmd = kFacet + " emit " + FACET_TESTS_DIR + "/in/brushed.facet -o ";
+    const std::string new_cmd = kFacet + " emit " + FACET_TESTS_DIR + "/in/plastic.facet -o ";
     ASSERT_EQ(test::runCommand(old_cmd + dir + "/old", &out), 0) << out;
     double t0 = now();
     ASSERT_EQ(test::runCommand(new_cmd + dir + "/new", &out), 0) << out;
     const double seconds = now() - t0;
     const auto old_set = tree(dir + "/old"), new_set = tree(dir + "/new");
-    ASSERT_GT(new_set.size(), 60u);
+    ASSERT_GT(new_set.size(), 12u);
     ASSERT_NE(old_set, new_set);
 
     std::mt19937 rng(13);
-    std::uniform_real_distribution<double> moment(0, seconds);
+    // Files are written at the end of a run: most moments fall in its second half.
+    std::uniform_real_distribution<double> moment(0.3 * seconds, 1.1 * seconds);
     int killed = 0;
     for (int t = 0; t < 20; ++t) {
         // Four folders in turn: 0 does not exist before the run, 1 holds the old set, 2 the old
@@ -299,8 +301,9 @@ TEST(FaultsKill, CheckKilledAtRandomMomentsLeavesNoCompilerAndNothingStray) {
         const std::string file = dir + "/k" + std::to_string(t) + ".facet";
         ASSERT_TRUE(test::writeText(file, userModel(200 + t)));
         killed += runAndKill(checkCommand(cache, file), moment(rng));
-        // The compiler (its shell, driver, cc1plus, as, ld) died with facet.
-        EXPECT_EQ(waitNoProcessesIn(cache, 3.0), std::vector<int>{}) << "try " << t;
+        // The compiler (its shell, driver, cc1plus, as, ld) died with facet, at once: a compiler
+        // left running would finish on its own a second or two later.
+        EXPECT_EQ(waitNoProcessesIn(cache, 0.75), std::vector<int>{}) << "try " << t;
         // Only whole entries: any entry folder has its manifest.
         for (const auto& [path, text] : tree(cache))
             if (path.size() == 18 && path.back() == '/') {
