@@ -1,17 +1,16 @@
 // Snapshot tests: each tests/in/NAME.facet is emitted for every target and compared with
 // tests/out/<target>/. One input, every backend's output pinned; a change in the generator
-// shows up as a readable diff. FACET_UPDATE_GOLDEN=1 rewrites the expected files.
+// shows up as a readable diff. The test only reads: tests/update-golden.sh regenerates the
+// expected files with the built `facet emit` and prints the diff for review.
 #include <dirent.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "../support/test_util.h"
 #include "facet/driver.h"
-#include "facet/files.h"
 
 namespace facet {
 namespace {
@@ -38,18 +37,14 @@ TEST_P(Golden, MatchesEveryTarget) {
     auto prog = loadProgram({in});
     std::vector<OutputFile> out = emitUnits(unitsOf(*prog, false), {});
     ASSERT_FALSE(out.empty());
-    bool update = std::getenv("FACET_UPDATE_GOLDEN") != nullptr;
     for (const OutputFile& f : out) {
         std::string expected_path = std::string(FACET_TESTS_DIR) + "/out/" + f.path;
-        if (update) {
-            std::string err;
-            ASSERT_TRUE(writeFileAtomic(expected_path, f.contents, &err)) << err;
-            continue;
-        }
         std::string expected = test::readText(expected_path);
         ASSERT_FALSE(expected.empty())
-            << "missing " << expected_path << " (run with FACET_UPDATE_GOLDEN=1)";
-        EXPECT_EQ(f.contents, expected) << "differs from " << expected_path;
+            << "missing " << expected_path << " (tests/update-golden.sh writes it)";
+        EXPECT_EQ(f.contents, expected)
+            << "differs from " << expected_path
+            << " (if the change is intended: tests/update-golden.sh, then review the diff)";
     }
 }
 

@@ -9,7 +9,7 @@ if(NOT TARGET facet::stdlib_cpp)
                       "define it before add_subdirectory(terms)")
 endif()
 
-add_executable(facet_term_tests term_test.cpp)
+add_executable(facet_term_tests term_test.cpp model_test.cpp)
 target_include_directories(facet_term_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(facet_term_tests PRIVATE facet::stdlib_cpp GTest::gtest_main)
 

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Regenerates the snapshot files tests/out/<target>/ from tests/in/*.facet with the built
+# `facet emit` (the same emission the snapshot test, tests/generator/golden_test.cpp, compares
+# with), then prints what changed: `git diff --stat`, new files, and the diff itself. Review
+# the diff before committing it; the test never writes these files.
+#
+#   tests/update-golden.sh [FACET_BINARY]      (default: $FACET_BUILD_DIR/facet or build/facet)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+facet=${1:-${FACET_BUILD_DIR:-$root/build}/facet}
+if [[ ! -x $facet ]]; then
+    echo "update-golden: no facet binary at $facet (build first: cmake --build build --target facet)" >&2
+    exit 2
+fi
+scratch=$(mktemp -d /tmp/facet_golden_XXXXXX)
+trap 'rm -rf "$scratch"' EXIT
+
+# Everything is generated first: an input with an error changes nothing in tests/out.
+for in in "$root"/tests/in/*.facet; do
+    "$facet" emit "$in" -o "$scratch/out" >/dev/null
+done
+# The targets the snapshot test compares (SPIR-V binaries, also emitted, are not pinned).
+for target in cpp cpp-double glsl; do
+    rm -rf "${root:?}/tests/out/$target"
+    mkdir -p "$root/tests/out/$target"
+    cp "$scratch/out/$target"/* "$root/tests/out/$target/"
+done
+
+cd "$root"
+new=$(git ls-files --others --exclude-standard -- tests/out)
+if git diff --quiet -- tests/out && [[ -z $new ]]; then
+    echo "update-golden: tests/out unchanged"
+    exit 0
+fi
+git diff --stat -- tests/out
+for f in $new; do echo " $f (new)"; done
+git diff -- tests/out
+for f in $new; do git diff --no-index -- /dev/null "$f" || true; done
