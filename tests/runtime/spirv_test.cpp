@@ -16,8 +16,15 @@ double millisecondsToCompile(const char* source) {
     SpirvModule module;
     std::string error;
     EXPECT_TRUE(compileGlsl(source, "kernel.comp", true, &module, &error)) << error;
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-        .count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    // Every compile, the first included, yields a valid module.
+    EXPECT_GE(module.words.size(), 5u);
+    if (!module.words.empty()) {
+        EXPECT_EQ(module.words[0], 0x07230203u);  // the SPIR-V magic
+    }
+    EXPECT_TRUE(validateSpirv(module.words, &error)) << error;
+    return ms;
 }
 
 // Must run first in the process to see glslang's initialization; gtest runs tests in order.
@@ -26,6 +33,8 @@ TEST(SpirvCompile, FirstCompileVersusLater) {
     double later = 0;
     constexpr int kLater = 10;
     for (int i = 0; i < kLater; ++i) later += millisecondsToCompile(test::kSqrtKernel);
+    EXPECT_GT(first, 0.0);
+    EXPECT_GT(later, 0.0);
     std::printf("compile + validate + optimize: first %.2f ms, later %.2f ms on average\n", first,
                 later / kLater);
     RecordProperty("first_compile_ms", std::to_string(first));
