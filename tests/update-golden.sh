@@ -4,10 +4,10 @@
 # with), then prints what changed: `git diff --stat`, new files, and the diff itself. Review
 # the diff before committing it; the test never writes these files.
 #
-#   tests/update-golden.sh [FACET_BINARY]      (default: $FACET_BUILD_DIR/facet or build/facet)
+#   tests/update-golden.sh [FACET_BINARY]      (default: ${FACET_BUILD_DIR:-build}/bin/facet)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-facet=${1:-${FACET_BUILD_DIR:-$root/build}/facet}
+facet=${1:-${FACET_BUILD_DIR:-$root/build}/bin/facet}
 if [[ ! -x $facet ]]; then
     echo "update-golden: no facet binary at $facet (build first: cmake --build build --target facet)" >&2
     exit 2
