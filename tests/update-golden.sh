@@ -17,9 +17,9 @@ trap 'rm -rf "$scratch"' EXIT
 
 # Everything is generated first: an input with an error changes nothing in tests/out.
 for in in "$root"/tests/in/*.facet; do
-    "$facet" emit "$in" -o "$scratch/out" >/dev/null
+    "$facet" emit "$in" --target glsl,cpp,cpp-double -o "$scratch/out" >/dev/null
 done
-# The targets the snapshot test compares (SPIR-V binaries, also emitted, are not pinned).
+# The targets the snapshot test compares (SPIR-V is not pinned).
 for target in cpp cpp-double glsl; do
     rm -rf "${root:?}/tests/out/$target"
     mkdir -p "$root/tests/out/$target"

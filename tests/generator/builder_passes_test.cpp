@@ -20,7 +20,8 @@ namespace {
 using test::evalFunction;
 using test::IrInputs;
 
-/// A function with `n_float` float parameters p0.. and `n_bool` bool parameters b0.. after them.
+/// A function with `n_float` parameters p0.. (p0 an rgb, the others floats) and `n_bool` bool
+/// parameters b0.. after them. Param index = param * 3 + lane.
 Function makeFn(Precision prec = Precision::F32, int n_float = 2, int n_bool = 1) {
     Function fn;
     fn.name = "t";
@@ -28,7 +29,7 @@ Function makeFn(Precision prec = Precision::F32, int n_float = 2, int n_bool = 1
     for (int i = 0; i < n_float; ++i) {
         IrParam p;
         p.name = "p" + std::to_string(i);
-        p.type = Type::Float;
+        p.type = i == 0 ? Type::Rgb : Type::Float;
         fn.params.push_back(p);
     }
     for (int i = 0; i < n_bool; ++i) {

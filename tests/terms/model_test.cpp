@@ -25,13 +25,14 @@
 // every 1 / NoL (phong, the microfacet quotient, Lambda of Smith) amplifies that: 64 / cos.
 // Beckmann and GGX divide 1 - NoH^2 (absolute error ~4 u) by alpha^2: 64 / alpha^2 (the
 // parameters below keep alpha >= 0.09, so this term is ~8000 u at most, 5e-4 relative in
-// float: still 100 times below what changing any model constant in its second digit moves).
+// float: still ~20 times below the ~1% a model constant changed in its second digit moves).
 // The 64 u absolute floor covers results near 0 (a lobe's tail). In double this is 3e-14 to
 // 1e-12 relative.
 //
-// Planted to see this fail: standard's f0 0.04 -> 0.4 (models.facet), lambert's 1/PI ->
-// 1/(2 PI), the Oren-Nayar constant 0.33 -> 0.34, the fudge factor 0.2 -> 0.25, moon's
-// 4 PI -> 2 PI, swapped rgb lanes of one parameter (see the report).
+// Planted to see this fail (each failed its model's test, then reverted): standard's f0
+// 0.04 -> 0.4, standard without its (1 - metallic) diffuse weight, cook_torrance_beckmann with
+// alpha = roughness, the fudge factor 0.2 -> 0.25, approx4's k 4 -> 5, lambert_diffuse with
+// its albedo's r and g swapped, moon's 4 PI -> 2 PI, the Oren-Nayar constant 0.33 -> 0.34.
 #include <gtest/gtest.h>
 
 #include <array>
