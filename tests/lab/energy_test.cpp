@@ -87,6 +87,34 @@ Vec3 dir(double cos_theta, double phi) {
     return {s * std::cos(phi), s * std::sin(phi), cos_theta};
 }
 
+// The directional albedo of the qualitative Oren-Nayar model (TERMS.md; albedo 1):
+//   E(theta_v) = integral over the hemisphere of f cos theta_l, f = (A + B max(0, LoV - NoL NoV)
+//   / max(NoL, NoV)) / pi, A = 1 - 0.5 s^2 / (s^2 + 0.33), B = 0.45 s^2 / (s^2 + 0.09).
+// With LoV - NoL NoV = sin_l sin_v cos(phi), the phi integral of max(0, cos phi) is 2, so
+//   E = A + (2 B / pi) sin_v * integral_0^1 mu sqrt(1 - mu^2) / max(mu, mu_v) dmu,
+// which splits at mu = mu_v into two smooth pieces, each integrated in t with mu = sin(t) (no
+// square-root endpoint singularity) by the composite midpoint rule at 4000 and 8000 points
+// with Richardson extrapolation (error well below 1e-9).
+double orenNayarAlbedo(double sigma, double theta_v_deg) {
+    const double s2 = sigma * sigma, A = 1 - 0.5 * s2 / (s2 + 0.33), B = 0.45 * s2 / (s2 + 0.09);
+    const double tv = theta_v_deg * kPi / 180, mv = std::cos(tv), sv = std::sin(tv);
+    auto piece = [&](double t0, double t1) {
+        auto mid = [&](int n) {
+            double sum = 0, h = (t1 - t0) / n;
+            for (int i = 0; i < n; ++i) {
+                const double t = t0 + (i + 0.5) * h, mu = std::sin(t);
+                sum += mu * std::cos(t) / std::max(mu, mv) * std::cos(t);
+            }
+            return sum * h;
+        };
+        const double a = mid(4000), b = mid(8000);
+        return b + (b - a) / 3;
+    };
+    const double tsplit = std::asin(std::min(mv, 1.0));
+    const double integral = piece(0, tsplit) + piece(tsplit, kPi / 2);
+    return A + 2 * B / kPi * sv * integral;
+}
+
 }  // namespace
 
 // ∫ D(h) NoH dω_h = 1 for every D (Walter et al. 2007, eq. 4: the projected microfacet area
@@ -194,13 +222,42 @@ TEST(EnergyLab, ReportedGainsAndLosses) {
     EXPECT_LE(result("blinn_phong_normalized_approx k=4").max_E, 1.0);
     // Lambert plus a specular lobe without (1 - F) weighting: E(0) = 1 + the specular albedo.
     EXPECT_GT(result("standard (dielectric, base_color 1)").min_E, 1.0);
-    // The qualitative Oren-Nayar model gains a little at grazing view (sigma = 0.2: +1.4%, this
-    // lab's measurement); Kelemen, Schlick-GGX and the fast correlated Smith stay below 1.
+    // The qualitative Oren-Nayar model gains a little at grazing view: its largest E over the
+    // case's sigma sweep and this test's view angles, by the test's own quadrature of TERMS.md's
+    // formula (orenNayarAlbedo above), not by the lab's.
     const EnergyResult& on = result("oren_nayar");
-    EXPECT_GT(on.max_E, 1.01);
-    EXPECT_LT(on.max_E, 1.02);
+    double on_max = 0;
+    for (const EnergyCurve& c : on.curves)
+        for (double t : kThetas) on_max = std::max(on_max, orenNayarAlbedo(c.sweep_value, t));
+    EXPECT_NEAR(on.max_E, on_max, 2e-6);
+    EXPECT_GT(on_max, 1.0);
     EXPECT_LE(result("ggx + kelemen").max_E, 1.0);
     EXPECT_LE(result("ggx + schlick_ggx").max_E, 1.0);
+}
+
+// A closed form for a whole microfacet BRDF: GGX with height-correlated Smith G and F = 1 at
+// alpha = 1, at normal incidence. Derivation: at alpha = 1, D = 1/pi for every h, and
+// Lambda(x) = (sqrt(1 + (1 - x^2)/x^2) - 1)/2 = (1/x - 1)/2, so with V = N (Lambda(1) = 0)
+// G = 1/(1 + Lambda(mu_l)) = 2 mu_l/(1 + mu_l). With V = N, VoH = NoH = cos t (t the angle of
+// h), mu_l = cos 2t, and dw_l = 4 VoH dw_h, so
+//   E = int f mu_l dw_l = int D G / (4 mu_l) mu_l 4 cos t dw_h
+//     = 2 int_0^{pi/4} (2 cos 2t / (1 + cos 2t)) cos t sin t dt = 2 int_0^{pi/4} cos 2t tan t dt
+//     = 2 [sin^2 t + ln cos t]_0^{pi/4} = 1 - ln 2 = 0.30685...
+// The same holds for the standard model's furnace case (metal, base_color 1: F = 1, no diffuse)
+// at roughness 1 (alpha = roughness^2 = 1).
+TEST(EnergyLab, GgxCorrelatedSmithAtAlphaOneIsOneMinusLn2) {
+    const double expected = 1 - std::log(2.0);
+    size_t found = 0;
+    for (const EnergyCase& c : cases()) {
+        if (c.name != "ggx + smith_ggx_correlated" && c.name != "standard (metal)") continue;
+        ++found;
+        double err = 0;
+        const double e =
+            directionalAlbedo(lib(), c.make(1.0), c.lobe(1.0), 0, QuadratureOptions{}, &err);
+        EXPECT_NEAR(e, expected, 1e-9 + 4 * err) << c.name;
+        EXPECT_LT(err, 1e-7) << c.name;
+    }
+    EXPECT_EQ(found, 2u);
 }
 
 // Reciprocity: the only non-reciprocal functions are the Phong lobes written as BRDFs
@@ -415,18 +472,70 @@ TEST(EnergyLab, SvgChartHasAxesTicksLabelsAndLegend) {
     EXPECT_NE(s.find("stroke-dasharray"), std::string::npos);  // the E = 1 line
 }
 
-// The full report (about a minute): run with --gtest_also_run_disabled_tests; writes to
-// $FACET_ENERGY_REPORT_DIR (default: the test temp folder).
-TEST(EnergyLab, DISABLED_WriteFullReport) {
+// The full report in a CI-sized form (every analysis, fewer view angles and exponents than
+// `facet lab`; FACET_ENERGY_FULL=1 runs the full sizes, about a minute). Asserted: every model
+// of the library has its cases, every claim is checked (a case that claims conservation
+// conserves within its stated quadrature error), every section and case is in the Markdown and
+// JSON. Writes to $FACET_ENERGY_REPORT_DIR (default: the test temp folder).
+TEST(EnergyLab, WriteFullReport) {
     const char* d = std::getenv("FACET_ENERGY_REPORT_DIR");
     const std::string dir = d ? d : ::testing::TempDir() + "facet-energy-full";
-    const EnergyReport r = runEnergyLab(lib(), EnergyLabOptions{});
+    EnergyLabOptions o;
+    if (!std::getenv("FACET_ENERGY_FULL")) {
+        o.theta_deg = {0, 60, 89};
+        o.exponents = {1, 10};
+    }
+    const EnergyReport r = runEnergyLab(lib(), o);
     std::string error;
     ASSERT_TRUE(writeEnergyReport(r, dir, &error)) << error;
-    for (const EnergyResult& e : r.energy)
-        if (e.claim == Claim::Conserves) {
-            EXPECT_TRUE(e.conserves) << e.name;
-            EXPECT_TRUE(e.error_ok) << e.name << " " << e.max_error;
+    // Every case of the standard set ran, with every view angle.
+    std::set<std::string> names;
+    for (const EnergyResult& e : r.energy) {
+        names.insert(e.name);
+        EXPECT_EQ(e.theta_deg, o.theta_deg) << e.name;
+        ASSERT_FALSE(e.curves.empty()) << e.name;
+        for (const EnergyCurve& c : e.curves) EXPECT_EQ(c.E.size(), o.theta_deg.size()) << e.name;
+    }
+    for (const EnergyCase& c : cases()) EXPECT_EQ(names.count(c.name), 1u) << c.name;
+    // Every model of the library is present (its furnace case and its defaults).
+    size_t models = 0;
+    for (const facet::Function& fn : lib().functions())
+        if (fn.kind == facet::Function::Kind::Model) {
+            ++models;
+            EXPECT_EQ(names.count(fn.name + " (defaults)"), 1u) << fn.name;
         }
+    EXPECT_GE(models, 15u);
+    // Every claim checked.
+    size_t conserves = 0;
+    for (const EnergyResult& e : r.energy) {
+        EXPECT_TRUE(e.error_ok) << e.name << " " << e.max_error;
+        if (e.claim == Claim::Conserves) {
+            ++conserves;
+            EXPECT_TRUE(e.conserves) << e.name << " " << e.max_E;
+            EXPECT_LE(e.max_E, 1 + e.eps) << e.name;
+        }
+        EXPECT_EQ(e.conserves, e.max_E <= 1 + e.eps) << e.name;
+    }
+    EXPECT_GE(conserves, 20u);
+    for (const NormalizationCheck& c : r.normalization)
+        EXPECT_NEAR(c.integral, c.expected, 1e-9 * c.expected + 4 * c.error)
+            << c.lobe << " " << c.n;
+    EXPECT_EQ(r.normalization.size(), 8 * o.exponents.size());
+    EXPECT_GE(r.d_normalization.size(), 30u);
+    for (const DNormalization& x : r.d_normalization)
+        EXPECT_NEAR(x.integral, 1.0, 1e-9 + 4 * x.error);
+    EXPECT_EQ(r.properties.size(), lib().functions().size());
+    EXPECT_FALSE(r.approximations.empty());
+    // The written report holds all of it.
+    std::ifstream md(dir + "/energy.md"), js(dir + "/energy.json");
+    ASSERT_TRUE(md.good() && js.good());
+    std::stringstream ms;
+    ms << md.rdbuf();
+    for (const char* section : {"## White-furnace directional albedo", "**Not reciprocal:**"})
+        EXPECT_NE(ms.str().find(section), std::string::npos) << section;
+    for (const EnergyResult& e : r.energy)
+        EXPECT_NE(ms.str().find(e.name), std::string::npos) << e.name;
+    const nlohmann::json j = nlohmann::json::parse(js);
+    ASSERT_EQ(j["energy"].size(), r.energy.size());
     std::printf("wrote %s in %.1f s\n", dir.c_str(), r.seconds);
 }

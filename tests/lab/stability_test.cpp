@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -79,9 +80,13 @@ TEST(Stability, GuardedLibraryIsClean) {
     EXPECT_GT(models, 500u);
 }
 
-// Every failure of an unguarded variant that the matrix finds: (function, region, the backends
-// where it occurs, the kinds of failure: at least one value of each). Counts differ between
-// backends (lavapipe flushes subnormals, its pow differs from glibc's); kinds are what is pinned.
+// A regression record, not a derivation: every failure of an unguarded variant that the matrix
+// found on this machine when the guards were written (function, region, the backends where it
+// occurs, the kinds of failure: at least one value of each), kept so that a change in what
+// fails is seen. Counts differ between backends (lavapipe flushes subnormals, its pow differs
+// from glibc's); kinds are what is pinned. Where a row follows from the formula alone, the
+// derivation is in UnguardedFailuresFollowFromTheirFormulas below, which evaluates the exact
+// inputs of the derivation instead of the matrix's regions.
 struct Expected {
     const char* function;
     const char* region;
@@ -221,6 +226,136 @@ TEST(Stability, EveryUnguardedFailureIsReproduced) {
         EXPECT_TRUE(listed.count(c->function + " " + c->region + " " + c->backend))
             << "unlisted failure: " << c->function << " " << c->region << " " << c->backend << ": "
             << c->nan << " NaN, " << c->inf << " Inf, " << c->negative << " negative";
+}
+
+// Where an unguarded form must fail, derived from its formula (TERMS.md, the term files) at
+// one exact input, N = (0, 0, 1), on each backend:
+struct Derived {
+    const char* function;
+    std::vector<float> params;
+    float L[3], V[3];
+    const char* float_kind;  // lavapipe and the CPU float variant: "nan", "inf", "neg"
+    const char* ref_kind;    // the double reference, or "finite"
+    const char* why;
+};
+const Derived kDerived[] = {
+    {"ggx_unguarded",
+     {0},
+     {0, 0, 1},
+     {0, 0, 1},
+     "nan",
+     "nan",
+     "alpha = 0, NoH = 1: d = 1 (0 - 1) + 1 = 0, D = 0 / (pi 0^2) = 0/0"},
+    {"ggx_unguarded",
+     {1e-10f},
+     {0, 0, 1},
+     {0, 0, 1},
+     "inf",
+     "inf",
+     "alpha^2 = 1e-20 is below half an ulp of 1 in float and double: d = 0, D = 1e-20 / 0"},
+    {"ggx_unguarded",
+     {1e-4f},
+     {0, 0, 1},
+     {0, 0, 1},
+     "inf",
+     "finite",
+     "alpha^2 = 1e-8 < 2^-24 (half an ulp of 1 in float) but > 2^-53: float d = 0, "
+     "double d = alpha^2, D = 1 / (pi alpha^2)"},
+    {"beckmann_unguarded",
+     {0},
+     {0, 0, 1},
+     {0, 0, 1},
+     "nan",
+     "nan",
+     "alpha = 0, NoH = 1: the exponent (1 - 1) / (0 1) = 0/0"},
+    {"smith_ggx_correlated_unguarded_vis",
+     {0.5f},
+     {1, 0, 0},
+     {0, 1, 0},
+     "inf",
+     "inf",
+     "NoL = NoV = 0: Vis = 0.5 / (0 + 0)"},
+    {"smith_ggx_correlated_fast_unguarded_vis",
+     {0.5f},
+     {1, 0, 0},
+     {0, 1, 0},
+     "inf",
+     "inf",
+     "NoL = NoV = 0: Vis = 0.5 / (0 + 0)"},
+    {"lommel_seeliger_unguarded",
+     {0.8f, 0.8f, 0.8f},
+     {1, 0, 0},
+     {0, 1, 0},
+     "inf",
+     "inf",
+     "NoL = NoV = 0: albedo / (4 pi 0)"},
+    {"implicit_unguarded",
+     {},
+     {0.6f, 0, -0.8f},
+     {0, 0, 1},
+     "neg",
+     "neg",
+     "NoL = -0.8 below the horizon: G = NoL NoV < 0"},
+    {"phong_unguarded",
+     {2},
+     {1, 0, 0},
+     {-0.6f, 0, 0.8f},
+     "inf",
+     "inf",
+     "NoL = 0: R = 2 NoL N - L = -L, VoR = 0.6, 0.36 / 0"},
+    {"schlick_unguarded",
+     {0.04f, 0.04f, 0.04f},
+     {0.6f, 0, 0.8f},
+     {-0.6f, 0, -0.8f},
+     "nan",
+     "nan",
+     "L = -V: H = normalize(0) = 0/0, LoH NaN"},
+    {"blinn_phong_ndf_unguarded",
+     {10},
+     {0.6f, 0, 0.8f},
+     {-0.6f, 0, -0.8f},
+     "nan",
+     "nan",
+     "L = -V: NoH NaN, pow(NaN, n) NaN"},
+};
+
+std::string kindOf(double v) {
+    if (std::isnan(v)) return "nan";
+    if (std::isinf(v)) return "inf";
+    return v < 0 ? "neg" : "finite";
+}
+
+TEST(Stability, UnguardedFailuresFollowFromTheirFormulas) {
+    Lab& l = lab();
+    ASSERT_TRUE(l.error.empty()) << l.error;
+    for (const Derived& d : kDerived) {
+        size_t idx = l.code.f32.size();
+        for (size_t i = 0; i < l.code.f32.size(); ++i)
+            if (l.code.f32[i].name == d.function) idx = i;
+        ASSERT_LT(idx, l.code.f32.size()) << d.function;
+        const Function& fn = l.code.f32[idx];
+        SampleSet s;
+        s.stride = 12 + static_cast<uint32_t>(d.params.size());
+        ASSERT_EQ(recordFloats(fn), s.stride) << d.function;
+        s.data = {0, 0, 1, d.L[0], d.L[1], d.L[2], d.V[0], d.V[1], d.V[2], 1, 0, 0};
+        s.data.insert(s.data.end(), d.params.begin(), d.params.end());
+        s.region = {static_cast<uint8_t>(Region::User)};
+        for (const char* backend : {"vulkan", "cpu", "reference"}) {
+            std::vector<double> out;
+            std::string err;
+            ASSERT_TRUE(l.checker->eval(l.code, idx, s, backend, &out, &err)) << err;
+            const std::string want =
+                std::string(backend) == "reference" ? d.ref_kind : d.float_kind;
+            EXPECT_EQ(kindOf(out[0]), want) << d.function << " on " << backend << ": " << d.why;
+            if (std::string(d.function) == "ggx_unguarded" && want == "finite") {
+                const double a2 = static_cast<double>(d.params[0]) * d.params[0];
+                EXPECT_NEAR(out[0], 1 / (3.14159265358979323846 * a2), 1e-6 / a2);
+            }
+            if (std::string(d.function) == "implicit_unguarded") {
+                EXPECT_EQ(out[0], -0.8f);
+            }
+        }
+    }
 }
 
 // Every guarded term keeps its unguarded form, with the same parameters.

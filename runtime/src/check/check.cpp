@@ -176,6 +176,8 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     }
     out->times.bounds = now() - t3;
     std::vector<double> cpud(cpu.begin(), cpu.end());
+    if (opts_.test_perturb)
+        opts_.test_perturb("cpu", &cpud), opts_.test_perturb("reference", &refv);
     const char* bound_words =
         "2 x first-order running error bound of the float evaluation (half an ulp per + - * / "
         "sqrt, "
@@ -187,6 +189,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
         std::vector<float> vk;
         if (!runVulkan(fn, s, &vk, out, error)) return false;
         std::vector<double> vkd(vk.begin(), vk.end());
+        if (opts_.test_perturb) opts_.test_perturb("vulkan", &vkd);
         out->vulkan_cpu = comparePair(
             "vulkan", "cpu", vkd, cpud, allow_vk_cpu,
             out->transcendental

@@ -2,6 +2,7 @@
 // and as the double reference, compared value by value.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,6 +23,10 @@ struct CheckOptions {
     VulkanOptions vulkan;
     bool use_vulkan = true;
     std::string cache_dir;  // for compiled user files ("" = defaultCacheDir())
+    /// Test hook (tests/check/trust_test.cpp), unset everywhere else: called in check() with
+    /// each backend's values ("vulkan", "cpu", "reference"; count * 3) before they are
+    /// compared, so a test can inject an error of a chosen size and see the pair reject it.
+    std::function<void(const std::string& backend, std::vector<double>* values)> test_perturb;
 };
 
 /// Timings of one model's check, in seconds.
