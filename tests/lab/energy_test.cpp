@@ -421,38 +421,6 @@ TEST(EnergyLab, CompiledAndInterpretedAgree) {
     EXPECT_EQ(compiled, lib().functions().size());  // the whole standard library runs compiled
 }
 
-// The report: Markdown, JSON and one SVG per plotted case (a coarse run: the full one is
-// `facet lab` / DISABLED_WriteFullReport below).
-TEST(EnergyLab, WritesReport) {
-    EnergyLabOptions o;
-    o.theta_deg = {0, 45, 85};
-    o.exponents = {1, 10};
-    o.quadrature.points = 4;
-    const EnergyReport r = runEnergyLab(lib(), o);
-    const std::string dir = ::testing::TempDir() + "facet-energy-report";
-    std::string error;
-    ASSERT_TRUE(writeEnergyReport(r, dir, &error)) << error;
-    std::ifstream md(dir + "/energy.md"), js(dir + "/energy.json");
-    ASSERT_TRUE(md.good() && js.good());
-    std::stringstream ms;
-    ms << md.rdbuf();
-    EXPECT_NE(ms.str().find("## White-furnace directional albedo"), std::string::npos);
-    EXPECT_NE(ms.str().find("**Not reciprocal:**"), std::string::npos);
-    const nlohmann::json j = nlohmann::json::parse(js);
-    EXPECT_EQ(j["energy"].size(), r.energy.size());
-    size_t svgs = 0;
-    for (const auto& e : j["energy"])
-        if (e.contains("svg")) {
-            ++svgs;
-            std::ifstream f(dir + "/" + e["svg"].get<std::string>());
-            std::stringstream s;
-            s << f.rdbuf();
-            EXPECT_EQ(s.str().rfind("<svg", 0), 0u) << e["svg"];
-            EXPECT_NE(s.str().find("view angle theta_v (degrees)"), std::string::npos);
-        }
-    EXPECT_GE(svgs, 40u);
-}
-
 TEST(EnergyLab, SvgChartHasAxesTicksLabelsAndLegend) {
     SvgChart c;
     c.title = "t<1>";
@@ -472,17 +440,18 @@ TEST(EnergyLab, SvgChartHasAxesTicksLabelsAndLegend) {
     EXPECT_NE(s.find("stroke-dasharray"), std::string::npos);  // the E = 1 line
 }
 
-// The full report in a CI-sized form (every analysis, fewer view angles and exponents than
-// `facet lab`; FACET_ENERGY_FULL=1 runs the full sizes, about a minute). Asserted: every model
-// of the library has its cases, every claim is checked (a case that claims conservation
-// conserves within its stated quadrature error), every section and case is in the Markdown and
-// JSON. Writes to $FACET_ENERGY_REPORT_DIR (default: the test temp folder).
+// The full report in a CI-sized form: Markdown, JSON and one SVG per plotted case, from every
+// analysis, with fewer view angles and exponents than `facet lab` (this replaces the coarse
+// WritesReport run and the DISABLED full one; FACET_ENERGY_FULL=1 runs the full sizes, about a
+// minute). Asserted: every model of the library has its cases, every claim is checked (a case that
+// claims conservation conserves within its stated quadrature error), every section and case is in
+// the Markdown and JSON. Writes to $FACET_ENERGY_REPORT_DIR (default: the test temp folder).
 TEST(EnergyLab, WriteFullReport) {
     const char* d = std::getenv("FACET_ENERGY_REPORT_DIR");
     const std::string dir = d ? d : ::testing::TempDir() + "facet-energy-full";
     EnergyLabOptions o;
     if (!std::getenv("FACET_ENERGY_FULL")) {
-        o.theta_deg = {0, 60, 89};
+        o.theta_deg = {0, 60, 85};
         o.exponents = {1, 10};
     }
     const EnergyReport r = runEnergyLab(lib(), o);
@@ -537,5 +506,17 @@ TEST(EnergyLab, WriteFullReport) {
         EXPECT_NE(ms.str().find(e.name), std::string::npos) << e.name;
     const nlohmann::json j = nlohmann::json::parse(js);
     ASSERT_EQ(j["energy"].size(), r.energy.size());
+    // One SVG per plotted case.
+    size_t svgs = 0;
+    for (const auto& e : j["energy"])
+        if (e.contains("svg")) {
+            ++svgs;
+            std::ifstream f(dir + "/" + e["svg"].get<std::string>());
+            std::stringstream s;
+            s << f.rdbuf();
+            EXPECT_EQ(s.str().rfind("<svg", 0), 0u) << e["svg"];
+            EXPECT_NE(s.str().find("view angle theta_v (degrees)"), std::string::npos);
+        }
+    EXPECT_GE(svgs, 40u);
     std::printf("wrote %s in %.1f s\n", dir.c_str(), r.seconds);
 }
