@@ -18,6 +18,7 @@
 #include "../../lab/src/png.h"
 #include "../support/test_util.h"
 #include "facet/emit.h"
+#include "facet/layout.h"
 #include "facet/runtime/spirv.h"
 
 namespace facet::rt {
@@ -336,7 +337,7 @@ TEST(Stability, UnguardedFailuresFollowFromTheirFormulas) {
         const Function& fn = l.code.f32[idx];
         SampleSet s;
         s.stride = 12 + static_cast<uint32_t>(d.params.size());
-        ASSERT_EQ(recordFloats(fn), s.stride) << d.function;
+        ASSERT_EQ(RecordLayout::of(fn).floats, s.stride) << d.function;
         s.data = {0, 0, 1, d.L[0], d.L[1], d.L[2], d.V[0], d.V[1], d.V[2], 1, 0, 0};
         s.data.insert(s.data.end(), d.params.begin(), d.params.end());
         s.region = {static_cast<uint8_t>(Region::User)};
