@@ -66,6 +66,8 @@ const char* tokName(Tok t) {
             return "'||'";
         case Tok::String:
             return "a string";
+        case Tok::At:
+            return "'@'";
     }
     return "?";
 }
@@ -224,7 +226,7 @@ class Lexer {
                                 {",", Tok::Comma},    {":", Tok::Colon},    {".", Tok::Dot},
                                 {"?", Tok::Question}, {"=", Tok::Assign},   {"+", Tok::Plus},
                                 {"-", Tok::Minus},    {"*", Tok::Star},     {"/", Tok::Slash},
-                                {"!", Tok::Bang},     {"<", Tok::Less},     {">", Tok::Greater}};
+                                {"!", Tok::Bang},     {"<", Tok::Less},     {">", Tok::Greater}, {"@", Tok::At}};
         for (const P& p : one)
             if (at(p.s)) {
                 advance();

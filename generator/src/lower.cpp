@@ -368,6 +368,7 @@ IrParam toIr(const ModelParam& p) {
     ip.has_range = p.has_range;
     ip.lo = p.lo;
     ip.hi = p.hi;
+    ip.role = p.role;
     for (int c = 0; c < 3; ++c) ip.default_value[c] = p.value[c];
     return ip;
 }
@@ -400,6 +401,7 @@ Function lowerModel(const ModelDecl& model, Precision p) {
     fn.kind = Function::Kind::Model;
     fn.doc = model.doc;
     fn.precision = p;
+    fn.traits = model.traits;
     for (const ModelParam& mp : model.params) fn.params.push_back(toIr(mp));
     Lowerer lw(fn);
     Lowerer::Env env = paramEnv(lw, fn.params);
@@ -440,6 +442,8 @@ Function lowerTerm(const TermDecl& term, Precision p, bool vis) {
     fn.kind = vis ? Function::Kind::TermVis : Function::Kind::Term;
     fn.doc = term.doc;
     fn.precision = p;
+    fn.term_kind = termKindName(term.kind);
+    fn.traits = term.traits;
     for (const TermParam& tp : term.params) {
         IrParam ip;
         ip.name = tp.name;
@@ -447,6 +451,7 @@ Function lowerTerm(const TermDecl& term, Precision p, bool vis) {
         ip.has_range = tp.has_range;
         ip.lo = tp.lo;
         ip.hi = tp.hi;
+        ip.role = tp.role;
         // A default for probing the term alone: the middle of its range (or 0.5).
         for (double& d : ip.default_value) d = tp.has_range ? 0.5 * (tp.lo + tp.hi) : 0.5;
         fn.params.push_back(ip);

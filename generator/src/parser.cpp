@@ -46,7 +46,13 @@ class Parser {
     Module run() {
         for (;;) {
             std::string doc = docs();
+            std::vector<Annotation> notes = annotations();  // after the doc comment
             const Token& t = peek();
+            if (!notes.empty() && !isWord("term") && !isWord("model"))
+                throw CompileError(notes.front().loc,
+                                   "an annotation stands before a 'term', a 'model', a term's "
+                                   "parameter or a model's 'param', not before " +
+                                       describe(t));
             if (t.kind == Tok::End) {
                 if (!doc.empty())
                     throw CompileError(t.loc, "doc comment is not followed by a declaration");
@@ -60,8 +66,10 @@ class Parser {
                 module_.imports.push_back({s.text, s.loc});
             } else if (isWord("term")) {
                 module_.terms.push_back(term(doc));
+                module_.terms.back()->annotations = std::move(notes);
             } else if (isWord("model")) {
                 module_.models.push_back(model(doc));
+                module_.models.back()->annotations = std::move(notes);
             } else if (isWord("material")) {
                 module_.materials.push_back(material(doc));
             } else if (isWord("scene")) {
@@ -141,6 +149,57 @@ class Parser {
                 at, "a doc comment cannot stand here: it documents a declaration or a param");
     }
 
+    // `@name` or `@name(arg, ...)`, repeated; each arg a name, a (signed) number or a string.
+    std::vector<Annotation> annotations() {
+        std::vector<Annotation> out;
+        while (peek().kind == Tok::At) {
+            Loc at = next().loc;
+            const Token& n = peek();
+            if (n.kind != Tok::Ident)
+                throw CompileError(n.loc, "expected an annotation's name after '@', found " +
+                                              describe(n));
+            next();
+            Annotation a{n.text, at, {}};
+            if (peek().kind == Tok::LParen) {
+                next();
+                while (peek().kind != Tok::RParen) {
+                    const Token& v = peek();
+                    TraitArg arg;
+                    arg.loc = v.loc;
+                    if (v.kind == Tok::Ident) {
+                        arg.text = next().text;
+                        if (peek().kind == Tok::Assign) {  // name = number (a setting)
+                            next();
+                            arg.kind = TraitArg::Kind::Number;
+                            arg.number = signedNumber("a number after '='");
+                        }
+                    } else if (v.kind == Tok::String) {
+                        arg.kind = TraitArg::Kind::String;
+                        arg.text = next().text;
+                    } else if (v.kind == Tok::Number || v.kind == Tok::Minus) {
+                        arg.kind = TraitArg::Kind::Number;
+                        arg.number = signedNumber("a number");
+                    } else {
+                        throw CompileError(v.loc,
+                                           "expected a name, a number or a string in '@" + a.name +
+                                               "(...)', found " + describe(v));
+                    }
+                    a.args.push_back(arg);
+                    if (peek().kind == Tok::Comma) {
+                        next();
+                        continue;
+                    }
+                    if (peek().kind != Tok::RParen)
+                        throw CompileError(peek().loc, "expected ',' or ')' in '@" + a.name +
+                                                           "(...)', found " + describe(peek()));
+                }
+                next();
+            }
+            out.push_back(std::move(a));
+        }
+        return out;
+    }
+
     Type type() {
         const Token& t = peek();
         if (t.kind == Tok::Ident) {
@@ -183,9 +242,14 @@ class Parser {
             next();
             if (peek().kind != Tok::RParen) {
                 for (;;) {
+                    std::vector<Annotation> notes = annotations();
                     const Token& p = name("a parameter name");
                     expect(Tok::Colon, "':' and the parameter's type");
-                    TermParam tp{p.text, type(), p.loc};
+                    TermParam tp;
+                    tp.name = p.text;
+                    tp.loc = p.loc;
+                    tp.type = type();
+                    tp.annotations = std::move(notes);
                     if (isWord("in")) {
                         next();
                         Loc at = expect(Tok::LBracket, "'[' to open the range").loc;
@@ -270,10 +334,16 @@ class Parser {
         expect(Tok::LBrace, "'{' to open the model's body");
         for (;;) {
             std::string pdoc = docs();
+            std::vector<Annotation> notes = annotations();
+            if (!notes.empty() && !isWord("param"))
+                throw CompileError(notes.front().loc,
+                                   "an annotation in a model stands before a 'param', not before " +
+                                       describe(peek()));
             if (isWord("param")) {
                 next();
                 ModelParam p;
                 p.doc = pdoc;
+                p.annotations = std::move(notes);
                 const Token& pn = name("a parameter name");
                 p.name = pn.text;
                 p.loc = pn.loc;

@@ -457,6 +457,7 @@ class TypeChecker {
 
 void typeCheck(Program& p) {
     TypeChecker(p).run();
+    checkTraits(p);
 }
 
 }  // namespace facet

@@ -45,12 +45,65 @@ struct Let {
     ExprPtr value;
 };
 
+/// What a parameter is, for the lab (docs/LANGUAGE.md, "Traits"): `@role(...)`.
+enum class Role : uint8_t {
+    None,
+    Width,        // a lobe width in radians, the microfacet alpha
+    Roughness,    // a perceptual roughness r; the width is alpha = r * r
+    Exponent,     // a cosine-power exponent n; width 1 / sqrt(n), Walter's alpha sqrt(2 / (n + 2))
+    Angle,        // a slope angle in radians (Oren-Nayar sigma)
+    Reflectance,  // a reflectance at normal incidence (f0)
+    Ior,          // a relative index of refraction
+    Albedo,       // a colour or albedo in [0, 1] scaling the result
+};
+const char* roleName(Role r);
+
+/// An annotation as written: `@name` or `@name(arg, ...)` (each arg a name, a number or a
+/// string), kept for positioned errors.
+struct TraitArg {
+    enum class Kind : uint8_t { Name, Number, String } kind = Kind::Name;
+    std::string text;
+    double number = 0;
+    Loc loc;
+};
+struct Annotation {
+    std::string name;
+    Loc loc;
+    std::vector<TraitArg> args;
+};
+
+/// What the lab may claim about a function's energy: `@claims(...)`.
+enum class ClaimTrait : uint8_t {
+    None,           // nothing declared
+    Normalized,     // a D: integral of D NoH dw = 1
+    Conserves,      // E <= 1 (a lobe, a model; a G: with any normalized D)
+    Bound,          // a G: <= the G it approximates, so conserving where that one is
+    Approximation,  // approximates a conserving form (reported)
+    Unclaimed,      // declared: no claim
+};
+
+/// Where a lobe is, for the quadrature: `@lobe(...)`.
+enum class LobeTrait : uint8_t { Unset, Normal, Mirror, HalfVector, TangentCone };
+
+/// The traits of a term or a model, checked (names resolved).
+struct Traits {
+    std::vector<std::string> pairs;  // D: its G terms, the first the D's own (exact Smith)
+    std::string approximates;        // the term this one approximates
+    std::string unguarded_of;        // this is the unguarded form of that term
+    ClaimTrait claim = ClaimTrait::None;
+    std::string claim_why;           // the claim's reason, in words
+    LobeTrait lobe = LobeTrait::Unset;
+    std::vector<std::pair<std::string, double>> furnace;  // a model's white-furnace settings
+};
+
 struct TermParam {
     std::string name;
     Type type;
     Loc loc;
     bool has_range = false;  // the domain the term is defined on (sampling, the lab)
     double lo = 0, hi = 0;
+    Role role = Role::None;
+    std::vector<Annotation> annotations;
 };
 
 struct TermDecl {
@@ -63,6 +116,8 @@ struct TermDecl {
     ExprPtr ret;
     ExprPtr vis;              // G terms only: the visibility form G / (4 NoL NoV)
     Type type = Type::Error;  // of `ret`, filled by the checker
+    std::vector<Annotation> annotations;
+    Traits traits;  // filled by the checker from `annotations`
 };
 
 struct ModelParam {
@@ -75,6 +130,8 @@ struct ModelParam {
     Loc range_loc;
     ExprPtr default_value;
     double value[3] = {0, 0, 0};  // the default, evaluated by the checker (bool: 0 or 1)
+    Role role = Role::None;
+    std::vector<Annotation> annotations;
 };
 
 struct ModelDecl {
@@ -85,6 +142,8 @@ struct ModelDecl {
     std::vector<Let> lets;
     ExprPtr brdf;
     Loc brdf_loc;
+    std::vector<Annotation> annotations;
+    Traits traits;  // filled by the checker from `annotations`
 };
 
 struct MaterialArg {

@@ -74,6 +74,7 @@ struct IrParam {
     bool has_range = false;
     double lo = 0, hi = 0;
     double default_value[3] = {0, 0, 0};
+    Role role = Role::None;  // its declared @role (docs/LANGUAGE.md, "Traits")
     uint32_t lanes() const { return type == Type::Rgb ? 3 : 1; }
 };
 
@@ -95,6 +96,8 @@ struct Function {
     std::vector<uint32_t> outputs;  // 1 lane (float) or 3 (rgb)
     uint32_t guard = kNone;         // bool node; when false the result is 0 (the horizon rule)
     std::vector<Origin> origins;
+    std::string term_kind;  // a term's (or visibility form's) kind: "D", "G", ...; "" otherwise
+    Traits traits;          // the declared traits of the term or model
     std::vector<bool> input_used() const;  // which of the 12 geometry floats are read
 };
 

@@ -38,6 +38,7 @@ enum class Tok : uint8_t {
     AndAnd,
     OrOr,
     String,
+    At,  // `@` before an annotation
 };
 
 const char* tokName(Tok t);

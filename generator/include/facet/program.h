@@ -69,4 +69,9 @@ std::unique_ptr<Program> loadProgramFromText(const std::string& path, const std:
 /// Type-checks and resolves every declaration of `p` (called by loadProgram).
 void typeCheck(Program& p);
 
+/// Checks every term's and model's annotations and fills their `traits` and parameters'
+/// `role` (docs/LANGUAGE.md, "Traits"); called by typeCheck. Throws CompileError at the
+/// offending annotation.
+void checkTraits(Program& p);
+
 }  // namespace facet
