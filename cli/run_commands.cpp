@@ -271,8 +271,7 @@ int cmdLab(const std::vector<std::string>& args) {
         if (!facet::rt::writeStabilityReport(dir, m, maps, &err)) return fail(err);
         cells += m.cells.size();
         for (const facet::rt::StabilityCell* c : m.failures()) {
-            bool unguarded = c->function.find("_unguarded") != std::string::npos;
-            if (!unguarded) {
+            if (!c->unguarded) {
                 ++failing;
                 std::cout << "  unstable: " << c->function << " [" << c->region << "] on "
                           << c->backend << ": " << c->nan << " NaN, " << c->inf << " Inf, "
@@ -281,7 +280,8 @@ int cmdLab(const std::vector<std::string>& args) {
         }
         std::cout << "stability: " << m.cells.size() << " cells (" << m.failures().size()
                   << " with NaN, Inf or negative "
-                  << "values, " << failing << " of them in guarded functions), " << maps.size()
+                  << "values, " << failing << " of them in guarded functions; "
+                  << m.outsideDomain().size() << " outside a declared domain), " << maps.size()
                   << " heat maps -> " << dir << "\n";
     }
 

@@ -31,7 +31,7 @@ const char* roleName(Role r) {
 
 namespace {
 
-const char* kTermTraits = "@pairs, @approximates, @unguarded, @claims, @lobe";
+const char* kTermTraits = "@pairs, @approximates, @unguarded, @claims, @lobe, @kinks";
 const char* kModelTraits = "@claims, @lobe, @furnace";
 const char* kRoles = "width, roughness, exponent, angle, reflectance, ior, albedo";
 
@@ -144,9 +144,16 @@ class TraitChecker {
                                       "' (normalized, conserves, bound, approximation or none)");
     }
 
-    LobeTrait lobe(const Annotation& a) {
-        argCount(a, 1, 1, "one centre (normal, mirror, half_vector or tangent_cone)");
+    LobeTrait lobe(const Annotation& a, double* width) {
+        argCount(a, 1, 2, "a centre (normal, mirror, half_vector or tangent_cone) and, optionally, "
+                          "width = radians");
         const TraitArg& g = nameArg(a, 0, "a centre");
+        if (a.args.size() == 2) {
+            const TraitArg& w = a.args[1];
+            if (!isNamedNumber(w) || w.text != "width" || !(w.number > 0))
+                throw CompileError(w.loc, "'@lobe': expected 'width = w' with w > 0 (radians)");
+            *width = w.number;
+        }
         if (g.text == "normal") return LobeTrait::Normal;
         if (g.text == "mirror") return LobeTrait::Mirror;
         if (g.text == "half_vector") return LobeTrait::HalfVector;
@@ -229,6 +236,7 @@ class TraitChecker {
                                                       "' is not an extra parameter of '" + t.name +
                                                       "'");
                     set.insert(s.text);
+                    tr.approximation_settings.push_back({s.text, s.number});
                 }
                 for (size_t k = n; k < t.params.size(); ++k)
                     if (!set.count(t.params[k].name))
@@ -245,7 +253,16 @@ class TraitChecker {
                 if (tr.claim == ClaimTrait::Bound && t.kind != TermKind::G)
                     throw CompileError(a.loc, "'@claims(bound)' is for a G term");
             } else if (a.name == "lobe") {
-                tr.lobe = lobe(a);
+                tr.lobe = lobe(a, &tr.lobe_width);
+            } else if (a.name == "kinks") {
+                if (t.kind != TermKind::G)
+                    throw CompileError(a.loc, "'@kinks' is for a G term");
+                argCount(a, 1, 1, "one kind of kink (v_cavity, min_nol_nov or clamped_lambda)");
+                const TraitArg& g = nameArg(a, 0, "a kind of kink");
+                if (g.text != "v_cavity" && g.text != "min_nol_nov" && g.text != "clamped_lambda")
+                    throw CompileError(g.loc, "unknown kink '" + g.text +
+                                                  "' (v_cavity, min_nol_nov or clamped_lambda)");
+                tr.kinks = g.text;
             } else {
                 throw CompileError(a.loc, "unknown trait '@" + a.name + "' on a term (a term takes " +
                                               kTermTraits + ")");
@@ -258,24 +275,37 @@ class TraitChecker {
     void model(ModelDecl& m) {
         Traits& tr = m.traits;
         for (const Annotation& a : m.annotations) {
-            once(m.annotations, a);
+            if (a.name != "furnace") once(m.annotations, a);
             if (a.name == "claims") {
                 tr.claim = claim(a, &tr.claim_why);
                 if (tr.claim == ClaimTrait::Normalized || tr.claim == ClaimTrait::Bound)
                     throw CompileError(a.loc, "a model claims conserves, approximation or none");
             } else if (a.name == "lobe") {
-                tr.lobe = lobe(a);
+                tr.lobe = lobe(a, &tr.lobe_width);
             } else if (a.name == "furnace") {
-                for (const TraitArg& g : a.args) {
+                Traits::Furnace fc;
+                for (size_t i = 0; i < a.args.size(); ++i) {
+                    const TraitArg& g = a.args[i];
+                    if (g.kind == TraitArg::Kind::String && i == 0) {
+                        fc.label = g.text;
+                        continue;
+                    }
+                    if (g.kind == TraitArg::Kind::String && i + 1 == a.args.size() && i > 0) {
+                        fc.why = g.text;
+                        continue;
+                    }
                     if (!isNamedNumber(g))
-                        throw CompileError(g.loc, "'@furnace' takes settings 'param = value'");
+                        throw CompileError(g.loc, "'@furnace' takes an optional label (a string), "
+                                                  "settings 'param = value' and an optional "
+                                                  "reason (a string)");
                     bool found = false;
                     for (const ModelParam& p : m.params) found |= p.name == g.text;
                     if (!found)
                         throw CompileError(g.loc, "'@furnace': model '" + m.name +
                                                       "' has no parameter '" + g.text + "'");
-                    tr.furnace.push_back({g.text, g.number});
+                    fc.set.push_back({g.text, g.number});
                 }
+                tr.furnace.push_back(fc);
             } else {
                 throw CompileError(a.loc, "unknown trait '@" + a.name +
                                               "' on a model (a model takes " + kModelTraits + ")");

@@ -2,10 +2,12 @@
 // defaults, the diffuse and lobe terms alone, every D x G combination; the seed's
 // normalization identities and the D normalization.
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
 #include "facet/lab/energy.h"
+#include "roles.h"
 
 namespace facet::energy {
 
@@ -13,11 +15,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180;
-
-const std::vector<double> kExponents = {1, 2, 5, 10, 20, 50, 100, 1000, 10000};
-const std::vector<double> kAlphas = {0.002, 0.01, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1};
-const std::vector<double> kRoughness = {0.045, 0.1, 0.2, 0.35, 0.5, 0.75, 1};
-const std::vector<double> kSigmas = {0, 0.2, 0.35, 0.5, 0.8, 1.2, 1.5707963};
 
 const Function& need(const Library& lib, const std::string& name) {
     const Function* f = lib.find(name);
@@ -44,157 +41,115 @@ Brdf single(const Library& lib, const std::string& name,
     return b;
 }
 
-/// A G term's factor: its visibility form where it has one (no division), else G itself.
+/// A G term's factor: its visibility form where it has one (no division), else G itself. A G
+/// with a parameter takes it as the microfacet alpha (@pairs requires one @role(width)).
 void addG(const Library& lib, Brdf& b, const std::string& g, double alpha) {
     const Function& gf = need(lib, g);
-    std::map<std::string, double> set;
-    if (!gf.params.empty()) set["alpha"] = alpha;
-    if (lib.find(g + "_vis")) {
-        b.factors.push_back(factor(lib, g + "_vis", set));
+    std::vector<double> params = defaultsOf(gf);
+    if (!params.empty()) params[0] = alpha;
+    if (const Function* vis = lib.find(g + "_vis")) {
+        b.factors.push_back({vis, params});
     } else {
-        b.factors.push_back(factor(lib, g, set));
+        b.factors.push_back({&gf, params});
         b.divide_by_4_nol_nov = true;
     }
 }
 
-double widthOf(const std::string& sweep, double v) {
-    if (sweep == "n") return std::min(1.0, 1 / std::sqrt(v));
-    if (sweep == "alpha") return std::max(v, 1e-4);
-    if (sweep == "roughness") return std::max(v * v, 1e-4);
-    return 1;
+Claim claimOf(ClaimTrait c) {
+    switch (c) {
+        case ClaimTrait::Normalized:
+        case ClaimTrait::Conserves:
+            return Claim::Conserves;
+        case ClaimTrait::Approximation:
+            return Claim::Approximation;
+        default:
+            return Claim::None;
+    }
 }
 
-std::vector<double> sweepValues(const std::string& sweep) {
-    if (sweep == "n") return kExponents;
-    if (sweep == "alpha") return kAlphas;
-    if (sweep == "roughness") return kRoughness;
-    if (sweep == "sigma") return kSigmas;
-    return {0};
+Lobe::Centre centreOf(LobeTrait l) {
+    switch (l) {
+        case LobeTrait::Normal:
+            return Lobe::Centre::Normal;
+        case LobeTrait::Mirror:
+            return Lobe::Centre::Mirror;
+        case LobeTrait::TangentCone:
+            return Lobe::Centre::TangentCone;
+        default:
+            return Lobe::Centre::HalfVector;
+    }
 }
 
-EnergyCase makeCase(std::string name, std::string group, std::string sweep, Claim claim,
-                    std::string why, std::function<Brdf(double)> make, Lobe::Centre centre) {
-    EnergyCase c;
-    c.name = std::move(name);
-    c.group = std::move(group);
-    c.sweep = sweep;
-    c.sweep_values = sweepValues(sweep);
-    c.claim = claim;
-    c.why = std::move(why);
-    c.make = std::move(make);
-    c.lobe = [sweep, centre](double v) { return Lobe{centre, widthOf(sweep, v)}; };
-    return c;
+/// The parameter a function's cases sweep: its first with a swept role (-1: none).
+int sweepParam(const Function& fn) {
+    for (size_t i = 0; i < fn.params.size(); ++i)
+        if (fn.params[i].type == Type::Float && lab::sweeps(fn.params[i].role))
+            return static_cast<int>(i);
+    return -1;
 }
 
-// How each standard model is put in the furnace: its specular lobe alone with colour 1 (or its
-// diffuse lobe with albedo 1), the parameter it sweeps, its lobe's centre, and its claim.
-struct ModelSpec {
-    std::map<std::string, double> furnace;
-    std::string sweep;
-    Lobe::Centre centre;
-    Claim claim;
-    std::string why;
+/// The width-like parameters of a D: @role(width) or @role(exponent). The lab sweeps the
+/// first; with several (anisotropic), the k-th takes v / 2^k (a 2:1 anisotropy), the lobe
+/// width is the smallest and the G's alpha the geometric mean of their alphas.
+std::vector<int> widthParams(const Function& fn) {
+    std::vector<int> w;
+    for (size_t i = 0; i < fn.params.size(); ++i)
+        if (fn.params[i].role == Role::Width || fn.params[i].role == Role::Exponent)
+            w.push_back(static_cast<int>(i));
+    return w;
+}
+struct DSetting {
+    std::vector<double> params;
+    double width = 1, alpha = 1;
 };
-
-const std::map<std::string, ModelSpec>& modelSpecs() {
-    using C = Lobe::Centre;
-    static const std::map<std::string, ModelSpec> m = {
-        {"lambert_diffuse",
-         {{{"albedo", 1}}, "", C::Normal, Claim::Conserves, "Lambert: E = albedo exactly"}},
-        {"lambert_phong",
-         {{{"albedo", 0}, {"ks", 1}},
-          "n",
-          C::Mirror,
-          Claim::None,
-          "unnormalized Phong lobe: E(0) = 2 pi / (n + 1)"}},
-        {"lambert_blinn_phong",
-         {{{"albedo", 0}, {"ks", 1}},
-          "n",
-          C::HalfVector,
-          Claim::None,
-          "unnormalized Blinn-Phong lobe: E(0) = 8 pi (n + 2^(-n/2)) / ((n + 2)(n + 4))"}},
-        {"lambert_phong_normalized",
-         {{{"albedo", 0}, {"ks", 1}},
-          "n",
-          C::Mirror,
-          Claim::Conserves,
-          "(n + 1)/(2 pi) normalizes the lobe without the cosine; f NoL is the normalized lobe"}},
-        {"lambert_blinn_phong_normalized",
-         {{{"albedo", 0}, {"ks", 1}},
-          "n",
-          C::HalfVector,
-          Claim::Conserves,
-          "exact factor: E(0) = 1 with the cosine (Giesen 2009)"}},
-        {"lambert_blinn_phong_normalized_approx2",
-         {{{"albedo", 0}, {"ks", 1}},
-          "n",
-          C::HalfVector,
-          Claim::Approximation,
-          "factor (n + 2)/(8 pi)"}},
-        {"lambert_blinn_phong_normalized_approx4",
-         {{{"albedo", 0}, {"ks", 1}},
-          "n",
-          C::HalfVector,
-          Claim::Approximation,
-          "factor (n + 4)/(8 pi)"}},
-        {"lambert_blinn_phong_normalized_approx8",
-         {{{"albedo", 0}, {"ks", 1}},
-          "n",
-          C::HalfVector,
-          Claim::Approximation,
-          "factor (n + 8)/(8 pi)"}},
-        {"heidrich_seidel_aniso",
-         {{{"albedo", 0}, {"ks", 1}},
-          "n",
-          C::TangentCone,
-          Claim::None,
-          "unnormalized strand lobe"}},
-        {"cook_torrance_beckmann",
-         {{{"albedo", 0}, {"f0", 1}},
-          "roughness",
-          C::HalfVector,
-          Claim::Conserves,
-          "V-cavity G with a normalized D (Heitz 2014): single scattering, E <= 1"}},
-        {"blinn_phong_fudge",
-         {{{"albedo", 0}},
-          "n",
-          C::HalfVector,
-          Claim::Conserves,
-          "0.2 x the exact normalized Blinn-Phong"}},
-        {"blinn_phong_schlick",
-         {{{"albedo", 0}, {"f0", 1}},
-          "n",
-          C::HalfVector,
-          Claim::Conserves,
-          "exact normalized Blinn-Phong, F = 1 at f0 = 1"}},
-        {"standard",
-         {{{"base_color", 1}, {"metallic", 1}},
-          "roughness",
-          C::HalfVector,
-          Claim::Conserves,
-          "metal (f0 = 1): GGX with height-correlated Smith, single scattering, E <= 1"}},
-        {"oren_nayar_diffuse",
-         {{{"albedo", 1}},
-          "sigma",
-          C::Normal,
-          Claim::Approximation,
-          "the qualitative model approximates the full Oren-Nayar model (no interreflection "
-          "term)"}},
-        {"moon",
-         {{{"albedo", 1}},
-          "",
-          C::Normal,
-          Claim::Conserves,
-          "Lommel-Seeliger: E = (1 - mu ln(1 + 1/mu)) / 2 <= 1/2, mu = cos theta_v"}},
-    };
-    return m;
+DSetting dAt(const Function& d, double v) {
+    DSetting s;
+    s.params = defaultsOf(d);
+    const std::vector<int> w = widthParams(d);
+    double log_alpha = 0;
+    s.width = INFINITY;
+    for (size_t k = 0; k < w.size(); ++k) {
+        const IrParam& p = d.params[w[k]];
+        const double x = v / std::exp2(static_cast<double>(k));
+        setParam(d, s.params, p.name, x);
+        s.width = std::min(s.width, lab::widthOf(p.role, x));
+        log_alpha += std::log(lab::alphaOf(p.role, x));
+    }
+    s.alpha = w.empty() ? 1 : std::exp(log_alpha / static_cast<double>(w.size()));
+    if (w.empty()) s.width = 1;
+    return s;
+}
+std::string dParamLabel(const Function& d) {
+    const std::vector<int> w = widthParams(d);
+    if (w.empty()) return "";
+    std::string l = d.params[w[0]].name;
+    if (w.size() > 1) {
+        l += " (";
+        for (size_t k = 1; k < w.size(); ++k)
+            l += (k > 1 ? ", " : "") + d.params[w[k]].name + " = " + d.params[w[0]].name + " / " +
+                 std::to_string(1 << k);
+        l += ")";
+    }
+    return l;
 }
 
-std::string firstSweepParam(const Function& fn) {
-    for (const char* s : {"n", "roughness", "alpha", "sigma"})
-        for (const IrParam& p : fn.params)
-            if (p.name == s && p.type == Type::Float) return s;
-    return "";
+/// The kink curves of the G terms a model's result comes from (its origins).
+std::function<std::vector<double>(double, double)> modelKinks(const Library& lib,
+                                                              const Function& fn) {
+    for (const Origin& o : fn.origins)
+        if (const Function* t = lib.find(o.term))
+            if (!t->traits.kinks.empty()) return halfVectorKinks(t->traits.kinks);
+    return {};
+}
+
+std::string g4(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v);
+    return b;
+}
+
+bool derivedTerm(const Function& fn, const char* kind) {
+    return fn.kind == Function::Kind::Term && fn.term_kind == kind && fn.traits.unguarded_of.empty();
 }
 
 }  // namespace
@@ -227,188 +182,148 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
     using C = Lobe::Centre;
     std::vector<EnergyCase> cases;
     const Library* L = &lib;
+    auto add = [&](std::string name, std::string group, const Function& fn, int sweep,
+                   Claim claim, std::string why, std::function<Brdf(double)> make, C centre,
+                   double declared_width) {
+        EnergyCase c;
+        c.name = std::move(name);
+        c.group = std::move(group);
+        const Role role = sweep >= 0 ? fn.params[sweep].role : Role::None;
+        c.sweep = sweep >= 0 ? fn.params[sweep].name : "";
+        c.sweep_values = lab::sweepValues(role);
+        c.claim = claim;
+        c.why = std::move(why);
+        c.make = std::move(make);
+        c.lobe = [role, centre, declared_width](double v) {
+            return Lobe{centre, declared_width > 0 ? declared_width : lab::widthOf(role, v)};
+        };
+        cases.push_back(std::move(c));
+    };
+    auto singleAt = [L](const std::string& name, std::vector<std::pair<std::string, double>> set,
+                        std::string sweep) {
+        return [L, name, set, sweep](double v) {
+            std::map<std::string, double> m(set.begin(), set.end());
+            if (!sweep.empty()) m[sweep] = v;
+            return single(*L, name, m);
+        };
+    };
 
-    // Models: white-furnace configuration (claims asserted) and defaults (reported).
+    // Models: each declared white-furnace configuration (@furnace; the first carries the
+    // model's @claims) and the declared defaults (reported).
     for (const Function& fn : lib.functions()) {
         if (fn.kind != Function::Kind::Model) continue;
-        const std::string name = fn.name;
-        auto it = modelSpecs().find(name);
-        std::string sweep = it != modelSpecs().end() ? it->second.sweep : firstSweepParam(fn);
-        C centre = it != modelSpecs().end() ? it->second.centre : C::HalfVector;
-        if (it != modelSpecs().end()) {
-            const ModelSpec& s = it->second;
-            std::string label = name == "standard" ? "standard (metal)" : name;
-            cases.push_back(makeCase(
-                label, "model", sweep, s.claim, s.why,
-                [L, name, s](double v) {
-                    auto set = s.furnace;
-                    if (!s.sweep.empty()) set[s.sweep] = v;
-                    return single(*L, name, set);
-                },
-                centre));
-            if (name == "standard")
-                cases.push_back(makeCase(
-                    "standard (dielectric, base_color 1)", "model", sweep, Claim::None,
-                    "Lambert plus a specular lobe without (1 - F) weighting: the sum can exceed 1",
-                    [L, name, sweep](double v) {
-                        return single(*L, name, {{"base_color", 1}, {"metallic", 0}, {sweep, v}});
-                    },
-                    centre));
+        const Traits& tr = fn.traits;
+        const int sweep = sweepParam(fn);
+        const std::string sname = sweep >= 0 ? fn.params[sweep].name : "";
+        const C centre = centreOf(tr.lobe);
+        const size_t first = cases.size();
+        for (size_t i = 0; i < tr.furnace.size(); ++i) {
+            const Traits::Furnace& f = tr.furnace[i];
+            add(f.label.empty() ? fn.name : fn.name + " (" + f.label + ")", "model", fn, sweep,
+                i == 0 ? claimOf(tr.claim) : Claim::None, i == 0 ? tr.claim_why : f.why,
+                singleAt(fn.name, f.set, sname), centre, tr.lobe_width);
         }
-        cases.push_back(makeCase(
-            name + " (defaults)", "model defaults", sweep, Claim::None,
-            "declared defaults; the lobes add without coupling",
-            [L, name, sweep](double v) {
-                std::map<std::string, double> set;
-                if (!sweep.empty()) set[sweep] = v;
-                return single(*L, name, set);
-            },
-            centre));
-        if (name == "cook_torrance_beckmann")  // its G is cook_torrance: kinks across rings
-            for (size_t i = cases.size() - 2; i < cases.size(); ++i) {
+        add(fn.name + " (defaults)", "model defaults", fn, sweep, Claim::None,
+            "declared defaults; the lobes add without coupling", singleAt(fn.name, {}, sname),
+            centre, tr.lobe_width);
+        if (auto kinks = modelKinks(lib, fn))
+            for (size_t i = first; i < cases.size(); ++i) {
                 auto base = cases[i].lobe;
-                cases[i].lobe = [base](double v) {
+                cases[i].lobe = [base, kinks](double v) {
                     Lobe l = base(v);
-                    l.phi_kinks = halfVectorKinks("cook_torrance");
+                    l.phi_kinks = kinks;
                     return l;
                 };
             }
-        if (it == modelSpecs().end())
-            cases.back().lobe = [](double) { return Lobe(C::HalfVector, 0.05); };
-    }
-    if (!lib.find("lambert")) return cases;  // not the standard library: models only
-
-    // Diffuse terms, albedo 1.
-    cases.push_back(makeCase(
-        "lambert", "diffuse", "", Claim::Conserves, "E = 1 exactly",
-        [L](double) {
-            return single(*L, "lambert", {{"albedo", 1}});
-        },
-        C::Normal));
-    cases.push_back(makeCase(
-        "lommel_seeliger", "diffuse", "", Claim::Conserves, "E = (1 - mu ln(1 + 1/mu)) / 2 <= 1/2",
-        [L](double) {
-            return single(*L, "lommel_seeliger", {{"albedo", 1}});
-        },
-        C::Normal));
-    cases.push_back(makeCase(
-        "oren_nayar", "diffuse", "sigma", Claim::Approximation,
-        "qualitative model (no interreflection term)",
-        [L](double v) {
-            return single(*L, "oren_nayar", {{"albedo", 1}, {"sigma", v}});
-        },
-        C::Normal));
-
-    // Lobe terms alone.
-    struct LobeSpec {
-        const char* name;
-        double k;
-        C centre;
-        Claim claim;
-        const char* why;
-    };
-    const LobeSpec lobes[] = {
-        {"phong", 0, C::Mirror, Claim::None, "unnormalized: E(0) = 2 pi / (n + 1)"},
-        {"phong_normalized", 0, C::Mirror, Claim::Conserves,
-         "(n + 1)/(2 pi): exact without the cosine"},
-        {"modified_phong", 0, C::Mirror, Claim::Conserves,
-         "(n + 2)/(2 pi): exact with the cosine (Lafortune)"},
-        {"blinn_phong", 0, C::HalfVector, Claim::None, "unnormalized"},
-        {"blinn_phong_normalized", 0, C::HalfVector, Claim::Conserves,
-         "exact factor, with the cosine"},
-        {"blinn_phong_normalized_approx", 2, C::HalfVector, Claim::Approximation, "(n + 2)/(8 pi)"},
-        {"blinn_phong_normalized_approx", 4, C::HalfVector, Claim::Approximation, "(n + 4)/(8 pi)"},
-        {"blinn_phong_normalized_approx", 8, C::HalfVector, Claim::Approximation, "(n + 8)/(8 pi)"},
-        {"heidrich_seidel", 0, C::TangentCone, Claim::None, "unnormalized strand lobe"},
-    };
-    for (const LobeSpec& s : lobes) {
-        std::string name = s.name;
-        double k = s.k;
-        std::string label = k > 0 ? name + " k=" + std::to_string(static_cast<int>(k)) : name;
-        cases.push_back(makeCase(
-            label, "lobe", "n", s.claim, s.why,
-            [L, name, k](double v) {
-                std::map<std::string, double> set = {{"n", v}};
-                if (k > 0) set["k"] = k;
-                return single(*L, name, set);
-            },
-            s.centre));
     }
 
-    // Microfacet D x G with F = 1. G takes the D's alpha (Blinn-Phong: alpha = sqrt(2/(n + 2)),
-    // Walter et al. 2007; anisotropic GGX with alpha_b = alpha / 2: alpha = sqrt(alpha_t alpha_b)).
-    struct DSpec {
-        const char* name;
-        const char* family;
-    };
-    const DSpec ds[] = {{"ggx", "ggx"},
-                        {"beckmann", "beckmann"},
-                        {"blinn_phong_ndf", "beckmann"},
-                        {"ggx_aniso", "ggx"}};
-    const char* generic[] = {"implicit", "cook_torrance", "kelemen", "neumann"};
-    const char* ggx_family[] = {"smith_ggx_correlated", "smith_ggx", "smith_ggx_correlated_fast",
-                                "schlick_ggx"};
-    const char* beckmann_family[] = {"smith_beckmann", "smith_beckmann_rational",
-                                     "schlick_beckmann"};
-    for (const DSpec& d : ds) {
-        std::vector<std::string> gs(std::begin(generic), std::end(generic));
-        if (std::string(d.family) == "ggx")
-            gs.insert(gs.end(), std::begin(ggx_family), std::end(ggx_family));
-        else
-            gs.insert(gs.end(), std::begin(beckmann_family), std::end(beckmann_family));
-        const std::string dn = d.name;
-        const bool exact_d = dn == "ggx" || dn == "beckmann";
-        for (const std::string& g : gs) {
+    // Diffuse and lobe terms alone, their albedo-role parameters at 1: those with a declared
+    // @claims, and each setting of an @approximates (an approximation of a normalized lobe).
+    for (const char* kind : {"diffuse", "specular"})
+        for (const Function& fn : lib.functions()) {
+            if (!derivedTerm(fn, kind)) continue;
+            const Traits& tr = fn.traits;
+            const int sweep = sweepParam(fn);
+            const std::string sname = sweep >= 0 ? fn.params[sweep].name : "";
+            std::vector<std::pair<std::string, double>> base;
+            for (const IrParam& p : fn.params)
+                if (p.role == Role::Albedo) base.push_back({p.name, 1});
+            const std::string group = std::string(kind) == "diffuse" ? "diffuse" : "lobe";
+            if (tr.claim != ClaimTrait::None)
+                add(fn.name, group, fn, sweep, claimOf(tr.claim), tr.claim_why,
+                    singleAt(fn.name, base, sname), centreOf(tr.lobe), tr.lobe_width);
+            if (tr.approximates.empty() || tr.claim != ClaimTrait::None) continue;
+            const Function* ref = lib.find(tr.approximates);
+            if (!ref) continue;
+            for (const auto& [k, v] : tr.approximation_settings) {
+                auto set = base;
+                set.push_back({k, v});
+                add(fn.name + " " + k + "=" + g4(v), group, fn, sweep, Claim::Approximation,
+                    "approximates " + tr.approximates + " (" + k + " = " + g4(v) + ")",
+                    singleAt(fn.name, set, sname), centreOf(ref->traits.lobe), tr.lobe_width);
+            }
+        }
+
+    // Microfacet D x G with F = 1, for every D that names its G terms (@pairs) and with every
+    // G that takes no parameter. The G takes the D's alpha (an exponent's by Walter's mapping,
+    // several widths' geometric mean). Claims follow the traits: a G claiming `conserves`
+    // conserves with any normalized D; the D's own G (its first @pairs) conserves with it when
+    // the D has one plain width (else Walter's mapping or an isotropic G stands between them);
+    // a G `bound` by that one conserves too; an approximation of it is an approximation.
+    std::vector<const Function*> generic;
+    for (const Function& fn : lib.functions())
+        if (derivedTerm(fn, "G") && fn.params.empty()) generic.push_back(&fn);
+    for (const Function& d : lib.functions()) {
+        if (!derivedTerm(d, "D") || d.traits.pairs.empty()) continue;
+        const std::vector<int> w = widthParams(d);
+        const bool normalized = d.traits.claim == ClaimTrait::Normalized;
+        const bool exact = normalized && w.size() == 1 && d.params[w[0]].role == Role::Width;
+        const std::string own = d.traits.pairs[0];
+        std::vector<const Function*> gs = generic;
+        for (const std::string& g : d.traits.pairs)
+            if (const Function* gf = lib.find(g)) gs.push_back(gf);
+        for (const Function* gp : gs) {
+            const Function& gf = *gp;
+            const Traits& gt = gf.traits;
+            const Function* ref = gt.approximates.empty() ? nullptr : lib.find(gt.approximates);
             Claim claim = Claim::None;
             std::string why;
-            if (g == "cook_torrance") {
-                claim = Claim::Conserves;
-                why = "V-cavity masking is consistent with any normalized D (Heitz 2014, sec. 4)";
-            } else if (exact_d && (g == "smith_ggx_correlated" || g == "smith_beckmann")) {
+            if (gt.claim == ClaimTrait::Conserves && normalized) {
+                claim = Claim::Conserves, why = gt.claim_why;
+            } else if (exact && gf.name == own) {
                 claim = Claim::Conserves;
                 why = "Smith with the D's own Lambda: single scattering, E <= 1";
-            } else if (exact_d && g == "smith_ggx") {
-                claim = Claim::Conserves;
-                why = "separable Smith <= height-correlated Smith";
-            } else if (g == "kelemen") {
-                claim = Claim::Approximation;
-                why = "approximates cook_torrance";
-            } else if (exact_d && (g == "smith_ggx_correlated_fast" || g == "schlick_ggx" ||
-                                   g == "schlick_beckmann" || g == "smith_beckmann_rational")) {
-                claim = Claim::Approximation;
-                why = "approximates the exact Smith G of its D";
-            } else if (g == "implicit" || g == "neumann") {
+            } else if (exact && gt.claim == ClaimTrait::Bound && gt.approximates == own) {
+                claim = Claim::Conserves, why = gt.claim_why;
+            } else if (ref && ref->params.empty()) {
+                claim = Claim::Approximation, why = "approximates " + gt.approximates;
+            } else if (exact && gt.approximates == own) {
+                claim = Claim::Approximation, why = "approximates the exact Smith G of its D";
+            } else if (gf.params.empty()) {
                 why = "no claim (a convenient G)";
             } else {
                 why = "Smith G of another D (isotropic or Beckmann-matched by Walter's mapping)";
             }
-            const bool bp = dn == "blinn_phong_ndf", aniso = dn == "ggx_aniso";
-            const std::string sweep = bp ? "n" : "alpha";
-            cases.push_back(makeCase(
-                dn + " + " + g, "microfacet", sweep, claim, why,
-                [L, dn, g, bp, aniso](double v) {
+            const std::string dn = d.name, g = gf.name, label = dn + " + " + g;
+            const std::string kinks = gt.kinks;
+            const int sweep = w.empty() ? -1 : w[0];
+            add(
+                label, "microfacet", d, sweep, claim, why,
+                [L, dn, g, label](double v) {
+                    const Function& df = need(*L, dn);
+                    DSetting s = dAt(df, v);
                     Brdf b;
-                    b.name = dn + " + " + g;
-                    double alpha = v;
-                    if (bp) {
-                        b.factors.push_back(factor(*L, dn, {{"n", v}}));
-                        alpha = std::sqrt(2 / (v + 2));
-                    } else if (aniso) {
-                        b.factors.push_back(factor(*L, dn, {{"alpha_t", v}, {"alpha_b", v / 2}}));
-                        alpha = v / std::sqrt(2.0);
-                    } else {
-                        b.factors.push_back(factor(*L, dn, {{"alpha", v}}));
-                    }
-                    addG(*L, b, g, alpha);
+                    b.name = label;
+                    b.factors.push_back({&df, s.params});
+                    addG(*L, b, g, s.alpha);
                     return b;
                 },
-                C::HalfVector));
-            auto base = cases.back().lobe;
-            cases.back().lobe = [base, g, aniso, bp](double v) {
-                Lobe l = base(v);
-                if (aniso) l.width = std::max(v / 2, 1e-4);
-                const double alpha = bp ? std::sqrt(2 / (v + 2)) : aniso ? v / std::sqrt(2.0) : v;
-                l.phi_kinks = halfVectorKinks(g, alpha);
+                C::HalfVector, 0);
+            const Function* dp = &d;
+            cases.back().lobe = [dp, kinks](double v) {
+                DSetting s = dAt(*dp, v);
+                Lobe l{C::HalfVector, s.width};
+                if (!kinks.empty()) l.phi_kinks = halfVectorKinks(kinks, s.alpha);
                 return l;
             };
         }
@@ -488,7 +403,7 @@ std::vector<NormalizationCheck> normalizationChecks(const Library& lib,
             std::map<std::string, double> set = {{"n", n}};
             if (s.k > 0) set["k"] = s.k;
             Brdf b = single(lib, s.name, set);
-            Lobe lobe{s.centre, widthOf("n", n)};
+            Lobe lobe{s.centre, lab::widthOf(Role::Exponent, n)};
             c.integral = directionalAlbedo(lib, b, lobe, 0, q, &c.error);
             if (s.k > 0)
                 c.expected = blinnPhongApproxRatio(n, s.k);
@@ -508,21 +423,20 @@ std::vector<NormalizationCheck> normalizationChecks(const Library& lib,
 }
 
 std::vector<DNormalization> dNormalizationChecks(const Library& lib, const QuadratureOptions& q) {
+    // Every D claiming `normalized` (@claims), over its width parameter's sweep.
     std::vector<DNormalization> out;
-    auto one = [&](const std::string& d, const std::string& label, double v,
-                   const std::map<std::string, double>& set, double width) {
-        if (!lib.find(d)) return;
-        DNormalization r;
-        r.d = d, r.param = label, r.value = v;
-        r.integral = integrateD(lib, factor(lib, d, set), width, q, &r.error);
-        out.push_back(r);
-    };
-    for (double n : kExponents) one("blinn_phong_ndf", "n", n, {{"n", n}}, widthOf("n", n));
-    for (double a : kAlphas) one("beckmann", "alpha", a, {{"alpha", a}}, a);
-    for (double a : kAlphas) one("ggx", "alpha", a, {{"alpha", a}}, a);
-    for (double a : kAlphas)
-        one("ggx_aniso", "alpha_t (alpha_b = alpha_t / 2)", a, {{"alpha_t", a}, {"alpha_b", a / 2}},
-            a / 2);
+    for (const Function& d : lib.functions()) {
+        if (!derivedTerm(d, "D") || d.traits.claim != ClaimTrait::Normalized) continue;
+        const std::vector<int> w = widthParams(d);
+        if (w.empty()) continue;
+        for (double v : lab::sweepValues(d.params[w[0]].role)) {
+            DSetting s = dAt(d, v);
+            DNormalization r;
+            r.d = d.name, r.param = dParamLabel(d), r.value = v;
+            r.integral = integrateD(lib, Factor{&d, s.params}, s.width, q, &r.error);
+            out.push_back(r);
+        }
+    }
     return out;
 }
 

@@ -337,7 +337,7 @@ std::function<std::vector<double>(double, double)> halfVectorKinks(const std::st
                                                                    double alpha) {
     // h = (sin t cos p, sin t sin p, cos t), V = (sin tv, 0, cos tv):
     // VoH = cos t cos tv + sin t sin tv cos p, NoL = 2 VoH cos t - cos tv.
-    if (g == "cook_torrance")
+    if (g == "v_cavity")
         return [](double t, double tv) {
             const double ct = std::cos(t), st = std::sin(t), cv = std::cos(tv), sv = std::sin(tv);
             // At normal view (sv = 0) the curves become rings: the huge values change sign there
@@ -352,7 +352,7 @@ std::function<std::vector<double>(double, double)> halfVectorKinks(const std::st
             if (std::fabs(q) > 1e-12) c[1] = (2 * ct * cv / q - ct * cv) / d;
             return c;
         };
-    if (g == "smith_beckmann_rational" && alpha > 0) {
+    if (g == "clamped_lambda" && alpha > 0) {
         // Walter's fit (1 - 1.259 a + 0.396 a^2) / (3.535 a + 2.181 a^2) reaches 0 at the smaller
         // root a0 of its numerator and is clamped there: a kink at NoL = mu0, a = mu / (alpha
         // sqrt(1 - mu^2)). NoL = mu0 on the ring: 2 VoH cos t - cos tv = mu0.
@@ -366,7 +366,7 @@ std::function<std::vector<double>(double, double)> halfVectorKinks(const std::st
             return c;
         };
     }
-    if (g == "neumann")
+    if (g == "min_nol_nov")
         return [](double t, double tv) {
             std::vector<double> c(1, NAN);
             if (std::cos(t) <= 0) return c;

@@ -138,6 +138,12 @@ std::vector<Point> smithPoints(int n, const std::vector<double>& phis,
     return p;
 }
 
+/// A term of `kind` declaring @approximates (not an @unguarded form).
+bool approximation(const Function& fn, const char* kind) {
+    return fn.kind == Function::Kind::Term && fn.term_kind == kind &&
+           !fn.traits.approximates.empty() && fn.traits.unguarded_of.empty();
+}
+
 }  // namespace
 
 const std::vector<Metal>& metals() {
@@ -239,13 +245,19 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
         out.push_back(c.done());
     }
 
-    // Schlick and Schlick-SG against the exact dielectric, f0 = ((ior - 1) / (ior + 1))^2.
-    for (const char* approx : {"schlick", "schlick_sg"}) {
-        if (!have({approx, "dielectric"})) continue;
+    // Every F declaring @approximates(R) with a reflectance where R takes an index of
+    // refraction (Schlick, Schlick-SG against the exact dielectric): f0 = ((ior - 1) / (ior + 1))^2.
+    for (const Function& af : lib.functions()) {
+        if (!approximation(af, "F")) continue;
+        const Function* rf = lib.find(af.traits.approximates);
+        if (!rf || af.params.size() != 1 || rf->params.size() != 1 ||
+            af.params[0].role != Role::Reflectance || rf->params[0].role != Role::Ior)
+            continue;
+        const std::string approx = af.name, ref = rf->name;
         std::vector<double> iors = {1.33, 1.5, 1.7, 2.0, 2.4};
         Accum all;
         all.e = {std::string(approx) + "(f0)",
-                 "dielectric(ior)",
+                 ref + "(ior)",
                  "ior in [1, 3] by 0.05, LoH in (0, 1]",
                  "abs F",
                  0,
@@ -259,11 +271,11 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
         for (size_t k = 0; k < iors.size(); ++k) {
             const double ior = iors[k], f0 = std::pow((ior - 1) / (ior + 1), 2);
             std::vector<double> a = eval(lib, approx, {f0, f0, f0}, fp, 0);
-            std::vector<double> r = eval(lib, "dielectric", {ior}, fp, 0);
+            std::vector<double> r = eval(lib, ref, {ior}, fp, 0);
             if (k < 5) {
                 Accum one;
                 one.e = {std::string(approx) + "(f0)",
-                         "dielectric(ior)",
+                         ref + "(ior)",
                          fmt("ior = %.2f (f0 = %.4f), LoH in (0, 1]", ior, f0),
                          "abs F",
                          0,
@@ -328,20 +340,14 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
     // 20-point midpoint grid of (0, 1] (the G terms that take alpha), relative azimuth of V
     // 0 to 180 degrees by 30 for the terms that depend on H.
     struct Pair {
-        const char* approx;
-        const char* ref;
+        std::string approx, ref;
         bool alpha;
     };
-    const Pair pairs[] = {
-        {"smith_ggx_correlated_fast", "smith_ggx_correlated", true},
-        {"schlick_ggx", "smith_ggx_correlated", true},
-        {"smith_ggx", "smith_ggx_correlated", true},
-        {"schlick_beckmann", "smith_beckmann", true},
-        {"smith_beckmann_rational", "smith_beckmann", true},
-        {"kelemen", "cook_torrance", false},
-    };
+    std::vector<Pair> pairs;  // every G declaring @approximates
+    for (const Function& fn : lib.functions())
+        if (approximation(fn, "G") && lib.find(fn.traits.approximates))
+            pairs.push_back({fn.name, fn.traits.approximates, !fn.params.empty()});
     for (const Pair& pr : pairs) {
-        if (!have({pr.approx, pr.ref})) continue;
         std::vector<std::pair<double, double>> mu;
         std::vector<double> phis = {kPi / 2};
         if (!pr.alpha)
@@ -379,15 +385,20 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
         out.push_back(acc.done());
     }
 
-    // The approximate Blinn-Phong normalizations against the exact factor: the relative error
-    // of the factor (constant over the geometry), n log-uniform over [1, 10^4] (201 points),
-    // evaluated at the peak (L = V = N, NoH = 1) where f is the factor itself.
-    if (have({"blinn_phong_normalized_approx", "blinn_phong_normalized"})) {
+    // Every lobe declaring @approximates(R) with settings of its extra parameters (the
+    // approximate Blinn-Phong normalizations against the exact factor): the relative error of
+    // the factor (constant over the geometry), the exponent log-uniform over [1, 10^4] (201
+    // points), evaluated at the peak (L = V = N, NoH = 1) where f is the factor itself.
+    for (const Function& af : lib.functions()) {
+        if (!approximation(af, "specular") || af.traits.approximation_settings.empty()) continue;
+        const Function* rf = lib.find(af.traits.approximates);
+        if (!rf || rf->params.size() != 1 || rf->params[0].role != Role::Exponent) continue;
+        const std::string approx = af.name, ref = rf->name;
         const std::vector<Point> peak = {{{0, 0, 1}, {0, 0, 1}}};
-        for (double k : {2.0, 4.0, 8.0}) {
+        for (const auto& [kname, k] : af.traits.approximation_settings) {
             Accum acc;
-            acc.e = {fmt("blinn_phong_normalized_approx k=%.0f", k),
-                     "blinn_phong_normalized",
+            acc.e = {approx + " " + kname + fmt("=%g", k),
+                     ref,
                      "n in [1, 10^4] log-uniform (201 points), factor at NoH = 1",
                      "rel factor",
                      0,
@@ -400,12 +411,15 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
             double rounding = 0;
             for (int i = 0; i <= 200; ++i) {
                 const double n = std::pow(10.0, 4.0 * i / 200);
-                const double a = eval(lib, "blinn_phong_normalized_approx", {n, k}, peak, 0)[0];
-                const double r = eval(lib, "blinn_phong_normalized", {n}, peak, 0)[0];
+                std::vector<double> ap = defaultsOf(af);
+                setParam(af, ap, af.params[0].name, n);
+                setParam(af, ap, kname, k);
+                const double a = eval(lib, approx, ap, peak, 0)[0];
+                const double r = eval(lib, ref, {n}, peak, 0)[0];
                 const double rel = a / r - 1;
                 acc.add(a / r, 1.0, fmt("n %.4g (%+.4f)", n, rel));
                 if (std::fabs(rel) > std::fabs(signed_worst)) signed_worst = rel;
-                const double re = roundingError("blinn_phong_normalized_approx", {n, k}, peak, 0);
+                const double re = roundingError(approx, ap, peak, 0);
                 if (re >= 0) rounding = std::max(rounding, re / r);
             }
             acc.e.rounding_max_abs = rounding;

@@ -36,10 +36,39 @@ std::string stabilityKind(const UnitCode& code, const Function& fn) {
     return "term";
 }
 
+namespace {
+
+/// True if a sample of `s` has a parameter lane outside the parameter's declared range (as
+/// float: the bounds rounded to float, as the records are).
+bool leavesDomain(const Function& fn, const SampleSet& s) {
+    uint32_t at = 12;
+    for (const IrParam& p : fn.params) {
+        if (p.has_range && p.type != Type::Bool) {
+            const float lo = static_cast<float>(p.lo), hi = static_cast<float>(p.hi);
+            for (size_t k = 0; k < s.count(); ++k)
+                for (uint32_t c = 0; c < p.lanes(); ++c) {
+                    const float v = s.record(k)[at + c];
+                    if (v < lo || v > hi) return true;
+                }
+        }
+        at += p.lanes();
+    }
+    return false;
+}
+
+}  // namespace
+
 std::vector<const StabilityCell*> StabilityMatrix::failures() const {
     std::vector<const StabilityCell*> out;
     for (const StabilityCell& c : cells)
-        if (!c.clean()) out.push_back(&c);
+        if (!c.clean() && !c.outside_domain) out.push_back(&c);
+    return out;
+}
+
+std::vector<const StabilityCell*> StabilityMatrix::outsideDomain() const {
+    std::vector<const StabilityCell*> out;
+    for (const StabilityCell& c : cells)
+        if (!c.clean() && c.outside_domain) out.push_back(&c);
     return out;
 }
 
@@ -71,8 +100,10 @@ bool runStability(Checker& checker, const UnitCode& code, const StabilityOptions
         std::vector<std::string> regions = stabilityRegions(fn);
         SampleSet all;
         std::vector<size_t> begin;
+        std::vector<bool> outside;
         for (const std::string& r : regions) {
             SampleSet s = stabilitySamples(fn, r, opts.samples_per_region, opts.seed);
+            outside.push_back(leavesDomain(fn, s));
             if (all.data.empty()) all.stride = s.stride, all.columns = s.columns;
             begin.push_back(all.count());
             all.data.insert(all.data.end(), s.data.begin(), s.data.end());
@@ -98,6 +129,8 @@ bool runStability(Checker& checker, const UnitCode& code, const StabilityOptions
                 c.kind = kind;
                 c.region = regions[r];
                 c.backend = b;
+                c.outside_domain = outside[r];
+                c.unguarded = !fn.traits.unguarded_of.empty();
                 c.samples = begin[r + 1] - begin[r];
                 for (size_t k = begin[r]; k < begin[r + 1]; ++k) {
                     bool failed = false;

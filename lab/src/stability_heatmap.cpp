@@ -32,13 +32,14 @@ Rgb ramp(double l) {
     return {ch(0), ch(1), ch(2)};
 }
 
-bool isAlpha(const std::string& n) {
-    return n == "alpha" || n == "alpha_t" || n == "alpha_b";
+// What a parameter is comes from its declared role (@role), never its name.
+bool isWidth(const IrParam& p) {
+    return p.role == Role::Width && p.type == Type::Float;
 }
 
 double middle(const IrParam& p, int lane) {
-    if (isAlpha(p.name)) return 0.3;
-    if (p.name == "n" && p.type == Type::Float) return 32;
+    if (isWidth(p)) return 0.3;
+    if (p.role == Role::Exponent && p.type == Type::Float) return 32;
     if (p.type == Type::Bool || !p.has_range) return p.default_value[lane];
     return 0.5 * (p.lo + p.hi);
 }
@@ -90,10 +91,10 @@ bool stabilityHeatMap(const UnitCode& code, size_t index, HeatMap* out, std::str
     bool y_log_n = false;
     if (kind == "D") {
         for (size_t p = 0; p < fn.params.size(); ++p)
-            if (isAlpha(fn.params[p].name)) y_param = static_cast<int>(p);
+            if (isWidth(fn.params[p])) y_param = static_cast<int>(p);
         if (y_param < 0)
             for (size_t p = 0; p < fn.params.size(); ++p)
-                if (fn.params[p].name == "n") y_param = static_cast<int>(p), y_log_n = true;
+                if (fn.params[p].role == Role::Exponent) y_param = static_cast<int>(p), y_log_n = true;
     } else if (kind == "F" && !fn.params.empty() && fn.params[0].type != Type::Bool) {
         y_param = 0;
     }
@@ -158,7 +159,7 @@ bool stabilityHeatMap(const UnitCode& code, size_t index, HeatMap* out, std::str
                 if (y_log_n) y = std::pow(10.0, y);
                 if (kind == "D" && !y_log_n) {
                     for (size_t p = 0; p < fn.params.size(); ++p)
-                        if (isAlpha(fn.params[p].name)) rec[offset[p]] = static_cast<float>(y);
+                        if (isWidth(fn.params[p])) rec[offset[p]] = static_cast<float>(y);
                 } else {
                     for (uint32_t c = 0; c < fn.params[y_param].lanes(); ++c)
                         rec[offset[y_param] + c] = static_cast<float>(y);

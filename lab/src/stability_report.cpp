@@ -78,6 +78,19 @@ std::string stabilityMarkdown(const StabilityMatrix& m) {
               << record(c->first_failure) << "` | " << c->first_failure_value << " |\n";
     }
 
+    std::vector<const StabilityCell*> outside = m.outsideDomain();
+    if (!outside.empty()) {
+        o << "\n## Outside a declared domain (" << outside.size() << " cells)\n\n"
+          << "The region sets a parameter outside the range its declaration gives it; these are "
+             "not failures of the function.\n\n"
+          << "| function | kind | region | backend | what | of values | first failing record (N L "
+             "V T params) | value |\n"
+          << "|---|---|---|---|---|---|---|---|\n";
+        for (const StabilityCell* c : outside)
+            o << "| `" << c->function << "` | " << c->kind << " | " << c->region << " | "
+              << c->backend << " | " << counts(*c) << " | " << c->values << " | `"
+              << record(c->first_failure) << "` | " << c->first_failure_value << " |\n";
+    }
     // The whole matrix: one row per (function, region), a column pair per backend.
     o << "\n## Matrix\n\n| function | kind | region |";
     for (const std::string& b : m.backends) o << " " << b << " | " << b << " max rel |";
@@ -89,7 +102,8 @@ std::string stabilityMarkdown(const StabilityMatrix& m) {
         o << "| `" << first.function << "` | " << first.kind << " | " << first.region << " |";
         for (size_t b = 0; b < m.backends.size() && i + b < m.cells.size(); ++b) {
             const StabilityCell& c = m.cells[i + b];
-            o << " " << counts(c) << " | " << (c.backend == "reference" ? "-" : num(c.max_rel))
+            o << " " << counts(c) << (c.outside_domain && !c.clean() ? " (outside domain)" : "")
+              << " | " << (c.backend == "reference" ? "-" : num(c.max_rel))
               << " |";
         }
         o << "\n";
@@ -127,6 +141,7 @@ std::string stabilityJson(const StabilityMatrix& m) {
         e["compared"] = c.compared;
         e["max_abs"] = c.max_abs;
         e["max_rel"] = c.max_rel;
+        if (c.outside_domain) e["outside_domain"] = true;
         if (!c.first_failure.empty()) {
             e["first_failure"] = c.first_failure;
             double v = c.first_failure_value;
@@ -139,7 +154,8 @@ std::string stabilityJson(const StabilityMatrix& m) {
         cells.push_back(e);
     }
     j["totals"] = {
-        {"nan", nan}, {"inf", inf}, {"negative", neg}, {"failing_cells", m.failures().size()}};
+        {"nan", nan}, {"inf", inf}, {"negative", neg}, {"failing_cells", m.failures().size()},
+                   {"outside_domain_cells", m.outsideDomain().size()}};
     j["cells"] = cells;
     return j.dump(1) + "\n";
 }

@@ -6,6 +6,7 @@
 #include "facet/lab/stability.h"
 #include "facet/layout.h"
 #include "facet/runtime/detmath.h"
+#include "roles.h"
 
 namespace facet::rt {
 namespace {
@@ -71,8 +72,9 @@ void store(float* p, V3 a) {
     p[0] = static_cast<float>(a.x), p[1] = static_cast<float>(a.y), p[2] = static_cast<float>(a.z);
 }
 
-bool isAlpha(const std::string& n) {
-    return n == "alpha" || n == "alpha_t" || n == "alpha_b";
+// The lab reads what a parameter is from its declared role (@role, roles.h), never its name.
+bool isWidth(const IrParam& p) {
+    return p.role == Role::Width && p.type == Type::Float;
 }
 
 // A parameter lane at random over its range (the one sampler of samples.h).
@@ -124,21 +126,19 @@ const RegionInfo kRegions[] = {
      "turn, or all three"},
 };
 
-bool hasAlphaParam(const Function& fn) {
+bool hasWidthParam(const Function& fn) {
     for (const IrParam& p : fn.params)
-        if (isAlpha(p.name) && p.type == Type::Float) return true;
+        if (isWidth(p)) return true;
     return false;
 }
-bool isModel(const Function& fn) {
-    return fn.kind == Function::Kind::Model || fn.kind == Function::Kind::Material;
-}
-int paramIndex(const Function& fn, const std::string& name, Type type) {
+int roleParam(const Function& fn, Role role, bool float_only) {
     for (size_t i = 0; i < fn.params.size(); ++i)
-        if (fn.params[i].name == name && fn.params[i].type == type) return static_cast<int>(i);
+        if (fn.params[i].role == role && (!float_only || fn.params[i].type == Type::Float))
+            return static_cast<int>(i);
     return -1;
 }
 int roughnessParam(const Function& fn) {
-    return isModel(fn) ? paramIndex(fn, "roughness", Type::Float) : -1;
+    return roleParam(fn, Role::Roughness, true);
 }
 bool hasColourZero(const Function& fn) {
     for (const IrParam& p : fn.params)
@@ -165,10 +165,10 @@ std::string stabilityRegionDescription(const std::string& region) {
 
 std::vector<std::string> stabilityRegions(const Function& fn) {
     std::vector<std::string> out;
-    bool alpha = hasAlphaParam(fn) || roughnessParam(fn) >= 0;
-    bool exponent = paramIndex(fn, "n", Type::Float) >= 0;
-    bool f0 = paramIndex(fn, "f0", Type::Rgb) >= 0 || paramIndex(fn, "f0", Type::Float) >= 0;
-    bool ior = paramIndex(fn, "ior", Type::Float) >= 0;
+    bool alpha = hasWidthParam(fn) || roughnessParam(fn) >= 0;
+    bool exponent = roleParam(fn, Role::Exponent, true) >= 0;
+    bool f0 = roleParam(fn, Role::Reflectance, false) >= 0;
+    bool ior = roleParam(fn, Role::Ior, true) >= 0;
     for (const std::string& r : stabilityRegionNames()) {
         if (r.rfind("alpha_", 0) == 0) {
             if (!alpha || (r == "alpha_lo" && roughnessParam(fn) < 0)) continue;
@@ -202,7 +202,7 @@ SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t
         std::find(stabilityRegionNames().begin(), stabilityRegionNames().end(), region) -
         stabilityRegionNames().begin());
     const int rough = roughnessParam(fn);
-    const int n_param = paramIndex(fn, "n", Type::Float);
+    const int n_param = roleParam(fn, Role::Exponent, true);
 
     for (size_t k = 0; k < count; ++k) {
         Rng rng(seed, region_index + 1, k);
@@ -216,13 +216,15 @@ SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t
                     static_cast<float>(randomParam(rng, fn.params[p], static_cast<int>(c)));
         auto setAlpha = [&](double alpha) {
             for (size_t p = 0; p < fn.params.size(); ++p)
-                if (isAlpha(fn.params[p].name) && fn.params[p].type == Type::Float)
-                    rec[lay.offset[p]] = static_cast<float>(alpha);
-            if (rough >= 0) rec[lay.offset[rough]] = static_cast<float>(std::sqrt(alpha));
+                if (isWidth(fn.params[p]))
+                    rec[lay.offset[p]] = static_cast<float>(lab::valueForAlpha(Role::Width, alpha));
+            if (rough >= 0)
+                rec[lay.offset[rough]] =
+                    static_cast<float>(lab::valueForAlpha(Role::Roughness, alpha));
         };
-        auto setNamed = [&](const char* name, double value) {
+        auto setRole = [&](Role role, double value) {
             for (size_t p = 0; p < fn.params.size(); ++p)
-                if (fn.params[p].name == name)
+                if (fn.params[p].role == role)
                     for (uint32_t c = 0; c < fn.params[p].lanes(); ++c)
                         rec[lay.offset[p] + c] = static_cast<float>(value);
         };
@@ -296,9 +298,9 @@ SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t
                 }
             }
         } else if (region == "f0_0" || region == "f0_1") {
-            setNamed("f0", region == "f0_0" ? 0.0 : 1.0);
+            setRole(Role::Reflectance, region == "f0_0" ? 0.0 : 1.0);
         } else if (region == "ior_1") {
-            setNamed("ior", 1.0);
+            setRole(Role::Ior, 1.0);
             if (k % 4 < 2)
                 v = normalize(neg(l) +
                               (1e-6 * detail::exp2Det(rng.open01() * 13.3)) * randomUnit(rng));

@@ -89,11 +89,22 @@ enum class LobeTrait : uint8_t { Unset, Normal, Mirror, HalfVector, TangentCone 
 struct Traits {
     std::vector<std::string> pairs;  // D: its G terms, the first the D's own (exact Smith)
     std::string approximates;        // the term this one approximates
+    /// Settings of the approximation's extra parameters, `@approximates(t, k = 2, k = 4)`: one
+    /// comparison (and one energy case) per setting.
+    std::vector<std::pair<std::string, double>> approximation_settings;
     std::string unguarded_of;        // this is the unguarded form of that term
     ClaimTrait claim = ClaimTrait::None;
     std::string claim_why;           // the claim's reason, in words
     LobeTrait lobe = LobeTrait::Unset;
-    std::vector<std::pair<std::string, double>> furnace;  // a model's white-furnace settings
+    double lobe_width = 0;  // declared by `@lobe(centre, width = w)`; 0: from the width roles
+    std::string kinks;      // a G's kink curves for the quadrature: `@kinks(v_cavity)`, ...
+    /// A model's white-furnace cases, `@furnace("label", param = value, ..., "reason")`: the
+    /// first carries the model's @claims, any further one no claim (its reason in words).
+    struct Furnace {
+        std::string label, why;
+        std::vector<std::pair<std::string, double>> set;
+    };
+    std::vector<Furnace> furnace;
 };
 
 struct TermParam {

@@ -115,11 +115,11 @@ struct Lobe {
     /// theta panels where a curve enters or leaves a ring. Empty: none.
     std::function<std::vector<double>(double theta, double theta_v)> phi_kinks;
 };
-/// The kink curves of the furnace integrand in half-vector coordinates for the G terms with a
-/// min, max or clamp: cook_torrance (2 NoH NoV = VoH, 2 NoH NoL = VoH, NoL = NoV), neumann
-/// (NoL = NoV), smith_beckmann_rational (NoL where the clamped fit of Lambda reaches 0, for
-/// its `alpha`). Empty for any other G.
-std::function<std::vector<double>(double, double)> halfVectorKinks(const std::string& g,
+/// The kink curves of the furnace integrand in half-vector coordinates for a G declaring
+/// `@kinks(kind)` (a min, max or clamp): v_cavity (2 NoH NoV = VoH, 2 NoH NoL = VoH,
+/// NoL = NoV), min_nol_nov (NoL = NoV), clamped_lambda (NoL where Walter's rational fit of the
+/// Beckmann Lambda, clamped at 0, reaches 0, for its `alpha`). Empty for any other kind.
+std::function<std::vector<double>(double, double)> halfVectorKinks(const std::string& kind,
                                                                    double alpha = 0);
 
 struct QuadratureOptions {

@@ -81,6 +81,10 @@ struct StabilityCell {
     /// layout, with its value; empty when the cell is clean.
     std::vector<float> first_failure;
     double first_failure_value = 0;
+    /// The region puts a parameter outside its declared range (`in [lo, hi]`): what happens
+    /// there is reported apart, not as a failure of the function.
+    bool outside_domain = false;
+    bool unguarded = false;  // the function is an `@unguarded` form (not expected to be clean)
     bool clean() const { return nan == 0 && inf == 0 && negative == 0; }
 };
 
@@ -92,7 +96,10 @@ struct StabilityMatrix {
     std::vector<StabilityCell> cells;  // function order, then region, then backend
     double seconds = 0;
     /// Cells with any NaN, Inf or negative value.
+    /// The cells with NaN, Inf or negative values inside the declared domains.
     std::vector<const StabilityCell*> failures() const;
+    /// The cells with NaN, Inf or negative values where the region leaves a declared domain.
+    std::vector<const StabilityCell*> outsideDomain() const;
     const StabilityCell* find(const std::string& function, const std::string& region,
                               const std::string& backend) const;
 };
