@@ -156,8 +156,8 @@ class Parser {
             Loc at = next().loc;
             const Token& n = peek();
             if (n.kind != Tok::Ident)
-                throw CompileError(n.loc, "expected an annotation's name after '@', found " +
-                                              describe(n));
+                throw CompileError(n.loc,
+                                   "expected an annotation's name after '@', found " + describe(n));
             next();
             Annotation a{n.text, at, {}};
             if (peek().kind == Tok::LParen) {
@@ -180,9 +180,8 @@ class Parser {
                         arg.kind = TraitArg::Kind::Number;
                         arg.number = signedNumber("a number");
                     } else {
-                        throw CompileError(v.loc,
-                                           "expected a name, a number or a string in '@" + a.name +
-                                               "(...)', found " + describe(v));
+                        throw CompileError(v.loc, "expected a name, a number or a string in '@" +
+                                                      a.name + "(...)', found " + describe(v));
                     }
                     a.args.push_back(arg);
                     if (peek().kind == Tok::Comma) {

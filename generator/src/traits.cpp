@@ -92,8 +92,8 @@ class TraitChecker {
                                               " (a parameter takes @role)");
             argCount(a, 1, 1, "one role");
             const TraitArg& g = nameArg(a, 0, "a role name");
-            static const Role all[] = {Role::Width,       Role::Roughness, Role::Exponent,
-                                       Role::Angle,       Role::Reflectance, Role::Ior,
+            static const Role all[] = {Role::Width, Role::Roughness,   Role::Exponent,
+                                       Role::Angle, Role::Reflectance, Role::Ior,
                                        Role::Albedo};
             for (Role x : all)
                 if (g.text == roleName(x)) r = x;
@@ -128,8 +128,9 @@ class TraitChecker {
 
     ClaimTrait claim(const Annotation& a, std::string* why) {
         argCount(a, 1, 2, "a claim and, optionally, its reason (a string)");
-        const TraitArg& g = nameArg(a, 0, "a claim (normalized, conserves, bound, approximation "
-                                          "or none)");
+        const TraitArg& g = nameArg(a, 0,
+                                    "a claim (normalized, conserves, bound, approximation "
+                                    "or none)");
         if (a.args.size() == 2) {
             if (a.args[1].kind != TraitArg::Kind::String)
                 throw CompileError(a.args[1].loc, "a claim's reason is a string");
@@ -145,8 +146,9 @@ class TraitChecker {
     }
 
     LobeTrait lobe(const Annotation& a, double* width) {
-        argCount(a, 1, 2, "a centre (normal, mirror, half_vector or tangent_cone) and, optionally, "
-                          "width = radians");
+        argCount(a, 1, 2,
+                 "a centre (normal, mirror, half_vector or tangent_cone) and, optionally, "
+                 "width = radians");
         const TraitArg& g = nameArg(a, 0, "a centre");
         if (a.args.size() == 2) {
             const TraitArg& w = a.args[1];
@@ -216,21 +218,22 @@ class TraitChecker {
                     const bool ok = unguarded ? mine.type == theirs.type && mine.role == theirs.role
                                               : rolesMatch(mine.role, theirs.role);
                     if (!ok)
-                        throw CompileError(g.loc, "'@" + a.name + "': parameter " +
-                                                      std::to_string(i + 1) + " of '" + g.text +
-                                                      "' ('" + theirs.name + "', role " +
-                                                      roleName(theirs.role) + ") does not match '" +
-                                                      mine.name + "' (role " +
-                                                      roleName(mine.role) + ")");
+                        throw CompileError(
+                            g.loc, "'@" + a.name + "': parameter " + std::to_string(i + 1) +
+                                       " of '" + g.text + "' ('" + theirs.name + "', role " +
+                                       roleName(theirs.role) + ") does not match '" + mine.name +
+                                       "' (role " + roleName(mine.role) + ")");
                 }
                 std::set<std::string> set;
                 for (size_t i = 1; i < a.args.size(); ++i) {
                     const TraitArg& s = a.args[i];
                     if (!isNamedNumber(s))
-                        throw CompileError(s.loc, "'@approximates': expected a setting "
-                                                  "'name = value' of an extra parameter");
+                        throw CompileError(s.loc,
+                                           "'@approximates': expected a setting "
+                                           "'name = value' of an extra parameter");
                     bool extra = false;
-                    for (size_t k = n; k < t.params.size(); ++k) extra |= t.params[k].name == s.text;
+                    for (size_t k = n; k < t.params.size(); ++k)
+                        extra |= t.params[k].name == s.text;
                     if (!extra)
                         throw CompileError(s.loc, "'@approximates': '" + s.text +
                                                       "' is not an extra parameter of '" + t.name +
@@ -255,8 +258,7 @@ class TraitChecker {
             } else if (a.name == "lobe") {
                 tr.lobe = lobe(a, &tr.lobe_width);
             } else if (a.name == "kinks") {
-                if (t.kind != TermKind::G)
-                    throw CompileError(a.loc, "'@kinks' is for a G term");
+                if (t.kind != TermKind::G) throw CompileError(a.loc, "'@kinks' is for a G term");
                 argCount(a, 1, 1, "one kind of kink (v_cavity, min_nol_nov or clamped_lambda)");
                 const TraitArg& g = nameArg(a, 0, "a kind of kink");
                 if (g.text != "v_cavity" && g.text != "min_nol_nov" && g.text != "clamped_lambda")
@@ -264,12 +266,13 @@ class TraitChecker {
                                                   "' (v_cavity, min_nol_nov or clamped_lambda)");
                 tr.kinks = g.text;
             } else {
-                throw CompileError(a.loc, "unknown trait '@" + a.name + "' on a term (a term takes " +
-                                              kTermTraits + ")");
+                throw CompileError(a.loc, "unknown trait '@" + a.name +
+                                              "' on a term (a term takes " + kTermTraits + ")");
             }
         }
         if (tr.claim == ClaimTrait::Bound && tr.approximates.empty())
-            throw CompileError(t.loc, "'@claims(bound)' needs '@approximates(...)': bound by what?");
+            throw CompileError(t.loc,
+                               "'@claims(bound)' needs '@approximates(...)': bound by what?");
     }
 
     void model(ModelDecl& m) {
@@ -295,9 +298,10 @@ class TraitChecker {
                         continue;
                     }
                     if (!isNamedNumber(g))
-                        throw CompileError(g.loc, "'@furnace' takes an optional label (a string), "
-                                                  "settings 'param = value' and an optional "
-                                                  "reason (a string)");
+                        throw CompileError(g.loc,
+                                           "'@furnace' takes an optional label (a string), "
+                                           "settings 'param = value' and an optional "
+                                           "reason (a string)");
                     bool found = false;
                     for (const ModelParam& p : m.params) found |= p.name == g.text;
                     if (!found)

@@ -149,7 +149,8 @@ std::string g4(double v) {
 }
 
 bool derivedTerm(const Function& fn, const char* kind) {
-    return fn.kind == Function::Kind::Term && fn.term_kind == kind && fn.traits.unguarded_of.empty();
+    return fn.kind == Function::Kind::Term && fn.term_kind == kind &&
+           fn.traits.unguarded_of.empty();
 }
 
 }  // namespace
@@ -182,8 +183,8 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
     using C = Lobe::Centre;
     std::vector<EnergyCase> cases;
     const Library* L = &lib;
-    auto add = [&](std::string name, std::string group, const Function& fn, int sweep,
-                   Claim claim, std::string why, std::function<Brdf(double)> make, C centre,
+    auto add = [&](std::string name, std::string group, const Function& fn, int sweep, Claim claim,
+                   std::string why, std::function<Brdf(double)> make, C centre,
                    double declared_width) {
         EnergyCase c;
         c.name = std::move(name);

@@ -246,7 +246,8 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
     }
 
     // Every F declaring @approximates(R) with a reflectance where R takes an index of
-    // refraction (Schlick, Schlick-SG against the exact dielectric): f0 = ((ior - 1) / (ior + 1))^2.
+    // refraction (Schlick, Schlick-SG against the exact dielectric): f0 = ((ior - 1) / (ior +
+    // 1))^2.
     for (const Function& af : lib.functions()) {
         if (!approximation(af, "F")) continue;
         const Function* rf = lib.find(af.traits.approximates);

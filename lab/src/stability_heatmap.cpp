@@ -94,7 +94,8 @@ bool stabilityHeatMap(const UnitCode& code, size_t index, HeatMap* out, std::str
             if (isWidth(fn.params[p])) y_param = static_cast<int>(p);
         if (y_param < 0)
             for (size_t p = 0; p < fn.params.size(); ++p)
-                if (fn.params[p].role == Role::Exponent) y_param = static_cast<int>(p), y_log_n = true;
+                if (fn.params[p].role == Role::Exponent)
+                    y_param = static_cast<int>(p), y_log_n = true;
     } else if (kind == "F" && !fn.params.empty() && fn.params[0].type != Type::Bool) {
         y_param = 0;
     }

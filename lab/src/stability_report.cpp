@@ -103,8 +103,7 @@ std::string stabilityMarkdown(const StabilityMatrix& m) {
         for (size_t b = 0; b < m.backends.size() && i + b < m.cells.size(); ++b) {
             const StabilityCell& c = m.cells[i + b];
             o << " " << counts(c) << (c.outside_domain && !c.clean() ? " (outside domain)" : "")
-              << " | " << (c.backend == "reference" ? "-" : num(c.max_rel))
-              << " |";
+              << " | " << (c.backend == "reference" ? "-" : num(c.max_rel)) << " |";
         }
         o << "\n";
     }
@@ -153,8 +152,10 @@ std::string stabilityJson(const StabilityMatrix& m) {
         nan += c.nan, inf += c.inf, neg += c.negative;
         cells.push_back(e);
     }
-    j["totals"] = {
-        {"nan", nan}, {"inf", inf}, {"negative", neg}, {"failing_cells", m.failures().size()},
+    j["totals"] = {{"nan", nan},
+                   {"inf", inf},
+                   {"negative", neg},
+                   {"failing_cells", m.failures().size()},
                    {"outside_domain_cells", m.outsideDomain().size()}};
     j["cells"] = cells;
     return j.dump(1) + "\n";

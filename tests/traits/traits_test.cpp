@@ -4,13 +4,13 @@
 // the stability matrix (cells outside its declared domain reported apart), a D normalization
 // result, a D x G furnace case and an E(theta) chart; the quadrature follows its declared
 // width.
+#include <dirent.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
-#include <dirent.h>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <sys/stat.h>
 
 #include "../support/test_util.h"
 #include "facet/program.h"
@@ -93,7 +93,8 @@ TEST_F(UserTraits, ListedEmittedAndAgreeing) {
     int rc = 0;
     std::string out = run("list " + file_, &rc);
     ASSERT_EQ(rc, 0) << out;
-    for (const char* n : {"my_tr", "my_smith", "my_metal"}) EXPECT_NE(out.find(n), std::string::npos);
+    for (const char* n : {"my_tr", "my_smith", "my_metal"})
+        EXPECT_NE(out.find(n), std::string::npos);
     out = run("emit " + file_ + " --target all -o " + dir_ + "/emit", &rc);
     ASSERT_EQ(rc, 0) << out;
     // One folder per target, each with at least one file; the source targets name the model.
@@ -104,13 +105,15 @@ TEST_F(UserTraits, ListedEmittedAndAgreeing) {
             while (dirent* e = readdir(dd)) {
                 if (e->d_name[0] == '.') continue;
                 any = true;
-                named |= facet::test::readText(sub + "/" + e->d_name).find("my_tr") !=
-                         std::string::npos;
+                named |=
+                    facet::test::readText(sub + "/" + e->d_name).find("my_tr") != std::string::npos;
             }
             closedir(dd);
         }
         EXPECT_TRUE(any) << "nothing emitted for " << target;
-        if (std::string(target) != "spirv") EXPECT_TRUE(named) << target << " never names my_tr";
+        if (std::string(target) != "spirv") {
+            EXPECT_TRUE(named) << target << " never names my_tr";
+        }
     }
     out = run("check " + file_ + " --count 200 --no-vulkan", &rc);
     EXPECT_EQ(rc, 0) << out;
@@ -119,7 +122,8 @@ TEST_F(UserTraits, ListedEmittedAndAgreeing) {
 TEST_F(UserTraits, LabDerivesEveryCaseFromTheTraits) {
     int rc = 0;
     const std::string lab = dir_ + "/lab";
-    std::string out = run("lab " + file_ + " -o " + lab + " --no-vulkan --samples-per-region 64", &rc);
+    std::string out =
+        run("lab " + file_ + " -o " + lab + " --no-vulkan --samples-per-region 64", &rc);
     // Exit 0: no failure in a guarded function. my_tr is NaN at a = 0 (0 / 0), but a = 0 lies
     // outside its declared domain [0.002, 1]: those cells are reported apart.
     EXPECT_EQ(rc, 0) << out;

@@ -92,9 +92,9 @@ struct Traits {
     /// Settings of the approximation's extra parameters, `@approximates(t, k = 2, k = 4)`: one
     /// comparison (and one energy case) per setting.
     std::vector<std::pair<std::string, double>> approximation_settings;
-    std::string unguarded_of;        // this is the unguarded form of that term
+    std::string unguarded_of;  // this is the unguarded form of that term
     ClaimTrait claim = ClaimTrait::None;
-    std::string claim_why;           // the claim's reason, in words
+    std::string claim_why;  // the claim's reason, in words
     LobeTrait lobe = LobeTrait::Unset;
     double lobe_width = 0;  // declared by `@lobe(centre, width = w)`; 0: from the width roles
     std::string kinks;      // a G's kink curves for the quadrature: `@kinks(v_cavity)`, ...
