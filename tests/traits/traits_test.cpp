@@ -176,7 +176,8 @@ TEST_F(UserTraits, LabDerivesEveryCaseFromTheTraits) {
             EXPECT_TRUE(e["conserves"].get<bool>()) << e["max_E"];  // single scattering: E <= 1
             EXPECT_TRUE(e["error_ok"].get<bool>()) << e["max_error"];
             ASSERT_TRUE(e.contains("svg"));
-            EXPECT_TRUE(exists(lab + "/" + e["svg"].get<std::string>()));  // the E(theta) chart
+            EXPECT_TRUE(
+                exists(lab + "/energy/" + e["svg"].get<std::string>()));  // the E(theta) chart
         }
         if (e["name"] == "my_metal") {
             model = true;
