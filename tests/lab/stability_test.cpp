@@ -250,6 +250,7 @@ const char* kUnguardedModels = R"(
 model standard_unguarded {
     param base_color: rgb in [0, 1] = (0.8, 0.8, 0.8)
     param metallic: float in [0, 1] = 0
+    @role(roughness)
     param roughness: float in [0.045, 1] = 0.5
     let alpha = roughness * roughness
     let f0 = mix(0.04, base_color, metallic)
@@ -258,6 +259,7 @@ model standard_unguarded {
 model cook_torrance_beckmann_unguarded {
     param albedo: rgb in [0, 1] = (0.8, 0.8, 0.8)
     param f0: rgb in [0, 1] = (0.04, 0.04, 0.04)
+    @role(roughness)
     param roughness: float in [0.045, 1] = 0.5
     let alpha = roughness * roughness
     brdf = lambert(albedo) + microfacet(beckmann_unguarded(alpha), cook_torrance_unguarded(), schlick_unguarded(f0))
