@@ -225,8 +225,8 @@ def run(cmd, timeout, log):
     return rc, text, time.time() - t0
 
 
-FAIL_RE = re.compile(r"Test\s+#\d+:\s+(\S+)\s+\.*\s*(\*\*\*\S+|Not Run|Exception|\*\*\*Timeout|Failed)")
-LIST_RE = re.compile(r"^\s*\d+\s+-\s+(\S+)\s+\(([^)]*)\)", re.M)
+FAIL_RE = re.compile(r"Test\s+#\d+:\s+(\S+).*?(\*\*\*(?:Not Run|\w+)|Exception)")
+LIST_RE = re.compile(r"^\s*\d+\s+-\s+(\S+).*\((\w[^()]*)\)\s*$", re.M)
 
 
 def first_failure(output):
@@ -428,8 +428,9 @@ def main():
     ap.add_argument("--list", action="store_true",
                     help="list the catalogue and check it (every original text occurs exactly "
                          "once in its file); exit 1 if it does not")
-    ap.add_argument("--only", default="", help="run only these ids (comma separated); their "
-                    "results replace theirs in an existing report, the others are kept")
+    ap.add_argument("--only", default="", help="run only these ids (comma separated), in the "
+                    "order given; their results replace theirs in an existing report, the "
+                    "others are kept")
     ap.add_argument("--resume", action="store_true",
                     help="skip the mutants that already have a verdict in report.json")
     ap.add_argument("--jobs", type=int, default=2, help="ctest -j (default 2)")
@@ -479,7 +480,8 @@ def main():
         if unknown:
             print("mutation: unknown id(s): " + ", ".join(unknown), file=sys.stderr)
             return 2
-        todo = [m for m in catalogue if m["id"] in ids]
+        by_id = {m["id"]: m for m in catalogue}
+        todo = [by_id[i] for i in dict.fromkeys(ids)]  # in the order given
     done = load_done()
     for r in done.values():
         if r.get("verdict") == "value" and r.get("caught_by"):
@@ -527,8 +529,13 @@ def main():
             print("mutation: the unmutated tree fails its tests; fix that first", file=sys.stderr)
             return 1
         meta["baseline_s"] = round(secs + secs2, 1)
-        print("mutation: baseline ok (%d tests, %.0f s); %d mutants to run" % (
-            ctest_count(out) or 0, secs + secs2, len(todo)), flush=True)
+        if args.skip_baseline:
+            meta["note"] = "baseline tests skipped (--skip-baseline)"
+            print("mutation: built; baseline tests skipped; %d mutants to run" % len(todo),
+                  flush=True)
+        else:
+            print("mutation: baseline ok (%d tests, %.0f s); %d mutants to run" % (
+                ctest_count(out) or 0, secs + secs2, len(todo)), flush=True)
         for k, m in enumerate(todo, 1):
             print("[%d/%d] %-28s " % (k, len(todo), m["id"]), end="", flush=True)
             res = mutate_and_classify(m, args, log)
@@ -558,7 +565,7 @@ def main():
     meta["finished"] = finished.strftime("%Y-%m-%d %H:%M UTC")
     meta["wall_s"] = round(time.time() - t_all)
     if interrupted:
-        meta["note"] = "interrupted; rerun with --resume"
+        meta["note"] = ((meta.get("note") or "") + "; interrupted, rerun with --resume").lstrip("; ")
     summary = write_reports(catalogue, done, meta)
     # Leave the build folder matching the restored tree (ccache makes this cheap).
     if not interrupted:
