@@ -255,7 +255,11 @@ TEST(LoweredHelpers, AgreeBitForBitOnSpecialValues) {
         const Function& fn = p.code.f32[m];
         SampleSet s;
         std::string err;
-        ASSERT_TRUE(parseSamplesCsv("special.csv", csv, paramSpecs(fn), false, &s, &err)) << err;
+        // NaN and infinities are the point here: accepted as a stability experiment would.
+        CsvOptions special;
+        special.allow_nonfinite = true;
+        ASSERT_TRUE(parseSamplesCsv("special.csv", csv, paramSpecs(fn), false, &s, &err, special))
+            << err;
         ASSERT_EQ(s.count(), rows);
         std::vector<double> vk, cpu;
         ASSERT_TRUE(p.checker->eval(p.code, m, s, "vulkan", &vk, &err)) << err;
