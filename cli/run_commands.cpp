@@ -104,17 +104,20 @@ int cmdEval(const std::vector<std::string>& args) {
         return usage(
             "'eval' needs --model NAME, --samples IN.csv, --backend vulkan|cpu|reference and -o "
             "OUT.csv");
-    if (a.backend != "vulkan" && a.backend != "cpu" && a.backend != "reference")
-        return usage("unknown backend '" + a.backend + "' (vulkan, cpu or reference)");
+    facet::rt::Backend backend;
+    if (!facet::rt::parseBackend(a.backend, &backend))
+        return usage("unknown backend '" + a.backend + "' (" + facet::rt::backendNameList() + ")");
     auto prog = facet::loadProgram(a.files);
     std::vector<facet::Unit> units = facet::unitsOf(*prog, a.files.empty());
     facet::rt::CheckOptions opts;
-    opts.use_vulkan = a.backend == "vulkan";
+    opts.use_vulkan = backend == facet::rt::Backend::Vulkan;
     opts.vulkan.device = a.device;
     std::string err;
-    for (const facet::Unit& u : units) {
+    {
+        // Only the model asked for: lowered and compiled alone.
         facet::rt::UnitCode code;
-        if (!facet::rt::prepareUnit(u, a.files.empty(), "", &code, &err)) return fail(err);
+        if (!facet::rt::prepareUnits(units, a.files.empty(), "", &code, &err, false, a.model))
+            return fail(err);
         for (size_t i = 0; i < code.f32.size(); ++i) {
             if (code.f32[i].name != a.model) continue;
             facet::rt::SampleSet s;
@@ -124,9 +127,9 @@ int cmdEval(const std::vector<std::string>& args) {
             auto checker = facet::rt::Checker::create(opts, &err);
             if (!checker) return fail(err);
             std::vector<double> f;
-            if (!checker->eval(code, i, s, a.backend, &f, &err)) return fail(err);
-            std::string csv =
-                facet::rt::formatResultsCsv(s, f.data(), a.backend == "reference" ? 17 : 9);
+            if (!checker->eval(code, i, s, backend, &f, &err)) return fail(err);
+            std::string csv = facet::rt::formatResultsCsv(
+                s, f.data(), facet::rt::backendInfo(backend).is_float ? 9 : 17);
             if (!facet::writeFileAtomic(a.out, csv, &err)) return fail(err);
             std::cout << "facet: " << s.count() << " samples of " << a.model << " on " << a.backend
                       << " -> " << a.out << "\n";
@@ -159,20 +162,19 @@ int cmdCheck(const std::vector<std::string>& args) {
     std::string err;
     auto checker = facet::rt::Checker::create(opts, &err);
     if (!checker) return fail(err + "\n(run with --no-vulkan to check the CPU variants alone)");
+    // The file and its imports as one unit: one C++ source, one compiled library; with
+    // --model, only that model is lowered and compiled. Models are checked one at a time, in
+    // chunks; only their summaries are kept.
     std::vector<facet::rt::ModelCheck> checks;
-    double compile_s = 0;
-    bool cache_hit = true;
-    for (const facet::Unit& u : units) {
-        facet::rt::UnitCode code;
-        if (!facet::rt::prepareUnit(u, a.files.empty(), "", &code, &err)) return fail(err);
-        compile_s += code.compile.seconds;
-        if (!a.files.empty()) cache_hit = cache_hit && code.compile.cache_hit;
-        for (size_t i = 0; i < code.f32.size(); ++i) {
-            if (!a.model.empty() && code.f32[i].name != a.model) continue;
-            facet::rt::ModelCheck c;
-            if (!checker->check(code, i, &c, &err)) return fail(c.name + ": " + err);
-            checks.push_back(std::move(c));
-        }
+    facet::rt::UnitCode code;
+    if (!facet::rt::prepareUnits(units, a.files.empty(), "", &code, &err, false, a.model))
+        return fail(err);
+    const double compile_s = code.compile.seconds;
+    const bool cache_hit = a.files.empty() || code.compile.cache_hit;
+    for (size_t i = 0; i < code.f32.size(); ++i) {
+        facet::rt::ModelCheck c;
+        if (!checker->check(code, i, &c, &err)) return fail(c.name + ": " + err);
+        checks.push_back(std::move(c));
     }
     if (checks.empty())
         return fail(a.model.empty() ? "nothing to check: no model or material"
@@ -197,18 +199,30 @@ int cmdCheck(const std::vector<std::string>& args) {
     facet::rt::CheckTimes sum;
     for (const auto& c : checks) {
         sum.samples += c.times.samples, sum.glslang += c.times.glslang,
-            sum.pipeline += c.times.pipeline, sum.vulkan_run += c.times.vulkan_run;
-        sum.vulkan_gpu += c.times.vulkan_gpu, sum.cpu_run += c.times.cpu_run,
-            sum.reference_run += c.times.reference_run;
-        sum.bounds += c.times.bounds;
+            sum.pipeline += c.times.pipeline, sum.vulkan_gpu += c.times.vulkan_gpu;
+        sum.bounds += c.times.bounds, sum.compare += c.times.compare,
+            sum.floor_pass += c.times.floor_pass;
+        for (size_t b = 0; b < facet::rt::kBackendCount; ++b) sum.run[b] += c.times.run[b];
+    }
+    std::string runs;
+    for (const facet::rt::BackendInfo& b : facet::rt::kBackends) {
+        if (b.id == facet::rt::Backend::Vulkan && !checker->vulkan()) continue;
+        char part[96];
+        std::snprintf(part, sizeof part, ", %s run %.3f", b.name,
+                      sum.run[static_cast<size_t>(b.id)]);
+        runs += part;
+        if (b.id == facet::rt::Backend::Vulkan) {
+            std::snprintf(part, sizeof part, " (gpu %.3f)", sum.vulkan_gpu);
+            runs += part;
+        }
     }
     std::printf(
         "times (s): load %.3f, vulkan start-up %.3f, glslang+spirv-val+spirv-opt %.3f, vulkan "
-        "pipeline %.3f, c++ build %.3f%s, samples %.3f, "
-        "vulkan run %.3f (gpu %.3f), cpu run %.3f, reference run %.3f, error bounds %.3f\n",
+        "pipeline %.3f, c++ build %.3f%s, samples %.3f%s, error bounds %.3f, compare %.3f, "
+        "floor pass %.3f\n",
         load_s, checker->vulkanStartSeconds(), sum.glslang, sum.pipeline, compile_s,
-        a.files.empty() ? " (built in)" : (cache_hit ? " (cached)" : ""), sum.samples,
-        sum.vulkan_run, sum.vulkan_gpu, sum.cpu_run, sum.reference_run, sum.bounds);
+        a.files.empty() ? " (built in)" : (cache_hit ? " (cached)" : ""), sum.samples, runs.c_str(),
+        sum.bounds, sum.compare, sum.floor_pass);
     std::cout << "cpu: " << facet::rt::cpuCompileCommand();
     if (!a.files.empty())
         std::cout << (cache_hit ? " (cached)"

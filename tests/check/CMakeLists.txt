@@ -1,4 +1,4 @@
-add_executable(facet_check_tests check_test.cpp transcendental_test.cpp cli_test.cpp
+add_executable(facet_check_tests check_test.cpp transcendental_test.cpp cli_test.cpp stream_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/pin_vulkan_libraries.cpp)
 target_link_libraries(facet_check_tests PRIVATE facet::check GTest::gtest_main)
 add_dependencies(facet_check_tests facet)

@@ -32,10 +32,12 @@ TEST(Check, EveryStandardModelAgreesOnEveryBackend) {
         ModelCheck c;
         ASSERT_TRUE(checker->check(code, i, &c, &err)) << err;
         EXPECT_TRUE(c.pass()) << c.name << "\n" << formatWorstSamples(c);
+        const PairReport* vk_cpu = c.pair(Backend::Vulkan, Backend::Cpu);
+        ASSERT_TRUE(vk_cpu) << c.name;
         if (!c.transcendental) {
-            EXPECT_EQ(c.vulkan_cpu.max_ulp, 0u) << c.name << ": + - * / sqrt must agree exactly";
+            EXPECT_EQ(vk_cpu->max_ulp, 0u) << c.name << ": + - * / sqrt must agree exactly";
         }
-        EXPECT_EQ(c.vulkan_cpu.nonfinite_mismatch, 0u) << c.name;
+        EXPECT_EQ(vk_cpu->nonfinite_mismatch, 0u) << c.name;
         EXPECT_LT(c.spirv_optimized, c.spirv_unoptimized) << c.name;
     }
     EXPECT_EQ(checker->vulkan()->validationMessageCount(), 0u);
@@ -88,16 +90,17 @@ TEST(Check, ConstantOneUlpOffInTheCppVariantIsCaught) {
     ASSERT_TRUE(checker) << err;
     ModelCheck c;
     ASSERT_TRUE(checker->check(good.code, 0, &c, &err)) << err;
-    EXPECT_FALSE(c.vulkan_cpu.pass());
-    EXPECT_GT(c.vulkan_cpu.over_tolerance, 0u);
-    ASSERT_FALSE(c.vulkan_cpu.worst.empty());
+    const PairReport* vk_cpu = c.pair(Backend::Vulkan, Backend::Cpu);
+    ASSERT_TRUE(vk_cpu);
+    EXPECT_FALSE(vk_cpu->pass());
+    EXPECT_GT(vk_cpu->over_tolerance, 0u);
+    ASSERT_FALSE(vk_cpu->worst.empty());
     std::string text = formatWorstSamples(c);
-    EXPECT_NE(text.find("sample " + std::to_string(c.vulkan_cpu.worst[0].sample)),
-              std::string::npos)
+    EXPECT_NE(text.find("sample " + std::to_string(vk_cpu->worst[0].sample)), std::string::npos)
         << text;
     // One ulp in π is far inside the rounding bound against the reference: only the exact
     // comparison with lavapipe sees it.
-    EXPECT_TRUE(c.cpu_reference.pass());
+    EXPECT_TRUE(c.pair(Backend::Cpu, Backend::Reference)->pass());
 }
 
 TEST(Check, SwappedTermInTheCppVariantIsCaught) {
@@ -112,7 +115,7 @@ TEST(Check, SwappedTermInTheCppVariantIsCaught) {
     ASSERT_TRUE(checker) << err;
     ModelCheck c;
     ASSERT_TRUE(checker->check(good.code, 0, &c, &err)) << err;
-    EXPECT_FALSE(c.vulkan_cpu.pass());
+    EXPECT_FALSE(c.pair(Backend::Vulkan, Backend::Cpu)->pass());
     EXPECT_FALSE(formatWorstSamples(c).empty());
 }
 

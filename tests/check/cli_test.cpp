@@ -124,6 +124,56 @@ TEST(Cli, CheckAUserFileCompilesItsCppAndPasses) {
     EXPECT_NE(test::readText(dir + "/r.json").find("\"vulkan_cpu\""), std::string::npos);
 }
 
+// Cache entries (one folder per compiled library) under `dir`.
+size_t cacheEntries(const std::string& dir) {
+    std::string out;
+    test::runCommand("ls -1 " + dir + " | wc -l", &out);
+    return static_cast<size_t>(std::stoul(out));
+}
+
+TEST(Cli, AFileAndItsImportsAreOneLibraryAndModelCompilesOnlyThatModel) {
+    std::string dir = test::makeTempDir("facet_cli"), out;
+    const std::string lobe =
+        "term D lobe(m: float) {\n let c = max(0, NoH)\n return (m + 2) / (2 * PI) * pow(c, m)\n"
+        "}\n";
+    ASSERT_TRUE(test::writeText(dir + "/b.facet", lobe + "model from_b {\n param m: float in [1, "
+                                                         "50] = 8\n brdf = microfacet(lobe(m), "
+                                                         "implicit(), one())\n}\n"));
+    ASSERT_TRUE(
+        test::writeText(dir + "/c.facet", "model from_c { brdf = lambert((0.5, 0.5, 0.5)) }\n"));
+    ASSERT_TRUE(test::writeText(dir + "/a.facet",
+                                "import \"b.facet\"\nimport \"c.facet\"\nmodel from_a {\n "
+                                "brdf = lambert((0.2, 0.3, 0.4)) + microfacet(lobe(4), "
+                                "implicit(), one())\n}\n"));
+    const std::string cache = dir + "/cache";
+    const std::string env = "FACET_CACHE=" + cache + " ";
+    int rc = test::runCommand(env + FACET_BINARY + " check " + dir + "/a.facet --count 2000", &out);
+    ASSERT_EQ(rc, 0) << out;
+    for (const char* m : {"from_a", "from_b", "from_c"})
+        EXPECT_NE(out.find(m), std::string::npos) << m << "\n" << out;
+    EXPECT_EQ(cacheEntries(cache), 1u) << "three files, one compiled library";
+    // --model: a second library, of that model alone.
+    rc = test::runCommand(
+        env + FACET_BINARY + " check " + dir + "/a.facet --model from_b --count 2000", &out);
+    ASSERT_EQ(rc, 0) << out;
+    EXPECT_EQ(out.find("from_a"), std::string::npos) << out;
+    ASSERT_EQ(cacheEntries(cache), 2u);
+    std::string sources;
+    test::runCommand("cat " + cache + "/*/cpp/a_abi.cpp", &sources);
+    size_t tables = 0;
+    for (size_t p = sources.find("kEntries[]"); p != std::string::npos;
+         p = sources.find("kEntries[]", p + 1))
+        ++tables;
+    EXPECT_EQ(tables, 2u) << sources;
+    // The whole unit's table lists the three models; --model's lists from_b alone: four
+    // entries over the two libraries.
+    size_t entries = 0;
+    for (size_t p = sources.find("{\"from_"); p != std::string::npos;
+         p = sources.find("{\"from_", p + 1))
+        ++entries;
+    EXPECT_EQ(entries, 4u) << sources;
+}
+
 TEST(Cli, LabWritesTheStabilityMatrixHeatMapsAndEnergy) {
     std::string dir = test::makeTempDir("facet_cli"), out;
     int rc = test::runCommand(

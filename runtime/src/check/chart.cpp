@@ -1,5 +1,6 @@
 // The chart of `facet check`: per model, how far each float backend is from the double
 // reference (p99 and max relative error, log scale) and the lavapipe–CPU distance in ulps.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -36,9 +37,26 @@ std::string checkChartSvg(const std::vector<ModelCheck>& checks) {
     s << "<text x='20' y='20' font-size='14'>facet check: max relative error against the double "
          "reference"
       << " (values at unstable branches left out)</text>\n";
-    s << "<text x='" << left << "' y='38' fill='#1f77b4'>&#9632; CPU float</text><text x='"
-      << left + 110 << "' y='38' fill='#d62728'>&#9632; lavapipe</text><text x='" << left + 220
-      << "' y='38'>right: lavapipe vs CPU, max / p99 ulp; bold = failed</text>\n";
+    // A bar per float backend against the reference; on the right, the float pairs' ulps.
+    static const char* kColors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd"};
+    std::vector<Backend> bars;
+    for (const ModelCheck& c : checks)
+        for (const PairReport& p : c.pairs)
+            if (!backendInfo(p.b).is_float &&
+                std::find(bars.begin(), bars.end(), p.a) == bars.end())
+                bars.push_back(p.a);
+    auto color = [&](Backend b) {
+        size_t i = std::find(bars.begin(), bars.end(), b) - bars.begin();
+        return kColors[i % 4];
+    };
+    int lx = left;
+    for (Backend b : bars) {
+        s << "<text x='" << lx << "' y='38' fill='" << color(b) << "'>&#9632; " << backendName(b)
+          << "</text>";
+        lx += 110;
+    }
+    s << "<text x='" << lx << "' y='38'>right: float backends against each other, max / p99 ulp; "
+      << "bold = failed</text>\n";
     for (int d = static_cast<int>(lo); d <= static_cast<int>(hi); ++d) {
         double px = x(std::pow(10.0, d));
         s << "<line x1='" << px << "' y1='" << top - 5 << "' x2='" << px << "' y2='" << height - 45
@@ -50,15 +68,22 @@ std::string checkChartSvg(const std::vector<ModelCheck>& checks) {
         int y = top + static_cast<int>(i) * row;
         s << "<text x='" << left - 8 << "' y='" << y + 14 << "' text-anchor='end'"
           << (c.pass() ? "" : " font-weight='bold'") << ">" << esc(c.name) << "</text>\n";
-        s << "<rect x='" << left << "' y='" << y + 3 << "' width='"
-          << x(c.cpu_reference.max_rel) - left << "' height='7' fill='#1f77b4'/>\n";
-        if (c.has_vulkan) {
-            s << "<rect x='" << left << "' y='" << y + 11 << "' width='"
-              << x(c.vulkan_reference.max_rel) - left << "' height='7' fill='#d62728'/>\n";
-            s << "<text x='" << width - 10 << "' y='" << y + 14
-              << "' text-anchor='end' font-size='10'>" << c.vulkan_cpu.max_ulp << " / "
-              << c.vulkan_cpu.p99_ulp << "</text>\n";
+        const int bar_h = bars.empty() ? 7 : std::max(2, 15 / static_cast<int>(bars.size()));
+        std::string right;
+        for (const PairReport& p : c.pairs) {
+            if (backendInfo(p.b).is_float) {
+                right += (right.empty() ? "" : ", ") + std::to_string(p.max_ulp) + " / " +
+                         std::to_string(p.p99_ulp);
+                continue;
+            }
+            size_t k = std::find(bars.begin(), bars.end(), p.a) - bars.begin();
+            s << "<rect x='" << left << "' y='" << y + 3 + static_cast<int>(k) * (bar_h + 1)
+              << "' width='" << x(p.max_rel) - left << "' height='" << bar_h << "' fill='"
+              << color(p.a) << "'/>\n";
         }
+        if (!right.empty())
+            s << "<text x='" << width - 10 << "' y='" << y + 14
+              << "' text-anchor='end' font-size='10'>" << right << "</text>\n";
     }
     s << "<text x='" << left + plot / 2 << "' y='" << height - 10
       << "' text-anchor='middle'>relative error (log scale)</text>\n";

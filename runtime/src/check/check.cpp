@@ -1,9 +1,12 @@
 #include "facet/runtime/check.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "facet/emit.h"
+#include "facet/lower.h"
+#include "facet/passes.h"
 #include "facet/runtime/spirv.h"
 
 namespace facet::rt {
@@ -15,7 +18,58 @@ double now() {
         .count();
 }
 
+// The backends' registration: each float backend's transcendental error table and what its
+// tolerance against the reference is, in words. (Its runner is its case in Checker::prepare and
+// Checker::run; its name is in backend.h.)
+struct Registration {
+    Backend id;
+    const UlpTable& (*ulps)();  // null for the reference
+    const char* reference_words;
+};
+const Registration kRegistry[] = {
+    {Backend::Vulkan, lavapipeUlps,
+     "2 x first-order running error bound with lavapipe's transcendental ulps"},
+    {Backend::Cpu, glibcUlps,
+     "2 x first-order running error bound of the float evaluation (half an ulp per + - * / "
+     "sqrt, table ulps per transcendental, constants' float representation error)"},
+    {Backend::Reference, nullptr, nullptr},
+};
+static_assert(sizeof kRegistry / sizeof kRegistry[0] == kBackendCount,
+              "every Backend needs a registration");
+
+const Registration& registration(Backend b) {
+    return kRegistry[static_cast<size_t>(b)];
+}
+
 }  // namespace
+
+bool ModelCheck::ran(Backend b) const {
+    return std::find(backends.begin(), backends.end(), b) != backends.end();
+}
+
+const PairReport* ModelCheck::pair(Backend a, Backend b) const {
+    for (const PairReport& p : pairs)
+        if (p.a == a && p.b == b) return &p;
+    return nullptr;
+}
+
+bool ModelCheck::pass() const {
+    for (const PairReport& p : pairs)
+        if (!p.pass()) return false;
+    return true;
+}
+
+std::vector<CheckPair> checkPairs(const std::vector<Backend>& ran) {
+    std::vector<CheckPair> out;
+    for (size_t i = 0; i < ran.size(); ++i)
+        for (size_t j = i + 1; j < ran.size(); ++j)
+            if (backendInfo(ran[i]).is_float && backendInfo(ran[j]).is_float)
+                out.push_back({ran[i], ran[j]});
+    for (Backend f : ran)
+        for (Backend r : ran)
+            if (backendInfo(f).is_float && !backendInfo(r).is_float) out.push_back({f, r});
+    return out;
+}
 
 std::vector<ParamSpec> paramSpecs(const Function& fn) {
     return fn.params;
@@ -25,26 +79,45 @@ bool needsTangent(const Function& fn) {
     return RecordLayout::of(fn).reads_tangent;
 }
 
-bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out,
-                 std::string* error, bool with_terms) {
-    out->unit = u;
-    auto keep = [&](std::vector<Function> fns) {
-        std::vector<Function> r;
-        for (Function& f : fns)
-            if (with_terms || f.kind == Function::Kind::Model || f.kind == Function::Kind::Material)
-                r.push_back(std::move(f));
-        return r;
-    };
-    out->f32 = keep(functionsOf(u, Precision::F32));
-    out->f64 = keep(functionsOf(u, Precision::F64));
+bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::string& cache_dir,
+                  UnitCode* out, std::string* error, bool with_terms, const std::string& only) {
+    out->unit = Unit{units.empty() ? std::string("facet_unit") : units[0].name, {}, {}, {}};
+    auto wanted = [&](const std::string& name) { return only.empty() || name == only; };
+    for (const Unit& u : units) {
+        for (const TermDecl* t : u.terms)
+            if (with_terms && wanted(t->name)) out->unit.terms.push_back(t);
+        for (const ModelDecl* m : u.models)
+            if (wanted(m->name)) out->unit.models.push_back(m);
+        for (const MaterialDecl* m : u.materials)
+            if (wanted(m->name)) out->unit.materials.push_back(m);
+    }
+    // Unit by unit, in each terms (and G terms' visibility forms), models, materials.
+    for (Precision prec : {Precision::F32, Precision::F64}) {
+        std::vector<Function>& fns = prec == Precision::F32 ? out->f32 : out->f64;
+        for (const Unit& u : units) {
+            for (const TermDecl* t : u.terms) {
+                if (!with_terms || !wanted(t->name)) continue;
+                fns.push_back(optimize(lowerTerm(*t, prec, false)));
+                if (t->vis) fns.push_back(optimize(lowerTerm(*t, prec, true)));
+            }
+            for (const ModelDecl* m : u.models)
+                if (wanted(m->name)) fns.push_back(optimize(lowerModel(*m, prec)));
+            for (const MaterialDecl* m : u.materials)
+                if (wanted(m->name)) fns.push_back(optimize(lowerMaterial(*m, prec)));
+        }
+    }
     if (builtin) {
         out->cpu = &CpuLibrary::builtin();
         return true;
     }
+    if (out->f32.empty()) return true;  // nothing to compile (no such model)
+    // One C++ source for everything lowered: only the functions checked (each is self-contained,
+    // its terms inlined), whatever file they came from.
+    const std::string& name = out->unit.name;
     CpuSources src;
-    src.unit = u.name;
-    src.symbol = abiSymbol(u.name);
-    for (OutputFile& f : emitUnits({u}, EmitOptions{{"cpp", "cpp-double"}}))
+    src.unit = name;
+    src.symbol = abiSymbol(name);
+    for (OutputFile& f : emitUnits({out->unit}, EmitOptions{{"cpp", "cpp-double"}}))
         src.files.push_back({f.path, f.contents});
     out->owned = compileCpuLibrary(src, cache_dir.empty() ? defaultCacheDir() : cache_dir,
                                    &out->compile, error);
@@ -52,9 +125,15 @@ bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, Unit
     return out->cpu != nullptr;
 }
 
+bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out,
+                 std::string* error, bool with_terms) {
+    return prepareUnits({u}, builtin, cache_dir, out, error, with_terms);
+}
+
 std::unique_ptr<Checker> Checker::create(const CheckOptions& options, std::string* error) {
     std::unique_ptr<Checker> c(new Checker());
     c->opts_ = options;
+    if (c->opts_.chunk == 0) c->opts_.chunk = 1;
     if (options.use_vulkan) {
         double t0 = now();
         c->vk_ = VulkanContext::create(options.vulkan, error);
@@ -66,61 +145,103 @@ std::unique_ptr<Checker> Checker::create(const CheckOptions& options, std::strin
 
 Checker::~Checker() = default;
 
-bool Checker::runVulkan(const Function& fn, const SampleSet& s, std::vector<float>* out,
-                        ModelCheck* info, std::string* error) {
-    double t0 = now();
-    SpirvModule mod;
-    if (!compileGlsl(emitGlslCompute(fn), fn.name + ".comp", true, &mod, error)) return false;
-    double tk = now();
-    std::unique_ptr<Kernel> k = vk_->createKernel(mod.words, error);
-    if (!k) return false;
-    double t1 = now();
-    out->assign(s.count() * 3, 0.0f);
-    RunStats stats;
-    if (!vk_->run(*k, s.data.data(), s.stride, out->data(), 3, s.count(), &stats, error))
-        return false;
-    if (info) {
-        info->spirv_unoptimized = mod.instructions_unoptimized;
-        info->spirv_optimized = mod.instructions;
-        info->times.glslang = tk - t0;
-        info->times.pipeline = t1 - tk;
-        info->times.vulkan_run = now() - t1;
-        info->times.vulkan_gpu = stats.gpu_ns * 1e-9;
+bool Checker::available(Backend b) const {
+    return b != Backend::Vulkan || vk_ != nullptr;
+}
+
+/// One function made ready to run on one backend.
+struct Checker::Prepared {
+    const CpuModel* cpu = nullptr;
+    std::unique_ptr<Kernel> kernel;
+};
+
+bool Checker::prepare(Backend b, const UnitCode& code, size_t index, Prepared* p, ModelCheck* info,
+                      std::string* error) {
+    const Function& fn = code.f32[index];
+    switch (b) {
+        case Backend::Vulkan: {
+            if (!vk_) return *error = "Vulkan is not open", false;
+            double t0 = now();
+            SpirvModule mod;
+            if (!compileGlsl(emitGlslCompute(fn), fn.name + ".comp", true, &mod, error))
+                return false;
+            double tk = now();
+            p->kernel = vk_->createKernel(mod.words, error);
+            if (!p->kernel) return false;
+            if (info) {
+                info->spirv_unoptimized = mod.instructions_unoptimized;
+                info->spirv_optimized = mod.instructions;
+                info->times.glslang += tk - t0;
+                info->times.pipeline += now() - tk;
+            }
+            return true;
+        }
+        case Backend::Cpu:
+        case Backend::Reference:
+            p->cpu = code.cpu->find(fn.name);
+            if (!p->cpu) *error = "no compiled CPU code for '" + fn.name + "'";
+            return p->cpu != nullptr;
     }
+    return *error = "unknown backend", false;
+}
+
+bool Checker::run(Backend b, const Prepared& p, const SampleSet& s, std::vector<double>* out,
+                  ModelCheck* info, std::string* error) {
+    double t0 = now();
+    switch (b) {
+        case Backend::Vulkan: {
+            std::vector<float> f(s.count() * 3, 0.0f);
+            RunStats stats;
+            if (!vk_->run(*p.kernel, s.data.data(), s.stride, f.data(), 3, s.count(), &stats,
+                          error))
+                return false;
+            out->assign(f.begin(), f.end());
+            if (info) info->times.vulkan_gpu += stats.gpu_ns * 1e-9;
+            break;
+        }
+        case Backend::Cpu: {
+            std::vector<float> f;
+            runCpuF32(*p.cpu, s, &f);
+            out->assign(f.begin(), f.end());
+            break;
+        }
+        case Backend::Reference:
+            runCpuF64(*p.cpu, s, out);
+            break;
+    }
+    if (info) info->times.run[static_cast<size_t>(b)] += now() - t0;
     return true;
 }
 
-static const CpuModel* cpuModel(const UnitCode& code, size_t index, std::string* error) {
-    const CpuModel* m = code.cpu->find(code.f32[index].name);
-    if (!m) *error = "no compiled CPU code for '" + code.f32[index].name + "'";
-    return m;
+bool Checker::eval(const UnitCode& code, size_t index, const SampleSet& samples, Backend backend,
+                   std::vector<double>* out, std::string* error) {
+    Prepared p;
+    return prepare(backend, code, index, &p, nullptr, error) &&
+           run(backend, p, samples, out, nullptr, error);
 }
 
 bool Checker::eval(const UnitCode& code, size_t index, const SampleSet& samples,
                    const std::string& backend, std::vector<double>* out, std::string* error) {
-    const Function& fn = code.f32[index];
-    if (backend == "vulkan") {
-        if (!vk_) return *error = "Vulkan is not open", false;
-        std::vector<float> f;
-        if (!runVulkan(fn, samples, &f, nullptr, error)) return false;
-        out->assign(f.begin(), f.end());
-        return true;
-    }
-    const CpuModel* m = cpuModel(code, index, error);
-    if (!m) return false;
-    if (backend == "cpu") {
-        std::vector<float> f;
-        runCpuF32(*m, samples, &f);
-        out->assign(f.begin(), f.end());
-        return true;
-    }
-    if (backend == "reference") {
-        runCpuF64(*m, samples, out);
-        return true;
-    }
-    *error = "unknown backend '" + backend + "' (vulkan, cpu or reference)";
-    return false;
+    Backend b;
+    if (!parseBackend(backend, &b))
+        return *error = "unknown backend '" + backend + "' (" + backendNameList() + ")", false;
+    return eval(code, index, samples, b, out, error);
 }
+
+namespace {
+
+/// Samples [first, first + n) of a user's set.
+SampleSet slice(const SampleSet& s, size_t first, size_t n) {
+    SampleSet out;
+    out.stride = s.stride;
+    out.columns = s.columns;
+    out.data.assign(s.data.begin() + first * s.stride, s.data.begin() + (first + n) * s.stride);
+    if (!s.region.empty())
+        out.region.assign(s.region.begin() + first, s.region.begin() + first + n);
+    return out;
+}
+
+}  // namespace
 
 bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::string* error) {
     const Function& fn = code.f32[index];
@@ -128,76 +249,150 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     out->name = fn.name;
     out->kind = fn.kind == Function::Kind::Model ? "model" : "material";
     out->transcendental = usesTranscendentals(fn);
+    const std::vector<ParamSpec> specs = paramSpecs(fn);
+
+    // The samples: a user's file (read whole) or the generated stream, chunk by chunk.
+    SampleSet user;
     double t0 = now();
-    if (!opts_.samples_csv.empty()) {
-        if (!readSamplesCsv(opts_.samples_csv, paramSpecs(fn), needsTangent(fn), &out->sample_set,
-                            error))
+    const bool from_csv = !opts_.samples_csv.empty();
+    if (from_csv && !readSamplesCsv(opts_.samples_csv, specs, needsTangent(fn), &user, error))
+        return false;
+    const size_t total = from_csv ? user.count() : opts_.count;
+    out->samples = total;
+    out->columns = from_csv ? user.columns : sampleColumns(specs);
+    out->times.samples += now() - t0;
+    const size_t chunk = opts_.chunk;
+    auto chunkAt = [&](size_t first, SampleSet* s) {
+        double ts = now();
+        const size_t n = std::min(chunk, total - first);
+        *s = from_csv ? (first == 0 && n == total ? std::move(user) : slice(user, first, n))
+                      : generateSampleRange(specs, total, opts_.seed, first, n);
+        out->times.samples += now() - ts;
+    };
+    // A single chunk can take the user's set itself (moved): keep it for a second pass.
+    const bool one_chunk = total <= chunk;
+
+    // The backends that run here, each made ready once.
+    Prepared prepared[kBackendCount];
+    std::vector<const UlpTable*> tables;  // the float backends' tables, in Backend order
+    size_t table_of[kBackendCount] = {};  // Backend -> index into tables
+    for (const BackendInfo& b : kBackends) {
+        if (!available(b.id)) continue;
+        if (!prepare(b.id, code, index, &prepared[static_cast<size_t>(b.id)], out, error))
             return false;
-    } else {
-        out->sample_set = generateSamples(paramSpecs(fn), opts_.count, opts_.seed);
-    }
-    const SampleSet& s = out->sample_set;
-    out->samples = s.count();
-    out->times.samples = now() - t0;
-
-    const CpuModel* m = cpuModel(code, index, error);
-    if (!m) return false;
-    std::vector<float> cpu;
-    std::vector<double> refv;
-    double t1 = now();
-    runCpuF32(*m, s, &cpu);
-    double t2 = now();
-    runCpuF64(*m, s, &refv);
-    double t3 = now();
-    out->times.cpu_run = t2 - t1;
-    out->times.reference_run = t3 - t2;
-
-    // Per-value tolerances from first-order error bounds (judge.h).
-    const UlpTable* tables[2] = {&glibcUlps(), &lavapipeUlps()};
-    std::vector<double> allow_cpu_ref(s.count() * 3), allow_vk_ref(s.count() * 3),
-        allow_vk_cpu(s.count() * 3, 0.0);
-    std::vector<uint8_t> unstable_cpu(s.count() * 3), unstable_vk(s.count() * 3),
-        unstable_both(s.count() * 3);
-    LaneBounds b;
-    for (size_t i = 0; i < s.count(); ++i) {
-        evaluateWithBounds(ref, s.record(i), tables, &b);
-        for (int c = 0; c < 3; ++c) {
-            unstable_cpu[i * 3 + c] = b.unstable[0];
-            unstable_vk[i * 3 + c] = b.unstable[1];
-            unstable_both[i * 3 + c] = b.unstable[0] || b.unstable[1];
-            // Doubled: the bound is first order; the neglected terms are O(n² u²), n < 300 ops.
-            allow_cpu_ref[i * 3 + c] = std::max(2 * b.bound[0][c], 1e-300);
-            allow_vk_ref[i * 3 + c] = std::max(2 * b.bound[1][c], 1e-300);
-            // Two float evaluations that differ only in their transcendentals: each is within
-            // its own bound of the exact value.
-            if (out->transcendental)
-                allow_vk_cpu[i * 3 + c] = std::max(2 * (b.bound[0][c] + b.bound[1][c]), 1e-300);
+        out->backends.push_back(b.id);
+        if (b.is_float) {
+            table_of[static_cast<size_t>(b.id)] = tables.size();
+            tables.push_back(&registration(b.id).ulps());
         }
     }
-    out->times.bounds = now() - t3;
-    std::vector<double> cpud(cpu.begin(), cpu.end());
-    const char* bound_words =
-        "2 x first-order running error bound of the float evaluation (half an ulp per + - * / "
-        "sqrt, "
-        "table ulps per transcendental, constants' float representation error)";
-    out->cpu_reference =
-        comparePair("cpu", "reference", cpud, refv, allow_cpu_ref, bound_words, &unstable_cpu);
-    out->has_vulkan = vk_ != nullptr;
-    if (vk_) {
-        std::vector<float> vk;
-        if (!runVulkan(fn, s, &vk, out, error)) return false;
-        std::vector<double> vkd(vk.begin(), vk.end());
-        out->vulkan_cpu = comparePair(
-            "vulkan", "cpu", vkd, cpud, allow_vk_cpu,
-            out->transcendental
-                ? "sum of both targets' doubled running error bounds (transcendentals differ)"
-                : "0 ulp: only + - * / sqrt, select, min, max, all exactly rounded on both",
-            out->transcendental ? &unstable_both : nullptr);
-        out->vulkan_reference =
-            comparePair("vulkan", "reference", vkd, refv, allow_vk_ref,
-                        "2 x first-order running error bound with lavapipe's transcendental ulps",
-                        &unstable_vk);
+    const std::vector<CheckPair> pairs = checkPairs(out->backends);
+    auto needed = [&](Backend b) {
+        for (const CheckPair& p : pairs)
+            if (p.a == b || p.b == b) return true;
+        return false;
+    };
+
+    std::vector<double> values[kBackendCount];
+    SampleSet s;
+    // The relative error's floor needs each pair's largest |b| over all samples: with more than
+    // one chunk, a first pass runs the backends on the pairs' b side to find it.
+    double largest[kBackendCount] = {};
+    auto noteLargest = [&](Backend b) {
+        for (double x : values[static_cast<size_t>(b)])
+            if (std::isfinite(x))
+                largest[static_cast<size_t>(b)] =
+                    std::max(largest[static_cast<size_t>(b)], std::fabs(x));
+    };
+    if (!one_chunk) {
+        double tf = now();
+        ModelCheck scratch;
+        for (size_t first = 0; first < total; first += chunk) {
+            chunkAt(first, &s);
+            for (Backend b : out->backends) {
+                bool is_b = false;
+                for (const CheckPair& p : pairs) is_b |= p.b == b;
+                if (!is_b) continue;
+                if (!run(b, prepared[static_cast<size_t>(b)], s, &values[static_cast<size_t>(b)],
+                         &scratch, error))
+                    return false;
+                noteLargest(b);
+            }
+        }
+        out->times.floor_pass = now() - tf;
     }
+
+    std::vector<PairAccumulator> acc;
+    std::vector<std::vector<double>> allowed(pairs.size());
+    std::vector<std::vector<uint8_t>> unstable(pairs.size());
+    LaneBounds lb;
+    for (size_t first = 0; first < total || (first == 0 && total == 0); first += chunk) {
+        chunkAt(first, &s);
+        const size_t n = s.count();
+        for (Backend b : out->backends)
+            if (needed(b) && !run(b, prepared[static_cast<size_t>(b)], s,
+                                  &values[static_cast<size_t>(b)], out, error))
+                return false;
+        if (acc.empty()) {
+            if (one_chunk)
+                for (Backend b : out->backends) noteLargest(b);
+            for (const CheckPair& p : pairs) {
+                const bool to_ref = !backendInfo(p.b).is_float;
+                std::string words =
+                    to_ref ? registration(p.a).reference_words
+                    : out->transcendental
+                        ? "sum of both targets' doubled running error bounds (transcendentals "
+                          "differ)"
+                        : "0 ulp: only + - * / sqrt, select, min, max, all exactly rounded on both";
+                acc.emplace_back(p.a, p.b, words, largest[static_cast<size_t>(p.b)]);
+            }
+        }
+        // Per-value tolerances from first-order error bounds (judge.h).
+        double tb = now();
+        for (size_t k = 0; k < pairs.size(); ++k) {
+            allowed[k].assign(n * 3, 0.0);
+            unstable[k].assign(n * 3, 0);
+        }
+        for (size_t i = 0; i < n; ++i) {
+            evaluateWithBounds(ref, s.record(i), tables, &lb);
+            for (size_t k = 0; k < pairs.size(); ++k) {
+                const CheckPair& p = pairs[k];
+                const size_t ta = table_of[static_cast<size_t>(p.a)];
+                if (!backendInfo(p.b).is_float) {
+                    // Doubled: the bound is first order; the neglected terms are O(n² u²),
+                    // n < 300 ops.
+                    for (int c = 0; c < 3; ++c) {
+                        allowed[k][i * 3 + c] = std::max(2 * lb.bound[ta][c], 1e-300);
+                        unstable[k][i * 3 + c] = lb.unstable[ta];
+                    }
+                } else if (out->transcendental) {
+                    // Two float evaluations that differ only in their transcendentals: each is
+                    // within its own bound of the exact value.
+                    const size_t tb2 = table_of[static_cast<size_t>(p.b)];
+                    for (int c = 0; c < 3; ++c) {
+                        allowed[k][i * 3 + c] =
+                            std::max(2 * (lb.bound[ta][c] + lb.bound[tb2][c]), 1e-300);
+                        unstable[k][i * 3 + c] = lb.unstable[ta] || lb.unstable[tb2];
+                    }
+                }
+                // Else: no transcendentals, the two floats must be identical (allowed 0), and
+                // no branch is unstable between them.
+            }
+        }
+        double tc = now();
+        out->times.bounds += tc - tb;
+        for (size_t k = 0; k < pairs.size(); ++k) {
+            const CheckPair& p = pairs[k];
+            const bool exact_pair = backendInfo(p.b).is_float && !out->transcendental;
+            acc[k].add(first, n * 3, values[static_cast<size_t>(p.a)].data(),
+                       values[static_cast<size_t>(p.b)].data(), allowed[k].data(),
+                       exact_pair ? nullptr : unstable[k].data(), s.data.data(), s.stride,
+                       s.region.empty() ? nullptr : s.region.data());
+        }
+        out->times.compare += now() - tc;
+        if (total == 0) break;
+    }
+    for (const PairAccumulator& a : acc) out->pairs.push_back(a.finish());
     return true;
 }
 

@@ -23,71 +23,100 @@ std::string g3(double v) {
 }
 
 std::string ulpText(const PairReport& p) {
-    return std::to_string(p.max_ulp) + " / " + std::to_string(p.p99_ulp);
+    return std::to_string(p.max_ulp) + " / " + (p.p99_exact ? "" : "<=") +
+           std::to_string(p.p99_ulp);
+}
+
+std::string pairLabel(const PairReport& p) {
+    return std::string(backendInfo(p.a).label) + "-" + backendInfo(p.b).label;
+}
+
+bool toReference(const PairReport& p) {
+    return !backendInfo(p.b).is_float;
 }
 
 }  // namespace
 
 std::string formatCheckTable(const std::vector<ModelCheck>& checks) {
+    // Columns from the pairs that ran: an ulp column (max / p99) per pair, and a relative-error
+    // column per pair against the reference.
+    std::vector<CheckPair> columns;
+    for (const ModelCheck& c : checks)
+        for (const PairReport& p : c.pairs) {
+            bool have = false;
+            for (const CheckPair& q : columns) have |= q.a == p.a && q.b == p.b;
+            if (!have) columns.push_back({p.a, p.b});
+        }
     std::ostringstream out;
-    char line[512];
-    std::snprintf(line, sizeof line, "%-40s %9s %5s %14s %14s %11s %11s %7s %s\n", "model",
-                  "samples", "exp?", "vk-cpu ulp", "cpu-ref ulp", "cpu-ref rel", "vk-ref rel",
-                  "bad", "result");
-    out << line;
-    out << "                                                           (max / p99)    (max / "
-           "p99)\n";
+    char cell[128];
+    std::string head, sub;
+    std::snprintf(cell, sizeof cell, "%-40s %9s %5s", "model", "samples", "exp?");
+    head = cell;
+    sub = std::string(head.size(), ' ');
+    for (const CheckPair& q : columns) {
+        PairReport p;
+        p.a = q.a, p.b = q.b;
+        std::snprintf(cell, sizeof cell, " %15s", (pairLabel(p) + " ulp").c_str());
+        head += cell;
+        std::snprintf(cell, sizeof cell, " %15s", "(max / p99)");
+        sub += cell;
+        if (toReference(p)) {
+            std::snprintf(cell, sizeof cell, " %11s", (pairLabel(p) + " rel").c_str());
+            head += cell;
+            sub += std::string(12, ' ');
+        }
+    }
+    std::snprintf(cell, sizeof cell, " %7s %s\n", "bad", "result");
+    out << head << cell;
+    while (!sub.empty() && sub.back() == ' ') sub.pop_back();
+    out << sub << "\n";
     for (const ModelCheck& c : checks) {
-        size_t bad = c.cpu_reference.nonfinite_mismatch + c.cpu_reference.over_tolerance;
-        if (c.has_vulkan)
-            bad += c.vulkan_cpu.nonfinite_mismatch + c.vulkan_cpu.over_tolerance +
-                   c.vulkan_reference.nonfinite_mismatch + c.vulkan_reference.over_tolerance;
-        std::snprintf(line, sizeof line, "%-40s %9zu %5s %14s %14s %11.3g %11s %7zu %s\n",
-                      c.name.c_str(), c.samples, c.transcendental ? "yes" : "no",
-                      c.has_vulkan ? ulpText(c.vulkan_cpu).c_str() : "-",
-                      ulpText(c.cpu_reference).c_str(), c.cpu_reference.max_rel,
-                      c.has_vulkan ? g3(c.vulkan_reference.max_rel).c_str() : "-", bad,
-                      c.pass() ? "ok" : "FAIL");
-        out << line;
+        size_t bad = 0;
+        for (const PairReport& p : c.pairs) bad += p.nonfinite_mismatch + p.over_tolerance;
+        std::snprintf(cell, sizeof cell, "%-40s %9zu %5s", c.name.c_str(), c.samples,
+                      c.transcendental ? "yes" : "no");
+        std::string line = cell;
+        for (const CheckPair& q : columns) {
+            const PairReport* p = c.pair(q.a, q.b);
+            std::snprintf(cell, sizeof cell, " %15s", p ? ulpText(*p).c_str() : "-");
+            line += cell;
+            if (!backendInfo(q.b).is_float) {
+                std::snprintf(cell, sizeof cell, " %11s", p ? g3(p->max_rel).c_str() : "-");
+                line += cell;
+            }
+        }
+        std::snprintf(cell, sizeof cell, " %7zu %s\n", bad, c.pass() ? "ok" : "FAIL");
+        out << line << cell;
     }
     return out.str();
 }
 
-static std::string recordRow(const SampleSet& s, size_t i) {
+static std::string recordRow(const std::vector<float>& r) {
     std::string row;
-    const float* r = s.record(i);
-    for (uint32_t c = 0; c < s.stride; ++c) row += (c ? "," : "") + g9(r[c]);
+    for (size_t c = 0; c < r.size(); ++c) row += (c ? "," : "") + g9(r[c]);
     return row;
 }
 
 std::string formatWorstSamples(const ModelCheck& c) {
     std::ostringstream out;
-    auto section = [&](const PairReport& p) {
-        if (p.pass() || p.worst.empty()) return;
-        out << "  " << c.name << ": " << p.a << " vs " << p.b << ": " << p.nonfinite_mismatch
+    for (const PairReport& p : c.pairs) {
+        if (p.pass() || p.worst.empty()) continue;
+        const char *a = backendName(p.a), *b = backendName(p.b);
+        out << "  " << c.name << ": " << a << " vs " << b << ": " << p.nonfinite_mismatch
             << " NaN/Inf mismatches, " << p.over_tolerance << " values over tolerance ("
             << p.tolerance << ")\n";
         out << "    worst samples (reproduce with facet eval; columns: ";
-        for (size_t k = 0; k < c.sample_set.columns.size(); ++k)
-            out << (k ? "," : "") << c.sample_set.columns[k];
+        for (size_t k = 0; k < c.columns.size(); ++k) out << (k ? "," : "") << c.columns[k];
         out << "):\n";
         static const char* ch = "rgb";
         for (const auto& w : p.worst) {
-            out << "    sample " << w.sample << " ["
-                << regionName(static_cast<Region>(
-                       c.sample_set.region.empty() ? 0 : c.sample_set.region[w.sample]))
-                << "] f." << ch[w.channel] << ": " << p.a << " " << g9(w.a) << ", " << p.b << " "
+            out << "    sample " << w.sample << " [" << regionName(static_cast<Region>(w.region))
+                << "] f." << ch[w.channel] << ": " << a << " " << g9(w.a) << ", " << b << " "
                 << g9(w.b) << " ("
                 << (w.ulp == UINT64_MAX ? std::string("NaN vs number")
                                         : std::to_string(w.ulp) + " ulp")
-                << ", allowed " << g9(w.allowed) << ")\n      " << recordRow(c.sample_set, w.sample)
-                << "\n";
+                << ", allowed " << g9(w.allowed) << ")\n      " << recordRow(w.inputs) << "\n";
         }
-    };
-    section(c.cpu_reference);
-    if (c.has_vulkan) {
-        section(c.vulkan_cpu);
-        section(c.vulkan_reference);
     }
     return out.str();
 }
@@ -112,23 +141,24 @@ std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker
                                    {"log2", t->log2},
                                    {"pow", t->pow},
                                    {"flushes_subnormals", t->ftz}});
-    auto pair = [&](const ModelCheck& c, const PairReport& p) {
-        nlohmann::ordered_json o = {{"a", p.a},
-                                    {"b", p.b},
+    auto pair = [&](const PairReport& p) {
+        nlohmann::ordered_json o = {{"a", backendName(p.a)},
+                                    {"b", backendName(p.b)},
                                     {"tolerance", p.tolerance},
                                     {"values", p.values},
                                     {"nonfinite_mismatch", p.nonfinite_mismatch},
                                     {"over_tolerance", p.over_tolerance},
                                     {"max_ulp", p.max_ulp},
                                     {"p99_ulp", p.p99_ulp},
+                                    {"p99_exact", p.p99_exact},
                                     {"max_rel", p.max_rel},
                                     {"pass", p.pass()}};
         o["worst"] = nlohmann::ordered_json::array();
         for (const auto& w : p.worst) {
-            std::vector<double> rec(c.sample_set.record(w.sample),
-                                    c.sample_set.record(w.sample) + c.sample_set.stride);
+            std::vector<double> rec(w.inputs.begin(), w.inputs.end());
             o["worst"].push_back({{"sample", w.sample},
                                   {"channel", w.channel},
+                                  {"region", regionName(static_cast<Region>(w.region))},
                                   {"a", std::isfinite(w.a) ? nlohmann::ordered_json(w.a)
                                                            : nlohmann::ordered_json(g9(w.a))},
                                   {"b", std::isfinite(w.b) ? nlohmann::ordered_json(w.b)
@@ -152,17 +182,16 @@ std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker
              {{"samples", c.times.samples},
               {"glslang", c.times.glslang},
               {"pipeline", c.times.pipeline},
-              {"vulkan_run", c.times.vulkan_run},
               {"vulkan_gpu", c.times.vulkan_gpu},
-              {"cpu_run", c.times.cpu_run},
-              {"reference_run", c.times.reference_run},
-              {"bounds", c.times.bounds}}},
-            {"columns", c.sample_set.columns}};
-        m["cpu_reference"] = pair(c, c.cpu_reference);
-        if (c.has_vulkan) {
-            m["vulkan_cpu"] = pair(c, c.vulkan_cpu);
-            m["vulkan_reference"] = pair(c, c.vulkan_reference);
-        }
+              {"bounds", c.times.bounds},
+              {"compare", c.times.compare},
+              {"floor_pass", c.times.floor_pass}}},
+            {"columns", c.columns}};
+        for (Backend b : c.backends)
+            m["seconds"][std::string(backendName(b)) + "_run"] =
+                c.times.run[static_cast<size_t>(b)];
+        // Each pair under its key ("vulkan_cpu"), in check order.
+        for (const PairReport& p : c.pairs) m[p.key()] = pair(p);
         j["models"].push_back(m);
     }
     return j.dump(2) + "\n";

@@ -141,8 +141,8 @@ void forwardValues(const Function& fn, const RecordLayout& layout, const double*
 
 }  // namespace
 
-void evaluateWithBounds(const Function& fn, const float* record, const UlpTable* tables[2],
-                        LaneBounds* out) {
+void evaluateWithBounds(const Function& fn, const float* record,
+                        const std::vector<const UlpTable*>& tables, LaneBounds* out) {
     // Forward running error analysis: with each node's double value v[k] goes, for each error
     // table, a bound e[k] on |float evaluation - v[k]| to first order. A comparison whose operands
     // are closer than their bounds is unstable: a select on it may take either branch, so its
@@ -152,14 +152,15 @@ void evaluateWithBounds(const Function& fn, const float* record, const UlpTable*
     const std::vector<double> rec(record, record + layout.floats);
     std::vector<double> v;
     forwardValues(fn, layout, rec.data(), &v);
-    std::vector<double> e[2] = {std::vector<double>(n, 0), std::vector<double>(n, 0)};
-    std::vector<uint8_t> unstable[2] = {std::vector<uint8_t>(n, 0), std::vector<uint8_t>(n, 0)};
+    const size_t nt = tables.size();
+    std::vector<std::vector<double>> e(nt, std::vector<double>(n, 0));
+    std::vector<std::vector<uint8_t>> unstable(nt, std::vector<uint8_t>(n, 0));
     auto times = [](double d, double err) { return err == 0 ? 0.0 : std::fabs(d) * err; };
     for (size_t k = 0; k < n; ++k) {
         const Node& nd = fn.nodes[k];
         const double x = nd.a != kNone ? v[nd.a] : 0, y = nd.b != kNone ? v[nd.b] : 0;
         const double r = v[k];
-        for (int t = 0; t < 2; ++t) {
+        for (size_t t = 0; t < nt; ++t) {
             const std::vector<double>& E = e[t];
             const double ea = nd.a != kNone ? E[nd.a] : 0, eb = nd.b != kNone ? E[nd.b] : 0;
             double prop = 0;
@@ -251,11 +252,12 @@ void evaluateWithBounds(const Function& fn, const float* record, const UlpTable*
         }
     }
     const bool lit = fn.guard == kNone || v[fn.guard] != 0;
-    out->unstable[0] = out->unstable[1] = false;
+    out->bound.assign(nt, {0, 0, 0});
+    out->unstable.assign(nt, 0);
     for (size_t lane = 0; lane < fn.outputs.size() && lane < 3; ++lane) {
         const uint32_t o = fn.outputs[lane];
         out->value[lane] = lit ? v[o] : 0;
-        for (int t = 0; t < 2; ++t) {
+        for (size_t t = 0; t < nt; ++t) {
             // The horizon rule is a select too: near the horizon the float result may be f or 0.
             bool flip = fn.guard != kNone && unstable[t][fn.guard];
             double b = flip ? std::fabs(v[o]) + e[t][o] : (lit ? e[t][o] : 0);

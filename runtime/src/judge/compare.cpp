@@ -1,3 +1,5 @@
+// Comparing two backends value by value, in chunks: running counts and maxima, an ulp histogram
+// for the p99, the worst values with their inputs.
 #include <algorithm>
 #include <cmath>
 
@@ -5,81 +7,141 @@
 
 namespace facet::rt {
 
-PairReport comparePair(const std::string& name_a, const std::string& name_b,
-                       const std::vector<double>& a, const std::vector<double>& b,
-                       const std::vector<double>& allowed_abs, const std::string& tolerance_words,
-                       const std::vector<uint8_t>* unstable) {
-    PairReport r;
-    r.a = name_a;
-    r.b = name_b;
-    r.tolerance = tolerance_words;
-    r.values = a.size();
+namespace {
+
+using Worst = PairReport::Worst;
+
+// Failures: the largest excess over the tolerance first (NaN excess, a non-finite value, before
+// any number); ties keep the earlier value.
+bool worseFailure(const Worst& x, const Worst& y) {
+    double ex = std::fabs(x.a - x.b) - x.allowed, ey = std::fabs(y.a - y.b) - y.allowed;
+    if (std::isnan(ex) != std::isnan(ey)) return std::isnan(ex);
+    return ex > ey;
+}
+// Distances: the largest ulp distance first; ties keep the earlier value.
+bool fartherApart(const Worst& x, const Worst& y) {
+    return x.ulp > y.ulp;
+}
+
+int log2Floor(uint64_t u) {
+    return 63 - __builtin_clzll(u);
+}
+
+}  // namespace
+
+PairAccumulator::PairAccumulator(Backend a, Backend b, std::string tolerance_words,
+                                 double largest_b)
+    : floor_(std::max(1e-6 * largest_b, 1e-30)), exact_(kExactUlps, 0) {
+    r_.a = a;
+    r_.b = b;
+    r_.tolerance = std::move(tolerance_words);
+}
+
+void PairAccumulator::keep(std::vector<Worst>* list, bool failure, Worst w, const float* records,
+                           uint32_t stride, size_t chunk_sample, const uint8_t* regions) {
+    auto before = failure ? worseFailure : fartherApart;
+    if (list->size() == kWorst && !before(w, list->back())) return;
+    if (records)
+        w.inputs.assign(records + chunk_sample * stride, records + (chunk_sample + 1) * stride);
+    if (regions) w.region = regions[chunk_sample];
+    // After the entries it is not worse than: among equals the earlier value stays first.
+    auto at = std::upper_bound(list->begin(), list->end(), w,
+                               [&](const Worst& x, const Worst& y) { return before(x, y); });
+    list->insert(at, std::move(w));
+    if (list->size() > kWorst) list->pop_back();
+}
+
+void PairAccumulator::add(size_t first_sample, size_t n, const double* a, const double* b,
+                          const double* allowed_abs, const uint8_t* unstable, const float* records,
+                          uint32_t stride, const uint8_t* regions) {
+    r_.values += n;
+    for (size_t i = 0; i < n; ++i) {
+        const float fa = static_cast<float>(a[i]), fb = static_cast<float>(b[i]);
+        const bool finite_a = std::isfinite(a[i]), finite_b = std::isfinite(b[i]);
+        const uint64_t u = ulpDistance(fa, fb);
+        // The distance that enters the p99 and the largest distances: 0 for NaN against a
+        // number and at unstable branches.
+        uint64_t dist = u == UINT64_MAX ? 0 : u;
+        bool failed = false;
+        if (finite_a != finite_b || (!finite_a && !(fa == fb || (fa != fa && fb != fb)))) {
+            ++r_.nonfinite_mismatch;
+            failed = true;
+        } else if (finite_a) {
+            const double diff = std::fabs(a[i] - b[i]);
+            if (unstable && unstable[i]) {
+                ++r_.unstable;
+                dist = 0;
+            } else {
+                r_.max_ulp = std::max(r_.max_ulp, dist);
+                r_.max_rel = std::max(r_.max_rel, diff / std::max(std::fabs(b[i]), floor_));
+            }
+            const bool ok =
+                allowed_abs[i] == 0 ? fa == fb || (fa == 0 && fb == 0) : diff <= allowed_abs[i];
+            if (!ok) {
+                ++r_.over_tolerance;
+                failed = true;
+            }
+        }
+        if (dist < kExactUlps)
+            ++exact_[dist];
+        else
+            ++log2_[log2Floor(dist)];
+        const size_t chunk_sample = i / 3;
+        const size_t sample = first_sample + chunk_sample;
+        const int channel = static_cast<int>(i % 3);
+        if (failed)
+            keep(&fails_, true, {sample, channel, a[i], b[i], allowed_abs[i], u, 0, {}}, records,
+                 stride, chunk_sample, regions);
+        if (dist != 0 && (largest_.size() < kWorst || dist > largest_.back().ulp))
+            keep(&largest_, false, {sample, channel, a[i], b[i], allowed_abs[i], dist, 0, {}},
+                 records, stride, chunk_sample, regions);
+    }
+}
+
+PairReport PairAccumulator::finish() const {
+    PairReport r = r_;
+    if (r.values) {
+        // The k-th smallest distance (0-based), k = floor(0.99 n), at most n - 1.
+        const uint64_t k = std::min<uint64_t>(
+            r.values - 1, static_cast<uint64_t>(0.99 * static_cast<double>(r.values)));
+        uint64_t seen = 0;
+        bool found = false;
+        for (uint64_t d = 0; d < kExactUlps && !found; ++d) {
+            seen += exact_[d];
+            if (seen > k) r.p99_ulp = d, found = true;
+        }
+        for (int e = log2Floor(kExactUlps); e < 64 && !found; ++e) {
+            seen += log2_[e];
+            if (seen > k) {
+                // An upper bound: the bucket's top edge.
+                r.p99_ulp = e == 63 ? UINT64_MAX - 1 : (uint64_t{1} << (e + 1)) - 1;
+                r.p99_exact = false;
+                found = true;
+            }
+        }
+    }
+    // Failures first, then the largest distances not already listed.
+    for (const Worst& w : fails_) r.worst.push_back(w);
+    const size_t want = kWorst - r.worst.size();
+    for (size_t j = 0; j < want && j < largest_.size(); ++j) {
+        const Worst& w = largest_[j];
+        bool dup = false;
+        for (const Worst& x : r.worst) dup |= x.sample == w.sample && x.channel == w.channel;
+        if (!dup) r.worst.push_back(w);
+    }
+    return r;
+}
+
+PairReport comparePair(Backend a_backend, Backend b_backend, const std::vector<double>& a,
+                       const std::vector<double>& b, const std::vector<double>& allowed_abs,
+                       const std::string& tolerance_words, const std::vector<uint8_t>* unstable) {
     double largest = 0;
     for (double x : b)
         if (std::isfinite(x)) largest = std::max(largest, std::fabs(x));
-    const double floor = std::max(1e-6 * largest, 1e-30);
-    std::vector<uint64_t> ulps(a.size());
-    std::vector<PairReport::Worst> fails;
-    for (size_t i = 0; i < a.size(); ++i) {
-        float fa = static_cast<float>(a[i]), fb = static_cast<float>(b[i]);
-        bool finite_a = std::isfinite(a[i]), finite_b = std::isfinite(b[i]);
-        uint64_t u = ulpDistance(fa, fb);
-        ulps[i] = u == UINT64_MAX ? 0 : u;
-        PairReport::Worst w{i / 3, static_cast<int>(i % 3), a[i], b[i], allowed_abs[i], u};
-        if (finite_a != finite_b || (!finite_a && !(fa == fb || (fa != fa && fb != fb)))) {
-            ++r.nonfinite_mismatch;
-            fails.push_back(w);
-            continue;
-        }
-        if (!finite_a) continue;
-        double diff = std::fabs(a[i] - b[i]);
-        if (unstable && (*unstable)[i]) {
-            ++r.unstable;
-            ulps[i] = 0;
-        } else {
-            r.max_ulp = std::max(r.max_ulp, ulps[i]);
-            r.max_rel = std::max(r.max_rel, diff / std::max(std::fabs(b[i]), floor));
-        }
-        bool ok = allowed_abs[i] == 0 ? fa == fb || (fa == 0 && fb == 0) : diff <= allowed_abs[i];
-        if (!ok) {
-            ++r.over_tolerance;
-            fails.push_back(w);
-        }
-    }
-    if (!ulps.empty()) {
-        std::vector<uint64_t> sorted = ulps;
-        size_t k = std::min(sorted.size() - 1,
-                            static_cast<size_t>(0.99 * static_cast<double>(sorted.size())));
-        std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
-        r.p99_ulp = sorted[k];
-    }
-    // Failures first (largest excess over the tolerance), then the largest distances.
-    std::sort(
-        fails.begin(), fails.end(), [](const PairReport::Worst& x, const PairReport::Worst& y) {
-            double ex = std::fabs(x.a - x.b) - x.allowed, ey = std::fabs(y.a - y.b) - y.allowed;
-            if (std::isnan(ex) != std::isnan(ey)) return std::isnan(ex);
-            return ex > ey;
-        });
-    for (size_t i = 0; i < fails.size() && r.worst.size() < 5; ++i) r.worst.push_back(fails[i]);
-    if (r.worst.size() < 5) {
-        std::vector<size_t> idx(a.size());
-        for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-        size_t want = std::min<size_t>(5 - r.worst.size(), idx.size());
-        std::partial_sort(idx.begin(), idx.begin() + want, idx.end(), [&](size_t x, size_t y) {
-            return ulps[x] != ulps[y] ? ulps[x] > ulps[y] : x < y;
-        });
-        for (size_t j = 0; j < want; ++j) {
-            size_t i = idx[j];
-            if (ulps[i] == 0) break;
-            bool dup = false;
-            for (const auto& w : r.worst)
-                dup |= w.sample == i / 3 && w.channel == static_cast<int>(i % 3);
-            if (!dup)
-                r.worst.push_back(
-                    {i / 3, static_cast<int>(i % 3), a[i], b[i], allowed_abs[i], ulps[i]});
-        }
-    }
-    return r;
+    PairAccumulator acc(a_backend, b_backend, tolerance_words, largest);
+    acc.add(0, a.size(), a.data(), b.data(), allowed_abs.data(),
+            unstable ? unstable->data() : nullptr, nullptr, 0, nullptr);
+    return acc.finish();
 }
 
 }  // namespace facet::rt

@@ -361,26 +361,39 @@ const char* regionName(Region r) {
 }
 
 SampleSet generateSamples(const std::vector<ParamSpec>& params, size_t count, uint64_t seed) {
+    return generateSampleRange(params, count, seed, 0, count);
+}
+
+SampleSet generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uint64_t seed,
+                              size_t first, size_t n) {
     SampleSet set;
     set.columns = sampleColumns(params);
     set.stride = static_cast<uint32_t>(set.columns.size());
-    set.data.assign(count * set.stride, 0.0f);
-    set.region.assign(count, static_cast<uint8_t>(Region::Stratified));
+    first = std::min(first, count);
+    n = std::min(n, count - first);
+    set.data.assign(n * set.stride, 0.0f);
+    set.region.assign(n, static_cast<uint8_t>(Region::Stratified));
 
     const size_t edges = count / 100 * 15 + count % 100 * 15 / 100;
     const size_t strata = count - edges;
     const std::vector<EdgeCase> cases = edgeCases(params.size());
     Generator gen(params, seed);
-    // Edge samples are spread evenly through the set (Bresenham), so a prefix has some.
-    size_t acc = 0, j = 0, k = 0;
-    for (size_t i = 0; i < count; ++i) {
-        float* rec = set.data.data() + i * set.stride;
+    // Edge samples are spread evenly through the set (Bresenham), so a prefix has some. After
+    // samples [0, first) the accumulator is first * edges mod count (edges < count, so it never
+    // needs more than one subtraction per step), floor(first * edges / count) of them were edge
+    // samples and the rest stratified: the state at `first` in closed form.
+    const unsigned __int128 done = static_cast<unsigned __int128>(first) * edges;
+    size_t acc = count == 0 ? 0 : static_cast<size_t>(done % count);
+    size_t j = count == 0 ? 0 : static_cast<size_t>(done / count);
+    size_t k = first - j;
+    for (size_t i = first; i < first + n; ++i) {
+        float* rec = set.data.data() + (i - first) * set.stride;
         acc += edges;
         if (acc >= count) {
             acc -= count;
             const EdgeCase& c = cases[j % cases.size()];
             gen.edge(i, j, c, cases.size(), rec);
-            set.region[i] = static_cast<uint8_t>(c.region);
+            set.region[i - first] = static_cast<uint8_t>(c.region);
             ++j;
         } else {
             gen.stratified(i, k++, strata, rec);

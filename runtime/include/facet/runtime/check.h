@@ -8,6 +8,7 @@
 
 #include "facet/driver.h"
 #include "facet/ir.h"
+#include "facet/runtime/backend.h"
 #include "facet/runtime/cpu.h"
 #include "facet/runtime/judge.h"
 #include "facet/runtime/samples.h"
@@ -22,12 +23,17 @@ struct CheckOptions {
     VulkanOptions vulkan;
     bool use_vulkan = true;
     std::string cache_dir;  // for compiled user files ("" = defaultCacheDir())
+    // Samples generated, run, bounded and compared per chunk: memory is independent of count.
+    size_t chunk = 1 << 20;
 };
 
 /// Timings of one model's check, in seconds.
 struct CheckTimes {
-    double glslang = 0, pipeline = 0, samples = 0, vulkan_run = 0, vulkan_gpu = 0, cpu_run = 0,
-           reference_run = 0, bounds = 0;
+    double glslang = 0, pipeline = 0, samples = 0, vulkan_gpu = 0, bounds = 0, compare = 0;
+    double run[kBackendCount] = {};  // per Backend: running it (Vulkan: upload and download too)
+    // The first pass over the samples when there is more than one chunk: the largest |b| of
+    // each pair (the relative error's floor), before the comparison pass.
+    double floor_pass = 0;
 };
 
 struct ModelCheck {
@@ -36,15 +42,22 @@ struct ModelCheck {
     size_t samples = 0;
     bool transcendental = false;
     size_t spirv_unoptimized = 0, spirv_optimized = 0;
-    PairReport vulkan_cpu, cpu_reference, vulkan_reference;
-    bool has_vulkan = false;
+    std::vector<Backend> backends;     // those that ran, in Backend order
+    std::vector<PairReport> pairs;     // every pair of them compared, in checkPairs order
+    std::vector<std::string> columns;  // the sample record's column names (worst samples' inputs)
     CheckTimes times;
-    SampleSet sample_set;  // kept to name the worst samples' inputs
-    bool pass() const {
-        return cpu_reference.pass() &&
-               (!has_vulkan || (vulkan_cpu.pass() && vulkan_reference.pass()));
-    }
+    bool ran(Backend b) const;
+    /// The comparison of a with b; null if it did not run.
+    const PairReport* pair(Backend a, Backend b) const;
+    bool pass() const;
 };
+
+/// A pair of backends `facet check` compares: each two float backends (their results differ by
+/// their transcendentals only), then each float backend against the reference; in Backend order.
+struct CheckPair {
+    Backend a, b;
+};
+std::vector<CheckPair> checkPairs(const std::vector<Backend>& ran);
 
 /// What the float and double variants of every function of a unit are, and where the CPU
 /// code of the unit lives.
@@ -56,8 +69,15 @@ struct UnitCode {
     CpuCompileInfo compile;
 };
 
-/// Lowers a unit and finds or builds its CPU code: the built-in library for the standard
-/// library, a compiled (cached) shared object otherwise.
+/// Lowers units and finds or builds their CPU code: the built-in library for the standard
+/// library, else one compiled (cached) shared object for all of `units` (a user's file and its
+/// imports: one generated C++ source, one cache entry). With `only`, just the model or material
+/// of that name is lowered and compiled (its terms are inlined in it); with `with_terms`, the
+/// terms too (just the term `only`, if given). The functions keep the units' order.
+bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::string& cache_dir,
+                  UnitCode* out, std::string* error, bool with_terms = false,
+                  const std::string& only = "");
+/// prepareUnits of one unit.
 bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out,
                  std::string* error, bool with_terms = false);
 
@@ -72,20 +92,29 @@ class Checker {
     static std::unique_ptr<Checker> create(const CheckOptions& options, std::string* error);
     ~Checker();
 
-    /// Checks one function (index into code.f32) of a prepared unit.
+    /// Checks one function (index into code.f32) of a prepared unit on every backend that is
+    /// available, chunk by chunk.
     bool check(const UnitCode& code, size_t index, ModelCheck* out, std::string* error);
 
-    /// Evaluates one function on `samples` with one backend ("vulkan", "cpu", "reference").
+    /// Evaluates one function on `samples` with one backend.
+    bool eval(const UnitCode& code, size_t index, const SampleSet& samples, Backend backend,
+              std::vector<double>* out, std::string* error);
+    /// The same by the backend's name (backendName); an error for an unknown name.
     bool eval(const UnitCode& code, size_t index, const SampleSet& samples,
               const std::string& backend, std::vector<double>* out, std::string* error);
 
+    /// True if the backend can run here (Vulkan: only when it was opened).
+    bool available(Backend b) const;
     const VulkanContext* vulkan() const { return vk_.get(); }
     double vulkanStartSeconds() const { return vk_start_s_; }
 
   private:
+    struct Prepared;
     Checker() = default;
-    bool runVulkan(const Function& fn, const SampleSet& s, std::vector<float>* out,
-                   ModelCheck* info, std::string* error);
+    bool prepare(Backend b, const UnitCode& code, size_t index, Prepared* p, ModelCheck* info,
+                 std::string* error);
+    bool run(Backend b, const Prepared& p, const SampleSet& s, std::vector<double>* out,
+             ModelCheck* info, std::string* error);
     CheckOptions opts_;
     std::unique_ptr<VulkanContext> vk_;
     double vk_start_s_ = 0;

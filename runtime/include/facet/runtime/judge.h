@@ -2,11 +2,13 @@
 // per-sample comparison of two backends.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "facet/ir.h"
+#include "facet/runtime/backend.h"
 
 namespace facet::rt {
 
@@ -41,12 +43,14 @@ bool usesTranscendentals(const Function& fn);
 /// their representation error in float).
 struct LaneBounds {
     double value[3] = {0, 0, 0};
-    double bound[2][3] = {{0, 0, 0}, {0, 0, 0}};  // [table][lane]; +Inf where unbounded
-    bool unstable[2] = {false, false};  // a branch (the horizon rule, a select) may go either way
+    std::vector<std::array<double, 3>> bound;  // [table][lane]; +Inf where unbounded
+    std::vector<uint8_t>
+        unstable;  // [table]: a branch (the horizon rule, a select) may go either way
 };
-/// `fn` is an F64 lowering; `record` is a sample record in the function's layout.
-void evaluateWithBounds(const Function& fn, const float* record, const UlpTable* tables[2],
-                        LaneBounds* out);
+/// `fn` is an F64 lowering; `record` is a sample record in the function's layout; one bound per
+/// table in `tables`.
+void evaluateWithBounds(const Function& fn, const float* record,
+                        const std::vector<const UlpTable*>& tables, LaneBounds* out);
 
 /// The double value of each output lane of `fn` (an F64 lowering) on one record, by the IR
 /// interpreter (the same operations as the emitted double reference); lanes beyond the
@@ -60,30 +64,67 @@ double ulpOf(float v);
 
 /// The outcome of comparing two backends over a sample set.
 struct PairReport {
-    std::string a, b;               // backend names
+    Backend a = Backend::Cpu, b = Backend::Reference;
     std::string tolerance;          // how the tolerance was derived, in words
     size_t values = 0;              // samples × 3 channels compared
     size_t nonfinite_mismatch = 0;  // NaN/Inf in one but not the other (always a failure)
     size_t over_tolerance = 0;
     size_t unstable = 0;  // values at an unstable branch: checked, but left out of the statistics
     uint64_t max_ulp = 0, p99_ulp = 0;
+    // p99_ulp is exact below PairAccumulator::kExactUlps; above, it is the upper edge of its
+    // power-of-two bucket (or max_ulp, if smaller) and p99_exact is false.
+    bool p99_exact = true;
     double max_rel = 0;  // |a − b| / max(|b|, floor), floor = 1e-6 × the largest |b|
     struct Worst {
         size_t sample = 0;
         int channel = 0;
         double a = 0, b = 0, allowed = 0;
         uint64_t ulp = 0;
+        uint8_t region = 0;         // the sample's Region
+        std::vector<float> inputs;  // the sample's record (empty where none was given)
     };
     std::vector<Worst> worst;  // failures first, then the largest ulp distances (at most 5)
     bool pass() const { return nonfinite_mismatch == 0 && over_tolerance == 0; }
+    /// "vulkan_cpu": the pair's key in the JSON report.
+    std::string key() const { return std::string(backendName(a)) + "_" + backendName(b); }
 };
 
-/// Compares a with b value by value. `allowed_abs[i]` is the absolute tolerance of value i
-/// (0 = the two must be identical floats). Values whose `unstable` flag is set (may be null)
-/// are checked but not counted in the ulp and relative-error statistics.
-PairReport comparePair(const std::string& name_a, const std::string& name_b,
-                       const std::vector<double>& a, const std::vector<double>& b,
-                       const std::vector<double>& allowed_abs, const std::string& tolerance_words,
+/// Compares a with b over a stream of values in chunks, in memory independent of the stream's
+/// length: counts, max ulp and max relative error as running values, the p99 ulp from a
+/// histogram (exact counts for distances below kExactUlps, one bucket per power of two above),
+/// and the worst values with their samples' inputs. The result is the same as comparing the
+/// whole stream at once, given `largest_b`: the largest finite |b| over the whole stream (the
+/// relative error's floor is 1e-6 of it).
+class PairAccumulator {
+  public:
+    static constexpr size_t kWorst = 5;
+    static constexpr uint64_t kExactUlps = uint64_t{1} << 16;
+
+    PairAccumulator(Backend a, Backend b, std::string tolerance_words, double largest_b);
+    /// The next `n` values of the stream (3 per sample: r, g, b), starting at sample
+    /// `first_sample`. `allowed_abs[i]` is the absolute tolerance of value i (0 = the two must be
+    /// identical floats). Values whose `unstable` flag is set (may be null) are checked but not
+    /// counted in the ulp and relative-error statistics. `records` (may be null) holds the
+    /// chunk's samples, `stride` floats each, `regions` (may be null) their regions.
+    void add(size_t first_sample, size_t n, const double* a, const double* b,
+             const double* allowed_abs, const uint8_t* unstable, const float* records,
+             uint32_t stride, const uint8_t* regions);
+    PairReport finish() const;
+
+  private:
+    void keep(std::vector<PairReport::Worst>* list, bool failure, PairReport::Worst w,
+              const float* records, uint32_t stride, size_t chunk_sample, const uint8_t* regions);
+    PairReport r_;
+    double floor_;
+    std::vector<uint64_t> exact_;                     // [ulp] for ulp < kExactUlps
+    std::array<uint64_t, 64> log2_{};                 // [floor(log2(ulp))] for ulp >= kExactUlps
+    std::vector<PairReport::Worst> fails_, largest_;  // each sorted, at most kWorst
+};
+
+/// Compares a with b value by value (one chunk of a PairAccumulator): see there.
+PairReport comparePair(Backend a_backend, Backend b_backend, const std::vector<double>& a,
+                       const std::vector<double>& b, const std::vector<double>& allowed_abs,
+                       const std::string& tolerance_words,
                        const std::vector<uint8_t>* unstable = nullptr);
 
 }  // namespace facet::rt

@@ -70,6 +70,11 @@ const char* regionName(Region r);
 // ParamHigh set all parameters to an endpoint, or one parameter with the others random.
 // Every direction is normalized in double, then rounded to float.
 SampleSet generateSamples(const std::vector<ParamSpec>& params, size_t count, uint64_t seed);
+// Samples [first, first + n) of generateSamples(params, count, seed), the same records and
+// regions, generated without the others (clipped to count): a stream of chunks in constant
+// memory. The Latin hypercube strata are a permutation over the whole count, computed per index.
+SampleSet generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uint64_t seed,
+                              size_t first, size_t n);
 
 // The record's column names (RecordLayout::columns): n.x ... t.z, then the parameters (rgb as
 // name.r, name.g, name.b).

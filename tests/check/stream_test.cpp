@@ -1,0 +1,204 @@
+// facet check in chunks: the sample stream is the same in pieces as whole, a chunked check
+// reports what one pass reports, and the streamed statistics (p99 from a histogram, max_rel
+// with a floor known only at the end, the worst values) match a direct computation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "../support/test_util.h"
+#include "facet/runtime/check.h"
+
+namespace facet::rt {
+namespace {
+
+std::vector<ParamSpec> someParams() {
+    ParamSpec a, r, b;
+    a.name = "albedo", a.type = Type::Rgb, a.has_range = true, a.lo = 0, a.hi = 1;
+    r.name = "roughness", r.has_range = true, r.lo = 0.01, r.hi = 10;  // log-uniform
+    r.default_value[0] = 0.5;
+    b.name = "two_sided", b.type = Type::Bool;
+    return {a, r, b};
+}
+
+TEST(Stream, SampleRangesAreSlicesOfTheWholeStream) {
+    const std::vector<ParamSpec> params = someParams();
+    for (size_t count : {1u, 7u, 100u, 1001u, 4099u}) {
+        const SampleSet whole = generateSamples(params, count, 11);
+        for (size_t chunk : {1u, 3u, 64u, 1000u}) {
+            std::vector<float> data;
+            std::vector<uint8_t> region;
+            for (size_t first = 0; first < count; first += chunk) {
+                SampleSet s = generateSampleRange(params, count, 11, first, chunk);
+                EXPECT_EQ(s.stride, whole.stride);
+                EXPECT_EQ(s.count(), std::min(chunk, count - first));
+                data.insert(data.end(), s.data.begin(), s.data.end());
+                region.insert(region.end(), s.region.begin(), s.region.end());
+            }
+            ASSERT_EQ(data.size(), whole.data.size()) << count << " / " << chunk;
+            // Bit for bit (memcmp: NaN-safe, -0 distinct from 0).
+            EXPECT_EQ(std::memcmp(data.data(), whole.data.data(), data.size() * sizeof(float)), 0)
+                << count << " in chunks of " << chunk;
+            EXPECT_EQ(region, whole.region) << count << " in chunks of " << chunk;
+        }
+    }
+    // Past the end: clipped.
+    EXPECT_EQ(generateSampleRange(params, 10, 1, 8, 5).count(), 2u);
+    EXPECT_EQ(generateSampleRange(params, 10, 1, 12, 5).count(), 0u);
+}
+
+// Float one ulp steps from 1: a with `d` ulps above b = 1.
+double ulpsAboveOne(uint64_t d) {
+    uint32_t bits = 0x3f800000u + static_cast<uint32_t>(d);
+    float f;
+    std::memcpy(&f, &bits, 4);
+    return f;
+}
+
+TEST(Stream, P99IsExactBelowTheHistogramsLimitAndAnUpperBoundAbove) {
+    // 1000 values with distances 0..999 (a permutation, so order does not matter): the 0-based
+    // k-th smallest with k = floor(0.99 * 1000) = 990 is 990.
+    std::vector<double> a, b, allowed;
+    for (uint64_t i = 0; i < 1000; ++i) {
+        uint64_t d = (i * 337) % 1000;
+        a.push_back(ulpsAboveOne(d));
+        b.push_back(1.0);
+        allowed.push_back(1.0);
+    }
+    PairAccumulator acc(Backend::Cpu, Backend::Reference, "", 1.0);
+    for (size_t first = 0; first < a.size(); first += 99)  // chunks of 33 samples
+        acc.add(first / 3, std::min<size_t>(99, a.size() - first), a.data() + first,
+                b.data() + first, allowed.data() + first, nullptr, nullptr, 0, nullptr);
+    PairReport r = acc.finish();
+    EXPECT_EQ(r.values, 1000u);
+    EXPECT_EQ(r.p99_ulp, 990u);
+    EXPECT_TRUE(r.p99_exact);
+    EXPECT_EQ(r.max_ulp, 999u);
+
+    // Distances 100000 + i for i in [0, 200): all past kExactUlps = 65536, in [2^16, 2^17):
+    // the p99 (100000 + 198) is reported as the bucket's top edge, 2^17 - 1, and marked.
+    PairAccumulator big(Backend::Cpu, Backend::Reference, "", 1.0);
+    std::vector<double> a2, b2(200, 1.0), al2(200, 1.0);
+    for (uint64_t i = 0; i < 200; ++i) a2.push_back(ulpsAboveOne(100000 + i));
+    big.add(0, 200, a2.data(), b2.data(), al2.data(), nullptr, nullptr, 0, nullptr);
+    PairReport rb = big.finish();
+    EXPECT_FALSE(rb.p99_exact);
+    EXPECT_EQ(rb.p99_ulp, (uint64_t{1} << 17) - 1);
+    EXPECT_GE(rb.p99_ulp, 100000u + 198u);
+    EXPECT_EQ(rb.max_ulp, 100199u);
+}
+
+TEST(Stream, MaxRelUsesTheFloorOfTheWholeStream) {
+    // b = 1e-9 with a 1e-10 difference in the first chunk, b = 1 in the second. The floor is
+    // 1e-6 × 1 = 1e-6, so the first value's relative error is 1e-10 / 1e-6 = 1e-4 (not
+    // 1e-10 / 1e-9 = 0.1, what a floor from the first chunk alone, 1e-15, would give).
+    std::vector<double> a = {1e-9 + 1e-10, 1e-9, 1e-9, 1.0, 1.0, 1.0};
+    std::vector<double> b = {1e-9, 1e-9, 1e-9, 1.0, 1.0, 1.0};
+    std::vector<double> allowed(6, 1.0);
+    PairAccumulator acc(Backend::Vulkan, Backend::Reference, "", 1.0);
+    acc.add(0, 3, a.data(), b.data(), allowed.data(), nullptr, nullptr, 0, nullptr);
+    acc.add(1, 3, a.data() + 3, b.data() + 3, allowed.data() + 3, nullptr, nullptr, 0, nullptr);
+    EXPECT_NEAR(acc.finish().max_rel, 1e-10 / 1e-6, 1e-12);
+}
+
+TEST(Stream, WorstValuesKeepTheirSamplesInputs) {
+    // Three samples of stride 2; the second sample's g channel fails, the third's b channel is
+    // the farthest apart of the rest.
+    std::vector<float> records = {1, 2, 3, 4, 5, 6};
+    std::vector<uint8_t> regions = {0, 4, 2};
+    std::vector<double> b(9, 1.0), a = b, allowed(9, 1e-3);
+    a[4] = 1.5;                 // sample 1, channel g: over tolerance
+    a[8] = ulpsAboveOne(1000);  // sample 2, channel b: within tolerance, 1000 ulps
+    a[0] = ulpsAboveOne(3);     // sample 0, channel r: 3 ulps
+    PairAccumulator acc(Backend::Vulkan, Backend::Cpu, "", 1.0);
+    acc.add(0, 3, a.data(), b.data(), allowed.data(), nullptr, records.data(), 2, regions.data());
+    acc.add(1, 6, a.data() + 3, b.data() + 3, allowed.data() + 3, nullptr, records.data() + 2, 2,
+            regions.data() + 1);
+    PairReport r = acc.finish();
+    EXPECT_EQ(r.over_tolerance, 1u);
+    ASSERT_EQ(r.worst.size(), 3u);
+    EXPECT_EQ(r.worst[0].sample, 1u);
+    EXPECT_EQ(r.worst[0].channel, 1);
+    EXPECT_EQ(r.worst[0].inputs, (std::vector<float>{3, 4}));
+    EXPECT_EQ(r.worst[0].region, 4);
+    EXPECT_EQ(r.worst[1].sample, 2u);
+    EXPECT_EQ(r.worst[1].ulp, 1000u);
+    EXPECT_EQ(r.worst[1].inputs, (std::vector<float>{5, 6}));
+    EXPECT_EQ(r.worst[2].sample, 0u);
+    EXPECT_EQ(r.worst[2].ulp, 3u);
+}
+
+void expectSameReport(const PairReport& x, const PairReport& y, const std::string& what) {
+    EXPECT_EQ(x.values, y.values) << what;
+    EXPECT_EQ(x.nonfinite_mismatch, y.nonfinite_mismatch) << what;
+    EXPECT_EQ(x.over_tolerance, y.over_tolerance) << what;
+    EXPECT_EQ(x.unstable, y.unstable) << what;
+    EXPECT_EQ(x.max_ulp, y.max_ulp) << what;
+    EXPECT_EQ(x.p99_ulp, y.p99_ulp) << what;
+    EXPECT_EQ(x.max_rel, y.max_rel) << what;
+    ASSERT_EQ(x.worst.size(), y.worst.size()) << what;
+    for (size_t i = 0; i < x.worst.size(); ++i) {
+        EXPECT_EQ(x.worst[i].sample, y.worst[i].sample) << what << " worst " << i;
+        EXPECT_EQ(x.worst[i].channel, y.worst[i].channel) << what << " worst " << i;
+        EXPECT_EQ(x.worst[i].ulp, y.worst[i].ulp) << what << " worst " << i;
+        EXPECT_EQ(x.worst[i].inputs, y.worst[i].inputs) << what << " worst " << i;
+        EXPECT_EQ(x.worst[i].region, y.worst[i].region) << what << " worst " << i;
+    }
+}
+
+TEST(Stream, AChunkedCheckReportsWhatOnePassReports) {
+    auto prog = loadProgram({});
+    std::string err;
+    UnitCode code;
+    ASSERT_TRUE(prepareUnits(unitsOf(*prog, true), true, "", &code, &err)) << err;
+    CheckOptions whole;
+    whole.count = 5000;
+    whole.chunk = 1 << 20;
+    CheckOptions pieces = whole;
+    pieces.chunk = 777;  // not a divisor of 5000, nor a multiple of 3
+    auto w = Checker::create(whole, &err);
+    ASSERT_TRUE(w) << err;
+    auto p = Checker::create(pieces, &err);
+    ASSERT_TRUE(p) << err;
+    // One model from + - * / sqrt, one with transcendentals (unstable branches, both tolerances).
+    for (const char* name : {"standard", "cook_torrance_beckmann"}) {
+        size_t i = 0;
+        while (i < code.f32.size() && code.f32[i].name != name) ++i;
+        ASSERT_LT(i, code.f32.size()) << name;
+        ModelCheck a, b;
+        ASSERT_TRUE(w->check(code, i, &a, &err)) << err;
+        ASSERT_TRUE(p->check(code, i, &b, &err)) << err;
+        ASSERT_EQ(a.pairs.size(), 3u) << name;
+        ASSERT_EQ(b.pairs.size(), a.pairs.size()) << name;
+        for (size_t k = 0; k < a.pairs.size(); ++k) {
+            EXPECT_EQ(a.pairs[k].a, b.pairs[k].a);
+            EXPECT_EQ(a.pairs[k].b, b.pairs[k].b);
+            expectSameReport(a.pairs[k], b.pairs[k], std::string(name) + " " + a.pairs[k].key());
+        }
+        EXPECT_GT(b.times.floor_pass, 0.0) << "more than one chunk: the floor pass ran";
+    }
+}
+
+TEST(Stream, BackendNamesAndPairsComeFromOnePlace) {
+    Backend b;
+    for (const BackendInfo& i : kBackends) {
+        ASSERT_TRUE(parseBackend(i.name, &b));
+        EXPECT_EQ(b, i.id);
+        EXPECT_STREQ(backendName(i.id), i.name);
+    }
+    EXPECT_FALSE(parseBackend("metal", &b));
+    EXPECT_EQ(backendNameList(), "vulkan, cpu or reference");
+    // Both float backends against each other, then each against the reference.
+    std::vector<CheckPair> all = checkPairs({Backend::Vulkan, Backend::Cpu, Backend::Reference});
+    ASSERT_EQ(all.size(), 3u);
+    EXPECT_TRUE(all[0].a == Backend::Vulkan && all[0].b == Backend::Cpu);
+    EXPECT_TRUE(all[1].a == Backend::Vulkan && all[1].b == Backend::Reference);
+    EXPECT_TRUE(all[2].a == Backend::Cpu && all[2].b == Backend::Reference);
+    std::vector<CheckPair> cpu = checkPairs({Backend::Cpu, Backend::Reference});
+    ASSERT_EQ(cpu.size(), 1u);
+    EXPECT_TRUE(cpu[0].a == Backend::Cpu && cpu[0].b == Backend::Reference);
+}
+
+}  // namespace
+}  // namespace facet::rt
