@@ -46,7 +46,7 @@ struct Expr {
     }
     LaneBounds bounds(const float record[12], uint32_t out) {
         fn.outputs = {out};
-        const UlpTable* tables[2] = {&glibcUlps(), &lavapipeUlps()};
+        const std::vector<const UlpTable*> tables = {&glibcUlps(), &lavapipeUlps()};
         LaneBounds lb;
         evaluateWithBounds(fn, record, tables, &lb);
         return lb;
@@ -205,7 +205,7 @@ struct Allowance {
 
 Allowance allowanceOf(const Function& f64, const SampleSet& s) {
     Allowance a;
-    const UlpTable* tables[2] = {&glibcUlps(), &lavapipeUlps()};
+    const std::vector<const UlpTable*> tables = {&glibcUlps(), &lavapipeUlps()};
     for (size_t i = 0; i < s.count(); ++i) {
         LaneBounds b;
         evaluateWithBounds(f64, s.record(i), tables, &b);
@@ -239,7 +239,9 @@ void expectTheBoundRejects(const std::string& model) {
     ASSERT_TRUE(checker->check(L.code, idx, &base, &err)) << err;
     ASSERT_TRUE(base.pass()) << formatWorstSamples(base);
     ASSERT_EQ(seen.size(), 3u);
-    const Allowance a = allowanceOf(L.code.f64[idx], base.sample_set);
+    // The same sample stream the Checker generated (samples.h: deterministic per seed, count).
+    const Allowance a =
+        allowanceOf(L.code.f64[idx], generateSamples(paramSpecs(L.code.f32[idx]), o.count, o.seed));
     ASSERT_GE(a.targets.size(), 100u) << model;
     // A size check independent of the bound: a model of ~100 float operations with at most
     // 128-ulp transcendentals is, at a typical sample, within far less than 1e-3 of its value
@@ -254,11 +256,11 @@ void expectTheBoundRejects(const std::string& model) {
         const char* perturbed;
         const char* other;
         const std::vector<double>* allow;
-        PairReport ModelCheck::*report;
+        Backend a, b;
     };
-    const Pair pairs[] = {{"vulkan", "cpu", &a.vk_cpu, &ModelCheck::vulkan_cpu},
-                          {"cpu", "reference", &a.cpu_ref, &ModelCheck::cpu_reference},
-                          {"vulkan", "reference", &a.vk_ref, &ModelCheck::vulkan_reference}};
+    const Pair pairs[] = {{"vulkan", "cpu", &a.vk_cpu, Backend::Vulkan, Backend::Cpu},
+                          {"cpu", "reference", &a.cpu_ref, Backend::Cpu, Backend::Reference},
+                          {"vulkan", "reference", &a.vk_ref, Backend::Vulkan, Backend::Reference}};
     for (const Pair& p : pairs)
         for (double factor : {1.001, 0.999, -1.001, -0.999}) {
             // The perturbed backend's value := the other's + factor x the allowance.
@@ -271,7 +273,8 @@ void expectTheBoundRejects(const std::string& model) {
             ASSERT_TRUE(pc) << err;
             ModelCheck c;
             ASSERT_TRUE(pc->check(L.code, idx, &c, &err)) << err;
-            const PairReport& r = c.*p.report;
+            ASSERT_NE(c.pair(p.a, p.b), nullptr);
+            const PairReport& r = *c.pair(p.a, p.b);
             const std::string what = model + ": " + p.perturbed + " - " + p.other + " at " +
                                      std::to_string(factor) + " x the allowance";
             EXPECT_EQ(r.nonfinite_mismatch, 0u) << what;

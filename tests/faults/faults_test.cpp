@@ -387,8 +387,8 @@ TEST(FaultsResources, AnAbsurdCountIsAUsageErrorBeforeAnythingIsAllocated) {
         const char* message;
     };
     const Case cases[] = {
-        {"1000000000000", "facet: --count 1000000000000 needs about "},
-        {"18446744073709551615", "facet: --count 18446744073709551615 needs about more memory"},
+        {"1000000000000", "facet: --count 1000000000000 is more than facet check runs"},
+        {"18446744073709551615", "facet: --count 18446744073709551615 is more than facet"},
         {"99999999999999999999999", "facet: --count needs a positive integer of at most"},
         {"-5", "facet: --count needs a positive integer"},
     };

@@ -10,20 +10,18 @@
 
 namespace facet::rt {
 
-size_t estimateCheckMemory(size_t count, uint32_t stride, size_t models) {
-    // Per sample and model (check.cpp, judge/compare.cpp): the float and double results (3 x 4,
-    // 3 x 8), three tolerance arrays (3 x 3 x 8), three instability flags (3 x 3), the float
-    // results widened (3 x 8), the comparison's ulps, their sorted copy and index (3 x 3 x 8)
-    // and worst list (at most 3 x 48), Vulkan's results (3 x 4, widened 3 x 8) and its input
-    // and output buffers (4 x stride + 3 x 4).
-    const size_t per_check = 12 + 24 + 72 + 9 + 24 + 72 + 144 + 12 + 24 + 12 + 4 * size_t(stride);
-    // Each model's sample set (stride floats and a region byte per sample) is kept for the
-    // report until the end.
-    const size_t kept = 4 * size_t(stride) + 1;
-    if (models > (SIZE_MAX - per_check) / kept) return SIZE_MAX;
-    const size_t per_sample = per_check + models * kept;
-    if (count > SIZE_MAX / per_sample) return SIZE_MAX;
-    return count * per_sample;
+size_t estimateCheckMemory(size_t count, uint32_t stride, size_t chunk) {
+    // facet check streams (check.cpp): one chunk of samples is in memory at a time, whatever
+    // the count. Per sample of a chunk: its record (4 x stride) and region byte, each backend's
+    // results (3 x 8, three backends), each pair's tolerances and instability flags (3 x 8 + 3,
+    // three pairs), Vulkan's input and output buffers (4 x stride + 3 x 4). Fixed: each pair's
+    // ulp histogram (2^16 exact counts and 64 buckets of 8 bytes) and its worst samples.
+    if (chunk == 0) chunk = 1;
+    const size_t n = count < chunk ? count : chunk;
+    const size_t per_sample = 4 * size_t(stride) + 1 + 3 * 24 + 3 * 27 + 4 * size_t(stride) + 12;
+    const size_t fixed = 3 * ((size_t(1) << 16) + 64) * 8 + 3 * 10 * (64 + 4 * size_t(stride));
+    if (n > (SIZE_MAX - fixed) / per_sample) return SIZE_MAX;
+    return n * per_sample + fixed;
 }
 
 size_t availableMemory() {

@@ -70,6 +70,11 @@ const char* regionName(Region r);
 // ParamHigh set all parameters to an endpoint, or one parameter with the others random.
 // Every direction is normalized in double, then rounded to float.
 SampleSet generateSamples(const std::vector<ParamSpec>& params, size_t count, uint64_t seed);
+// Samples [first, first + n) of generateSamples(params, count, seed), the same records and
+// regions, generated without the others (clipped to count): a stream of chunks in constant
+// memory. The Latin hypercube strata are a permutation over the whole count, computed per index.
+SampleSet generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uint64_t seed,
+                              size_t first, size_t n);
 
 // The record's column names (RecordLayout::columns): n.x ... t.z, then the parameters (rgb as
 // name.r, name.g, name.b).
@@ -120,11 +125,14 @@ bool readSamplesCsv(const std::string& path, const std::vector<ParamSpec>& param
                     bool needs_tangent, SampleSet* out, std::string* error,
                     const CsvOptions& options = {});
 
-// Bytes `facet check` needs for `count` generated samples of records of `stride` floats, for
-// `models` models whose sample sets are kept until the report (an estimate of the peak: the
-// records, the float and double results, the per-value tolerances and the comparison's
-// scratch). SIZE_MAX when the product overflows.
-size_t estimateCheckMemory(size_t count, uint32_t stride, size_t models);
+// Bytes `facet check` needs for `count` generated samples of records of `stride` floats checked
+// in chunks of `chunk` samples (an estimate of the peak: one chunk's records, results,
+// tolerances and buffers, and each pair's fixed statistics). Independent of `count` above one
+// chunk. SIZE_MAX when the product overflows.
+size_t estimateCheckMemory(size_t count, uint32_t stride, size_t chunk);
+// The most samples per model `facet check` runs (2^34, about two days at 100 M samples/s): a
+// larger --count is refused as a usage error before anything runs.
+inline constexpr size_t kMaxCheckCount = size_t(1) << 34;
 // Memory this process can still use, in bytes: MemAvailable of /proc/meminfo, else
 // sysconf(_SC_AVPHYS_PAGES) * page size; at most RLIMIT_AS when one is set.
 size_t availableMemory();
