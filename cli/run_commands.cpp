@@ -10,8 +10,7 @@
 
 #include "facet/driver.h"
 #include "facet/files.h"
-#include "facet/lab/energy.h"
-#include "facet/lab/stability.h"
+#include "facet/lab/lab.h"
 #include "facet/program.h"
 #include "facet/runtime/check.h"
 #include "facet/runtime/spirv.h"
@@ -285,68 +284,18 @@ int cmdLab(const std::vector<std::string>& args) {
     Args a;
     if (int rc = parse(args, "lab", &a)) return rc;
     if (a.out.empty()) return usage("'lab' needs an output folder: -o DIR");
-    facet::rt::StabilityOptions sopts;
-    if (!parseCount(a.per_region, &sopts.samples_per_region))
+    facet::lab::LabOptions o;
+    if (!a.per_region.empty() && !parseCount(a.per_region, &o.samples_per_region))
         return usage("--samples-per-region needs a positive integer, found '" + a.per_region + "'");
-    if (!a.model.empty()) sopts.only = {a.model};
-    facet::rt::CheckOptions copts;
-    copts.use_vulkan = !a.no_vulkan;
-    copts.vulkan.device = a.device;
-    double t0 = now();
-    auto prog = facet::loadProgram(a.files);
-    const bool stdlib = a.files.empty();
+    o.files = a.files;
+    o.model = a.model;
+    o.out_dir = a.out;
+    o.use_vulkan = !a.no_vulkan;
+    o.device = a.device;
+    o.progress = [](const std::string& line) { std::cout << line << "\n" << std::flush; };
+    facet::lab::LabReport r;
     std::string err;
-    auto checker = facet::rt::Checker::create(copts, &err);
-    if (!checker) return fail(err + "\n(run with --no-vulkan to study the CPU variants alone)");
-    if (!checker->vulkan()) sopts.backends = {"cpu", "reference"};
-
-    // 1. The stability matrix and the heat maps of the terms.
-    size_t failing = 0, cells = 0;
-    for (const facet::Unit& u : facet::unitsOf(*prog, stdlib)) {
-        facet::rt::UnitCode code;
-        if (!facet::rt::prepareUnit(u, stdlib, "", &code, &err, /*with_terms=*/true))
-            return fail(err);
-        facet::rt::StabilityMatrix m;
-        if (!facet::rt::runStability(*checker, code, sopts, &m, &err)) return fail(err);
-        std::vector<facet::rt::HeatMap> maps;
-        for (size_t i = 0; i < code.f32.size(); ++i) {
-            const facet::Function& fn = code.f32[i];
-            if (fn.kind != facet::Function::Kind::Term && fn.kind != facet::Function::Kind::TermVis)
-                continue;
-            if (!a.model.empty() && fn.name != a.model) continue;
-            facet::rt::HeatMap h;
-            if (!facet::rt::stabilityHeatMap(code, i, &h, &err)) return fail(err);
-            maps.push_back(std::move(h));
-        }
-        std::string dir = a.out + "/stability" + (stdlib ? "" : "/" + u.name);
-        if (!facet::rt::writeStabilityReport(dir, m, maps, &err)) return fail(err);
-        cells += m.cells.size();
-        for (const facet::rt::StabilityCell* c : m.failures()) {
-            if (!c->unguarded) {
-                ++failing;
-                std::cout << "  unstable: " << c->function << " [" << c->region << "] on "
-                          << c->backend << ": " << c->nan << " NaN, " << c->inf << " Inf, "
-                          << c->negative << " negative\n";
-            }
-        }
-        std::cout << "stability: " << m.cells.size() << " cells (" << m.failures().size()
-                  << " with NaN, Inf or negative "
-                  << "values, " << failing << " of them in guarded functions; "
-                  << m.outsideDomain().size() << " outside a declared domain), " << maps.size()
-                  << " heat maps -> " << dir << "\n";
-    }
-
-    // 2. Energy, reciprocity, non-negativity and the approximations against their physical
-    // references, in double.
-    // The stability pass is done with the program: the energy library takes it over.
-    auto lib = facet::energy::Library::fromProgram(std::move(prog), stdlib);
-    facet::energy::EnergyLabOptions eopts;
-    eopts.only = a.model;
-    facet::energy::EnergyReport er = facet::energy::runEnergyLab(*lib, eopts);
-    if (!facet::energy::writeEnergyReport(er, a.out + "/energy", &err)) return fail(err);
-    std::cout << "energy: " << er.energy.size() << " cases, " << er.approximations.size()
-              << " approximations against their references (" << er.seconds << " s) -> " << a.out
-              << "/energy\n";
-    std::cout << "lab: " << cells << " stability cells, " << now() - t0 << " s\n";
-    return failing == 0 ? 0 : 1;
+    if (!facet::lab::runLab(o, &r, &err)) return fail(err);
+    std::cout << "lab: " << r.cells << " stability cells, " << r.seconds << " s\n";
+    return r.pass() ? 0 : 1;
 }

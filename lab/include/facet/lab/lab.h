@@ -1,0 +1,36 @@
+// `facet lab` as a library: the stability matrix and heat maps of every term and model, then
+// energy, reciprocity and the approximations against their references, written under one
+// folder. The command line parses arguments and calls runLab.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace facet::lab {
+
+struct LabOptions {
+    std::vector<std::string> files;  // none: the standard library
+    std::string model;               // only this function ("" = all)
+    std::string out_dir;             // DIR/stability[/<unit>], DIR/energy
+    bool use_vulkan = true;
+    std::string device;             // Vulkan device name or index ("" = lavapipe)
+    size_t samples_per_region = 0;  // 0: StabilityOptions' default
+    /// Called with each line of progress and findings as the lab goes (may be empty).
+    std::function<void(const std::string&)> progress;
+};
+
+struct LabReport {
+    size_t cells = 0;    // stability cells
+    size_t failing = 0;  // cells with NaN, Inf or negative values in guarded functions
+    size_t energy_cases = 0, approximations = 0;
+    double seconds = 0;
+    bool pass() const { return failing == 0; }
+};
+
+/// Loads the files (throws CompileError on an error in them), runs the lab and writes its
+/// reports. False with *error when a backend or an output fails.
+bool runLab(const LabOptions& options, LabReport* report, std::string* error);
+
+}  // namespace facet::lab
