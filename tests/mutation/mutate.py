@@ -233,7 +233,8 @@ def first_failure(output):
     """The first failed test in ctest's output (its name and how it failed)."""
     for line in output.splitlines():
         m = FAIL_RE.search(line)
-        if m and "Passed" not in line:
+        # A skipped or disabled test has not caught anything.
+        if m and "Passed" not in line and "Skipped" not in line and "(Disabled)" not in line:
             return m.group(1), m.group(2).strip("*")
     m = LIST_RE.search(output.split("The following tests FAILED:")[-1]) \
         if "The following tests FAILED:" in output else None
