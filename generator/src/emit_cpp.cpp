@@ -220,6 +220,19 @@ std::string emitCppHeader(const std::string& unit, const std::vector<Function>& 
 
 namespace facet {
 
+const char* abiKind(const Function& fn) {
+    switch (fn.kind) {
+        case Function::Kind::Model:
+            return "model";
+        case Function::Kind::Material:
+            return "material";
+        case Function::Kind::Term:
+        case Function::Kind::TermVis:
+            return "term";
+    }
+    return "term";
+}
+
 std::string abiSymbol(const std::string& unit) {
     std::string s = "facet_abi_";
     for (char c : unit) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
@@ -248,11 +261,8 @@ std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32
             for (uint32_t c = 0; c < cols; ++c) out += ", in[" + std::to_string(c) + "]";
             out += ", out[0], out[1], out[2]);\n}\n\n";
         }
-        const char* kind = fn.kind == Function::Kind::Model      ? "model"
-                           : fn.kind == Function::Kind::Material ? "material"
-                                                                 : "term";
-        table += "    {\"" + fn.name + "\", \"" + kind + "\", " + std::to_string(cols) + "u, " +
-                 name + "_f32, " + name + "_f64},\n";
+        table += "    {\"" + fn.name + "\", \"" + abiKind(fn) + "\", " + std::to_string(cols) +
+                 "u, " + name + "_f32, " + name + "_f64},\n";
     }
     out += "const FacetAbiEntry kEntries[] = {\n" + table +
            "    {nullptr, nullptr, 0u, nullptr, nullptr},\n};\n\n";

@@ -4,29 +4,13 @@
 #include <stdexcept>
 
 #include "facet/driver.h"
+#include "facet/emit.h"
 #include "facet/lab/energy.h"
 #include "facet/layout.h"
 #include "facet/runtime/cpu.h"
 #include "facet/runtime/judge.h"
 
 namespace facet::energy {
-
-namespace {
-
-const char* abiKind(const Function& fn) {
-    switch (fn.kind) {
-        case Function::Kind::Model:
-            return "model";
-        case Function::Kind::Material:
-            return "material";
-        case Function::Kind::Term:
-        case Function::Kind::TermVis:
-            return "term";
-    }
-    return "?";
-}
-
-}  // namespace
 
 std::unique_ptr<Library> Library::standard() {
     return fromProgram(loadProgram({}), true);
@@ -88,9 +72,10 @@ void Library::evaluate(const Function& fn, size_t count, const double* const* co
         return;
     }
     std::vector<double> rec(rs);
+    const RecordLayout layout = RecordLayout::of(fn);
     for (size_t i = 0; i < count; ++i) {
         for (size_t c = 0; c < rs; ++c) rec[c] = columns[c][i];
-        rt::evaluateF64(fn, rec.data(), out + 3 * i);
+        rt::evaluateF64(fn, rec.data(), out + 3 * i, &layout);
     }
 }
 

@@ -42,6 +42,9 @@ namespace facet {
 /// It includes `<unit>.h` and `<unit>_double.h`.
 std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32);
 
+/// The `kind` an ABI entry records for a function: "model", "material" or "term".
+const char* abiKind(const Function& fn);
+
 /// The symbol of a unit's ABI table.
 std::string abiSymbol(const std::string& unit);
 

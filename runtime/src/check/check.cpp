@@ -246,6 +246,7 @@ SampleSet slice(const SampleSet& s, size_t first, size_t n) {
 bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::string* error) {
     const Function& fn = code.f32[index];
     const Function& ref = code.f64[index];
+    const RecordLayout ref_layout = RecordLayout::of(ref);  // for every record's bounds
     out->name = fn.name;
     out->kind = fn.kind == Function::Kind::Model ? "model" : "material";
     out->transcendental = usesTranscendentals(fn);
@@ -358,7 +359,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
             unstable[k].assign(n * 3, 0);
         }
         for (size_t i = 0; i < n; ++i) {
-            evaluateWithBounds(ref, s.record(i), tables, &lb);
+            evaluateWithBounds(ref, s.record(i), tables, &lb, &ref_layout);
             for (size_t k = 0; k < pairs.size(); ++k) {
                 const CheckPair& p = pairs[k];
                 const size_t ta = table_of[static_cast<size_t>(p.a)];

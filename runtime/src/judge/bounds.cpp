@@ -142,13 +142,14 @@ void forwardValues(const Function& fn, const RecordLayout& layout, const double*
 }  // namespace
 
 void evaluateWithBounds(const Function& fn, const float* record,
-                        const std::vector<const UlpTable*>& tables, LaneBounds* out) {
+                        const std::vector<const UlpTable*>& tables, LaneBounds* out,
+                        const RecordLayout* given) {
     // Forward running error analysis: with each node's double value v[k] goes, for each error
     // table, a bound e[k] on |float evaluation - v[k]| to first order. A comparison whose operands
     // are closer than their bounds is unstable: a select on it may take either branch, so its
     // bound covers both values.
     const size_t n = fn.nodes.size();
-    const RecordLayout layout = RecordLayout::of(fn);
+    const RecordLayout layout = given ? *given : RecordLayout::of(fn);
     const std::vector<double> rec(record, record + layout.floats);
     std::vector<double> v;
     forwardValues(fn, layout, rec.data(), &v);
@@ -267,9 +268,10 @@ void evaluateWithBounds(const Function& fn, const float* record,
     }
 }
 
-void evaluateF64(const Function& fn, const double* record, double out[3]) {
+void evaluateF64(const Function& fn, const double* record, double out[3],
+                 const RecordLayout* given) {
     std::vector<double> v;
-    forwardValues(fn, RecordLayout::of(fn), record, &v);
+    forwardValues(fn, given ? *given : RecordLayout::of(fn), record, &v);
     const bool lit = fn.guard == kNone || v[fn.guard] != 0;
     for (size_t lane = 0; lane < 3; ++lane) {
         size_t o = std::min(lane, fn.outputs.size() - 1);

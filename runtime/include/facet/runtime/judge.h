@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "facet/ir.h"
+#include "facet/layout.h"
 #include "facet/runtime/backend.h"
 
 namespace facet::rt {
@@ -48,14 +49,18 @@ struct LaneBounds {
         unstable;  // [table]: a branch (the horizon rule, a select) may go either way
 };
 /// `fn` is an F64 lowering; `record` is a sample record in the function's layout; one bound per
-/// table in `tables`.
+/// table in `tables`. A caller evaluating many records passes `layout` (RecordLayout::of(fn),
+/// computed once); without it each call derives it, a walk over every node.
 void evaluateWithBounds(const Function& fn, const float* record,
-                        const std::vector<const UlpTable*>& tables, LaneBounds* out);
+                        const std::vector<const UlpTable*>& tables, LaneBounds* out,
+                        const RecordLayout* layout = nullptr);
 
 /// The double value of each output lane of `fn` (an F64 lowering) on one record, by the IR
 /// interpreter (the same operations as the emitted double reference); lanes beyond the
 /// function's outputs repeat its last lane.
-void evaluateF64(const Function& fn, const double* record, double out[3]);
+/// `layout` as for evaluateWithBounds.
+void evaluateF64(const Function& fn, const double* record, double out[3],
+                 const RecordLayout* layout = nullptr);
 
 /// Distance in ulps between two floats (0 for two NaNs; UINT64_MAX when exactly one is NaN).
 uint64_t ulpDistance(float a, float b);
