@@ -39,4 +39,5 @@ add_subdirectory(lab)
 add_subdirectory(cli)
 
 enable_testing()
+add_subdirectory(bench)
 add_subdirectory(tests)
