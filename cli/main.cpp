@@ -24,9 +24,12 @@ const char* kUsage =
     "\n"
     "commands:\n"
     "  list [FILE...]                     every term and model (parameters, ranges, references)\n"
-    "  emit [FILE...] [--target T[,T...]] -o DIR\n"
+    "  emit [FILE...] [--target T[,T...]] -o DIR [--depfile DEP] [--print-outputs]\n"
     "                                     emit every target (no FILE: the standard library);\n"
-    "                                     T: glsl | cpp | cpp-double | spirv | all (default)\n"
+    "                                     T: glsl | cpp | cpp-double | spirv | all (default);\n"
+    "                                     --depfile: a Makefile depfile (outputs: every file\n"
+    "                                     read, imports included) for build systems;\n"
+    "                                     --print-outputs: list the files, write nothing\n"
     "  eval [FILE] --model NAME --samples IN.csv --backend B -o OUT.csv\n"
     "                                     evaluate one model; B: vulkan | cpu | reference\n"
     "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
@@ -57,14 +60,28 @@ int cmdList(const std::vector<std::string>& files) {
     return 0;
 }
 
+// A path as a Makefile depfile spells it: spaces, '#' and '$' escaped.
+std::string depfileEscape(const std::string& path) {
+    std::string out;
+    for (char c : path) {
+        if (c == ' ' || c == '#') out += '\\';
+        if (c == '$') out += '$';
+        out += c;
+    }
+    return out;
+}
+
 int cmdEmit(const std::vector<std::string>& args) {
     std::vector<std::string> files;
-    std::string out_dir, target = "all";
+    std::string out_dir, target = "all", depfile;
+    bool print_outputs = false;
     for (size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
-        if (a == "-o" || a == "--output" || a == "--target") {
+        if (a == "-o" || a == "--output" || a == "--target" || a == "--depfile") {
             if (i + 1 >= args.size()) return usageError("'" + a + "' needs a value");
-            (a == "--target" ? target : out_dir) = args[++i];
+            (a == "--target" ? target : a == "--depfile" ? depfile : out_dir) = args[++i];
+        } else if (a == "--print-outputs") {
+            print_outputs = true;
         } else if (a.size() > 1 && a[0] == '-') {
             return usageError("unknown option '" + a + "' for 'emit'");
         } else {
@@ -96,6 +113,14 @@ int cmdEmit(const std::vector<std::string>& args) {
         std::cerr << "facet: error: " << e.what() << "\n";
         return 1;
     }
+    std::string dir = out_dir;
+    while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+    if (print_outputs) {
+        // What a build system needs to know ahead of time; the same list in the same order as
+        // the files written (the set's order is deterministic).
+        for (const auto& f : outs) std::cout << dir << "/" << f.path << "\n";
+        return 0;
+    }
     // The whole set appears at once, or not at all (files.h, writeFileSetAtomic).
     size_t bytes = 0;
     std::vector<facet::FileContents> set;
@@ -108,6 +133,19 @@ int cmdEmit(const std::vector<std::string>& args) {
         std::cerr << "facet: error: " << err << "\n";
         return 1;
     }
+    if (!depfile.empty()) {
+        // Make syntax, as `glslc -MD -MF` writes it: the first output depends on every file the
+        // program read (the standard library is built in, so only the user's files and their
+        // imports). Written after the outputs, so a build never sees a depfile newer than them.
+        std::string text = set.empty() ? "" : depfileEscape(dir + "/" + set.front().path) + ":";
+        for (const auto& f : prog->files)
+            if (!prog->isStdlib(f.get())) text += " " + depfileEscape(f->path);
+        text += "\n";
+        if (!facet::writeFileAtomic(depfile, text, &err)) {
+            std::cerr << "facet: error: " << err << "\n";
+            return 1;
+        }
+    }
     std::cout << summary << "facet: wrote " << outs.size() << " files (" << bytes << " bytes) to "
               << out_dir << "\n";
     return 0;
@@ -117,7 +155,18 @@ int cmdEmit(const std::vector<std::string>& args) {
 
 int main(int argc, char** argv) {
     facet::rt::registerSpirvTarget();
-    std::vector<std::string> args(argv + 1, argv + argc);
+    std::vector<std::string> args;
+    for (int i = 1; i < argc; ++i) {
+        // --option=value is --option value (the GNU convention).
+        std::string a = argv[i];
+        size_t eq = a.find('=');
+        if (a.rfind("--", 0) == 0 && eq != std::string::npos && eq > 2) {
+            args.push_back(a.substr(0, eq));
+            args.push_back(a.substr(eq + 1));
+        } else {
+            args.push_back(a);
+        }
+    }
     if (args.empty()) {
         std::cerr << kUsage;
         return 2;

@@ -60,6 +60,20 @@ bool writeWhole(const std::string& path, const std::string& contents) {
     return ok;
 }
 
+// True if `path` is a regular file holding exactly `contents`.
+bool holds(const std::string& path, const std::string& contents) {
+    struct stat st {};
+    if (lstat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) ||
+        static_cast<size_t>(st.st_size) != contents.size())
+        return false;
+    FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return false;
+    std::string text(contents.size(), '\0');
+    bool same = std::fread(text.data(), 1, text.size(), f) == text.size() && text == contents;
+    std::fclose(f);
+    return same;
+}
+
 // Exchanges `from` and `to` atomically (renameat2 RENAME_EXCHANGE); a plain rename when `to`
 // does not exist. Afterwards `to` holds what `from` held and `from` the old `to`, if any.
 bool exchange(const std::string& from, const std::string& to) {
@@ -140,6 +154,13 @@ bool writeFileSetAtomic(const std::string& dir_in, const std::vector<FileContent
             *error = err;
             removeTree(tmp);
             return false;
+        }
+        // A file whose content did not change keeps its inode and time stamp (a hard link into
+        // the new set): a build system sees no change and rebuilds nothing downstream.
+        const std::string old = dir + "/" + f.path;
+        if (holds(old, f.contents) && link(old.c_str(), p.c_str()) == 0) {
+            top.insert(f.path.substr(0, f.path.find('/')));
+            continue;
         }
         if (!writeWhole(p, f.contents)) return failed("cannot write '" + dir + "/" + f.path + "'");
         top.insert(f.path.substr(0, f.path.find('/')));

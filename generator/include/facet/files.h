@@ -27,6 +27,8 @@ struct FileContents {
 ///    targets): exchanged with `dir` in one step (renameat2 RENAME_EXCHANGE);
 ///  - `dir` holding other things too: each top-level entry of the set (glsl/, cpp/, ...) is
 ///    exchanged whole, one after another; the other entries stay untouched.
+/// A file whose content is unchanged keeps its time stamp (it is linked into the new set, not
+/// rewritten), so a build that depends on it does not rerun.
 /// Either way a top-level entry of the set is replaced whole: files an earlier run wrote there
 /// and this set lacks are gone. An interrupted run leaves either the old or the new entries
 /// (and DIR.tmp.PID, removed by the next run). False with *error on failure.

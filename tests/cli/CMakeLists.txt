@@ -1,0 +1,10 @@
+# The command line as build systems use it: `facet emit --print-outputs`, `--depfile`, unchanged
+# outputs left alone, `--option=value`.
+add_executable(facet_cli_tests cli_test.cpp)
+target_include_directories(facet_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(facet_cli_tests PRIVATE GTest::gtest_main)
+add_dependencies(facet_cli_tests facet)
+target_compile_definitions(facet_cli_tests PRIVATE FACET_BINARY="$<TARGET_FILE:facet>"
+                           FACET_TESTS_DIR="${PROJECT_SOURCE_DIR}/tests")
+gtest_discover_tests(facet_cli_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/runtime/lsan.supp")
