@@ -38,6 +38,25 @@ add_subdirectory(runtime)
 add_subdirectory(lab)
 add_subdirectory(cli)
 
+# The CMake package (docs/BUILD.md): `cmake --install` puts the facet binary, the standard
+# library's source, the C++ prelude and facetConfig.cmake under the prefix.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(FACET_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/facet)
+set(FACET_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/facet)
+install(TARGETS facet RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY templates/terms/ DESTINATION ${FACET_INSTALL_DATADIR}/terms
+        FILES_MATCHING PATTERN "*.facet")
+install(FILES templates/cpp/facet_prelude.h templates/cpp/facet_abi.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/facet)
+configure_package_config_file(cmake/facetConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/facetConfig.cmake INSTALL_DESTINATION ${FACET_INSTALL_CMAKEDIR}
+  PATH_VARS CMAKE_INSTALL_BINDIR CMAKE_INSTALL_INCLUDEDIR FACET_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/facetConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/facetConfig.cmake ${PROJECT_BINARY_DIR}/facetConfigVersion.cmake
+        cmake/facetShaders.cmake DESTINATION ${FACET_INSTALL_CMAKEDIR})
+
 enable_testing()
 add_subdirectory(bench)
 add_subdirectory(tests)
