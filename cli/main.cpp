@@ -23,7 +23,11 @@ const char* kUsage =
     "usage: facet <command> [options]\n"
     "\n"
     "commands:\n"
-    "  list [FILE...]                     every term and model (parameters, ranges, references)\n"
+    "  list [FILE...] [--all] [--json | --markdown]\n"
+    "                                     the terms, models, materials and scenes: the built-in\n"
+    "                                     library's (no FILE), or the files' (--all: both);\n"
+    "                                     --json: with parameters, defaults, docs and traits;\n"
+    "                                     --markdown: the library's term reference\n"
     "  emit [FILE...] [--target T[,T...]] -o DIR [--depfile DEP] [--print-outputs]\n"
     "                                     emit every target (no FILE: the standard library);\n"
     "                                     T: glsl | cpp | cpp-double | spirv | all (default);\n"
@@ -54,9 +58,32 @@ int usageError(const std::string& msg) {
     return 2;
 }
 
-int cmdList(const std::vector<std::string>& files) {
+int cmdList(const std::vector<std::string>& args) {
+    std::vector<std::string> files;
+    bool json = false, markdown = false, all = false;
+    for (const std::string& a : args) {
+        if (a == "--json")
+            json = true;
+        else if (a == "--markdown")
+            markdown = true;
+        else if (a == "--all")
+            all = true;
+        else if (a.size() > 1 && a[0] == '-')
+            return usageError("unknown option '" + a + "' for 'list'");
+        else
+            files.push_back(a);
+    }
+    if (json && markdown) return usageError("'list' takes one of --json and --markdown");
     auto prog = facet::loadProgram(files);
-    std::cout << facet::listProgram(*prog, files.empty());
+    const facet::ListScope scope = all             ? facet::ListScope::All
+                                   : files.empty() ? facet::ListScope::Library
+                                                   : facet::ListScope::User;
+    if (markdown)
+        std::cout << facet::termReferenceMarkdown(*prog);
+    else if (json)
+        std::cout << facet::listProgramJson(*prog, scope);
+    else
+        std::cout << facet::listProgram(*prog, scope);
     return 0;
 }
 
@@ -184,11 +211,7 @@ int main(int argc, char** argv) {
     std::string cmd = args[0];
     std::vector<std::string> rest(args.begin() + 1, args.end());
     try {
-        if (cmd == "list") {
-            for (const std::string& a : rest)
-                if (a[0] == '-') return usageError("unknown option '" + a + "' for 'list'");
-            return cmdList(rest);
-        }
+        if (cmd == "list") return cmdList(rest);
         if (cmd == "emit") return cmdEmit(rest);
         if (cmd == "eval") return cmdEval(rest);
         if (cmd == "check") return cmdCheck(rest);

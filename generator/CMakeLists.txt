@@ -25,10 +25,12 @@ add_library(facet_generator STATIC
   src/emit_glsl.cpp src/emit_cpp.cpp src/targets.cpp src/driver.cpp src/templates.cpp
   src/layout.cpp src/verify.cpp
   src/files.cpp
+  src/list.cpp
   ${FACET_EMBEDDED})
 add_library(facet::generator ALIAS facet_generator)
 target_include_directories(facet_generator PUBLIC include PRIVATE src ${PROJECT_SOURCE_DIR}/templates/cpp)
 target_compile_definitions(facet_generator PUBLIC FACET_VERSION="${PROJECT_VERSION}")
+target_link_libraries(facet_generator PRIVATE nlohmann_json::nlohmann_json)
 
 # facet-emit-stdlib: the standard library for every generator target, at build time; the
 # runtime's CPU runner links its C++ in.

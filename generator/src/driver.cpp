@@ -58,9 +58,11 @@ static std::string num(double v) {
     return s.str();
 }
 
-std::string listProgram(const Program& p, bool stdlib_only) {
+std::string listProgram(const Program& p, ListScope scope) {
     std::ostringstream out;
-    auto keep = [&](const SourceFile* f) { return !stdlib_only || p.isStdlib(f); };
+    auto keep = [&](const SourceFile* f) {
+        return scope == ListScope::All || (scope == ListScope::Library) == p.isStdlib(f);
+    };
     out << "Terms:\n";
     for (const TermDecl* t : p.term_order) {
         if (!keep(t->loc.file)) continue;
@@ -89,7 +91,9 @@ std::string listProgram(const Program& p, bool stdlib_only) {
                 out << (mp.value[0] != 0 ? "true" : "false");
             else
                 out << num(mp.value[0]);
+            if (mp.role != Role::None) out << "  @role(" << roleName(mp.role) << ")";
             out << "\n";
+            if (!mp.doc.empty()) out << "            " << firstLine(mp.doc) << "\n";
         }
     }
     bool any = false;

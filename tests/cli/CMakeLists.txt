@@ -8,3 +8,8 @@ target_compile_definitions(facet_cli_tests PRIVATE FACET_BINARY="$<TARGET_FILE:f
                            FACET_TESTS_DIR="${PROJECT_SOURCE_DIR}/tests")
 gtest_discover_tests(facet_cli_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/runtime/lsan.supp")
+target_link_libraries(facet_cli_tests PRIVATE nlohmann_json::nlohmann_json)
+
+add_test(NAME Docs.TermReferenceIsCurrent
+         COMMAND ${CMAKE_COMMAND} -DFACET=$<TARGET_FILE:facet>
+                 -DDOC=${PROJECT_SOURCE_DIR}/docs/terms.md -P ${CMAKE_CURRENT_SOURCE_DIR}/docs_current.cmake)

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -158,6 +159,79 @@ TEST(CliEmit, LongOptionsTakeTheirValueAfterAnEqualsSign) {
     EXPECT_EQ(a, b);
     EXPECT_NE(a.find("/x/glsl/paint.glsl"), std::string::npos) << a;
     EXPECT_EQ(a.find("/cpp/"), std::string::npos) << "--target=glsl was not applied: " << a;
+}
+
+}  // namespace
+
+namespace {
+
+// `facet list FILE --json`: the user's declarations only, each parameter with the type, range,
+// default and doc comment written in the file (the file's text is the independent source).
+TEST(CliList, JsonOfAUserFileHasItsParametersWithDefaultsAndDocs) {
+    std::string out;
+    ASSERT_EQ(
+        runCommand(kFacet + " list " + FACET_TESTS_DIR + "/in/plastic.facet --json 2>/dev/null",
+                   &out),
+        0)
+        << out;
+    const auto j = nlohmann::json::parse(out);
+    ASSERT_EQ(j["models"].size(), 1u) << "the library was listed too";
+    EXPECT_TRUE(j["terms"].empty());
+    const auto& m = j["models"][0];
+    EXPECT_EQ(m["name"], "plastic");
+    ASSERT_EQ(m["params"].size(), 2u);
+    // tests/in/plastic.facet: `param albedo: rgb in [0, 1] = (0.8, 0.1, 0.1)`, documented
+    // "Base colour of the diffuse layer."; `param roughness: float in [0.045, 1] = 0.4`.
+    EXPECT_EQ(m["params"][0]["name"], "albedo");
+    EXPECT_EQ(m["params"][0]["type"], "rgb");
+    EXPECT_EQ(m["params"][0]["default"], nlohmann::json::array({0.8, 0.1, 0.1}));
+    EXPECT_EQ(m["params"][0]["range"], nlohmann::json::array({0.0, 1.0}));
+    EXPECT_EQ(m["params"][0]["doc"], "Base colour of the diffuse layer.");
+    EXPECT_EQ(m["params"][1]["default"], 0.4);
+    EXPECT_EQ(m["params"][1]["range"], nlohmann::json::array({0.045, 1.0}));
+    // `material red_plastic = plastic(roughness = 0.3)`; `scene showroom`, tolerance 0.01.
+    ASSERT_EQ(j["materials"].size(), 1u);
+    EXPECT_EQ(j["materials"][0]["args"]["roughness"], 0.3);
+    ASSERT_EQ(j["scenes"].size(), 1u);
+    EXPECT_EQ(j["scenes"][0]["tolerance"], 0.01);
+    EXPECT_EQ(j["scenes"][0]["materials"], nlohmann::json::array({"red_plastic"}));
+}
+
+TEST(CliList, TextShowsOnlyTheUserFileUnlessAllAndTheParameterDocs) {
+    std::string user, all;
+    const std::string file = std::string(FACET_TESTS_DIR) + "/in/plastic.facet";
+    ASSERT_EQ(runCommand(kFacet + " list " + file, &user), 0) << user;
+    ASSERT_EQ(runCommand(kFacet + " list " + file + " --all", &all), 0) << all;
+    EXPECT_EQ(user.find("standard"), std::string::npos) << user;
+    EXPECT_NE(all.find("  standard\n"), std::string::npos);
+    EXPECT_NE(user.find("Base colour of the diffuse layer."), std::string::npos) << user;
+}
+
+// Every standard model in the JSON, each parameter with a default inside its range.
+TEST(CliList, JsonOfTheLibraryHasEveryModelWithDefaultsInRange) {
+    std::string out, text;
+    ASSERT_EQ(runCommand(kFacet + " list --json 2>/dev/null", &out), 0);
+    ASSERT_EQ(runCommand(kFacet + " list", &text), 0);
+    const auto j = nlohmann::json::parse(out);
+    size_t models_in_text = 0;
+    for (size_t at = text.find("\nModels:\n"); at != std::string::npos;) {
+        size_t next = text.find('\n', at + 1);
+        if (next == std::string::npos || text.compare(next + 1, 2, "  ") != 0) break;
+        if (text.compare(next + 1, 3, "   ") != 0) ++models_in_text;
+        at = next;
+    }
+    EXPECT_EQ(j["models"].size(), models_in_text);
+    EXPECT_GT(j["terms"].size(), 40u);
+    for (const auto& m : j["models"])
+        for (const auto& p : m["params"]) {
+            if (p["range"].is_null()) continue;
+            const double lo = p["range"][0], hi = p["range"][1];
+            const auto& d = p["default"];
+            for (size_t c = 0; c < (d.is_array() ? d.size() : 1); ++c) {
+                const double v = d.is_array() ? d[c].get<double>() : d.get<double>();
+                EXPECT_TRUE(v >= lo && v <= hi) << m["name"] << "." << p["name"];
+            }
+        }
 }
 
 }  // namespace

@@ -42,7 +42,16 @@ std::vector<Function> functionsOf(const Unit& u, Precision prec);
 std::vector<OutputFile> emitUnits(const std::vector<Unit>& units, const EmitOptions& opts,
                                   std::string* summary = nullptr);
 
+/// Which declarations `facet list` shows: the built-in library's (no FILE), the user's files'
+/// and their imports' (FILE given), or both (`--all`).
+enum class ListScope : uint8_t { Library, User, All };
+
 /// The text `facet list` prints.
-std::string listProgram(const Program& p, bool stdlib_only);
+std::string listProgram(const Program& p, ListScope scope);
+/// `facet list --json`: every term, model (parameters: type, range, default, role, doc),
+/// material and scene in scope, with traits, docs and source positions.
+std::string listProgramJson(const Program& p, ListScope scope);
+/// `facet list --markdown`: the standard library's term reference (docs/terms.md).
+std::string termReferenceMarkdown(const Program& p);
 
 }  // namespace facet
