@@ -248,4 +248,19 @@ std::string docComment(const std::string& doc, const std::string& indent) {
     return out;
 }
 
+std::string paramDocComment(const IrParam& p, const std::string& indent) {
+    std::string extra;
+    if (p.has_range) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "Range [%.9g, %.9g]", p.lo, p.hi);
+        extra = buf;
+    }
+    if (p.role != Role::None)
+        extra += std::string(extra.empty() ? "" : "; ") + "@role(" + roleName(p.role) + ")";
+    if (!extra.empty()) extra += ".";
+    std::string doc = p.doc;
+    if (!extra.empty()) doc += (doc.empty() ? "" : "\n") + extra;
+    return docComment(doc, indent);
+}
+
 }  // namespace facet

@@ -84,4 +84,8 @@ std::string indentLines(const std::string& text, const std::string& indent);
 /// Formats a doc comment (`///` lines) at `indent`.
 std::string docComment(const std::string& doc, const std::string& indent);
 
+/// A parameter's doc comment as the parameter structs of every target print it: its own
+/// `///` text, then its range and role ("Range [0, 1]; @role(albedo).").
+std::string paramDocComment(const IrParam& p, const std::string& indent);
+
 }  // namespace facet

@@ -114,6 +114,41 @@ std::string scalarFunction(const Function& fn) {
     return out + "}\n";
 }
 
+/// For a model with parameters: a struct of them with their declared defaults (each member
+/// documented with the parameter's doc comment, range and role) and an overload taking it, so
+/// `model_x(g)` evaluates the model at its defaults and `model_x(g, p)` at a filled-in table.
+std::string paramStruct(const Function& fn) {
+    if (fn.kind != Function::Kind::Model || fn.params.empty()) return "";
+    const CppTypes ty = typesOf(fn.precision);
+    const std::vector<std::string> pnames = paramNames(fn);
+    const std::string name = cppFunctionName(fn), type = name + "_params";
+    const char* suffix = fn.precision == Precision::F32 ? "f" : "";
+    std::string out = "/// The parameters of " + name + ", at their declared defaults.\n";
+    out += "struct " + type + " {\n";
+    for (size_t i = 0; i < fn.params.size(); ++i) {
+        const IrParam& p = fn.params[i];
+        const double* d = p.default_value;
+        out += paramDocComment(p, "    ");
+        if (p.type == Type::Rgb)
+            out += "    " + ty.vec + " " + pnames[i] + " = " + ty.vec + "(" +
+                   floatLiteral(d[0], fn.precision, suffix) + ", " +
+                   floatLiteral(d[1], fn.precision, suffix) + ", " +
+                   floatLiteral(d[2], fn.precision, suffix) + ");\n";
+        else if (p.type == Type::Bool)
+            out += "    bool " + pnames[i] + " = " + (d[0] != 0 ? "true" : "false") + ";\n";
+        else
+            out += "    " + ty.f + " " + pnames[i] + " = " +
+                   floatLiteral(d[0], fn.precision, suffix) + ";\n";
+    }
+    out += "};\n\n";
+    out +=
+        "/// " + name + " with its parameters from a table (by default, the declared defaults).\n";
+    out += "inline " + std::string(fn.outputs.size() == 3 ? ty.vec : ty.f) + " " + name +
+           "(const " + ty.geom + "& g, const " + type + "& p = {}) {\n    return " + name + "(g";
+    for (const std::string& n : pnames) out += ", p." + n;
+    return out + ");\n}\n";
+}
+
 /// The column names of the batched form, one per record float (facet/layout.h): the geometry
 /// floats, then parameter lanes.
 std::vector<std::string> batchColumns(const Function& fn, const std::vector<std::string>& pnames) {
@@ -210,6 +245,7 @@ std::string emitCppHeader(const std::string& unit, const std::vector<Function>& 
     out += std::string("namespace facet::") + (f32 ? "f32" : "f64") + " {\n\n";
     for (const Function& fn : fns) {
         out += scalarFunction(fn) + "\n";
+        if (std::string st = paramStruct(fn); !st.empty()) out += st + "\n";
         out += batchFunction(fn) + "\n";
     }
     out += std::string("}  // namespace facet::") + (f32 ? "f32" : "f64") + "\n";

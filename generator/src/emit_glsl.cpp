@@ -126,6 +126,39 @@ std::string glslFunction(const Function& fn) {
     return out;
 }
 
+/// For a model with parameters: a struct of them, a function returning the declared defaults
+/// and an overload taking the struct (the C++ header's model_x_params, in GLSL).
+std::string glslParamStruct(const Function& fn) {
+    if (fn.kind != Function::Kind::Model || fn.params.empty()) return "";
+    const std::vector<std::string> pnames = paramNames(fn);
+    const std::string name = glslFunctionName(fn), type = name + "_params";
+    std::string out = "/// The parameters of " + name + ".\n";
+    out += "struct " + type + " {\n";
+    for (size_t i = 0; i < fn.params.size(); ++i)
+        out += paramDocComment(fn.params[i], "    ") + "    " + glslType(fn.params[i].type) + " " +
+               pnames[i] + ";\n";
+    out += "};\n\n/// The declared defaults of " + name + "'s parameters.\n";
+    out += type + " " + type + "_default() {\n    return " + type + "(";
+    for (size_t i = 0; i < fn.params.size(); ++i) {
+        const IrParam& p = fn.params[i];
+        const double* d = p.default_value;
+        out += i ? ", " : "";
+        if (p.type == Type::Rgb)
+            out += "vec3(" + floatLiteral(d[0], Precision::F32, "") + ", " +
+                   floatLiteral(d[1], Precision::F32, "") + ", " +
+                   floatLiteral(d[2], Precision::F32, "") + ")";
+        else if (p.type == Type::Bool)
+            out += d[0] != 0 ? "true" : "false";
+        else
+            out += floatLiteral(d[0], Precision::F32, "");
+    }
+    out += ");\n}\n\n/// " + name + " with its parameters from a table.\n";
+    out += std::string(fn.outputs.size() == 3 ? "vec3 " : "float ") + name + "(FacetGeometry g, " +
+           type + " p) {\n    return " + name + "(g";
+    for (const std::string& n : pnames) out += ", p." + n;
+    return out + ");\n}\n";
+}
+
 std::string callOf(const Function& fn) {
     std::vector<std::string> pnames = paramNames(fn);
     std::string call = glslFunctionName(fn) + "(g";
@@ -158,7 +191,10 @@ std::string emitGlslLibrary(const std::string& unit, const std::vector<Function>
     out += "// Include after `#version 450`. Functions return the BRDF in 1/sr.\n";
     out += "#ifndef " + guard + "\n#define " + guard + "\n\n";
     out += templateText("glsl/prelude.glsl") + "\n";
-    for (const Function& fn : fns) out += glslFunction(fn) + "\n";
+    for (const Function& fn : fns) {
+        out += glslFunction(fn) + "\n";
+        if (std::string st = glslParamStruct(fn); !st.empty()) out += st + "\n";
+    }
     out += "#endif\n";
     return out;
 }

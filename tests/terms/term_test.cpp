@@ -894,3 +894,30 @@ TEST(TermGuard, dielectric_index_match_at_opposite_directions) {
                      << " in double (the guard's c^2 = 1e-60 underflows in float only)";
     EXPECT_EQ(f32, f64);
 }
+
+// The generated parameter tables: model_x(g) and model_x(g, model_x_params{}) evaluate the model
+// at the defaults its declaration gives. Expected: the same model called with those defaults
+// spelled out, as templates/terms/models.facet writes them (standard: base_color (0.8, 0.8,
+// 0.8), metallic 0, roughness 0.5; cook_torrance_beckmann: albedo 0.8, f0 0.04, roughness 0.5).
+TEST(GeneratedParams, DefaultsAreTheDeclaredOnes) {
+    const float s = 0.6f, c = 0.8f;
+    facet::Geometry g{{0, 0, 1}, {s, 0, c}, {-0.28f, 0.0f, 0.96f}, {1, 0, 0}};
+    const glm::vec3 want = facet::f32::model_standard(g, glm::vec3(0.8f), 0.0f, 0.5f);
+    const glm::vec3 got = facet::f32::model_standard(g);
+    EXPECT_EQ(got.x, want.x);
+    EXPECT_EQ(got.y, want.y);
+    EXPECT_EQ(got.z, want.z);
+    facet::f32::model_standard_params p;
+    EXPECT_EQ(p.roughness, 0.5f);
+    p.metallic = 1.0f;
+    const glm::vec3 metal = facet::f32::model_standard(g, p);
+    EXPECT_EQ(metal.x, facet::f32::model_standard(g, glm::vec3(0.8f), 1.0f, 0.5f).x);
+    EXPECT_NE(metal.x, want.x);
+    const glm::vec3 ct = facet::f32::model_cook_torrance_beckmann(g);
+    EXPECT_EQ(
+        ct.x,
+        facet::f32::model_cook_torrance_beckmann(g, glm::vec3(0.8f), glm::vec3(0.04f), 0.5f).x);
+    facet::GeometryD gd{{0, 0, 1}, {0.6, 0, 0.8}, {-0.28, 0.0, 0.96}, {1, 0, 0}};
+    EXPECT_EQ(facet::f64::model_standard(gd).y,
+              facet::f64::model_standard(gd, glm::dvec3(0.8), 0.0, 0.5).y);
+}

@@ -112,6 +112,21 @@ inline glm::dvec3 model_plastic(const facet::GeometryD& g, glm::dvec3 albedo, do
     return glm::dvec3(((albedo.x / 3.141592653589793) + t94), ((albedo.y / 3.141592653589793) + t94), ((albedo.z / 3.141592653589793) + t94));
 }
 
+/// The parameters of model_plastic, at their declared defaults.
+struct model_plastic_params {
+    /// Base colour of the diffuse layer.
+    /// Range [0, 1].
+    glm::dvec3 albedo = glm::dvec3(0.8, 0.1, 0.1);
+    /// Perceptual roughness; alpha = roughness².
+    /// Range [0.045, 1].
+    double roughness = 0.4;
+};
+
+/// model_plastic with its parameters from a table (by default, the declared defaults).
+inline glm::dvec3 model_plastic(const facet::GeometryD& g, const model_plastic_params& p = {}) {
+    return model_plastic(g, p.albedo, p.roughness);
+}
+
 /// Batched model_plastic: structure of arrays, one element per sample (bool parameters as 0/1).
 inline void model_plastic_batch(std::size_t count,
     const double* __restrict N_x,

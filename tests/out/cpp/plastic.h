@@ -113,6 +113,21 @@ inline glm::vec3 model_plastic(const facet::Geometry& g, glm::vec3 albedo, float
     return glm::vec3(((albedo.x / 3.1415927f) + t94), ((albedo.y / 3.1415927f) + t94), ((albedo.z / 3.1415927f) + t94));
 }
 
+/// The parameters of model_plastic, at their declared defaults.
+struct model_plastic_params {
+    /// Base colour of the diffuse layer.
+    /// Range [0, 1].
+    glm::vec3 albedo = glm::vec3(0.8f, 0.1f, 0.1f);
+    /// Perceptual roughness; alpha = roughness².
+    /// Range [0.045, 1].
+    float roughness = 0.4f;
+};
+
+/// model_plastic with its parameters from a table (by default, the declared defaults).
+inline glm::vec3 model_plastic(const facet::Geometry& g, const model_plastic_params& p = {}) {
+    return model_plastic(g, p.albedo, p.roughness);
+}
+
 /// Batched model_plastic: structure of arrays, one element per sample (bool parameters as 0/1).
 inline void model_plastic_batch(std::size_t count,
     const float* __restrict N_x,

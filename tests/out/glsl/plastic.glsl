@@ -82,6 +82,26 @@ vec3 facet_plastic(FacetGeometry g, vec3 albedo, float roughness) {
     return vec3(facet_f_r, facet_f_g, facet_f_b);
 }
 
+/// The parameters of facet_plastic.
+struct facet_plastic_params {
+    /// Base colour of the diffuse layer.
+    /// Range [0, 1].
+    vec3 albedo;
+    /// Perceptual roughness; alpha = roughness².
+    /// Range [0.045, 1].
+    float roughness;
+};
+
+/// The declared defaults of facet_plastic's parameters.
+facet_plastic_params facet_plastic_params_default() {
+    return facet_plastic_params(vec3(0.8, 0.1, 0.1), 0.4);
+}
+
+/// facet_plastic with its parameters from a table.
+vec3 facet_plastic(FacetGeometry g, facet_plastic_params p) {
+    return facet_plastic(g, p.albedo, p.roughness);
+}
+
 /// Rougher red plastic.
 vec3 facet_material_red_plastic(FacetGeometry g) {
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
