@@ -16,8 +16,14 @@ scratch=$(mktemp -d /tmp/facet_golden_XXXXXX)
 trap 'rm -rf "$scratch"' EXIT
 
 # Everything is generated first: an input with an error changes nothing in tests/out.
+# Each input into a folder of its own (an emit replaces its targets' folders whole), then merged.
 for in in "$root"/tests/in/*.facet; do
-    "$facet" emit "$in" --target glsl,cpp,cpp-double -o "$scratch/out" >/dev/null
+    stem=$(basename "$in" .facet)
+    "$facet" emit "$in" --target glsl,cpp,cpp-double -o "$scratch/each/$stem" >/dev/null
+    for target in cpp cpp-double glsl; do
+        mkdir -p "$scratch/out/$target"
+        cp "$scratch/each/$stem/$target"/* "$scratch/out/$target/"
+    done
 done
 # The targets the snapshot test compares (SPIR-V is not pinned).
 for target in cpp cpp-double glsl; do
