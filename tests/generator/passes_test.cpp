@@ -10,6 +10,8 @@
 #include "facet/driver.h"
 #include "facet/emit.h"
 #include "facet/lower.h"
+#include "facet/program.h"
+#include "facet/semantics.h"
 #include "facet_prelude.h"
 
 namespace facet {
@@ -109,6 +111,36 @@ TEST(Passes, FoldingKeepsNonFiniteResultsAsOperations) {
     auto p = load("model m { brdf = NoL * (1 / 0) }");
     Function fn = model(*p, "m");
     EXPECT_EQ(count(fn, Op::Div), 1u) << "1/0 has no literal; the division stays";
+}
+
+// The pipeline's end state: no operation left whose operands are all constants (folding runs
+// again after the passes that make new constant operands: lowering integer powers of a
+// specialized parameter, CSE). Only results without a literal (1/0, NaN) stay as operations.
+// Checked on every standard model and material, and on a material whose exponent and base
+// are both constants, where pow(c, 3) lowers to c·c·c.
+TEST(Passes, OptimizedIrHasNoOperationOnConstantsAlone) {
+    auto p = load(
+        "model m { param a: float in [0, 1] = 0.5\n param n: float in [1, 8] = 3\n"
+        "  brdf = NoL * pow(a, n) }\nmaterial cubed = m(a = 0.75, n = 3)");
+    auto stdlib = loadProgram({});
+    std::vector<Function> fns = {
+        optimize(lowerMaterial(*p->materials.at("cubed"), Precision::F32))};
+    for (const auto& [name, m] : stdlib->models)
+        fns.push_back(optimize(lowerModel(*m, Precision::F32)));
+    for (const auto& [name, m] : stdlib->materials)
+        fns.push_back(optimize(lowerMaterial(*m, Precision::F32)));
+    for (const Function& fn : fns) {
+        for (const Node& n : fn.nodes) {
+            if (n.op == Op::Const || n.op == Op::Param || n.op == Op::Input) continue;
+            auto isConst = [&](uint32_t k) { return k == kNone || fn.nodes[k].op == Op::Const; };
+            if (n.a == kNone || !isConst(n.a) || !isConst(n.b) || !isConst(n.c)) continue;
+            auto v = [&](uint32_t k) { return k == kNone ? 0.0 : fn.nodes[k].value; };
+            const double r = evalOp(Precision::F32, n.op, v(n.a), v(n.b), v(n.c));
+            EXPECT_FALSE(std::isfinite(r)) << fn.name << ": an operation on constants alone left "
+                                           << "unfolded (it is " << r << ")\n"
+                                           << printIr(fn);
+        }
+    }
 }
 
 TEST(Semantics, MinMaxReturnTheNonNanOperand) {
