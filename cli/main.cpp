@@ -10,6 +10,7 @@
 #include "facet/files.h"
 #include "facet/program.h"
 #include "facet/runtime/spirv.h"
+#include "facet/suggest.h"
 #include "facet/target.h"
 
 int cmdEval(const std::vector<std::string>& args);
@@ -19,38 +20,74 @@ int cmdLab(const std::vector<std::string>& args);
 
 namespace {
 
-const char* kUsage =
-    "usage: facet <command> [options]\n"
+// Each command's synopsis, as `facet --help` lists them and `facet help CMD` / `facet CMD --help`
+// prints one.
+const std::vector<std::pair<std::string, std::string>> kCommands = {
+    {"list",
+     "  list [FILE...] [--all] [--json | --markdown]\n"
+     "                                     the terms, models, materials and scenes: the built-in\n"
+     "                                     library's (no FILE), or the files' (--all: both);\n"
+     "                                     --json: with parameters, defaults, docs and traits;\n"
+     "                                     --markdown: the library's term reference\n"},
+    {"emit",
+     "  emit [FILE...] [--target T[,T...]] -o DIR [--depfile DEP] [--print-outputs]\n"
+     "                                     emit every target (no FILE: the standard library);\n"
+     "                                     T: glsl | cpp | cpp-double | spirv | all (default);\n"
+     "                                     --depfile: a Makefile depfile (outputs: every file\n"
+     "                                     read, imports included) for build systems;\n"
+     "                                     --print-outputs: list the files, write nothing\n"},
+    {"eval",
+     "  eval [FILE] --model NAME --samples IN.csv --backend B -o OUT.csv [--device D]\n"
+     "       [--allow-nonfinite] [--renormalize] [--validation]\n"
+     "                                     evaluate one model; B: vulkan | cpu | reference\n"},
+    {"check",
+     "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
+     "        [--device NAME|INDEX] [--no-vulkan] [--validation] [--seed S]\n"
+     "        [--allow-nonfinite] [--renormalize]\n"
+     "                                     run every backend and compare; exit 1 if they "
+     "disagree\n"},
+    {"lab",
+     "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N]\n"
+     "                                     where each method fails: the stability matrix and heat\n"
+     "                                     maps, energy, reciprocity, approximation errors\n"},
+    {"devices", "  devices                            the Vulkan devices facet can see\n"},
+    {"help", "  help [COMMAND]                     this text, or one command's\n"},
+};
+
+const char* kUsageTail =
     "\n"
-    "commands:\n"
-    "  list [FILE...] [--all] [--json | --markdown]\n"
-    "                                     the terms, models, materials and scenes: the built-in\n"
-    "                                     library's (no FILE), or the files' (--all: both);\n"
-    "                                     --json: with parameters, defaults, docs and traits;\n"
-    "                                     --markdown: the library's term reference\n"
-    "  emit [FILE...] [--target T[,T...]] -o DIR [--depfile DEP] [--print-outputs]\n"
-    "                                     emit every target (no FILE: the standard library);\n"
-    "                                     T: glsl | cpp | cpp-double | spirv | all (default);\n"
-    "                                     --depfile: a Makefile depfile (outputs: every file\n"
-    "                                     read, imports included) for build systems;\n"
-    "                                     --print-outputs: list the files, write nothing\n"
-    "  eval [FILE] --model NAME --samples IN.csv --backend B -o OUT.csv\n"
-    "                                     evaluate one model; B: vulkan | cpu | reference\n"
-    "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
-    "        [--device NAME|INDEX] [--no-vulkan] [--validation] [--seed S]\n"
-    "                                     run every backend and compare; exit 1 if they disagree\n"
-    "  eval, check with --samples:        [--allow-nonfinite] accept NaN and infinities,\n"
-    "                                     [--renormalize] normalize non-unit directions\n"
-    "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N]\n"
-    "                                     where each method fails: the stability matrix and heat\n"
-    "                                     maps, energy, reciprocity, approximation errors\n"
-    "  devices                            the Vulkan devices facet can see\n"
+    "with --samples (eval, check): --allow-nonfinite accepts NaN and infinities, --renormalize\n"
+    "normalizes non-unit directions. Options take their value as '--opt value' or '--opt=value'.\n"
     "\n"
     "options:\n"
-    "  -h, --help       this text\n"
+    "  -h, --help       this text (after a command: that command's)\n"
     "  --version        the version\n"
     "\n"
     "exit status: 0 success, 1 an error in the input, 2 a usage error\n";
+
+std::string usageText() {
+    std::string out = "usage: facet <command> [options]\n\ncommands:\n";
+    for (const auto& [name, text] : kCommands) out += text;
+    return out + kUsageTail;
+}
+
+std::vector<std::string> commandNames() {
+    std::vector<std::string> names;
+    for (const auto& [name, text] : kCommands) names.push_back(name);
+    return names;
+}
+
+// `facet help CMD`, `facet CMD --help`: the command's synopsis; 2 for an unknown command.
+int commandHelp(const std::string& cmd) {
+    for (const auto& [name, text] : kCommands)
+        if (name == cmd) {
+            std::cout << "usage:\n" << text << kUsageTail;
+            return 0;
+        }
+    std::cerr << "facet: unknown command '" << cmd << "'" << facet::didYouMean(cmd, commandNames())
+              << "\nrun 'facet --help' for usage\n";
+    return 2;
+}
 
 int usageError(const std::string& msg) {
     std::cerr << "facet: " << msg << "\n"
@@ -69,7 +106,8 @@ int cmdList(const std::vector<std::string>& args) {
         else if (a == "--all")
             all = true;
         else if (a.size() > 1 && a[0] == '-')
-            return usageError("unknown option '" + a + "' for 'list'");
+            return usageError("unknown option '" + a + "' for 'list'" +
+                              facet::didYouMean(a, {"--json", "--markdown", "--all"}));
         else
             files.push_back(a);
     }
@@ -110,7 +148,9 @@ int cmdEmit(const std::vector<std::string>& args) {
         } else if (a == "--print-outputs") {
             print_outputs = true;
         } else if (a.size() > 1 && a[0] == '-') {
-            return usageError("unknown option '" + a + "' for 'emit'");
+            return usageError("unknown option '" + a + "' for 'emit'" +
+                              facet::didYouMean(a, {"-o", "--output", "--target", "--depfile",
+                                                    "--print-outputs"}));
         } else {
             files.push_back(a);
         }
@@ -122,9 +162,12 @@ int cmdEmit(const std::vector<std::string>& args) {
         for (size_t b = 0; b <= target.size();) {
             size_t e = std::min(target.find(',', b), target.size());
             std::string name = target.substr(b, e - b);
-            if (!facet::findTarget(name))
+            if (!facet::findTarget(name)) {
+                std::vector<std::string> names = {"all"};
+                for (const auto& t : facet::targets()) names.push_back(t.name);
                 return usageError("unknown target '" + name + "' (" + facet::targetNames() +
-                                  ", or all)");
+                                  ", or all)" + facet::didYouMean(name, names));
+            }
             opts.targets.push_back(name);
             b = e + 1;
         }
@@ -195,12 +238,20 @@ int main(int argc, char** argv) {
         }
     }
     if (args.empty()) {
-        std::cerr << kUsage;
+        std::cerr << usageText();
         return 2;
+    }
+    if (args[0] == "help") {
+        if (args.size() == 1) {
+            std::cout << usageText();
+            return 0;
+        }
+        return commandHelp(args[1]);
     }
     for (const std::string& a : args) {
         if (a == "-h" || a == "--help") {
-            std::cout << kUsage;
+            if (args[0][0] != '-') return commandHelp(args[0]);
+            std::cout << usageText();
             return 0;
         }
         if (a == "--version") {
@@ -217,7 +268,7 @@ int main(int argc, char** argv) {
         if (cmd == "check") return cmdCheck(rest);
         if (cmd == "devices") return cmdDevices();
         if (cmd == "lab") return cmdLab(rest);
-        return usageError("unknown command '" + cmd + "'");
+        return usageError("unknown command '" + cmd + "'" + facet::didYouMean(cmd, commandNames()));
     } catch (const facet::CompileError& e) {
         std::cerr << e.what() << "\n";
         return 1;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -14,12 +16,23 @@
 #include "facet/program.h"
 #include "facet/runtime/check.h"
 #include "facet/runtime/spirv.h"
+#include "facet/suggest.h"
 
 namespace {
 
 int usage(const std::string& msg) {
     std::cerr << "facet: " << msg << "\nrun 'facet --help' for usage\n";
     return 2;
+}
+
+/// The names of the models (and materials) of `units`, for "did you mean".
+std::vector<std::string> modelNames(const std::vector<facet::Unit>& units) {
+    std::vector<std::string> names;
+    for (const facet::Unit& u : units) {
+        for (const auto* m : u.models) names.push_back(m->name);
+        for (const auto* m : u.materials) names.push_back(m->name);
+    }
+    return names;
 }
 
 int fail(const std::string& msg) {
@@ -53,8 +66,26 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
                   {"--count", &a->count},
                   {"--chart", &a->chart},
                   {"--samples-per-region", &a->per_region}};
+    // Which options each command takes: any other is a usage error, never silently ignored.
+    static const std::map<std::string, std::set<std::string>> kApplies = {
+        {"eval",
+         {"--model", "--samples", "--backend", "-o", "--output", "--device", "--allow-nonfinite",
+          "--renormalize", "--validation"}},
+        {"check",
+         {"--model", "--samples", "--json", "--device", "--seed", "--count", "--chart",
+          "--no-vulkan", "--allow-nonfinite", "--renormalize", "--validation"}},
+        {"lab", {"--model", "-o", "--output", "--no-vulkan", "--samples-per-region"}},
+    };
+    const std::set<std::string>& applies = kApplies.at(cmd);
     for (size_t i = 0; i < args.size(); ++i) {
         const std::string& s = args[i];
+        if (s.size() > 1 && s[0] == '-' && !applies.count(s)) {
+            bool known = false;
+            for (const auto& [other, set] : kApplies) known = known || set.count(s);
+            if (known) return usage("option '" + s + "' does not apply to '" + cmd + "'");
+            return usage("unknown option '" + s + "' for '" + cmd + "'" +
+                         facet::didYouMean(s, {applies.begin(), applies.end()}));
+        }
         bool matched = false;
         for (const Opt& o : opts)
             if (s == o.name) {
@@ -168,7 +199,8 @@ int cmdEval(const std::vector<std::string>& args) {
         }
     }
     return fail("no model or material '" + a.model + "'" +
-                (a.files.empty() ? " in the standard library" : " in " + a.files[0]));
+                (a.files.empty() ? " in the standard library" : " in " + a.files[0]) +
+                facet::didYouMean(a.model, modelNames(units)));
 }
 
 int cmdCheck(const std::vector<std::string>& args) {
@@ -214,7 +246,8 @@ int cmdCheck(const std::vector<std::string>& args) {
     }
     if (checks.empty())
         return fail(a.model.empty() ? "nothing to check: no model or material"
-                                    : "no model or material '" + a.model + "'");
+                                    : "no model or material '" + a.model + "'" +
+                                          facet::didYouMean(a.model, modelNames(units)));
     std::cout << facet::rt::formatCheckTable(checks);
     bool all = true;
     for (const auto& c : checks) {

@@ -26,6 +26,7 @@ add_library(facet_generator STATIC
   src/layout.cpp src/verify.cpp
   src/files.cpp
   src/list.cpp
+  src/suggest.cpp
   ${FACET_EMBEDDED})
 add_library(facet::generator ALIAS facet_generator)
 target_include_directories(facet_generator PUBLIC include PRIVATE src ${PROJECT_SOURCE_DIR}/templates/cpp)

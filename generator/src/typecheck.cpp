@@ -6,6 +6,7 @@
 
 #include "facet/builtins.h"
 #include "facet/program.h"
+#include "facet/suggest.h"
 
 namespace facet {
 
@@ -19,6 +20,13 @@ std::string fmtNum(double v) {
 }
 
 /// Names visible in one body: parameters, then lets in order.
+template <typename Map>
+std::vector<std::string> keysOf(const Map& m) {
+    std::vector<std::string> keys;
+    for (const auto& kv : m) keys.push_back(kv.first);
+    return keys;
+}
+
 struct Scope {
     struct Entry {
         std::string name;
@@ -143,6 +151,7 @@ class TypeChecker {
             std::string hint = p_.terms.count(m.model)
                                    ? " ('" + m.model + "' is a term, a material needs a model)"
                                    : "";
+            if (hint.empty()) hint = didYouMean(m.model, keysOf(p_.models));
             throw CompileError(m.model_loc, "unknown model '" + m.model + "'" + hint);
         }
         m.resolved = it->second;
@@ -154,9 +163,12 @@ class TypeChecker {
                     throw CompileError(a.loc, "parameter '" + a.name + "' is given twice");
             for (size_t k = 0; k < model.params.size(); ++k)
                 if (model.params[k].name == a.name) a.param = static_cast<int>(k);
-            if (a.param < 0)
-                throw CompileError(a.loc,
-                                   "model '" + model.name + "' has no parameter '" + a.name + "'");
+            if (a.param < 0) {
+                std::vector<std::string> names;
+                for (const ModelParam& mp : model.params) names.push_back(mp.name);
+                throw CompileError(a.loc, "model '" + model.name + "' has no parameter '" + a.name +
+                                              "'" + didYouMean(a.name, names));
+            }
             const ModelParam& p = model.params[a.param];
             Type t = constValue(*a.value, a.evaluated);
             coerce(*a.value, t, p.type, "parameter '" + a.name + "'");
@@ -172,7 +184,7 @@ class TypeChecker {
                 std::string hint =
                     p_.models.count(name)  ? " ('" + name + "' is a model, a scene lists materials)"
                     : p_.terms.count(name) ? " ('" + name + "' is a term, a scene lists materials)"
-                                           : "";
+                                           : didYouMean(name, keysOf(p_.materials));
                 throw CompileError(loc, "unknown material '" + name + "'" + hint);
             }
         if (s.materials.empty())
@@ -272,7 +284,13 @@ class TypeChecker {
                 if (p_.terms.count(e.name) || builtinByName(e.name))
                     throw CompileError(e.loc, "'" + e.name + "' is a function: expected a call '" +
                                                   e.name + "(...)'");
-                throw CompileError(e.loc, "undefined name '" + e.name + "'");
+                std::vector<std::string> names;
+                for (const Scope::Entry& en : s.entries) names.push_back(en.name);
+                for (int i = 0; i < static_cast<int>(Input::Count); ++i)
+                    names.push_back(inputName(static_cast<Input>(i)));
+                names.push_back("PI");
+                throw CompileError(e.loc,
+                                   "undefined name '" + e.name + "'" + didYouMean(e.name, names));
             }
             case Expr::Kind::Unary: {
                 Type t = expr(*e.args[0], s, in_term);
@@ -433,7 +451,11 @@ class TypeChecker {
             if (p_.models.count(e.name))
                 throw CompileError(
                     e.loc, "'" + e.name + "' is a model: a brdf can call terms, not models");
-            throw CompileError(e.loc, "unknown term or function '" + e.name + "'");
+            std::vector<std::string> names = keysOf(p_.terms);
+            names.push_back("microfacet");
+            for (size_t i = 0; i < builtinCount(); ++i) names.push_back(builtins()[i].name);
+            throw CompileError(
+                e.loc, "unknown term or function '" + e.name + "'" + didYouMean(e.name, names));
         }
         if (in_term)
             throw CompileError(

@@ -235,3 +235,58 @@ TEST(CliList, JsonOfTheLibraryHasEveryModelWithDefaultsInRange) {
 }
 
 }  // namespace
+
+namespace {
+
+// The command line by the conventions: help per command, exit 2 for an option that does not
+// apply or does not exist, "did you mean" for commands, options, targets, models.
+TEST(CliConventions, HelpPerCommand) {
+    std::string a, b, all;
+    ASSERT_EQ(runCommand(kFacet + " emit --help", &a), 0);
+    ASSERT_EQ(runCommand(kFacet + " help emit", &b), 0);
+    ASSERT_EQ(runCommand(kFacet + " --help", &all), 0);
+    EXPECT_EQ(a, b);
+    EXPECT_NE(a.find("--depfile"), std::string::npos) << a;
+    EXPECT_EQ(a.find("samples-per-region"), std::string::npos) << "lab's options in emit's help";
+    EXPECT_LT(a.size(), all.size());
+    EXPECT_NE(all.find("samples-per-region"), std::string::npos);
+}
+
+TEST(CliConventions, AnOptionOfAnotherCommandIsAUsageError) {
+    const std::string dir = makeTempDir("facet_cli_opt");
+    std::string out;
+    // `check` has no --backend and no -o: it used to run and write nothing.
+    EXPECT_EQ(runCommand(kFacet + " check --backend cpu -o " + dir + "/x.csv --count 10", &out), 2)
+        << out;
+    EXPECT_NE(out.find("'--backend' does not apply to 'check'"), std::string::npos) << out;
+    struct stat st {};
+    EXPECT_NE(stat((dir + "/x.csv").c_str(), &st), 0);
+    EXPECT_EQ(runCommand(kFacet + " lab --count 5 -o " + dir + "/lab", &out), 2) << out;
+}
+
+TEST(CliConventions, DidYouMean) {
+    struct Case {
+        std::string args, says;
+        int status;
+    } cases[] = {
+        {"chek", "unknown command 'chek' (did you mean 'check'?)", 2},
+        {"check --cuont 5", "unknown option '--cuont' for 'check' (did you mean '--count'?)", 2},
+        {"emit --target=glls -o /tmp/facet_never", "(did you mean 'glsl'?)", 2},
+        {"emit --print-output -o /tmp/facet_never", "(did you mean '--print-outputs'?)", 2},
+        {"list --jsno", "(did you mean '--json'?)", 2},
+        {"check --model standart --count 10 --no-vulkan",
+         "no model or material 'standart' (did you mean 'standard'?)", 1},
+        {"help chek", "(did you mean 'check'?)", 2},
+    };
+    for (const Case& c : cases) {
+        std::string out;
+        EXPECT_EQ(runCommand(kFacet + " " + c.args, &out), c.status) << c.args << "\n" << out;
+        EXPECT_NE(out.find(c.says), std::string::npos) << c.args << "\n" << out;
+    }
+    // Nothing near: no suggestion.
+    std::string out;
+    EXPECT_EQ(runCommand(kFacet + " zzzzzz", &out), 2);
+    EXPECT_EQ(out.find("did you mean"), std::string::npos) << out;
+}
+
+}  // namespace
