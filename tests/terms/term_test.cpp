@@ -802,7 +802,7 @@ void check_degenerate_values() {
         EXPECT_EQ(sg[c], S(1));
         EXPECT_NEAR(cond[c], S(1), 8 * eps) << "conductor at c = 0 is 1";
     }
-    // dielectric: c = 1e-30, r = (g - c) / (g + c) -> 1 and q -> -1: F = 1 (for ior > 1; at
+    // dielectric: c = 1e-18, r = (g - c) / (g + c) -> 1 and q -> -1: F = 1 (for ior > 1; at
     // ior = 1 see TermGuard.dielectric_index_match_at_opposite_directions).
     for (S ior : {S(1.001), S(1.5), S(3)})
         EXPECT_NEAR(FACET_CALL(dielectric, opp, ior), S(1), 8 * eps) << ior;
@@ -877,22 +877,17 @@ TEST(TermGuard, degenerate_points_f64) {
     check_degenerate_values<facet::GeometryD, glm::dvec3>();
 }
 
-// dielectric at ior = 1 (no interface) and L = -V: the guard takes c = 1e-30, and then
-// g^2 = ior^2 - 1 + c^2 = c^2 is 1e-60: representable in double (g = c, r = 0, F = 0, the
-// limit of F = 0 at ior = 1 for every c > 0), but 0 in float (c^2 underflows; g = 0, r = -1,
-// q = -1, F = 1, fresnel.facet's stated value for a NaN LoH). The float variant and the double
-// reference disagree by 1 there (also for 0 < LoH < ~1e-19 at ior = 1): a finding for the
-// library (templates/terms/fresnel.facet), not a generator bug; skipped until the guard
-// picks one value for both precisions.
+// dielectric at ior = 1 (no interface) and L = -V: the guard takes c = 1e-18, g^2 = c^2 (a
+// normal float), g = c, r = 0 and F = 0 in both precisions: the value of F at ior = 1 for every
+// c > 0 (no interface reflects nothing; Cook & Torrance 1982's formula with g = c). With the
+// earlier floor 1e-30, c^2 underflowed in float only and float said 1 where double said 0.
 TEST(TermGuard, dielectric_index_match_at_opposite_directions) {
     const glm::vec3 l32(0.6f, 0, 0.8f);
     const glm::dvec3 l64(0.6, 0, 0.8);
     const float f32 = facet::f32::term_dielectric(degenerate<facet::Geometry>(l32, -l32), 1.0f);
     const double f64 = facet::f64::term_dielectric(degenerate<facet::GeometryD>(l64, -l64), 1.0);
-    if (f32 != f64)
-        GTEST_SKIP() << "known: dielectric(ior = 1) at L = -V is " << f32 << " in float and " << f64
-                     << " in double (the guard's c^2 = 1e-60 underflows in float only)";
-    EXPECT_EQ(f32, f64);
+    EXPECT_EQ(f32, 0.0f);
+    EXPECT_EQ(f64, 0.0);
 }
 
 // The generated parameter tables: model_x(g) and model_x(g, model_x_params{}) evaluate the model
