@@ -7,5 +7,6 @@ add_library(facet::lab ALIAS facet_lab)
 target_include_directories(facet_lab PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(facet_lab PUBLIC facet::check PRIVATE nlohmann_json::nlohmann_json)
+find_package(PNG REQUIRED)
+target_link_libraries(facet_lab PUBLIC facet::check PRIVATE nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_options(facet_lab PRIVATE -ffp-contract=off)  # deterministic sample generation

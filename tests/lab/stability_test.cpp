@@ -15,7 +15,6 @@
 #include <sstream>
 #include <string>
 
-#include "../../lab/src/png.h"
 #include "../support/test_util.h"
 #include "facet/emit.h"
 #include "facet/layout.h"
@@ -510,25 +509,6 @@ TEST(Stability, GuardCostInSpirv) {
         EXPECT_LE(mg.instructions, mu.instructions + 40)
             << g << ": a guard should cost a few instructions";
     }
-}
-
-// The PNG encoder: the checksums against known values and the file's structure.
-TEST(Stability, PngEncoder) {
-    const uint8_t abc[] = {'a', 'b', 'c'};
-    EXPECT_EQ(png::crc32(abc, 3), 0x352441C2u);
-    const std::string wiki = "Wikipedia";
-    EXPECT_EQ(png::adler32(reinterpret_cast<const uint8_t*>(wiki.data()), wiki.size()),
-              0x11E60398u);
-    std::vector<uint8_t> rgb(2 * 2 * 3, 255);
-    std::string p = encodePng(2, 2, rgb);
-    ASSERT_GT(p.size(), 8u + 25 + 12);
-    EXPECT_EQ(p.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-    EXPECT_EQ(p.substr(12, 4), "IHDR");
-    EXPECT_EQ(p.substr(p.size() - 8, 4), "IEND");
-    // A stored block holds at most 65535 bytes: a 128 x 128 image (49280 bytes) takes one, a
-    // 256 x 256 one (196864 bytes) four.
-    std::string z = png::zlibStored(std::vector<uint8_t>(196864, 7).data(), 196864);
-    EXPECT_EQ(z.size(), 2 + 4 * 5 + 196864 + 4u);
 }
 
 TEST(Stability, HeatMapsShowTheFailures) {

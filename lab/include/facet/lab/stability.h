@@ -151,8 +151,8 @@ std::string heatMapLegend();
 bool writeStabilityReport(const std::string& dir, const StabilityMatrix& m,
                           const std::vector<HeatMap>& maps, std::string* error);
 
-/// A PNG file (8-bit RGB, no interlace, zlib with stored deflate blocks) of `rgb`
-/// (width * height * 3 bytes, rows top to bottom).
+/// A PNG file (8-bit RGB, no interlace, compressed; libpng) of `rgb` (width * height * 3
+/// bytes, rows top to bottom). Throws std::invalid_argument if the sizes do not match.
 std::string encodePng(int width, int height, const std::vector<uint8_t>& rgb);
 
 }  // namespace facet::rt
