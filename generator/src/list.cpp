@@ -70,6 +70,7 @@ ordered_json traitsOf(const Traits& t) {
     if (t.lobe != LobeTrait::Unset) j["lobe"] = lobeName(t.lobe);
     if (t.lobe_width != 0) j["lobe_width"] = t.lobe_width;
     if (!t.kinks.empty()) j["kinks"] = t.kinks;
+    if (t.albedo) j["albedo"] = t.albedo_why.empty() ? "stated" : t.albedo_why;
     for (const Traits::Furnace& f : t.furnace) {
         ordered_json set = ordered_json::object();
         for (const auto& [k, v] : f.set) set[k] = v;

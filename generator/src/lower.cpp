@@ -3,6 +3,7 @@
 #include "facet/lower.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "facet/builtins.h"
 #include "facet/passes.h"
@@ -436,7 +437,11 @@ Function lowerMaterial(const MaterialDecl& material, Precision p) {
     return out;
 }
 
-Function lowerTerm(const TermDecl& term, Precision p, bool vis) {
+namespace {
+
+// A term's function shell: name, kind, traits and parameters (each with the middle of its range
+// as the default for probing the term alone).
+Function termShell(const TermDecl& term, Precision p, bool vis) {
     Function fn;
     fn.name = vis ? term.name + "_vis" : term.name;
     fn.kind = vis ? Function::Kind::TermVis : Function::Kind::Term;
@@ -456,6 +461,24 @@ Function lowerTerm(const TermDecl& term, Precision p, bool vis) {
         for (double& d : ip.default_value) d = tp.has_range ? 0.5 * (tp.lo + tp.hi) : 0.5;
         fn.params.push_back(ip);
     }
+    return fn;
+}
+
+}  // namespace
+
+Function lowerAlbedo(const TermDecl& term, Precision p) {
+    if (!term.traits.albedo) throw std::invalid_argument(term.name + " has no @albedo");
+    Function fn = termShell(term, p, false);
+    fn.name = term.name + "_albedo";
+    Lowerer lw(fn);
+    Lowerer::Env env = paramEnv(lw, fn.params);
+    lw.b().origin = term.name;
+    setOutputs(fn, lw.expr(*term.traits.albedo, env), false);
+    return fn;
+}
+
+Function lowerTerm(const TermDecl& term, Precision p, bool vis) {
+    Function fn = termShell(term, p, vis);
     Lowerer lw(fn);
     Lowerer::Env env = paramEnv(lw, fn.params);
     lw.b().origin = term.name;

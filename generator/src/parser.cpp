@@ -159,8 +159,30 @@ class Parser {
                 throw CompileError(n.loc,
                                    "expected an annotation's name after '@', found " + describe(n));
             next();
-            Annotation a{n.text, at, {}};
-            if (peek().kind == Tok::LParen) {
+            Annotation a{n.text, at, {}, nullptr};
+            if (a.name == "albedo" && peek().kind == Tok::LParen) {
+                next();
+                a.expr = std::shared_ptr<Expr>(expr().release());
+                if (peek().kind == Tok::Comma) {  // the convention, in words
+                    next();
+                    if (peek().kind != Tok::String)
+                        throw CompileError(peek().loc,
+                                           "expected a string after the expression "
+                                           "of '@albedo(...)', found " +
+                                               describe(peek()));
+                    TraitArg why;
+                    why.kind = TraitArg::Kind::String;
+                    why.loc = peek().loc;
+                    why.text = next().text;
+                    a.args.push_back(why);
+                }
+                if (peek().kind != Tok::RParen)
+                    throw CompileError(peek().loc,
+                                       "expected ')' after the expression of "
+                                       "'@albedo(...)', found " +
+                                           describe(peek()));
+                next();
+            } else if (peek().kind == Tok::LParen) {
                 next();
                 while (peek().kind != Tok::RParen) {
                     const Token& v = peek();

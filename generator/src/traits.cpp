@@ -31,7 +31,7 @@ const char* roleName(Role r) {
 
 namespace {
 
-const char* kTermTraits = "@pairs, @approximates, @unguarded, @claims, @lobe, @kinks";
+const char* kTermTraits = "@pairs, @approximates, @unguarded, @claims, @lobe, @kinks, @albedo";
 const char* kModelTraits = "@claims, @lobe, @furnace";
 const char* kRoles = "width, roughness, exponent, angle, reflectance, ior, albedo";
 
@@ -257,6 +257,11 @@ class TraitChecker {
                     throw CompileError(a.loc, "'@claims(bound)' is for a G term");
             } else if (a.name == "lobe") {
                 tr.lobe = lobe(a, &tr.lobe_width);
+            } else if (a.name == "albedo") {
+                if (!a.expr)
+                    throw CompileError(a.loc, "'@albedo' needs an expression: '@albedo(E0)'");
+                tr.albedo = a.expr;
+                if (!a.args.empty()) tr.albedo_why = a.args[0].text;
             } else if (a.name == "kinks") {
                 if (t.kind != TermKind::G) throw CompileError(a.loc, "'@kinks' is for a G term");
                 argCount(a, 1, 1, "one kind of kink (v_cavity, min_nol_nov or clamped_lambda)");

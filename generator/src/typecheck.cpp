@@ -98,6 +98,29 @@ class TypeChecker {
             expr(*t.vis, s, true);
             requireFloat(*t.vis, "'vis' form");
         }
+        for (Annotation& a : t.annotations) {
+            if (a.name != "albedo" || !a.expr) continue;
+            // Over the parameters alone: E(0) depends on no direction, and no let.
+            Scope ps;
+            for (size_t i = 0; i < t.params.size(); ++i)
+                bindName(ps, t.params[i].name, t.params[i].loc, t.params[i].type, Ref::Param,
+                         static_cast<int>(i));
+            if (expr(*a.expr, ps, true) != Type::Float)
+                throw CompileError(a.expr->loc, "'@albedo(...)' is a float, found " +
+                                                    std::string(typeName(a.expr->type)));
+            if (const Expr* in = firstInput(*a.expr))
+                throw CompileError(in->loc,
+                                   "'@albedo(...)' is E at normal incidence, a "
+                                   "function of the parameters: it cannot read '" +
+                                       in->name + "'");
+        }
+    }
+
+    static const Expr* firstInput(const Expr& e) {
+        if (e.kind == Expr::Kind::Name && e.ref == Ref::Input) return &e;
+        for (const auto& a : e.args)
+            if (const Expr* f = firstInput(*a)) return f;
+        return nullptr;
     }
 
     void lets(Scope& s, std::vector<Let>& ls, bool in_term) {

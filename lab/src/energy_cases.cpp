@@ -7,6 +7,9 @@
 #include <stdexcept>
 
 #include "facet/lab/energy.h"
+#include "facet/layout.h"
+#include "facet/lower.h"
+#include "facet/runtime/judge.h"
 #include "roles.h"
 
 namespace facet::energy {
@@ -173,10 +176,6 @@ std::vector<double> standardThetas() {
     t.push_back(87);
     t.push_back(89);
     return t;
-}
-
-double blinnPhongApproxRatio(double n, double k) {
-    return (n + k) * (std::exp2(-n / 2) + n) / ((n + 2) * (n + 4));
 }
 
 std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
@@ -372,53 +371,53 @@ std::vector<NormalizationCheck> normalizationChecks(const Library& lib,
                                                     const std::vector<double>& exponents,
                                                     const QuadratureOptions& q,
                                                     const std::vector<double>& thetas) {
-    using C = Lobe::Centre;
-    struct Spec {
-        const char* name;
-        double k;
-        C centre;
-        const char* convention;
-    };
-    const Spec specs[] = {
-        {"phong_normalized", 0, C::Mirror,
-         "without the cosine: integral of (n+1)/(2pi) VoR^n dw = 1"},
-        {"modified_phong", 0, C::Mirror,
-         "with the cosine: integral of (n+2)/(2pi) VoR^n NoL dw = 1"},
-        {"blinn_phong_normalized", 0, C::HalfVector,
-         "with the cosine: integral of f NoL dw = 1 (the 2^(-n/2) term is the horizon clipping)"},
-        {"blinn_phong_normalized_approx", 2, C::HalfVector, "(n+2)/(8pi) over the exact factor"},
-        {"blinn_phong_normalized_approx", 4, C::HalfVector, "(n+4)/(8pi) over the exact factor"},
-        {"blinn_phong_normalized_approx", 8, C::HalfVector, "(n+8)/(8pi) over the exact factor"},
-        {"phong", 0, C::Mirror, "unnormalized: E(0) = 2pi/(n+1)"},
-        {"blinn_phong", 0, C::HalfVector, "unnormalized: E(0) = 8pi (n + 2^(-n/2)) / ((n+2)(n+4))"},
-    };
+    // Every term that states its albedo at normal incidence, `@albedo(E0, "convention")`: the
+    // expression (over the term's parameters) against the quadrature of the lobe at V = N, over
+    // the exponent sweep, once per setting of an approximation's extra parameters.
     std::vector<NormalizationCheck> out;
-    for (const Spec& s : specs) {
-        if (!lib.find(s.name)) continue;
-        for (double n : exponents) {
-            NormalizationCheck c;
-            c.lobe = s.k > 0 ? std::string(s.name) + " k=" + std::to_string(static_cast<int>(s.k))
-                             : s.name;
-            c.convention = s.convention;
-            c.n = n;
-            std::map<std::string, double> set = {{"n", n}};
-            if (s.k > 0) set["k"] = s.k;
-            Brdf b = single(lib, s.name, set);
-            Lobe lobe{s.centre, lab::widthOf(Role::Exponent, n)};
-            c.integral = directionalAlbedo(lib, b, lobe, 0, q, &c.error);
-            if (s.k > 0)
-                c.expected = blinnPhongApproxRatio(n, s.k);
-            else if (std::string(s.name) == "phong")
-                c.expected = 2 * kPi / (n + 1);
-            else if (std::string(s.name) == "blinn_phong")
-                c.expected = 8 * kPi * (n + std::exp2(-n / 2)) / ((n + 2) * (n + 4));
-            c.max_E = c.integral;
-            for (double t : thetas) {
-                if (t == 0) continue;
-                c.max_E = std::max(c.max_E, directionalAlbedo(lib, b, lobe, t * kDeg, q, nullptr));
+    for (const Function& fn : lib.functions()) {
+        if (fn.kind != Function::Kind::Term || !fn.traits.albedo) continue;
+        const TermDecl* decl = lib.program().terms.at(fn.name);
+        const Function e0 = lowerAlbedo(*decl, Precision::F64);
+        LobeTrait centre = fn.traits.lobe;
+        if (centre == LobeTrait::Unset && !fn.traits.approximates.empty())
+            if (const Function* of = lib.find(fn.traits.approximates)) centre = of->traits.lobe;
+        int sweep = -1;
+        for (size_t i = 0; i < fn.params.size(); ++i)
+            if (fn.params[i].role == Role::Exponent) sweep = static_cast<int>(i);
+        std::vector<std::map<std::string, double>> settings;
+        for (const auto& [k, v] : fn.traits.approximation_settings) settings.push_back({{k, v}});
+        if (settings.empty()) settings.push_back({});
+        const std::vector<double> values = sweep >= 0 ? exponents : std::vector<double>{0};
+        for (const auto& setting : settings)
+            for (double n : values) {
+                NormalizationCheck c;
+                c.lobe = fn.name;
+                for (const auto& [k, v] : setting)
+                    c.lobe += " " + k + "=" + std::to_string(static_cast<int>(v));
+                c.convention = fn.traits.albedo_why;
+                c.n = n;
+                std::map<std::string, double> set = setting;
+                if (sweep >= 0) set[fn.params[sweep].name] = n;
+                Brdf b = single(lib, fn.name, set);
+                const double width =
+                    sweep >= 0 ? lab::widthOf(Role::Exponent, n) : fn.traits.lobe_width;
+                Lobe lobe{centreOf(centre), width};
+                c.integral = directionalAlbedo(lib, b, lobe, 0, q, &c.error);
+                // E0 in double at these parameters (its record: no geometry, the lanes).
+                std::vector<double> rec(RecordLayout::kGeometry, 0.0);
+                for (double v : b.factors[0].params) rec.push_back(v);
+                double r[3] = {0, 0, 0};
+                rt::evaluateF64(e0, rec.data(), r);
+                c.expected = r[0];
+                c.max_E = c.integral;
+                for (double t : thetas) {
+                    if (t == 0) continue;
+                    c.max_E =
+                        std::max(c.max_E, directionalAlbedo(lib, b, lobe, t * kDeg, q, nullptr));
+                }
+                out.push_back(c);
             }
-            out.push_back(c);
-        }
     }
     return out;
 }

@@ -162,6 +162,12 @@ TEST(EnergyLab, QuadratureMatchesClosedForms) {
 // it; Lafortune & Willems' (n + 2)/(2 pi) with it. The approximations (n + k)/(8 pi) give the
 // closed-form ratio of the factors (k = 2, 4 under-shoot for every n; k = 8 over-shoots, most
 // near n = 10: 18 / (14 * 12 / 10.03125) - 1 = +7.48%).
+// The closed-form ratio of the approximate factor (n + k)/(8 pi) to the exact Blinn-Phong factor
+// (n+2)(n+4)/(8 pi (2^(-n/2) + n)) (derived here, independently of lobes.facet's @albedo).
+double blinnPhongApproxRatio(double n, double k) {
+    return (n + k) * (std::exp2(-n / 2) + n) / ((n + 2) * (n + 4));
+}
+
 TEST(EnergyLab, SeedNormalizationIdentities) {
     const std::vector<double> ns = {1, 2, 5, 10, 20, 100, 1000, 10000};
     const auto checks = normalizationChecks(lib(), ns, QuadratureOptions{}, kThetas);
@@ -170,6 +176,15 @@ TEST(EnergyLab, SeedNormalizationIdentities) {
         EXPECT_LT(c.error, 1e-8) << c.lobe << " n " << c.n;
         EXPECT_NEAR(c.integral, c.expected, 1e-9 * c.expected + 4 * c.error)
             << c.lobe << " n " << c.n;
+        // The stated E(0) (lobes.facet's @albedo) against the closed forms derived here.
+        const double n = c.n;
+        double want = 1;  // the exact factors, each under its convention
+        if (c.lobe == "phong") want = 2 * kPi / (n + 1);
+        if (c.lobe == "blinn_phong") want = 8 * kPi * (n + std::exp2(-n / 2)) / ((n + 2) * (n + 4));
+        for (int k : {2, 4, 8})
+            if (c.lobe == "blinn_phong_normalized_approx k=" + std::to_string(k))
+                want = blinnPhongApproxRatio(n, k);
+        EXPECT_NEAR(c.expected, want, 1e-13 * want) << c.lobe << " n " << n;
         if (c.lobe == "phong_normalized" || c.lobe == "modified_phong" ||
             c.lobe == "blinn_phong_normalized") {
             EXPECT_NEAR(c.integral, 1.0, 1e-9) << c.lobe << " n " << c.n;

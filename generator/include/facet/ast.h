@@ -70,6 +70,9 @@ struct Annotation {
     std::string name;
     Loc loc;
     std::vector<TraitArg> args;
+    /// `@albedo(EXPR)`: the one trait whose argument is an expression (over the term's
+    /// parameters), parsed by the expression parser and typed by the checker.
+    std::shared_ptr<Expr> expr;
 };
 
 /// What the lab may claim about a function's energy: `@claims(...)`.
@@ -105,6 +108,11 @@ struct Traits {
         std::vector<std::pair<std::string, double>> set;
     };
     std::vector<Furnace> furnace;
+    /// A term's `@albedo(EXPR)`: its directional albedo at normal incidence, E(0), as a
+    /// function of its parameters (typed; reads parameters, constants and built-ins only). The
+    /// lab integrates E(0) and compares (docs/LANGUAGE.md, "Traits").
+    std::shared_ptr<const Expr> albedo;
+    std::string albedo_why;  // its convention, in words (the optional string after it)
 };
 
 struct TermParam {

@@ -13,5 +13,8 @@ Function lowerModel(const ModelDecl& model, Precision p);
 Function lowerMaterial(const MaterialDecl& material, Precision p);
 /// A term's raw value (no horizon rule); `vis` selects a G term's visibility form.
 Function lowerTerm(const TermDecl& term, Precision p, bool vis);
+/// A term's `@albedo(EXPR)` (Traits::albedo) as a function of its parameters (the outputs read
+/// no geometry); the term must have one.
+Function lowerAlbedo(const TermDecl& term, Precision p);
 
 }  // namespace facet

@@ -39,6 +39,8 @@ class Library {
                                                 size_t unit = 0);
 
     const std::vector<Function>& functions() const { return fns_; }
+    /// The checked program the functions were lowered from (their declarations, traits).
+    const Program& program() const { return *prog_; }
     /// Null when the unit has no function of that name.
     const Function* find(const std::string& name) const;
     /// The function's record size: 12 geometry floats plus its parameters' lanes.
@@ -188,25 +190,23 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib);
 EnergyResult runEnergyCase(const Library& lib, const EnergyCase& c,
                            const std::vector<double>& theta_deg, const QuadratureOptions& q);
 
-/// The seed's normalization factors against the integral at normal incidence (V = N), each
-/// under its own convention: Phong's (n + 1)/(2 pi) normalizes the lobe without the cosine
-/// (integral of (n+1)/(2pi) VoR^n dw = 1), Blinn-Phong's exact factor with the cosine
-/// (integral of f NoL dw = 1); the approximations (n + k)/(8 pi) against it.
+/// Each term's stated albedo at normal incidence, `@albedo(E0, "convention")` (the seed's
+/// normalization factors: Phong's (n + 1)/(2 pi) normalizes the lobe without the cosine,
+/// Blinn-Phong's exact factor with the cosine, the approximations (n + k)/(8 pi) against it),
+/// against the integral at V = N.
 struct NormalizationCheck {
     std::string lobe;        // "phong_normalized", "blinn_phong_normalized_approx k=8", ...
     std::string convention;  // in words
     double n = 0;
     double integral = 0;  // the quadrature value
     double error = 0;     // its stated quadrature error
-    double expected = 1;  // 1 for an exact factor; the closed-form ratio for an approximation
+    double expected = 1;  // the term's @albedo at these parameters
     double max_E = 0;     // max over view angles of E(theta_v) (the lobe away from normal)
 };
 /// max_E is taken over `theta_deg`.
 std::vector<NormalizationCheck> normalizationChecks(
     const Library& lib, const std::vector<double>& exponents, const QuadratureOptions& q,
     const std::vector<double>& theta_deg = standardThetas());
-/// The closed-form factor ratio (n + k)/(8 pi) over the exact (n+2)(n+4)/(8 pi (2^(-n/2) + n)).
-double blinnPhongApproxRatio(double n, double k);
 
 struct DNormalization {
     std::string d, param;
