@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "../support/test_util.h"
@@ -120,6 +121,34 @@ TEST(EmitCompile, ListShowsEveryStandardModel) {
         EXPECT_NE(out.find("  " + name + "\n"), std::string::npos) << name;
     for (const auto& [name, t] : prog->terms)
         EXPECT_NE(out.find(" " + name + "("), std::string::npos) << name;
+}
+
+}  // namespace
+}  // namespace facet
+
+namespace facet {
+namespace {
+
+// GLSL leaves min, max and clamp undefined when an operand is NaN (GLSL 4.60, 8.3), and the
+// guards rely on NaN losing (facet_min/facet_max: minNum). Lavapipe's native min happens to
+// return the other operand too, so a value test there cannot tell: the rule is checked on the
+// text. Every emitted GLSL file (prelude included), comments removed, calls none of the three.
+TEST(EmitGlsl, NoNativeMinMaxOrClamp) {
+    const std::regex native(R"((^|[^A-Za-z0-9_])(min|max|clamp)\s*\()");
+    const std::regex comment(R"(//[^\n]*)");
+    size_t files = 0;
+    for (const OutputFile& f : stdlibOutput()) {
+        if (f.path.rfind("glsl/", 0) != 0) continue;
+        ++files;
+        const std::string code = std::regex_replace(f.contents, comment, "");
+        std::smatch m;
+        if (std::regex_search(code, m, native)) {
+            const size_t at = static_cast<size_t>(m.position(0));
+            ADD_FAILURE() << f.path << " calls the native '" << m.str(2)
+                          << "': " << code.substr(at > 40 ? at - 40 : 0, 100);
+        }
+    }
+    EXPECT_GT(files, 2u);
 }
 
 }  // namespace

@@ -98,6 +98,6 @@ void main() {
     vec3 tint = facet_scene.params[0].xyz;
     float n = facet_scene.params[1].x;
     vec3 f = facet_brushed(g, tint, n);
-    float nol = max(dot(g.N, g.L), 0.0);
+    float nol = facet_max(dot(g.N, g.L), 0.0);
     facet_color = vec4(f * nol * facet_scene.light_color.rgb, 1.0);
 }

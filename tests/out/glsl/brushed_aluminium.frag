@@ -101,6 +101,6 @@ void main() {
     float tl = length(t);
     g.T = tl > 0.0 ? t / tl : vec3(1.0, 0.0, 0.0);
     vec3 f = facet_material_brushed_aluminium(g);
-    float nol = max(dot(g.N, g.L), 0.0);
+    float nol = facet_max(dot(g.N, g.L), 0.0);
     facet_color = vec4(f * nol * facet_scene.light_color.rgb, 1.0);
 }

@@ -104,6 +104,6 @@ void main() {
     vec3 albedo = facet_scene.params[0].xyz;
     float roughness = facet_scene.params[1].x;
     vec3 f = facet_plastic(g, albedo, roughness);
-    float nol = max(dot(g.N, g.L), 0.0);
+    float nol = facet_max(dot(g.N, g.L), 0.0);
     facet_color = vec4(f * nol * facet_scene.light_color.rgb, 1.0);
 }

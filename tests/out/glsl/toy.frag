@@ -93,6 +93,6 @@ void main() {
     bool bright = facet_scene.params[1].x != 0.0;
     vec3 tint = facet_scene.params[2].xyz;
     vec3 f = facet_toy(g, m, bright, tint);
-    float nol = max(dot(g.N, g.L), 0.0);
+    float nol = facet_max(dot(g.N, g.L), 0.0);
     facet_color = vec4(f * nol * facet_scene.light_color.rgb, 1.0);
 }
