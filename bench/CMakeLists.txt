@@ -19,3 +19,8 @@ target_compile_options(facet_benchmarks PRIVATE -O3 -march=native)
 add_test(NAME Bench.Smoke
          COMMAND facet_benchmarks --smoke --benchmark_min_time=0.001)
 set_tests_properties(Bench.Smoke PROPERTIES TIMEOUT 300 LABELS bench)
+# The hand-written shaders (bench/hand/*.comp) are read and compiled at run time; the hand
+# Vulkan host links the loader directly (facet's runner opens it with dlopen).
+target_compile_definitions(facet_benchmarks PRIVATE
+                           FACET_BENCH_HAND_DIR="${CMAKE_CURRENT_SOURCE_DIR}/hand")
+target_link_libraries(facet_benchmarks PRIVATE Vulkan::Vulkan)

@@ -199,6 +199,37 @@ std::string emitGlslLibrary(const std::string& unit, const std::vector<Function>
     return out;
 }
 
+namespace {
+
+// Lane k of the record in the compute harness, which loads it as whole vec4s facet_r0, ...
+std::string recordLane(uint32_t k) {
+    static const char* c[] = {"x", "y", "z", "w"};
+    return "facet_r" + std::to_string(k / 4) + "." + c[k % 4];
+}
+
+// The compute harness's loads: the record's vec4s, then the geometry from them.
+std::string loadRecord(const Function& fn) {
+    const uint32_t vec4s = RecordLayout::deviceFloats(RecordLayout::of(fn).floats) / 4;
+    std::string out;
+    for (uint32_t v = 0; v < vec4s; ++v)
+        out += "    vec4 facet_r" + std::to_string(v) + " = facet_in[b + " + std::to_string(v) +
+               "u];\n";
+    return out;
+}
+
+std::string loadGeometry() {
+    std::string out;
+    const char* names[] = {"N", "L", "V", "T"};
+    for (uint32_t v = 0; v < 4; ++v) {
+        out += std::string("    g.") + names[v] + " = vec3(";
+        for (uint32_t k = 0; k < 3; ++k) out += (k ? ", " : "") + recordLane(v * 3 + k);
+        out += ");\n";
+    }
+    return out;
+}
+
+}  // namespace
+
 static std::string loadParams(const Function& fn, bool fragment) {
     std::vector<std::string> pnames = paramNames(fn);
     std::string out;
@@ -207,7 +238,7 @@ static std::string loadParams(const Function& fn, bool fragment) {
         const IrParam& p = fn.params[i];
         const uint32_t off = layout.offset[i];
         std::string at = fragment ? "facet_scene.params[" + std::to_string(i) + "]" : "";
-        auto in = [&](uint32_t k) { return "facet_in[b + " + std::to_string(off + k) + "u]"; };
+        auto in = [&](uint32_t k) { return recordLane(off + k); };
         out += std::string("    ") + glslType(p.type) + " " + pnames[i] + " = ";
         if (p.type == Type::Rgb)
             out += fragment ? at + ".xyz" : "vec3(" + in(0) + ", " + in(1) + ", " + in(2) + ")";
@@ -225,6 +256,8 @@ std::string emitGlslCompute(const Function& fn) {
                                     {{"NAME", fn.name},
                                      {"PRELUDE", templateText("glsl/prelude.glsl")},
                                      {"FUNCTION", glslFunction(fn)},
+                                     {"LOAD_RECORD", loadRecord(fn)},
+                                     {"LOAD_GEOMETRY", loadGeometry()},
                                      {"LOAD_PARAMS", loadParams(fn, false)},
                                      {"CALL", callOf(fn)}});
     // The banner goes after #version, which must come first.

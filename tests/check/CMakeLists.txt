@@ -1,9 +1,10 @@
 add_executable(facet_check_tests check_test.cpp transcendental_test.cpp cli_test.cpp trust_test.cpp
-  emitted_values_test.cpp grazing_test.cpp stream_test.cpp
+  emitted_values_test.cpp grazing_test.cpp stream_test.cpp vulkan_speed_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/pin_vulkan_libraries.cpp)
 target_link_libraries(facet_check_tests PRIVATE facet::check GTest::gtest_main)
 add_dependencies(facet_check_tests facet)
 target_compile_definitions(facet_check_tests PRIVATE FACET_BINARY="$<TARGET_FILE:facet>"
-                           FACET_TESTS_DIR="${PROJECT_SOURCE_DIR}/tests")
+                           FACET_TESTS_DIR="${PROJECT_SOURCE_DIR}/tests"
+                           FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(facet_check_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/runtime/lsan.supp")

@@ -136,8 +136,10 @@ TEST(Vulkan, RunMatchesCpuBitForBitWithoutValidationMessages) {
 
 TEST(Vulkan, SplitsIntoChunks) {
     VulkanOptions options = withValidation();
-    options.max_chunk_bytes = 64 * 1024;  // 5461 samples of 12 bytes per chunk
-    runAndCompare(options, 20000, 64 * 1024 / (kInStride * sizeof(float)), 4);
+    // 4096 samples per chunk: on the device each 12-byte record is padded to one vec4 (16
+    // bytes, RecordLayout::deviceFloats), and the chunk is 64 KiB of those.
+    options.max_chunk_bytes = 64 * 1024;
+    runAndCompare(options, 20000, 64 * 1024 / 16, 5);
 }
 
 TEST(Vulkan, LargeRunOnDeviceLimits) {

@@ -26,6 +26,11 @@ struct RecordLayout {
     /// The layout of a function's records: its parameters, and whether it reads T.
     static RecordLayout of(const Function& fn);
 
+    /// Floats per record where a device reads it as whole vec4s (the Vulkan runner and the
+    /// compute harness of emit_glsl): `floats` rounded up to a multiple of 4, the padding after
+    /// the last lane. The host's records (samples, CPU, judge) are `floats` long, unpadded.
+    static constexpr uint32_t deviceFloats(uint32_t floats) { return (floats + 3) / 4 * 4; }
+
     /// The record index of a Param node's `index` (parameter * 3 + lane).
     uint32_t paramLane(uint32_t node_index) const {
         return offset[node_index / 3] + node_index % 3;

@@ -161,6 +161,7 @@ void VulkanContext::clearValidationMessages() {
 VulkanContext::Impl::~Impl() {
     if (device && fn.vkDeviceWaitIdle && fn.vkDestroyDevice) {
         fn.vkDeviceWaitIdle(device);
+        buffers.reset();  // before the device goes
         if (query_pool) fn.vkDestroyQueryPool(device, query_pool, nullptr);
         if (fence) fn.vkDestroyFence(device, fence, nullptr);
         if (command_pool) fn.vkDestroyCommandPool(device, command_pool, nullptr);

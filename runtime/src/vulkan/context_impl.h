@@ -11,6 +11,8 @@
 
 namespace facet::rt {
 
+struct RunBuffers;  // run.cpp: the runs' mapped buffers, reused
+
 struct VulkanContext::Impl {
     Impl() = default;
     ~Impl();  // destroys whatever was created, in reverse order; safe on a partial context
@@ -41,6 +43,7 @@ struct VulkanContext::Impl {
     VkCommandBuffer command_buffer = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
     VkQueryPool query_pool = VK_NULL_HANDLE;  // two timestamps; null without timestamps
+    std::shared_ptr<RunBuffers> buffers;      // created by the first run, grown when needed
 
     mutable std::mutex messages_mutex;
     std::vector<std::string> messages;  // validation messages, kept until cleared

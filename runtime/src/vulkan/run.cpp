@@ -6,6 +6,7 @@
 
 #include "context_impl.h"
 #include "errors.h"
+#include "facet/layout.h"
 
 namespace facet::rt {
 namespace {
@@ -61,7 +62,16 @@ class MappedBuffer {
         return check(c_.fn.vkBindBufferMemory(c_.device, buffer_, memory_, 0), "vkBindBufferMemory",
                      error) &&
                check(c_.fn.vkMapMemory(c_.device, memory_, 0, VK_WHOLE_SIZE, 0, &mapped_),
-                     "vkMapMemory", error);
+                     "vkMapMemory", error) &&
+               pretouch();
+    }
+
+    // Writes every page once, so that no run pays the first-touch page faults (lavapipe's
+    // host-visible memory is ordinary, lazily mapped memory).
+    bool pretouch() {
+        std::memset(mapped_, 0, size_);
+        flush();
+        return true;
     }
 
     void* data() const { return mapped_; }
@@ -197,9 +207,37 @@ bool submitAndWait(const VulkanContext::Impl& c, double* gpu_ns, std::string* er
 
 }  // namespace
 
+// The input and output buffers of the runs, kept by the context and reused by every run and
+// every chunk that fits them (created once, pre-touched): no allocation, mapping or page fault
+// per run.
+struct RunBuffers {
+    explicit RunBuffers(const VulkanContext::Impl& c) : in(c), out(c) {}
+    MappedBuffer in, out;
+};
+
+namespace {
+
+// Floats per record on the device: the host's record rounded up to whole vec4s
+// (RecordLayout::deviceFloats), so that a kernel may read and write it as vec4s.
+size_t deviceStride(size_t stride) {
+    return RecordLayout::deviceFloats(static_cast<uint32_t>(stride));
+}
+
+// Copies n records of `from` floats each to records of `to` floats (to >= from; the padding is
+// left as it is).
+void copyRecords(float* dst, size_t to, const float* src, size_t from, size_t n) {
+    if (to == from) {
+        std::memcpy(dst, src, n * from * sizeof(float));
+        return;
+    }
+    for (size_t i = 0; i < n; ++i) std::memcpy(dst + i * to, src + i * from, from * sizeof(float));
+}
+
+}  // namespace
+
 bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride, float* out,
                         size_t out_stride, size_t count, RunStats* stats, std::string* error) {
-    const Impl& c = *impl_;
+    Impl& c = *impl_;
     RunStats local;
     local.gpu_ns = c.query_pool ? 0.0 : -1.0;
     if (stats) *stats = local;
@@ -207,8 +245,8 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
         setError(error, "run: the kernel belongs to another VulkanContext");
         return false;
     }
-    if (out_stride == 0 || out_stride > UINT32_MAX || in_stride > UINT32_MAX) {
-        setError(error, "run: out_stride must be positive and both strides below 2^32");
+    if (out_stride == 0 || out_stride > UINT32_MAX / 2 || in_stride > UINT32_MAX / 2) {
+        setError(error, "run: out_stride must be positive and both strides below 2^31");
         return false;
     }
     if (count == 0) return true;
@@ -216,8 +254,9 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
         setError(error, "run: null sample buffer");
         return false;
     }
-    const size_t in_bytes = in_stride * sizeof(float);
-    const size_t out_bytes = out_stride * sizeof(float);
+    const size_t dev_in = deviceStride(in_stride), dev_out = deviceStride(out_stride);
+    const size_t in_bytes = dev_in * sizeof(float);
+    const size_t out_bytes = dev_out * sizeof(float);
     const size_t per_chunk = chunkSamples(c, in_bytes, out_bytes, count);
     if (per_chunk == 0) {
         setError(error, "run: one sample (" + std::to_string(std::max(in_bytes, out_bytes)) +
@@ -225,25 +264,37 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
         return false;
     }
 
-    // Reused by every chunk: each chunk's data is copied in and out of the same two buffers,
-    // so every bound range is at offset 0 and within the limits.
-    MappedBuffer in_buffer(c), out_buffer(c);
+    // Every chunk's data is copied in and out of the same two buffers, so every bound range is
+    // at offset 0 and within the limits; the buffers outlive the run (RunBuffers).
     const VkDeviceSize min_size = 16;
-    if (!in_buffer.create(std::max<VkDeviceSize>(per_chunk * in_bytes, min_size), false, error) ||
-        !out_buffer.create(std::max<VkDeviceSize>(per_chunk * out_bytes, min_size), true, error))
-        return false;
-    writeDescriptors(c, in_buffer, out_buffer);
+    const VkDeviceSize want_in = std::max<VkDeviceSize>(per_chunk * in_bytes, min_size);
+    const VkDeviceSize want_out = std::max<VkDeviceSize>(per_chunk * out_bytes, min_size);
+    if (!c.buffers || c.buffers->in.size() < want_in || c.buffers->out.size() < want_out) {
+        const VkDeviceSize have_in = c.buffers ? c.buffers->in.size() : 0;
+        const VkDeviceSize have_out = c.buffers ? c.buffers->out.size() : 0;
+        c.buffers.reset();  // the old pair goes first: the two never coexist
+        auto fresh = std::make_shared<RunBuffers>(c);
+        if (!fresh->in.create(std::max(want_in, have_in), false, error) ||
+            !fresh->out.create(std::max(want_out, have_out), true, error))
+            return false;
+        c.buffers = std::move(fresh);
+        writeDescriptors(c, c.buffers->in, c.buffers->out);
+    }
+    const MappedBuffer& in_buffer = c.buffers->in;
+    const MappedBuffer& out_buffer = c.buffers->out;
 
     for (size_t first = 0; first < count; first += per_chunk) {
         const size_t n = std::min(per_chunk, count - first);
         Clock::time_point start = Clock::now();
-        if (in_bytes) std::memcpy(in_buffer.data(), in + first * in_stride, n * in_bytes);
+        if (in_stride)
+            copyRecords(static_cast<float*>(in_buffer.data()), dev_in, in + first * in_stride,
+                        in_stride, n);
         in_buffer.flush();
         local.upload_ns += nanosSince(start);
 
         start = Clock::now();
-        const uint32_t push[3] = {static_cast<uint32_t>(n), static_cast<uint32_t>(in_stride),
-                                  static_cast<uint32_t>(out_stride)};
+        const uint32_t push[3] = {static_cast<uint32_t>(n), static_cast<uint32_t>(dev_in),
+                                  static_cast<uint32_t>(dev_out)};
         if (!record(c, kernel.impl().pipeline, push)) {
             setError(error, "run: recording the command buffer failed");
             return false;
@@ -253,7 +304,14 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
 
         start = Clock::now();
         out_buffer.invalidate();
-        std::memcpy(out + first * out_stride, out_buffer.data(), n * out_bytes);
+        const float* dev = static_cast<const float*>(out_buffer.data());
+        float* dst = out + first * out_stride;
+        if (dev_out == out_stride) {
+            std::memcpy(dst, dev, n * out_bytes);
+        } else {
+            for (size_t i = 0; i < n; ++i)
+                std::memcpy(dst + i * out_stride, dev + i * dev_out, out_stride * sizeof(float));
+        }
         local.download_ns += nanosSince(start);
         ++local.chunks;
     }

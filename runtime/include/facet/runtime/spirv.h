@@ -49,4 +49,10 @@ std::string spirvArray(const std::string& symbol, const std::vector<uint32_t>& w
 // compiled, validated and optimized, as spirv/<shader>.spv and spirv/<unit>_spirv.h.
 void registerSpirvTarget();
 
+// How many threads the spirv target compiles its shaders on: set here (0 = unset), else the
+// environment's FACET_JOBS, else one per hardware thread. The output is byte-identical for
+// every thread count (tests/runtime/spirv_test.cpp).
+void setSpirvCompileThreads(unsigned threads);
+unsigned spirvCompileThreads();
+
 }  // namespace facet::rt

@@ -3,13 +3,17 @@
 //
 // Shader interface (what the generator emits; see tests/runtime for an example):
 //   layout(local_size_x = 64) in;
-//   layout(std430, set = 0, binding = 0) readonly buffer  In  { float data[]; };
-//   layout(std430, set = 0, binding = 1) writeonly buffer Out { float data[]; };
+//   layout(std430, set = 0, binding = 0) readonly buffer  In  { vec4 data[]; };  (or float[])
+//   layout(std430, set = 0, binding = 1) writeonly buffer Out { vec4 data[]; };
 //   layout(push_constant) uniform Params { uint count; uint in_stride; uint out_stride; };
-// Invocation i < count reads data[i * in_stride + k] and writes data[i * out_stride + k].
+// On the device every record is padded to whole vec4s (RecordLayout::deviceFloats): the
+// pushed strides are the padded ones, in floats, multiples of 4. Invocation i < count reads
+// floats [i * in_stride, i * in_stride + the caller's in_stride) and writes the caller's
+// out_stride floats at i * out_stride; run() pads on upload and drops the padding on download.
 // A large run is split into chunks, each a dispatch of its own over its own slice of the
-// samples: i, count and gl_GlobalInvocationID are relative to the chunk.
-//
+// samples: i, count and gl_GlobalInvocationID are relative to the chunk. The two buffers are
+// kept by the context and reused by every later run that fits them (mapped once, pre-touched).
+
 // The Vulkan loader is opened at run time (dlopen of libvulkan.so.1), so a machine without
 // Vulkan gets an error message, not a failure to start. A context is used from one thread at
 // a time; Kernels keep their context's device alive, so destruction order does not matter.
