@@ -2,7 +2,7 @@
 // all`: every model's and material's compute and fragment shader, glslang + validation +
 // spirv-opt's performance passes + validation), on 1 thread and on one per core, against the
 // baseline of the same work done by processes: 30 x (`glslangValidator -V` + `spirv-opt -O`)
-// over 30 of the library's compute shaders, one pair after the other (as a build script runs
+// over 30 of the library's shaders (its compute and fragment shaders), one pair after the other (as a build script runs
 // them). Counters: seconds of each, shaders, and the ratios
 //   library_vs_30_pairs  30 pairs' time / the whole library's time (issue 8's figure)
 //   per_shader           one pair's time / one shader's time in process
@@ -59,9 +59,12 @@ void BM_SpirvLibrary(benchmark::State& state) {
     for (const facet::Function& fn : fns) {
         if (fn.kind != facet::Function::Kind::Model && fn.kind != facet::Function::Kind::Material)
             continue;
-        if (files.size() == (facet::bench::smoke() ? 2u : 30u)) break;
-        files.push_back(dir + "/" + std::to_string(files.size()) + ".comp");
-        std::ofstream(files.back()) << facet::emitGlslCompute(fn);
+        for (const char* stage : {"comp", "frag"}) {
+            if (files.size() == (facet::bench::smoke() ? 2u : 30u)) break;
+            files.push_back(dir + "/" + std::to_string(files.size()) + "." + stage);
+            std::ofstream(files.back())
+                << (stage[0] == 'c' ? facet::emitGlslCompute(fn) : facet::emitGlslFragment(fn));
+        }
     }
 
     std::vector<double> one, all, pairs;

@@ -92,7 +92,9 @@ bool compileGlsl(const std::string& source, const std::string& name, bool optimi
         return false;
     }
     module.instructions_unoptimized = countInstructions(module.words);
-    if (!validateSpirv(module.words, error)) return false;
+    // spirv-opt validates its input itself (OptimizerOptions' validator, on by default): the
+    // module is validated here only when it is not optimized, so that it is validated once.
+    if (!optimize && !validateSpirv(module.words, error)) return false;
 
     if (optimize) {
         std::vector<uint32_t> optimized;
