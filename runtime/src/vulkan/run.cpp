@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 #include "context_impl.h"
 #include "errors.h"
@@ -223,6 +224,18 @@ size_t deviceStride(size_t stride) {
     return RecordLayout::deviceFloats(static_cast<uint32_t>(stride));
 }
 
+template <size_t From>
+void copyFixed(float* dst, size_t to, const float* src, size_t n) {
+    for (size_t i = 0; i < n; ++i) std::memcpy(dst + i * to, src + i * From, From * sizeof(float));
+}
+
+template <size_t... Sizes>
+bool copyDispatch(float* dst, size_t to, const float* src, size_t from, size_t n,
+                  std::index_sequence<Sizes...>) {
+    // The record size as a constant: each record's copy is a few vector moves, not a call.
+    return ((from == Sizes + 1 && (copyFixed<Sizes + 1>(dst, to, src, n), true)) || ...);
+}
+
 // Copies n records of `from` floats each to records of `to` floats (to >= from; the padding is
 // left as it is).
 void copyRecords(float* dst, size_t to, const float* src, size_t from, size_t n) {
@@ -230,6 +243,7 @@ void copyRecords(float* dst, size_t to, const float* src, size_t from, size_t n)
         std::memcpy(dst, src, n * from * sizeof(float));
         return;
     }
+    if (copyDispatch(dst, to, src, from, n, std::make_index_sequence<48>{})) return;
     for (size_t i = 0; i < n; ++i) std::memcpy(dst + i * to, src + i * from, from * sizeof(float));
 }
 
@@ -308,6 +322,8 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
         float* dst = out + first * out_stride;
         if (dev_out == out_stride) {
             std::memcpy(dst, dev, n * out_bytes);
+        } else if (out_stride == 3 && dev_out == 4) {  // the models' rgb: the common case
+            for (size_t i = 0; i < n; ++i) std::memcpy(dst + i * 3, dev + i * 4, 3 * sizeof(float));
         } else {
             for (size_t i = 0; i < n; ++i)
                 std::memcpy(dst + i * out_stride, dev + i * dev_out, out_stride * sizeof(float));
