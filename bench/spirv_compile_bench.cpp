@@ -2,8 +2,8 @@
 // all`: every model's and material's compute and fragment shader, glslang + validation +
 // spirv-opt's performance passes + validation), on 1 thread and on one per core, against the
 // baseline of the same work done by processes: 30 x (`glslangValidator -V` + `spirv-opt -O`)
-// over 30 of the library's shaders (its compute and fragment shaders), one pair after the other (as a build script runs
-// them). Counters: seconds of each, shaders, and the ratios
+// over 30 of the library's shaders (its compute and fragment shaders), one pair after the other (as
+// a build script runs them). Counters: seconds of each, shaders, and the ratios
 //   library_vs_30_pairs  30 pairs' time / the whole library's time (issue 8's figure)
 //   per_shader           one pair's time / one shader's time in process
 // Under --smoke only two pairs run.
