@@ -11,6 +11,18 @@ endif()
 
 option(FACET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FACET_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+# The vector ISA of the CPU backend's compiled models (the built-in standard library here; a
+# user's file at run time follows $FACET_CPU_ARCH or --cpu-arch): `native` is the host's
+# (-march=native), `portable` the compiler's default target (x86-64 baseline).
+set(FACET_CPU_ARCH native CACHE STRING "CPU backend vector ISA: native or portable")
+set_property(CACHE FACET_CPU_ARCH PROPERTY STRINGS native portable)
+if(FACET_CPU_ARCH STREQUAL "native")
+  set(FACET_CPU_ARCH_FLAGS -march=native)
+elseif(FACET_CPU_ARCH STREQUAL "portable")
+  set(FACET_CPU_ARCH_FLAGS "")
+else()
+  message(FATAL_ERROR "FACET_CPU_ARCH must be native or portable, not '${FACET_CPU_ARCH}'")
+endif()
 
 # Warnings are errors everywhere in the project's own code.
 add_compile_options(-Wall -Wextra -Werror)

@@ -17,6 +17,7 @@ int cmdEval(const std::vector<std::string>& args);
 int cmdCheck(const std::vector<std::string>& args);
 int cmdDevices();
 int cmdLab(const std::vector<std::string>& args);
+int cmdBench(const std::vector<std::string>& args);
 
 namespace {
 
@@ -39,13 +40,22 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
     {"eval",
      "  eval [FILE] --model NAME --samples IN.csv --backend B -o OUT.csv [--device D]\n"
      "       [--allow-nonfinite] [--renormalize] [--validation]\n"
+     "       [--cpu-arch native|portable] [--threads N]\n"
      "                                     evaluate one model; B: vulkan | cpu | reference\n"},
     {"check",
      "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
      "        [--device NAME|INDEX] [--no-vulkan] [--validation] [--seed S]\n"
      "        [--allow-nonfinite] [--renormalize]\n"
+     "        [--cpu-arch native|portable] [--threads N]\n"
      "                                     run every backend and compare; exit 1 if they "
      "disagree\n"},
+    {"bench",
+     "  bench [FILE] [--model NAME | --term NAME] [--backend B[,B...]] [--count N]\n"
+     "        [--repetitions R] [--threads N] [--cpu-arch native|portable] [--seed S]\n"
+     "        [--device D] [--json OUT] [--chart OUT.svg]\n"
+     "                                     time each backend: the median of R runs in M eval/s\n"
+     "                                     and ns/eval, and the ratio to a hand-written baseline\n"
+     "                                     where one exists (bench/hand/)\n"},
     {"lab",
      "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N]\n"
      "                                     where each method fails: the stability matrix and heat\n"
@@ -57,7 +67,9 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
 const char* kUsageTail =
     "\n"
     "with --samples (eval, check): --allow-nonfinite accepts NaN and infinities, --renormalize\n"
-    "normalizes non-unit directions. Options take their value as '--opt value' or '--opt=value'.\n"
+    "normalizes non-unit directions. --cpu-arch: the CPU code's vector ISA (default $FACET_CPU_ARCH,\n"
+    "else the build's); --threads: CPU threads (default: every core).\n"
+    "Options take their value as '--opt value' or '--opt=value'.\n"
     "\n"
     "options:\n"
     "  -h, --help       this text (after a command: that command's)\n"
@@ -268,6 +280,7 @@ int main(int argc, char** argv) {
         if (cmd == "check") return cmdCheck(rest);
         if (cmd == "devices") return cmdDevices();
         if (cmd == "lab") return cmdLab(rest);
+        if (cmd == "bench") return cmdBench(rest);
         return usageError("unknown command '" + cmd + "'" + facet::didYouMean(cmd, commandNames()));
     } catch (const facet::CompileError& e) {
         std::cerr << e.what() << "\n";

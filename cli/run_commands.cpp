@@ -1,4 +1,5 @@
 // facet eval, facet check, facet devices: the runners behind the command line.
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdint>
@@ -14,6 +15,7 @@
 #include "facet/files.h"
 #include "facet/lab/lab.h"
 #include "facet/program.h"
+#include "facet/runtime/bench.h"
 #include "facet/runtime/check.h"
 #include "facet/runtime/spirv.h"
 #include "facet/suggest.h"
@@ -45,6 +47,7 @@ int fail(const std::string& msg) {
 struct Args {
     std::vector<std::string> files;
     std::string model, samples, backend, out, json, device, seed, count, chart, per_region;
+    std::string cpu_arch, threads, term, repetitions;
     bool no_vulkan = false, validation = false;
     facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
 };
@@ -65,16 +68,24 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
                   {"--seed", &a->seed},
                   {"--count", &a->count},
                   {"--chart", &a->chart},
-                  {"--samples-per-region", &a->per_region}};
+                  {"--samples-per-region", &a->per_region},
+                  {"--cpu-arch", &a->cpu_arch},
+                  {"--threads", &a->threads},
+                  {"--term", &a->term},
+                  {"--repetitions", &a->repetitions}};
     // Which options each command takes: any other is a usage error, never silently ignored.
     static const std::map<std::string, std::set<std::string>> kApplies = {
         {"eval",
          {"--model", "--samples", "--backend", "-o", "--output", "--device", "--allow-nonfinite",
-          "--renormalize", "--validation"}},
+          "--renormalize", "--validation", "--cpu-arch", "--threads"}},
         {"check",
          {"--model", "--samples", "--json", "--device", "--seed", "--count", "--chart",
-          "--no-vulkan", "--allow-nonfinite", "--renormalize", "--validation"}},
+          "--no-vulkan", "--allow-nonfinite", "--renormalize", "--validation", "--cpu-arch",
+          "--threads"}},
         {"lab", {"--model", "-o", "--output", "--no-vulkan", "--samples-per-region"}},
+        {"bench",
+         {"--model", "--term", "--backend", "--count", "--repetitions", "--threads", "--cpu-arch",
+          "--seed", "--device", "--json", "--chart"}},
     };
     const std::set<std::string>& applies = kApplies.at(cmd);
     for (size_t i = 0; i < args.size(); ++i) {
@@ -148,6 +159,19 @@ double now() {
         .count();
 }
 
+/// --cpu-arch and --threads: 0, or a usage exit status.
+int parseCpu(const Args& a, facet::rt::CpuArch* arch, unsigned* threads) {
+    *arch = facet::rt::defaultCpuArch();
+    if (!a.cpu_arch.empty() && !facet::rt::parseCpuArch(a.cpu_arch, arch))
+        return usage("--cpu-arch needs native or portable, found '" + a.cpu_arch + "'");
+    size_t t = 0;
+    if (!a.threads.empty() && (!parseCount(a.threads, &t) || t > 4096))
+        return usage("--threads needs a number of threads from 1 to 4096, found '" + a.threads +
+                     "'");
+    *threads = static_cast<unsigned>(t);
+    return 0;
+}
+
 }  // namespace
 
 int cmdDevices() {
@@ -169,16 +193,18 @@ int cmdEval(const std::vector<std::string>& args) {
     facet::rt::Backend backend;
     if (!facet::rt::parseBackend(a.backend, &backend))
         return usage("unknown backend '" + a.backend + "' (" + facet::rt::backendNameList() + ")");
+    facet::rt::CheckOptions opts;
+    facet::rt::CpuArch arch;
+    if (int rc = parseCpu(a, &arch, &opts.cpu_threads)) return rc;
     auto prog = facet::loadProgram(a.files);
     std::vector<facet::Unit> units = facet::unitsOf(*prog, a.files.empty());
-    facet::rt::CheckOptions opts;
     opts.use_vulkan = backend == facet::rt::Backend::Vulkan;
     opts.vulkan.device = a.device;
     std::string err;
     {
         // Only the model asked for: lowered and compiled alone.
         facet::rt::UnitCode code;
-        if (!facet::rt::prepareUnits(units, a.files.empty(), "", &code, &err, false, a.model))
+        if (!facet::rt::prepareUnits(units, a.files.empty(), "", &code, &err, false, a.model, arch))
             return fail(err);
         for (size_t i = 0; i < code.f32.size(); ++i) {
             if (code.f32[i].name != a.model) continue;
@@ -207,6 +233,8 @@ int cmdCheck(const std::vector<std::string>& args) {
     Args a;
     if (int rc = parse(args, "check", &a)) return rc;
     facet::rt::CheckOptions opts;
+    facet::rt::CpuArch arch;
+    if (int rc = parseCpu(a, &arch, &opts.cpu_threads)) return rc;
     if (!parseCount(a.count, &opts.count))
         return usage("--count needs a positive integer of at most " + std::to_string(SIZE_MAX) +
                      ", found '" + a.count + "'");
@@ -235,10 +263,11 @@ int cmdCheck(const std::vector<std::string>& args) {
     // chunks; only their summaries are kept.
     std::vector<facet::rt::ModelCheck> checks;
     facet::rt::UnitCode code;
-    if (!facet::rt::prepareUnits(units, a.files.empty(), "", &code, &err, false, a.model))
+    if (!facet::rt::prepareUnits(units, a.files.empty(), "", &code, &err, false, a.model, arch))
         return fail(err);
     const double compile_s = code.compile.seconds;
-    const bool cache_hit = a.files.empty() || code.compile.cache_hit;
+    const bool builtin = code.cpu == &facet::rt::CpuLibrary::builtin();
+    const bool cache_hit = builtin || code.compile.cache_hit;
     for (size_t i = 0; i < code.f32.size(); ++i) {
         facet::rt::ModelCheck c;
         if (!checker->check(code, i, &c, &err)) return fail(c.name + ": " + err);
@@ -290,16 +319,15 @@ int cmdCheck(const std::vector<std::string>& args) {
         "pipeline %.3f, c++ build %.3f%s, samples %.3f%s, error bounds %.3f, compare %.3f, "
         "floor pass %.3f\n",
         load_s, checker->vulkanStartSeconds(), sum.glslang, sum.pipeline, compile_s,
-        a.files.empty() ? " (built in)" : (cache_hit ? " (cached)" : ""), sum.samples, runs.c_str(),
+        builtin ? " (built in)" : (cache_hit ? " (cached)" : ""), sum.samples, runs.c_str(),
         sum.bounds, sum.compare, sum.floor_pass);
-    std::cout << "cpu: " << facet::rt::cpuCompileCommand();
-    if (!a.files.empty())
+    std::cout << "cpu: " << code.compile.command;
+    if (!builtin)
         std::cout << (cache_hit ? " (cached)"
                                 : " (compiled in " + std::to_string(compile_s) + " s)");
-    std::cout << "\n";
+    std::cout << "; " << facet::rt::cpuThreads(opts.cpu_threads) << " threads\n";
     if (!a.json.empty()) {
-        std::string json =
-            facet::rt::checkReportJson(checks, *checker, facet::rt::cpuCompileCommand());
+        std::string json = facet::rt::checkReportJson(checks, *checker, code.compile.command);
         if (!facet::writeFileAtomic(a.json, json, &err)) return fail(err);
         std::cout << "report: " << a.json << "\n";
     }
@@ -331,4 +359,53 @@ int cmdLab(const std::vector<std::string>& args) {
     if (!facet::lab::runLab(o, &r, &err)) return fail(err);
     std::cout << "lab: " << r.cells << " stability cells, " << r.seconds << " s\n";
     return r.pass() ? 0 : 1;
+}
+
+int cmdBench(const std::vector<std::string>& args) {
+    Args a;
+    if (int rc = parse(args, "bench", &a)) return rc;
+    facet::rt::BenchOptions o;
+    if (int rc = parseCpu(a, &o.cpu_arch, &o.threads)) return rc;
+    if (!a.model.empty() && !a.term.empty()) return usage("--model and --term exclude each other");
+    if (!parseCount(a.count, &o.count) || o.count > facet::rt::kMaxCheckCount)
+        return usage("--count needs a positive integer of at most " +
+                     std::to_string(facet::rt::kMaxCheckCount) + ", found '" + a.count + "'");
+    size_t reps = o.repetitions;
+    if (!parseCount(a.repetitions, &reps) || reps > 1000)
+        return usage("--repetitions needs a number from 1 to 1000, found '" + a.repetitions + "'");
+    o.repetitions = static_cast<unsigned>(reps);
+    if (!a.backend.empty()) {
+        for (size_t b = 0; b <= a.backend.size();) {
+            const size_t e = std::min(a.backend.find(',', b), a.backend.size());
+            facet::rt::Backend id;
+            const std::string name = a.backend.substr(b, e - b);
+            if (!facet::rt::parseBackend(name, &id))
+                return usage("unknown backend '" + name + "' (" + facet::rt::backendNameList() +
+                             ")");
+            if (std::find(o.backends.begin(), o.backends.end(), id) == o.backends.end())
+                o.backends.push_back(id);
+            b = e + 1;
+        }
+    }
+    size_t seed = 1;
+    if (!parseCount(a.seed.empty() ? "1" : a.seed, &seed))
+        return usage("--seed needs a positive integer");
+    o.seed = seed;
+    o.files = a.files;
+    o.model = a.model;
+    o.term = a.term;
+    o.device = a.device;
+    facet::rt::BenchReport r;
+    std::string err;
+    if (!facet::rt::runBench(o, &r, &err)) return fail(err);
+    std::cout << facet::rt::formatBenchTable(r);
+    if (!a.json.empty()) {
+        if (!facet::writeFileAtomic(a.json, facet::rt::benchJson(r), &err)) return fail(err);
+        std::cout << "report: " << a.json << "\n";
+    }
+    if (!a.chart.empty()) {
+        if (!facet::writeFileAtomic(a.chart, facet::rt::benchChartSvg(r), &err)) return fail(err);
+        std::cout << "chart: " << a.chart << "\n";
+    }
+    return 0;
 }

@@ -59,3 +59,7 @@ target_include_directories(facet_stdlib_cpp INTERFACE ${FACET_STDLIB_OUT}/cpp ${
 add_library(facet_stdlib_models STATIC ${FACET_STDLIB_OUT}/cpp/facet_stdlib_abi.cpp)
 add_library(facet::stdlib_models ALIAS facet_stdlib_models)
 target_link_libraries(facet_stdlib_models PRIVATE facet_stdlib_cpp)
+# Compiled as the CPU runner compiles a user's file (facet::rt::cpuCompileCommand): -O3 for the
+# vector ISA of FACET_CPU_ARCH, -fno-trapping-math so that the horizon rule's select does not keep
+# a division under a branch; -ffp-contract=off -fno-math-errno come from the project flags.
+target_compile_options(facet_stdlib_models PRIVATE -O3 ${FACET_CPU_ARCH_FLAGS} -fno-trapping-math)

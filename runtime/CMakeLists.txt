@@ -46,7 +46,11 @@ target_compile_options(facet_samples PRIVATE -ffp-contract=off)
 add_library(facet_cpu STATIC src/cpu/library.cpp src/cpu/run.cpp)
 add_library(facet::cpu ALIAS facet_cpu)
 target_include_directories(facet_cpu PUBLIC include ${PROJECT_SOURCE_DIR}/templates/cpp)
-target_link_libraries(facet_cpu PUBLIC facet::samples PRIVATE facet::stdlib_models ${CMAKE_DL_LIBS})
+target_link_libraries(facet_cpu PUBLIC facet::samples Threads::Threads PRIVATE facet::stdlib_models ${CMAKE_DL_LIBS})
+string(JOIN " " FACET_BUILTIN_CPU_FLAGS -O3 ${FACET_CPU_ARCH_FLAGS} -ffp-contract=off -fno-math-errno
+            -fno-trapping-math)
+target_compile_definitions(facet_cpu PRIVATE FACET_BUILTIN_CPU_ARCH="${FACET_CPU_ARCH}"
+                           FACET_BUILTIN_CPU_FLAGS="${FACET_BUILTIN_CPU_FLAGS}")
 
 # Judging: error bounds from the IR, per-sample comparison.
 add_library(facet_judge STATIC src/judge/bounds.cpp src/judge/compare.cpp)
@@ -60,3 +64,10 @@ add_library(facet::check ALIAS facet_check)
 target_include_directories(facet_check PUBLIC include)
 target_link_libraries(facet_check PUBLIC facet::judge facet::cpu facet::vulkan facet::spirv facet::samples
                       facet::generator PRIVATE nlohmann_json::nlohmann_json)
+
+# facet bench: the backends timed, beside the hand-written baselines of bench/hand/.
+add_library(facet_bench STATIC src/bench/bench.cpp)
+add_library(facet::bench ALIAS facet_bench)
+target_include_directories(facet_bench PUBLIC include PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+target_link_libraries(facet_bench PUBLIC facet::check PRIVATE nlohmann_json::nlohmann_json
+                      Threads::Threads)

@@ -189,7 +189,9 @@ std::string batchFunction(const Function& fn) {
                    : col;
     };
     std::vector<std::string> taken = cols;
-    for (const char* s : {"i", "count", "out_r", "out_g", "out_b", "lit"}) taken.push_back(s);
+    for (const char* s :
+         {"i", "count", "out_r", "out_g", "out_b", "lit", "res_r", "res_g", "res_b"})
+        taken.push_back(s);
     BodyPrinter body(fn, syn, taken);
 
     std::string out = "/// Batched " + cppFunctionName(fn) +
@@ -204,12 +206,17 @@ std::string batchFunction(const Function& fn) {
     std::vector<uint32_t> roots = fn.outputs;
     if (fn.guard != kNone) roots.push_back(fn.guard);
     out += body.statements(roots);
-    std::string zero = floatLiteral(0, fn.precision, "f");
     if (fn.guard != kNone) {
+        // Each value computed unconditionally, then masked (facet::lib::keep): with `lit ? v :
+        // 0` GCC sinks v's loads and divisions under a branch and vectorizes the loop only with
+        // masked loads (AVX, AVX-512), not on SSE.
         out += "        const bool lit = " + body.ref(fn.guard) + ";\n";
         for (int c = 0; c < 3; ++c)
-            out += std::string("        out_") + kChan[c] + "[i] = lit ? " +
-                   body.ref(fn.outputs[c]) + " : " + zero + ";\n";
+            out += "        const " + ty.f + " res_" + kChan[c] + " = " + body.ref(fn.outputs[c]) +
+                   ";\n";
+        for (int c = 0; c < 3; ++c)
+            out += std::string("        out_") + kChan[c] + "[i] = facet::lib::keep(lit, res_" +
+                   kChan[c] + ");\n";
     } else {
         // A float term fills all three channels.
         for (int c = 0; c < 3; ++c)
@@ -280,28 +287,44 @@ std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32
     out +=
         "// The unit's ABI table for the CPU runner. Compile with the flags of facet_abi.h's "
         "users:\n";
-    out += "// -O2 -ffp-contract=off -fno-math-errno.\n";
+    out += "// -O3 -ffp-contract=off -fno-math-errno (and -march for the vector ISA).\n";
     out += templateText("cpp/facet_abi.h") + "\n";
+    out += templateText("cpp/facet_abi_kernels.h") + "\n";
     out += "#include \"" + unit + ".h\"\n#include \"" + unit + "_double.h\"\n\nnamespace {\n\n";
     std::string table;
     for (size_t k = 0; k < f32.size(); ++k) {
         const Function& fn = f32[k];
-        uint32_t cols = RecordLayout::of(fn).floats;
-        std::string name = cppFunctionName(fn);
+        const uint32_t cols = RecordLayout::of(fn).floats;
+        const std::string name = cppFunctionName(fn);
+        const std::string stride = std::to_string(cols) + "u";
         for (int prec = 0; prec < 2; ++prec) {
-            std::string t = prec == 0 ? "float" : "double";
-            out += "void " + name + (prec == 0 ? "_f32" : "_f64") + "(std::size_t count, const " +
-                   t + "* const* in, " + t + "* const* out) {\n";
-            out += std::string("    facet::") + (prec == 0 ? "f32" : "f64") + "::" + name +
-                   "_batch(count";
+            const std::string t = prec == 0 ? "float" : "double";
+            const std::string suffix = prec == 0 ? "_f32" : "_f64";
+            const std::string ns = prec == 0 ? "f32" : "f64";
+            // The kernel: __restrict columns, out of line, the header's batch inlined into it.
+            out += "FACET_KERNEL void " + name + suffix + "_cols(std::size_t count";
+            for (uint32_t c = 0; c < cols; ++c)
+                out += ", const " + t + "* __restrict c" + std::to_string(c);
+            out += ",\n    " + t + "* __restrict r, " + t + "* __restrict g, " + t +
+                   "* __restrict b) {\n";
+            out += "    facet::" + ns + "::" + name + "_batch(count";
+            for (uint32_t c = 0; c < cols; ++c) out += ", c" + std::to_string(c);
+            out += ", r, g, b);\n}\n\n";
+            out += "void " + name + suffix + "(std::size_t count, const " + t + "* const* in, " +
+                   t + "* const* out) {\n";
+            out += "    " + name + suffix + "_cols(count";
             for (uint32_t c = 0; c < cols; ++c) out += ", in[" + std::to_string(c) + "]";
             out += ", out[0], out[1], out[2]);\n}\n\n";
+            out += "void " + name + suffix + "_records(std::size_t count, const float* records, " +
+                   t + "* out) {\n";
+            out += "    facet::abi::records" + std::string(prec == 0 ? "F32" : "F64") + "<" +
+                   stride + ">(count, records, out, " + name + suffix + ");\n}\n\n";
         }
-        table += "    {\"" + fn.name + "\", \"" + abiKind(fn) + "\", " + std::to_string(cols) +
-                 "u, " + name + "_f32, " + name + "_f64},\n";
+        table += "    {\"" + fn.name + "\", \"" + abiKind(fn) + "\", " + stride + ", " + name +
+                 "_f32, " + name + "_f64, " + name + "_f32_records, " + name + "_f64_records},\n";
     }
     out += "const FacetAbiEntry kEntries[] = {\n" + table +
-           "    {nullptr, nullptr, 0u, nullptr, nullptr},\n};\n\n";
+           "    {nullptr, nullptr, 0u, nullptr, nullptr, nullptr, nullptr},\n};\n\n";
     out += "}  // namespace\n\n";
     out += "extern \"C\" const FacetAbiEntry* " + abiSymbol(unit) + "(std::size_t* count) {\n";
     out += "    *count = sizeof kEntries / sizeof kEntries[0] - 1;\n    return kEntries;\n}\n";

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <glm/vec3.hpp>
 #include <limits>
 
@@ -44,6 +46,24 @@ inline T pow(T x, T y) {
     if (x > T(0)) return std::pow(x, y);
     if (x == T(0)) return y == T(0) ? T(1) : (y > T(0) ? T(0) : std::numeric_limits<T>::infinity());
     return std::numeric_limits<T>::quiet_NaN();
+}
+
+/// c ? v : +0, as a bit mask: the batched forms' horizon rule. The value is computed whether or
+/// not c holds, so the loop has no branch (a select would let GCC sink the value's loads and
+/// divisions under one, and then vectorize only with masked loads: AVX-512, AVX).
+inline float keep(bool c, float v) {
+    std::uint32_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint32_t(0) - std::uint32_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
+}
+inline double keep(bool c, double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint64_t(0) - std::uint64_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
 }
 
 /// erf in float: Abramowitz & Stegun 7.1.26, max absolute error 1.5e-7. The GLSL helper

@@ -1,7 +1,11 @@
 add_executable(facet_check_tests check_test.cpp transcendental_test.cpp cli_test.cpp trust_test.cpp
-  emitted_values_test.cpp grazing_test.cpp stream_test.cpp
+  emitted_values_test.cpp grazing_test.cpp stream_test.cpp cpu_speed_test.cpp hand_baseline_test.cpp
+  bench_cli_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/pin_vulkan_libraries.cpp)
-target_link_libraries(facet_check_tests PRIVATE facet::check GTest::gtest_main)
+target_link_libraries(facet_check_tests PRIVATE facet::check facet::stdlib_cpp
+                      nlohmann_json::nlohmann_json GTest::gtest_main)
+# The hand-written baselines of bench/ (hand_baseline_test.cpp checks they compute the model).
+target_include_directories(facet_check_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 add_dependencies(facet_check_tests facet)
 target_compile_definitions(facet_check_tests PRIVATE FACET_BINARY="$<TARGET_FILE:facet>"
                            FACET_TESTS_DIR="${PROJECT_SOURCE_DIR}/tests")

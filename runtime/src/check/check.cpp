@@ -80,7 +80,8 @@ bool needsTangent(const Function& fn) {
 }
 
 bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::string& cache_dir,
-                  UnitCode* out, std::string* error, bool with_terms, const std::string& only) {
+                  UnitCode* out, std::string* error, bool with_terms, const std::string& only,
+                  CpuArch arch) {
     out->unit = Unit{units.empty() ? std::string("facet_unit") : units[0].name, {}, {}, {}};
     auto wanted = [&](const std::string& name) { return only.empty() || name == only; };
     for (const Unit& u : units) {
@@ -106,8 +107,10 @@ bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::strin
                 if (wanted(m->name)) fns.push_back(optimize(lowerMaterial(*m, prec)));
         }
     }
-    if (builtin) {
+    if (builtin && arch == builtinCpuArch()) {
         out->cpu = &CpuLibrary::builtin();
+        out->compile.cache_hit = true;
+        out->compile.command = "built in: " + builtinCpuFlags();
         return true;
     }
     if (out->f32.empty()) return true;  // nothing to compile (no such model)
@@ -120,7 +123,7 @@ bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::strin
     for (OutputFile& f : emitUnits({out->unit}, EmitOptions{{"cpp", "cpp-double"}}))
         src.files.push_back({f.path, f.contents});
     out->owned = compileCpuLibrary(src, cache_dir.empty() ? defaultCacheDir() : cache_dir,
-                                   &out->compile, error);
+                                   &out->compile, error, arch);
     out->cpu = out->owned.get();
     return out->cpu != nullptr;
 }
@@ -201,12 +204,12 @@ bool Checker::run(Backend b, const Prepared& p, const SampleSet& s, std::vector<
         }
         case Backend::Cpu: {
             std::vector<float> f;
-            runCpuF32(*p.cpu, s, &f);
+            runCpuF32(*p.cpu, s, &f, opts_.cpu_threads);
             out->assign(f.begin(), f.end());
             break;
         }
         case Backend::Reference:
-            runCpuF64(*p.cpu, s, out);
+            runCpuF64(*p.cpu, s, out, opts_.cpu_threads);
             break;
     }
     if (info) info->times.run[static_cast<size_t>(b)] += now() - t0;

@@ -27,13 +27,20 @@ namespace {
 std::vector<CpuModel> fromTable(const FacetAbiEntry* e, size_t n) {
     std::vector<CpuModel> out;
     for (size_t i = 0; i < n; ++i)
-        out.push_back({e[i].name, e[i].kind, e[i].record_floats, e[i].f32, e[i].f64});
+        out.push_back({e[i].name, e[i].kind, e[i].record_floats, e[i].f32, e[i].f64,
+                       e[i].f32_records, e[i].f64_records});
     return out;
 }
 
 uint64_t fnv1a(uint64_t h, const std::string& s) {
     for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
     return (h ^ 0xff) * 1099511628211ull;  // separator, so ("ab","c") != ("a","bc")
+}
+
+std::string hex64(uint64_t v) {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+    return buf;
 }
 
 bool mkdirs(const std::string& path, std::string* error) {
@@ -99,10 +106,54 @@ const CpuModel* CpuLibrary::find(const std::string& name) const {
     return nullptr;
 }
 
-std::string cpuCompileCommand() {
+const char* cpuArchName(CpuArch a) {
+    return a == CpuArch::Native ? "native" : "portable";
+}
+
+bool parseCpuArch(const std::string& name, CpuArch* out) {
+    if (name == "native") return *out = CpuArch::Native, true;
+    if (name == "portable") return *out = CpuArch::Portable, true;
+    return false;
+}
+
+CpuArch defaultCpuArch() {
+    CpuArch a = builtinCpuArch();
+    if (const char* e = std::getenv("FACET_CPU_ARCH"); e && *e) parseCpuArch(e, &a);
+    return a;
+}
+
+CpuArch builtinCpuArch() {
+    CpuArch a = CpuArch::Native;
+    parseCpuArch(FACET_BUILTIN_CPU_ARCH, &a);
+    return a;
+}
+
+std::string builtinCpuFlags() {
+    return FACET_BUILTIN_CPU_FLAGS;
+}
+
+std::string cpuCompileCommand(CpuArch arch) {
     const char* cxx = std::getenv("CXX");
     std::string compiler = cxx && *cxx ? cxx : "c++";
-    return compiler + " -std=c++17 -O2 -ffp-contract=off -fno-math-errno -fPIC -shared -w";
+    return compiler + " -std=c++17 -O3" + (arch == CpuArch::Native ? " -march=native" : "") +
+           " -ffp-contract=off -fno-math-errno -fno-trapping-math -fPIC -shared -w";
+}
+
+std::string hostCpuFingerprint() {
+    static const std::string fp = [] {
+        std::ifstream in("/proc/cpuinfo");
+        std::string line, model, flags;
+        while (std::getline(in, line) && (model.empty() || flags.empty())) {
+            if (model.empty() && line.compare(0, 10, "model name") == 0) model = line;
+            // "flags" on x86, "Features" on ARM.
+            if (flags.empty() &&
+                (line.compare(0, 5, "flags") == 0 || line.compare(0, 8, "Features") == 0))
+                flags = line;
+        }
+        if (model.empty() && flags.empty()) return std::string();
+        return hex64(fnv1a(fnv1a(1469598103934665603ull, model), flags));
+    }();
+    return fp;
 }
 
 std::string defaultCacheDir() {
@@ -145,12 +196,6 @@ uint64_t contentHash(const std::string& bytes) {
     uint64_t h = 1469598103934665603ull;
     for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
     return h;
-}
-
-std::string hex64(uint64_t v) {
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-    return buf;
 }
 
 std::string manifestFor(const std::string& so_bytes) {
@@ -258,8 +303,10 @@ void removeStaleTemporaries(const std::string& cache_dir) {
     }
 }
 
-std::string hexOf(const CpuSources& src, const std::string& cmd) {
+// The cache key: the command (flags and ISA), the host's CPU for native code, the sources.
+std::string hexOf(const CpuSources& src, const std::string& cmd, CpuArch arch) {
     uint64_t h = fnv1a(1469598103934665603ull, cmd);
+    if (arch == CpuArch::Native) h = fnv1a(h, "host " + hostCpuFingerprint());
     h = fnv1a(fnv1a(h, src.unit), src.symbol);
     for (const auto& [path, text] : src.files) h = fnv1a(fnv1a(h, path), text);
     return hex64(h);
@@ -313,9 +360,10 @@ static int runGuarded(const std::string& shell_command) {
 }
 
 std::unique_ptr<CpuLibrary> compileCpuLibrary(const CpuSources& src, const std::string& cache_dir,
-                                              CpuCompileInfo* info, std::string* error) {
-    const std::string cmd = cpuCompileCommand();
-    const std::string hex = hexOf(src, cmd);
+                                              CpuCompileInfo* info, std::string* error,
+                                              CpuArch arch) {
+    const std::string cmd = cpuCompileCommand(arch);
+    const std::string hex = hexOf(src, cmd, arch);
     const std::string dir = cache_dir + "/" + hex;
     const std::string so = dir + "/" + kSoName;
     info->so_path = so;

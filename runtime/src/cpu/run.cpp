@@ -1,6 +1,9 @@
-// Runs compiled models over a sample set: the records are transposed into columns (the
-// batched forms take structure of arrays) and evaluated in blocks that stay in cache.
+// Runs compiled models over a sample set. The compiled code reads the records in place (each
+// block of FACET_ABI_BLOCK records transposed into columns in cache, facet_abi_kernels.h);
+// the runner splits the samples over threads by index, at block boundaries, so every sample is
+// evaluated in the same block position whatever the thread count: the same bits.
 #include <algorithm>
+#include <thread>
 
 #include "facet/runtime/cpu.h"
 
@@ -8,37 +11,62 @@ namespace facet::rt {
 
 namespace {
 
-constexpr size_t kBlock = 4096;
+// Below this many samples per thread a thread costs more than it saves.
+constexpr size_t kMinPerThread = 16 * FACET_ABI_BLOCK;
 
-template <typename T, typename Fn>
-void runBlocks(const SampleSet& s, Fn fn, std::vector<T>* out) {
-    const size_t n = s.count(), stride = s.stride;
-    out->assign(n * 3, T(0));
-    std::vector<T> cols(stride * kBlock), res(3 * kBlock);
-    std::vector<const T*> in(stride);
-    std::vector<T*> o(3);
-    for (size_t b = 0; b < n; b += kBlock) {
-        size_t len = std::min(kBlock, n - b);
-        for (size_t i = 0; i < len; ++i) {
-            const float* r = s.record(b + i);
-            for (size_t c = 0; c < stride; ++c) cols[c * kBlock + i] = static_cast<T>(r[c]);
-        }
-        for (size_t c = 0; c < stride; ++c) in[c] = &cols[c * kBlock];
-        for (int c = 0; c < 3; ++c) o[c] = &res[c * kBlock];
-        fn(len, in.data(), o.data());
-        for (size_t i = 0; i < len; ++i)
-            for (int c = 0; c < 3; ++c) (*out)[(b + i) * 3 + c] = res[c * kBlock + i];
+// Calls fn(first, n) over [0, count) in ranges that start at multiples of FACET_ABI_BLOCK.
+template <typename Fn>
+void parallelFor(size_t count, unsigned threads, Fn fn) {
+    const size_t blocks = (count + FACET_ABI_BLOCK - 1) / FACET_ABI_BLOCK;
+    size_t t = std::min<size_t>(cpuThreads(threads), std::max<size_t>(1, count / kMinPerThread));
+    t = std::min(t, std::max<size_t>(blocks, 1));
+    if (t <= 1) {
+        if (count) fn(size_t(0), count);
+        return;
     }
+    const size_t per = (blocks + t - 1) / t * FACET_ABI_BLOCK;
+    std::vector<std::thread> pool;
+    for (size_t k = 1; k < t; ++k) {
+        const size_t first = k * per;
+        if (first >= count) break;
+        pool.emplace_back([=] { fn(first, std::min(per, count - first)); });
+    }
+    fn(size_t(0), std::min(per, count));
+    for (std::thread& th : pool) th.join();
 }
 
 }  // namespace
 
-void runCpuF32(const CpuModel& m, const SampleSet& s, std::vector<float>* out) {
-    runBlocks<float>(s, m.f32, out);
+unsigned cpuThreads(unsigned threads) {
+    if (threads) return threads;
+    const unsigned hw = std::thread::hardware_concurrency();
+    return hw ? hw : 1;
 }
 
-void runCpuF64(const CpuModel& m, const SampleSet& s, std::vector<double>* out) {
-    runBlocks<double>(s, m.f64, out);
+void runCpuF32(const CpuModel& m, const SampleSet& s, std::vector<float>* out, unsigned threads) {
+    const size_t n = s.count();
+    out->resize(n * 3);
+    parallelFor(n, threads, [&](size_t first, size_t len) {
+        m.f32_records(len, s.record(first), out->data() + first * 3);
+    });
+}
+
+void runCpuF64(const CpuModel& m, const SampleSet& s, std::vector<double>* out, unsigned threads) {
+    const size_t n = s.count();
+    out->resize(n * 3);
+    parallelFor(n, threads, [&](size_t first, size_t len) {
+        m.f64_records(len, s.record(first), out->data() + first * 3);
+    });
+}
+
+void runCpuColumnsF32(const CpuModel& m, size_t count, const float* const* in, float* const* out,
+                      unsigned threads) {
+    parallelFor(count, threads, [&](size_t first, size_t len) {
+        std::vector<const float*> i(m.record_floats);
+        for (size_t c = 0; c < i.size(); ++c) i[c] = in[c] + first;
+        float* o[3] = {out[0] + first, out[1] + first, out[2] + first};
+        m.f32(len, i.data(), o);
+    });
 }
 
 }  // namespace facet::rt

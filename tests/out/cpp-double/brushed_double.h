@@ -11,6 +11,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <glm/vec3.hpp>
 #include <limits>
 
@@ -48,6 +50,24 @@ inline T pow(T x, T y) {
     if (x > T(0)) return std::pow(x, y);
     if (x == T(0)) return y == T(0) ? T(1) : (y > T(0) ? T(0) : std::numeric_limits<T>::infinity());
     return std::numeric_limits<T>::quiet_NaN();
+}
+
+/// c ? v : +0, as a bit mask: the batched forms' horizon rule. The value is computed whether or
+/// not c holds, so the loop has no branch (a select would let GCC sink the value's loads and
+/// divisions under one, and then vectorize only with masked loads: AVX-512, AVX).
+inline float keep(bool c, float v) {
+    std::uint32_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint32_t(0) - std::uint32_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
+}
+inline double keep(bool c, double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint64_t(0) - std::uint64_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
 }
 
 /// erf in float: Abramowitz & Stegun 7.1.26, max absolute error 1.5e-7. The GLSL helper
@@ -164,9 +184,12 @@ inline void model_brushed_batch(std::size_t count,
         const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
         const double t85 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n[i]);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? ((tint_r[i] + ((1.0 - tint_r[i]) * t53)) * t85) : 0.0;
-        out_g[i] = lit ? ((tint_g[i] + ((1.0 - tint_g[i]) * t53)) * t85) : 0.0;
-        out_b[i] = lit ? ((tint_b[i] + ((1.0 - tint_b[i]) * t53)) * t85) : 0.0;
+        const double res_r = ((tint_r[i] + ((1.0 - tint_r[i]) * t53)) * t85);
+        const double res_g = ((tint_g[i] + ((1.0 - tint_g[i]) * t53)) * t85);
+        const double res_b = ((tint_b[i] + ((1.0 - tint_b[i]) * t53)) * t85);
+        out_r[i] = facet::lib::keep(lit, res_r);
+        out_g[i] = facet::lib::keep(lit, res_g);
+        out_b[i] = facet::lib::keep(lit, res_b);
     }
 }
 
@@ -256,9 +279,12 @@ inline void material_brushed_aluminium_batch(std::size_t count,
         // brushed_aluminium
         const double t86 = ((0.92 + (0.07999999999999996 * t50)) * t84);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? ((0.91 + (0.08999999999999997 * t50)) * t84) : 0.0;
-        out_g[i] = lit ? t86 : 0.0;
-        out_b[i] = lit ? t86 : 0.0;
+        const double res_r = ((0.91 + (0.08999999999999997 * t50)) * t84);
+        const double res_g = t86;
+        const double res_b = t86;
+        out_r[i] = facet::lib::keep(lit, res_r);
+        out_g[i] = facet::lib::keep(lit, res_g);
+        out_b[i] = facet::lib::keep(lit, res_b);
     }
 }
 

@@ -11,6 +11,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <glm/vec3.hpp>
 #include <limits>
 
@@ -48,6 +50,24 @@ inline T pow(T x, T y) {
     if (x > T(0)) return std::pow(x, y);
     if (x == T(0)) return y == T(0) ? T(1) : (y > T(0) ? T(0) : std::numeric_limits<T>::infinity());
     return std::numeric_limits<T>::quiet_NaN();
+}
+
+/// c ? v : +0, as a bit mask: the batched forms' horizon rule. The value is computed whether or
+/// not c holds, so the loop has no branch (a select would let GCC sink the value's loads and
+/// divisions under one, and then vectorize only with masked loads: AVX-512, AVX).
+inline float keep(bool c, float v) {
+    std::uint32_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint32_t(0) - std::uint32_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
+}
+inline double keep(bool c, double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint64_t(0) - std::uint64_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
 }
 
 /// erf in float: Abramowitz & Stegun 7.1.26, max absolute error 1.5e-7. The GLSL helper
@@ -178,9 +198,12 @@ inline void model_plastic_batch(std::size_t count,
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
         const double t94 = ((0.04 + (0.96 * (t71 * (t72 * t72)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t80) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t80) + a2)), 1.0e-20)) * (a2_2 / ((3.141592653589793 * d) * d))));
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? ((albedo_r[i] / 3.141592653589793) + t94) : 0.0;
-        out_g[i] = lit ? ((albedo_g[i] / 3.141592653589793) + t94) : 0.0;
-        out_b[i] = lit ? ((albedo_b[i] / 3.141592653589793) + t94) : 0.0;
+        const double res_r = ((albedo_r[i] / 3.141592653589793) + t94);
+        const double res_g = ((albedo_g[i] / 3.141592653589793) + t94);
+        const double res_b = ((albedo_b[i] / 3.141592653589793) + t94);
+        out_r[i] = facet::lib::keep(lit, res_r);
+        out_g[i] = facet::lib::keep(lit, res_g);
+        out_b[i] = facet::lib::keep(lit, res_b);
     }
 }
 
@@ -256,9 +279,12 @@ inline void material_red_plastic_batch(std::size_t count,
         // red_plastic
         const double t88 = (0.03183098861837907 + t86);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? (0.25464790894703254 + t86) : 0.0;
-        out_g[i] = lit ? t88 : 0.0;
-        out_b[i] = lit ? t88 : 0.0;
+        const double res_r = (0.25464790894703254 + t86);
+        const double res_g = t88;
+        const double res_b = t88;
+        out_r[i] = facet::lib::keep(lit, res_r);
+        out_g[i] = facet::lib::keep(lit, res_g);
+        out_b[i] = facet::lib::keep(lit, res_b);
     }
 }
 

@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <glm/vec3.hpp>
 #include <limits>
 
@@ -49,6 +51,24 @@ inline T pow(T x, T y) {
     if (x > T(0)) return std::pow(x, y);
     if (x == T(0)) return y == T(0) ? T(1) : (y > T(0) ? T(0) : std::numeric_limits<T>::infinity());
     return std::numeric_limits<T>::quiet_NaN();
+}
+
+/// c ? v : +0, as a bit mask: the batched forms' horizon rule. The value is computed whether or
+/// not c holds, so the loop has no branch (a select would let GCC sink the value's loads and
+/// divisions under one, and then vectorize only with masked loads: AVX-512, AVX).
+inline float keep(bool c, float v) {
+    std::uint32_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint32_t(0) - std::uint32_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
+}
+inline double keep(bool c, double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint64_t(0) - std::uint64_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
 }
 
 /// erf in float: Abramowitz & Stegun 7.1.26, max absolute error 1.5e-7. The GLSL helper
@@ -165,9 +185,12 @@ inline void model_brushed_batch(std::size_t count,
         const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
         const float t85 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n[i]);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? ((tint_r[i] + ((1.0f - tint_r[i]) * t53)) * t85) : 0.0f;
-        out_g[i] = lit ? ((tint_g[i] + ((1.0f - tint_g[i]) * t53)) * t85) : 0.0f;
-        out_b[i] = lit ? ((tint_b[i] + ((1.0f - tint_b[i]) * t53)) * t85) : 0.0f;
+        const float res_r = ((tint_r[i] + ((1.0f - tint_r[i]) * t53)) * t85);
+        const float res_g = ((tint_g[i] + ((1.0f - tint_g[i]) * t53)) * t85);
+        const float res_b = ((tint_b[i] + ((1.0f - tint_b[i]) * t53)) * t85);
+        out_r[i] = facet::lib::keep(lit, res_r);
+        out_g[i] = facet::lib::keep(lit, res_g);
+        out_b[i] = facet::lib::keep(lit, res_b);
     }
 }
 
@@ -257,9 +280,12 @@ inline void material_brushed_aluminium_batch(std::size_t count,
         // brushed_aluminium
         const float t86 = ((0.92f + (0.07999998f * t50)) * t84);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? ((0.91f + (0.089999974f * t50)) * t84) : 0.0f;
-        out_g[i] = lit ? t86 : 0.0f;
-        out_b[i] = lit ? t86 : 0.0f;
+        const float res_r = ((0.91f + (0.089999974f * t50)) * t84);
+        const float res_g = t86;
+        const float res_b = t86;
+        out_r[i] = facet::lib::keep(lit, res_r);
+        out_g[i] = facet::lib::keep(lit, res_g);
+        out_b[i] = facet::lib::keep(lit, res_b);
     }
 }
 

@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <glm/vec3.hpp>
 #include <limits>
 
@@ -49,6 +51,24 @@ inline T pow(T x, T y) {
     if (x > T(0)) return std::pow(x, y);
     if (x == T(0)) return y == T(0) ? T(1) : (y > T(0) ? T(0) : std::numeric_limits<T>::infinity());
     return std::numeric_limits<T>::quiet_NaN();
+}
+
+/// c ? v : +0, as a bit mask: the batched forms' horizon rule. The value is computed whether or
+/// not c holds, so the loop has no branch (a select would let GCC sink the value's loads and
+/// divisions under one, and then vectorize only with masked loads: AVX-512, AVX).
+inline float keep(bool c, float v) {
+    std::uint32_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint32_t(0) - std::uint32_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
+}
+inline double keep(bool c, double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint64_t(0) - std::uint64_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
 }
 
 /// erf in float: Abramowitz & Stegun 7.1.26, max absolute error 1.5e-7. The GLSL helper
@@ -264,9 +284,12 @@ inline void model_toy_batch(std::size_t count,
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
         const float t58 = (0.25f * (((m[i] + 2.0f) / 6.2831855f) * facet::lib::pow(c, m[i])));
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? ((tint_r[i] * boost) * t58) : 0.0f;
-        out_g[i] = lit ? ((tint_g[i] * boost) * t58) : 0.0f;
-        out_b[i] = lit ? ((tint_b[i] * boost) * t58) : 0.0f;
+        const float res_r = ((tint_r[i] * boost) * t58);
+        const float res_g = ((tint_g[i] * boost) * t58);
+        const float res_b = ((tint_b[i] * boost) * t58);
+        out_r[i] = facet::lib::keep(lit, res_r);
+        out_g[i] = facet::lib::keep(lit, res_g);
+        out_b[i] = facet::lib::keep(lit, res_b);
     }
 }
 

@@ -12,6 +12,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <glm/vec3.hpp>
 #include <limits>
 
@@ -49,6 +51,24 @@ inline T pow(T x, T y) {
     if (x > T(0)) return std::pow(x, y);
     if (x == T(0)) return y == T(0) ? T(1) : (y > T(0) ? T(0) : std::numeric_limits<T>::infinity());
     return std::numeric_limits<T>::quiet_NaN();
+}
+
+/// c ? v : +0, as a bit mask: the batched forms' horizon rule. The value is computed whether or
+/// not c holds, so the loop has no branch (a select would let GCC sink the value's loads and
+/// divisions under one, and then vectorize only with masked loads: AVX-512, AVX).
+inline float keep(bool c, float v) {
+    std::uint32_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint32_t(0) - std::uint32_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
+}
+inline double keep(bool c, double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint64_t(0) - std::uint64_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
 }
 
 /// erf in float: Abramowitz & Stegun 7.1.26, max absolute error 1.5e-7. The GLSL helper
@@ -179,9 +199,12 @@ inline void model_plastic_batch(std::size_t count,
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
         const float t94 = ((0.04f + (0.96f * (t71 * (t72 * t72)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t80) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t80) + a2)), 1.0e-20f)) * (a2_2 / ((3.1415927f * d) * d))));
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? ((albedo_r[i] / 3.1415927f) + t94) : 0.0f;
-        out_g[i] = lit ? ((albedo_g[i] / 3.1415927f) + t94) : 0.0f;
-        out_b[i] = lit ? ((albedo_b[i] / 3.1415927f) + t94) : 0.0f;
+        const float res_r = ((albedo_r[i] / 3.1415927f) + t94);
+        const float res_g = ((albedo_g[i] / 3.1415927f) + t94);
+        const float res_b = ((albedo_b[i] / 3.1415927f) + t94);
+        out_r[i] = facet::lib::keep(lit, res_r);
+        out_g[i] = facet::lib::keep(lit, res_g);
+        out_b[i] = facet::lib::keep(lit, res_b);
     }
 }
 
@@ -257,9 +280,12 @@ inline void material_red_plastic_batch(std::size_t count,
         // red_plastic
         const float t88 = (0.03183099f + t86);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? (0.2546479f + t86) : 0.0f;
-        out_g[i] = lit ? t88 : 0.0f;
-        out_b[i] = lit ? t88 : 0.0f;
+        const float res_r = (0.2546479f + t86);
+        const float res_g = t88;
+        const float res_b = t88;
+        out_r[i] = facet::lib::keep(lit, res_r);
+        out_g[i] = facet::lib::keep(lit, res_g);
+        out_b[i] = facet::lib::keep(lit, res_b);
     }
 }
 

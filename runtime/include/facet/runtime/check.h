@@ -31,6 +31,9 @@ struct CheckOptions {
     std::function<void(const std::string& backend, std::vector<double>* values)> test_perturb;
     // Samples generated, run, bounded and compared per chunk: memory is independent of count.
     size_t chunk = 1 << 20;
+    /// Threads of the CPU float and reference runs (0: every core). The values do not depend
+    /// on it.
+    unsigned cpu_threads = 0;
 };
 
 /// Timings of one model's check, in seconds.
@@ -79,10 +82,13 @@ struct UnitCode {
 /// library, else one compiled (cached) shared object for all of `units` (a user's file and its
 /// imports: one generated C++ source, one cache entry). With `only`, just the model or material
 /// of that name is lowered and compiled (its terms are inlined in it); with `with_terms`, the
-/// terms too (just the term `only`, if given). The functions keep the units' order.
+/// terms too (just the term `only`, if given). The functions keep the units' order. The CPU
+/// code is compiled for `arch`; the standard library is compiled like a user's file when `arch`
+/// is not the built-in library's (builtinCpuArch). out->compile.command is the compile command
+/// or, for the built-in library, its flags.
 bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::string& cache_dir,
                   UnitCode* out, std::string* error, bool with_terms = false,
-                  const std::string& only = "");
+                  const std::string& only = "", CpuArch arch = defaultCpuArch());
 /// prepareUnits of one unit.
 bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out,
                  std::string* error, bool with_terms = false);
