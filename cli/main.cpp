@@ -17,6 +17,7 @@ int cmdEval(const std::vector<std::string>& args);
 int cmdCheck(const std::vector<std::string>& args);
 int cmdDevices();
 int cmdLab(const std::vector<std::string>& args);
+int cmdExport(const std::vector<std::string>& args);  // export_command.cpp
 
 namespace {
 
@@ -36,6 +37,11 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
      "                                     --depfile: a Makefile depfile (outputs: every file\n"
      "                                     read, imports included) for build systems;\n"
      "                                     --print-outputs: list the files, write nothing\n"},
+    {"export",
+     "  export [FILE...] --format F -o DIR\n"
+     "                                     the models and materials (no FILE: the standard\n"
+     "                                     library's) for other tools; F: materialx | gltf | json\n"
+     "                                     (docs/EXPORT.md: the glTF mapping, what is reported)\n"},
     {"eval",
      "  eval [FILE] --model NAME --samples IN.csv --backend B -o OUT.csv [--device D]\n"
      "       [--allow-nonfinite] [--renormalize] [--validation]\n"
@@ -264,6 +270,7 @@ int main(int argc, char** argv) {
     try {
         if (cmd == "list") return cmdList(rest);
         if (cmd == "emit") return cmdEmit(rest);
+        if (cmd == "export") return cmdExport(rest);
         if (cmd == "eval") return cmdEval(rest);
         if (cmd == "check") return cmdCheck(rest);
         if (cmd == "devices") return cmdDevices();

@@ -27,6 +27,7 @@ add_library(facet_generator STATIC
   src/files.cpp
   src/list.cpp
   src/suggest.cpp
+  src/export_json.cpp src/export_materialx.cpp src/export_gltf.cpp
   ${FACET_EMBEDDED})
 add_library(facet::generator ALIAS facet_generator)
 target_include_directories(facet_generator PUBLIC include PRIVATE src ${PROJECT_SOURCE_DIR}/templates/cpp)

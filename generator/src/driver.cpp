@@ -104,6 +104,7 @@ std::string listProgram(const Program& p, ListScope scope) {
         out << "  " << m->name << " = " << m->model << "(";
         for (size_t i = 0; i < m->args.size(); ++i) out << (i ? ", " : "") << m->args[i].name;
         out << ")\n";
+        if (!m->doc.empty()) out << "        " << firstLine(m->doc) << "\n";
     }
     any = false;
     for (const SceneDecl* s : p.scene_order) {
