@@ -43,7 +43,7 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
     {"check",
      "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
      "        [--device NAME|INDEX] [--no-vulkan] [--validation] [--seed S]\n"
-     "        [--allow-nonfinite] [--renormalize]\n"
+     "        [--allow-nonfinite] [--renormalize] [--interpreted-bounds]\n"
      "                                     run every backend and compare; exit 1 if they "
      "disagree\n"},
     {"lab",

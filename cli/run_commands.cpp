@@ -45,7 +45,7 @@ int fail(const std::string& msg) {
 struct Args {
     std::vector<std::string> files;
     std::string model, samples, backend, out, json, device, seed, count, chart, per_region;
-    bool no_vulkan = false, validation = false;
+    bool no_vulkan = false, validation = false, interpreted_bounds = false;
     facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
 };
 
@@ -102,6 +102,8 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
             a->csv.renormalize = true;
         else if (s == "--validation")
             a->validation = true;
+        else if (s == "--interpreted-bounds" && cmd == "check")
+            a->interpreted_bounds = true;
         else if (s.size() > 1 && s[0] == '-')
             return usage("unknown option '" + s + "' for '" + cmd + "'");
         else
@@ -222,6 +224,7 @@ int cmdCheck(const std::vector<std::string>& args) {
     opts.use_vulkan = !a.no_vulkan;
     opts.vulkan.device = a.device;
     opts.vulkan.validation = a.validation;
+    opts.interpreted_bounds = a.interpreted_bounds;
 
     double t0 = now();
     auto prog = facet::loadProgram(a.files);

@@ -22,7 +22,7 @@ add_custom_command(
 add_library(facet_generator STATIC
   src/source.cpp src/lexer.cpp src/parser.cpp src/program.cpp src/builtins.cpp src/typecheck.cpp src/traits.cpp
   src/ir.cpp src/semantics.cpp src/lower.cpp src/passes.cpp src/emit_common.cpp
-  src/emit_glsl.cpp src/emit_cpp.cpp src/targets.cpp src/driver.cpp src/templates.cpp
+  src/emit_glsl.cpp src/emit_cpp.cpp src/emit_bounds.cpp src/targets.cpp src/driver.cpp src/templates.cpp
   src/layout.cpp src/verify.cpp
   src/files.cpp
   src/list.cpp
@@ -44,6 +44,7 @@ set(FACET_STDLIB_OUT ${PROJECT_BINARY_DIR}/stdlib)
 add_custom_command(
   OUTPUT ${FACET_STDLIB_OUT}/cpp/facet_stdlib.h ${FACET_STDLIB_OUT}/cpp-double/facet_stdlib_double.h
          ${FACET_STDLIB_OUT}/glsl/facet_stdlib.glsl ${FACET_STDLIB_OUT}/cpp/facet_stdlib_abi.cpp
+         ${FACET_STDLIB_OUT}/cpp-bounds/facet_stdlib_bounds.cpp
   COMMAND facet-emit-stdlib ${FACET_STDLIB_OUT}
   DEPENDS facet-emit-stdlib
   COMMENT "Generating the standard library (GLSL, C++ float, C++ double)"
@@ -59,3 +60,11 @@ target_include_directories(facet_stdlib_cpp INTERFACE ${FACET_STDLIB_OUT}/cpp ${
 add_library(facet_stdlib_models STATIC ${FACET_STDLIB_OUT}/cpp/facet_stdlib_abi.cpp)
 add_library(facet::stdlib_models ALIAS facet_stdlib_models)
 target_link_libraries(facet_stdlib_models PRIVATE facet_stdlib_cpp)
+
+# The standard library's running error analysis compiled in (the cpp-bounds target), for
+# `facet check`'s tolerances; a user's file gets its own in the CPU runner's cached library.
+add_library(facet_stdlib_bounds STATIC ${FACET_STDLIB_OUT}/cpp-bounds/facet_stdlib_bounds.cpp)
+add_library(facet::stdlib_bounds ALIAS facet_stdlib_bounds)
+# -fno-trapping-math lets the loops with selects vectorize (no result changes: traps are off);
+# the emitted functions carry target_clones for the host's vector unit.
+target_compile_options(facet_stdlib_bounds PRIVATE -O3 -fno-trapping-math -w)

@@ -51,8 +51,8 @@ target_link_libraries(facet_cpu PUBLIC facet::samples PRIVATE facet::stdlib_mode
 # Judging: error bounds from the IR, per-sample comparison.
 add_library(facet_judge STATIC src/judge/bounds.cpp src/judge/compare.cpp)
 add_library(facet::judge ALIAS facet_judge)
-target_include_directories(facet_judge PUBLIC include PRIVATE ${PROJECT_SOURCE_DIR}/templates/cpp)
-target_link_libraries(facet_judge PUBLIC facet::generator)
+target_include_directories(facet_judge PUBLIC include ${PROJECT_SOURCE_DIR}/templates/cpp)
+target_link_libraries(facet_judge PUBLIC facet::generator PRIVATE facet::stdlib_bounds)
 
 # facet check / facet eval: the backends run side by side and judged.
 add_library(facet_check STATIC src/check/check.cpp src/check/report.cpp src/check/chart.cpp)

@@ -19,14 +19,14 @@ trap 'rm -rf "$scratch"' EXIT
 # Each input into a folder of its own (an emit replaces its targets' folders whole), then merged.
 for in in "$root"/tests/in/*.facet; do
     stem=$(basename "$in" .facet)
-    "$facet" emit "$in" --target glsl,cpp,cpp-double -o "$scratch/each/$stem" >/dev/null
-    for target in cpp cpp-double glsl; do
+    "$facet" emit "$in" --target glsl,cpp,cpp-double,cpp-bounds -o "$scratch/each/$stem" >/dev/null
+    for target in cpp cpp-double cpp-bounds glsl; do
         mkdir -p "$scratch/out/$target"
         cp "$scratch/each/$stem/$target"/* "$scratch/out/$target/"
     done
 done
 # The targets the snapshot test compares (SPIR-V is not pinned).
-for target in cpp cpp-double glsl; do
+for target in cpp cpp-double cpp-bounds glsl; do
     rm -rf "${root:?}/tests/out/$target"
     mkdir -p "$root/tests/out/$target"
     cp "$scratch/out/$target"/* "$root/tests/out/$target/"

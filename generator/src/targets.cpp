@@ -1,4 +1,4 @@
-// The registry of generator targets, and the generator's own three.
+// The registry of generator targets, and the generator's own four.
 #include <stdexcept>
 
 #include "emit_common.h"
@@ -60,6 +60,16 @@ std::vector<Target>& registry() {
                          const std::string& name = u.unit().name;
                          out->push_back({"cpp-double/" + name + "_double.h",
                                          emitCppHeader(name, u.of(Precision::F64))});
+                     }});
+        t.push_back({"cpp-bounds",
+                     "C++17 running error analysis (facet check's tolerances), compiled: "
+                     "cpp-bounds/<unit>_bounds.cpp",
+                     {},
+                     [](UnitFunctions& u, const std::vector<std::string>&,
+                        std::vector<OutputFile>* out, std::string*) {
+                         const std::string& name = u.unit().name;
+                         out->push_back({"cpp-bounds/" + name + "_bounds.cpp",
+                                         emitCppBounds(name, u.of(Precision::F64))});
                      }});
         return t;
     }();

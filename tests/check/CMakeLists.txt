@@ -1,5 +1,5 @@
 add_executable(facet_check_tests check_test.cpp transcendental_test.cpp cli_test.cpp trust_test.cpp
-  emitted_values_test.cpp grazing_test.cpp stream_test.cpp
+  emitted_values_test.cpp grazing_test.cpp stream_test.cpp compiled_bounds_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/pin_vulkan_libraries.cpp)
 target_link_libraries(facet_check_tests PRIVATE facet::check GTest::gtest_main)
 add_dependencies(facet_check_tests facet)

@@ -42,6 +42,13 @@ namespace facet {
 /// It includes `<unit>.h` and `<unit>_double.h`.
 std::string emitCppAbi(const std::string& unit, const std::vector<Function>& f32);
 
+/// A C++ source of the running error analysis of every model and material of `f64` (their
+/// F64 lowerings), templates/cpp/facet_bounds.h's rules: one batched function per model and
+/// `extern "C" const FacetBoundsEntry* facet_bounds_<unit>(size_t*)` (see boundsSymbol).
+std::string emitCppBounds(const std::string& unit, const std::vector<Function>& f64);
+/// The symbol of a unit's compiled bounds table: facet_bounds_<unit>, non-alphanumerics as _.
+std::string boundsSymbol(const std::string& unit);
+
 /// The `kind` an ABI entry records for a function: "model", "material" or "term".
 const char* abiKind(const Function& fn);
 

@@ -108,6 +108,7 @@ bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::strin
     }
     if (builtin) {
         out->cpu = &CpuLibrary::builtin();
+        out->bounds = CompiledBounds::builtin();
         return true;
     }
     if (out->f32.empty()) return true;  // nothing to compile (no such model)
@@ -117,12 +118,27 @@ bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::strin
     CpuSources src;
     src.unit = name;
     src.symbol = abiSymbol(name);
-    for (OutputFile& f : emitUnits({out->unit}, EmitOptions{{"cpp", "cpp-double"}}))
+    const std::string bounds_file = "cpp-bounds/" + name + "_bounds.cpp";
+    for (OutputFile& f : emitUnits({out->unit}, EmitOptions{{"cpp", "cpp-double", "cpp-bounds"}})) {
+        // The CPU runner compiles the ABI source alone: the bounds go into the same object.
+        if (f.path == "cpp/" + name + "_abi.cpp")
+            f.contents +=
+                "\n// The unit's running error analysis (cpp-bounds), in the same library.\n"
+                "#include \"../" +
+                bounds_file + "\"\n";
         src.files.push_back({f.path, f.contents});
+    }
     out->owned = compileCpuLibrary(src, cache_dir.empty() ? defaultCacheDir() : cache_dir,
                                    &out->compile, error);
     out->cpu = out->owned.get();
-    return out->cpu != nullptr;
+    if (!out->cpu) return false;
+    using TableFn = const FacetBoundsEntry* (*)(std::size_t*);
+    if (auto fn = reinterpret_cast<TableFn>(out->cpu->symbol(boundsSymbol(name)))) {
+        size_t n = 0;
+        const FacetBoundsEntry* t = fn(&n);
+        out->bounds = CompiledBounds(t, n);
+    }
+    return true;
 }
 
 bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out,
@@ -142,6 +158,19 @@ std::unique_ptr<Checker> Checker::create(const CheckOptions& options, std::strin
     }
     return c;
 }
+
+/// The buffers of one chunk, reused by the next chunk and the next model: a fresh buffer of
+/// a million samples costs more in page faults than the stage that fills it.
+struct Checker::Scratch {
+    SampleSet samples;
+    std::vector<double> values[kBackendCount];
+    std::vector<float> floats;
+    BoundsBatch bounds;
+    std::vector<std::vector<double>> allowed;
+    std::vector<std::vector<uint8_t>> unstable;
+};
+
+Checker::Checker() : scratch_(new Scratch()) {}
 
 Checker::~Checker() = default;
 
@@ -190,7 +219,8 @@ bool Checker::run(Backend b, const Prepared& p, const SampleSet& s, std::vector<
     double t0 = now();
     switch (b) {
         case Backend::Vulkan: {
-            std::vector<float> f(s.count() * 3, 0.0f);
+            std::vector<float>& f = scratch_->floats;
+            f.resize(s.count() * 3);
             RunStats stats;
             if (!vk_->run(*p.kernel, s.data.data(), s.stride, f.data(), 3, s.count(), &stats,
                           error))
@@ -200,7 +230,7 @@ bool Checker::run(Backend b, const Prepared& p, const SampleSet& s, std::vector<
             break;
         }
         case Backend::Cpu: {
-            std::vector<float> f;
+            std::vector<float>& f = scratch_->floats;
             runCpuF32(*p.cpu, s, &f);
             out->assign(f.begin(), f.end());
             break;
@@ -267,8 +297,10 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     auto chunkAt = [&](size_t first, SampleSet* s) {
         double ts = now();
         const size_t n = std::min(chunk, total - first);
-        *s = from_csv ? (first == 0 && n == total ? std::move(user) : slice(user, first, n))
-                      : generateSampleRange(specs, total, opts_.seed, first, n);
+        if (from_csv)
+            *s = first == 0 && n == total ? std::move(user) : slice(user, first, n);
+        else
+            generateSampleRange(specs, total, opts_.seed, first, n, s);
         out->times.samples += now() - ts;
     };
     // A single chunk can take the user's set itself (moved): keep it for a second pass.
@@ -295,8 +327,9 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
         return false;
     };
 
-    std::vector<double> values[kBackendCount];
-    SampleSet s;
+    std::vector<double>* values = scratch_->values;
+    for (size_t b = 0; b < kBackendCount; ++b) values[b].clear();  // none from the last model
+    SampleSet& s = scratch_->samples;
     // The relative error's floor needs each pair's largest |b| over all samples: with more than
     // one chunk, a first pass runs the backends on the pairs' b side to find it.
     double largest[kBackendCount] = {};
@@ -325,9 +358,13 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     }
 
     std::vector<PairAccumulator> acc;
-    std::vector<std::vector<double>> allowed(pairs.size());
-    std::vector<std::vector<uint8_t>> unstable(pairs.size());
-    LaneBounds lb;
+    std::vector<std::vector<double>>& allowed = scratch_->allowed;
+    std::vector<std::vector<uint8_t>>& unstable = scratch_->unstable;
+    allowed.resize(std::max(allowed.size(), pairs.size()));
+    unstable.resize(std::max(unstable.size(), pairs.size()));
+    BoundsBatch& bb = scratch_->bounds;
+    // The compiled analysis where there is one for this lowering (else the interpreter).
+    const FacetBoundsFn compiled = opts_.interpreted_bounds ? nullptr : code.bounds.find(ref);
     for (size_t first = 0; first < total || (first == 0 && total == 0); first += chunk) {
         chunkAt(first, &s);
         const size_t n = s.count();
@@ -358,31 +395,39 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
             allowed[k].assign(n * 3, 0.0);
             unstable[k].assign(n * 3, 0);
         }
-        for (size_t i = 0; i < n; ++i) {
-            evaluateWithBounds(ref, s.record(i), tables, &lb, &ref_layout);
-            for (size_t k = 0; k < pairs.size(); ++k) {
-                const CheckPair& p = pairs[k];
-                const size_t ta = table_of[static_cast<size_t>(p.a)];
-                if (!backendInfo(p.b).is_float) {
-                    // Doubled: the bound is first order; the neglected terms are O(n² u²),
-                    // n < 300 ops.
+        if (compiled)
+            evaluateBoundsBatch(compiled, s.data.data(), s.stride, n, tables, &bb);
+        else
+            interpretBoundsBatch(ref, s.data.data(), s.stride, n, tables, &bb, &ref_layout);
+        for (size_t k = 0; k < pairs.size(); ++k) {
+            const CheckPair& p = pairs[k];
+            const size_t ta = table_of[static_cast<size_t>(p.a)];
+            const double* ba = bb.bound[ta].data();
+            const uint8_t* ua = bb.unstable[ta].data();
+            double* al = allowed[k].data();
+            uint8_t* un = unstable[k].data();
+            if (!backendInfo(p.b).is_float) {
+                // Doubled: the bound is first order; the neglected terms are O(n² u²),
+                // n < 300 ops.
+                for (size_t i = 0; i < n; ++i)
                     for (int c = 0; c < 3; ++c) {
-                        allowed[k][i * 3 + c] = std::max(2 * lb.bound[ta][c], 1e-300);
-                        unstable[k][i * 3 + c] = lb.unstable[ta];
+                        al[i * 3 + c] = std::max(2 * ba[i * 3 + c], 1e-300);
+                        un[i * 3 + c] = ua[i];
                     }
-                } else if (out->transcendental) {
-                    // Two float evaluations that differ only in their transcendentals: each is
-                    // within its own bound of the exact value.
-                    const size_t tb2 = table_of[static_cast<size_t>(p.b)];
+            } else if (out->transcendental) {
+                // Two float evaluations that differ only in their transcendentals: each is
+                // within its own bound of the exact value.
+                const size_t tb2 = table_of[static_cast<size_t>(p.b)];
+                const double* bb2 = bb.bound[tb2].data();
+                const uint8_t* ub = bb.unstable[tb2].data();
+                for (size_t i = 0; i < n; ++i)
                     for (int c = 0; c < 3; ++c) {
-                        allowed[k][i * 3 + c] =
-                            std::max(2 * (lb.bound[ta][c] + lb.bound[tb2][c]), 1e-300);
-                        unstable[k][i * 3 + c] = lb.unstable[ta] || lb.unstable[tb2];
+                        al[i * 3 + c] = std::max(2 * (ba[i * 3 + c] + bb2[i * 3 + c]), 1e-300);
+                        un[i * 3 + c] = ua[i] || ub[i];
                     }
-                }
-                // Else: no transcendentals, the two floats must be identical (allowed 0), and
-                // no branch is unstable between them.
             }
+            // Else: no transcendentals, the two floats must be identical (allowed 0), and
+            // no branch is unstable between them.
         }
         double tc = now();
         out->times.bounds += tc - tb;

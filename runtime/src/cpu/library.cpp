@@ -93,6 +93,10 @@ CpuLibrary::~CpuLibrary() {
     if (handle_) dlclose(handle_);
 }
 
+void* CpuLibrary::symbol(const std::string& name) const {
+    return handle_ ? dlsym(handle_, name.c_str()) : nullptr;
+}
+
 const CpuModel* CpuLibrary::find(const std::string& name) const {
     for (const CpuModel& m : models_)
         if (m.name == name) return &m;

@@ -2,10 +2,12 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <thread>
 
 #include "facet/layout.h"
 #include "facet/runtime/judge.h"
 #include "facet/semantics.h"
+#include "facet_bounds.h"
 #include "facet_prelude.h"
 
 namespace facet::rt {
@@ -25,6 +27,10 @@ const UlpTable& lavapipeUlps() {
     return t;
 }
 
+errb::Table boundTable(const UlpTable& t) {
+    return {t.exp, t.exp2, t.log, t.log2, t.pow, t.log_abs, t.log2_abs, t.ftz ? 1 : 0};
+}
+
 bool usesTranscendentals(const Function& fn) {
     for (const Node& n : fn.nodes) switch (n.op) {
             case Op::Exp:
@@ -41,9 +47,7 @@ bool usesTranscendentals(const Function& fn) {
 }
 
 double ulpOf(float v) {
-    float a = std::fabs(v);
-    if (!std::isfinite(a)) return std::numeric_limits<double>::infinity();
-    return static_cast<double>(std::nextafter(a, std::numeric_limits<float>::infinity())) - a;
+    return errb::ulpOf(v);
 }
 
 uint64_t ulpDistance(float a, float b) {
@@ -60,56 +64,34 @@ uint64_t ulpDistance(float a, float b) {
 
 namespace {
 
-/// The error of one float operation producing `v` (operands x, y), under table `t`.
-double opError(const Node& n, double v, double y, const UlpTable& t) {
-    const double half_ulp = 0.5 * ulpOf(static_cast<float>(v));
+/// The error of one float operation producing `v` (operands x, y), under table `t`: the rules
+/// of facet_bounds.h, which the compiled analysis (the cpp-bounds target) calls alike.
+double opError(const Node& n, double v, double y, const errb::Table& t) {
     switch (n.op) {
         case Op::Const:
-            return std::fabs(static_cast<double>(static_cast<float>(n.value)) - n.value);
-        case Op::Param:
-        case Op::Input:
-            return 0;  // the records are floats: exact
+            return errb::errConst(n.value);
         case Op::Add:
         case Op::Sub:
         case Op::Mul:
         case Op::Div:
         case Op::Sqrt:
-            return half_ulp;
-        case Op::Neg:
-        case Op::Abs:
-        case Op::Min:
-        case Op::Max:
-        case Op::Select:
-            return 0;
-        default:
-            break;
-    }
-    double ulps = 0, extra = 0;
-    bool flushes = false;
-    switch (n.op) {
+            return errb::errRounded(v);
         case Op::Exp:
-            ulps = t.exp, flushes = true;
-            break;
+            return errb::errLib(v, t.exp, 0, true, t.ftz);
         case Op::Exp2:
-            ulps = t.exp2, flushes = true;
-            break;
+            return errb::errLib(v, t.exp2, 0, true, t.ftz);
         case Op::Log:
-            ulps = t.log, extra = t.log_abs;
-            break;
+            return errb::errLib(v, t.log, t.log_abs, false, t.ftz);
         case Op::Log2:
-            ulps = t.log2, extra = t.log2_abs;
-            break;
+            return errb::errLib(v, t.log2, t.log2_abs, false, t.ftz);
         case Op::Pow:
-            ulps = t.pow, flushes = true, extra = std::fabs(v) * M_LN2 * std::fabs(y) * t.log2_abs;
-            break;
+            return errb::errLib(v, t.pow, errb::powExtra(v, y, t.log2_abs), true, t.ftz);
         case Op::Erf:
-            ulps = 4 + t.exp;
-            break;  // the emitted polynomial's own roundings + its exp
+            // The emitted polynomial's own roundings + its exp.
+            return errb::errLib(v, 4 + t.exp, 0, false, t.ftz);
         default:
-            return 0;
+            return 0;  // Param, Input (the records are floats: exact), Neg, Abs, Min, Max, Select
     }
-    return ulps * ulpOf(static_cast<float>(v)) + extra +
-           (flushes && t.ftz ? std::ldexp(1.0, -126) : 0);
 }
 
 /// The double value of every node of `fn` on a record: the generator's one op evaluator
@@ -156,71 +138,57 @@ void evaluateWithBounds(const Function& fn, const float* record,
     const size_t nt = tables.size();
     std::vector<std::vector<double>> e(nt, std::vector<double>(n, 0));
     std::vector<std::vector<uint8_t>> unstable(nt, std::vector<uint8_t>(n, 0));
-    auto times = [](double d, double err) { return err == 0 ? 0.0 : std::fabs(d) * err; };
+    std::vector<errb::Table> tabs;
+    for (const UlpTable* t : tables) tabs.push_back(boundTable(*t));
     for (size_t k = 0; k < n; ++k) {
         const Node& nd = fn.nodes[k];
         const double x = nd.a != kNone ? v[nd.a] : 0, y = nd.b != kNone ? v[nd.b] : 0;
         const double r = v[k];
         for (size_t t = 0; t < nt; ++t) {
             const std::vector<double>& E = e[t];
+            std::vector<uint8_t>& U = unstable[t];
             const double ea = nd.a != kNone ? E[nd.a] : 0, eb = nd.b != kNone ? E[nd.b] : 0;
             double prop = 0;
-            // Monotone one-argument functions: the worst case over [a - ea, a + ea] (exact, where
-            // a first-order bound fails: sqrt near 0, 1/y near 0, pow with a large exponent).
-            auto spread1 = [&](double (*f)(double)) {
-                if (ea == 0) return 0.0;
-                double lo = f(x - ea), hi = f(x + ea);
-                double w = std::max(std::fabs(lo - r), std::fabs(hi - r));
-                return std::isnan(w) ? std::numeric_limits<double>::infinity() : w;
-            };
+            // Each rule is facet_bounds.h's, which the compiled analysis calls alike.
             switch (nd.op) {
                 case Op::Add:
                 case Op::Sub:
-                    prop = ea + eb;
+                    prop = errb::propSum(ea, eb);
                     break;
                 case Op::Mul:
-                    prop = times(y, ea) + times(x, eb) + ea * eb;
+                    prop = errb::propMul(x, y, ea, eb);
                     break;
                 case Op::Div:
-                    if (eb >= std::fabs(y))
-                        prop = ea + eb > 0 ? std::numeric_limits<double>::infinity() : 0;
-                    else
-                        prop = (times(1, ea) + times(x / y, eb)) / (std::fabs(y) - eb);
+                    prop = errb::propDiv(x, y, ea, eb);
                     break;
                 case Op::Neg:
                 case Op::Abs:
                     prop = ea;
                     break;
                 case Op::Sqrt:
-                    prop = spread1([](double a) { return std::sqrt(std::max(a, 0.0)); });
+                    prop = errb::spreadSqrt(x, ea, r);
                     break;
                 case Op::Exp:
-                    prop = spread1([](double a) { return std::exp(a); });
+                    prop = errb::spread1(errb::expD, x, ea, r);
                     break;
                 case Op::Exp2:
-                    prop = spread1([](double a) { return std::exp2(a); });
+                    prop = errb::spread1(errb::exp2D, x, ea, r);
                     break;
                 case Op::Log:
-                    prop = spread1([](double a) { return std::log(a); });
+                    prop = errb::spread1(errb::logD, x, ea, r);
                     break;
                 case Op::Log2:
-                    prop = spread1([](double a) { return std::log2(a); });
+                    prop = errb::spread1(errb::log2D, x, ea, r);
                     break;
                 case Op::Erf:
-                    prop = spread1([](double a) { return std::erf(a); });
+                    prop = errb::spread1(errb::erfD, x, ea, r);
                     break;
-                case Op::Pow: {
-                    if (ea == 0 && eb == 0) break;
-                    double w = 0;
-                    for (double xa : {x - ea, x + ea})
-                        for (double yb : {y - eb, y + eb})
-                            w = std::max(w, std::fabs(lib::pow(std::max(xa, 0.0), yb) - r));
-                    prop = std::isnan(w) ? std::numeric_limits<double>::infinity() : w;
+                case Op::Pow:
+                    prop = errb::propPow(x, y, ea, eb, r);
                     break;
-                }
                 case Op::Min:
                 case Op::Max:
-                    prop = std::fabs(x - y) > ea + eb ? (r == x ? ea : eb) : std::max(ea, eb);
+                    prop = errb::propMinMax(x, y, ea, eb, r);
                     break;
                 case Op::Lt:
                 case Op::Le:
@@ -228,28 +196,23 @@ void evaluateWithBounds(const Function& fn, const float* record,
                 case Op::Ge:
                 case Op::Eq:
                 case Op::Ne:
-                    unstable[t][k] = std::fabs(x - y) <= ea + eb && (ea + eb) > 0;
+                    U[k] = errb::unstableCompare(x, y, ea, eb);
                     break;
                 case Op::And:
                 case Op::Or:
-                    unstable[t][k] = unstable[t][nd.a] || unstable[t][nd.b];
+                    U[k] = U[nd.a] || U[nd.b];
                     break;
                 case Op::Not:
-                    unstable[t][k] = unstable[t][nd.a];
+                    U[k] = U[nd.a];
                     break;
-                case Op::Select: {
-                    const double ec = E[nd.c];
-                    if (unstable[t][nd.a])
-                        prop = std::max(eb, ec) + std::fabs(y - v[nd.c]);
-                    else
-                        prop = x != 0 ? eb : ec;
-                    unstable[t][k] = unstable[t][nd.a] || unstable[t][x != 0 ? nd.b : nd.c];
+                case Op::Select:
+                    prop = errb::propSelect(x, y, v[nd.c], eb, E[nd.c], U[nd.a]);
+                    U[k] = errb::unstableSelect(x, U[nd.a], U[nd.b], U[nd.c]);
                     break;
-                }
                 default:
                     break;
             }
-            e[t][k] = prop + (nd.is_bool ? 0 : opError(nd, r, y, *tables[t]));
+            e[t][k] = prop + (nd.is_bool ? 0 : opError(nd, r, y, tabs[t]));
         }
     }
     const bool lit = fn.guard == kNone || v[fn.guard] != 0;
@@ -261,8 +224,7 @@ void evaluateWithBounds(const Function& fn, const float* record,
         for (size_t t = 0; t < nt; ++t) {
             // The horizon rule is a select too: near the horizon the float result may be f or 0.
             bool flip = fn.guard != kNone && unstable[t][fn.guard];
-            double b = flip ? std::fabs(v[o]) + e[t][o] : (lit ? e[t][o] : 0);
-            out->bound[t][lane] = std::isnan(b) ? std::numeric_limits<double>::infinity() : b;
+            out->bound[t][lane] = errb::laneBound(v[o], e[t][o], lit, flip);
             out->unstable[t] = out->unstable[t] || flip || unstable[t][o];
         }
     }
@@ -276,6 +238,83 @@ void evaluateF64(const Function& fn, const double* record, double out[3],
     for (size_t lane = 0; lane < 3; ++lane) {
         size_t o = std::min(lane, fn.outputs.size() - 1);
         out[lane] = lit ? v[fn.outputs[o]] : 0;
+    }
+}
+
+}  // namespace facet::rt
+
+extern "C" const FacetBoundsEntry* facet_bounds_facet_stdlib(std::size_t* count);
+
+namespace facet::rt {
+
+const CompiledBounds& CompiledBounds::builtin() {
+    static const CompiledBounds b = [] {
+        size_t n = 0;
+        const FacetBoundsEntry* t = facet_bounds_facet_stdlib(&n);
+        return CompiledBounds(t, n);
+    }();
+    return b;
+}
+
+FacetBoundsFn CompiledBounds::find(const Function& fn) const {
+    for (size_t i = 0; i < count_; ++i)
+        if (fn.name == table_[i].name)
+            return table_[i].nodes == fn.nodes.size() ? table_[i].fn : nullptr;
+    return nullptr;
+}
+
+namespace {
+
+void shape(BoundsBatch* out, size_t n, size_t nt) {
+    out->value.resize(n * 3);
+    out->bound.resize(nt);
+    out->unstable.resize(nt);
+    for (size_t t = 0; t < nt; ++t) {
+        out->bound[t].resize(n * 3);
+        out->unstable[t].resize(n);
+    }
+}
+
+}  // namespace
+
+void evaluateBoundsBatch(FacetBoundsFn fn, const float* records, uint32_t stride, size_t n,
+                         const std::vector<const UlpTable*>& tables, BoundsBatch* out,
+                         unsigned threads) {
+    const size_t nt = tables.size();
+    shape(out, n, nt);
+    std::vector<errb::Table> tabs;
+    for (const UlpTable* t : tables) tabs.push_back(boundTable(*t));
+    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+    // Blocks of whole records: every record is computed alone, so the split changes nothing.
+    const size_t min_block = 4096;
+    const size_t parts = std::max<size_t>(1, std::min<size_t>(threads, n / min_block));
+    auto work = [&](size_t part) {
+        const size_t lo = n * part / parts, hi = n * (part + 1) / parts;
+        for (size_t t = 0; t < nt; ++t)
+            fn(hi - lo, records + lo * stride, stride, &tabs[t], out->value.data() + lo * 3,
+               out->bound[t].data() + lo * 3, out->unstable[t].data() + lo);
+    };
+    std::vector<std::thread> pool;
+    for (size_t p = 1; p < parts; ++p) pool.emplace_back(work, p);
+    work(0);
+    for (std::thread& th : pool) th.join();
+}
+
+void interpretBoundsBatch(const Function& fn, const float* records, uint32_t stride, size_t n,
+                          const std::vector<const UlpTable*>& tables, BoundsBatch* out,
+                          const RecordLayout* given) {
+    const size_t nt = tables.size();
+    shape(out, n, nt);
+    const RecordLayout layout = given ? *given : RecordLayout::of(fn);
+    LaneBounds lb;
+    for (size_t i = 0; i < n; ++i) {
+        evaluateWithBounds(fn, records + i * stride, tables, &lb, &layout);
+        for (int c = 0; c < 3; ++c) {
+            const bool has = static_cast<size_t>(c) < fn.outputs.size();
+            out->value[i * 3 + c] = has ? lb.value[c] : 0;
+            for (size_t t = 0; t < nt; ++t) out->bound[t][i * 3 + c] = lb.bound[t][c];
+        }
+        for (size_t t = 0; t < nt; ++t) out->unstable[t][i] = lb.unstable[t];
     }
 }
 

@@ -1,6 +1,7 @@
 // generateSamples: stratified directions and parameters plus the edge regions.
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "facet/runtime/detmath.h"
 #include "facet/runtime/samples.h"
@@ -99,25 +100,41 @@ V3 randomUpper(Rng& rng) {
     return local(c, rng.open01());
 }
 
-// A bijection of [0, n) chosen by `key` (cycle walking over a hashed power-of-two domain), so
-// that Latin hypercube strata need no stored permutations.
-uint64_t permute(uint64_t i, uint64_t n, uint64_t key) {
-    if (n <= 1) return 0;
-    int bits = 1;
-    while (bits < 64 && (uint64_t{1} << bits) < n) ++bits;
-    const uint64_t mask = bits == 64 ? ~uint64_t{0} : (uint64_t{1} << bits) - 1;
-    const int shift = bits / 2 + 1;
-    do {
+// A bijection of [0, n) chosen by a key (cycle walking over a hashed power-of-two domain), so
+// that Latin hypercube strata need no stored permutations. The four round keys are a function
+// of the key alone: mix64 chained from it (Permutation::roundKeys), computed once per dimension.
+struct Permutation {
+    uint64_t n = 0, mask = 0;
+    int shift = 0;
+    explicit Permutation(uint64_t count) : n(count) {
+        int bits = 1;
+        while (bits < 64 && (uint64_t{1} << bits) < n) ++bits;
+        mask = bits == 64 ? ~uint64_t{0} : (uint64_t{1} << bits) - 1;
+        shift = bits / 2 + 1;
+    }
+    struct Keys {
+        uint64_t k[4];
+    };
+    static Keys roundKeys(uint64_t key) {
+        Keys r;
         uint64_t k = key;
-        for (int round = 0; round < 4; ++round) {
-            k = detail::mix64(k + 0x9E3779B97F4A7C15ull);
-            i = (i ^ k) & mask;
-            i = (i * (k | 1)) & mask;
-            i ^= i >> shift;
-        }
-    } while (i >= n);
-    return i;
-}
+        for (int round = 0; round < 4; ++round)
+            r.k[round] = k = detail::mix64(k + 0x9E3779B97F4A7C15ull);
+        return r;
+    }
+    uint64_t operator()(uint64_t i, const Keys& keys) const {
+        if (n <= 1) return 0;
+        do {
+            for (int round = 0; round < 4; ++round) {
+                const uint64_t k = keys.k[round];
+                i = (i ^ k) & mask;
+                i = (i * (k | 1)) & mask;
+                i ^= i >> shift;
+            }
+        } while (i >= n);
+        return i;
+    }
+};
 
 // Parameter values.
 bool logUniform(const ParamSpec& p) {
@@ -134,17 +151,24 @@ double highEnd(const ParamSpec& p, int lane) {
     if (p.has_range) return p.hi;
     return p.default_value[lane] == 0 ? 1 : 1.5 * p.default_value[lane];
 }
+/// One parameter lane's sampling, its constants computed once.
+struct LaneSampler {
+    double lo = 0, hi = 0, log2_ratio = 0;
+    bool log_uniform = false;
+    LaneSampler(const ParamSpec& p, int lane)
+        : lo(lowEnd(p, lane)), hi(highEnd(p, lane)), log_uniform(logUniform(p)) {
+        if (log_uniform) log2_ratio = detail::log2Det(hi / lo);
+    }
+    double operator()(double u) const {
+        const double v = log_uniform ? lo * detail::exp2Det(u * log2_ratio) : lo + u * (hi - lo);
+        return std::min(std::max(v, std::min(lo, hi)), std::max(lo, hi));
+    }
+};
+
 }  // namespace
 
 double sampleParamLane(const ParamSpec& p, int lane, double u) {
-    const double lo = lowEnd(p, lane), hi = highEnd(p, lane);
-    double v = 0;
-    if (logUniform(p)) {
-        v = lo * detail::exp2Det(u * detail::log2Det(hi / lo));
-    } else {
-        v = lo + u * (hi - lo);
-    }
-    return std::min(std::max(v, std::min(lo, hi)), std::max(lo, hi));
+    return LaneSampler(p, lane)(u);
 }
 
 namespace {
@@ -180,15 +204,28 @@ std::vector<EdgeCase> edgeCases(size_t param_count) {
 
 class Generator {
   public:
-    Generator(const std::vector<ParamSpec>& params, uint64_t seed) : params_(params), seed_(seed) {}
+    // `strata`: the number of stratified samples (the Latin hypercube's size).
+    Generator(const std::vector<ParamSpec>& params, uint64_t seed, uint64_t strata)
+        : params_(params), seed_(seed), perm_(strata) {
+        for (const ParamSpec& p : params)
+            for (uint32_t lane = 0; lane < p.lanes(); ++lane)
+                lanes_.emplace_back(p, static_cast<int>(lane));
+        // One dimension per cosine and azimuth of L and V, then per non-bool parameter lane.
+        size_t dims = 4;
+        for (const ParamSpec& p : params)
+            if (p.type != Type::Bool) dims += p.lanes();
+        for (uint64_t d = 0; d < dims; ++d)
+            keys_.push_back(Permutation::roundKeys(seed_ ^ detail::mix64(d + 101)));
+    }
 
-    void stratified(size_t i, uint64_t k, uint64_t n, float* rec) {
+    void stratified(size_t i, uint64_t k, float* rec) const {
         Rng rng(seed_, 1, i);
         const Frame f = k % 8 == 0 ? axisFrame(rng) : randomFrame(rng);
-        uint64_t dim = 0;
+        size_t dim = 0;
+        const double n = static_cast<double>(perm_.n);
         auto u = [&]() {
-            const uint64_t stratum = permute(k, n, seed_ ^ detail::mix64(dim++ + 101));
-            return (static_cast<double>(stratum) + rng.open01()) / static_cast<double>(n);
+            const uint64_t stratum = perm_(k, keys_[dim++]);
+            return (static_cast<double>(stratum) + rng.open01()) / n;
         };
         const double cl = stratCos(u()), pl = u(), cv = stratCos(u()), pv = u();
         writeFrame(f, rec);
@@ -196,18 +233,19 @@ class Generator {
         store(rec + kV, f.world(local(cv, pv)));
         float* out = rec + kParams;
         int bools = 0;
+        size_t lane_index = 0;
         for (const ParamSpec& p : params_) {
-            for (uint32_t lane = 0; lane < p.lanes(); ++lane) {
+            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index) {
                 if (p.type == Type::Bool) {
                     *out++ = static_cast<float>((k >> (bools++ % 32)) & 1);
                 } else {
-                    *out++ = static_cast<float>(sampleParamLane(p, static_cast<int>(lane), u()));
+                    *out++ = static_cast<float>(lanes_[lane_index](u()));
                 }
             }
         }
     }
 
-    void edge(size_t i, uint64_t j, const EdgeCase& c, uint64_t cycle, float* rec) {
+    void edge(size_t i, uint64_t j, const EdgeCase& c, uint64_t cycle, float* rec) const {
         Rng rng(seed_, 2, i);
         const Frame f = (j / cycle) % 2 == 0 ? axisFrame(rng) : randomFrame(rng);
         writeFrame(f, rec);
@@ -260,27 +298,27 @@ class Generator {
     }
 
   private:
-    void writeFrame(const Frame& f, float* rec) {
+    static void writeFrame(const Frame& f, float* rec) {
         store(rec + kN, f.n);
         store(rec + kT, f.t);
     }
 
-    void randomParams(Rng& rng, float* rec) {
+    void randomParams(Rng& rng, float* rec) const {
         float* out = rec + kParams;
+        size_t lane_index = 0;
         for (const ParamSpec& p : params_) {
-            for (uint32_t lane = 0; lane < p.lanes(); ++lane) {
+            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index) {
                 if (p.type == Type::Bool) {
                     *out++ = static_cast<float>(rng.next() >> 63);
                 } else {
-                    *out++ = static_cast<float>(
-                        sampleParamLane(p, static_cast<int>(lane), rng.open01()));
+                    *out++ = static_cast<float>(lanes_[lane_index](rng.open01()));
                 }
             }
         }
     }
 
     // Variant 0: every parameter at the endpoint; variant k: parameter k - 1 only.
-    void endpoints(bool high, int variant, float* rec) {
+    void endpoints(bool high, int variant, float* rec) const {
         float* out = rec + kParams;
         for (size_t q = 0; q < params_.size(); ++q) {
             const ParamSpec& p = params_[q];
@@ -328,6 +366,9 @@ class Generator {
 
     const std::vector<ParamSpec>& params_;
     uint64_t seed_;
+    Permutation perm_;
+    std::vector<LaneSampler> lanes_;       // every parameter lane, in record order
+    std::vector<Permutation::Keys> keys_;  // per stratified dimension
 };
 
 }  // namespace
@@ -367,6 +408,13 @@ SampleSet generateSamples(const std::vector<ParamSpec>& params, size_t count, ui
 SampleSet generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uint64_t seed,
                               size_t first, size_t n) {
     SampleSet set;
+    generateSampleRange(params, count, seed, first, n, &set);
+    return set;
+}
+
+void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uint64_t seed,
+                         size_t first, size_t n, SampleSet* out) {
+    SampleSet& set = *out;
     set.columns = sampleColumns(params);
     set.stride = static_cast<uint32_t>(set.columns.size());
     first = std::min(first, count);
@@ -377,29 +425,40 @@ SampleSet generateSampleRange(const std::vector<ParamSpec>& params, size_t count
     const size_t edges = count / 100 * 15 + count % 100 * 15 / 100;
     const size_t strata = count - edges;
     const std::vector<EdgeCase> cases = edgeCases(params.size());
-    Generator gen(params, seed);
-    // Edge samples are spread evenly through the set (Bresenham), so a prefix has some. After
-    // samples [0, first) the accumulator is first * edges mod count (edges < count, so it never
-    // needs more than one subtraction per step), floor(first * edges / count) of them were edge
-    // samples and the rest stratified: the state at `first` in closed form.
-    const unsigned __int128 done = static_cast<unsigned __int128>(first) * edges;
-    size_t acc = count == 0 ? 0 : static_cast<size_t>(done % count);
-    size_t j = count == 0 ? 0 : static_cast<size_t>(done / count);
-    size_t k = first - j;
-    for (size_t i = first; i < first + n; ++i) {
-        float* rec = set.data.data() + (i - first) * set.stride;
-        acc += edges;
-        if (acc >= count) {
-            acc -= count;
-            const EdgeCase& c = cases[j % cases.size()];
-            gen.edge(i, j, c, cases.size(), rec);
-            set.region[i - first] = static_cast<uint8_t>(c.region);
-            ++j;
-        } else {
-            gen.stratified(i, k++, strata, rec);
+    const Generator gen(params, seed, strata);
+    // Samples [lo, hi) of the set into the records from `first` on. Edge samples are spread
+    // evenly through the set (Bresenham), so a prefix has some. After samples [0, lo) the
+    // accumulator is lo * edges mod count (edges < count, so it never needs more than one
+    // subtraction per step), floor(lo * edges / count) of them were edge samples and the rest
+    // stratified: the state at `lo` in closed form. So every sample depends on its index
+    // alone, and the range splits across threads without changing a bit.
+    auto fill = [&](size_t lo, size_t hi) {
+        const unsigned __int128 done = static_cast<unsigned __int128>(lo) * edges;
+        size_t acc = count == 0 ? 0 : static_cast<size_t>(done % count);
+        size_t j = count == 0 ? 0 : static_cast<size_t>(done / count);
+        size_t k = lo - j;
+        for (size_t i = lo; i < hi; ++i) {
+            float* rec = set.data.data() + (i - first) * set.stride;
+            acc += edges;
+            if (acc >= count) {
+                acc -= count;
+                const EdgeCase& c = cases[j % cases.size()];
+                gen.edge(i, j, c, cases.size(), rec);
+                set.region[i - first] = static_cast<uint8_t>(c.region);
+                ++j;
+            } else {
+                gen.stratified(i, k++, rec);
+            }
         }
-    }
-    return set;
+    };
+    const size_t min_block = 8192;
+    const size_t threads = std::max(1u, std::thread::hardware_concurrency());
+    const size_t parts = std::max<size_t>(1, std::min(threads, n / min_block));
+    std::vector<std::thread> pool;
+    for (size_t p = 1; p < parts; ++p)
+        pool.emplace_back(fill, first + n * p / parts, first + n * (p + 1) / parts);
+    fill(first, first + n / parts);
+    for (std::thread& t : pool) t.join();
 }
 
 }  // namespace facet::rt

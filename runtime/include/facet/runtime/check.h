@@ -31,6 +31,9 @@ struct CheckOptions {
     std::function<void(const std::string& backend, std::vector<double>* values)> test_perturb;
     // Samples generated, run, bounded and compared per chunk: memory is independent of count.
     size_t chunk = 1 << 20;
+    // The bounds by the IR interpreter (the oracle, record by record) instead of their compiled
+    // form: the same values, far slower (`facet check --interpreted-bounds`).
+    bool interpreted_bounds = false;
 };
 
 /// Timings of one model's check, in seconds.
@@ -72,6 +75,7 @@ struct UnitCode {
     std::vector<Function> f32, f64;  // models and materials (and terms, if asked for)
     const CpuLibrary* cpu = nullptr;
     std::unique_ptr<CpuLibrary> owned;  // a compiled user file
+    CompiledBounds bounds;              // the running error analysis, compiled (cpp-bounds)
     CpuCompileInfo compile;
 };
 
@@ -116,7 +120,8 @@ class Checker {
 
   private:
     struct Prepared;
-    Checker() = default;
+    struct Scratch;  // a chunk's buffers, kept from chunk to chunk and model to model
+    Checker();
     bool prepare(Backend b, const UnitCode& code, size_t index, Prepared* p, ModelCheck* info,
                  std::string* error);
     bool run(Backend b, const Prepared& p, const SampleSet& s, std::vector<double>* out,
@@ -124,6 +129,7 @@ class Checker {
     CheckOptions opts_;
     std::unique_ptr<VulkanContext> vk_;
     double vk_start_s_ = 0;
+    std::unique_ptr<Scratch> scratch_;
 };
 
 /// The per-model table `facet check` prints.

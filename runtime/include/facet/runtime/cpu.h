@@ -34,6 +34,8 @@ class CpuLibrary {
 
     const CpuModel* find(const std::string& name) const;
     const std::vector<CpuModel>& models() const { return models_; }
+    /// Another symbol of the loaded shared object (null for the built-in library, or if absent).
+    void* symbol(const std::string& name) const;
 
   private:
     CpuLibrary() = default;

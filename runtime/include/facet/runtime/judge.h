@@ -10,6 +10,7 @@
 #include "facet/ir.h"
 #include "facet/layout.h"
 #include "facet/runtime/backend.h"
+#include "facet_bounds.h"
 
 namespace facet::rt {
 
@@ -61,6 +62,45 @@ void evaluateWithBounds(const Function& fn, const float* record,
 /// `layout` as for evaluateWithBounds.
 void evaluateF64(const Function& fn, const double* record, double out[3],
                  const RecordLayout* layout = nullptr);
+
+/// The table as the compiled analysis takes it (facet_bounds.h).
+errb::Table boundTable(const UlpTable& t);
+
+/// A unit's compiled running error analysis (the cpp-bounds target): the same rules as
+/// evaluateWithBounds (both call templates/cpp/facet_bounds.h), bit for bit, batched.
+class CompiledBounds {
+  public:
+    CompiledBounds() = default;
+    CompiledBounds(const FacetBoundsEntry* table, size_t count) : table_(table), count_(count) {}
+    /// The standard library's, compiled at build time and linked in.
+    static const CompiledBounds& builtin();
+    /// The function compiled for `fn` (an F64 lowering), or null where there is none or it was
+    /// emitted from a different lowering (another node count).
+    FacetBoundsFn find(const Function& fn) const;
+    size_t size() const { return count_; }
+
+  private:
+    const FacetBoundsEntry* table_ = nullptr;
+    size_t count_ = 0;
+};
+
+/// evaluateWithBounds over records [0, n) of `stride` floats, in columns: value[i * 3 + c],
+/// bound[t][i * 3 + c], unstable[t][i] (lanes beyond the function's outputs: 0).
+struct BoundsBatch {
+    std::vector<double> value;
+    std::vector<std::vector<double>> bound;
+    std::vector<std::vector<uint8_t>> unstable;
+};
+/// Runs a compiled analysis over the records on `threads` threads (0: every core); the result
+/// does not depend on the thread count.
+void evaluateBoundsBatch(FacetBoundsFn fn, const float* records, uint32_t stride, size_t n,
+                         const std::vector<const UlpTable*>& tables, BoundsBatch* out,
+                         unsigned threads = 0);
+/// The same by the interpreter, record by record (the oracle; and for functions with no
+/// compiled analysis).
+void interpretBoundsBatch(const Function& fn, const float* records, uint32_t stride, size_t n,
+                          const std::vector<const UlpTable*>& tables, BoundsBatch* out,
+                          const RecordLayout* layout = nullptr);
 
 /// Distance in ulps between two floats (0 for two NaNs; UINT64_MAX when exactly one is NaN).
 uint64_t ulpDistance(float a, float b);

@@ -75,6 +75,10 @@ SampleSet generateSamples(const std::vector<ParamSpec>& params, size_t count, ui
 // memory. The Latin hypercube strata are a permutation over the whole count, computed per index.
 SampleSet generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uint64_t seed,
                               size_t first, size_t n);
+// The same into *out, reusing its storage (a stream of chunks touches no new memory). On every
+// core: each sample depends on its index alone, so the result is the same on any number.
+void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uint64_t seed,
+                         size_t first, size_t n, SampleSet* out);
 
 // The record's column names (RecordLayout::columns): n.x ... t.z, then the parameters (rgb as
 // name.r, name.g, name.b).

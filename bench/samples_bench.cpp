@@ -1,0 +1,28 @@
+// Sample generation: generateSampleRange, as `facet check` streams it, for `standard`'s
+// parameters (1M samples a chunk). Counter: items_per_second (samples). Threads: every core
+// (the generator splits a range; the stream does not depend on the split).
+#include <benchmark/benchmark.h>
+
+#include "bench_util.h"
+#include "facet/driver.h"
+#include "facet/lower.h"
+#include "facet/runtime/samples.h"
+
+namespace {
+
+void BM_Samples(benchmark::State& state) {
+    auto prog = facet::loadProgram({});
+    std::vector<facet::IrParam> params;
+    for (const facet::Unit& u : facet::unitsOf(*prog, true))
+        for (const facet::ModelDecl* m : u.models)
+            if (m->name == "standard") params = facet::lowerModel(*m, facet::Precision::F32).params;
+    const size_t n = facet::bench::sized(1 << 20);
+    for (auto _ : state) {
+        facet::rt::SampleSet s = facet::rt::generateSampleRange(params, n, 1, 0, n);
+        benchmark::DoNotOptimize(s.data.data());
+    }
+    state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * n));
+}
+BENCHMARK(BM_Samples)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace

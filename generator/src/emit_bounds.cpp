@@ -1,0 +1,320 @@
+// The cpp-bounds target: the running error analysis of runtime/src/judge/bounds.cpp (the IR
+// interpreter behind `facet check`'s tolerances) emitted as C++, one batched function per model
+// and material over their double (F64) lowering. Each node becomes a value v<k>, for the chosen
+// error table a bound e<k> on a float evaluation's distance from it, and (for comparisons,
+// logic and selects) a flag u<k> that its branch may go either way. Every rule is a call into
+// templates/cpp/facet_bounds.h, the interpreter's own, so the two agree bit for bit
+// (tests/check/compiled_bounds_test.cpp compares them on every standard model).
+#include <cctype>
+#include <stdexcept>
+
+#include "emit_common.h"
+#include "facet/emit.h"
+#include "facet/layout.h"
+
+namespace facet {
+
+namespace {
+
+std::string V(uint32_t k) {
+    return "v" + std::to_string(k) + "[j]";
+}
+std::string E(uint32_t k) {
+    return k == kNone ? "0.0" : "e" + std::to_string(k) + "[j]";
+}
+
+/// Whether node k has an instability flag of its own (otherwise it is never unstable).
+bool hasFlag(const Node& n) {
+    switch (n.op) {
+        case Op::Lt:
+        case Op::Le:
+        case Op::Gt:
+        case Op::Ge:
+        case Op::Eq:
+        case Op::Ne:
+        case Op::And:
+        case Op::Or:
+        case Op::Not:
+        case Op::Select:
+            return true;
+        default:
+            return false;
+    }
+}
+
+/// The value of node k: facet/semantics.h's evalOp in double, spelled in C++.
+std::string valueExpr(const Function& fn, const RecordLayout& layout, uint32_t k) {
+    const Node& n = fn.nodes[k];
+    const std::string x = n.a != kNone ? V(n.a) : "0.0", y = n.b != kNone ? V(n.b) : "0.0",
+                      z = n.c != kNone ? V(n.c) : "0.0";
+    auto b = [](const std::string& cond) { return "(" + cond + ") ? 1.0 : 0.0"; };
+    switch (n.op) {
+        case Op::Const:
+            return floatLiteral(n.value, Precision::F64, "");
+        case Op::Param: {
+            const std::string lane = "static_cast<double>(r[j * stride + " +
+                                     std::to_string(layout.paramLane(n.index)) + "])";
+            return n.is_bool ? b(lane + " != 0") : lane;
+        }
+        case Op::Input:
+            return "static_cast<double>(r[j * stride + " + std::to_string(n.index) + "])";
+        case Op::Add:
+            return x + " + " + y;
+        case Op::Sub:
+            return x + " - " + y;
+        case Op::Mul:
+            return x + " * " + y;
+        case Op::Div:
+            return x + " / " + y;
+        case Op::Neg:
+            return "-" + x;
+        case Op::Sqrt:
+            return "std::sqrt(" + x + ")";
+        case Op::Exp:
+            return "std::exp(" + x + ")";
+        case Op::Exp2:
+            return "std::exp2(" + x + ")";
+        case Op::Log:
+            return "std::log(" + x + ")";
+        case Op::Log2:
+            return "std::log2(" + x + ")";
+        case Op::Pow:
+            return "powCall(" + x + ", " + y + ")";
+        case Op::Erf:
+            return "facet::lib::erf(" + x + ")";
+        case Op::Abs:
+            return "std::fabs(" + x + ")";
+        case Op::Min:
+            return "facet::lib::min(" + x + ", " + y + ")";
+        case Op::Max:
+            return "facet::lib::max(" + x + ", " + y + ")";
+        case Op::Lt:
+            return b(x + " < " + y);
+        case Op::Le:
+            return b(x + " <= " + y);
+        case Op::Gt:
+            return b(x + " > " + y);
+        case Op::Ge:
+            return b(x + " >= " + y);
+        case Op::Eq:
+            return b(x + " == " + y);
+        case Op::Ne:
+            return b(x + " != " + y);
+        case Op::And:
+            return b("(" + x + " != 0) && (" + y + " != 0)");
+        case Op::Or:
+            return b("(" + x + " != 0) || (" + y + " != 0)");
+        case Op::Not:
+            return b(x + " == 0");
+        case Op::Select:
+            return x + " != 0 ? " + y + " : " + z;
+    }
+    throw std::logic_error("cpp-bounds: unknown op");
+}
+
+/// The bound inherited from the operands (the interpreter's `prop`).
+std::string flagOf(const Function& fn, uint32_t i) {
+    return hasFlag(fn.nodes[i]) ? "u" + std::to_string(i) + "[j]" : std::string("false");
+}
+
+std::string propExpr(const Function& fn, uint32_t k) {
+    const Node& n = fn.nodes[k];
+    const std::string x = n.a != kNone ? V(n.a) : "0.0", y = n.b != kNone ? V(n.b) : "0.0",
+                      ea = E(n.a), eb = E(n.b), r = V(k);
+    switch (n.op) {
+        case Op::Add:
+        case Op::Sub:
+            return "propSum(" + ea + ", " + eb + ")";
+        case Op::Mul:
+            return "propMul(" + x + ", " + y + ", " + ea + ", " + eb + ")";
+        case Op::Div:
+            return "propDiv(" + x + ", " + y + ", " + ea + ", " + eb + ")";
+        case Op::Neg:
+        case Op::Abs:
+            return ea;
+        case Op::Sqrt:
+            return "spreadSqrt(" + x + ", " + ea + ", " + r + ")";
+        case Op::Exp:
+            return "spread1(expD, " + x + ", " + ea + ", " + r + ")";
+        case Op::Exp2:
+            return "spread1(exp2D, " + x + ", " + ea + ", " + r + ")";
+        case Op::Log:
+            return "spread1(logD, " + x + ", " + ea + ", " + r + ")";
+        case Op::Log2:
+            return "spread1(log2D, " + x + ", " + ea + ", " + r + ")";
+        case Op::Erf:
+            return "spread1(erfD, " + x + ", " + ea + ", " + r + ")";
+        case Op::Pow:
+            return "propPow(" + x + ", " + y + ", " + ea + ", " + eb + ", " + r + ")";
+        case Op::Min:
+        case Op::Max:
+            return "propMinMax(" + x + ", " + y + ", " + ea + ", " + eb + ", " + r + ")";
+        case Op::Select:
+            return "propSelect(" + x + ", " + y + ", " + V(n.c) + ", " + eb + ", " + E(n.c) + ", " +
+                   flagOf(fn, n.a) + ")";
+        default:
+            return "0.0";
+    }
+}
+
+/// The operation's own error (the interpreter's opError).
+std::string errExpr(const Node& n, uint32_t k) {
+    if (n.is_bool) return "0.0";
+    const std::string v = V(k);
+    switch (n.op) {
+        case Op::Const:
+            return "errConst(" + floatLiteral(n.value, Precision::F64, "") + ")";
+        case Op::Add:
+        case Op::Sub:
+        case Op::Mul:
+        case Op::Div:
+        case Op::Sqrt:
+            return "errRounded(" + v + ")";
+        case Op::Exp:
+            return "errLib(" + v + ", T.exp, 0.0, true, T.ftz)";
+        case Op::Exp2:
+            return "errLib(" + v + ", T.exp2, 0.0, true, T.ftz)";
+        case Op::Log:
+            return "errLib(" + v + ", T.log, T.log_abs, false, T.ftz)";
+        case Op::Log2:
+            return "errLib(" + v + ", T.log2, T.log2_abs, false, T.ftz)";
+        case Op::Pow:
+            return "errLib(" + v + ", T.pow, powExtra(" + v + ", " + V(n.b) +
+                   ", T.log2_abs), true, T.ftz)";
+        case Op::Erf:
+            return "errLib(" + v + ", 4 + T.exp, 0.0, false, T.ftz)";
+        default:
+            return "0.0";
+    }
+}
+
+std::string flagExpr(const Function& fn, uint32_t k) {
+    const Node& n = fn.nodes[k];
+    auto u = [&](uint32_t i) { return flagOf(fn, i); };
+    switch (n.op) {
+        case Op::And:
+        case Op::Or:
+            return u(n.a) + " || " + u(n.b);
+        case Op::Not:
+            return u(n.a);
+        case Op::Select:
+            return "unstableSelect(" + V(n.a) + ", " + u(n.a) + ", " + u(n.b) + ", " + u(n.c) + ")";
+        default:  // comparisons
+            return "unstableCompare(" + V(n.a) + ", " + V(n.b) + ", " + E(n.a) + ", " + E(n.b) +
+                   ")";
+    }
+}
+
+std::string boundsFunction(const Function& fn) {
+    // Column by column: the records go in blocks of kBlock, and each node is one loop over its
+    // block (value, flag, bound), so that a compiler vectorizes each loop on its own (a node
+    // that calls the C library's exp or pow stays a scalar loop without holding up the rest).
+    // Every loop runs the whole block (a partial last block is padded): no epilogues.
+    const RecordLayout layout = RecordLayout::of(fn);
+    std::string out = "// " + fn.name + ": " + std::to_string(fn.nodes.size()) + " nodes.\n";
+    out += "FACET_BOUNDS_CLONES static void bounds_" + cppFunctionName(fn) +
+           "(std::size_t count, const float* __restrict records, unsigned stride,\n"
+           "        const Table* table, double* __restrict value, double* __restrict bound,\n"
+           "        unsigned char* __restrict unstable) {\n"
+           "    const Table T = *table;\n"
+           "    std::vector<float> tail;  // the last, partial block, padded with zeros\n"
+           "    for (std::size_t i0 = 0; i0 < count; i0 += kBlock) {\n"
+           "        const std::size_t m = count - i0 < kBlock ? count - i0 : kBlock;\n"
+           "        const float* __restrict r = records + i0 * stride;\n"
+           "        if (m < kBlock) {\n"
+           "            tail.assign(kBlock * stride, 0.0f);\n"
+           "            std::copy(r, r + m * stride, tail.begin());\n"
+           "            r = tail.data();\n"
+           "        }\n";
+    for (uint32_t k = 0; k < fn.nodes.size(); ++k) {
+        const Node& n = fn.nodes[k];
+        const std::string id = std::to_string(k);
+        out += "        double v" + id + "[kBlock], e" + id + "[kBlock];\n";
+        if (hasFlag(n)) out += "        bool u" + id + "[kBlock];\n";
+        out += "        for (std::size_t j = 0; j < kBlock; ++j) {\n";
+        out += "            v" + id + "[j] = " + valueExpr(fn, layout, k) + ";\n";
+        // A select's bound reads its condition's flag: the flag first.
+        if (hasFlag(n)) out += "            u" + id + "[j] = " + flagExpr(fn, k) + ";\n";
+        out += "            e" + id + "[j] = " + propExpr(fn, k) + " + " + errExpr(n, k) + ";\n";
+        out += "        }\n";
+    }
+    const bool guarded = fn.guard != kNone;
+    const bool guard_flag = guarded && hasFlag(fn.nodes[fn.guard]);
+    out += "        for (std::size_t j = 0; j < m; ++j) {\n";
+    out += "            const std::size_t i = i0 + j;\n";
+    out +=
+        "            const bool lit = " + (guarded ? V(fn.guard) + " != 0" : std::string("true")) +
+        ";\n";
+    out += "            const bool flip = " +
+           (guard_flag ? flagOf(fn, fn.guard) : std::string("false")) + ";\n";
+    out += "            bool any = false;\n";
+    for (uint32_t lane = 0; lane < 3; ++lane) {
+        const std::string at = "[i * 3 + " + std::to_string(lane) + "]";
+        if (lane >= fn.outputs.size()) {
+            out += "            value" + at + " = 0.0;\n            bound" + at + " = 0.0;\n";
+            continue;
+        }
+        const uint32_t o = fn.outputs[lane];
+        out += "            value" + at + " = lit ? " + V(o) + " : 0.0;\n";
+        out += "            bound" + at + " = laneBound(" + V(o) + ", " + E(o) + ", lit, flip);\n";
+        out += "            any = any || flip" +
+               (hasFlag(fn.nodes[o]) ? " || " + flagOf(fn, o) : std::string()) + ";\n";
+    }
+    out += "            unstable[i] = any ? 1 : 0;\n        }\n    }\n}\n";
+    return out;
+}
+
+bool isEvaluated(const Function& fn) {
+    return fn.kind == Function::Kind::Model || fn.kind == Function::Kind::Material;
+}
+
+}  // namespace
+
+std::string boundsSymbol(const std::string& unit) {
+    std::string s = "facet_bounds_";
+    for (char c : unit) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+    return s;
+}
+
+std::string emitCppBounds(const std::string& unit, const std::vector<Function>& f64) {
+    std::string out = generatedBanner("//", unit);
+    out +=
+        "// The running error analysis of `facet check` (runtime/src/judge/bounds.cpp), compiled:\n"
+        "// per model, for one error table, the double value, the bound and the instability\n"
+        "// flag of each record. Compile with -ffp-contract=off.\n\n";
+    out += "#include <algorithm>\n#include <vector>\n\n";
+    out += templateText("cpp/facet_prelude.h") + "\n";
+    out += templateText("cpp/facet_bounds.h") + "\n";
+    out +=
+        "namespace {\nusing namespace facet::errb;\n\n"
+        "constexpr std::size_t kBlock = 32;  // records per block\n"
+        "// The host's vector unit where the compiler can pick one at run time.\n"
+        "#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \\\n"
+        "    !defined(FACET_BOUNDS_NO_CLONES)\n"
+        "#define FACET_BOUNDS_CLONES \\\n"
+        "    __attribute__((target_clones(\"default\", \"arch=x86-64-v3\", \"arch=x86-64-v4\")))\n"
+        "#else\n#define FACET_BOUNDS_CLONES\n#endif\n\n";
+    std::string table;
+    size_t count = 0;
+    for (const Function& fn : f64) {
+        if (!isEvaluated(fn)) continue;
+        if (fn.precision != Precision::F64)
+            throw std::logic_error("cpp-bounds: '" + fn.name + "' is not a double lowering");
+        out += boundsFunction(fn) + "\n";
+        table += "        {\"" + fn.name + "\", " + std::to_string(fn.nodes.size()) + ", bounds_" +
+                 cppFunctionName(fn) + "},\n";
+        ++count;
+    }
+    out += "}  // namespace\n\n";
+    out +=
+        "extern \"C\" const FacetBoundsEntry* " + boundsSymbol(unit) + "(std::size_t* count) {\n";
+    if (count == 0) {
+        out += "    *count = 0;\n    return nullptr;\n}\n";
+        return out;
+    }
+    out += "    static const FacetBoundsEntry table[] = {\n" + table + "    };\n";
+    out += "    *count = " + std::to_string(count) + ";\n    return table;\n}\n";
+    return out;
+}
+
+}  // namespace facet
