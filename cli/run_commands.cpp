@@ -48,7 +48,7 @@ struct Args {
     std::vector<std::string> files;
     std::string model, samples, backend, out, json, device, seed, count, chart, per_region;
     std::string cpu_arch, threads, term, repetitions;
-    bool no_vulkan = false, validation = false;
+    bool no_vulkan = false, validation = false, interpreted_bounds = false;
     facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
 };
 
@@ -81,7 +81,7 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
         {"check",
          {"--model", "--samples", "--json", "--device", "--seed", "--count", "--chart",
           "--no-vulkan", "--allow-nonfinite", "--renormalize", "--validation", "--cpu-arch",
-          "--threads"}},
+          "--threads", "--interpreted-bounds"}},
         {"lab", {"--model", "-o", "--output", "--no-vulkan", "--samples-per-region"}},
         {"bench",
          {"--model", "--term", "--backend", "--count", "--repetitions", "--threads", "--cpu-arch",
@@ -113,6 +113,8 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
             a->csv.renormalize = true;
         else if (s == "--validation")
             a->validation = true;
+        else if (s == "--interpreted-bounds")
+            a->interpreted_bounds = true;
         else if (s.size() > 1 && s[0] == '-')
             return usage("unknown option '" + s + "' for '" + cmd + "'");
         else
@@ -250,6 +252,7 @@ int cmdCheck(const std::vector<std::string>& args) {
     opts.use_vulkan = !a.no_vulkan;
     opts.vulkan.device = a.device;
     opts.vulkan.validation = a.validation;
+    opts.interpreted_bounds = a.interpreted_bounds;
 
     double t0 = now();
     auto prog = facet::loadProgram(a.files);
