@@ -31,6 +31,14 @@ find_package(GTest REQUIRED)
 find_package(benchmark CONFIG QUIET)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# GNU MPFR (Debian libmpfr-dev, with GMP): the multiple precision of the exact reference
+# (runtime/src/judge/exact.cpp, docs/ACCURACY.md).
+find_path(MPFR_INCLUDE_DIR mpfr.h REQUIRED)
+find_library(MPFR_LIBRARY mpfr REQUIRED)
+find_library(GMP_LIBRARY gmp REQUIRED)
+add_library(facet_mpfr INTERFACE)
+target_include_directories(facet_mpfr SYSTEM INTERFACE ${MPFR_INCLUDE_DIR})
+target_link_libraries(facet_mpfr INTERFACE ${MPFR_LIBRARY} ${GMP_LIBRARY})
 find_program(FACET_GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 add_subdirectory(generator)

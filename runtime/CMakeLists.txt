@@ -49,10 +49,12 @@ target_include_directories(facet_cpu PUBLIC include ${PROJECT_SOURCE_DIR}/templa
 target_link_libraries(facet_cpu PUBLIC facet::samples PRIVATE facet::stdlib_models ${CMAKE_DL_LIBS})
 
 # Judging: error bounds from the IR, per-sample comparison.
-add_library(facet_judge STATIC src/judge/bounds.cpp src/judge/compare.cpp)
+# The exact reference (exact.cpp, MPFR) and the accuracy judgement against it (accuracy.cpp).
+add_library(facet_judge STATIC src/judge/bounds.cpp src/judge/compare.cpp src/judge/exact.cpp
+            src/judge/accuracy.cpp)
 add_library(facet::judge ALIAS facet_judge)
 target_include_directories(facet_judge PUBLIC include PRIVATE ${PROJECT_SOURCE_DIR}/templates/cpp)
-target_link_libraries(facet_judge PUBLIC facet::generator)
+target_link_libraries(facet_judge PUBLIC facet::generator PRIVATE facet_mpfr)
 
 # facet check / facet eval: the backends run side by side and judged.
 add_library(facet_check STATIC src/check/check.cpp src/check/report.cpp src/check/chart.cpp)

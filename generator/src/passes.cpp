@@ -125,8 +125,14 @@ Function eliminateDeadCode(const Function& fn) {
 namespace {
 
 const std::pair<const char*, Function (*)(const Function&)> kPipeline[] = {
-    {"fold-constants", foldConstants}, {"lower-integer-powers", lowerIntegerPowers},
-    {"fold-constants", foldConstants}, {"cse", eliminateCommonSubexpressions},
+    {"fold-constants", foldConstants},
+    {"lower-integer-powers", lowerIntegerPowers},
+    {"fold-constants", foldConstants},
+    // After the folds (a material's constant parameters are constants by then, and pow(c, 2)
+    // is c * c, the form the rules match) and before CSE (which merges the cross products two
+    // terms of a model both compute) and DCE (which drops the rewritten originals).
+    {"rewrite-accuracy", rewriteForAccuracy},
+    {"cse", eliminateCommonSubexpressions},
     {"dce", eliminateDeadCode},
 };
 

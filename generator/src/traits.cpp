@@ -31,7 +31,8 @@ const char* roleName(Role r) {
 
 namespace {
 
-const char* kTermTraits = "@pairs, @approximates, @unguarded, @claims, @lobe, @kinks";
+const char* kTermTraits =
+    "@pairs, @approximates, @unguarded, @unrewritten, @claims, @lobe, @kinks";
 const char* kModelTraits = "@claims, @lobe, @furnace";
 const char* kRoles = "width, roughness, exponent, angle, reflectance, ior, albedo";
 
@@ -191,8 +192,10 @@ class TraitChecker {
                                        std::to_string(gt.params.size()));
                     tr.pairs.push_back(g.text);
                 }
-            } else if (a.name == "approximates" || a.name == "unguarded") {
-                const bool unguarded = a.name == "unguarded";
+            } else if (a.name == "approximates" || a.name == "unguarded" ||
+                       a.name == "unrewritten") {
+                // @unrewritten(T) takes T's parameters exactly, as @unguarded(T) does.
+                const bool unguarded = a.name == "unguarded" || a.name == "unrewritten";
                 size_t max_args = unguarded ? 1 : 64;
                 argCount(a, 1, max_args,
                          unguarded ? "one term" : "a term and, optionally, settings name = value");
@@ -247,7 +250,9 @@ class TraitChecker {
                                                       "' has the extra parameter '" +
                                                       t.params[k].name + "'; give it a value ('" +
                                                       t.params[k].name + " = ...')");
-                (unguarded ? tr.unguarded_of : tr.approximates) = g.text;
+                (a.name == "unrewritten" ? tr.unrewritten_of
+                 : unguarded             ? tr.unguarded_of
+                                         : tr.approximates) = g.text;
             } else if (a.name == "claims") {
                 tr.claim = claim(a, &tr.claim_why);
                 if (tr.claim == ClaimTrait::Normalized && t.kind != TermKind::D)

@@ -93,6 +93,9 @@ struct Traits {
     /// comparison (and one energy case) per setting.
     std::vector<std::pair<std::string, double>> approximation_settings;
     std::string unguarded_of;  // this is the unguarded form of that term
+    /// `@unrewritten(T)`: this is T exactly as written, the accuracy rewrites (passes.h,
+    /// rewriteForAccuracy) off for its nodes; same parameters as T.
+    std::string unrewritten_of;
     ClaimTrait claim = ClaimTrait::None;
     std::string claim_why;  // the claim's reason, in words
     LobeTrait lobe = LobeTrait::Unset;

@@ -25,8 +25,26 @@ Function eliminateCommonSubexpressions(const Function& fn);
 /// use.
 Function eliminateDeadCode(const Function& fn);
 
-/// The standard pipeline: fold, lower integer powers, fold again (powers of constants), CSE,
-/// dead-code elimination.
+/// The accuracy rewrites (generator/src/rewrite_accuracy.cpp; docs/ACCURACY.md), each on by
+/// default and each can be turned off.
+struct AccuracyRewrites {
+    /// 1 − dot(a, b)² → |a × b|² for unit a, b (GGX and Beckmann D near the mirror direction).
+    bool lagrange = true;
+    /// sqrt(1 + x) − 1 → x / (sqrt(1 + x) + 1) (Smith Λ at small α or normal incidence).
+    bool sqrt1pm1 = true;
+};
+/// The rules `optimize` applies. The standard library's CPU code is generated at build time
+/// with the defaults: change them only in a process that evaluates its own lowerings (tests,
+/// the lab's before/after), never between generating a model's GLSL and its C++.
+AccuracyRewrites& defaultAccuracyRewrites();
+/// Rewrites expressions that lose more accuracy in float than their inputs force into equal
+/// ones that do not (each rule's identity and domain at its code). Nodes of a term declared
+/// `@unrewritten(T)` (and the whole of such a term's own function) are left as written.
+Function rewriteForAccuracy(const Function& fn, const AccuracyRewrites& rules);
+Function rewriteForAccuracy(const Function& fn);  // with defaultAccuracyRewrites()
+
+/// The standard pipeline: fold, lower integer powers, fold again (powers of constants), the
+/// accuracy rewrites, CSE, dead-code elimination.
 Function optimize(const Function& fn);
 
 /// Names of the passes `optimize` runs, in order (for reports and --help).

@@ -1,0 +1,223 @@
+// The accuracy rewrites (passes.h, rewriteForAccuracy): expressions that lose more in float than
+// their inputs force, rewritten into equal ones that do not, in the manner of Herbie
+// (Panchekha et al. 2015, "Automatically Improving Accuracy for Floating Point Expressions").
+// Each rule states its identity and the domain it holds on; each uses only + - * / sqrt and
+// comparisons and selects, which every target rounds the same way, so lavapipe and the CPU
+// still agree bit for bit where they did. docs/ACCURACY.md has the measured gains.
+#include <cmath>
+
+#include "facet/passes.h"
+#include "facet/semantics.h"
+
+namespace facet {
+
+AccuracyRewrites& defaultAccuracyRewrites() {
+    static AccuracyRewrites r;
+    return r;
+}
+
+namespace {
+
+struct Vec3 {
+    uint32_t c[3];
+};
+
+class Rewriter {
+  public:
+    Rewriter(const Function& fn, const AccuracyRewrites& rules) : fn_(fn), rules_(rules) {}
+
+    Function run() {
+        Function out = fn_;
+        out.nodes.clear();
+        out.outputs.clear();
+        Builder b(out, false, false);
+        map_.assign(fn_.nodes.size(), kNone);
+        const bool whole_fn_unrewritten = !fn_.traits.unrewritten_of.empty();
+        for (size_t i = 0; i < fn_.nodes.size(); ++i) {
+            const Node& n = fn_.nodes[i];
+            b.origin = n.origin;
+            b.name = n.name;
+            uint32_t r = kNone;
+            if (!whole_fn_unrewritten && !unrewrittenOrigin(n.origin)) r = rewrite(b, n);
+            if (r == kNone) r = copy(b, n);
+            map_[i] = r;
+            b.name.clear();
+        }
+        for (uint32_t o : fn_.outputs) out.outputs.push_back(map_[o]);
+        out.guard = fn_.guard == kNone ? kNone : map_[fn_.guard];
+        return out;
+    }
+
+  private:
+    const Node& at(uint32_t i) const { return fn_.nodes[i]; }
+    bool isConst(uint32_t i, double v) const { return at(i).op == Op::Const && at(i).value == v; }
+
+    bool unrewrittenOrigin(const std::string& term) const {
+        for (const Origin& o : fn_.origins)
+            if (o.term == term) return o.unrewritten;
+        return false;
+    }
+
+    uint32_t copy(Builder& b, const Node& n) {
+        Node c = n;
+        if (c.a != kNone) c.a = map_[c.a];
+        if (c.b != kNone) c.b = map_[c.b];
+        if (c.c != kNone) c.c = map_[c.c];
+        c.name.clear();
+        return b.add(c);
+    }
+
+    /// x·x' + y·y' + z·z' as the lowering builds a dot product: ((ax bx) + (ay by)) + az bz.
+    bool matchDot(uint32_t i, Vec3* a, Vec3* v) const {
+        const Node& s = at(i);
+        if (s.op != Op::Add) return false;
+        const Node& s1 = at(s.a);
+        if (s1.op != Op::Add) return false;
+        const uint32_t m[3] = {s1.a, s1.b, s.b};
+        for (int k = 0; k < 3; ++k) {
+            if (at(m[k]).op != Op::Mul) return false;
+            a->c[k] = at(m[k]).a;
+            v->c[k] = at(m[k]).b;
+        }
+        return true;
+    }
+
+    /// A unit vector by construction: a geometric input (N, L, V, T are unit by the language's
+    /// contract) or normalize(x) = x / sqrt(dot(x, x)).
+    bool isUnit(const Vec3& v) const {
+        bool input = true;
+        for (int k = 0; k < 3; ++k) {
+            const Node& n = at(v.c[k]);
+            input = input && n.op == Op::Input && n.index % 3 == static_cast<uint32_t>(k) &&
+                    n.index / 3 == at(v.c[0]).index / 3 && n.index / 3 <= 3;
+        }
+        if (input) return true;
+        uint32_t len = kNone;
+        Vec3 x;
+        for (int k = 0; k < 3; ++k) {
+            const Node& n = at(v.c[k]);
+            if (n.op != Op::Div || (len != kNone && n.b != len)) return false;
+            len = n.b;
+            x.c[k] = n.a;
+        }
+        if (at(len).op != Op::Sqrt) return false;
+        Vec3 p, q;
+        if (!matchDot(at(len).a, &p, &q)) return false;
+        for (int k = 0; k < 3; ++k)
+            if (p.c[k] != x.c[k] || q.c[k] != x.c[k]) return false;
+        return true;
+    }
+
+    /// c = dot(a, b) of unit vectors, bare or clamped below at a constant lo in [0, 1) and
+    /// optionally above at 1: clamp(dot, lo, 1) or max(dot, lo).
+    bool matchUnitCosine(uint32_t i, Vec3* a, Vec3* v, uint32_t* dot, double* lo) const {
+        *lo = std::nan("");
+        uint32_t d = i;
+        if (at(d).op == Op::Min && isConst(at(d).b, 1.0)) d = at(d).a;
+        if (at(d).op == Op::Max && at(at(d).b).op == Op::Const) {
+            *lo = at(at(d).b).value;
+            if (!(*lo >= 0 && *lo < 1)) return false;
+            d = at(d).a;
+        } else if (d != i) {
+            return false;  // min(dot, 1) alone: not a form the library writes
+        }
+        *dot = d;
+        return matchDot(d, a, v) && isUnit(*a) && isUnit(*v);
+    }
+
+    /// Rule lagrange: 1 − dot(a, b)² = |a × b|² for unit a, b (Lagrange's identity
+    /// |a|²|b|² = (a·b)² + |a × b|²). Near a·b = ±1 the left side cancels: a float cosine is
+    /// rounded to ~6e-8 and 1 − c² keeps only that; the right side is a sum of squares, each
+    /// correct to a few ulps, so 1 − NoH² at NoH → 1 (GGX and Beckmann D near the mirror
+    /// direction, tan² in Smith Λ) is kept to relative accuracy. Domain: a, b unit (inputs or
+    /// normalized); with c = clamp(a·b, lo, 1) or max(a·b, lo), 0 <= lo < 1, the form is
+    /// a·b > lo ? |a × b|² : 1 − lo² (where a·b > 1 from rounding, 1 − c² is 0 and |a × b|²
+    /// the tiny true value; where a·b is NaN, the comparison is false and the result the
+    /// clamped form's 1 − lo², as before). Also c² − 1 = −|a × b|².
+    uint32_t lagrange(Builder& b, const Node& n) {
+        if (n.op != Op::Sub) return kNone;
+        uint32_t sq;
+        bool negate;
+        if (isConst(n.a, 1.0) && at(n.b).op == Op::Mul)
+            sq = n.b, negate = false;
+        else if (isConst(n.b, 1.0) && at(n.a).op == Op::Mul)
+            sq = n.a, negate = true;
+        else
+            return kNone;
+        if (at(sq).a != at(sq).b) return kNone;
+        Vec3 a, v;
+        uint32_t dot;
+        double lo;
+        if (!matchUnitCosine(at(sq).a, &a, &v, &dot, &lo)) return kNone;
+        const std::string name = b.name;
+        b.name.clear();
+        // a × b = (ay bz − az by, az bx − ax bz, ax by − ay bx), as the lowering's cross().
+        auto comp = [&](int i, int j) {
+            return b.op(Op::Sub, b.op(Op::Mul, map_[a.c[i]], map_[v.c[j]]),
+                        b.op(Op::Mul, map_[a.c[j]], map_[v.c[i]]));
+        };
+        const uint32_t cx = comp(1, 2), cy = comp(2, 0), cz = comp(0, 1);
+        uint32_t s = b.op(Op::Add, b.op(Op::Add, b.op(Op::Mul, cx, cx), b.op(Op::Mul, cy, cy)),
+                          b.op(Op::Mul, cz, cz));
+        if (!std::isnan(lo)) {
+            const Precision p = fn_.precision;
+            const double rest = evalOp(p, Op::Sub, 1.0, evalOp(p, Op::Mul, lo, lo));
+            s = b.op(Op::Select, b.op(Op::Gt, map_[dot], b.constant(lo)), s, b.constant(rest));
+        }
+        if (negate) s = b.op(Op::Neg, s);
+        if (!name.empty() && b.fn().nodes[s].name.empty()) b.fn().nodes[s].name = name;
+        return s;
+    }
+
+    /// Rule sqrt1pm1: sqrt(1 + x) − 1 = x / (sqrt(1 + x) + 1) (multiplied and divided by the
+    /// conjugate). For small |x| the left side cancels (below x = 2^-24 it is 0 in float); the
+    /// right side does not: Smith Λ of GGX, (sqrt(1 + α² tan²θ) − 1) / 2, at small α or near
+    /// normal incidence. Domain: x >= −1 and finite (below −1 both sides are NaN). At x = +Inf
+    /// (tan²θ of a cosine 0) the right side is Inf / Inf = NaN where the left is Inf, so the
+    /// form is x < 2^64 ? x / (sqrt(1 + x) + 1) : sqrt(1 + x) − 1 (at x >= 2^64 the left
+    /// side does not cancel; NaN x takes the left side, NaN either way).
+    uint32_t sqrt1pm1(Builder& b, const Node& n) {
+        if (n.op != Op::Sub || !isConst(n.b, 1.0) || at(n.a).op != Op::Sqrt) return kNone;
+        const uint32_t sum = at(n.a).a;
+        if (at(sum).op != Op::Add) return kNone;
+        uint32_t x;
+        if (isConst(at(sum).a, 1.0))
+            x = at(sum).b;
+        else if (isConst(at(sum).b, 1.0))
+            x = at(sum).a;
+        else
+            return kNone;
+        const std::string name = b.name;
+        b.name.clear();
+        const uint32_t root = map_[n.a];
+        const uint32_t one = b.constant(1.0);
+        const uint32_t conj = b.op(Op::Div, map_[x], b.op(Op::Add, root, one));
+        const uint32_t plain = b.op(Op::Sub, root, one);
+        const uint32_t r = b.op(Op::Select, b.op(Op::Lt, map_[x], b.constant(0x1p64)), conj, plain);
+        if (!name.empty() && b.fn().nodes[r].name.empty()) b.fn().nodes[r].name = name;
+        return r;
+    }
+
+    uint32_t rewrite(Builder& b, const Node& n) {
+        uint32_t r = kNone;
+        if (rules_.lagrange) r = lagrange(b, n);
+        if (r == kNone && rules_.sqrt1pm1) r = sqrt1pm1(b, n);
+        return r;
+    }
+
+    const Function& fn_;
+    const AccuracyRewrites& rules_;
+    std::vector<uint32_t> map_;
+};
+
+}  // namespace
+
+Function rewriteForAccuracy(const Function& fn, const AccuracyRewrites& rules) {
+    return Rewriter(fn, rules).run();
+}
+
+Function rewriteForAccuracy(const Function& fn) {
+    return rewriteForAccuracy(fn, defaultAccuracyRewrites());
+}
+
+}  // namespace facet

@@ -1,0 +1,74 @@
+// The exact reference: the IR evaluated in multiple precision (GNU MPFR, 128 bits by default),
+// with the ops' meanings of facet/semantics_generic.h (the same template evalOp instantiates in
+// float and double), and the per-sample condition number that says how much error the inputs'
+// own float rounding forces (docs/ACCURACY.md).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "facet/ir.h"
+#include "facet/layout.h"
+
+namespace facet::rt {
+
+/// How the record's floats are read.
+enum class ExactMode : uint8_t {
+    /// The float inputs exactly as stored: a float "unit" vector is unit only to ~6e-8, and the
+    /// result is the exact value of the model at those (slightly non-unit) inputs.
+    AsGiven,
+    /// N, L, V and T are renormalized in multiple precision first: the value the inputs meant.
+    /// Every error facet reports against "exact" is against this one.
+    Intended,
+};
+
+/// The unit roundoff of float, 2^-24: the relative error of rounding a real to float.
+inline constexpr double kFloatUnitRoundoff = 0x1p-24;
+/// The default working precision in bits (double has 53).
+inline constexpr int kExactBits = 128;
+
+/// One record's exact values, per output lane (lanes beyond the function's outputs repeat its
+/// last): the value rounded to double, and the componentwise relative condition number
+/// kappa = sum_i |x_i · d f / d x_i| / |f| of the Intended function over every record float
+/// (directions and parameters; bools excluded), by forward differences of relative step 2^-40
+/// in multiple precision. kappa · kFloatUnitRoundoff is the relative error that rounding the
+/// intended inputs to float forces on any evaluation. kappa is +Inf where a perturbation flips
+/// a branch (the horizon rule, a select: the result jumps) or f is 0 but a perturbed f is not;
+/// 0 where f and every perturbed f are 0.
+struct ExactSample {
+    double value[3] = {0, 0, 0};
+    double as_given[3] = {0, 0, 0};  // the AsGiven value
+    double kappa[3] = {0, 0, 0};
+};
+
+/// Evaluates one function (use its F64 lowering: its constants are not rounded to float; a
+/// constant such as PI is then exact to double, 1e-16, far below float's rounding). Not thread
+/// safe (it reuses its buffers); cheap to construct. About 100 ns per op at 128 bits: a model
+/// of 200 ops costs ~20 µs per value and ~20 values per ExactSample.
+class ExactEvaluator {
+  public:
+    explicit ExactEvaluator(const Function& fn, int bits = kExactBits);
+    ~ExactEvaluator();
+    ExactEvaluator(const ExactEvaluator&) = delete;
+    ExactEvaluator& operator=(const ExactEvaluator&) = delete;
+
+    const RecordLayout& layout() const;
+    /// The exact value of each lane on `record` (layout().floats values), rounded to double.
+    void value(const double* record, ExactMode mode, double out[3]);
+    void value(const float* record, ExactMode mode, double out[3]);
+    /// Value, AsGiven value and kappa.
+    ExactSample sample(const float* record);
+    ExactSample sample(const double* record);
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+/// The float value of each lane of `fn` (an F32 lowering) on one record by the IR interpreter:
+/// the operations the float backends perform, in the same order (evalOp in float), so for a
+/// function without transcendentals it is bit for bit the CPU's and lavapipe's result.
+void evaluateF32(const Function& fn, const float* record, float out[3]);
+
+}  // namespace facet::rt

@@ -1,0 +1,288 @@
+// The exact reference (exact.h): an MPFR number type and the IR interpreter templated on it.
+#include "facet/runtime/exact.h"
+
+#include <mpfr.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace facet::rt::mp {
+
+/// A multiple-precision real with value semantics; the precision of new values is the
+/// thread's current one (Mp::bits).
+class Mp {
+  public:
+    static int& bits() {
+        thread_local int b = kExactBits;
+        return b;
+    }
+    Mp() {
+        mpfr_init2(v_, bits());
+        mpfr_set_zero(v_, 1);
+    }
+    Mp(double d) {  // NOLINT: implicit, as a double converts to it exactly
+        mpfr_init2(v_, bits());
+        mpfr_set_d(v_, d, MPFR_RNDN);
+    }
+    Mp(const Mp& o) {
+        mpfr_init2(v_, mpfr_get_prec(o.v_));
+        mpfr_set(v_, o.v_, MPFR_RNDN);
+    }
+    Mp(Mp&& o) noexcept {
+        mpfr_init2(v_, mpfr_get_prec(o.v_));
+        mpfr_swap(v_, o.v_);
+    }
+    Mp& operator=(const Mp& o) {
+        if (this != &o) mpfr_set(v_, o.v_, MPFR_RNDN);
+        return *this;
+    }
+    Mp& operator=(Mp&& o) noexcept {
+        mpfr_swap(v_, o.v_);
+        return *this;
+    }
+    ~Mp() { mpfr_clear(v_); }
+
+    double toDouble() const { return mpfr_get_d(v_, MPFR_RNDN); }
+    bool isNan() const { return mpfr_nan_p(v_) != 0; }
+    mpfr_ptr raw() { return v_; }
+    mpfr_srcptr raw() const { return v_; }
+
+    template <int (*F)(mpfr_ptr, mpfr_srcptr, mpfr_srcptr, mpfr_rnd_t)>
+    static Mp binary(const Mp& a, const Mp& b) {
+        Mp r;
+        F(r.v_, a.v_, b.v_, MPFR_RNDN);
+        return r;
+    }
+    template <int (*F)(mpfr_ptr, mpfr_srcptr, mpfr_rnd_t)>
+    static Mp unary(const Mp& a) {
+        Mp r;
+        F(r.v_, a.v_, MPFR_RNDN);
+        return r;
+    }
+
+    friend Mp operator+(const Mp& a, const Mp& b) { return binary<mpfr_add>(a, b); }
+    friend Mp operator-(const Mp& a, const Mp& b) { return binary<mpfr_sub>(a, b); }
+    friend Mp operator*(const Mp& a, const Mp& b) { return binary<mpfr_mul>(a, b); }
+    friend Mp operator/(const Mp& a, const Mp& b) { return binary<mpfr_div>(a, b); }
+    friend Mp operator-(const Mp& a) { return unary<mpfr_neg>(a); }
+    // IEEE comparisons: false when either is NaN, except !=.
+    friend bool operator<(const Mp& a, const Mp& b) { return mpfr_less_p(a.v_, b.v_); }
+    friend bool operator<=(const Mp& a, const Mp& b) { return mpfr_lessequal_p(a.v_, b.v_); }
+    friend bool operator>(const Mp& a, const Mp& b) { return mpfr_greater_p(a.v_, b.v_); }
+    friend bool operator>=(const Mp& a, const Mp& b) { return mpfr_greaterequal_p(a.v_, b.v_); }
+    friend bool operator==(const Mp& a, const Mp& b) { return mpfr_equal_p(a.v_, b.v_); }
+    friend bool operator!=(const Mp& a, const Mp& b) { return !mpfr_equal_p(a.v_, b.v_); }
+
+  private:
+    mpfr_t v_;
+};
+
+// The functions evalOpAs finds by argument-dependent lookup: the mathematical functions,
+// correctly rounded at the working precision.
+inline Mp sqrt(const Mp& x) {
+    return Mp::unary<mpfr_sqrt>(x);
+}
+inline Mp exp(const Mp& x) {
+    return Mp::unary<mpfr_exp>(x);
+}
+inline Mp exp2(const Mp& x) {
+    return Mp::unary<mpfr_exp2>(x);
+}
+inline Mp log(const Mp& x) {
+    return Mp::unary<mpfr_log>(x);
+}
+inline Mp log2(const Mp& x) {
+    return Mp::unary<mpfr_log2>(x);
+}
+inline Mp fabs(const Mp& x) {
+    return Mp::unary<mpfr_abs>(x);
+}
+inline Mp erf(const Mp& x) {
+    return Mp::unary<mpfr_erf>(x);
+}
+inline Mp pow(const Mp& x, const Mp& y) {
+    return Mp::binary<mpfr_pow>(x, y);
+}
+
+}  // namespace facet::rt::mp
+
+namespace std {
+template <>
+class numeric_limits<facet::rt::mp::Mp> {
+  public:
+    static constexpr bool is_specialized = true;
+    static facet::rt::mp::Mp quiet_NaN() {
+        return facet::rt::mp::Mp(std::numeric_limits<double>::quiet_NaN());
+    }
+    static facet::rt::mp::Mp infinity() {
+        return facet::rt::mp::Mp(std::numeric_limits<double>::infinity());
+    }
+};
+}  // namespace std
+
+// After the Mp declarations: evalOpAs<Mp> resolves lib::pow's and lib::min's operations on
+// them.
+#include "facet/semantics_generic.h"
+
+namespace facet::rt {
+
+namespace {
+
+using mp::Mp;
+
+/// Every node's value on a record (record[i] as T), the horizon rule applied to the outputs.
+template <typename T>
+void interpret(const Function& fn, const RecordLayout& layout, const T* record,
+               std::vector<T>* values, T out[3]) {
+    std::vector<T>& v = *values;
+    v.resize(fn.nodes.size());
+    const T zero(0.0);
+    for (size_t k = 0; k < fn.nodes.size(); ++k) {
+        const Node& nd = fn.nodes[k];
+        switch (nd.op) {
+            case Op::Const:
+                v[k] = T(nd.value);
+                break;
+            case Op::Param:
+                v[k] = record[layout.paramLane(nd.index)];
+                if (nd.is_bool) v[k] = T(v[k] != zero ? 1.0 : 0.0);
+                break;
+            case Op::Input:
+                v[k] = record[nd.index];
+                break;
+            default:
+                v[k] = evalOpAs<T>(nd.op, nd.a != kNone ? v[nd.a] : zero,
+                                   nd.b != kNone ? v[nd.b] : zero, nd.c != kNone ? v[nd.c] : zero);
+        }
+    }
+    const bool lit = fn.guard == kNone || v[fn.guard] != zero;
+    for (size_t lane = 0; lane < 3; ++lane) {
+        const size_t o = std::min(lane, fn.outputs.size() - 1);
+        out[lane] = lit ? v[fn.outputs[o]] : zero;
+    }
+}
+
+}  // namespace
+
+struct ExactEvaluator::Impl {
+    const Function& fn;
+    RecordLayout layout;
+    int bits;
+    std::vector<Mp> values, record, work;
+    std::vector<bool> perturbable;  // record floats that kappa perturbs
+
+    Impl(const Function& f, int b) : fn(f), layout(RecordLayout::of(f)), bits(b) {
+        perturbable.assign(layout.floats, true);
+        for (size_t p = 0; p < fn.params.size(); ++p)
+            if (fn.params[p].type == Type::Bool) perturbable[layout.offset[p]] = false;
+    }
+
+    /// Loads `rec` (as given) into `record`, renormalizing the directions for Intended.
+    template <typename R>
+    void load(const R* rec) {
+        record.resize(layout.floats);
+        for (uint32_t i = 0; i < layout.floats; ++i) record[i] = Mp(static_cast<double>(rec[i]));
+    }
+    void normalize(std::vector<Mp>* r) {
+        for (uint32_t g = 0; g < kGeomFloats; g += 3) {
+            Mp len =
+                sqrt((*r)[g] * (*r)[g] + (*r)[g + 1] * (*r)[g + 1] + (*r)[g + 2] * (*r)[g + 2]);
+            if (len == Mp(0.0) || len.isNan()) continue;  // a zero vector stays as it is
+            for (int c = 0; c < 3; ++c) (*r)[g + c] = (*r)[g + c] / len;
+        }
+    }
+    void run(const std::vector<Mp>& r, ExactMode mode, Mp out[3]) {
+        if (mode == ExactMode::Intended) {
+            work = r;
+            normalize(&work);
+            interpret<Mp>(fn, layout, work.data(), &values, out);
+        } else {
+            interpret<Mp>(fn, layout, r.data(), &values, out);
+        }
+    }
+
+    template <typename R>
+    void valueOf(const R* rec, ExactMode mode, double out[3]) {
+        const int saved = Mp::bits();
+        Mp::bits() = bits;
+        load(rec);
+        Mp r[3];
+        run(record, mode, r);
+        for (int c = 0; c < 3; ++c) out[c] = r[c].toDouble();
+        Mp::bits() = saved;
+    }
+
+    template <typename R>
+    ExactSample sampleOf(const R* rec) {
+        const int saved = Mp::bits();
+        Mp::bits() = bits;
+        load(rec);
+        ExactSample s;
+        Mp f[3], g[3];
+        run(record, ExactMode::AsGiven, g);
+        run(record, ExactMode::Intended, f);
+        for (int c = 0; c < 3; ++c) {
+            s.as_given[c] = g[c].toDouble();
+            s.value[c] = f[c].toDouble();
+        }
+        // kappa by forward differences: x_i -> x_i (1 + h), h = 2^-40; the neglected second
+        // order term is ~h relative, and the working precision leaves 88 bits for the difference.
+        const Mp h(0x1p-40);
+        double kappa[3] = {0, 0, 0};
+        bool f_zero[3];
+        for (int c = 0; c < 3; ++c) f_zero[c] = f[c] == Mp(0.0);
+        std::vector<Mp> pert = record;
+        for (uint32_t i = 0; i < layout.floats; ++i) {
+            if (!perturbable[i] || record[i] == Mp(0.0)) continue;  // exact in float
+            if (i >= RecordLayout::kT && i < RecordLayout::kT + 3 && !layout.reads_tangent)
+                continue;
+            pert[i] = record[i] + record[i] * h;
+            Mp fp[3];
+            run(pert, ExactMode::Intended, fp);
+            pert[i] = record[i];
+            for (int c = 0; c < 3; ++c) {
+                Mp d = fabs(fp[c] - f[c]);
+                if (d == Mp(0.0)) continue;
+                if (f_zero[c] || d.isNan()) {
+                    kappa[c] = std::numeric_limits<double>::infinity();
+                    continue;
+                }
+                kappa[c] += (d / (fabs(f[c]) * h)).toDouble();
+            }
+        }
+        for (int c = 0; c < 3; ++c) s.kappa[c] = kappa[c];
+        Mp::bits() = saved;
+        return s;
+    }
+};
+
+ExactEvaluator::ExactEvaluator(const Function& fn, int bits)
+    : impl_(std::make_unique<Impl>(fn, bits)) {}
+ExactEvaluator::~ExactEvaluator() = default;
+
+const RecordLayout& ExactEvaluator::layout() const {
+    return impl_->layout;
+}
+
+void ExactEvaluator::value(const double* record, ExactMode mode, double out[3]) {
+    impl_->valueOf(record, mode, out);
+}
+void ExactEvaluator::value(const float* record, ExactMode mode, double out[3]) {
+    impl_->valueOf(record, mode, out);
+}
+ExactSample ExactEvaluator::sample(const float* record) {
+    return impl_->sampleOf(record);
+}
+ExactSample ExactEvaluator::sample(const double* record) {
+    return impl_->sampleOf(record);
+}
+
+void evaluateF32(const Function& fn, const float* record, float out[3]) {
+    const RecordLayout layout = RecordLayout::of(fn);
+    std::vector<float> values;
+    interpret<float>(fn, layout, record, &values, out);
+}
+
+}  // namespace facet::rt

@@ -1,0 +1,351 @@
+// Issue 9, "Accuracy": the exact reference (runtime judge/exact.cpp) against closed forms, the
+// accuracy rewrites (generator/src/rewrite_accuracy.cpp) against their identities in multiple
+// precision, and the avoidable-error judgement (judge/accuracy.cpp) on ggx and ggx_unrewritten.
+#include "facet/runtime/accuracy.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+
+#include "facet/driver.h"
+#include "facet/lower.h"
+#include "facet/passes.h"
+#include "facet/program.h"
+#include "facet/runtime/exact.h"
+#include "facet/semantics.h"
+
+namespace facet::rt {
+namespace {
+
+using LD = long double;
+constexpr LD kPiL = 3.141592653589793238462643383279502884L;
+
+const Program& stdlib() {
+    static std::unique_ptr<Program> p = loadProgram({});
+    return *p;
+}
+
+Function term(const std::string& name, Precision p) {
+    return optimize(lowerTerm(*stdlib().terms.at(name), p, false));
+}
+
+/// A term of a test program, lowered without the pipeline, then rewritten with `rules` (or not).
+Function testTerm(const std::string& body, Precision p, const AccuracyRewrites* rules) {
+    static std::map<std::string, std::unique_ptr<Program>> progs;
+    auto& prog = progs[body];
+    if (!prog)
+        prog = loadProgramFromText(
+            "t.facet", "term D t(@role(width) alpha: float in [0, 1]) {\n" + body + "\n}\n");
+    Function f = foldConstants(lowerTerm(*prog->terms.at("t"), p, false));
+    return rules ? rewriteForAccuracy(f, *rules) : f;
+}
+
+/// A record: N, L, V, T, alpha.
+struct Rec {
+    float r[13];
+};
+Rec rec(const double n[3], const double l[3], const double v[3], double alpha) {
+    Rec x{};
+    for (int c = 0; c < 3; ++c) {
+        x.r[c] = static_cast<float>(n[c]);
+        x.r[3 + c] = static_cast<float>(l[c]);
+        x.r[6 + c] = static_cast<float>(v[c]);
+    }
+    x.r[9] = 1, x.r[12] = static_cast<float>(alpha);
+    return x;
+}
+
+/// Random unit directions around N = z, near the mirror configuration when `near`.
+std::vector<Rec> randomRecords(size_t n, uint64_t seed, bool near) {
+    std::mt19937_64 g(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<Rec> out;
+    for (size_t i = 0; i < n; ++i) {
+        auto dir = [&](double max_theta) {
+            double t = max_theta * u(g), p = 2 * M_PI * u(g);
+            return std::array<double, 3>{std::sin(t) * std::cos(p), std::sin(t) * std::sin(p),
+                                         std::cos(t)};
+        };
+        std::array<double, 3> nn = {0, 0, 1}, l = dir(1.4), v = dir(1.4);
+        if (near) v = {-l[0] + 1e-4 * (u(g) - 0.5), -l[1], l[2]};  // L, V mirrored: H ≈ N
+        double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        for (double& c : v) c /= len;
+        // A random rotation so that no component is special.
+        double a = 2 * M_PI * u(g), ca = std::cos(a), sa = std::sin(a);
+        for (auto* w : {&nn, &l, &v}) {
+            double x = (*w)[0], z = (*w)[2];
+            (*w)[0] = ca * x + sa * z, (*w)[2] = -sa * x + ca * z;
+        }
+        out.push_back(rec(nn.data(), l.data(), v.data(), std::pow(10.0, -4 * u(g))));
+    }
+    return out;
+}
+
+// ---- the exact reference -----------------------------------------------------------------
+
+// Every op kind through the exact evaluator against evalOp in double (facet/semantics.h) on
+// operands where double is accurate to a few ulps: the MPFR type's operators and functions
+// mean what the op does (the op semantics themselves are one template, semantics_generic.h).
+TEST(Exact, EveryOpMatchesEvalOpInDouble) {
+    const double xs[] = {0.75, -0.5, 2.5, 0.0, 1.0};
+    const double ys[] = {0.3, 0.3, -1.25, 0.0, 1.0};
+    for (int o = static_cast<int>(Op::Add); o <= static_cast<int>(Op::Select); ++o) {
+        const Op op = static_cast<Op>(o);
+        for (size_t k = 0; k < 5; ++k) {
+            Function fn;
+            fn.precision = Precision::F64;
+            Builder b(fn, false, false);
+            Node in;
+            in.op = Op::Input;
+            in.index = 0;
+            uint32_t x = b.add(in);
+            in.index = 1;
+            uint32_t y = b.add(in);
+            in.index = 2;
+            uint32_t z = b.add(in);
+            const int ar = opArity(op);
+            uint32_t r = b.op(op, x, ar > 1 ? y : kNone, ar > 2 ? z : kNone);
+            // A bool result becomes 0 / 1 through a select, as models use it.
+            if (fn.nodes[r].is_bool) r = b.op(Op::Select, r, b.constant(1), b.constant(0));
+            fn.outputs = {r};
+            double rec[12] = {xs[k], ys[k], 7.0};
+            ExactEvaluator ex(fn);
+            double got[3];
+            ex.value(rec, ExactMode::AsGiven, got);
+            double want = evalOp(Precision::F64, op, xs[k], ys[k], 7.0);
+            if (fn.nodes[fn.outputs[0]].op == Op::Select && op != Op::Select)
+                want = want != 0 ? 1 : 0;
+            if (std::isnan(want)) {
+                EXPECT_TRUE(std::isnan(got[0])) << opName(op) << " at " << xs[k];
+                continue;
+            }
+            if (std::isinf(want)) {
+                EXPECT_EQ(got[0], want) << opName(op) << " at " << xs[k];
+                continue;
+            }
+            // Erf: the double library's erf is within 1 ulp; pow, exp, log: within 1 ulp.
+            EXPECT_NEAR(got[0], want, 4e-16 * std::fabs(want) + 1e-300)
+                << opName(op) << "(" << xs[k] << ", " << ys[k] << ")";
+        }
+    }
+}
+
+// GGX D at NoH = 1 is alpha² / (pi alpha⁴) = 1 / (pi alpha²) (Walter et al. 2007, eq. 33 with
+// NoH = 1), evaluated here in long double from the float alpha.
+TEST(Exact, GgxAtTheMirrorDirectionIsOneOverPiAlphaSquared) {
+    const Function f = term("ggx", Precision::F64);
+    ExactEvaluator ex(f);
+    const double n[3] = {0, 0, 1};
+    for (double alpha : {1.0, 0.5, 0.1, 1e-3, 2e-3}) {
+        Rec r = rec(n, n, n, alpha);
+        double got[3];
+        ex.value(r.r, ExactMode::Intended, got);
+        const LD a = r.r[12];
+        const LD want = 1 / (kPiL * a * a);
+        EXPECT_NEAR(got[0], static_cast<double>(want), 1e-15 * static_cast<double>(want)) << alpha;
+    }
+}
+
+// Beckmann D at NoH = 1 is exp(0) / (pi alpha²) (Walter et al. 2007, eq. 25).
+TEST(Exact, BeckmannAtTheMirrorDirectionIsOneOverPiAlphaSquared) {
+    const Function f = term("beckmann", Precision::F64);
+    ExactEvaluator ex(f);
+    const double n[3] = {0, 0, 1};
+    for (double alpha : {1.0, 0.3, 1e-3}) {
+        Rec r = rec(n, n, n, alpha);
+        double got[3];
+        ex.value(r.r, ExactMode::Intended, got);
+        const LD a = r.r[12];
+        const LD want = 1 / (kPiL * a * a);
+        EXPECT_NEAR(got[0], static_cast<double>(want), 1e-15 * static_cast<double>(want));
+    }
+}
+
+// Intended vs as given: for N = (0.6, 0, 0.8) in float (not unit: 0.6f² + 0.8f² - 1 ≈ 6e-8)
+// the as-given NoH differs from the renormalized one; in long double from the floats:
+// NoH_given = N·H, NoH_intended = N·H / |N|; GGX's d = 1 - c² + c² a2.
+TEST(Exact, IntendedRenormalizesTheDirections) {
+    const Function f = term("ggx_unrewritten", Precision::F64);
+    ExactEvaluator ex(f);
+    const double n[3] = {0.6, 0, 0.8};
+    const double alpha = 0.01;
+    Rec r = rec(n, n, n, alpha);
+    auto D = [&](bool intended) {
+        LD N[3] = {r.r[0], r.r[1], r.r[2]};
+        LD len = std::sqrt(N[0] * N[0] + N[1] * N[1] + N[2] * N[2]);
+        LD c = (N[0] * N[0] + N[1] * N[1] + N[2] * N[2]) / len;  // H = N / |N|
+        if (intended) c = 1;
+        c = std::min<LD>(c, 1);
+        LD a2 = LD(r.r[12]) * r.r[12];
+        LD d = (1 - c * c) + c * c * a2;
+        return a2 / (kPiL * d * d);
+    };
+    double given[3], intended[3];
+    ex.value(r.r, ExactMode::AsGiven, given);
+    ex.value(r.r, ExactMode::Intended, intended);
+    EXPECT_NEAR(intended[0], static_cast<double>(D(true)), 1e-14 * intended[0]);
+    EXPECT_NEAR(given[0], static_cast<double>(D(false)), 1e-9 * given[0]);
+}
+
+// kappa of f(x) = alpha² (a term reading alpha only) is 2 (x f'(x) / f = 2), and of 1 / alpha
+// it is 1; by the derivative, independently of the evaluator.
+TEST(Exact, ConditionNumberOfPowers) {
+    Function sq = testTerm("return alpha * alpha", Precision::F64, nullptr);
+    Function inv = testTerm("return 1 / alpha", Precision::F64, nullptr);
+    const double n[3] = {0, 0, 1};
+    Rec r = rec(n, n, n, 0.3);
+    EXPECT_NEAR(ExactEvaluator(sq).sample(r.r).kappa[0], 2.0, 1e-9);
+    EXPECT_NEAR(ExactEvaluator(inv).sample(r.r).kappa[0], 1.0, 1e-9);
+}
+
+// ---- the rewrites against their identities --------------------------------------------------
+
+/// The rewritten and the unrewritten function agree in multiple precision (Intended: unit
+/// vectors exactly) to double rounding on every record, and the rewrite did apply. The
+/// expected value is the identity's other side, evaluated by the same evaluator.
+void expectIdentity(const std::string& body, const AccuracyRewrites& rules,
+                    const std::vector<Rec>& recs) {
+    const Function plain = testTerm(body, Precision::F64, nullptr);
+    const Function rewritten = testTerm(body, Precision::F64, &rules);
+    ASSERT_NE(printIr(plain), printIr(rewritten)) << "the rule did not apply to: " << body;
+    // 512 bits: the unrewritten side's own cancellation (sqrt(1 + x) - 1 at x = 1e-27 loses 90
+    // bits) must not show.
+    ExactEvaluator a(plain, 512), b(rewritten, 512);
+    for (const Rec& r : recs) {
+        double x[3], y[3];
+        a.value(r.r, ExactMode::Intended, x);
+        b.value(r.r, ExactMode::Intended, y);
+        if (std::isnan(x[0])) {
+            EXPECT_TRUE(std::isnan(y[0])) << body;
+            continue;
+        }
+        EXPECT_NEAR(y[0], x[0], 4e-16 * std::fabs(x[0]) + 1e-300)
+            << body << " at n " << r.r[0] << "," << r.r[1] << "," << r.r[2] << " l " << r.r[3]
+            << "," << r.r[4] << "," << r.r[5] << " alpha " << r.r[12];
+    }
+}
+
+std::vector<Rec> identityRecords() {
+    std::vector<Rec> recs = randomRecords(300, 7, false);
+    for (const Rec& r : randomRecords(300, 8, true)) recs.push_back(r);
+    // Edges: the mirror direction exactly, grazing, L = V, L = -V (H undefined: NaN).
+    const double n[3] = {0, 0, 1}, g[3] = {1, 0, 1e-7}, m[3] = {-1, 0, 1e-7}, o[3] = {0, 0, -1};
+    const double t[3] = {0.6, 0, 0.8};
+    for (double a : {0.0, 1e-9, 1e-3, 1.0}) {
+        recs.push_back(rec(n, n, n, a));
+        recs.push_back(rec(n, g, m, a));
+        recs.push_back(rec(n, t, t, a));
+        recs.push_back(rec(n, g, g, a));
+        recs.push_back(rec(n, n, o, a));
+    }
+    return recs;
+}
+
+TEST(Rewrite, LagrangeIdentity) {
+    AccuracyRewrites only;
+    only.sqrt1pm1 = false;
+    const std::vector<Rec> recs = identityRecords();
+    expectIdentity("return 1 - NoH * NoH", only, recs);
+    expectIdentity("return NoL * NoL - 1", only, recs);
+    expectIdentity("let c = clamp(NoH, 0, 1)\nreturn 1 - c * c", only, recs);
+    expectIdentity("let c = clamp(NoV, 1e-20, 1)\nreturn 1 - c * c", only, recs);
+    expectIdentity("let c = max(NoH, 0)\nreturn 1 - c * c + alpha", only, recs);
+}
+
+TEST(Rewrite, Sqrt1pm1Identity) {
+    AccuracyRewrites only;
+    only.lagrange = false;
+    const std::vector<Rec> recs = identityRecords();
+    expectIdentity("return sqrt(1 + alpha * alpha * NoL) - 1", only, recs);
+    expectIdentity("return sqrt(alpha * (1 - NoV * NoV) / (NoV * NoV) + 1) - 1", only, recs);
+}
+
+TEST(Rewrite, RulesTurnOffAndUnrewrittenTermsAreLeft) {
+    AccuracyRewrites none;
+    none.lagrange = none.sqrt1pm1 = false;
+    const Function plain = testTerm("return 1 - NoH * NoH", Precision::F32, nullptr);
+    EXPECT_EQ(printIr(rewriteForAccuracy(plain, none)), printIr(plain));
+    // ggx_unrewritten is ggx's text under @unrewritten(ggx): as written, no cross product.
+    const Function u =
+        optimize(lowerTerm(*stdlib().terms.at("ggx_unrewritten"), Precision::F32, false));
+    const Function g = term("ggx", Precision::F32);
+    EXPECT_EQ(printIr(u).find("Sub"), printIr(u).rfind("Sub")) << printIr(u);  // one: 1 - c2
+    EXPECT_NE(printIr(g), printIr(u));
+}
+
+/// The largest float relative error against the exact (Intended) value over the records where
+/// the inputs allow it: kappa · u <= 1e-6 (issue 9's goal), beside the largest kappa · u there.
+double maxFloatError(const std::string& name, const std::vector<Rec>& recs) {
+    const Function f32 = term(name, Precision::F32), f64 = term(name, Precision::F64);
+    ExactEvaluator ex(f64);
+    double worst = 0;
+    for (const Rec& r : recs) {
+        float got[3];
+        evaluateF32(f32, r.r, got);
+        const ExactSample e = ex.sample(r.r);
+        if (e.value[0] == 0 || !(e.kappa[0] * kFloatUnitRoundoff <= 1e-6)) continue;
+        worst = std::max(worst, std::fabs(got[0] - e.value[0]) / std::fabs(e.value[0]));
+    }
+    return worst;
+}
+
+/// Near the mirror direction at alpha = 1e-3: H within 3 alpha of N.
+std::vector<Rec> nearMirror(double alpha, size_t n) {
+    std::vector<ParamSpec> params(1);
+    params[0].name = "alpha";
+    params[0].role = Role::Width;
+    params[0].has_range = true;
+    params[0].lo = params[0].hi = alpha;
+    SampleSet s = nearMirrorSamples(params, n, 3);
+    std::vector<Rec> out(n);
+    for (size_t i = 0; i < n; ++i) std::copy(s.record(i), s.record(i) + 13, out[i].r);
+    return out;
+}
+
+// The goal of issue 9: GGX and Beckmann D in float within 1e-6 of the exact value at alpha
+// 1e-3 near the mirror direction (from ~1e-1 before the rewrite).
+TEST(Rewrite, GgxAndBeckmannNearTheMirrorInFloat) {
+    const std::vector<Rec> recs = nearMirror(1e-3, 400);
+    const double ggx = maxFloatError("ggx", recs), ggx_u = maxFloatError("ggx_unrewritten", recs);
+    const double bk = maxFloatError("beckmann", recs),
+                 bk_u = maxFloatError("beckmann_unrewritten", recs);
+    std::printf(
+        "alpha 1e-3 near mirror, float vs exact: ggx %.3g (unrewritten %.3g), beckmann "
+        "%.3g (unrewritten %.3g)\n",
+        ggx, ggx_u, bk, bk_u);
+    EXPECT_LE(ggx, 1e-6);
+    EXPECT_LE(bk, 1e-6);
+    EXPECT_GT(ggx_u, 1e-3);
+    EXPECT_GT(bk_u, 1e-3);
+}
+
+// ---- avoidable error -------------------------------------------------------------------------
+
+AccuracyReport judge(const std::string& name) {
+    const Function f32 = term(name, Precision::F32), f64 = term(name, Precision::F64);
+    std::vector<ParamSpec> params = f64.params;
+    SampleSet s = nearMirrorSamples(params, 300, 5);
+    std::vector<double> got(s.count() * 3);
+    for (size_t i = 0; i < s.count(); ++i) {
+        float g[3];
+        evaluateF32(f32, s.record(i), g);
+        for (int c = 0; c < 3; ++c) got[i * 3 + c] = g[c];
+    }
+    return judgeAccuracy(f64, s, std::vector<std::string>(s.count(), "near_mirror"),
+                         {{Backend::Cpu, got}}, AccuracyOptions{});
+}
+
+TEST(Avoidable, FailsOnGgxUnrewrittenAndPassesOnGgx) {
+    const AccuracyReport u = judge("ggx_unrewritten"), g = judge("ggx");
+    std::printf("%s", accuracyMarkdown({{"ggx_unrewritten", u}, {"ggx", g}}).c_str());
+    EXPECT_TRUE(u.fails());
+    EXPECT_FALSE(g.fails());
+    EXPECT_TRUE(judge("beckmann_unrewritten").fails());
+    EXPECT_FALSE(judge("beckmann").fails());
+}
+
+}  // namespace
+}  // namespace facet::rt
