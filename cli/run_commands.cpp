@@ -32,7 +32,7 @@ int fail(const std::string& msg) {
 struct Args {
     std::vector<std::string> files;
     std::string model, samples, backend, out, json, device, seed, count, chart, per_region;
-    bool no_vulkan = false, validation = false;
+    bool no_vulkan = false, validation = false, no_accuracy = false;
     facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
 };
 
@@ -71,6 +71,8 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
             a->csv.renormalize = true;
         else if (s == "--validation")
             a->validation = true;
+        else if (s == "--no-accuracy")  // check: skip the exact reference (docs/ACCURACY.md)
+            a->no_accuracy = true;
         else if (s.size() > 1 && s[0] == '-')
             return usage("unknown option '" + s + "' for '" + cmd + "'");
         else
@@ -190,6 +192,7 @@ int cmdCheck(const std::vector<std::string>& args) {
     opts.use_vulkan = !a.no_vulkan;
     opts.vulkan.device = a.device;
     opts.vulkan.validation = a.validation;
+    opts.accuracy.enabled = !a.no_accuracy;
 
     double t0 = now();
     auto prog = facet::loadProgram(a.files);
@@ -216,6 +219,7 @@ int cmdCheck(const std::vector<std::string>& args) {
         return fail(a.model.empty() ? "nothing to check: no model or material"
                                     : "no model or material '" + a.model + "'");
     std::cout << facet::rt::formatCheckTable(checks);
+    std::cout << facet::rt::formatAccuracyTable(checks);
     bool all = true;
     for (const auto& c : checks) {
         all = all && c.pass();

@@ -198,10 +198,58 @@ class Rewriter {
         return r;
     }
 
+    /// The geometric input vector g (N, L, V, T = 0..3), or -1.
+    int inputVector(const Vec3& v) const {
+        for (int k = 0; k < 3; ++k)
+            if (at(v.c[k]).op != Op::Input || at(v.c[k]).index != at(v.c[0]).index + k)
+                return -1;
+        return at(v.c[0]).index % 3 == 0 ? static_cast<int>(at(v.c[0]).index / 3) : -1;
+    }
+
+    /// Rule half_angle: L·H = V·H = |L + V| / 2 for unit L, V and H = (L + V) / |L + V|
+    /// (L·(L + V) = 1 + L·V = |L + V|² / 2). Near L = −V the dot product cancels: with float
+    /// inputs unit only to ~6e-8, 1 + L·V is dominated by their length errors and V·H can even
+    /// turn negative (Cook-Torrance's G then drops to 0 where the exact value is 1e8); |L + V|
+    /// is a square root of a sum of squares, never negative. Domain: L, V unit. The form is
+    /// 0.5 |L + V| + 0 · H_x, so that at L = −V (|L + V| = 0, H = 0 / 0) the result is still
+    /// NaN, as the guards that test for an undefined half vector expect; elsewhere 0 · H_x is ±0
+    /// and the sum exact.
+    uint32_t halfAngle(Builder& b, const Node& n) {
+        Vec3 x, h;
+        if (!matchDot(static_cast<uint32_t>(&n - fn_.nodes.data()), &x, &h)) return kNone;
+        const int g = inputVector(x);
+        if (g != 1 && g != 2) return kNone;  // L or V
+        uint32_t len = kNone;
+        for (int k = 0; k < 3; ++k) {
+            const Node& d = at(h.c[k]);
+            if (d.op != Op::Div || (len != kNone && d.b != len)) return kNone;
+            len = d.b;
+            const Node& sum = at(d.a);
+            if (sum.op != Op::Add) return kNone;
+            const Node &la = at(sum.a), &vb = at(sum.b);
+            if (la.op != Op::Input || vb.op != Op::Input || la.index != 3u + k ||
+                vb.index != 6u + k)
+                return kNone;
+        }
+        if (at(len).op != Op::Sqrt) return kNone;
+        Vec3 p, q;
+        if (!matchDot(at(len).a, &p, &q)) return kNone;
+        for (int k = 0; k < 3; ++k)
+            if (p.c[k] != at(h.c[k]).a || q.c[k] != at(h.c[k]).a) return kNone;
+        const std::string name = b.name;
+        b.name.clear();
+        const uint32_t r =
+            b.op(Op::Add, b.op(Op::Mul, b.constant(0.5), map_[len]),
+                 b.op(Op::Mul, b.constant(0.0), map_[h.c[0]]));
+        if (!name.empty() && b.fn().nodes[r].name.empty()) b.fn().nodes[r].name = name;
+        return r;
+    }
+
     uint32_t rewrite(Builder& b, const Node& n) {
         uint32_t r = kNone;
         if (rules_.lagrange) r = lagrange(b, n);
         if (r == kNone && rules_.sqrt1pm1) r = sqrt1pm1(b, n);
+        if (r == kNone && rules_.half_angle) r = halfAngle(b, n);
         return r;
     }
 

@@ -191,14 +191,17 @@ TEST(Exact, IntendedRenormalizesTheDirections) {
 }
 
 // kappa of f(x) = alpha² (a term reading alpha only) is 2 (x f'(x) / f = 2), and of 1 / alpha
-// it is 1; by the derivative, independently of the evaluator.
+// it is 1; by the derivative, independently of the evaluator. The evaluator's difference at
+// step h = 8 u (the larger side of ±h) adds h: ((1 + h)² − 1) / h = 2 + h, (1 / (1 − h) − 1) / h
+// = 1 + h + O(h²).
 TEST(Exact, ConditionNumberOfPowers) {
     Function sq = testTerm("return alpha * alpha", Precision::F64, nullptr);
     Function inv = testTerm("return 1 / alpha", Precision::F64, nullptr);
     const double n[3] = {0, 0, 1};
     Rec r = rec(n, n, n, 0.3);
-    EXPECT_NEAR(ExactEvaluator(sq).sample(r.r).kappa[0], 2.0, 1e-9);
-    EXPECT_NEAR(ExactEvaluator(inv).sample(r.r).kappa[0], 1.0, 1e-9);
+    const double h = 8 * kFloatUnitRoundoff;
+    EXPECT_NEAR(ExactEvaluator(sq).sample(r.r).kappa[0], 2.0 + h, 1e-12);
+    EXPECT_NEAR(ExactEvaluator(inv).sample(r.r).kappa[0], 1.0 + h, 1e-12);
 }
 
 // ---- the rewrites against their identities --------------------------------------------------
@@ -246,7 +249,7 @@ std::vector<Rec> identityRecords() {
 
 TEST(Rewrite, LagrangeIdentity) {
     AccuracyRewrites only;
-    only.sqrt1pm1 = false;
+    only.sqrt1pm1 = only.half_angle = false;
     const std::vector<Rec> recs = identityRecords();
     expectIdentity("return 1 - NoH * NoH", only, recs);
     expectIdentity("return NoL * NoL - 1", only, recs);
@@ -257,15 +260,26 @@ TEST(Rewrite, LagrangeIdentity) {
 
 TEST(Rewrite, Sqrt1pm1Identity) {
     AccuracyRewrites only;
-    only.lagrange = false;
+    only.lagrange = only.half_angle = false;
     const std::vector<Rec> recs = identityRecords();
     expectIdentity("return sqrt(1 + alpha * alpha * NoL) - 1", only, recs);
     expectIdentity("return sqrt(alpha * (1 - NoV * NoV) / (NoV * NoV) + 1) - 1", only, recs);
 }
 
+TEST(Rewrite, HalfAngleIdentity) {
+    AccuracyRewrites only;
+    only.lagrange = only.sqrt1pm1 = false;
+    std::vector<Rec> recs = identityRecords();
+    // Near L = -V (H is then set by the tiny L + V).
+    const double n[3] = {0, 0, 1}, l[3] = {0.6, 0, 0.8}, v[3] = {-0.6, 1e-4, -0.8 + 1e-4};
+    recs.push_back(rec(n, l, v, 0.5));
+    expectIdentity("return VoH", only, recs);
+    expectIdentity("return alpha * LoH", only, recs);
+}
+
 TEST(Rewrite, RulesTurnOffAndUnrewrittenTermsAreLeft) {
     AccuracyRewrites none;
-    none.lagrange = none.sqrt1pm1 = false;
+    none.lagrange = none.sqrt1pm1 = none.half_angle = false;
     const Function plain = testTerm("return 1 - NoH * NoH", Precision::F32, nullptr);
     EXPECT_EQ(printIr(rewriteForAccuracy(plain, none)), printIr(plain));
     // ggx_unrewritten is ggx's text under @unrewritten(ggx): as written, no cross product.

@@ -32,6 +32,8 @@ struct AccuracyRewrites {
     bool lagrange = true;
     /// sqrt(1 + x) − 1 → x / (sqrt(1 + x) + 1) (Smith Λ at small α or normal incidence).
     bool sqrt1pm1 = true;
+    /// L·H, V·H → |L + V| / 2 for unit L, V (near L = −V, where V·H cancels and can flip sign).
+    bool half_angle = true;
 };
 /// The rules `optimize` applies. The standard library's CPU code is generated at build time
 /// with the defaults: change them only in a process that evaluates its own lowerings (tests,

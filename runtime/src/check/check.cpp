@@ -56,7 +56,7 @@ const PairReport* ModelCheck::pair(Backend a, Backend b) const {
 bool ModelCheck::pass() const {
     for (const PairReport& p : pairs)
         if (!p.pass()) return false;
-    return true;
+    return !accuracy.fails();
 }
 
 std::vector<CheckPair> checkPairs(const std::vector<Backend>& ran) {
@@ -398,6 +398,40 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
         if (total == 0) break;
     }
     for (const PairAccumulator& a : acc) out->pairs.push_back(a.finish());
+    if (!opts_.accuracy.enabled) return true;
+
+    // Accuracy against the exact reference, on a bounded subset (accuracy.h): the stream's first
+    // samples, the float-vs-reference pairs' worst samples, and the near-mirror samples.
+    SampleSet sub = from_csv ? slice(s, 0, std::min(opts_.accuracy.subset, s.count()))
+                             : generateSampleRange(specs, total, opts_.seed, 0,
+                                                   std::min(opts_.accuracy.subset, total));
+    std::vector<std::string> regions;
+    for (size_t i = 0; i < sub.count(); ++i)
+        regions.push_back(sub.region.empty() ? "user"
+                                             : regionName(static_cast<Region>(sub.region[i])));
+    for (const PairReport& p : out->pairs)
+        for (const PairReport::Worst& w : p.worst)
+            if (w.inputs.size() == sub.stride) {
+                sub.data.insert(sub.data.end(), w.inputs.begin(), w.inputs.end());
+                regions.push_back("worst");
+            }
+    if (!from_csv) {
+        const SampleSet mirror = nearMirrorSamples(specs, opts_.accuracy.near_mirror, opts_.seed);
+        for (size_t i = 0; i < mirror.count(); ++i) {
+            const float* r = mirror.record(i);
+            sub.data.insert(sub.data.end(), r, r + sub.stride);  // T is in every record
+            regions.push_back("near_mirror");
+        }
+    }
+    sub.region.assign(sub.count(), static_cast<uint8_t>(Region::User));
+    std::vector<std::pair<Backend, std::vector<double>>> got;
+    for (Backend b : out->backends) {
+        if (!backendInfo(b).is_float) continue;
+        got.push_back({b, {}});
+        if (!run(b, prepared[static_cast<size_t>(b)], sub, &got.back().second, out, error))
+            return false;
+    }
+    out->accuracy = judgeAccuracy(ref, sub, regions, got, opts_.accuracy);
     return true;
 }
 

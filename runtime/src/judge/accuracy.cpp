@@ -159,6 +159,7 @@ AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
                         cell.max_kappa_u = std::max(cell.max_kappa_u, kappa * kFloatUnitRoundoff);
                     if (score > 1) {
                         ++cell.avoidable;
+                        cell.max_avoidable = std::max(cell.max_avoidable, rel);
                         if (rel > options.fail_above) ++cell.failing;
                     }
                     auto it = worst_score.find(key);
@@ -202,7 +203,7 @@ std::string num(double v) {
     return b;
 }
 std::string jnum(double v) {
-    if (!std::isfinite(v)) return v != v ? "null" : v > 0 ? "1e999" : "-1e999";
+    if (!std::isfinite(v)) return v != v ? "\"nan\"" : v > 0 ? "\"inf\"" : "\"-inf\"";
     char b[32];
     std::snprintf(b, sizeof b, "%.9g", v);
     return b;
@@ -249,6 +250,7 @@ std::string accuracyJson(const std::vector<std::pair<std::string, AccuracyReport
                  ", \"max_rel\": " + jnum(c.max_rel) + ", \"p99_rel\": " + jnum(c.p99_rel) +
                  ", \"max_kappa_u\": " + jnum(c.max_kappa_u) +
                  ", \"avoidable\": " + std::to_string(c.avoidable) +
+                 ", \"max_avoidable_rel\": " + jnum(c.max_avoidable) +
                  ", \"failing\": " + std::to_string(c.failing) +
                  ", \"worst\": {\"sample\": " + std::to_string(c.worst.sample) +
                  ", \"channel\": " + std::to_string(c.worst.channel) +

@@ -227,9 +227,16 @@ struct ExactEvaluator::Impl {
             s.as_given[c] = g[c].toDouble();
             s.value[c] = f[c].toDouble();
         }
-        // kappa by forward differences: x_i -> x_i (1 + h), h = 2^-40; the neglected second
-        // order term is ~h relative, and the working precision leaves 88 bits for the difference.
-        const Mp h(0x1p-40);
+        // kappa from perturbations of the size of float's own rounding: x_i -> x_i (1 ± h),
+        // h = 8 u, u = 2^-24, one record float at a time; kappa_i = max |f' - f| / (|f| u). At that step a
+        // branch (the horizon rule, a select) within the inputs' rounding of flipping shows as
+        // kappa · u ~ 1, and a flat extremum (D at the mirror) by its second order, which an
+        // infinitesimal step would miss; where f is smooth it is the derivative's kappa.
+        // The step is 8 u, divided back out: the rounding of the components of L and V moves
+        // L + V (and so H) together, up to several single roundings at once, and a flip of a
+        // branch (H's sign against V at L ≈ −V) must show at the size the inputs' rounding
+        // reaches, not only at one component's.
+        const Mp h(8 * kFloatUnitRoundoff);
         double kappa[3] = {0, 0, 0};
         bool f_zero[3];
         for (int c = 0; c < 3; ++c) f_zero[c] = f[c] == Mp(0.0);
@@ -238,19 +245,21 @@ struct ExactEvaluator::Impl {
             if (!perturbable[i] || record[i] == Mp(0.0)) continue;  // exact in float
             if (i >= RecordLayout::kT && i < RecordLayout::kT + 3 && !layout.reads_tangent)
                 continue;
-            pert[i] = record[i] + record[i] * h;
-            Mp fp[3];
-            run(pert, ExactMode::Intended, fp);
-            pert[i] = record[i];
-            for (int c = 0; c < 3; ++c) {
-                Mp d = fabs(fp[c] - f[c]);
-                if (d == Mp(0.0)) continue;
-                if (f_zero[c] || d.isNan()) {
-                    kappa[c] = std::numeric_limits<double>::infinity();
-                    continue;
+            double worst[3] = {0, 0, 0};
+            for (int sign : {1, -1}) {
+                pert[i] = sign > 0 ? record[i] + record[i] * h : record[i] - record[i] * h;
+                Mp fp[3];
+                run(pert, ExactMode::Intended, fp);
+                for (int c = 0; c < 3; ++c) {
+                    Mp d = fabs(fp[c] - f[c]);
+                    if (d == Mp(0.0)) continue;
+                    worst[c] = f_zero[c] || d.isNan()
+                                   ? std::numeric_limits<double>::infinity()
+                                   : std::max(worst[c], (d / (fabs(f[c]) * h)).toDouble());
                 }
-                kappa[c] += (d / (fabs(f[c]) * h)).toDouble();
             }
+            pert[i] = record[i];
+            for (int c = 0; c < 3; ++c) kappa[c] += worst[c];
         }
         for (int c = 0; c < 3; ++c) s.kappa[c] = kappa[c];
         Mp::bits() = saved;

@@ -45,7 +45,8 @@ inline T max(T a, T b) {
 template <typename T>
 inline T pow(T x, T y) {
     if (y != y) return std::numeric_limits<T>::quiet_NaN();
-    if (x > T(0)) return std::pow(x, y);
+    using std::pow;  // a multiple-precision T brings its own pow (runtime judge/exact.cpp)
+    if (x > T(0)) return pow(x, y);
     if (x == T(0)) return y == T(0) ? T(1) : (y > T(0) ? T(0) : std::numeric_limits<T>::infinity());
     return std::numeric_limits<T>::quiet_NaN();
 }
@@ -87,23 +88,27 @@ inline glm::dvec3 model_brushed(const facet::GeometryD& g, glm::dvec3 tint, doub
     const double t33 = (g.L.x + g.V.x);
     const double len_H = std::sqrt(((t33 * t33) + (t32 * t32)) + (t31 * t31));
     const double H_x = (t33 / len_H);
-    const double H_y = (t32 / len_H);
-    const double H_z = (t31 / len_H);
-    const double LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
+    const double LoH = ((0.5 * len_H) + (0.0 * H_x));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const double t50 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
-    const double t51 = (t50 * t50);
-    const double t53 = (t50 * (t51 * t51));
+    const double t47 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+    const double t48 = (t47 * t47);
+    const double t50 = (t47 * (t48 * t48));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const double sin_l = std::sqrt(facet::lib::max(0.0, 1.0 - (LoT * LoT)));
+    const double t67 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
+    const double t70 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
+    const double t73 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
+    const double sin_l = std::sqrt(facet::lib::max(0.0, ((t67 * t67) + (t70 * t70)) + (t73 * t73)));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
-    const double t85 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n);
-    return glm::dvec3(((tint.x + ((1.0 - tint.x) * t53)) * t85), ((tint.y + ((1.0 - tint.y) * t53)) * t85), ((tint.z + ((1.0 - tint.z) * t53)) * t85));
+    const double t88 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
+    const double t91 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
+    const double t94 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
+    const double sin_v = std::sqrt(facet::lib::max(0.0, ((t88 * t88) + (t91 * t91)) + (t94 * t94)));
+    const double t106 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n);
+    return glm::dvec3(((tint.x + ((1.0 - tint.x) * t50)) * t106), ((tint.y + ((1.0 - tint.y) * t50)) * t106), ((tint.z + ((1.0 - tint.z) * t50)) * t106));
 }
 
 /// The parameters of model_brushed, at their declared defaults.
@@ -147,26 +152,30 @@ inline void model_brushed_batch(std::size_t count,
         const double t33 = (L_x[i] + V_x[i]);
         const double len_H = std::sqrt(((t33 * t33) + (t32 * t32)) + (t31 * t31));
         const double H_x = (t33 / len_H);
-        const double H_y = (t32 / len_H);
-        const double H_z = (t31 / len_H);
-        const double LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
+        const double LoH = ((0.5 * len_H) + (0.0 * H_x));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const double t50 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
-        const double t51 = (t50 * t50);
-        const double t53 = (t50 * (t51 * t51));
+        const double t47 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+        const double t48 = (t47 * t47);
+        const double t50 = (t47 * (t48 * t48));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const double sin_l = std::sqrt(facet::lib::max(0.0, 1.0 - (LoT * LoT)));
+        const double t67 = ((L_y[i] * T_z[i]) - (L_z[i] * T_y[i]));
+        const double t70 = ((L_z[i] * T_x[i]) - (L_x[i] * T_z[i]));
+        const double t73 = ((L_x[i] * T_y[i]) - (L_y[i] * T_x[i]));
+        const double sin_l = std::sqrt(facet::lib::max(0.0, ((t67 * t67) + (t70 * t70)) + (t73 * t73)));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
-        const double t85 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n[i]);
+        const double t88 = ((V_y[i] * T_z[i]) - (V_z[i] * T_y[i]));
+        const double t91 = ((V_z[i] * T_x[i]) - (V_x[i] * T_z[i]));
+        const double t94 = ((V_x[i] * T_y[i]) - (V_y[i] * T_x[i]));
+        const double sin_v = std::sqrt(facet::lib::max(0.0, ((t88 * t88) + (t91 * t91)) + (t94 * t94)));
+        const double t106 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n[i]);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? ((tint_r[i] + ((1.0 - tint_r[i]) * t53)) * t85) : 0.0;
-        out_g[i] = lit ? ((tint_g[i] + ((1.0 - tint_g[i]) * t53)) * t85) : 0.0;
-        out_b[i] = lit ? ((tint_b[i] + ((1.0 - tint_b[i]) * t53)) * t85) : 0.0;
+        out_r[i] = lit ? ((tint_r[i] + ((1.0 - tint_r[i]) * t50)) * t106) : 0.0;
+        out_g[i] = lit ? ((tint_g[i] + ((1.0 - tint_g[i]) * t50)) * t106) : 0.0;
+        out_b[i] = lit ? ((tint_b[i] + ((1.0 - tint_b[i]) * t50)) * t106) : 0.0;
     }
 }
 
@@ -182,30 +191,34 @@ inline glm::dvec3 material_brushed_aluminium(const facet::GeometryD& g) {
     const double t30 = (g.L.x + g.V.x);
     const double len_H = std::sqrt(((t30 * t30) + (t29 * t29)) + (t28 * t28));
     const double H_x = (t30 / len_H);
-    const double H_y = (t29 / len_H);
-    const double H_z = (t28 / len_H);
-    const double LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
+    const double LoH = ((0.5 * len_H) + (0.0 * H_x));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const double t47 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
-    const double t48 = (t47 * t47);
-    const double t50 = (t47 * (t48 * t48));
+    const double t44 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+    const double t45 = (t44 * t44);
+    const double t47 = (t44 * (t45 * t45));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const double sin_l = std::sqrt(facet::lib::max(0.0, 1.0 - (LoT * LoT)));
+    const double t62 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
+    const double t65 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
+    const double t68 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
+    const double sin_l = std::sqrt(facet::lib::max(0.0, ((t62 * t62) + (t65 * t65)) + (t68 * t68)));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
-    const double t79 = facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT));
-    const double t80 = (t79 * t79);
-    const double t81 = (t80 * t80);
-    const double t82 = (t81 * t81);
-    const double t83 = (t82 * t82);
-    const double t84 = (t83 * t83);
+    const double t83 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
+    const double t86 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
+    const double t89 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
+    const double sin_v = std::sqrt(facet::lib::max(0.0, ((t83 * t83) + (t86 * t86)) + (t89 * t89)));
+    const double t100 = facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT));
+    const double t101 = (t100 * t100);
+    const double t102 = (t101 * t101);
+    const double t103 = (t102 * t102);
+    const double t104 = (t103 * t103);
+    const double t105 = (t104 * t104);
     // brushed_aluminium
-    const double t86 = ((0.92 + (0.07999999999999996 * t50)) * t84);
-    return glm::dvec3(((0.91 + (0.08999999999999997 * t50)) * t84), t86, t86);
+    const double t107 = ((0.92 + (0.07999999999999996 * t47)) * t105);
+    return glm::dvec3(((0.91 + (0.08999999999999997 * t47)) * t105), t107, t107);
 }
 
 /// Batched material_brushed_aluminium: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -232,33 +245,37 @@ inline void material_brushed_aluminium_batch(std::size_t count,
         const double t30 = (L_x[i] + V_x[i]);
         const double len_H = std::sqrt(((t30 * t30) + (t29 * t29)) + (t28 * t28));
         const double H_x = (t30 / len_H);
-        const double H_y = (t29 / len_H);
-        const double H_z = (t28 / len_H);
-        const double LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
+        const double LoH = ((0.5 * len_H) + (0.0 * H_x));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const double t47 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
-        const double t48 = (t47 * t47);
-        const double t50 = (t47 * (t48 * t48));
+        const double t44 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+        const double t45 = (t44 * t44);
+        const double t47 = (t44 * (t45 * t45));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const double sin_l = std::sqrt(facet::lib::max(0.0, 1.0 - (LoT * LoT)));
+        const double t62 = ((L_y[i] * T_z[i]) - (L_z[i] * T_y[i]));
+        const double t65 = ((L_z[i] * T_x[i]) - (L_x[i] * T_z[i]));
+        const double t68 = ((L_x[i] * T_y[i]) - (L_y[i] * T_x[i]));
+        const double sin_l = std::sqrt(facet::lib::max(0.0, ((t62 * t62) + (t65 * t65)) + (t68 * t68)));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const double sin_v = std::sqrt(facet::lib::max(0.0, 1.0 - (VoT * VoT)));
-        const double t79 = facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT));
-        const double t80 = (t79 * t79);
-        const double t81 = (t80 * t80);
-        const double t82 = (t81 * t81);
-        const double t83 = (t82 * t82);
-        const double t84 = (t83 * t83);
+        const double t83 = ((V_y[i] * T_z[i]) - (V_z[i] * T_y[i]));
+        const double t86 = ((V_z[i] * T_x[i]) - (V_x[i] * T_z[i]));
+        const double t89 = ((V_x[i] * T_y[i]) - (V_y[i] * T_x[i]));
+        const double sin_v = std::sqrt(facet::lib::max(0.0, ((t83 * t83) + (t86 * t86)) + (t89 * t89)));
+        const double t100 = facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT));
+        const double t101 = (t100 * t100);
+        const double t102 = (t101 * t101);
+        const double t103 = (t102 * t102);
+        const double t104 = (t103 * t103);
+        const double t105 = (t104 * t104);
         // brushed_aluminium
-        const double t86 = ((0.92 + (0.07999999999999996 * t50)) * t84);
+        const double t107 = ((0.92 + (0.07999999999999996 * t47)) * t105);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? ((0.91 + (0.08999999999999997 * t50)) * t84) : 0.0;
-        out_g[i] = lit ? t86 : 0.0;
-        out_b[i] = lit ? t86 : 0.0;
+        out_r[i] = lit ? ((0.91 + (0.08999999999999997 * t47)) * t105) : 0.0;
+        out_g[i] = lit ? t107 : 0.0;
+        out_b[i] = lit ? t107 : 0.0;
     }
 }
 

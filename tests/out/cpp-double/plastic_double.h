@@ -45,7 +45,8 @@ inline T max(T a, T b) {
 template <typename T>
 inline T pow(T x, T y) {
     if (y != y) return std::numeric_limits<T>::quiet_NaN();
-    if (x > T(0)) return std::pow(x, y);
+    using std::pow;  // a multiple-precision T brings its own pow (runtime judge/exact.cpp)
+    if (x > T(0)) return pow(x, y);
     if (x == T(0)) return y == T(0) ? T(1) : (y > T(0) ? T(0) : std::numeric_limits<T>::infinity());
     return std::numeric_limits<T>::quiet_NaN();
 }
@@ -99,17 +100,20 @@ inline glm::dvec3 model_plastic(const facet::GeometryD& g, glm::dvec3 albedo, do
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
     const double c = facet::lib::min(facet::lib::max(NoH, 0.0), 1.0);
     const double c2 = (c * c);
-    const double d = ((1.0 - c2) + (c2 * a2_2));
+    const double t58 = ((g.N.y * H_z) - (g.N.z * H_y));
+    const double t61 = ((g.N.z * H_x) - (g.N.x * H_z));
+    const double t64 = ((g.N.x * H_y) - (g.N.y * H_x));
+    const double d = (((NoH > 0.0) ? (((t58 * t58) + (t61 * t61)) + (t64 * t64)) : 1.0) + (c2 * a2_2));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-    const double LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
+    const double LoH = ((0.5 * len_H) + (0.0 * H_x));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const double t71 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
-    const double t72 = (t71 * t71);
+    const double t85 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+    const double t86 = (t85 * t85);
     // G smith_ggx_correlated: Height-correlated Smith masking-shadowing for GGX: G = 1 / (1 + L(NoL) + L(NoV)),
-    const double t80 = (1.0 - a2);
+    const double t93 = (1.0 - a2);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    const double t94 = ((0.04 + (0.96 * (t71 * (t72 * t72)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t80) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t80) + a2)), 1.0e-20)) * (a2_2 / ((3.141592653589793 * d) * d))));
-    return glm::dvec3(((albedo.x / 3.141592653589793) + t94), ((albedo.y / 3.141592653589793) + t94), ((albedo.z / 3.141592653589793) + t94));
+    const double t107 = ((0.04 + (0.96 * (t85 * (t86 * t86)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t93) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t93) + a2)), 1.0e-20)) * (a2_2 / ((3.141592653589793 * d) * d))));
+    return glm::dvec3(((albedo.x / 3.141592653589793) + t107), ((albedo.y / 3.141592653589793) + t107), ((albedo.z / 3.141592653589793) + t107));
 }
 
 /// The parameters of model_plastic, at their declared defaults.
@@ -167,20 +171,23 @@ inline void model_plastic_batch(std::size_t count,
         // D ggx: Trowbridge-Reitz (GGX) normal distribution:
         const double c = facet::lib::min(facet::lib::max(NoH, 0.0), 1.0);
         const double c2 = (c * c);
-        const double d = ((1.0 - c2) + (c2 * a2_2));
+        const double t58 = ((N_y[i] * H_z) - (N_z[i] * H_y));
+        const double t61 = ((N_z[i] * H_x) - (N_x[i] * H_z));
+        const double t64 = ((N_x[i] * H_y) - (N_y[i] * H_x));
+        const double d = (((NoH > 0.0) ? (((t58 * t58) + (t61 * t61)) + (t64 * t64)) : 1.0) + (c2 * a2_2));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-        const double LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
+        const double LoH = ((0.5 * len_H) + (0.0 * H_x));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const double t71 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
-        const double t72 = (t71 * t71);
+        const double t85 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+        const double t86 = (t85 * t85);
         // G smith_ggx_correlated: Height-correlated Smith masking-shadowing for GGX: G = 1 / (1 + L(NoL) + L(NoV)),
-        const double t80 = (1.0 - a2);
+        const double t93 = (1.0 - a2);
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-        const double t94 = ((0.04 + (0.96 * (t71 * (t72 * t72)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t80) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t80) + a2)), 1.0e-20)) * (a2_2 / ((3.141592653589793 * d) * d))));
+        const double t107 = ((0.04 + (0.96 * (t85 * (t86 * t86)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t93) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t93) + a2)), 1.0e-20)) * (a2_2 / ((3.141592653589793 * d) * d))));
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? ((albedo_r[i] / 3.141592653589793) + t94) : 0.0;
-        out_g[i] = lit ? ((albedo_g[i] / 3.141592653589793) + t94) : 0.0;
-        out_b[i] = lit ? ((albedo_b[i] / 3.141592653589793) + t94) : 0.0;
+        out_r[i] = lit ? ((albedo_r[i] / 3.141592653589793) + t107) : 0.0;
+        out_g[i] = lit ? ((albedo_g[i] / 3.141592653589793) + t107) : 0.0;
+        out_b[i] = lit ? ((albedo_b[i] / 3.141592653589793) + t107) : 0.0;
     }
 }
 
@@ -202,17 +209,20 @@ inline glm::dvec3 material_red_plastic(const facet::GeometryD& g) {
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
     const double c = facet::lib::min(facet::lib::max(NoH, 0.0), 1.0);
     const double c2 = (c * c);
-    const double d = ((1.0 - c2) + (c2 * 0.0081));
+    const double t50 = ((g.N.y * H_z) - (g.N.z * H_y));
+    const double t53 = ((g.N.z * H_x) - (g.N.x * H_z));
+    const double t56 = ((g.N.x * H_y) - (g.N.y * H_x));
+    const double d = (((NoH > 0.0) ? (((t50 * t50) + (t53 * t53)) + (t56 * t56)) : 1.0) + (c2 * 0.0081));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-    const double LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
+    const double LoH = ((0.5 * len_H) + (0.0 * H_x));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const double t63 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
-    const double t64 = (t63 * t63);
+    const double t77 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+    const double t78 = (t77 * t77);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    const double t86 = ((0.04 + (0.96 * (t63 * (t64 * t64)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919) + 0.0081)), 1.0e-20)) * (0.0081 / ((3.141592653589793 * d) * d))));
+    const double t99 = ((0.04 + (0.96 * (t77 * (t78 * t78)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919) + 0.0081)), 1.0e-20)) * (0.0081 / ((3.141592653589793 * d) * d))));
     // red_plastic
-    const double t88 = (0.03183098861837907 + t86);
-    return glm::dvec3((0.25464790894703254 + t86), t88, t88);
+    const double t101 = (0.03183098861837907 + t99);
+    return glm::dvec3((0.25464790894703254 + t99), t101, t101);
 }
 
 /// Batched material_red_plastic: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -245,20 +255,23 @@ inline void material_red_plastic_batch(std::size_t count,
         // D ggx: Trowbridge-Reitz (GGX) normal distribution:
         const double c = facet::lib::min(facet::lib::max(NoH, 0.0), 1.0);
         const double c2 = (c * c);
-        const double d = ((1.0 - c2) + (c2 * 0.0081));
+        const double t50 = ((N_y[i] * H_z) - (N_z[i] * H_y));
+        const double t53 = ((N_z[i] * H_x) - (N_x[i] * H_z));
+        const double t56 = ((N_x[i] * H_y) - (N_y[i] * H_x));
+        const double d = (((NoH > 0.0) ? (((t50 * t50) + (t53 * t53)) + (t56 * t56)) : 1.0) + (c2 * 0.0081));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-        const double LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
+        const double LoH = ((0.5 * len_H) + (0.0 * H_x));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const double t63 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
-        const double t64 = (t63 * t63);
+        const double t77 = (1.0 - facet::lib::min(facet::lib::max(LoH, 0.0), 1.0));
+        const double t78 = (t77 * t77);
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-        const double t86 = ((0.04 + (0.96 * (t63 * (t64 * t64)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919) + 0.0081)), 1.0e-20)) * (0.0081 / ((3.141592653589793 * d) * d))));
+        const double t99 = ((0.04 + (0.96 * (t77 * (t78 * t78)))) * ((0.5 / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919) + 0.0081)), 1.0e-20)) * (0.0081 / ((3.141592653589793 * d) * d))));
         // red_plastic
-        const double t88 = (0.03183098861837907 + t86);
+        const double t101 = (0.03183098861837907 + t99);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        out_r[i] = lit ? (0.25464790894703254 + t86) : 0.0;
-        out_g[i] = lit ? t88 : 0.0;
-        out_b[i] = lit ? t88 : 0.0;
+        out_r[i] = lit ? (0.25464790894703254 + t99) : 0.0;
+        out_g[i] = lit ? t101 : 0.0;
+        out_b[i] = lit ? t101 : 0.0;
     }
 }
 

@@ -46,7 +46,8 @@ inline T max(T a, T b) {
 template <typename T>
 inline T pow(T x, T y) {
     if (y != y) return std::numeric_limits<T>::quiet_NaN();
-    if (x > T(0)) return std::pow(x, y);
+    using std::pow;  // a multiple-precision T brings its own pow (runtime judge/exact.cpp)
+    if (x > T(0)) return pow(x, y);
     if (x == T(0)) return y == T(0) ? T(1) : (y > T(0) ? T(0) : std::numeric_limits<T>::infinity());
     return std::numeric_limits<T>::quiet_NaN();
 }
@@ -88,23 +89,27 @@ inline glm::vec3 model_brushed(const facet::Geometry& g, glm::vec3 tint, float n
     const float t33 = (g.L.x + g.V.x);
     const float len_H = std::sqrt(((t33 * t33) + (t32 * t32)) + (t31 * t31));
     const float H_x = (t33 / len_H);
-    const float H_y = (t32 / len_H);
-    const float H_z = (t31 / len_H);
-    const float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
+    const float LoH = ((0.5f * len_H) + (0.0f * H_x));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const float t50 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
-    const float t51 = (t50 * t50);
-    const float t53 = (t50 * (t51 * t51));
+    const float t47 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+    const float t48 = (t47 * t47);
+    const float t50 = (t47 * (t48 * t48));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const float sin_l = std::sqrt(facet::lib::max(0.0f, 1.0f - (LoT * LoT)));
+    const float t67 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
+    const float t70 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
+    const float t73 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
+    const float sin_l = std::sqrt(facet::lib::max(0.0f, ((t67 * t67) + (t70 * t70)) + (t73 * t73)));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
-    const float t85 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n);
-    return glm::vec3(((tint.x + ((1.0f - tint.x) * t53)) * t85), ((tint.y + ((1.0f - tint.y) * t53)) * t85), ((tint.z + ((1.0f - tint.z) * t53)) * t85));
+    const float t88 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
+    const float t91 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
+    const float t94 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
+    const float sin_v = std::sqrt(facet::lib::max(0.0f, ((t88 * t88) + (t91 * t91)) + (t94 * t94)));
+    const float t106 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n);
+    return glm::vec3(((tint.x + ((1.0f - tint.x) * t50)) * t106), ((tint.y + ((1.0f - tint.y) * t50)) * t106), ((tint.z + ((1.0f - tint.z) * t50)) * t106));
 }
 
 /// The parameters of model_brushed, at their declared defaults.
@@ -148,26 +153,30 @@ inline void model_brushed_batch(std::size_t count,
         const float t33 = (L_x[i] + V_x[i]);
         const float len_H = std::sqrt(((t33 * t33) + (t32 * t32)) + (t31 * t31));
         const float H_x = (t33 / len_H);
-        const float H_y = (t32 / len_H);
-        const float H_z = (t31 / len_H);
-        const float LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
+        const float LoH = ((0.5f * len_H) + (0.0f * H_x));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const float t50 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
-        const float t51 = (t50 * t50);
-        const float t53 = (t50 * (t51 * t51));
+        const float t47 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+        const float t48 = (t47 * t47);
+        const float t50 = (t47 * (t48 * t48));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const float sin_l = std::sqrt(facet::lib::max(0.0f, 1.0f - (LoT * LoT)));
+        const float t67 = ((L_y[i] * T_z[i]) - (L_z[i] * T_y[i]));
+        const float t70 = ((L_z[i] * T_x[i]) - (L_x[i] * T_z[i]));
+        const float t73 = ((L_x[i] * T_y[i]) - (L_y[i] * T_x[i]));
+        const float sin_l = std::sqrt(facet::lib::max(0.0f, ((t67 * t67) + (t70 * t70)) + (t73 * t73)));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
-        const float t85 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n[i]);
+        const float t88 = ((V_y[i] * T_z[i]) - (V_z[i] * T_y[i]));
+        const float t91 = ((V_z[i] * T_x[i]) - (V_x[i] * T_z[i]));
+        const float t94 = ((V_x[i] * T_y[i]) - (V_y[i] * T_x[i]));
+        const float sin_v = std::sqrt(facet::lib::max(0.0f, ((t88 * t88) + (t91 * t91)) + (t94 * t94)));
+        const float t106 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n[i]);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? ((tint_r[i] + ((1.0f - tint_r[i]) * t53)) * t85) : 0.0f;
-        out_g[i] = lit ? ((tint_g[i] + ((1.0f - tint_g[i]) * t53)) * t85) : 0.0f;
-        out_b[i] = lit ? ((tint_b[i] + ((1.0f - tint_b[i]) * t53)) * t85) : 0.0f;
+        out_r[i] = lit ? ((tint_r[i] + ((1.0f - tint_r[i]) * t50)) * t106) : 0.0f;
+        out_g[i] = lit ? ((tint_g[i] + ((1.0f - tint_g[i]) * t50)) * t106) : 0.0f;
+        out_b[i] = lit ? ((tint_b[i] + ((1.0f - tint_b[i]) * t50)) * t106) : 0.0f;
     }
 }
 
@@ -183,30 +192,34 @@ inline glm::vec3 material_brushed_aluminium(const facet::Geometry& g) {
     const float t30 = (g.L.x + g.V.x);
     const float len_H = std::sqrt(((t30 * t30) + (t29 * t29)) + (t28 * t28));
     const float H_x = (t30 / len_H);
-    const float H_y = (t29 / len_H);
-    const float H_z = (t28 / len_H);
-    const float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
+    const float LoH = ((0.5f * len_H) + (0.0f * H_x));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const float t47 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
-    const float t48 = (t47 * t47);
-    const float t50 = (t47 * (t48 * t48));
+    const float t44 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+    const float t45 = (t44 * t44);
+    const float t47 = (t44 * (t45 * t45));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const float sin_l = std::sqrt(facet::lib::max(0.0f, 1.0f - (LoT * LoT)));
+    const float t62 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
+    const float t65 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
+    const float t68 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
+    const float sin_l = std::sqrt(facet::lib::max(0.0f, ((t62 * t62) + (t65 * t65)) + (t68 * t68)));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
-    const float t79 = facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT));
-    const float t80 = (t79 * t79);
-    const float t81 = (t80 * t80);
-    const float t82 = (t81 * t81);
-    const float t83 = (t82 * t82);
-    const float t84 = (t83 * t83);
+    const float t83 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
+    const float t86 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
+    const float t89 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
+    const float sin_v = std::sqrt(facet::lib::max(0.0f, ((t83 * t83) + (t86 * t86)) + (t89 * t89)));
+    const float t100 = facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT));
+    const float t101 = (t100 * t100);
+    const float t102 = (t101 * t101);
+    const float t103 = (t102 * t102);
+    const float t104 = (t103 * t103);
+    const float t105 = (t104 * t104);
     // brushed_aluminium
-    const float t86 = ((0.92f + (0.07999998f * t50)) * t84);
-    return glm::vec3(((0.91f + (0.089999974f * t50)) * t84), t86, t86);
+    const float t107 = ((0.92f + (0.07999998f * t47)) * t105);
+    return glm::vec3(((0.91f + (0.089999974f * t47)) * t105), t107, t107);
 }
 
 /// Batched material_brushed_aluminium: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -233,33 +246,37 @@ inline void material_brushed_aluminium_batch(std::size_t count,
         const float t30 = (L_x[i] + V_x[i]);
         const float len_H = std::sqrt(((t30 * t30) + (t29 * t29)) + (t28 * t28));
         const float H_x = (t30 / len_H);
-        const float H_y = (t29 / len_H);
-        const float H_z = (t28 / len_H);
-        const float LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
+        const float LoH = ((0.5f * len_H) + (0.0f * H_x));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const float t47 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
-        const float t48 = (t47 * t47);
-        const float t50 = (t47 * (t48 * t48));
+        const float t44 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+        const float t45 = (t44 * t44);
+        const float t47 = (t44 * (t45 * t45));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const float sin_l = std::sqrt(facet::lib::max(0.0f, 1.0f - (LoT * LoT)));
+        const float t62 = ((L_y[i] * T_z[i]) - (L_z[i] * T_y[i]));
+        const float t65 = ((L_z[i] * T_x[i]) - (L_x[i] * T_z[i]));
+        const float t68 = ((L_x[i] * T_y[i]) - (L_y[i] * T_x[i]));
+        const float sin_l = std::sqrt(facet::lib::max(0.0f, ((t62 * t62) + (t65 * t65)) + (t68 * t68)));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const float sin_v = std::sqrt(facet::lib::max(0.0f, 1.0f - (VoT * VoT)));
-        const float t79 = facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT));
-        const float t80 = (t79 * t79);
-        const float t81 = (t80 * t80);
-        const float t82 = (t81 * t81);
-        const float t83 = (t82 * t82);
-        const float t84 = (t83 * t83);
+        const float t83 = ((V_y[i] * T_z[i]) - (V_z[i] * T_y[i]));
+        const float t86 = ((V_z[i] * T_x[i]) - (V_x[i] * T_z[i]));
+        const float t89 = ((V_x[i] * T_y[i]) - (V_y[i] * T_x[i]));
+        const float sin_v = std::sqrt(facet::lib::max(0.0f, ((t83 * t83) + (t86 * t86)) + (t89 * t89)));
+        const float t100 = facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT));
+        const float t101 = (t100 * t100);
+        const float t102 = (t101 * t101);
+        const float t103 = (t102 * t102);
+        const float t104 = (t103 * t103);
+        const float t105 = (t104 * t104);
         // brushed_aluminium
-        const float t86 = ((0.92f + (0.07999998f * t50)) * t84);
+        const float t107 = ((0.92f + (0.07999998f * t47)) * t105);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? ((0.91f + (0.089999974f * t50)) * t84) : 0.0f;
-        out_g[i] = lit ? t86 : 0.0f;
-        out_b[i] = lit ? t86 : 0.0f;
+        out_r[i] = lit ? ((0.91f + (0.089999974f * t47)) * t105) : 0.0f;
+        out_g[i] = lit ? t107 : 0.0f;
+        out_b[i] = lit ? t107 : 0.0f;
     }
 }
 

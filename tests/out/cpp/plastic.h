@@ -46,7 +46,8 @@ inline T max(T a, T b) {
 template <typename T>
 inline T pow(T x, T y) {
     if (y != y) return std::numeric_limits<T>::quiet_NaN();
-    if (x > T(0)) return std::pow(x, y);
+    using std::pow;  // a multiple-precision T brings its own pow (runtime judge/exact.cpp)
+    if (x > T(0)) return pow(x, y);
     if (x == T(0)) return y == T(0) ? T(1) : (y > T(0) ? T(0) : std::numeric_limits<T>::infinity());
     return std::numeric_limits<T>::quiet_NaN();
 }
@@ -100,17 +101,20 @@ inline glm::vec3 model_plastic(const facet::Geometry& g, glm::vec3 albedo, float
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
     const float c = facet::lib::min(facet::lib::max(NoH, 0.0f), 1.0f);
     const float c2 = (c * c);
-    const float d = ((1.0f - c2) + (c2 * a2_2));
+    const float t58 = ((g.N.y * H_z) - (g.N.z * H_y));
+    const float t61 = ((g.N.z * H_x) - (g.N.x * H_z));
+    const float t64 = ((g.N.x * H_y) - (g.N.y * H_x));
+    const float d = (((NoH > 0.0f) ? (((t58 * t58) + (t61 * t61)) + (t64 * t64)) : 1.0f) + (c2 * a2_2));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-    const float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
+    const float LoH = ((0.5f * len_H) + (0.0f * H_x));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const float t71 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
-    const float t72 = (t71 * t71);
+    const float t85 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+    const float t86 = (t85 * t85);
     // G smith_ggx_correlated: Height-correlated Smith masking-shadowing for GGX: G = 1 / (1 + L(NoL) + L(NoV)),
-    const float t80 = (1.0f - a2);
+    const float t93 = (1.0f - a2);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    const float t94 = ((0.04f + (0.96f * (t71 * (t72 * t72)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t80) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t80) + a2)), 1.0e-20f)) * (a2_2 / ((3.1415927f * d) * d))));
-    return glm::vec3(((albedo.x / 3.1415927f) + t94), ((albedo.y / 3.1415927f) + t94), ((albedo.z / 3.1415927f) + t94));
+    const float t107 = ((0.04f + (0.96f * (t85 * (t86 * t86)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t93) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t93) + a2)), 1.0e-20f)) * (a2_2 / ((3.1415927f * d) * d))));
+    return glm::vec3(((albedo.x / 3.1415927f) + t107), ((albedo.y / 3.1415927f) + t107), ((albedo.z / 3.1415927f) + t107));
 }
 
 /// The parameters of model_plastic, at their declared defaults.
@@ -168,20 +172,23 @@ inline void model_plastic_batch(std::size_t count,
         // D ggx: Trowbridge-Reitz (GGX) normal distribution:
         const float c = facet::lib::min(facet::lib::max(NoH, 0.0f), 1.0f);
         const float c2 = (c * c);
-        const float d = ((1.0f - c2) + (c2 * a2_2));
+        const float t58 = ((N_y[i] * H_z) - (N_z[i] * H_y));
+        const float t61 = ((N_z[i] * H_x) - (N_x[i] * H_z));
+        const float t64 = ((N_x[i] * H_y) - (N_y[i] * H_x));
+        const float d = (((NoH > 0.0f) ? (((t58 * t58) + (t61 * t61)) + (t64 * t64)) : 1.0f) + (c2 * a2_2));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-        const float LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
+        const float LoH = ((0.5f * len_H) + (0.0f * H_x));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const float t71 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
-        const float t72 = (t71 * t71);
+        const float t85 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+        const float t86 = (t85 * t85);
         // G smith_ggx_correlated: Height-correlated Smith masking-shadowing for GGX: G = 1 / (1 + L(NoL) + L(NoV)),
-        const float t80 = (1.0f - a2);
+        const float t93 = (1.0f - a2);
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-        const float t94 = ((0.04f + (0.96f * (t71 * (t72 * t72)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t80) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t80) + a2)), 1.0e-20f)) * (a2_2 / ((3.1415927f * d) * d))));
+        const float t107 = ((0.04f + (0.96f * (t85 * (t86 * t86)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * t93) + a2)) + (NoV * std::sqrt(((NoL * NoL) * t93) + a2)), 1.0e-20f)) * (a2_2 / ((3.1415927f * d) * d))));
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? ((albedo_r[i] / 3.1415927f) + t94) : 0.0f;
-        out_g[i] = lit ? ((albedo_g[i] / 3.1415927f) + t94) : 0.0f;
-        out_b[i] = lit ? ((albedo_b[i] / 3.1415927f) + t94) : 0.0f;
+        out_r[i] = lit ? ((albedo_r[i] / 3.1415927f) + t107) : 0.0f;
+        out_g[i] = lit ? ((albedo_g[i] / 3.1415927f) + t107) : 0.0f;
+        out_b[i] = lit ? ((albedo_b[i] / 3.1415927f) + t107) : 0.0f;
     }
 }
 
@@ -203,17 +210,20 @@ inline glm::vec3 material_red_plastic(const facet::Geometry& g) {
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
     const float c = facet::lib::min(facet::lib::max(NoH, 0.0f), 1.0f);
     const float c2 = (c * c);
-    const float d = ((1.0f - c2) + (c2 * 0.0081f));
+    const float t50 = ((g.N.y * H_z) - (g.N.z * H_y));
+    const float t53 = ((g.N.z * H_x) - (g.N.x * H_z));
+    const float t56 = ((g.N.x * H_y) - (g.N.y * H_x));
+    const float d = (((NoH > 0.0f) ? (((t50 * t50) + (t53 * t53)) + (t56 * t56)) : 1.0f) + (c2 * 0.0081f));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-    const float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
+    const float LoH = ((0.5f * len_H) + (0.0f * H_x));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    const float t63 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
-    const float t64 = (t63 * t63);
+    const float t77 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+    const float t78 = (t77 * t77);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    const float t86 = ((0.04f + (0.96f * (t63 * (t64 * t64)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * 0.9919f) + 0.0081f)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919f) + 0.0081f)), 1.0e-20f)) * (0.0081f / ((3.1415927f * d) * d))));
+    const float t99 = ((0.04f + (0.96f * (t77 * (t78 * t78)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * 0.9919f) + 0.0081f)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919f) + 0.0081f)), 1.0e-20f)) * (0.0081f / ((3.1415927f * d) * d))));
     // red_plastic
-    const float t88 = (0.03183099f + t86);
-    return glm::vec3((0.2546479f + t86), t88, t88);
+    const float t101 = (0.03183099f + t99);
+    return glm::vec3((0.2546479f + t99), t101, t101);
 }
 
 /// Batched material_red_plastic: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -246,20 +256,23 @@ inline void material_red_plastic_batch(std::size_t count,
         // D ggx: Trowbridge-Reitz (GGX) normal distribution:
         const float c = facet::lib::min(facet::lib::max(NoH, 0.0f), 1.0f);
         const float c2 = (c * c);
-        const float d = ((1.0f - c2) + (c2 * 0.0081f));
+        const float t50 = ((N_y[i] * H_z) - (N_z[i] * H_y));
+        const float t53 = ((N_z[i] * H_x) - (N_x[i] * H_z));
+        const float t56 = ((N_x[i] * H_y) - (N_y[i] * H_x));
+        const float d = (((NoH > 0.0f) ? (((t50 * t50) + (t53 * t53)) + (t56 * t56)) : 1.0f) + (c2 * 0.0081f));
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-        const float LoH = (((L_x[i] * H_x) + (L_y[i] * H_y)) + (L_z[i] * H_z));
+        const float LoH = ((0.5f * len_H) + (0.0f * H_x));
         // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-        const float t63 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
-        const float t64 = (t63 * t63);
+        const float t77 = (1.0f - facet::lib::min(facet::lib::max(LoH, 0.0f), 1.0f));
+        const float t78 = (t77 * t77);
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-        const float t86 = ((0.04f + (0.96f * (t63 * (t64 * t64)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * 0.9919f) + 0.0081f)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919f) + 0.0081f)), 1.0e-20f)) * (0.0081f / ((3.1415927f * d) * d))));
+        const float t99 = ((0.04f + (0.96f * (t77 * (t78 * t78)))) * ((0.5f / facet::lib::max((NoL * std::sqrt(((NoV * NoV) * 0.9919f) + 0.0081f)) + (NoV * std::sqrt(((NoL * NoL) * 0.9919f) + 0.0081f)), 1.0e-20f)) * (0.0081f / ((3.1415927f * d) * d))));
         // red_plastic
-        const float t88 = (0.03183099f + t86);
+        const float t101 = (0.03183099f + t99);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        out_r[i] = lit ? (0.2546479f + t86) : 0.0f;
-        out_g[i] = lit ? t88 : 0.0f;
-        out_b[i] = lit ? t88 : 0.0f;
+        out_r[i] = lit ? (0.2546479f + t99) : 0.0f;
+        out_g[i] = lit ? t101 : 0.0f;
+        out_b[i] = lit ? t101 : 0.0f;
     }
 }
 

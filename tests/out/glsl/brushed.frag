@@ -62,25 +62,29 @@ vec3 facet_brushed(FacetGeometry g, vec3 tint, float n) {
     precise float t33 = (g.L.x + g.V.x);
     precise float len_H = sqrt(((t33 * t33) + (t32 * t32)) + (t31 * t31));
     precise float H_x = (t33 / len_H);
-    precise float H_y = (t32 / len_H);
-    precise float H_z = (t31 / len_H);
-    precise float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
+    precise float LoH = ((0.5 * len_H) + (0.0 * H_x));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    precise float t50 = (1.0 - facet_min(facet_max(LoH, 0.0), 1.0));
-    precise float t51 = (t50 * t50);
-    precise float t53 = (t50 * (t51 * t51));
+    precise float t47 = (1.0 - facet_min(facet_max(LoH, 0.0), 1.0));
+    precise float t48 = (t47 * t47);
+    precise float t50 = (t47 * (t48 * t48));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    precise float sin_l = sqrt(facet_max(0.0, 1.0 - (LoT * LoT)));
+    precise float t67 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
+    precise float t70 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
+    precise float t73 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
+    precise float sin_l = sqrt(facet_max(0.0, ((t67 * t67) + (t70 * t70)) + (t73 * t73)));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    precise float sin_v = sqrt(facet_max(0.0, 1.0 - (VoT * VoT)));
-    precise float t85 = facet_pow(facet_max(0.0, (sin_l * sin_v) - (LoT * VoT)), n);
-    precise float facet_f_r = ((tint.r + ((1.0 - tint.r) * t53)) * t85);
-    precise float facet_f_g = ((tint.g + ((1.0 - tint.g) * t53)) * t85);
-    precise float facet_f_b = ((tint.b + ((1.0 - tint.b) * t53)) * t85);
+    precise float t88 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
+    precise float t91 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
+    precise float t94 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
+    precise float sin_v = sqrt(facet_max(0.0, ((t88 * t88) + (t91 * t91)) + (t94 * t94)));
+    precise float t106 = facet_pow(facet_max(0.0, (sin_l * sin_v) - (LoT * VoT)), n);
+    precise float facet_f_r = ((tint.r + ((1.0 - tint.r) * t50)) * t106);
+    precise float facet_f_g = ((tint.g + ((1.0 - tint.g) * t50)) * t106);
+    precise float facet_f_b = ((tint.b + ((1.0 - tint.b) * t50)) * t106);
     return vec3(facet_f_r, facet_f_g, facet_f_b);
 }
 

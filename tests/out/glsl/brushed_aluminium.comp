@@ -63,31 +63,35 @@ vec3 facet_material_brushed_aluminium(FacetGeometry g) {
     precise float t30 = (g.L.x + g.V.x);
     precise float len_H = sqrt(((t30 * t30) + (t29 * t29)) + (t28 * t28));
     precise float H_x = (t30 / len_H);
-    precise float H_y = (t29 / len_H);
-    precise float H_z = (t28 / len_H);
-    precise float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
+    precise float LoH = ((0.5 * len_H) + (0.0 * H_x));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    precise float t47 = (1.0 - facet_min(facet_max(LoH, 0.0), 1.0));
-    precise float t48 = (t47 * t47);
-    precise float t50 = (t47 * (t48 * t48));
+    precise float t44 = (1.0 - facet_min(facet_max(LoH, 0.0), 1.0));
+    precise float t45 = (t44 * t44);
+    precise float t47 = (t44 * (t45 * t45));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    precise float sin_l = sqrt(facet_max(0.0, 1.0 - (LoT * LoT)));
+    precise float t62 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
+    precise float t65 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
+    precise float t68 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
+    precise float sin_l = sqrt(facet_max(0.0, ((t62 * t62) + (t65 * t65)) + (t68 * t68)));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    precise float sin_v = sqrt(facet_max(0.0, 1.0 - (VoT * VoT)));
-    precise float t79 = facet_max(0.0, (sin_l * sin_v) - (LoT * VoT));
-    precise float t80 = (t79 * t79);
-    precise float t81 = (t80 * t80);
-    precise float t82 = (t81 * t81);
-    precise float t83 = (t82 * t82);
-    precise float t84 = (t83 * t83);
+    precise float t83 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
+    precise float t86 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
+    precise float t89 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
+    precise float sin_v = sqrt(facet_max(0.0, ((t83 * t83) + (t86 * t86)) + (t89 * t89)));
+    precise float t100 = facet_max(0.0, (sin_l * sin_v) - (LoT * VoT));
+    precise float t101 = (t100 * t100);
+    precise float t102 = (t101 * t101);
+    precise float t103 = (t102 * t102);
+    precise float t104 = (t103 * t103);
+    precise float t105 = (t104 * t104);
     // brushed_aluminium
-    precise float t86 = ((0.92 + (0.07999998 * t50)) * t84);
-    precise float facet_f_r = ((0.91 + (0.089999974 * t50)) * t84);
-    return vec3(facet_f_r, t86, t86);
+    precise float t107 = ((0.92 + (0.07999998 * t47)) * t105);
+    precise float facet_f_r = ((0.91 + (0.089999974 * t47)) * t105);
+    return vec3(facet_f_r, t107, t107);
 }
 
 void main() {

@@ -75,19 +75,22 @@ vec3 facet_plastic(FacetGeometry g, vec3 albedo, float roughness) {
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
     precise float c = facet_min(facet_max(NoH, 0.0), 1.0);
     precise float c2 = (c * c);
-    precise float d = ((1.0 - c2) + (c2 * a2_2));
+    precise float t58 = ((g.N.y * H_z) - (g.N.z * H_y));
+    precise float t61 = ((g.N.z * H_x) - (g.N.x * H_z));
+    precise float t64 = ((g.N.x * H_y) - (g.N.y * H_x));
+    precise float d = (((NoH > 0.0) ? (((t58 * t58) + (t61 * t61)) + (t64 * t64)) : 1.0) + (c2 * a2_2));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-    precise float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
+    precise float LoH = ((0.5 * len_H) + (0.0 * H_x));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    precise float t71 = (1.0 - facet_min(facet_max(LoH, 0.0), 1.0));
-    precise float t72 = (t71 * t71);
+    precise float t85 = (1.0 - facet_min(facet_max(LoH, 0.0), 1.0));
+    precise float t86 = (t85 * t85);
     // G smith_ggx_correlated: Height-correlated Smith masking-shadowing for GGX: G = 1 / (1 + L(NoL) + L(NoV)),
-    precise float t80 = (1.0 - a2);
+    precise float t93 = (1.0 - a2);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    precise float t94 = ((0.04 + (0.96 * (t71 * (t72 * t72)))) * ((0.5 / facet_max((NoL * sqrt(((NoV * NoV) * t80) + a2)) + (NoV * sqrt(((NoL * NoL) * t80) + a2)), 1.0e-20)) * (a2_2 / ((3.1415927 * d) * d))));
-    precise float facet_f_r = ((albedo.r / 3.1415927) + t94);
-    precise float facet_f_g = ((albedo.g / 3.1415927) + t94);
-    precise float facet_f_b = ((albedo.b / 3.1415927) + t94);
+    precise float t107 = ((0.04 + (0.96 * (t85 * (t86 * t86)))) * ((0.5 / facet_max((NoL * sqrt(((NoV * NoV) * t93) + a2)) + (NoV * sqrt(((NoL * NoL) * t93) + a2)), 1.0e-20)) * (a2_2 / ((3.1415927 * d) * d))));
+    precise float facet_f_r = ((albedo.r / 3.1415927) + t107);
+    precise float facet_f_g = ((albedo.g / 3.1415927) + t107);
+    precise float facet_f_b = ((albedo.b / 3.1415927) + t107);
     return vec3(facet_f_r, facet_f_g, facet_f_b);
 }
 

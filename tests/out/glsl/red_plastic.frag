@@ -68,18 +68,21 @@ vec3 facet_material_red_plastic(FacetGeometry g) {
     // D ggx: Trowbridge-Reitz (GGX) normal distribution:
     precise float c = facet_min(facet_max(NoH, 0.0), 1.0);
     precise float c2 = (c * c);
-    precise float d = ((1.0 - c2) + (c2 * 0.0081));
+    precise float t50 = ((g.N.y * H_z) - (g.N.z * H_y));
+    precise float t53 = ((g.N.z * H_x) - (g.N.x * H_z));
+    precise float t56 = ((g.N.x * H_y) - (g.N.y * H_x));
+    precise float d = (((NoH > 0.0) ? (((t50 * t50) + (t53 * t53)) + (t56 * t56)) : 1.0) + (c2 * 0.0081));
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
-    precise float LoH = (((g.L.x * H_x) + (g.L.y * H_y)) + (g.L.z * H_z));
+    precise float LoH = ((0.5 * len_H) + (0.0 * H_x));
     // F schlick: Schlick's approximation: F = f0 + (1 - f0) (1 - LoH)^5.
-    precise float t63 = (1.0 - facet_min(facet_max(LoH, 0.0), 1.0));
-    precise float t64 = (t63 * t63);
+    precise float t77 = (1.0 - facet_min(facet_max(LoH, 0.0), 1.0));
+    precise float t78 = (t77 * t77);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    precise float t86 = ((0.04 + (0.96 * (t63 * (t64 * t64)))) * ((0.5 / facet_max((NoL * sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * sqrt(((NoL * NoL) * 0.9919) + 0.0081)), 1.0e-20)) * (0.0081 / ((3.1415927 * d) * d))));
+    precise float t99 = ((0.04 + (0.96 * (t77 * (t78 * t78)))) * ((0.5 / facet_max((NoL * sqrt(((NoV * NoV) * 0.9919) + 0.0081)) + (NoV * sqrt(((NoL * NoL) * 0.9919) + 0.0081)), 1.0e-20)) * (0.0081 / ((3.1415927 * d) * d))));
     // red_plastic
-    precise float t88 = (0.03183099 + t86);
-    precise float facet_f_r = (0.2546479 + t86);
-    return vec3(facet_f_r, t88, t88);
+    precise float t101 = (0.03183099 + t99);
+    precise float facet_f_r = (0.2546479 + t99);
+    return vec3(facet_f_r, t101, t101);
 }
 
 void main() {

@@ -13,10 +13,13 @@ namespace facet::lab {
 struct LabOptions {
     std::vector<std::string> files;  // none: the standard library
     std::string model;               // only this function ("" = all)
-    std::string out_dir;             // DIR/stability[/<unit>], DIR/energy
+    std::string out_dir;             // DIR/stability[/<unit>], DIR/energy, DIR/accuracy
     bool use_vulkan = true;
     std::string device;             // Vulkan device name or index ("" = lavapipe)
     size_t samples_per_region = 0;  // 0: StabilityOptions' default
+    /// Samples per function of the accuracy table's agreement pass (its exact-reference subset
+    /// is AccuracyOptions' fixed size on top).
+    size_t accuracy_count = 4096;
     /// Called with each line of progress and findings as the lab goes (may be empty).
     std::function<void(const std::string&)> progress;
 };
@@ -24,9 +27,12 @@ struct LabOptions {
 struct LabReport {
     size_t cells = 0;    // stability cells
     size_t failing = 0;  // cells with NaN, Inf or negative values in guarded functions
+    /// Functions (terms and models) with an avoidable error above the accuracy limit against
+    /// the exact reference (runtime accuracy.h), @unrewritten and @unguarded forms excepted.
+    size_t accuracy_failing = 0;
     size_t energy_cases = 0, approximations = 0;
     double seconds = 0;
-    bool pass() const { return failing == 0; }
+    bool pass() const { return failing == 0 && accuracy_failing == 0; }
 };
 
 /// Loads the files (throws CompileError on an error in them), runs the lab and writes its

@@ -9,6 +9,7 @@
 
 #include "facet/driver.h"
 #include "facet/ir.h"
+#include "facet/runtime/accuracy.h"
 #include "facet/runtime/backend.h"
 #include "facet/runtime/cpu.h"
 #include "facet/runtime/judge.h"
@@ -31,6 +32,9 @@ struct CheckOptions {
     std::function<void(const std::string& backend, std::vector<double>* values)> test_perturb;
     // Samples generated, run, bounded and compared per chunk: memory is independent of count.
     size_t chunk = 1 << 20;
+    /// Each float backend against the exact reference on a bounded subset (accuracy.h); a
+    /// model fails on an avoidable error above accuracy.fail_above.
+    AccuracyOptions accuracy;
 };
 
 /// Timings of one model's check, in seconds.
@@ -51,11 +55,12 @@ struct ModelCheck {
     std::vector<Backend> backends;     // those that ran, in Backend order
     std::vector<PairReport> pairs;     // every pair of them compared, in checkPairs order
     std::vector<std::string> columns;  // the sample record's column names (worst samples' inputs)
+    AccuracyReport accuracy;           // against the exact reference (ran: false if disabled)
     CheckTimes times;
     bool ran(Backend b) const;
     /// The comparison of a with b; null if it did not run.
     const PairReport* pair(Backend a, Backend b) const;
-    bool pass() const;
+    bool pass() const;  // every pair within tolerance, and no avoidable error above the limit
 };
 
 /// A pair of backends `facet check` compares: each two float backends (their results differ by
@@ -128,6 +133,8 @@ class Checker {
 
 /// The per-model table `facet check` prints.
 std::string formatCheckTable(const std::vector<ModelCheck>& checks);
+/// The accuracy table `facet check` prints after formatCheckTable (accuracyMarkdown's rows).
+std::string formatAccuracyTable(const std::vector<ModelCheck>& checks);
 /// The worst samples of failing comparisons, with their inputs (a reproducible CSV row).
 std::string formatWorstSamples(const ModelCheck& c);
 /// An SVG chart: per model, the float backends' error against the reference, and the

@@ -29,13 +29,13 @@ inline constexpr double kFloatUnitRoundoff = 0x1p-24;
 inline constexpr int kExactBits = 128;
 
 /// One record's exact values, per output lane (lanes beyond the function's outputs repeat its
-/// last): the value rounded to double, and the componentwise relative condition number
-/// kappa = sum_i |x_i · d f / d x_i| / |f| of the Intended function over every record float
-/// (directions and parameters; bools excluded), by forward differences of relative step 2^-40
-/// in multiple precision. kappa · kFloatUnitRoundoff is the relative error that rounding the
-/// intended inputs to float forces on any evaluation. kappa is +Inf where a perturbation flips
-/// a branch (the horizon rule, a select: the result jumps) or f is 0 but a perturbed f is not;
-/// 0 where f and every perturbed f are 0.
+/// last): the value rounded to double, and the componentwise relative condition number of the
+/// Intended function over every record float (directions and parameters; bools excluded),
+/// kappa = sum_i max_± |f(x_i (1 ± h)) − f(x)| / (|f(x)| h), h = 8 u, u = 2^-24: perturbations
+/// of the size of float's own rounding (several components' roundings at once), so kappa · u is
+/// the relative error that rounding the intended inputs to float forces on any evaluation (the
+/// derivative's kappa where f is smooth; ~1 / (8 u) where a branch flips within the rounding).
+/// +Inf where f is 0 but a perturbed f is not.
 struct ExactSample {
     double value[3] = {0, 0, 0};
     double as_given[3] = {0, 0, 0};  // the AsGiven value
@@ -45,7 +45,7 @@ struct ExactSample {
 /// Evaluates one function (use its F64 lowering: its constants are not rounded to float; a
 /// constant such as PI is then exact to double, 1e-16, far below float's rounding). Not thread
 /// safe (it reuses its buffers); cheap to construct. About 100 ns per op at 128 bits: a model
-/// of 200 ops costs ~20 µs per value and ~20 values per ExactSample.
+/// of 200 ops costs ~20 µs per value and ~30 values per ExactSample.
 class ExactEvaluator {
   public:
     explicit ExactEvaluator(const Function& fn, int bits = kExactBits);
