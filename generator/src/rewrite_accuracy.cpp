@@ -32,7 +32,8 @@ class Rewriter {
         out.outputs.clear();
         Builder b(out, false, false);
         map_.assign(fn_.nodes.size(), kNone);
-        const bool whole_fn_unrewritten = !fn_.traits.unrewritten_of.empty();
+        const bool whole_fn_unrewritten =
+            !fn_.traits.unrewritten_of.empty() || !fn_.traits.unguarded_of.empty();
         for (size_t i = 0; i < fn_.nodes.size(); ++i) {
             const Node& n = fn_.nodes[i];
             b.origin = n.origin;

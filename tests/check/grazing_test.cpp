@@ -46,7 +46,9 @@ LD standardBrdf(const Sample& s, int ch) {
     for (int i = 0; i < 3; ++i) N[i] = s.n[i], L[i] = s.l[i], V[i] = s.v[i], H[i] = L[i] + V[i];
     const LD len = std::sqrt(dot(H, H));
     for (LD& h : H) h /= len;
-    const LD nol = dot(N, L), nov = dot(N, V), noh = dot(N, H), loh = dot(L, H);
+    // L·H = |L + V| / 2 for unit L, V: the form the accuracy pass writes (docs/ACCURACY.md,
+    // rule half_angle); as given, L·H of float vectors cancels near L = −V.
+    const LD nol = dot(N, L), nov = dot(N, V), noh = dot(N, H), loh = len / 2;
     if (!(nol > 0) || !(nov > 0)) return 0;
     const LD alpha = LD(s.roughness) * s.roughness, a2 = alpha * alpha, m = s.metallic;
     const LD f0 = 0.04L * (1 - m) + s.base[ch] * m;

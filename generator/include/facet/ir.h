@@ -83,7 +83,7 @@ struct Origin {
     std::string term;  // name
     std::string kind;  // "D", "G", ...
     std::string doc;   // first line of the doc comment
-    bool unrewritten = false;  // the term is @unrewritten: rewriteForAccuracy leaves its nodes
+    bool unrewritten = false;  // @unrewritten or @unguarded: rewriteForAccuracy leaves its nodes
 };
 
 struct Function {

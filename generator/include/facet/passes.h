@@ -41,7 +41,8 @@ struct AccuracyRewrites {
 AccuracyRewrites& defaultAccuracyRewrites();
 /// Rewrites expressions that lose more accuracy in float than their inputs force into equal
 /// ones that do not (each rule's identity and domain at its code). Nodes of a term declared
-/// `@unrewritten(T)` (and the whole of such a term's own function) are left as written.
+/// `@unrewritten(T)` or `@unguarded(T)` (and the whole of such a term's own function) are left
+/// as written.
 Function rewriteForAccuracy(const Function& fn, const AccuracyRewrites& rules);
 Function rewriteForAccuracy(const Function& fn);  // with defaultAccuracyRewrites()
 

@@ -42,8 +42,9 @@ std::string formatAccuracyTable(const std::vector<ModelCheck>& checks) {
                           cell.failing, region.c_str());
             out += line;
         }
-        std::snprintf(line, sizeof line, "  (%zu samples, exact reference %.2f s)\n",
-                      c.accuracy.samples, c.accuracy.seconds);
+        // No time here: the table is part of check's deterministic output (the JSON has it).
+        std::snprintf(line, sizeof line, "  (%zu samples judged against the exact reference)\n",
+                      c.accuracy.samples);
         out += line;
     }
     return out;
