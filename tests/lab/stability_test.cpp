@@ -424,7 +424,8 @@ TEST(Stability, UnguardedModelsFail) {
         {"cook_torrance_beckmann_unguarded", "alpha_0", "vulkan cpu reference", "nan inf"},
         {"cook_torrance_beckmann_unguarded", "alpha_1e-10", "vulkan cpu reference", "inf"},
         {"cook_torrance_beckmann_unguarded", "mirror", "vulkan cpu reference", "nan inf"},
-        {"cook_torrance_beckmann_unguarded", "opposite", "vulkan cpu reference", "neg"},
+        // cook_torrance_beckmann_unguarded at "opposite" is no longer negative: V·H is written
+        // |L + V| / 2 by the accuracy pass (rule half_angle, docs/ACCURACY.md) for every term.
         // float only: a half vector near the horizon, NoH^4 underflows to 0 and D = 0 / 0
         {"cook_torrance_beckmann_unguarded", "both_0", "vulkan cpu", "nan"},
     };
@@ -507,7 +508,9 @@ TEST(Stability, GuardCostInSpirv) {
                     mg.instructions_unoptimized, mu.instructions_unoptimized, mg.instructions,
                     mu.instructions,
                     static_cast<int>(mg.instructions) - static_cast<int>(mu.instructions));
-        EXPECT_LE(mg.instructions, mu.instructions + 40)
+        // + 100: the guarded form also carries the accuracy rewrites (|N × H|², |N × L|², ~16 each
+        // instructions; the @unguarded form is left as written, docs/ACCURACY.md).
+        EXPECT_LE(mg.instructions, mu.instructions + 100)
             << g << ": a guard should cost a few instructions";
     }
 }
