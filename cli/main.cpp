@@ -52,9 +52,10 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
      "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
      "        [--device NAME|INDEX] [--no-vulkan] [--validation] [--seed S]\n"
      "        [--allow-nonfinite] [--renormalize] [--interpreted-bounds]\n"
-     "        [--cpu-arch native|portable] [--threads N]\n"
-     "                                     run every backend and compare; exit 1 if they "
-     "disagree\n"},
+     "        [--cpu-arch native|portable] [--threads N] [--no-accuracy]\n"
+     "                                     run every backend and compare; exit 1 if they disagree\n"
+     "                                     or a float backend has avoidable error against the\n"
+     "                                     exact reference (docs/ACCURACY.md)\n"},
     {"bench",
      "  bench [FILE] [--model NAME | --term NAME] [--backend B[,B...]] [--count N]\n"
      "        [--repetitions R] [--threads N] [--cpu-arch native|portable] [--seed S]\n"

@@ -48,7 +48,7 @@ struct Args {
     std::vector<std::string> files;
     std::string model, samples, backend, out, json, device, seed, count, chart, per_region;
     std::string cpu_arch, threads, term, repetitions;
-    bool no_vulkan = false, validation = false, interpreted_bounds = false;
+    bool no_vulkan = false, validation = false, interpreted_bounds = false, no_accuracy = false;
     facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
 };
 
@@ -81,7 +81,7 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
         {"check",
          {"--model", "--samples", "--json", "--device", "--seed", "--count", "--chart",
           "--no-vulkan", "--allow-nonfinite", "--renormalize", "--validation", "--cpu-arch",
-          "--threads", "--interpreted-bounds"}},
+          "--threads", "--interpreted-bounds", "--no-accuracy"}},
         {"lab", {"--model", "-o", "--output", "--no-vulkan", "--samples-per-region"}},
         {"bench",
          {"--model", "--term", "--backend", "--count", "--repetitions", "--threads", "--cpu-arch",
@@ -115,6 +115,8 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
             a->validation = true;
         else if (s == "--interpreted-bounds")
             a->interpreted_bounds = true;
+        else if (s == "--no-accuracy")  // check: skip the exact reference (docs/ACCURACY.md)
+            a->no_accuracy = true;
         else if (s.size() > 1 && s[0] == '-')
             return usage("unknown option '" + s + "' for '" + cmd + "'");
         else
@@ -253,6 +255,7 @@ int cmdCheck(const std::vector<std::string>& args) {
     opts.vulkan.device = a.device;
     opts.vulkan.validation = a.validation;
     opts.interpreted_bounds = a.interpreted_bounds;
+    opts.accuracy.enabled = !a.no_accuracy;
 
     double t0 = now();
     auto prog = facet::loadProgram(a.files);
@@ -281,6 +284,7 @@ int cmdCheck(const std::vector<std::string>& args) {
                                     : "no model or material '" + a.model + "'" +
                                           facet::didYouMean(a.model, modelNames(units)));
     std::cout << facet::rt::formatCheckTable(checks);
+    std::cout << facet::rt::formatAccuracyTable(checks);
     bool all = true;
     for (const auto& c : checks) {
         all = all && c.pass();

@@ -53,13 +53,16 @@ target_compile_definitions(facet_cpu PRIVATE FACET_BUILTIN_CPU_ARCH="${FACET_CPU
                            FACET_BUILTIN_CPU_FLAGS="${FACET_BUILTIN_CPU_FLAGS}")
 
 # Judging: error bounds from the IR, per-sample comparison.
-add_library(facet_judge STATIC src/judge/bounds.cpp src/judge/compare.cpp)
+# The exact reference (exact.cpp, MPFR) and the accuracy judgement against it (accuracy.cpp).
+add_library(facet_judge STATIC src/judge/bounds.cpp src/judge/compare.cpp src/judge/exact.cpp
+            src/judge/accuracy.cpp)
 add_library(facet::judge ALIAS facet_judge)
 target_include_directories(facet_judge PUBLIC include ${PROJECT_SOURCE_DIR}/templates/cpp)
-target_link_libraries(facet_judge PUBLIC facet::generator PRIVATE facet::stdlib_bounds)
+target_link_libraries(facet_judge PUBLIC facet::generator PRIVATE facet::stdlib_bounds facet_mpfr)
 
 # facet check / facet eval: the backends run side by side and judged.
-add_library(facet_check STATIC src/check/check.cpp src/check/report.cpp src/check/chart.cpp)
+add_library(facet_check STATIC src/check/check.cpp src/check/report.cpp src/check/chart.cpp
+            src/check/accuracy_report.cpp)
 add_library(facet::check ALIAS facet_check)
 target_include_directories(facet_check PUBLIC include)
 target_link_libraries(facet_check PUBLIC facet::judge facet::cpu facet::vulkan facet::spirv facet::samples

@@ -124,6 +124,9 @@ struct Permutation {
     }
     uint64_t operator()(uint64_t i, const Keys& keys) const {
         if (n <= 1) return 0;
+        // Cycle walking ends only from inside [0, n): the cycle through i returns there. From
+        // outside it might never (a cycle wholly in [n, mask]); no caller does, but fold it in.
+        if (i >= n) i %= n;
         do {
             for (int round = 0; round < 4; ++round) {
                 const uint64_t k = keys.k[round];

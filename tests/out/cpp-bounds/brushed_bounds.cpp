@@ -15,6 +15,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <glm/vec3.hpp>
 #include <limits>
 
@@ -49,9 +51,28 @@ inline T max(T a, T b) {
 template <typename T>
 inline T pow(T x, T y) {
     if (y != y) return std::numeric_limits<T>::quiet_NaN();
-    if (x > T(0)) return std::pow(x, y);
+    using std::pow;  // a multiple-precision T brings its own pow (runtime judge/exact.cpp)
+    if (x > T(0)) return pow(x, y);
     if (x == T(0)) return y == T(0) ? T(1) : (y > T(0) ? T(0) : std::numeric_limits<T>::infinity());
     return std::numeric_limits<T>::quiet_NaN();
+}
+
+/// c ? v : +0, as a bit mask: the batched forms' horizon rule. The value is computed whether or
+/// not c holds, so the loop has no branch (a select would let GCC sink the value's loads and
+/// divisions under one, and then vectorize only with masked loads: AVX-512, AVX).
+inline float keep(bool c, float v) {
+    std::uint32_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint32_t(0) - std::uint32_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
+}
+inline double keep(bool c, double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint64_t(0) - std::uint64_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
 }
 
 /// erf in float: Abramowitz & Stegun 7.1.26, max absolute error 1.5e-7. The GLSL helper
@@ -278,7 +299,7 @@ constexpr std::size_t kBlock = 32;  // records per block
 #define FACET_BOUNDS_CLONES
 #endif
 
-// brushed: 89 nodes.
+// brushed: 110 nodes.
 FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const float* __restrict records, unsigned stride,
         const Table* table, double* __restrict value, double* __restrict bound,
         unsigned char* __restrict unstable) {
@@ -505,193 +526,193 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         }
         double v41[kBlock], e41[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v41[j] = v32[j] / v39[j];
-            e41[j] = propDiv(v32[j], v39[j], e32[j], e39[j]) + errRounded(v41[j]);
+            v41[j] = v23[j] * v40[j];
+            e41[j] = propMul(v23[j], v40[j], e23[j], e40[j]) + errRounded(v41[j]);
         }
         double v42[kBlock], e42[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v42[j] = v31[j] / v39[j];
-            e42[j] = propDiv(v31[j], v39[j], e31[j], e39[j]) + errRounded(v42[j]);
+            v42[j] = 0.5;
+            e42[j] = 0.0 + errConst(0.5);
         }
         double v43[kBlock], e43[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v43[j] = v5[j] * v41[j];
-            e43[j] = propMul(v5[j], v41[j], e5[j], e41[j]) + errRounded(v43[j]);
+            v43[j] = v42[j] * v39[j];
+            e43[j] = propMul(v42[j], v39[j], e42[j], e39[j]) + errRounded(v43[j]);
         }
         double v44[kBlock], e44[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v44[j] = v4[j] * v40[j];
-            e44[j] = propMul(v4[j], v40[j], e4[j], e40[j]) + errRounded(v44[j]);
+            v44[j] = v43[j] + v41[j];
+            e44[j] = propSum(e43[j], e41[j]) + errRounded(v44[j]);
         }
         double v45[kBlock], e45[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v45[j] = v44[j] + v43[j];
-            e45[j] = propSum(e44[j], e43[j]) + errRounded(v45[j]);
+            v45[j] = facet::lib::max(v44[j], v23[j]);
+            e45[j] = propMinMax(v44[j], v23[j], e44[j], e23[j], v45[j]) + 0.0;
         }
         double v46[kBlock], e46[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v46[j] = v6[j] * v42[j];
-            e46[j] = propMul(v6[j], v42[j], e6[j], e42[j]) + errRounded(v46[j]);
+            v46[j] = facet::lib::min(v45[j], v27[j]);
+            e46[j] = propMinMax(v45[j], v27[j], e45[j], e27[j], v46[j]) + 0.0;
         }
         double v47[kBlock], e47[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v47[j] = v45[j] + v46[j];
-            e47[j] = propSum(e45[j], e46[j]) + errRounded(v47[j]);
+            v47[j] = v27[j] - v46[j];
+            e47[j] = propSum(e27[j], e46[j]) + errRounded(v47[j]);
         }
         double v48[kBlock], e48[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v48[j] = facet::lib::max(v47[j], v23[j]);
-            e48[j] = propMinMax(v47[j], v23[j], e47[j], e23[j], v48[j]) + 0.0;
+            v48[j] = v47[j] * v47[j];
+            e48[j] = propMul(v47[j], v47[j], e47[j], e47[j]) + errRounded(v48[j]);
         }
         double v49[kBlock], e49[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v49[j] = facet::lib::min(v48[j], v27[j]);
-            e49[j] = propMinMax(v48[j], v27[j], e48[j], e27[j], v49[j]) + 0.0;
+            v49[j] = v48[j] * v48[j];
+            e49[j] = propMul(v48[j], v48[j], e48[j], e48[j]) + errRounded(v49[j]);
         }
         double v50[kBlock], e50[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v50[j] = v27[j] - v49[j];
-            e50[j] = propSum(e27[j], e49[j]) + errRounded(v50[j]);
+            v50[j] = v47[j] * v49[j];
+            e50[j] = propMul(v47[j], v49[j], e47[j], e49[j]) + errRounded(v50[j]);
         }
         double v51[kBlock], e51[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v51[j] = v50[j] * v50[j];
-            e51[j] = propMul(v50[j], v50[j], e50[j], e50[j]) + errRounded(v51[j]);
+            v51[j] = v28[j] * v50[j];
+            e51[j] = propMul(v28[j], v50[j], e28[j], e50[j]) + errRounded(v51[j]);
         }
         double v52[kBlock], e52[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v52[j] = v51[j] * v51[j];
-            e52[j] = propMul(v51[j], v51[j], e51[j], e51[j]) + errRounded(v52[j]);
+            v52[j] = v29[j] * v50[j];
+            e52[j] = propMul(v29[j], v50[j], e29[j], e50[j]) + errRounded(v52[j]);
         }
         double v53[kBlock], e53[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v53[j] = v50[j] * v52[j];
-            e53[j] = propMul(v50[j], v52[j], e50[j], e52[j]) + errRounded(v53[j]);
+            v53[j] = v30[j] * v50[j];
+            e53[j] = propMul(v30[j], v50[j], e30[j], e50[j]) + errRounded(v53[j]);
         }
         double v54[kBlock], e54[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v54[j] = v28[j] * v53[j];
-            e54[j] = propMul(v28[j], v53[j], e28[j], e53[j]) + errRounded(v54[j]);
+            v54[j] = v0[j] + v51[j];
+            e54[j] = propSum(e0[j], e51[j]) + errRounded(v54[j]);
         }
         double v55[kBlock], e55[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v55[j] = v29[j] * v53[j];
-            e55[j] = propMul(v29[j], v53[j], e29[j], e53[j]) + errRounded(v55[j]);
+            v55[j] = v1[j] + v52[j];
+            e55[j] = propSum(e1[j], e52[j]) + errRounded(v55[j]);
         }
         double v56[kBlock], e56[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v56[j] = v30[j] * v53[j];
-            e56[j] = propMul(v30[j], v53[j], e30[j], e53[j]) + errRounded(v56[j]);
+            v56[j] = v2[j] + v53[j];
+            e56[j] = propSum(e2[j], e53[j]) + errRounded(v56[j]);
         }
         double v57[kBlock], e57[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v57[j] = v0[j] + v54[j];
-            e57[j] = propSum(e0[j], e54[j]) + errRounded(v57[j]);
+            v57[j] = static_cast<double>(r[j * stride + 9]);
+            e57[j] = 0.0 + 0.0;
         }
         double v58[kBlock], e58[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v58[j] = v1[j] + v55[j];
-            e58[j] = propSum(e1[j], e55[j]) + errRounded(v58[j]);
+            v58[j] = static_cast<double>(r[j * stride + 10]);
+            e58[j] = 0.0 + 0.0;
         }
         double v59[kBlock], e59[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v59[j] = v2[j] + v56[j];
-            e59[j] = propSum(e2[j], e56[j]) + errRounded(v59[j]);
+            v59[j] = static_cast<double>(r[j * stride + 11]);
+            e59[j] = 0.0 + 0.0;
         }
         double v60[kBlock], e60[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v60[j] = static_cast<double>(r[j * stride + 9]);
-            e60[j] = 0.0 + 0.0;
+            v60[j] = v5[j] * v58[j];
+            e60[j] = propMul(v5[j], v58[j], e5[j], e58[j]) + errRounded(v60[j]);
         }
         double v61[kBlock], e61[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v61[j] = static_cast<double>(r[j * stride + 10]);
-            e61[j] = 0.0 + 0.0;
+            v61[j] = v4[j] * v57[j];
+            e61[j] = propMul(v4[j], v57[j], e4[j], e57[j]) + errRounded(v61[j]);
         }
         double v62[kBlock], e62[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v62[j] = static_cast<double>(r[j * stride + 11]);
-            e62[j] = 0.0 + 0.0;
+            v62[j] = v61[j] + v60[j];
+            e62[j] = propSum(e61[j], e60[j]) + errRounded(v62[j]);
         }
         double v63[kBlock], e63[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v63[j] = v5[j] * v61[j];
-            e63[j] = propMul(v5[j], v61[j], e5[j], e61[j]) + errRounded(v63[j]);
+            v63[j] = v6[j] * v59[j];
+            e63[j] = propMul(v6[j], v59[j], e6[j], e59[j]) + errRounded(v63[j]);
         }
         double v64[kBlock], e64[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v64[j] = v4[j] * v60[j];
-            e64[j] = propMul(v4[j], v60[j], e4[j], e60[j]) + errRounded(v64[j]);
+            v64[j] = v62[j] + v63[j];
+            e64[j] = propSum(e62[j], e63[j]) + errRounded(v64[j]);
         }
         double v65[kBlock], e65[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v65[j] = v64[j] + v63[j];
-            e65[j] = propSum(e64[j], e63[j]) + errRounded(v65[j]);
+            v65[j] = v6[j] * v58[j];
+            e65[j] = propMul(v6[j], v58[j], e6[j], e58[j]) + errRounded(v65[j]);
         }
         double v66[kBlock], e66[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v66[j] = v6[j] * v62[j];
-            e66[j] = propMul(v6[j], v62[j], e6[j], e62[j]) + errRounded(v66[j]);
+            v66[j] = v5[j] * v59[j];
+            e66[j] = propMul(v5[j], v59[j], e5[j], e59[j]) + errRounded(v66[j]);
         }
         double v67[kBlock], e67[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v67[j] = v65[j] + v66[j];
-            e67[j] = propSum(e65[j], e66[j]) + errRounded(v67[j]);
+            v67[j] = v66[j] - v65[j];
+            e67[j] = propSum(e66[j], e65[j]) + errRounded(v67[j]);
         }
         double v68[kBlock], e68[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v68[j] = v67[j] * v67[j];
-            e68[j] = propMul(v67[j], v67[j], e67[j], e67[j]) + errRounded(v68[j]);
+            v68[j] = v4[j] * v59[j];
+            e68[j] = propMul(v4[j], v59[j], e4[j], e59[j]) + errRounded(v68[j]);
         }
         double v69[kBlock], e69[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v69[j] = v27[j] - v68[j];
-            e69[j] = propSum(e27[j], e68[j]) + errRounded(v69[j]);
+            v69[j] = v6[j] * v57[j];
+            e69[j] = propMul(v6[j], v57[j], e6[j], e57[j]) + errRounded(v69[j]);
         }
         double v70[kBlock], e70[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v70[j] = facet::lib::max(v23[j], v69[j]);
-            e70[j] = propMinMax(v23[j], v69[j], e23[j], e69[j], v70[j]) + 0.0;
+            v70[j] = v69[j] - v68[j];
+            e70[j] = propSum(e69[j], e68[j]) + errRounded(v70[j]);
         }
         double v71[kBlock], e71[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v71[j] = std::sqrt(v70[j]);
-            e71[j] = spreadSqrt(v70[j], e70[j], v71[j]) + errRounded(v71[j]);
+            v71[j] = v5[j] * v57[j];
+            e71[j] = propMul(v5[j], v57[j], e5[j], e57[j]) + errRounded(v71[j]);
         }
         double v72[kBlock], e72[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v72[j] = v16[j] * v61[j];
-            e72[j] = propMul(v16[j], v61[j], e16[j], e61[j]) + errRounded(v72[j]);
+            v72[j] = v4[j] * v58[j];
+            e72[j] = propMul(v4[j], v58[j], e4[j], e58[j]) + errRounded(v72[j]);
         }
         double v73[kBlock], e73[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v73[j] = v15[j] * v60[j];
-            e73[j] = propMul(v15[j], v60[j], e15[j], e60[j]) + errRounded(v73[j]);
+            v73[j] = v72[j] - v71[j];
+            e73[j] = propSum(e72[j], e71[j]) + errRounded(v73[j]);
         }
         double v74[kBlock], e74[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v74[j] = v73[j] + v72[j];
-            e74[j] = propSum(e73[j], e72[j]) + errRounded(v74[j]);
+            v74[j] = v73[j] * v73[j];
+            e74[j] = propMul(v73[j], v73[j], e73[j], e73[j]) + errRounded(v74[j]);
         }
         double v75[kBlock], e75[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v75[j] = v17[j] * v62[j];
-            e75[j] = propMul(v17[j], v62[j], e17[j], e62[j]) + errRounded(v75[j]);
+            v75[j] = v70[j] * v70[j];
+            e75[j] = propMul(v70[j], v70[j], e70[j], e70[j]) + errRounded(v75[j]);
         }
         double v76[kBlock], e76[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v76[j] = v74[j] + v75[j];
-            e76[j] = propSum(e74[j], e75[j]) + errRounded(v76[j]);
+            v76[j] = v67[j] * v67[j];
+            e76[j] = propMul(v67[j], v67[j], e67[j], e67[j]) + errRounded(v76[j]);
         }
         double v77[kBlock], e77[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v77[j] = v76[j] * v76[j];
-            e77[j] = propMul(v76[j], v76[j], e76[j], e76[j]) + errRounded(v77[j]);
+            v77[j] = v76[j] + v75[j];
+            e77[j] = propSum(e76[j], e75[j]) + errRounded(v77[j]);
         }
         double v78[kBlock], e78[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v78[j] = v27[j] - v77[j];
-            e78[j] = propSum(e27[j], e77[j]) + errRounded(v78[j]);
+            v78[j] = v77[j] + v74[j];
+            e78[j] = propSum(e77[j], e74[j]) + errRounded(v78[j]);
         }
         double v79[kBlock], e79[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -705,64 +726,169 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         }
         double v81[kBlock], e81[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v81[j] = v71[j] * v80[j];
-            e81[j] = propMul(v71[j], v80[j], e71[j], e80[j]) + errRounded(v81[j]);
+            v81[j] = v16[j] * v58[j];
+            e81[j] = propMul(v16[j], v58[j], e16[j], e58[j]) + errRounded(v81[j]);
         }
         double v82[kBlock], e82[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v82[j] = v67[j] * v76[j];
-            e82[j] = propMul(v67[j], v76[j], e67[j], e76[j]) + errRounded(v82[j]);
+            v82[j] = v15[j] * v57[j];
+            e82[j] = propMul(v15[j], v57[j], e15[j], e57[j]) + errRounded(v82[j]);
         }
         double v83[kBlock], e83[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v83[j] = v81[j] - v82[j];
-            e83[j] = propSum(e81[j], e82[j]) + errRounded(v83[j]);
+            v83[j] = v82[j] + v81[j];
+            e83[j] = propSum(e82[j], e81[j]) + errRounded(v83[j]);
         }
         double v84[kBlock], e84[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v84[j] = facet::lib::max(v23[j], v83[j]);
-            e84[j] = propMinMax(v23[j], v83[j], e23[j], e83[j], v84[j]) + 0.0;
+            v84[j] = v17[j] * v59[j];
+            e84[j] = propMul(v17[j], v59[j], e17[j], e59[j]) + errRounded(v84[j]);
         }
         double v85[kBlock], e85[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v85[j] = powCall(v84[j], v3[j]);
-            e85[j] = propPow(v84[j], v3[j], e84[j], e3[j], v85[j]) + errLib(v85[j], T.pow, powExtra(v85[j], v3[j], T.log2_abs), true, T.ftz);
+            v85[j] = v83[j] + v84[j];
+            e85[j] = propSum(e83[j], e84[j]) + errRounded(v85[j]);
         }
         double v86[kBlock], e86[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v86[j] = v57[j] * v85[j];
-            e86[j] = propMul(v57[j], v85[j], e57[j], e85[j]) + errRounded(v86[j]);
+            v86[j] = v17[j] * v58[j];
+            e86[j] = propMul(v17[j], v58[j], e17[j], e58[j]) + errRounded(v86[j]);
         }
         double v87[kBlock], e87[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v87[j] = v58[j] * v85[j];
-            e87[j] = propMul(v58[j], v85[j], e58[j], e85[j]) + errRounded(v87[j]);
+            v87[j] = v16[j] * v59[j];
+            e87[j] = propMul(v16[j], v59[j], e16[j], e59[j]) + errRounded(v87[j]);
         }
         double v88[kBlock], e88[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v88[j] = v59[j] * v85[j];
-            e88[j] = propMul(v59[j], v85[j], e59[j], e85[j]) + errRounded(v88[j]);
+            v88[j] = v87[j] - v86[j];
+            e88[j] = propSum(e87[j], e86[j]) + errRounded(v88[j]);
+        }
+        double v89[kBlock], e89[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v89[j] = v15[j] * v59[j];
+            e89[j] = propMul(v15[j], v59[j], e15[j], e59[j]) + errRounded(v89[j]);
+        }
+        double v90[kBlock], e90[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v90[j] = v17[j] * v57[j];
+            e90[j] = propMul(v17[j], v57[j], e17[j], e57[j]) + errRounded(v90[j]);
+        }
+        double v91[kBlock], e91[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v91[j] = v90[j] - v89[j];
+            e91[j] = propSum(e90[j], e89[j]) + errRounded(v91[j]);
+        }
+        double v92[kBlock], e92[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v92[j] = v16[j] * v57[j];
+            e92[j] = propMul(v16[j], v57[j], e16[j], e57[j]) + errRounded(v92[j]);
+        }
+        double v93[kBlock], e93[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v93[j] = v15[j] * v58[j];
+            e93[j] = propMul(v15[j], v58[j], e15[j], e58[j]) + errRounded(v93[j]);
+        }
+        double v94[kBlock], e94[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v94[j] = v93[j] - v92[j];
+            e94[j] = propSum(e93[j], e92[j]) + errRounded(v94[j]);
+        }
+        double v95[kBlock], e95[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v95[j] = v94[j] * v94[j];
+            e95[j] = propMul(v94[j], v94[j], e94[j], e94[j]) + errRounded(v95[j]);
+        }
+        double v96[kBlock], e96[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v96[j] = v91[j] * v91[j];
+            e96[j] = propMul(v91[j], v91[j], e91[j], e91[j]) + errRounded(v96[j]);
+        }
+        double v97[kBlock], e97[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v97[j] = v88[j] * v88[j];
+            e97[j] = propMul(v88[j], v88[j], e88[j], e88[j]) + errRounded(v97[j]);
+        }
+        double v98[kBlock], e98[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v98[j] = v97[j] + v96[j];
+            e98[j] = propSum(e97[j], e96[j]) + errRounded(v98[j]);
+        }
+        double v99[kBlock], e99[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v99[j] = v98[j] + v95[j];
+            e99[j] = propSum(e98[j], e95[j]) + errRounded(v99[j]);
+        }
+        double v100[kBlock], e100[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v100[j] = facet::lib::max(v23[j], v99[j]);
+            e100[j] = propMinMax(v23[j], v99[j], e23[j], e99[j], v100[j]) + 0.0;
+        }
+        double v101[kBlock], e101[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v101[j] = std::sqrt(v100[j]);
+            e101[j] = spreadSqrt(v100[j], e100[j], v101[j]) + errRounded(v101[j]);
+        }
+        double v102[kBlock], e102[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v102[j] = v80[j] * v101[j];
+            e102[j] = propMul(v80[j], v101[j], e80[j], e101[j]) + errRounded(v102[j]);
+        }
+        double v103[kBlock], e103[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v103[j] = v64[j] * v85[j];
+            e103[j] = propMul(v64[j], v85[j], e64[j], e85[j]) + errRounded(v103[j]);
+        }
+        double v104[kBlock], e104[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v104[j] = v102[j] - v103[j];
+            e104[j] = propSum(e102[j], e103[j]) + errRounded(v104[j]);
+        }
+        double v105[kBlock], e105[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v105[j] = facet::lib::max(v23[j], v104[j]);
+            e105[j] = propMinMax(v23[j], v104[j], e23[j], e104[j], v105[j]) + 0.0;
+        }
+        double v106[kBlock], e106[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v106[j] = powCall(v105[j], v3[j]);
+            e106[j] = propPow(v105[j], v3[j], e105[j], e3[j], v106[j]) + errLib(v106[j], T.pow, powExtra(v106[j], v3[j], T.log2_abs), true, T.ftz);
+        }
+        double v107[kBlock], e107[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v107[j] = v54[j] * v106[j];
+            e107[j] = propMul(v54[j], v106[j], e54[j], e106[j]) + errRounded(v107[j]);
+        }
+        double v108[kBlock], e108[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v108[j] = v55[j] * v106[j];
+            e108[j] = propMul(v55[j], v106[j], e55[j], e106[j]) + errRounded(v108[j]);
+        }
+        double v109[kBlock], e109[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v109[j] = v56[j] * v106[j];
+            e109[j] = propMul(v56[j], v106[j], e56[j], e106[j]) + errRounded(v109[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
             const bool lit = v26[j] != 0;
             const bool flip = u26[j];
             bool any = false;
-            value[i * 3 + 0] = lit ? v86[j] : 0.0;
-            bound[i * 3 + 0] = laneBound(v86[j], e86[j], lit, flip);
+            value[i * 3 + 0] = lit ? v107[j] : 0.0;
+            bound[i * 3 + 0] = laneBound(v107[j], e107[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 1] = lit ? v87[j] : 0.0;
-            bound[i * 3 + 1] = laneBound(v87[j], e87[j], lit, flip);
+            value[i * 3 + 1] = lit ? v108[j] : 0.0;
+            bound[i * 3 + 1] = laneBound(v108[j], e108[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 2] = lit ? v88[j] : 0.0;
-            bound[i * 3 + 2] = laneBound(v88[j], e88[j], lit, flip);
+            value[i * 3 + 2] = lit ? v109[j] : 0.0;
+            bound[i * 3 + 2] = laneBound(v109[j], e109[j], lit, flip);
             any = any || flip;
             unstable[i] = any ? 1 : 0;
         }
     }
 }
 
-// brushed_aluminium: 87 nodes.
+// brushed_aluminium: 108 nodes.
 FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t count, const float* __restrict records, unsigned stride,
         const Table* table, double* __restrict value, double* __restrict bound,
         unsigned char* __restrict unstable) {
@@ -974,183 +1100,183 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
         }
         double v38[kBlock], e38[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v38[j] = v29[j] / v36[j];
-            e38[j] = propDiv(v29[j], v36[j], e29[j], e36[j]) + errRounded(v38[j]);
+            v38[j] = v21[j] * v37[j];
+            e38[j] = propMul(v21[j], v37[j], e21[j], e37[j]) + errRounded(v38[j]);
         }
         double v39[kBlock], e39[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v39[j] = v28[j] / v36[j];
-            e39[j] = propDiv(v28[j], v36[j], e28[j], e36[j]) + errRounded(v39[j]);
+            v39[j] = 0.5;
+            e39[j] = 0.0 + errConst(0.5);
         }
         double v40[kBlock], e40[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v40[j] = v3[j] * v38[j];
-            e40[j] = propMul(v3[j], v38[j], e3[j], e38[j]) + errRounded(v40[j]);
+            v40[j] = v39[j] * v36[j];
+            e40[j] = propMul(v39[j], v36[j], e39[j], e36[j]) + errRounded(v40[j]);
         }
         double v41[kBlock], e41[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v41[j] = v2[j] * v37[j];
-            e41[j] = propMul(v2[j], v37[j], e2[j], e37[j]) + errRounded(v41[j]);
+            v41[j] = v40[j] + v38[j];
+            e41[j] = propSum(e40[j], e38[j]) + errRounded(v41[j]);
         }
         double v42[kBlock], e42[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v42[j] = v41[j] + v40[j];
-            e42[j] = propSum(e41[j], e40[j]) + errRounded(v42[j]);
+            v42[j] = facet::lib::max(v41[j], v21[j]);
+            e42[j] = propMinMax(v41[j], v21[j], e41[j], e21[j], v42[j]) + 0.0;
         }
         double v43[kBlock], e43[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v43[j] = v4[j] * v39[j];
-            e43[j] = propMul(v4[j], v39[j], e4[j], e39[j]) + errRounded(v43[j]);
+            v43[j] = facet::lib::min(v42[j], v25[j]);
+            e43[j] = propMinMax(v42[j], v25[j], e42[j], e25[j], v43[j]) + 0.0;
         }
         double v44[kBlock], e44[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v44[j] = v42[j] + v43[j];
-            e44[j] = propSum(e42[j], e43[j]) + errRounded(v44[j]);
+            v44[j] = v25[j] - v43[j];
+            e44[j] = propSum(e25[j], e43[j]) + errRounded(v44[j]);
         }
         double v45[kBlock], e45[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v45[j] = facet::lib::max(v44[j], v21[j]);
-            e45[j] = propMinMax(v44[j], v21[j], e44[j], e21[j], v45[j]) + 0.0;
+            v45[j] = v44[j] * v44[j];
+            e45[j] = propMul(v44[j], v44[j], e44[j], e44[j]) + errRounded(v45[j]);
         }
         double v46[kBlock], e46[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v46[j] = facet::lib::min(v45[j], v25[j]);
-            e46[j] = propMinMax(v45[j], v25[j], e45[j], e25[j], v46[j]) + 0.0;
+            v46[j] = v45[j] * v45[j];
+            e46[j] = propMul(v45[j], v45[j], e45[j], e45[j]) + errRounded(v46[j]);
         }
         double v47[kBlock], e47[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v47[j] = v25[j] - v46[j];
-            e47[j] = propSum(e25[j], e46[j]) + errRounded(v47[j]);
+            v47[j] = v44[j] * v46[j];
+            e47[j] = propMul(v44[j], v46[j], e44[j], e46[j]) + errRounded(v47[j]);
         }
         double v48[kBlock], e48[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v48[j] = v47[j] * v47[j];
-            e48[j] = propMul(v47[j], v47[j], e47[j], e47[j]) + errRounded(v48[j]);
+            v48[j] = v26[j] * v47[j];
+            e48[j] = propMul(v26[j], v47[j], e26[j], e47[j]) + errRounded(v48[j]);
         }
         double v49[kBlock], e49[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v49[j] = v48[j] * v48[j];
-            e49[j] = propMul(v48[j], v48[j], e48[j], e48[j]) + errRounded(v49[j]);
+            v49[j] = v27[j] * v47[j];
+            e49[j] = propMul(v27[j], v47[j], e27[j], e47[j]) + errRounded(v49[j]);
         }
         double v50[kBlock], e50[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v50[j] = v47[j] * v49[j];
-            e50[j] = propMul(v47[j], v49[j], e47[j], e49[j]) + errRounded(v50[j]);
+            v50[j] = v0[j] + v48[j];
+            e50[j] = propSum(e0[j], e48[j]) + errRounded(v50[j]);
         }
         double v51[kBlock], e51[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v51[j] = v26[j] * v50[j];
-            e51[j] = propMul(v26[j], v50[j], e26[j], e50[j]) + errRounded(v51[j]);
+            v51[j] = v1[j] + v49[j];
+            e51[j] = propSum(e1[j], e49[j]) + errRounded(v51[j]);
         }
         double v52[kBlock], e52[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v52[j] = v27[j] * v50[j];
-            e52[j] = propMul(v27[j], v50[j], e27[j], e50[j]) + errRounded(v52[j]);
+            v52[j] = static_cast<double>(r[j * stride + 9]);
+            e52[j] = 0.0 + 0.0;
         }
         double v53[kBlock], e53[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v53[j] = v0[j] + v51[j];
-            e53[j] = propSum(e0[j], e51[j]) + errRounded(v53[j]);
+            v53[j] = static_cast<double>(r[j * stride + 10]);
+            e53[j] = 0.0 + 0.0;
         }
         double v54[kBlock], e54[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v54[j] = v1[j] + v52[j];
-            e54[j] = propSum(e1[j], e52[j]) + errRounded(v54[j]);
+            v54[j] = static_cast<double>(r[j * stride + 11]);
+            e54[j] = 0.0 + 0.0;
         }
         double v55[kBlock], e55[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v55[j] = static_cast<double>(r[j * stride + 9]);
-            e55[j] = 0.0 + 0.0;
+            v55[j] = v3[j] * v53[j];
+            e55[j] = propMul(v3[j], v53[j], e3[j], e53[j]) + errRounded(v55[j]);
         }
         double v56[kBlock], e56[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v56[j] = static_cast<double>(r[j * stride + 10]);
-            e56[j] = 0.0 + 0.0;
+            v56[j] = v2[j] * v52[j];
+            e56[j] = propMul(v2[j], v52[j], e2[j], e52[j]) + errRounded(v56[j]);
         }
         double v57[kBlock], e57[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v57[j] = static_cast<double>(r[j * stride + 11]);
-            e57[j] = 0.0 + 0.0;
+            v57[j] = v56[j] + v55[j];
+            e57[j] = propSum(e56[j], e55[j]) + errRounded(v57[j]);
         }
         double v58[kBlock], e58[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v58[j] = v3[j] * v56[j];
-            e58[j] = propMul(v3[j], v56[j], e3[j], e56[j]) + errRounded(v58[j]);
+            v58[j] = v4[j] * v54[j];
+            e58[j] = propMul(v4[j], v54[j], e4[j], e54[j]) + errRounded(v58[j]);
         }
         double v59[kBlock], e59[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v59[j] = v2[j] * v55[j];
-            e59[j] = propMul(v2[j], v55[j], e2[j], e55[j]) + errRounded(v59[j]);
+            v59[j] = v57[j] + v58[j];
+            e59[j] = propSum(e57[j], e58[j]) + errRounded(v59[j]);
         }
         double v60[kBlock], e60[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v60[j] = v59[j] + v58[j];
-            e60[j] = propSum(e59[j], e58[j]) + errRounded(v60[j]);
+            v60[j] = v4[j] * v53[j];
+            e60[j] = propMul(v4[j], v53[j], e4[j], e53[j]) + errRounded(v60[j]);
         }
         double v61[kBlock], e61[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v61[j] = v4[j] * v57[j];
-            e61[j] = propMul(v4[j], v57[j], e4[j], e57[j]) + errRounded(v61[j]);
+            v61[j] = v3[j] * v54[j];
+            e61[j] = propMul(v3[j], v54[j], e3[j], e54[j]) + errRounded(v61[j]);
         }
         double v62[kBlock], e62[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v62[j] = v60[j] + v61[j];
-            e62[j] = propSum(e60[j], e61[j]) + errRounded(v62[j]);
+            v62[j] = v61[j] - v60[j];
+            e62[j] = propSum(e61[j], e60[j]) + errRounded(v62[j]);
         }
         double v63[kBlock], e63[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v63[j] = v62[j] * v62[j];
-            e63[j] = propMul(v62[j], v62[j], e62[j], e62[j]) + errRounded(v63[j]);
+            v63[j] = v2[j] * v54[j];
+            e63[j] = propMul(v2[j], v54[j], e2[j], e54[j]) + errRounded(v63[j]);
         }
         double v64[kBlock], e64[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v64[j] = v25[j] - v63[j];
-            e64[j] = propSum(e25[j], e63[j]) + errRounded(v64[j]);
+            v64[j] = v4[j] * v52[j];
+            e64[j] = propMul(v4[j], v52[j], e4[j], e52[j]) + errRounded(v64[j]);
         }
         double v65[kBlock], e65[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v65[j] = facet::lib::max(v21[j], v64[j]);
-            e65[j] = propMinMax(v21[j], v64[j], e21[j], e64[j], v65[j]) + 0.0;
+            v65[j] = v64[j] - v63[j];
+            e65[j] = propSum(e64[j], e63[j]) + errRounded(v65[j]);
         }
         double v66[kBlock], e66[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v66[j] = std::sqrt(v65[j]);
-            e66[j] = spreadSqrt(v65[j], e65[j], v66[j]) + errRounded(v66[j]);
+            v66[j] = v3[j] * v52[j];
+            e66[j] = propMul(v3[j], v52[j], e3[j], e52[j]) + errRounded(v66[j]);
         }
         double v67[kBlock], e67[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v67[j] = v14[j] * v56[j];
-            e67[j] = propMul(v14[j], v56[j], e14[j], e56[j]) + errRounded(v67[j]);
+            v67[j] = v2[j] * v53[j];
+            e67[j] = propMul(v2[j], v53[j], e2[j], e53[j]) + errRounded(v67[j]);
         }
         double v68[kBlock], e68[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v68[j] = v13[j] * v55[j];
-            e68[j] = propMul(v13[j], v55[j], e13[j], e55[j]) + errRounded(v68[j]);
+            v68[j] = v67[j] - v66[j];
+            e68[j] = propSum(e67[j], e66[j]) + errRounded(v68[j]);
         }
         double v69[kBlock], e69[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v69[j] = v68[j] + v67[j];
-            e69[j] = propSum(e68[j], e67[j]) + errRounded(v69[j]);
+            v69[j] = v68[j] * v68[j];
+            e69[j] = propMul(v68[j], v68[j], e68[j], e68[j]) + errRounded(v69[j]);
         }
         double v70[kBlock], e70[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v70[j] = v15[j] * v57[j];
-            e70[j] = propMul(v15[j], v57[j], e15[j], e57[j]) + errRounded(v70[j]);
+            v70[j] = v65[j] * v65[j];
+            e70[j] = propMul(v65[j], v65[j], e65[j], e65[j]) + errRounded(v70[j]);
         }
         double v71[kBlock], e71[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v71[j] = v69[j] + v70[j];
-            e71[j] = propSum(e69[j], e70[j]) + errRounded(v71[j]);
+            v71[j] = v62[j] * v62[j];
+            e71[j] = propMul(v62[j], v62[j], e62[j], e62[j]) + errRounded(v71[j]);
         }
         double v72[kBlock], e72[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v72[j] = v71[j] * v71[j];
-            e72[j] = propMul(v71[j], v71[j], e71[j], e71[j]) + errRounded(v72[j]);
+            v72[j] = v71[j] + v70[j];
+            e72[j] = propSum(e71[j], e70[j]) + errRounded(v72[j]);
         }
         double v73[kBlock], e73[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v73[j] = v25[j] - v72[j];
-            e73[j] = propSum(e25[j], e72[j]) + errRounded(v73[j]);
+            v73[j] = v72[j] + v69[j];
+            e73[j] = propSum(e72[j], e69[j]) + errRounded(v73[j]);
         }
         double v74[kBlock], e74[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1164,72 +1290,177 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
         }
         double v76[kBlock], e76[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v76[j] = v66[j] * v75[j];
-            e76[j] = propMul(v66[j], v75[j], e66[j], e75[j]) + errRounded(v76[j]);
+            v76[j] = v14[j] * v53[j];
+            e76[j] = propMul(v14[j], v53[j], e14[j], e53[j]) + errRounded(v76[j]);
         }
         double v77[kBlock], e77[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v77[j] = v62[j] * v71[j];
-            e77[j] = propMul(v62[j], v71[j], e62[j], e71[j]) + errRounded(v77[j]);
+            v77[j] = v13[j] * v52[j];
+            e77[j] = propMul(v13[j], v52[j], e13[j], e52[j]) + errRounded(v77[j]);
         }
         double v78[kBlock], e78[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v78[j] = v76[j] - v77[j];
-            e78[j] = propSum(e76[j], e77[j]) + errRounded(v78[j]);
+            v78[j] = v77[j] + v76[j];
+            e78[j] = propSum(e77[j], e76[j]) + errRounded(v78[j]);
         }
         double v79[kBlock], e79[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v79[j] = facet::lib::max(v21[j], v78[j]);
-            e79[j] = propMinMax(v21[j], v78[j], e21[j], e78[j], v79[j]) + 0.0;
+            v79[j] = v15[j] * v54[j];
+            e79[j] = propMul(v15[j], v54[j], e15[j], e54[j]) + errRounded(v79[j]);
         }
         double v80[kBlock], e80[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v80[j] = v79[j] * v79[j];
-            e80[j] = propMul(v79[j], v79[j], e79[j], e79[j]) + errRounded(v80[j]);
+            v80[j] = v78[j] + v79[j];
+            e80[j] = propSum(e78[j], e79[j]) + errRounded(v80[j]);
         }
         double v81[kBlock], e81[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v81[j] = v80[j] * v80[j];
-            e81[j] = propMul(v80[j], v80[j], e80[j], e80[j]) + errRounded(v81[j]);
+            v81[j] = v15[j] * v53[j];
+            e81[j] = propMul(v15[j], v53[j], e15[j], e53[j]) + errRounded(v81[j]);
         }
         double v82[kBlock], e82[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v82[j] = v81[j] * v81[j];
-            e82[j] = propMul(v81[j], v81[j], e81[j], e81[j]) + errRounded(v82[j]);
+            v82[j] = v14[j] * v54[j];
+            e82[j] = propMul(v14[j], v54[j], e14[j], e54[j]) + errRounded(v82[j]);
         }
         double v83[kBlock], e83[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v83[j] = v82[j] * v82[j];
-            e83[j] = propMul(v82[j], v82[j], e82[j], e82[j]) + errRounded(v83[j]);
+            v83[j] = v82[j] - v81[j];
+            e83[j] = propSum(e82[j], e81[j]) + errRounded(v83[j]);
         }
         double v84[kBlock], e84[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v84[j] = v83[j] * v83[j];
-            e84[j] = propMul(v83[j], v83[j], e83[j], e83[j]) + errRounded(v84[j]);
+            v84[j] = v13[j] * v54[j];
+            e84[j] = propMul(v13[j], v54[j], e13[j], e54[j]) + errRounded(v84[j]);
         }
         double v85[kBlock], e85[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v85[j] = v53[j] * v84[j];
-            e85[j] = propMul(v53[j], v84[j], e53[j], e84[j]) + errRounded(v85[j]);
+            v85[j] = v15[j] * v52[j];
+            e85[j] = propMul(v15[j], v52[j], e15[j], e52[j]) + errRounded(v85[j]);
         }
         double v86[kBlock], e86[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v86[j] = v54[j] * v84[j];
-            e86[j] = propMul(v54[j], v84[j], e54[j], e84[j]) + errRounded(v86[j]);
+            v86[j] = v85[j] - v84[j];
+            e86[j] = propSum(e85[j], e84[j]) + errRounded(v86[j]);
+        }
+        double v87[kBlock], e87[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v87[j] = v14[j] * v52[j];
+            e87[j] = propMul(v14[j], v52[j], e14[j], e52[j]) + errRounded(v87[j]);
+        }
+        double v88[kBlock], e88[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v88[j] = v13[j] * v53[j];
+            e88[j] = propMul(v13[j], v53[j], e13[j], e53[j]) + errRounded(v88[j]);
+        }
+        double v89[kBlock], e89[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v89[j] = v88[j] - v87[j];
+            e89[j] = propSum(e88[j], e87[j]) + errRounded(v89[j]);
+        }
+        double v90[kBlock], e90[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v90[j] = v89[j] * v89[j];
+            e90[j] = propMul(v89[j], v89[j], e89[j], e89[j]) + errRounded(v90[j]);
+        }
+        double v91[kBlock], e91[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v91[j] = v86[j] * v86[j];
+            e91[j] = propMul(v86[j], v86[j], e86[j], e86[j]) + errRounded(v91[j]);
+        }
+        double v92[kBlock], e92[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v92[j] = v83[j] * v83[j];
+            e92[j] = propMul(v83[j], v83[j], e83[j], e83[j]) + errRounded(v92[j]);
+        }
+        double v93[kBlock], e93[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v93[j] = v92[j] + v91[j];
+            e93[j] = propSum(e92[j], e91[j]) + errRounded(v93[j]);
+        }
+        double v94[kBlock], e94[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v94[j] = v93[j] + v90[j];
+            e94[j] = propSum(e93[j], e90[j]) + errRounded(v94[j]);
+        }
+        double v95[kBlock], e95[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v95[j] = facet::lib::max(v21[j], v94[j]);
+            e95[j] = propMinMax(v21[j], v94[j], e21[j], e94[j], v95[j]) + 0.0;
+        }
+        double v96[kBlock], e96[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v96[j] = std::sqrt(v95[j]);
+            e96[j] = spreadSqrt(v95[j], e95[j], v96[j]) + errRounded(v96[j]);
+        }
+        double v97[kBlock], e97[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v97[j] = v75[j] * v96[j];
+            e97[j] = propMul(v75[j], v96[j], e75[j], e96[j]) + errRounded(v97[j]);
+        }
+        double v98[kBlock], e98[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v98[j] = v59[j] * v80[j];
+            e98[j] = propMul(v59[j], v80[j], e59[j], e80[j]) + errRounded(v98[j]);
+        }
+        double v99[kBlock], e99[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v99[j] = v97[j] - v98[j];
+            e99[j] = propSum(e97[j], e98[j]) + errRounded(v99[j]);
+        }
+        double v100[kBlock], e100[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v100[j] = facet::lib::max(v21[j], v99[j]);
+            e100[j] = propMinMax(v21[j], v99[j], e21[j], e99[j], v100[j]) + 0.0;
+        }
+        double v101[kBlock], e101[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v101[j] = v100[j] * v100[j];
+            e101[j] = propMul(v100[j], v100[j], e100[j], e100[j]) + errRounded(v101[j]);
+        }
+        double v102[kBlock], e102[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v102[j] = v101[j] * v101[j];
+            e102[j] = propMul(v101[j], v101[j], e101[j], e101[j]) + errRounded(v102[j]);
+        }
+        double v103[kBlock], e103[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v103[j] = v102[j] * v102[j];
+            e103[j] = propMul(v102[j], v102[j], e102[j], e102[j]) + errRounded(v103[j]);
+        }
+        double v104[kBlock], e104[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v104[j] = v103[j] * v103[j];
+            e104[j] = propMul(v103[j], v103[j], e103[j], e103[j]) + errRounded(v104[j]);
+        }
+        double v105[kBlock], e105[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v105[j] = v104[j] * v104[j];
+            e105[j] = propMul(v104[j], v104[j], e104[j], e104[j]) + errRounded(v105[j]);
+        }
+        double v106[kBlock], e106[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v106[j] = v50[j] * v105[j];
+            e106[j] = propMul(v50[j], v105[j], e50[j], e105[j]) + errRounded(v106[j]);
+        }
+        double v107[kBlock], e107[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v107[j] = v51[j] * v105[j];
+            e107[j] = propMul(v51[j], v105[j], e51[j], e105[j]) + errRounded(v107[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
             const bool lit = v24[j] != 0;
             const bool flip = u24[j];
             bool any = false;
-            value[i * 3 + 0] = lit ? v85[j] : 0.0;
-            bound[i * 3 + 0] = laneBound(v85[j], e85[j], lit, flip);
+            value[i * 3 + 0] = lit ? v106[j] : 0.0;
+            bound[i * 3 + 0] = laneBound(v106[j], e106[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 1] = lit ? v86[j] : 0.0;
-            bound[i * 3 + 1] = laneBound(v86[j], e86[j], lit, flip);
+            value[i * 3 + 1] = lit ? v107[j] : 0.0;
+            bound[i * 3 + 1] = laneBound(v107[j], e107[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 2] = lit ? v86[j] : 0.0;
-            bound[i * 3 + 2] = laneBound(v86[j], e86[j], lit, flip);
+            value[i * 3 + 2] = lit ? v107[j] : 0.0;
+            bound[i * 3 + 2] = laneBound(v107[j], e107[j], lit, flip);
             any = any || flip;
             unstable[i] = any ? 1 : 0;
         }
@@ -1240,8 +1471,8 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
 
 extern "C" const FacetBoundsEntry* facet_bounds_brushed(std::size_t* count) {
     static const FacetBoundsEntry table[] = {
-        {"brushed", 89, bounds_model_brushed},
-        {"brushed_aluminium", 87, bounds_material_brushed_aluminium},
+        {"brushed", 110, bounds_model_brushed},
+        {"brushed_aluminium", 108, bounds_material_brushed_aluminium},
     };
     *count = 2;
     return table;

@@ -15,6 +15,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <glm/vec3.hpp>
 #include <limits>
 
@@ -49,9 +51,28 @@ inline T max(T a, T b) {
 template <typename T>
 inline T pow(T x, T y) {
     if (y != y) return std::numeric_limits<T>::quiet_NaN();
-    if (x > T(0)) return std::pow(x, y);
+    using std::pow;  // a multiple-precision T brings its own pow (runtime judge/exact.cpp)
+    if (x > T(0)) return pow(x, y);
     if (x == T(0)) return y == T(0) ? T(1) : (y > T(0) ? T(0) : std::numeric_limits<T>::infinity());
     return std::numeric_limits<T>::quiet_NaN();
+}
+
+/// c ? v : +0, as a bit mask: the batched forms' horizon rule. The value is computed whether or
+/// not c holds, so the loop has no branch (a select would let GCC sink the value's loads and
+/// divisions under one, and then vectorize only with masked loads: AVX-512, AVX).
+inline float keep(bool c, float v) {
+    std::uint32_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint32_t(0) - std::uint32_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
+}
+inline double keep(bool c, double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u &= std::uint64_t(0) - std::uint64_t(c);
+    std::memcpy(&v, &u, sizeof u);
+    return v;
 }
 
 /// erf in float: Abramowitz & Stegun 7.1.26, max absolute error 1.5e-7. The GLSL helper
@@ -278,7 +299,7 @@ constexpr std::size_t kBlock = 32;  // records per block
 #define FACET_BOUNDS_CLONES
 #endif
 
-// plastic: 98 nodes.
+// plastic: 111 nodes.
 FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const float* __restrict records, unsigned stride,
         const Table* table, double* __restrict value, double* __restrict bound,
         unsigned char* __restrict unstable) {
@@ -580,234 +601,303 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
         }
         double v56[kBlock], e56[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v56[j] = v52[j] - v55[j];
-            e56[j] = propSum(e52[j], e55[j]) + errRounded(v56[j]);
+            v56[j] = v9[j] * v45[j];
+            e56[j] = propMul(v9[j], v45[j], e9[j], e45[j]) + errRounded(v56[j]);
         }
         double v57[kBlock], e57[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v57[j] = v55[j] * v34[j];
-            e57[j] = propMul(v55[j], v34[j], e55[j], e34[j]) + errRounded(v57[j]);
+            v57[j] = v8[j] * v46[j];
+            e57[j] = propMul(v8[j], v46[j], e8[j], e46[j]) + errRounded(v57[j]);
         }
         double v58[kBlock], e58[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v58[j] = v56[j] + v57[j];
-            e58[j] = propSum(e56[j], e57[j]) + errRounded(v58[j]);
+            v58[j] = v57[j] - v56[j];
+            e58[j] = propSum(e57[j], e56[j]) + errRounded(v58[j]);
         }
         double v59[kBlock], e59[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v59[j] = v28[j] * v58[j];
-            e59[j] = propMul(v28[j], v58[j], e28[j], e58[j]) + errRounded(v59[j]);
+            v59[j] = v7[j] * v46[j];
+            e59[j] = propMul(v7[j], v46[j], e7[j], e46[j]) + errRounded(v59[j]);
         }
         double v60[kBlock], e60[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v60[j] = v59[j] * v58[j];
-            e60[j] = propMul(v59[j], v58[j], e59[j], e58[j]) + errRounded(v60[j]);
+            v60[j] = v9[j] * v44[j];
+            e60[j] = propMul(v9[j], v44[j], e9[j], e44[j]) + errRounded(v60[j]);
         }
         double v61[kBlock], e61[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v61[j] = v34[j] / v60[j];
-            e61[j] = propDiv(v34[j], v60[j], e34[j], e60[j]) + errRounded(v61[j]);
+            v61[j] = v60[j] - v59[j];
+            e61[j] = propSum(e60[j], e59[j]) + errRounded(v61[j]);
         }
         double v62[kBlock], e62[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v62[j] = 0.04;
-            e62[j] = 0.0 + errConst(0.04);
+            v62[j] = v8[j] * v44[j];
+            e62[j] = propMul(v8[j], v44[j], e8[j], e44[j]) + errRounded(v62[j]);
         }
         double v63[kBlock], e63[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v63[j] = 0.96;
-            e63[j] = 0.0 + errConst(0.96);
+            v63[j] = v7[j] * v45[j];
+            e63[j] = propMul(v7[j], v45[j], e7[j], e45[j]) + errRounded(v63[j]);
         }
         double v64[kBlock], e64[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v64[j] = v5[j] * v45[j];
-            e64[j] = propMul(v5[j], v45[j], e5[j], e45[j]) + errRounded(v64[j]);
+            v64[j] = v63[j] - v62[j];
+            e64[j] = propSum(e63[j], e62[j]) + errRounded(v64[j]);
         }
         double v65[kBlock], e65[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v65[j] = v4[j] * v44[j];
-            e65[j] = propMul(v4[j], v44[j], e4[j], e44[j]) + errRounded(v65[j]);
+            v65[j] = v64[j] * v64[j];
+            e65[j] = propMul(v64[j], v64[j], e64[j], e64[j]) + errRounded(v65[j]);
         }
         double v66[kBlock], e66[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v66[j] = v65[j] + v64[j];
-            e66[j] = propSum(e65[j], e64[j]) + errRounded(v66[j]);
+            v66[j] = v61[j] * v61[j];
+            e66[j] = propMul(v61[j], v61[j], e61[j], e61[j]) + errRounded(v66[j]);
         }
         double v67[kBlock], e67[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v67[j] = v6[j] * v46[j];
-            e67[j] = propMul(v6[j], v46[j], e6[j], e46[j]) + errRounded(v67[j]);
+            v67[j] = v58[j] * v58[j];
+            e67[j] = propMul(v58[j], v58[j], e58[j], e58[j]) + errRounded(v67[j]);
         }
         double v68[kBlock], e68[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v68[j] = v66[j] + v67[j];
-            e68[j] = propSum(e66[j], e67[j]) + errRounded(v68[j]);
+            v68[j] = v67[j] + v66[j];
+            e68[j] = propSum(e67[j], e66[j]) + errRounded(v68[j]);
         }
         double v69[kBlock], e69[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v69[j] = facet::lib::max(v68[j], v23[j]);
-            e69[j] = propMinMax(v68[j], v23[j], e68[j], e23[j], v69[j]) + 0.0;
+            v69[j] = v68[j] + v65[j];
+            e69[j] = propSum(e68[j], e65[j]) + errRounded(v69[j]);
         }
         double v70[kBlock], e70[kBlock];
+        bool u70[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v70[j] = facet::lib::min(v69[j], v52[j]);
-            e70[j] = propMinMax(v69[j], v52[j], e69[j], e52[j], v70[j]) + 0.0;
+            v70[j] = (v51[j] > v23[j]) ? 1.0 : 0.0;
+            u70[j] = unstableCompare(v51[j], v23[j], e51[j], e23[j]);
+            e70[j] = 0.0 + 0.0;
         }
         double v71[kBlock], e71[kBlock];
+        bool u71[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v71[j] = v52[j] - v70[j];
-            e71[j] = propSum(e52[j], e70[j]) + errRounded(v71[j]);
+            v71[j] = v70[j] != 0 ? v69[j] : v52[j];
+            u71[j] = unstableSelect(v70[j], u70[j], false, false);
+            e71[j] = propSelect(v70[j], v69[j], v52[j], e69[j], e52[j], u70[j]) + 0.0;
         }
         double v72[kBlock], e72[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v72[j] = v71[j] * v71[j];
-            e72[j] = propMul(v71[j], v71[j], e71[j], e71[j]) + errRounded(v72[j]);
+            v72[j] = v55[j] * v34[j];
+            e72[j] = propMul(v55[j], v34[j], e55[j], e34[j]) + errRounded(v72[j]);
         }
         double v73[kBlock], e73[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v73[j] = v72[j] * v72[j];
-            e73[j] = propMul(v72[j], v72[j], e72[j], e72[j]) + errRounded(v73[j]);
+            v73[j] = v71[j] + v72[j];
+            e73[j] = propSum(e71[j], e72[j]) + errRounded(v73[j]);
         }
         double v74[kBlock], e74[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v74[j] = v71[j] * v73[j];
-            e74[j] = propMul(v71[j], v73[j], e71[j], e73[j]) + errRounded(v74[j]);
+            v74[j] = v28[j] * v73[j];
+            e74[j] = propMul(v28[j], v73[j], e28[j], e73[j]) + errRounded(v74[j]);
         }
         double v75[kBlock], e75[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v75[j] = v63[j] * v74[j];
-            e75[j] = propMul(v63[j], v74[j], e63[j], e74[j]) + errRounded(v75[j]);
+            v75[j] = v74[j] * v73[j];
+            e75[j] = propMul(v74[j], v73[j], e74[j], e73[j]) + errRounded(v75[j]);
         }
         double v76[kBlock], e76[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v76[j] = v62[j] + v75[j];
-            e76[j] = propSum(e62[j], e75[j]) + errRounded(v76[j]);
+            v76[j] = v34[j] / v75[j];
+            e76[j] = propDiv(v34[j], v75[j], e34[j], e75[j]) + errRounded(v76[j]);
         }
         double v77[kBlock], e77[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v77[j] = v14[j] * v14[j];
-            e77[j] = propMul(v14[j], v14[j], e14[j], e14[j]) + errRounded(v77[j]);
+            v77[j] = 0.04;
+            e77[j] = 0.0 + errConst(0.04);
         }
         double v78[kBlock], e78[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v78[j] = v22[j] * v22[j];
-            e78[j] = propMul(v22[j], v22[j], e22[j], e22[j]) + errRounded(v78[j]);
+            v78[j] = 0.96;
+            e78[j] = 0.0 + errConst(0.96);
         }
         double v79[kBlock], e79[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v79[j] = 0.5;
-            e79[j] = 0.0 + errConst(0.5);
+            v79[j] = v23[j] * v44[j];
+            e79[j] = propMul(v23[j], v44[j], e23[j], e44[j]) + errRounded(v79[j]);
         }
         double v80[kBlock], e80[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v80[j] = v52[j] - v32[j];
-            e80[j] = propSum(e52[j], e32[j]) + errRounded(v80[j]);
+            v80[j] = 0.5;
+            e80[j] = 0.0 + errConst(0.5);
         }
         double v81[kBlock], e81[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v81[j] = v78[j] * v80[j];
-            e81[j] = propMul(v78[j], v80[j], e78[j], e80[j]) + errRounded(v81[j]);
+            v81[j] = v80[j] * v43[j];
+            e81[j] = propMul(v80[j], v43[j], e80[j], e43[j]) + errRounded(v81[j]);
         }
         double v82[kBlock], e82[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v82[j] = v81[j] + v32[j];
-            e82[j] = propSum(e81[j], e32[j]) + errRounded(v82[j]);
+            v82[j] = v81[j] + v79[j];
+            e82[j] = propSum(e81[j], e79[j]) + errRounded(v82[j]);
         }
         double v83[kBlock], e83[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v83[j] = std::sqrt(v82[j]);
-            e83[j] = spreadSqrt(v82[j], e82[j], v83[j]) + errRounded(v83[j]);
+            v83[j] = facet::lib::max(v82[j], v23[j]);
+            e83[j] = propMinMax(v82[j], v23[j], e82[j], e23[j], v83[j]) + 0.0;
         }
         double v84[kBlock], e84[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v84[j] = v14[j] * v83[j];
-            e84[j] = propMul(v14[j], v83[j], e14[j], e83[j]) + errRounded(v84[j]);
+            v84[j] = facet::lib::min(v83[j], v52[j]);
+            e84[j] = propMinMax(v83[j], v52[j], e83[j], e52[j], v84[j]) + 0.0;
         }
         double v85[kBlock], e85[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v85[j] = v77[j] * v80[j];
-            e85[j] = propMul(v77[j], v80[j], e77[j], e80[j]) + errRounded(v85[j]);
+            v85[j] = v52[j] - v84[j];
+            e85[j] = propSum(e52[j], e84[j]) + errRounded(v85[j]);
         }
         double v86[kBlock], e86[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v86[j] = v85[j] + v32[j];
-            e86[j] = propSum(e85[j], e32[j]) + errRounded(v86[j]);
+            v86[j] = v85[j] * v85[j];
+            e86[j] = propMul(v85[j], v85[j], e85[j], e85[j]) + errRounded(v86[j]);
         }
         double v87[kBlock], e87[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v87[j] = std::sqrt(v86[j]);
-            e87[j] = spreadSqrt(v86[j], e86[j], v87[j]) + errRounded(v87[j]);
+            v87[j] = v86[j] * v86[j];
+            e87[j] = propMul(v86[j], v86[j], e86[j], e86[j]) + errRounded(v87[j]);
         }
         double v88[kBlock], e88[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v88[j] = v22[j] * v87[j];
-            e88[j] = propMul(v22[j], v87[j], e22[j], e87[j]) + errRounded(v88[j]);
+            v88[j] = v85[j] * v87[j];
+            e88[j] = propMul(v85[j], v87[j], e85[j], e87[j]) + errRounded(v88[j]);
         }
         double v89[kBlock], e89[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v89[j] = v84[j] + v88[j];
-            e89[j] = propSum(e84[j], e88[j]) + errRounded(v89[j]);
+            v89[j] = v78[j] * v88[j];
+            e89[j] = propMul(v78[j], v88[j], e78[j], e88[j]) + errRounded(v89[j]);
         }
         double v90[kBlock], e90[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v90[j] = 1.0e-20;
-            e90[j] = 0.0 + errConst(1.0e-20);
+            v90[j] = v77[j] + v89[j];
+            e90[j] = propSum(e77[j], e89[j]) + errRounded(v90[j]);
         }
         double v91[kBlock], e91[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v91[j] = facet::lib::max(v89[j], v90[j]);
-            e91[j] = propMinMax(v89[j], v90[j], e89[j], e90[j], v91[j]) + 0.0;
+            v91[j] = v14[j] * v14[j];
+            e91[j] = propMul(v14[j], v14[j], e14[j], e14[j]) + errRounded(v91[j]);
         }
         double v92[kBlock], e92[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v92[j] = v79[j] / v91[j];
-            e92[j] = propDiv(v79[j], v91[j], e79[j], e91[j]) + errRounded(v92[j]);
+            v92[j] = v22[j] * v22[j];
+            e92[j] = propMul(v22[j], v22[j], e22[j], e22[j]) + errRounded(v92[j]);
         }
         double v93[kBlock], e93[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v93[j] = v92[j] * v61[j];
-            e93[j] = propMul(v92[j], v61[j], e92[j], e61[j]) + errRounded(v93[j]);
+            v93[j] = v52[j] - v32[j];
+            e93[j] = propSum(e52[j], e32[j]) + errRounded(v93[j]);
         }
         double v94[kBlock], e94[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v94[j] = v76[j] * v93[j];
-            e94[j] = propMul(v76[j], v93[j], e76[j], e93[j]) + errRounded(v94[j]);
+            v94[j] = v92[j] * v93[j];
+            e94[j] = propMul(v92[j], v93[j], e92[j], e93[j]) + errRounded(v94[j]);
         }
         double v95[kBlock], e95[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v95[j] = v29[j] + v94[j];
-            e95[j] = propSum(e29[j], e94[j]) + errRounded(v95[j]);
+            v95[j] = v94[j] + v32[j];
+            e95[j] = propSum(e94[j], e32[j]) + errRounded(v95[j]);
         }
         double v96[kBlock], e96[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v96[j] = v30[j] + v94[j];
-            e96[j] = propSum(e30[j], e94[j]) + errRounded(v96[j]);
+            v96[j] = std::sqrt(v95[j]);
+            e96[j] = spreadSqrt(v95[j], e95[j], v96[j]) + errRounded(v96[j]);
         }
         double v97[kBlock], e97[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v97[j] = v31[j] + v94[j];
-            e97[j] = propSum(e31[j], e94[j]) + errRounded(v97[j]);
+            v97[j] = v14[j] * v96[j];
+            e97[j] = propMul(v14[j], v96[j], e14[j], e96[j]) + errRounded(v97[j]);
+        }
+        double v98[kBlock], e98[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v98[j] = v91[j] * v93[j];
+            e98[j] = propMul(v91[j], v93[j], e91[j], e93[j]) + errRounded(v98[j]);
+        }
+        double v99[kBlock], e99[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v99[j] = v98[j] + v32[j];
+            e99[j] = propSum(e98[j], e32[j]) + errRounded(v99[j]);
+        }
+        double v100[kBlock], e100[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v100[j] = std::sqrt(v99[j]);
+            e100[j] = spreadSqrt(v99[j], e99[j], v100[j]) + errRounded(v100[j]);
+        }
+        double v101[kBlock], e101[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v101[j] = v22[j] * v100[j];
+            e101[j] = propMul(v22[j], v100[j], e22[j], e100[j]) + errRounded(v101[j]);
+        }
+        double v102[kBlock], e102[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v102[j] = v97[j] + v101[j];
+            e102[j] = propSum(e97[j], e101[j]) + errRounded(v102[j]);
+        }
+        double v103[kBlock], e103[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v103[j] = 1.0e-20;
+            e103[j] = 0.0 + errConst(1.0e-20);
+        }
+        double v104[kBlock], e104[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v104[j] = facet::lib::max(v102[j], v103[j]);
+            e104[j] = propMinMax(v102[j], v103[j], e102[j], e103[j], v104[j]) + 0.0;
+        }
+        double v105[kBlock], e105[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v105[j] = v80[j] / v104[j];
+            e105[j] = propDiv(v80[j], v104[j], e80[j], e104[j]) + errRounded(v105[j]);
+        }
+        double v106[kBlock], e106[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v106[j] = v105[j] * v76[j];
+            e106[j] = propMul(v105[j], v76[j], e105[j], e76[j]) + errRounded(v106[j]);
+        }
+        double v107[kBlock], e107[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v107[j] = v90[j] * v106[j];
+            e107[j] = propMul(v90[j], v106[j], e90[j], e106[j]) + errRounded(v107[j]);
+        }
+        double v108[kBlock], e108[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v108[j] = v29[j] + v107[j];
+            e108[j] = propSum(e29[j], e107[j]) + errRounded(v108[j]);
+        }
+        double v109[kBlock], e109[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v109[j] = v30[j] + v107[j];
+            e109[j] = propSum(e30[j], e107[j]) + errRounded(v109[j]);
+        }
+        double v110[kBlock], e110[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v110[j] = v31[j] + v107[j];
+            e110[j] = propSum(e31[j], e107[j]) + errRounded(v110[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
             const bool lit = v26[j] != 0;
             const bool flip = u26[j];
             bool any = false;
-            value[i * 3 + 0] = lit ? v95[j] : 0.0;
-            bound[i * 3 + 0] = laneBound(v95[j], e95[j], lit, flip);
+            value[i * 3 + 0] = lit ? v108[j] : 0.0;
+            bound[i * 3 + 0] = laneBound(v108[j], e108[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 1] = lit ? v96[j] : 0.0;
-            bound[i * 3 + 1] = laneBound(v96[j], e96[j], lit, flip);
+            value[i * 3 + 1] = lit ? v109[j] : 0.0;
+            bound[i * 3 + 1] = laneBound(v109[j], e109[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 2] = lit ? v97[j] : 0.0;
-            bound[i * 3 + 2] = laneBound(v97[j], e97[j], lit, flip);
+            value[i * 3 + 2] = lit ? v110[j] : 0.0;
+            bound[i * 3 + 2] = laneBound(v110[j], e110[j], lit, flip);
             any = any || flip;
             unstable[i] = any ? 1 : 0;
         }
     }
 }
 
-// red_plastic: 89 nodes.
+// red_plastic: 102 nodes.
 FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, const float* __restrict records, unsigned stride,
         const Table* table, double* __restrict value, double* __restrict bound,
         unsigned char* __restrict unstable) {
@@ -1069,222 +1159,291 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
         }
         double v48[kBlock], e48[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v48[j] = v44[j] - v47[j];
-            e48[j] = propSum(e44[j], e47[j]) + errRounded(v48[j]);
+            v48[j] = v5[j] * v37[j];
+            e48[j] = propMul(v5[j], v37[j], e5[j], e37[j]) + errRounded(v48[j]);
         }
         double v49[kBlock], e49[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v49[j] = v47[j] * v26[j];
-            e49[j] = propMul(v47[j], v26[j], e47[j], e26[j]) + errRounded(v49[j]);
+            v49[j] = v4[j] * v38[j];
+            e49[j] = propMul(v4[j], v38[j], e4[j], e38[j]) + errRounded(v49[j]);
         }
         double v50[kBlock], e50[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v50[j] = v48[j] + v49[j];
-            e50[j] = propSum(e48[j], e49[j]) + errRounded(v50[j]);
+            v50[j] = v49[j] - v48[j];
+            e50[j] = propSum(e49[j], e48[j]) + errRounded(v50[j]);
         }
         double v51[kBlock], e51[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v51[j] = v23[j] * v50[j];
-            e51[j] = propMul(v23[j], v50[j], e23[j], e50[j]) + errRounded(v51[j]);
+            v51[j] = v3[j] * v38[j];
+            e51[j] = propMul(v3[j], v38[j], e3[j], e38[j]) + errRounded(v51[j]);
         }
         double v52[kBlock], e52[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v52[j] = v51[j] * v50[j];
-            e52[j] = propMul(v51[j], v50[j], e51[j], e50[j]) + errRounded(v52[j]);
+            v52[j] = v5[j] * v36[j];
+            e52[j] = propMul(v5[j], v36[j], e5[j], e36[j]) + errRounded(v52[j]);
         }
         double v53[kBlock], e53[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v53[j] = v26[j] / v52[j];
-            e53[j] = propDiv(v26[j], v52[j], e26[j], e52[j]) + errRounded(v53[j]);
+            v53[j] = v52[j] - v51[j];
+            e53[j] = propSum(e52[j], e51[j]) + errRounded(v53[j]);
         }
         double v54[kBlock], e54[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v54[j] = 0.04;
-            e54[j] = 0.0 + errConst(0.04);
+            v54[j] = v4[j] * v36[j];
+            e54[j] = propMul(v4[j], v36[j], e4[j], e36[j]) + errRounded(v54[j]);
         }
         double v55[kBlock], e55[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v55[j] = 0.96;
-            e55[j] = 0.0 + errConst(0.96);
+            v55[j] = v3[j] * v37[j];
+            e55[j] = propMul(v3[j], v37[j], e3[j], e37[j]) + errRounded(v55[j]);
         }
         double v56[kBlock], e56[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v56[j] = v1[j] * v37[j];
-            e56[j] = propMul(v1[j], v37[j], e1[j], e37[j]) + errRounded(v56[j]);
+            v56[j] = v55[j] - v54[j];
+            e56[j] = propSum(e55[j], e54[j]) + errRounded(v56[j]);
         }
         double v57[kBlock], e57[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v57[j] = v0[j] * v36[j];
-            e57[j] = propMul(v0[j], v36[j], e0[j], e36[j]) + errRounded(v57[j]);
+            v57[j] = v56[j] * v56[j];
+            e57[j] = propMul(v56[j], v56[j], e56[j], e56[j]) + errRounded(v57[j]);
         }
         double v58[kBlock], e58[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v58[j] = v57[j] + v56[j];
-            e58[j] = propSum(e57[j], e56[j]) + errRounded(v58[j]);
+            v58[j] = v53[j] * v53[j];
+            e58[j] = propMul(v53[j], v53[j], e53[j], e53[j]) + errRounded(v58[j]);
         }
         double v59[kBlock], e59[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v59[j] = v2[j] * v38[j];
-            e59[j] = propMul(v2[j], v38[j], e2[j], e38[j]) + errRounded(v59[j]);
+            v59[j] = v50[j] * v50[j];
+            e59[j] = propMul(v50[j], v50[j], e50[j], e50[j]) + errRounded(v59[j]);
         }
         double v60[kBlock], e60[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v60[j] = v58[j] + v59[j];
-            e60[j] = propSum(e58[j], e59[j]) + errRounded(v60[j]);
+            v60[j] = v59[j] + v58[j];
+            e60[j] = propSum(e59[j], e58[j]) + errRounded(v60[j]);
         }
         double v61[kBlock], e61[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v61[j] = facet::lib::max(v60[j], v19[j]);
-            e61[j] = propMinMax(v60[j], v19[j], e60[j], e19[j], v61[j]) + 0.0;
+            v61[j] = v60[j] + v57[j];
+            e61[j] = propSum(e60[j], e57[j]) + errRounded(v61[j]);
         }
         double v62[kBlock], e62[kBlock];
+        bool u62[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v62[j] = facet::lib::min(v61[j], v44[j]);
-            e62[j] = propMinMax(v61[j], v44[j], e61[j], e44[j], v62[j]) + 0.0;
+            v62[j] = (v43[j] > v19[j]) ? 1.0 : 0.0;
+            u62[j] = unstableCompare(v43[j], v19[j], e43[j], e19[j]);
+            e62[j] = 0.0 + 0.0;
         }
         double v63[kBlock], e63[kBlock];
+        bool u63[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v63[j] = v44[j] - v62[j];
-            e63[j] = propSum(e44[j], e62[j]) + errRounded(v63[j]);
+            v63[j] = v62[j] != 0 ? v61[j] : v44[j];
+            u63[j] = unstableSelect(v62[j], u62[j], false, false);
+            e63[j] = propSelect(v62[j], v61[j], v44[j], e61[j], e44[j], u62[j]) + 0.0;
         }
         double v64[kBlock], e64[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v64[j] = v63[j] * v63[j];
-            e64[j] = propMul(v63[j], v63[j], e63[j], e63[j]) + errRounded(v64[j]);
+            v64[j] = v47[j] * v26[j];
+            e64[j] = propMul(v47[j], v26[j], e47[j], e26[j]) + errRounded(v64[j]);
         }
         double v65[kBlock], e65[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v65[j] = v64[j] * v64[j];
-            e65[j] = propMul(v64[j], v64[j], e64[j], e64[j]) + errRounded(v65[j]);
+            v65[j] = v63[j] + v64[j];
+            e65[j] = propSum(e63[j], e64[j]) + errRounded(v65[j]);
         }
         double v66[kBlock], e66[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v66[j] = v63[j] * v65[j];
-            e66[j] = propMul(v63[j], v65[j], e63[j], e65[j]) + errRounded(v66[j]);
+            v66[j] = v23[j] * v65[j];
+            e66[j] = propMul(v23[j], v65[j], e23[j], e65[j]) + errRounded(v66[j]);
         }
         double v67[kBlock], e67[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v67[j] = v55[j] * v66[j];
-            e67[j] = propMul(v55[j], v66[j], e55[j], e66[j]) + errRounded(v67[j]);
+            v67[j] = v66[j] * v65[j];
+            e67[j] = propMul(v66[j], v65[j], e66[j], e65[j]) + errRounded(v67[j]);
         }
         double v68[kBlock], e68[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v68[j] = v54[j] + v67[j];
-            e68[j] = propSum(e54[j], e67[j]) + errRounded(v68[j]);
+            v68[j] = v26[j] / v67[j];
+            e68[j] = propDiv(v26[j], v67[j], e26[j], e67[j]) + errRounded(v68[j]);
         }
         double v69[kBlock], e69[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v69[j] = v10[j] * v10[j];
-            e69[j] = propMul(v10[j], v10[j], e10[j], e10[j]) + errRounded(v69[j]);
+            v69[j] = 0.04;
+            e69[j] = 0.0 + errConst(0.04);
         }
         double v70[kBlock], e70[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v70[j] = v18[j] * v18[j];
-            e70[j] = propMul(v18[j], v18[j], e18[j], e18[j]) + errRounded(v70[j]);
+            v70[j] = 0.96;
+            e70[j] = 0.0 + errConst(0.96);
         }
         double v71[kBlock], e71[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v71[j] = 0.5;
-            e71[j] = 0.0 + errConst(0.5);
+            v71[j] = v19[j] * v36[j];
+            e71[j] = propMul(v19[j], v36[j], e19[j], e36[j]) + errRounded(v71[j]);
         }
         double v72[kBlock], e72[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v72[j] = 0.9919;
-            e72[j] = 0.0 + errConst(0.9919);
+            v72[j] = 0.5;
+            e72[j] = 0.0 + errConst(0.5);
         }
         double v73[kBlock], e73[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v73[j] = v70[j] * v72[j];
-            e73[j] = propMul(v70[j], v72[j], e70[j], e72[j]) + errRounded(v73[j]);
+            v73[j] = v72[j] * v35[j];
+            e73[j] = propMul(v72[j], v35[j], e72[j], e35[j]) + errRounded(v73[j]);
         }
         double v74[kBlock], e74[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v74[j] = v73[j] + v26[j];
-            e74[j] = propSum(e73[j], e26[j]) + errRounded(v74[j]);
+            v74[j] = v73[j] + v71[j];
+            e74[j] = propSum(e73[j], e71[j]) + errRounded(v74[j]);
         }
         double v75[kBlock], e75[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v75[j] = std::sqrt(v74[j]);
-            e75[j] = spreadSqrt(v74[j], e74[j], v75[j]) + errRounded(v75[j]);
+            v75[j] = facet::lib::max(v74[j], v19[j]);
+            e75[j] = propMinMax(v74[j], v19[j], e74[j], e19[j], v75[j]) + 0.0;
         }
         double v76[kBlock], e76[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v76[j] = v10[j] * v75[j];
-            e76[j] = propMul(v10[j], v75[j], e10[j], e75[j]) + errRounded(v76[j]);
+            v76[j] = facet::lib::min(v75[j], v44[j]);
+            e76[j] = propMinMax(v75[j], v44[j], e75[j], e44[j], v76[j]) + 0.0;
         }
         double v77[kBlock], e77[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v77[j] = v69[j] * v72[j];
-            e77[j] = propMul(v69[j], v72[j], e69[j], e72[j]) + errRounded(v77[j]);
+            v77[j] = v44[j] - v76[j];
+            e77[j] = propSum(e44[j], e76[j]) + errRounded(v77[j]);
         }
         double v78[kBlock], e78[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v78[j] = v77[j] + v26[j];
-            e78[j] = propSum(e77[j], e26[j]) + errRounded(v78[j]);
+            v78[j] = v77[j] * v77[j];
+            e78[j] = propMul(v77[j], v77[j], e77[j], e77[j]) + errRounded(v78[j]);
         }
         double v79[kBlock], e79[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v79[j] = std::sqrt(v78[j]);
-            e79[j] = spreadSqrt(v78[j], e78[j], v79[j]) + errRounded(v79[j]);
+            v79[j] = v78[j] * v78[j];
+            e79[j] = propMul(v78[j], v78[j], e78[j], e78[j]) + errRounded(v79[j]);
         }
         double v80[kBlock], e80[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v80[j] = v18[j] * v79[j];
-            e80[j] = propMul(v18[j], v79[j], e18[j], e79[j]) + errRounded(v80[j]);
+            v80[j] = v77[j] * v79[j];
+            e80[j] = propMul(v77[j], v79[j], e77[j], e79[j]) + errRounded(v80[j]);
         }
         double v81[kBlock], e81[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v81[j] = v76[j] + v80[j];
-            e81[j] = propSum(e76[j], e80[j]) + errRounded(v81[j]);
+            v81[j] = v70[j] * v80[j];
+            e81[j] = propMul(v70[j], v80[j], e70[j], e80[j]) + errRounded(v81[j]);
         }
         double v82[kBlock], e82[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v82[j] = 1.0e-20;
-            e82[j] = 0.0 + errConst(1.0e-20);
+            v82[j] = v69[j] + v81[j];
+            e82[j] = propSum(e69[j], e81[j]) + errRounded(v82[j]);
         }
         double v83[kBlock], e83[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v83[j] = facet::lib::max(v81[j], v82[j]);
-            e83[j] = propMinMax(v81[j], v82[j], e81[j], e82[j], v83[j]) + 0.0;
+            v83[j] = v10[j] * v10[j];
+            e83[j] = propMul(v10[j], v10[j], e10[j], e10[j]) + errRounded(v83[j]);
         }
         double v84[kBlock], e84[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v84[j] = v71[j] / v83[j];
-            e84[j] = propDiv(v71[j], v83[j], e71[j], e83[j]) + errRounded(v84[j]);
+            v84[j] = v18[j] * v18[j];
+            e84[j] = propMul(v18[j], v18[j], e18[j], e18[j]) + errRounded(v84[j]);
         }
         double v85[kBlock], e85[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v85[j] = v84[j] * v53[j];
-            e85[j] = propMul(v84[j], v53[j], e84[j], e53[j]) + errRounded(v85[j]);
+            v85[j] = 0.9919;
+            e85[j] = 0.0 + errConst(0.9919);
         }
         double v86[kBlock], e86[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v86[j] = v68[j] * v85[j];
-            e86[j] = propMul(v68[j], v85[j], e68[j], e85[j]) + errRounded(v86[j]);
+            v86[j] = v84[j] * v85[j];
+            e86[j] = propMul(v84[j], v85[j], e84[j], e85[j]) + errRounded(v86[j]);
         }
         double v87[kBlock], e87[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v87[j] = v24[j] + v86[j];
-            e87[j] = propSum(e24[j], e86[j]) + errRounded(v87[j]);
+            v87[j] = v86[j] + v26[j];
+            e87[j] = propSum(e86[j], e26[j]) + errRounded(v87[j]);
         }
         double v88[kBlock], e88[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v88[j] = v25[j] + v86[j];
-            e88[j] = propSum(e25[j], e86[j]) + errRounded(v88[j]);
+            v88[j] = std::sqrt(v87[j]);
+            e88[j] = spreadSqrt(v87[j], e87[j], v88[j]) + errRounded(v88[j]);
+        }
+        double v89[kBlock], e89[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v89[j] = v10[j] * v88[j];
+            e89[j] = propMul(v10[j], v88[j], e10[j], e88[j]) + errRounded(v89[j]);
+        }
+        double v90[kBlock], e90[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v90[j] = v83[j] * v85[j];
+            e90[j] = propMul(v83[j], v85[j], e83[j], e85[j]) + errRounded(v90[j]);
+        }
+        double v91[kBlock], e91[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v91[j] = v90[j] + v26[j];
+            e91[j] = propSum(e90[j], e26[j]) + errRounded(v91[j]);
+        }
+        double v92[kBlock], e92[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v92[j] = std::sqrt(v91[j]);
+            e92[j] = spreadSqrt(v91[j], e91[j], v92[j]) + errRounded(v92[j]);
+        }
+        double v93[kBlock], e93[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v93[j] = v18[j] * v92[j];
+            e93[j] = propMul(v18[j], v92[j], e18[j], e92[j]) + errRounded(v93[j]);
+        }
+        double v94[kBlock], e94[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v94[j] = v89[j] + v93[j];
+            e94[j] = propSum(e89[j], e93[j]) + errRounded(v94[j]);
+        }
+        double v95[kBlock], e95[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v95[j] = 1.0e-20;
+            e95[j] = 0.0 + errConst(1.0e-20);
+        }
+        double v96[kBlock], e96[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v96[j] = facet::lib::max(v94[j], v95[j]);
+            e96[j] = propMinMax(v94[j], v95[j], e94[j], e95[j], v96[j]) + 0.0;
+        }
+        double v97[kBlock], e97[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v97[j] = v72[j] / v96[j];
+            e97[j] = propDiv(v72[j], v96[j], e72[j], e96[j]) + errRounded(v97[j]);
+        }
+        double v98[kBlock], e98[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v98[j] = v97[j] * v68[j];
+            e98[j] = propMul(v97[j], v68[j], e97[j], e68[j]) + errRounded(v98[j]);
+        }
+        double v99[kBlock], e99[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v99[j] = v82[j] * v98[j];
+            e99[j] = propMul(v82[j], v98[j], e82[j], e98[j]) + errRounded(v99[j]);
+        }
+        double v100[kBlock], e100[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v100[j] = v24[j] + v99[j];
+            e100[j] = propSum(e24[j], e99[j]) + errRounded(v100[j]);
+        }
+        double v101[kBlock], e101[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v101[j] = v25[j] + v99[j];
+            e101[j] = propSum(e25[j], e99[j]) + errRounded(v101[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
             const bool lit = v22[j] != 0;
             const bool flip = u22[j];
             bool any = false;
-            value[i * 3 + 0] = lit ? v87[j] : 0.0;
-            bound[i * 3 + 0] = laneBound(v87[j], e87[j], lit, flip);
+            value[i * 3 + 0] = lit ? v100[j] : 0.0;
+            bound[i * 3 + 0] = laneBound(v100[j], e100[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 1] = lit ? v88[j] : 0.0;
-            bound[i * 3 + 1] = laneBound(v88[j], e88[j], lit, flip);
+            value[i * 3 + 1] = lit ? v101[j] : 0.0;
+            bound[i * 3 + 1] = laneBound(v101[j], e101[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 2] = lit ? v88[j] : 0.0;
-            bound[i * 3 + 2] = laneBound(v88[j], e88[j], lit, flip);
+            value[i * 3 + 2] = lit ? v101[j] : 0.0;
+            bound[i * 3 + 2] = laneBound(v101[j], e101[j], lit, flip);
             any = any || flip;
             unstable[i] = any ? 1 : 0;
         }
@@ -1295,8 +1454,8 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
 
 extern "C" const FacetBoundsEntry* facet_bounds_plastic(std::size_t* count) {
     static const FacetBoundsEntry table[] = {
-        {"plastic", 98, bounds_model_plastic},
-        {"red_plastic", 89, bounds_material_red_plastic},
+        {"plastic", 111, bounds_model_plastic},
+        {"red_plastic", 102, bounds_material_red_plastic},
     };
     *count = 2;
     return table;

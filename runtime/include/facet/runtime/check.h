@@ -9,6 +9,7 @@
 
 #include "facet/driver.h"
 #include "facet/ir.h"
+#include "facet/runtime/accuracy.h"
 #include "facet/runtime/backend.h"
 #include "facet/runtime/cpu.h"
 #include "facet/runtime/judge.h"
@@ -37,6 +38,9 @@ struct CheckOptions {
     // The bounds by the IR interpreter (the oracle, record by record) instead of their compiled
     // form: the same values, far slower (`facet check --interpreted-bounds`).
     bool interpreted_bounds = false;
+    /// Each float backend against the exact reference on a bounded subset (accuracy.h); a
+    /// model fails on an avoidable error above accuracy.fail_above.
+    AccuracyOptions accuracy;
 };
 
 /// Timings of one model's check, in seconds.
@@ -57,11 +61,12 @@ struct ModelCheck {
     std::vector<Backend> backends;     // those that ran, in Backend order
     std::vector<PairReport> pairs;     // every pair of them compared, in checkPairs order
     std::vector<std::string> columns;  // the sample record's column names (worst samples' inputs)
+    AccuracyReport accuracy;           // against the exact reference (ran: false if disabled)
     CheckTimes times;
     bool ran(Backend b) const;
     /// The comparison of a with b; null if it did not run.
     const PairReport* pair(Backend a, Backend b) const;
-    bool pass() const;
+    bool pass() const;  // every pair within tolerance, and no avoidable error above the limit
 };
 
 /// A pair of backends `facet check` compares: each two float backends (their results differ by
@@ -140,6 +145,8 @@ class Checker {
 
 /// The per-model table `facet check` prints.
 std::string formatCheckTable(const std::vector<ModelCheck>& checks);
+/// The accuracy table `facet check` prints after formatCheckTable (accuracyMarkdown's rows).
+std::string formatAccuracyTable(const std::vector<ModelCheck>& checks);
 /// The worst samples of failing comparisons, with their inputs (a reproducible CSV row).
 std::string formatWorstSamples(const ModelCheck& c);
 /// An SVG chart: per model, the float backends' error against the reference, and the
