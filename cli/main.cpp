@@ -74,7 +74,8 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
 const char* kUsageTail =
     "\n"
     "with --samples (eval, check): --allow-nonfinite accepts NaN and infinities, --renormalize\n"
-    "normalizes non-unit directions. --cpu-arch: the CPU code's vector ISA (default $FACET_CPU_ARCH,\n"
+    "normalizes non-unit directions. --cpu-arch: the CPU code's vector ISA (default "
+    "$FACET_CPU_ARCH,\n"
     "else the build's); --threads: CPU threads (default: every core).\n"
     "Options take their value as '--opt value' or '--opt=value'.\n"
     "\n"

@@ -292,9 +292,8 @@ class Lowerer {
         for (const Origin& o : fn_.origins)
             if (o.term == t.name) return;
         // @unrewritten and @unguarded terms are exactly as written: no accuracy rewrite.
-        fn_.origins.push_back(
-            {t.name, termKindName(t.kind), firstLine(t.doc),
-             !t.traits.unrewritten_of.empty() || !t.traits.unguarded_of.empty()});
+        fn_.origins.push_back({t.name, termKindName(t.kind), firstLine(t.doc),
+                               !t.traits.unrewritten_of.empty() || !t.traits.unguarded_of.empty()});
     }
 
     /// Inlines a term call: returns (value, vis) — vis only when asked and present.

@@ -202,8 +202,7 @@ class Rewriter {
     /// The geometric input vector g (N, L, V, T = 0..3), or -1.
     int inputVector(const Vec3& v) const {
         for (int k = 0; k < 3; ++k)
-            if (at(v.c[k]).op != Op::Input || at(v.c[k]).index != at(v.c[0]).index + k)
-                return -1;
+            if (at(v.c[k]).op != Op::Input || at(v.c[k]).index != at(v.c[0]).index + k) return -1;
         return at(v.c[0]).index % 3 == 0 ? static_cast<int>(at(v.c[0]).index / 3) : -1;
     }
 
@@ -239,9 +238,8 @@ class Rewriter {
             if (p.c[k] != at(h.c[k]).a || q.c[k] != at(h.c[k]).a) return kNone;
         const std::string name = b.name;
         b.name.clear();
-        const uint32_t r =
-            b.op(Op::Add, b.op(Op::Mul, b.constant(0.5), map_[len]),
-                 b.op(Op::Mul, b.constant(0.0), map_[h.c[0]]));
+        const uint32_t r = b.op(Op::Add, b.op(Op::Mul, b.constant(0.5), map_[len]),
+                                b.op(Op::Mul, b.constant(0.0), map_[h.c[0]]));
         if (!name.empty() && b.fn().nodes[r].name.empty()) b.fn().nodes[r].name = name;
         return r;
     }

@@ -118,8 +118,8 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
             return false;
         std::ostringstream line;
         line << "accuracy: " << table.size() << " functions against the exact reference, "
-             << report->accuracy_failing << " with avoidable error above the limit ("
-             << now() - ta << " s) -> " << dir;
+             << report->accuracy_failing << " with avoidable error above the limit (" << now() - ta
+             << " s) -> " << dir;
         say(line.str());
     }
 

@@ -80,9 +80,9 @@ struct IrParam {
 
 /// Which term a block of nodes came from, for comments in the output.
 struct Origin {
-    std::string term;  // name
-    std::string kind;  // "D", "G", ...
-    std::string doc;   // first line of the doc comment
+    std::string term;          // name
+    std::string kind;          // "D", "G", ...
+    std::string doc;           // first line of the doc comment
     bool unrewritten = false;  // @unrewritten or @unguarded: rewriteForAccuracy leaves its nodes
 };
 

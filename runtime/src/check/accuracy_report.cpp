@@ -22,8 +22,8 @@ std::string formatAccuracyTable(const std::vector<ModelCheck>& checks) {
                   kExactBits, first->k, first->fail_above);
     out += line;
     std::snprintf(line, sizeof line, "%-34s %-7s %7s %10s %10s %10s %9s %10s %7s  %s\n", "model",
-                  "backend", "values", "max rel", "p99 rel", "max k*u", "avoidable",
-                  "(max rel)", "failing", "worst region");
+                  "backend", "values", "max rel", "p99 rel", "max k*u", "avoidable", "(max rel)",
+                  "failing", "worst region");
     out += line;
     for (const ModelCheck& c : checks) {
         if (!c.accuracy.ran) continue;
@@ -35,11 +35,10 @@ std::string formatAccuracyTable(const std::vector<ModelCheck>& checks) {
                 if (r.backend == cell.backend && r.region != "all" &&
                     r.worst.sample == cell.worst.sample)
                     region = r.region;
-            std::snprintf(line, sizeof line,
-                          "%-34s %-7s %7zu %10.3g %10.3g %10.3g %9zu %10.3g %7zu  %s\n",
-                          c.name.c_str(), backendName(cell.backend), cell.values, cell.max_rel,
-                          cell.p99_rel, cell.max_kappa_u, cell.avoidable, cell.max_avoidable,
-                          cell.failing, region.c_str());
+            std::snprintf(
+                line, sizeof line, "%-34s %-7s %7zu %10.3g %10.3g %10.3g %9zu %10.3g %7zu  %s\n",
+                c.name.c_str(), backendName(cell.backend), cell.values, cell.max_rel, cell.p99_rel,
+                cell.max_kappa_u, cell.avoidable, cell.max_avoidable, cell.failing, region.c_str());
             out += line;
         }
         // No time here: the table is part of check's deterministic output (the JSON has it).

@@ -193,8 +193,8 @@ std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker
         // Each pair under its key ("vulkan_cpu"), in check order.
         for (const PairReport& p : c.pairs) m[p.key()] = pair(p);
         if (c.accuracy.ran)  // against the exact reference (accuracy.h)
-            m["accuracy"] = nlohmann::ordered_json::parse(accuracyJson({{c.name, c.accuracy}}))
-                                .at(c.name);
+            m["accuracy"] =
+                nlohmann::ordered_json::parse(accuracyJson({{c.name, c.accuracy}})).at(c.name);
         j["models"].push_back(m);
     }
     return j.dump(2) + "\n";

@@ -241,8 +241,8 @@ std::string accuracyJson(const std::vector<std::pair<std::string, AccuracyReport
     for (size_t m = 0; m < reports.size(); ++m) {
         const AccuracyReport& rep = reports[m].second;
         s += "  \"" + reports[m].first + "\": {\"samples\": " + std::to_string(rep.samples) +
-             ", \"seconds\": " + jnum(rep.seconds) +
-             ", \"k\": " + jnum(rep.k) + ", \"fail_above\": " + jnum(rep.fail_above) +
+             ", \"seconds\": " + jnum(rep.seconds) + ", \"k\": " + jnum(rep.k) +
+             ", \"fail_above\": " + jnum(rep.fail_above) +
              ", \"fails\": " + (rep.fails() ? "true" : "false") + ", \"cells\": [\n";
         for (size_t i = 0; i < rep.cells.size(); ++i) {
             const AccuracyCell& c = rep.cells[i];

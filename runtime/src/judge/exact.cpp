@@ -228,9 +228,9 @@ struct ExactEvaluator::Impl {
             s.value[c] = f[c].toDouble();
         }
         // kappa from perturbations of the size of float's own rounding: x_i -> x_i (1 ± h),
-        // h = 8 u, u = 2^-24, one record float at a time; kappa_i = max |f' - f| / (|f| u). At that step a
-        // branch (the horizon rule, a select) within the inputs' rounding of flipping shows as
-        // kappa · u ~ 1, and a flat extremum (D at the mirror) by its second order, which an
+        // h = 8 u, u = 2^-24, one record float at a time; kappa_i = max |f' - f| / (|f| u). At that
+        // step a branch (the horizon rule, a select) within the inputs' rounding of flipping shows
+        // as kappa · u ~ 1, and a flat extremum (D at the mirror) by its second order, which an
         // infinitesimal step would miss; where f is smooth it is the derivative's kappa.
         // The step is 8 u, divided back out: the rounding of the components of L and V moves
         // L + V (and so H) together, up to several single roundings at once, and a flip of a
