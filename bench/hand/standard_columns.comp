@@ -37,14 +37,18 @@ void main() {
         return;
     }
     vec3 H = normalize(L + V);
-    float c = clamp(dot(N, H), 0.0, 1.0);
-    float LoH = clamp(dot(L, H), 0.0, 1.0);
+    float NoH = dot(N, H);
+    float c = clamp(NoH, 0.0, 1.0);
+    // As facet's accuracy rewrites (standard.comp): LoH = |L + V| / 2, 1 - NoH^2 = |N x H|^2.
+    float LoH = clamp(0.5 * length(L + V), 0.0, 1.0);
+    vec3 NxH = cross(N, H);
+    float sin2 = (NoH >= 0.0 && NoH <= 1.0) ? dot(NxH, NxH) : 1.0 - c * c;
     float alpha = roughness * roughness;
     float a2 = alpha * alpha;
 
     float a2d = max(a2, 1e-18);
     float c2 = c * c;
-    float d = (1.0 - c2) + c2 * a2d;
+    float d = sin2 + c2 * a2d;
     float D = a2d / (PI * d * d);
 
     float vis = 0.5 / max(NoL * sqrt(NoV * NoV * (1.0 - a2) + a2) +

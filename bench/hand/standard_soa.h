@@ -38,15 +38,22 @@ void standardSoa(std::size_t n, const T* __restrict nx, const T* __restrict ny,
         const T nol = nx[i] * lx[i] + ny[i] * ly[i] + nz[i] * lz[i];
         const T nov = nx[i] * vx[i] + ny[i] * vy[i] + nz[i] * vz[i];
         const T hx = lx[i] + vx[i], hy = ly[i] + vy[i], hz = lz[i] + vz[i];
-        const T inv_len = T(1) / std::sqrt(hx * hx + hy * hy + hz * hz);
+        const T len = std::sqrt(hx * hx + hy * hy + hz * hz);
+        const T inv_len = T(1) / len;
         const T noh = (nx[i] * hx + ny[i] * hy + nz[i] * hz) * inv_len;
-        const T loh = (lx[i] * hx + ly[i] * hy + lz[i] * hz) * inv_len;
+        // As facet's accuracy rewrites compute them (docs/ACCURACY.md): LoH = |L + V| / 2
+        // (half_angle) and 1 - NoH^2 = |N x H|^2 for NoH in [0, 1] (lagrange, Filament's form).
+        const T loh = T(0.5) * len;
+        const T ux = hx * inv_len, uy = hy * inv_len, uz = hz * inv_len;
+        const T cx = ny[i] * uz - nz[i] * uy, cy = nz[i] * ux - nx[i] * uz,
+                cz = nx[i] * uy - ny[i] * ux;
 
         const T alpha = roughness[i] * roughness[i];
         const T k = alpha * alpha;
         const T a2 = std::max(k, T(1e-18));
         const T c = std::min(T(1), std::max(T(0), noh));  // NaN (L = -V) -> 0, as the guard
-        const T d = (T(1) - c * c) + c * c * a2;
+        const T sin2 = (noh >= T(0) && noh <= T(1)) ? cx * cx + cy * cy + cz * cz : T(1) - c * c;
+        const T d = sin2 + c * c * a2;
         const T dist = a2 / (pi * d * d);
         const T vis = T(0.5) / std::max(nol * std::sqrt(nov * nov * (T(1) - k) + k) +
                                             nov * std::sqrt(nol * nol * (T(1) - k) + k),

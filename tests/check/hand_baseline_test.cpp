@@ -60,9 +60,13 @@ TEST(HandBaseline, StandardSoaComputesTheStandardModel) {
     std::vector<double> ref;
     runCpuF64(*code.cpu->find("standard"), s, &ref);
     size_t horizon = 0;
-    // In double the two orders of operations differ by a few ulps of double, times the
-    // condition of the formula (1 - c^2 near c = 1 cancels): 1e-9 leaves room for both.
-    EXPECT_LT(maxRelative(handOn<double>(s), ref, &horizon), 1e-9);
+    // In double the two differ by a few ulps of double times the formula's condition, and, since
+    // the accuracy rewrites, by the inputs' own rounding: the samples are float unit vectors
+    // (|v|^2 = 1 +- 1e-7), on which facet's rewritten forms (|N x H|^2, |L + V| / 2) and the
+    // hand loop's transcription of them are different functions, apart by up to ~1e-7 / alpha^2
+    // near the GGX peak (alpha^2 >= 0.045^4 = 4.1e-6, so a few 1e-2 at worst). Measured: 3.7e-4.
+    // 1e-2 still catches a wrong term (the planted (1 - LoH)^4 gives 0.44).
+    EXPECT_LT(maxRelative(handOn<double>(s), ref, &horizon), 1e-2);
     EXPECT_EQ(horizon, 0u);
     // In float, against facet's float variant on the stratified samples (the edge regions put
     // float's rounding at the horizon and at L = -V, where each order of operations gives its
