@@ -60,9 +60,7 @@ static std::string num(double v) {
 
 std::string listProgram(const Program& p, ListScope scope) {
     std::ostringstream out;
-    auto keep = [&](const SourceFile* f) {
-        return scope == ListScope::All || (scope == ListScope::Library) == p.isStdlib(f);
-    };
+    auto keep = [&](const SourceFile* f) { return inListScope(p, f, scope); };
     out << "Terms:\n";
     for (const TermDecl* t : p.term_order) {
         if (!keep(t->loc.file)) continue;

@@ -83,19 +83,18 @@ ordered_json traitsOf(const Traits& t) {
     return j;
 }
 
-bool inScope(const Program& p, const SourceFile* f, ListScope scope) {
-    const bool lib = p.isStdlib(f);
-    return scope == ListScope::All || (scope == ListScope::Library) == lib;
-}
-
 }  // namespace
+
+bool inListScope(const Program& p, const SourceFile* file, ListScope scope) {
+    return scope == ListScope::All || (scope == ListScope::Library) == p.isStdlib(file);
+}
 
 std::string listProgramJson(const Program& p, ListScope scope) {
     ordered_json j;
     j["facet"] = FACET_VERSION;
     j["terms"] = ordered_json::array();
     for (const TermDecl* t : p.term_order) {
-        if (!inScope(p, t->loc.file, scope)) continue;
+        if (!inListScope(p, t->loc.file, scope)) continue;
         ordered_json params = ordered_json::array();
         for (const TermParam& tp : t->params) {
             ordered_json q = {{"name", tp.name}, {"type", typeName(tp.type)}};
@@ -116,7 +115,7 @@ std::string listProgramJson(const Program& p, ListScope scope) {
     }
     j["models"] = ordered_json::array();
     for (const ModelDecl* m : p.model_order) {
-        if (!inScope(p, m->loc.file, scope)) continue;
+        if (!inListScope(p, m->loc.file, scope)) continue;
         ordered_json params = ordered_json::array();
         for (const ModelParam& mp : m->params) {
             ordered_json q = {{"name", mp.name}, {"type", typeName(mp.type)}};
@@ -136,7 +135,7 @@ std::string listProgramJson(const Program& p, ListScope scope) {
     }
     j["materials"] = ordered_json::array();
     for (const MaterialDecl* m : p.material_order) {
-        if (!inScope(p, m->loc.file, scope)) continue;
+        if (!inListScope(p, m->loc.file, scope)) continue;
         ordered_json args = ordered_json::object();
         for (const MaterialArg& a : m->args) {
             const Type t =
@@ -153,7 +152,7 @@ std::string listProgramJson(const Program& p, ListScope scope) {
     }
     j["scenes"] = ordered_json::array();
     for (const SceneDecl* s : p.scene_order) {
-        if (!inScope(p, s->loc.file, scope)) continue;
+        if (!inListScope(p, s->loc.file, scope)) continue;
         ordered_json mats = ordered_json::array();
         for (const auto& [name, loc] : s->materials) mats.push_back(name);
         ordered_json sj = {{"name", s->name}, {"materials", mats}};

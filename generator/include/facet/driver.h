@@ -45,6 +45,8 @@ std::vector<OutputFile> emitUnits(const std::vector<Unit>& units, const EmitOpti
 /// Which declarations `facet list` shows: the built-in library's (no FILE), the user's files'
 /// and their imports' (FILE given), or both (`--all`).
 enum class ListScope : uint8_t { Library, User, All };
+/// True if a declaration of `file` is listed under `scope`.
+bool inListScope(const Program& p, const SourceFile* file, ListScope scope);
 
 /// The text `facet list` prints.
 std::string listProgram(const Program& p, ListScope scope);
