@@ -9,7 +9,10 @@ the mutant:
   value        a value test failed (the first one that failed is recorded)
   golden-only  the value tests passed, a golden snapshot test failed
   survived     every test passed
-  no-build     the mutant did not compile: a bug of the catalogue, not of the tests
+  build        caught by the build: the mutated source compiled, but a check the build runs
+               failed (the IR verifier while the standard library is generated, or the
+               generated code under -Werror): the bug cannot ship
+  no-build     the mutated file itself did not compile: a bug of the catalogue, not of the tests
   error        the mutant could not be applied (its original text is not in the file
                exactly once) or the run broke down (a timeout of the build)
 
@@ -266,6 +269,22 @@ def catchers(path, limit=8):
     return out[:limit]
 
 
+def own_file_fails(path, errs):
+    """True when an error names the mutated file itself (the mutant does not compile: a
+    catalogue bug); errors only in generated files or in a generator step are the build's
+    own checks catching the mutant."""
+    return any(path in l or os.path.basename(path) + ":" in l for l in errs)
+
+
+def build_check(errs):
+    text = "\n".join(errs)
+    if "IR verifier" in text:
+        return "(IR verifier)"
+    if "-Werror" in text or "error:" in text:
+        return "(generated code under -Werror)"
+    return "(build step)"
+
+
 def classify(m, args, log):
     res = {"id": m["id"], "file": m["file"], "what": m["what"], "verdict": None,
            "caught_by": None, "how": None, "build_s": 0.0, "value_s": 0.0, "golden_s": 0.0}
@@ -275,10 +294,15 @@ def classify(m, args, log):
     rc, out, secs = run(build, args.build_timeout, log)
     res["build_s"] = round(secs, 1)
     if rc != 0:
-        res["verdict"] = "no-build" if rc is not None else "error"
-        res["how"] = "build timed out" if rc is None else "does not build (catalogue bug)"
         errs = [l for l in out.splitlines() if "error" in l.lower()]
         res["detail"] = "\n".join(errs[:5])[:800]
+        if rc is None:
+            res["verdict"], res["how"] = "error", "build timed out"
+        elif own_file_fails(m["file"], errs):
+            res["verdict"], res["how"] = "no-build", "does not build (catalogue bug)"
+        else:
+            res["verdict"], res["caught_by"] = "build", build_check(errs)
+            res["how"] = "caught by the build"
         return res
     base = ["ctest", "--test-dir", args.build_dir, "-j", str(args.jobs), "--timeout",
             str(args.test_timeout), "--no-tests=error"]
@@ -340,7 +364,8 @@ def mutate_and_classify(m, args, log):
 
 # --- reports -----------------------------------------------------------------------------------
 
-VERDICT_WORDS = {"value": "caught (value test)", "golden-only": "golden only",
+VERDICT_WORDS = {"value": "caught (value test)", "build": "caught by the build",
+                 "golden-only": "golden only",
                  "survived": "**survived**", "no-build": "does not build (catalogue bug)",
                  "error": "error", None: "not run"}
 
@@ -348,9 +373,9 @@ VERDICT_WORDS = {"value": "caught (value test)", "golden-only": "golden only",
 def summary_line(results):
     n = len(results)
     c = {k: sum(1 for r in results if r.get("verdict") == k)
-         for k in ("value", "golden-only", "survived", "no-build", "error")}
-    line = "%d mutants: %d caught by value tests, %d golden only, %d survived" % (
-        n, c["value"], c["golden-only"], c["survived"])
+         for k in ("value", "build", "golden-only", "survived", "no-build", "error")}
+    line = "%d mutants: %d caught by value tests, %d by the build, %d golden only, %d survived" % (
+        n, c["value"], c["build"], c["golden-only"], c["survived"])
     extra = []
     if c["no-build"]:
         extra.append("%d do not build (catalogue bugs)" % c["no-build"])
@@ -397,7 +422,8 @@ def write_reports(catalogue, done, meta):
               "|---|---|---|---|---|---|"]
     for r in results:
         caught = r.get("caught_by") or ""
-        if r.get("how") and r.get("verdict") in ("value", "golden-only", "no-build", "error"):
+        if r.get("how") and r.get("verdict") in ("value", "build", "golden-only", "no-build",
+                                                  "error"):
             caught = (caught + " (" + r["how"] + ")").strip()
         lines.append("| %s | %s | %s | %s | %s | %s |" % (
             md_cell(r["id"]), md_cell(r["file"]), md_cell(r["what"]),
