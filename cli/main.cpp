@@ -18,6 +18,7 @@ int cmdCheck(const std::vector<std::string>& args);
 int cmdDevices();
 int cmdLab(const std::vector<std::string>& args);
 int cmdBench(const std::vector<std::string>& args);
+int cmdChart(const std::vector<std::string>& args);
 int cmdExport(const std::vector<std::string>& args);  // export_command.cpp
 
 namespace {
@@ -63,6 +64,14 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
      "                                     time each backend: the median of R runs in M eval/s\n"
      "                                     and ns/eval, and the ratio to a hand-written baseline\n"
      "                                     where one exists (bench/hand/)\n"},
+    {"chart",
+     "  chart [FILE] -o DIR [--family F] [--count N] [--repetitions R] [--threads N]\n"
+     "        [--cpu-arch native|portable] [--seed S] [--device D] [--no-vulkan]\n"
+     "                                     speed against accuracy: every term and model's cost\n"
+     "                                     (ns/eval per backend, SPIR-V instructions) and error\n"
+     "                                     against the exact value of what it approximates;\n"
+     "                                     chart.json, one SVG and PNG per family, the Pareto\n"
+     "                                     front marked (docs/CHART.md)\n"},
     {"lab",
      "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N]\n"
      "                                     where each method fails: the stability matrix and heat\n"
@@ -290,6 +299,7 @@ int main(int argc, char** argv) {
         if (cmd == "devices") return cmdDevices();
         if (cmd == "lab") return cmdLab(rest);
         if (cmd == "bench") return cmdBench(rest);
+        if (cmd == "chart") return cmdChart(rest);
         return usageError("unknown command '" + cmd + "'" + facet::didYouMean(cmd, commandNames()));
     } catch (const facet::CompileError& e) {
         std::cerr << e.what() << "\n";

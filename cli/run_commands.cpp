@@ -1,4 +1,8 @@
 // facet eval, facet check, facet devices: the runners behind the command line.
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -16,8 +20,10 @@
 #include "facet/lab/lab.h"
 #include "facet/program.h"
 #include "facet/runtime/bench.h"
+#include "facet/runtime/chart.h"
 #include "facet/runtime/check.h"
 #include "facet/runtime/spirv.h"
+#include "facet/source.h"
 #include "facet/suggest.h"
 
 namespace {
@@ -47,7 +53,7 @@ int fail(const std::string& msg) {
 struct Args {
     std::vector<std::string> files;
     std::string model, samples, backend, out, json, device, seed, count, chart, per_region;
-    std::string cpu_arch, threads, term, repetitions;
+    std::string cpu_arch, threads, term, repetitions, family;
     bool no_vulkan = false, validation = false, interpreted_bounds = false, no_accuracy = false;
     facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
 };
@@ -72,7 +78,8 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
                   {"--cpu-arch", &a->cpu_arch},
                   {"--threads", &a->threads},
                   {"--term", &a->term},
-                  {"--repetitions", &a->repetitions}};
+                  {"--repetitions", &a->repetitions},
+                  {"--family", &a->family}};
     // Which options each command takes: any other is a usage error, never silently ignored.
     static const std::map<std::string, std::set<std::string>> kApplies = {
         {"eval",
@@ -86,6 +93,9 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
         {"bench",
          {"--model", "--term", "--backend", "--count", "--repetitions", "--threads", "--cpu-arch",
           "--seed", "--device", "--json", "--chart"}},
+        {"chart",
+         {"-o", "--output", "--family", "--count", "--repetitions", "--threads", "--cpu-arch",
+          "--seed", "--device", "--no-vulkan"}},
     };
     const std::set<std::string>& applies = kApplies.at(cmd);
     for (size_t i = 0; i < args.size(); ++i) {
@@ -414,5 +424,77 @@ int cmdBench(const std::vector<std::string>& args) {
         if (!facet::writeFileAtomic(a.chart, facet::rt::benchChartSvg(r), &err)) return fail(err);
         std::cout << "chart: " << a.chart << "\n";
     }
+    return 0;
+}
+
+namespace {
+
+// SVG to PNG through librsvg's rsvg-convert (Debian's librsvg2-bin); "" with *why when it cannot.
+std::string svgToPng(const std::string& svg, std::string* why) {
+    const std::string base = "/tmp/facet-chart." + std::to_string(getpid());
+    const std::string in = base + ".svg", out = base + ".png";
+    std::string err;
+    if (!facet::writeFileAtomic(in, svg, &err)) return *why = err, "";
+    const char* argv[] = {"rsvg-convert", "--format", "png",  "--output",
+                          out.c_str(),    in.c_str(), nullptr};
+    pid_t pid = 0;
+    int st = 0;
+    if (posix_spawnp(&pid, "rsvg-convert", nullptr, nullptr, const_cast<char* const*>(argv),
+                     environ) != 0) {
+        std::remove(in.c_str());
+        return *why = "rsvg-convert not found (apt-get install librsvg2-bin)", "";
+    }
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+    }
+    std::remove(in.c_str());
+    std::string png;
+    const bool ok = WIFEXITED(st) && WEXITSTATUS(st) == 0 &&
+                    facet::readRegularFile(out, size_t(1) << 26, &png, &err);
+    std::remove(out.c_str());
+    if (!ok) return *why = "rsvg-convert failed", "";
+    return png;
+}
+
+}  // namespace
+
+int cmdChart(const std::vector<std::string>& args) {
+    Args a;
+    if (int rc = parse(args, "chart", &a)) return rc;
+    if (a.out.empty()) return usage("'chart' needs -o DIR");
+    facet::rt::ChartOptions o;
+    if (int rc = parseCpu(a, &o.cpu_arch, &o.threads)) return rc;
+    if (!parseCount(a.count, &o.count) || o.count > (size_t(1) << 26))
+        return usage("--count needs a positive integer of at most 67108864, found '" + a.count +
+                     "'");
+    size_t reps = o.repetitions;
+    if (!parseCount(a.repetitions, &reps) || reps > 1000)
+        return usage("--repetitions needs a number from 1 to 1000, found '" + a.repetitions + "'");
+    o.repetitions = static_cast<unsigned>(reps);
+    size_t seed = 1;
+    if (!parseCount(a.seed.empty() ? "1" : a.seed, &seed))
+        return usage("--seed needs a positive integer");
+    o.seed = seed;
+    o.files = a.files;
+    o.device = a.device;
+    o.use_vulkan = !a.no_vulkan;
+    o.only_family = a.family;
+    facet::rt::ChartReport r;
+    std::string err;
+    if (!facet::rt::runChart(o, &r, &err)) return fail(err);
+    std::cout << facet::rt::formatChartTable(r);
+    std::vector<facet::FileContents> files = {{"chart.json", facet::rt::chartJson(r)}};
+    std::string png_why;
+    for (const facet::rt::ChartFamily& f : r.families) {
+        const std::string svg = facet::rt::chartSvg(r, f);
+        files.push_back({f.id + ".svg", svg});
+        if (png_why.empty()) {
+            std::string png = svgToPng(svg, &png_why);
+            if (!png.empty()) files.push_back({f.id + ".png", png});
+        }
+    }
+    if (!png_why.empty()) std::cerr << "facet: warning: no PNG charts: " << png_why << "\n";
+    if (!facet::writeFileSetAtomic(a.out, files, &err)) return fail(err);
+    std::cout << "chart: " << a.out << "/chart.json and " << r.families.size() << " families (SVG"
+              << (png_why.empty() ? ", PNG" : "") << ")\n";
     return 0;
 }

@@ -69,7 +69,7 @@ target_link_libraries(facet_check PUBLIC facet::judge facet::cpu facet::vulkan f
                       facet::generator PRIVATE nlohmann_json::nlohmann_json)
 
 # facet bench: the backends timed, beside the hand-written baselines of bench/hand/.
-add_library(facet_bench STATIC src/bench/bench.cpp)
+add_library(facet_bench STATIC src/bench/bench.cpp src/bench/chart.cpp)
 add_library(facet::bench ALIAS facet_bench)
 target_include_directories(facet_bench PUBLIC include PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(facet_bench PUBLIC facet::check PRIVATE nlohmann_json::nlohmann_json

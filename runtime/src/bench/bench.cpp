@@ -1,11 +1,9 @@
 #include "facet/runtime/bench.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "facet/emit.h"
 #include "facet/program.h"
@@ -13,50 +11,15 @@
 #include "facet/runtime/spirv.h"
 #include "facet/runtime/vulkan.h"
 #include "hand/standard_soa.h"
+#include "timing.h"
 
 namespace facet::rt {
 
 namespace {
 
-double now() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-        .count();
-}
-
-struct Timing {
-    double median = 0, min = 0, max = 0;
-};
-
-// One untimed run, then `reps` timed ones.
-template <typename Fn>
-bool timeRuns(unsigned reps, Fn fn, Timing* t) {
-    if (!fn()) return false;
-    std::vector<double> s;
-    for (unsigned r = 0; r < reps; ++r) {
-        const double t0 = now();
-        if (!fn()) return false;
-        s.push_back(now() - t0);
-    }
-    std::sort(s.begin(), s.end());
-    const size_t n = s.size();
-    t->median = n % 2 ? s[n / 2] : (s[n / 2 - 1] + s[n / 2]) / 2;
-    t->min = s.front();
-    t->max = s.back();
-    return true;
-}
-
-// fn(first, len) over [0, n) on `threads` threads, by index (as the CPU runner splits).
-template <typename Fn>
-void split(size_t n, unsigned threads, Fn fn) {
-    std::vector<std::thread> pool;
-    const size_t per = (n + threads - 1) / threads;
-    for (unsigned t = 1; t < threads; ++t) {
-        const size_t lo = t * per;
-        if (lo < n) pool.emplace_back([=] { fn(lo, std::min(per, n - lo)); });
-    }
-    fn(0, std::min(per, n));
-    for (auto& th : pool) th.join();
-}
+using timing::split;
+using timing::timeRuns;
+using timing::Timing;
 
 // The hand-written baseline of a function on a backend, if there is one: bench/hand/.
 // `standard` is the standard library's model of that name (a user's model of the same name is
