@@ -1,5 +1,6 @@
 // facet: the command line over the libraries (thin: parse arguments, call, report).
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
@@ -34,11 +35,15 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
      "                                     --markdown: the library's term reference\n"},
     {"emit",
      "  emit [FILE...] [--target T[,T...]] -o DIR [--depfile DEP] [--print-outputs]\n"
+     "       [--target-env vulkan1.0|vulkan1.1|vulkan1.2|vulkan1.3] [--vn PREFIX]\n"
      "                                     emit every target (no FILE: the standard library);\n"
      "                                     T: glsl | cpp | cpp-double | spirv | all (default);\n"
      "                                     --depfile: a Makefile depfile (outputs: every file\n"
      "                                     read, imports included) for build systems;\n"
-     "                                     --print-outputs: list the files, write nothing\n"},
+     "                                     --print-outputs: list the files, write nothing;\n"
+     "                                     --target-env: the SPIR-V's Vulkan (default 1.1);\n"
+     "                                     --vn: the SPIR-V arrays' prefix (default\n"
+     "                                     facet_spirv_): PREFIX<model>_comp, _frag\n"},
     {"export",
      "  export [FILE...] --format F -o DIR\n"
      "                                     the models and materials (no FILE: the standard\n"
@@ -124,22 +129,50 @@ int usageError(const std::string& msg) {
     return 2;
 }
 
+// A command's options as one table: what it matches and what "did you mean" offers.
+struct Flag {
+    const char* name;
+    bool* value;
+};
+struct Valued {
+    const char* name;
+    std::string* value;
+};
+
+// Parses `args` against the tables (also --opt=value, split before this); 0 or a usage status.
+int parseOptions(const std::vector<std::string>& args, const std::string& cmd,
+                 std::initializer_list<Flag> flags, std::initializer_list<Valued> valued,
+                 std::vector<std::string>* files) {
+    std::vector<std::string> names;
+    for (const Flag& f : flags) names.push_back(f.name);
+    for (const Valued& v : valued) names.push_back(v.name);
+    for (size_t i = 0; i < args.size(); ++i) {
+        const std::string& a = args[i];
+        bool matched = false;
+        for (const Flag& f : flags)
+            if (a == f.name) *f.value = matched = true;
+        for (const Valued& v : valued)
+            if (a == v.name) {
+                if (i + 1 >= args.size()) return usageError("'" + a + "' needs a value");
+                *v.value = args[++i];
+                matched = true;
+            }
+        if (matched) continue;
+        if (a.size() > 1 && a[0] == '-')
+            return usageError("unknown option '" + a + "' for '" + cmd + "'" +
+                              facet::didYouMean(a, names));
+        files->push_back(a);
+    }
+    return 0;
+}
+
 int cmdList(const std::vector<std::string>& args) {
     std::vector<std::string> files;
     bool json = false, markdown = false, all = false;
-    for (const std::string& a : args) {
-        if (a == "--json")
-            json = true;
-        else if (a == "--markdown")
-            markdown = true;
-        else if (a == "--all")
-            all = true;
-        else if (a.size() > 1 && a[0] == '-')
-            return usageError("unknown option '" + a + "' for 'list'" +
-                              facet::didYouMean(a, {"--json", "--markdown", "--all"}));
-        else
-            files.push_back(a);
-    }
+    if (int rc = parseOptions(args, "list",
+                              {{"--json", &json}, {"--markdown", &markdown}, {"--all", &all}}, {},
+                              &files))
+        return rc;
     if (json && markdown) return usageError("'list' takes one of --json and --markdown");
     auto prog = facet::loadProgram(files);
     const facet::ListScope scope = all             ? facet::ListScope::All
@@ -167,23 +200,32 @@ std::string depfileEscape(const std::string& path) {
 
 int cmdEmit(const std::vector<std::string>& args) {
     std::vector<std::string> files;
-    std::string out_dir, target = "all", depfile;
+    std::string out_dir, target = "all", depfile, target_env, vn;
     bool print_outputs = false;
-    for (size_t i = 0; i < args.size(); ++i) {
-        const std::string& a = args[i];
-        if (a == "-o" || a == "--output" || a == "--target" || a == "--depfile") {
-            if (i + 1 >= args.size()) return usageError("'" + a + "' needs a value");
-            (a == "--target" ? target : a == "--depfile" ? depfile : out_dir) = args[++i];
-        } else if (a == "--print-outputs") {
-            print_outputs = true;
-        } else if (a.size() > 1 && a[0] == '-') {
-            return usageError("unknown option '" + a + "' for 'emit'" +
-                              facet::didYouMean(a, {"-o", "--output", "--target", "--depfile",
-                                                    "--print-outputs"}));
-        } else {
-            files.push_back(a);
-        }
+    if (int rc = parseOptions(args, "emit", {{"--print-outputs", &print_outputs}},
+                              {{"-o", &out_dir},
+                               {"--output", &out_dir},
+                               {"--target", &target},
+                               {"--depfile", &depfile},
+                               {"--target-env", &target_env},
+                               {"--vn", &vn}},
+                              &files))
+        return rc;
+    facet::rt::SpirvEmitSettings spirv;
+    if (!target_env.empty() && !facet::rt::parseSpirvEnv(target_env, &spirv.env))
+        return usageError(
+            "unknown --target-env '" + target_env +
+            "' (vulkan1.0, vulkan1.1, vulkan1.2, vulkan1.3)" +
+            facet::didYouMean(target_env, {"vulkan1.0", "vulkan1.1", "vulkan1.2", "vulkan1.3"}));
+    if (!vn.empty()) {
+        bool ok = !std::isdigit(static_cast<unsigned char>(vn[0]));
+        for (char c : vn) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+        if (!ok)
+            return usageError("--vn needs a C identifier (letters, digits, '_'), found '" + vn +
+                              "'");
+        spirv.symbol_prefix = vn;
     }
+    facet::rt::setSpirvEmitSettings(spirv);
     if (out_dir.empty()) return usageError("'emit' needs an output folder: -o DIR");
     facet::EmitOptions opts;
     if (target != "all") {

@@ -8,6 +8,7 @@ cmake_policy(PUSH)
 cmake_policy(VERSION 3.21)
 
 # facet_add_shaders(<target> FILES a.facet... [TARGETS glsl spirv cpp cpp-double]
+#                   [TARGET_ENV vulkan1.0|vulkan1.1|vulkan1.2|vulkan1.3] [VN prefix]
 #                   [OUTPUT_DIR dir])
 #
 # One build step per file: `facet emit FILE --target ... -o OUTPUT_DIR/<stem> --depfile ...`.
@@ -16,9 +17,10 @@ cmake_policy(VERSION 3.21)
 # are known at configure time (`facet emit --print-outputs`; the configuration reruns when a
 # listed file changes, in case it declares a new model). <target> gets the outputs as sources
 # (none of them compiled), OUTPUT_DIR/<stem>/{cpp,cpp-double,spirv} as include folders and
-# facet::runtime (the flags the agreement needs).
+# facet::runtime (the flags the agreement needs). TARGET_ENV and VN pass --target-env and --vn
+# (the SPIR-V's Vulkan version, the prefix of its arrays' names).
 function(facet_add_shaders target)
-  cmake_parse_arguments(PARSE_ARGV 1 FAS "" "OUTPUT_DIR" "FILES;TARGETS")
+  cmake_parse_arguments(PARSE_ARGV 1 FAS "" "OUTPUT_DIR;TARGET_ENV;VN" "FILES;TARGETS")
   if(FAS_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "facet_add_shaders: unknown arguments: ${FAS_UNPARSED_ARGUMENTS}")
   endif()
@@ -32,6 +34,13 @@ function(facet_add_shaders target)
     set(FAS_OUTPUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/facet)
   endif()
   list(JOIN FAS_TARGETS "," target_list)
+  set(spirv_args)
+  if(FAS_TARGET_ENV)
+    list(APPEND spirv_args --target-env "${FAS_TARGET_ENV}")
+  endif()
+  if(FAS_VN)
+    list(APPEND spirv_args --vn "${FAS_VN}")
+  endif()
   get_target_property(facet_exe facet::facet IMPORTED_LOCATION)
   if(NOT facet_exe)
     set(facet_exe $<TARGET_FILE:facet::facet>)
@@ -41,7 +50,7 @@ function(facet_add_shaders target)
     get_filename_component(stem "${file}" NAME_WE)
     set(dir "${FAS_OUTPUT_DIR}/${stem}")
     execute_process(
-      COMMAND "${facet_exe}" emit "${abs}" --target "${target_list}" -o "${dir}"
+      COMMAND "${facet_exe}" emit "${abs}" --target "${target_list}" -o "${dir}" ${spirv_args}
               --print-outputs
       OUTPUT_VARIABLE outputs ERROR_VARIABLE error RESULT_VARIABLE rc)
     if(NOT rc EQUAL 0)
@@ -52,7 +61,7 @@ function(facet_add_shaders target)
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${abs}")
     add_custom_command(
       OUTPUT ${outputs}
-      COMMAND facet::facet emit "${abs}" --target "${target_list}" -o "${dir}"
+      COMMAND facet::facet emit "${abs}" --target "${target_list}" -o "${dir}" ${spirv_args}
               --depfile "${dir}.d"
       MAIN_DEPENDENCY "${abs}"
       DEPENDS facet::facet

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -167,6 +168,50 @@ namespace {
 
 // `facet list FILE --json`: the user's declarations only, each parameter with the type, range,
 // default and doc comment written in the file (the file's text is the independent source).
+// --target-env: the SPIR-V version each Vulkan version takes (the Vulkan specification, appendix
+// "Versions": 1.0 takes SPIR-V 1.0, 1.1 up to 1.3, 1.2 up to 1.5, 1.3 up to 1.6) is the module's
+// version word (the second word of the header, 0x00MMmm00), and SPIRV-Tools' own spirv-val
+// (a separate program) accepts the module for that environment. --vn renames the arrays.
+TEST(CliEmit, TargetEnvSetsTheSpirvVersionAndVnTheArrayNames) {
+    TwoFiles t;
+    const std::pair<const char*, uint32_t> envs[] = {{"vulkan1.0", 0x00010000u},
+                                                     {"vulkan1.1", 0x00010300u},
+                                                     {"vulkan1.2", 0x00010500u},
+                                                     {"vulkan1.3", 0x00010600u}};
+    for (const auto& [env, version] : envs) {
+        const std::string out = t.dir + "/" + env;
+        std::string log;
+        ASSERT_EQ(runCommand(kFacet + " emit " + t.main + " --target spirv --target-env " + env +
+                                 " --vn my_" + " -o " + out,
+                             &log),
+                  0)
+            << log;
+        const std::string spv = facet::test::readText(out + "/spirv/paint.comp.spv");
+        ASSERT_GE(spv.size(), 20u) << env;
+        uint32_t words[2];
+        std::memcpy(words, spv.data(), 8);
+        EXPECT_EQ(words[0], 0x07230203u) << env;
+        EXPECT_EQ(words[1], version) << env;
+        EXPECT_EQ(runCommand(std::string("spirv-val --target-env ") + env + " " + out +
+                                 "/spirv/paint.comp.spv",
+                             &log),
+                  0)
+            << env << "\n"
+            << log;
+        const std::string header = facet::test::readText(out + "/spirv/paint_spirv.h");
+        EXPECT_NE(header.find("my_paint_comp[]"), std::string::npos) << header.substr(0, 400);
+        EXPECT_NE(header.find("my_paint_frag[]"), std::string::npos);
+        EXPECT_EQ(header.find("facet_spirv_"), std::string::npos);
+    }
+    std::string log;
+    EXPECT_EQ(
+        runCommand(kFacet + " emit " + t.main + " --target-env vulkan1.4 -o " + t.dir + "/x", &log),
+        2);
+    EXPECT_NE(log.find("unknown --target-env 'vulkan1.4'"), std::string::npos) << log;
+    EXPECT_EQ(runCommand(kFacet + " emit " + t.main + " --vn 9lives -o " + t.dir + "/x", &log), 2);
+    EXPECT_NE(log.find("--vn needs a C identifier"), std::string::npos) << log;
+}
+
 TEST(CliList, JsonOfAUserFileHasItsParametersWithDefaultsAndDocs) {
     std::string out;
     ASSERT_EQ(

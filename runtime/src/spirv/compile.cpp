@@ -7,11 +7,10 @@
 #include <spirv-tools/optimizer.hpp>
 
 #include "facet/runtime/spirv.h"
+#include "spirv_env.h"
 
 namespace facet::rt {
 namespace {
-
-constexpr spv_target_env kTargetEnv = SPV_ENV_VULKAN_1_1;
 
 void initializeGlslangOnce() {
     static std::once_flag once;
@@ -31,9 +30,9 @@ void setError(std::string* error, std::string text) {
     if (error) *error = std::move(text);
 }
 
-bool optimizeModule(const std::vector<uint32_t>& in, std::vector<uint32_t>* out,
-                    std::string* error) {
-    spvtools::Optimizer optimizer(kTargetEnv);
+bool optimizeModule(const std::vector<uint32_t>& in, std::vector<uint32_t>* out, std::string* error,
+                    SpirvEnv env) {
+    spvtools::Optimizer optimizer(toolsEnv(env));
     std::string messages;
     optimizer.SetMessageConsumer(
         [&messages](spv_message_level_t, const char*, const spv_position_t&, const char* message) {
@@ -51,7 +50,7 @@ bool optimizeModule(const std::vector<uint32_t>& in, std::vector<uint32_t>* out,
 }  // namespace
 
 bool compileGlsl(const std::string& source, const std::string& name, bool optimize,
-                 SpirvModule* out, std::string* error) {
+                 SpirvModule* out, std::string* error, SpirvEnv env) {
     initializeGlslangOnce();
     const EShMessages messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
 
@@ -64,8 +63,15 @@ bool compileGlsl(const std::string& source, const std::string& name, bool optimi
     const char* names = name.c_str();
     shader.setStringsWithLengthsAndNames(&text, &length, &names, 1);
     shader.setEnvInput(glslang::EShSourceGlsl, stage, glslang::EShClientVulkan, 100);
-    shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_1);
-    shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_3);
+    // Each Vulkan version with the newest SPIR-V it takes (spirv.h, SpirvEnv).
+    const glslang::EShTargetClientVersion client[] = {
+        glslang::EShTargetVulkan_1_0, glslang::EShTargetVulkan_1_1, glslang::EShTargetVulkan_1_2,
+        glslang::EShTargetVulkan_1_3};
+    const glslang::EShTargetLanguageVersion spv[] = {
+        glslang::EShTargetSpv_1_0, glslang::EShTargetSpv_1_3, glslang::EShTargetSpv_1_5,
+        glslang::EShTargetSpv_1_6};
+    shader.setEnvClient(glslang::EShClientVulkan, client[static_cast<int>(env)]);
+    shader.setEnvTarget(glslang::EShTargetSpv, spv[static_cast<int>(env)]);
     const bool parsed = shader.parse(GetDefaultResources(), 450, false, messages);
     if (!parsed || hasText(shader.getInfoLog())) {
         // A log on a successful parse holds warnings, which we treat as errors.
@@ -94,12 +100,12 @@ bool compileGlsl(const std::string& source, const std::string& name, bool optimi
     module.instructions_unoptimized = countInstructions(module.words);
     // spirv-opt validates its input itself (OptimizerOptions' validator, on by default): the
     // module is validated here only when it is not optimized, so that it is validated once.
-    if (!optimize && !validateSpirv(module.words, error)) return false;
+    if (!optimize && !validateSpirv(module.words, error, env)) return false;
 
     if (optimize) {
         std::vector<uint32_t> optimized;
-        if (!optimizeModule(module.words, &optimized, error)) return false;
-        if (!validateSpirv(optimized, error)) {
+        if (!optimizeModule(module.words, &optimized, error, env)) return false;
+        if (!validateSpirv(optimized, error, env)) {
             if (error) *error = "after spirv-opt: " + *error;
             return false;
         }

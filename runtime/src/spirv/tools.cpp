@@ -3,14 +3,49 @@
 #include <spirv-tools/libspirv.hpp>
 
 #include "facet/runtime/spirv.h"
+#include "spirv_env.h"
 
 namespace facet::rt {
 namespace {
 
-constexpr spv_target_env kTargetEnv = SPV_ENV_VULKAN_1_1;
 constexpr size_t kHeaderWords = 5;
 
 }  // namespace
+
+spv_target_env toolsEnv(SpirvEnv env) {
+    switch (env) {
+        case SpirvEnv::Vulkan1_0:
+            return SPV_ENV_VULKAN_1_0;
+        case SpirvEnv::Vulkan1_1:
+            return SPV_ENV_VULKAN_1_1;
+        case SpirvEnv::Vulkan1_2:
+            return SPV_ENV_VULKAN_1_2;
+        case SpirvEnv::Vulkan1_3:
+            return SPV_ENV_VULKAN_1_3;
+    }
+    return SPV_ENV_VULKAN_1_1;
+}
+
+const char* spirvEnvName(SpirvEnv env) {
+    switch (env) {
+        case SpirvEnv::Vulkan1_0:
+            return "vulkan1.0";
+        case SpirvEnv::Vulkan1_1:
+            return "vulkan1.1";
+        case SpirvEnv::Vulkan1_2:
+            return "vulkan1.2";
+        case SpirvEnv::Vulkan1_3:
+            return "vulkan1.3";
+    }
+    return "?";
+}
+
+bool parseSpirvEnv(const std::string& name, SpirvEnv* out) {
+    for (SpirvEnv e :
+         {SpirvEnv::Vulkan1_0, SpirvEnv::Vulkan1_1, SpirvEnv::Vulkan1_2, SpirvEnv::Vulkan1_3})
+        if (name == spirvEnvName(e)) return *out = e, true;
+    return false;
+}
 
 size_t countInstructions(const std::vector<uint32_t>& words) {
     size_t count = 0;
@@ -24,8 +59,8 @@ size_t countInstructions(const std::vector<uint32_t>& words) {
     return count;
 }
 
-bool validateSpirv(const std::vector<uint32_t>& words, std::string* error) {
-    spvtools::SpirvTools tools(kTargetEnv);
+bool validateSpirv(const std::vector<uint32_t>& words, std::string* error, SpirvEnv env) {
+    spvtools::SpirvTools tools(toolsEnv(env));
     std::string messages;
     tools.SetMessageConsumer([&messages](spv_message_level_t, const char*,
                                          const spv_position_t& position, const char* message) {
@@ -39,7 +74,7 @@ bool validateSpirv(const std::vector<uint32_t>& words, std::string* error) {
 }
 
 std::string disassemble(const std::vector<uint32_t>& words) {
-    spvtools::SpirvTools tools(kTargetEnv);
+    spvtools::SpirvTools tools(toolsEnv(kDefaultSpirvEnv));
     std::string messages;
     tools.SetMessageConsumer(
         [&messages](spv_message_level_t, const char*, const spv_position_t&, const char* message) {

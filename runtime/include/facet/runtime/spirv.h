@@ -15,6 +15,15 @@
 
 namespace facet::rt {
 
+// The Vulkan environment a module is compiled and validated for (`facet emit --target-env`):
+// Vulkan 1.0 takes SPIR-V 1.0, 1.1 SPIR-V 1.3, 1.2 SPIR-V 1.5, 1.3 SPIR-V 1.6. The runners use
+// Vulkan 1.1 (lavapipe and every Vulkan 1.1 driver load it).
+enum class SpirvEnv { Vulkan1_0, Vulkan1_1, Vulkan1_2, Vulkan1_3 };
+inline constexpr SpirvEnv kDefaultSpirvEnv = SpirvEnv::Vulkan1_1;
+// "vulkan1.0" ... "vulkan1.3", as glslangValidator's and glslc's --target-env spell them.
+const char* spirvEnvName(SpirvEnv env);
+bool parseSpirvEnv(const std::string& name, SpirvEnv* out);
+
 struct SpirvModule {
     std::vector<uint32_t> words;          // the module, validated (and optimized if asked)
     size_t instructions_unoptimized = 0;  // as glslang emitted it
@@ -27,13 +36,14 @@ struct SpirvModule {
 // glslang info log or the validator's message (lines as "name:LINE: ..."); *out is untouched.
 // The stage follows `name`: "*.frag" compiles a fragment shader, any other name a compute one.
 bool compileGlsl(const std::string& source, const std::string& name, bool optimize,
-                 SpirvModule* out, std::string* error);
+                 SpirvModule* out, std::string* error, SpirvEnv env = kDefaultSpirvEnv);
 
 // Number of instructions in a module (0 for anything shorter than the 5-word header).
 size_t countInstructions(const std::vector<uint32_t>& words);
 
-// SPIRV-Tools validation for the Vulkan 1.1 environment; *error gets the message on failure.
-bool validateSpirv(const std::vector<uint32_t>& words, std::string* error);
+// SPIRV-Tools validation for the environment; *error gets the message on failure.
+bool validateSpirv(const std::vector<uint32_t>& words, std::string* error,
+                   SpirvEnv env = kDefaultSpirvEnv);
 
 // Human-readable assembly (friendly names); the error text if the module does not parse.
 std::string disassemble(const std::vector<uint32_t>& words);
@@ -54,5 +64,15 @@ void registerSpirvTarget();
 // every thread count (tests/runtime/spirv_test.cpp).
 void setSpirvCompileThreads(unsigned threads);
 unsigned spirvCompileThreads();
+
+// What the spirv target writes (`facet emit --target-env ENV --vn PREFIX`): the environment,
+// and the prefix of the header's array names, PREFIX<model>_comp and PREFIX<model>_frag (like
+// glslangValidator's --vn; default "facet_spirv_"). The prefix must be a C identifier.
+struct SpirvEmitSettings {
+    SpirvEnv env = kDefaultSpirvEnv;
+    std::string symbol_prefix = "facet_spirv_";
+};
+void setSpirvEmitSettings(const SpirvEmitSettings& settings);
+SpirvEmitSettings spirvEmitSettings();
 
 }  // namespace facet::rt
