@@ -58,27 +58,27 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
      "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
      "        [--device NAME|INDEX] [--no-vulkan] [--validation] [--seed S]\n"
      "        [--allow-nonfinite] [--renormalize] [--interpreted-bounds]\n"
-     "        [--cpu-arch native|portable] [--threads N] [--no-accuracy]\n"
+     "        [--cpu-arch native|portable] [--threads N] [--no-accuracy] [--quiet]\n"
      "                                     run every backend and compare; exit 1 if they disagree\n"
      "                                     or a float backend has avoidable error against the\n"
      "                                     exact reference (docs/ACCURACY.md)\n"},
     {"bench",
      "  bench [FILE] [--model NAME | --term NAME] [--backend B[,B...]] [--count N]\n"
      "        [--repetitions R] [--threads N] [--cpu-arch native|portable] [--seed S]\n"
-     "        [--device D] [--json OUT] [--chart OUT.svg]\n"
+     "        [--device D] [--json OUT] [--chart OUT.svg] [--quiet]\n"
      "                                     time each backend: the median of R runs in M eval/s\n"
      "                                     and ns/eval, and the ratio to a hand-written baseline\n"
      "                                     where one exists (bench/hand/)\n"},
     {"chart",
      "  chart [FILE] -o DIR [--family F] [--count N] [--repetitions R] [--threads N]\n"
-     "        [--cpu-arch native|portable] [--seed S] [--device D] [--no-vulkan]\n"
+     "        [--cpu-arch native|portable] [--seed S] [--device D] [--no-vulkan] [--quiet]\n"
      "                                     speed against accuracy: every term and model's cost\n"
      "                                     (ns/eval per backend, SPIR-V instructions) and error\n"
      "                                     against the exact value of what it approximates;\n"
      "                                     chart.json, one SVG and PNG per family, the Pareto\n"
      "                                     front marked (docs/CHART.md)\n"},
     {"lab",
-     "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N]\n"
+     "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N] [--quiet]\n"
      "                                     where each method fails: the stability matrix and heat\n"
      "                                     maps, energy, reciprocity, approximation errors\n"},
     {"devices", "  devices                            the Vulkan devices facet can see\n"},
@@ -91,7 +91,8 @@ const char* kUsageTail =
     "normalizes non-unit directions. --cpu-arch: the CPU code's vector ISA (default "
     "$FACET_CPU_ARCH,\n"
     "else the build's); --threads: CPU threads (default: every core).\n"
-    "Options take their value as '--opt value' or '--opt=value'.\n"
+    "Options take their value as '--opt value' or '--opt=value'. check, bench and chart show\n"
+    "progress on stderr when it is a terminal; --quiet: none (lab: only its summary).\n"
     "\n"
     "options:\n"
     "  -h, --help       this text (after a command: that command's)\n"

@@ -25,6 +25,7 @@
 #include "facet/runtime/spirv.h"
 #include "facet/source.h"
 #include "facet/suggest.h"
+#include "progress.h"
 
 namespace {
 
@@ -55,6 +56,7 @@ struct Args {
     std::string model, samples, backend, out, json, device, seed, count, chart, per_region;
     std::string cpu_arch, threads, term, repetitions, family;
     bool no_vulkan = false, validation = false, interpreted_bounds = false, no_accuracy = false;
+    bool quiet = false;  // no progress on stderr (there is none either when it is not a terminal)
     facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
 };
 
@@ -88,14 +90,14 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
         {"check",
          {"--model", "--samples", "--json", "--device", "--seed", "--count", "--chart",
           "--no-vulkan", "--allow-nonfinite", "--renormalize", "--validation", "--cpu-arch",
-          "--threads", "--interpreted-bounds", "--no-accuracy"}},
-        {"lab", {"--model", "-o", "--output", "--no-vulkan", "--samples-per-region"}},
+          "--threads", "--interpreted-bounds", "--no-accuracy", "--quiet"}},
+        {"lab", {"--model", "-o", "--output", "--no-vulkan", "--samples-per-region", "--quiet"}},
         {"bench",
          {"--model", "--term", "--backend", "--count", "--repetitions", "--threads", "--cpu-arch",
-          "--seed", "--device", "--json", "--chart"}},
+          "--seed", "--device", "--json", "--chart", "--quiet"}},
         {"chart",
          {"-o", "--output", "--family", "--count", "--repetitions", "--threads", "--cpu-arch",
-          "--seed", "--device", "--no-vulkan"}},
+          "--seed", "--device", "--no-vulkan", "--quiet"}},
     };
     const std::set<std::string>& applies = kApplies.at(cmd);
     for (size_t i = 0; i < args.size(); ++i) {
@@ -127,6 +129,8 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
             a->interpreted_bounds = true;
         else if (s == "--no-accuracy")  // check: skip the exact reference (docs/ACCURACY.md)
             a->no_accuracy = true;
+        else if (s == "--quiet")
+            a->quiet = true;
         else if (s.size() > 1 && s[0] == '-')
             return usage("unknown option '" + s + "' for '" + cmd + "'");
         else
@@ -284,11 +288,15 @@ int cmdCheck(const std::vector<std::string>& args) {
     const double compile_s = code.compile.seconds;
     const bool builtin = code.cpu == &facet::rt::CpuLibrary::builtin();
     const bool cache_hit = builtin || code.compile.cache_hit;
+    facet::cli::Progress progress(a.quiet);
     for (size_t i = 0; i < code.f32.size(); ++i) {
+        progress.show("check: " + std::to_string(i + 1) + "/" + std::to_string(code.f32.size()) +
+                      " " + code.f32[i].name + " (" + std::to_string(opts.count) + " samples)");
         facet::rt::ModelCheck c;
-        if (!checker->check(code, i, &c, &err)) return fail(c.name + ": " + err);
+        if (!checker->check(code, i, &c, &err)) return progress.clear(), fail(c.name + ": " + err);
         checks.push_back(std::move(c));
     }
+    progress.clear();
     if (checks.empty())
         return fail(a.model.empty() ? "nothing to check: no model or material"
                                     : "no model or material '" + a.model + "'" +
@@ -370,7 +378,9 @@ int cmdLab(const std::vector<std::string>& args) {
     o.out_dir = a.out;
     o.use_vulkan = !a.no_vulkan;
     o.device = a.device;
-    o.progress = [](const std::string& line) { std::cout << line << "\n" << std::flush; };
+    // The lab's lines are its findings (stdout); --quiet keeps only the summary.
+    if (!a.quiet)
+        o.progress = [](const std::string& line) { std::cout << line << "\n" << std::flush; };
     facet::lab::LabReport r;
     std::string err;
     if (!facet::lab::runLab(o, &r, &err)) return fail(err);
@@ -414,7 +424,11 @@ int cmdBench(const std::vector<std::string>& args) {
     o.device = a.device;
     facet::rt::BenchReport r;
     std::string err;
-    if (!facet::rt::runBench(o, &r, &err)) return fail(err);
+    facet::cli::Progress progress(a.quiet);
+    o.progress = [&progress](const std::string& line) { progress.show(line); };
+    const bool ok = facet::rt::runBench(o, &r, &err);
+    progress.clear();
+    if (!ok) return fail(err);
     std::cout << facet::rt::formatBenchTable(r);
     if (!a.json.empty()) {
         if (!facet::writeFileAtomic(a.json, facet::rt::benchJson(r), &err)) return fail(err);
@@ -480,7 +494,11 @@ int cmdChart(const std::vector<std::string>& args) {
     o.only_family = a.family;
     facet::rt::ChartReport r;
     std::string err;
-    if (!facet::rt::runChart(o, &r, &err)) return fail(err);
+    facet::cli::Progress progress(a.quiet);
+    o.progress = [&progress](const std::string& line) { progress.show(line); };
+    const bool ok = facet::rt::runChart(o, &r, &err);
+    progress.clear();
+    if (!ok) return fail(err);
     std::cout << facet::rt::formatChartTable(r);
     std::vector<facet::FileContents> files = {{"chart.json", facet::rt::chartJson(r)}};
     std::string png_why;

@@ -162,8 +162,11 @@ std::string errExpr(const Node& n, uint32_t k) {
     if (n.is_bool) return "0.0";
     const std::string v = V(k);
     switch (n.op) {
-        case Op::Const:
-            return "errConst(" + floatLiteral(n.value, Precision::F64, "") + ")";
+        case Op::Const:  // as the interpreter's opError: a literal's rounding, or its fold error
+            return n.fold_err >= 0
+                       ? "std::max(errConst(" + floatLiteral(n.value, Precision::F64, "") + "), " +
+                             floatLiteral(n.fold_err, Precision::F64, "") + ")"
+                       : "errConst(" + floatLiteral(n.value, Precision::F64, "") + ")";
         case Op::Add:
         case Op::Sub:
         case Op::Mul:

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "facet/semantics.h"
@@ -104,6 +105,66 @@ uint32_t Builder::op(Op o, uint32_t a, uint32_t b, uint32_t c) {
     return add(n);
 }
 
+namespace {
+
+// The float error of a constant: its fold error, or a literal's one rounding to float.
+double constError(double v, double fold_err) {
+    return fold_err >= 0 ? fold_err : std::fabs(static_cast<double>(static_cast<float>(v)) - v);
+}
+
+// Half an ulp of v as a float: one correctly rounded float operation's error.
+double halfUlp(double v) {
+    const float f = static_cast<float>(v);
+    if (!std::isfinite(f)) return std::numeric_limits<double>::infinity();
+    const float up = std::nextafter(std::fabs(f), std::numeric_limits<float>::infinity());
+    return 0.5 * (static_cast<double>(up) - std::fabs(static_cast<double>(f)));
+}
+
+/// A bound on |f32 fold - exact| for op(x, y) = r folded on constants with float errors ex, ey
+/// (fold_err, or -1 for a literal): first-order propagation with the second-order terms kept
+/// for the product and quotient, plus the operation's own rounding (half an ulp; 4 ulps for a
+/// transcendental, whose float value facet folds with its own evaluator). Unknown: +inf.
+double foldError(Op op, double x, double fx, double y, double fy, double r) {
+    const double ex = constError(x, fx), ey = constError(y, fy);
+    const double own = halfUlp(r), lib = 8 * own;  // lib: 4 ulps
+    const double inf = std::numeric_limits<double>::infinity();
+    switch (op) {
+        case Op::Add:
+        case Op::Sub:
+            return ex + ey + own;
+        case Op::Mul:
+            return std::fabs(y) * ex + std::fabs(x) * ey + ex * ey + own;
+        case Op::Div:
+            return std::fabs(y) > ey ? (ex + std::fabs(r) * ey) / (std::fabs(y) - ey) + own : inf;
+        case Op::Sqrt:
+            return x > 0 ? ex / (std::sqrt(x) + std::sqrt(std::max(0.0, x - ex))) + own : inf;
+        case Op::Neg:
+        case Op::Abs:
+            return ex;
+        case Op::Min:
+        case Op::Max:
+            return std::max(ex, ey);
+        case Op::Exp:
+            return std::fabs(r) * std::expm1(ex) + lib;
+        case Op::Exp2:
+            return std::fabs(r) * std::expm1(ex * std::log(2.0)) + lib;
+        case Op::Log:
+            return x > ex ? -std::log1p(-ex / x) + lib : inf;
+        case Op::Log2:
+            return x > ex ? -std::log1p(-ex / x) / std::log(2.0) + lib : inf;
+        case Op::Pow:
+            return x > 0
+                       ? std::fabs(r) * (std::fabs(y / x) * ex + std::fabs(std::log(x)) * ey) + lib
+                       : -1;
+        case Op::Erf:
+            return 2 / std::sqrt(3.14159265358979323846) * std::exp(-x * x) * ex + lib;
+        default:
+            return -1;  // no rule: the result's own rounding, as for a literal
+    }
+}
+
+}  // namespace
+
 bool Builder::tryFold(Node& n) {
     const auto& ns = fn_.nodes;
     auto isConst = [&](uint32_t i) { return i != kNone && ns[i].op == Op::Const; };
@@ -116,9 +177,16 @@ bool Builder::tryFold(Node& n) {
     double x = val(n.a), y = ar > 1 ? val(n.b) : 0;
     double r = evalOp(fn_.precision, n.op, x, y);
     if (!std::isfinite(r)) return false;  // keep the operation: no literal spells Inf or NaN
+    const double err =
+        fn_.precision == Precision::F64
+            ? foldError(n.op, x, ns[n.a].fold_err, y, ar > 1 ? ns[n.b].fold_err : -1, r)
+            : -1;
     n = Node{};
     n.op = Op::Const;
     n.value = r;
+    // An ill-conditioned fold (a divisor within its own error of 0) has no finite bound.
+    n.fold_err = err < std::numeric_limits<double>::max() ? err
+                                                          : std::numeric_limits<double>::max();
     return true;
 }
 

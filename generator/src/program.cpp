@@ -76,6 +76,7 @@ class Loader {
         if (done_.count(path)) return;
         std::string text = readFile(path, from);
         auto& file = p_.files.emplace_back(std::make_unique<SourceFile>(path, std::move(text)));
+        if (from.file) importer_.emplace(path, from);
         stack_.push_back(path);
         Module& m = addModule(*file, false);
         for (const ImportDecl& imp : m.imports) {
@@ -93,6 +94,23 @@ class Loader {
         if (!m.imports.empty())
             throw CompileError(m.imports[0].loc,
                                "imports are not available for text given in memory");
+    }
+
+    /// Where the file of an error was imported from, up to the file given on the command line:
+    /// one "note:" line per import, innermost first ("" for a file not imported).
+    std::string importChain(const Loc& at) const {
+        std::string out;
+        if (!at.file) return out;
+        std::string file = at.file->path;
+        for (int depth = 0; depth < 64; ++depth) {
+            auto it = importer_.find(file);
+            if (it == importer_.end()) break;
+            const Loc& from = it->second;
+            out += "\n" + from.file->path + ":" + std::to_string(from.line) + ":" +
+                   std::to_string(from.col) + ": note: " + file + " is imported here";
+            file = from.file->path;
+        }
+        return out;
     }
 
   private:
@@ -130,43 +148,47 @@ class Loader {
     std::vector<std::string> stack_;
     std::set<std::string> done_;
     std::map<std::string, Loc> first_;
+    std::map<std::string, Loc> importer_;  // a file's path -> the import that first loaded it
 };
 
 /// The error loadProgram throws: a CompileError that owns the failed program, so that the
 /// SourceFile its loc() points at lives as long as the exception (caught by reference).
+/// Its text ends with the import chain of the error's file (Loader::importChain).
 class LoadError : public CompileError {
   public:
-    LoadError(const CompileError& e, std::unique_ptr<Program> p)
-        : CompileError(e), program_(std::move(p)) {}
+    LoadError(const CompileError& e, std::unique_ptr<Program> p, std::string chain)
+        : CompileError(e), program_(std::move(p)), text_(std::string(e.what()) + chain) {}
+    const char* what() const noexcept override { return text_.c_str(); }
 
   private:
     std::shared_ptr<const Program> program_;
+    std::string text_;
 };
 
 }  // namespace
 
 std::unique_ptr<Program> loadProgram(const std::vector<std::string>& paths) {
     auto p = std::make_unique<Program>();
+    Loader l(*p);
     try {
-        Loader l(*p);
         l.stdlib();
         for (const std::string& path : paths) l.path(path, Loc{});
         typeCheck(*p);
     } catch (const CompileError& e) {
-        throw LoadError(e, std::move(p));
+        throw LoadError(e, std::move(p), l.importChain(e.loc()));
     }
     return p;
 }
 
 std::unique_ptr<Program> loadProgramFromText(const std::string& path, const std::string& text) {
     auto p = std::make_unique<Program>();
+    Loader l(*p);
     try {
-        Loader l(*p);
         l.stdlib();
         l.text(path, text);
         typeCheck(*p);
     } catch (const CompileError& e) {
-        throw LoadError(e, std::move(p));
+        throw LoadError(e, std::move(p), "");
     }
     return p;
 }

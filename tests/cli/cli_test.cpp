@@ -309,6 +309,48 @@ TEST(CliConventions, AnOptionOfAnotherCommandIsAUsageError) {
     EXPECT_EQ(runCommand(kFacet + " lab --count 5 -o " + dir + "/lab", &out), 2) << out;
 }
 
+// Progress goes to stderr only on a terminal: under `script` (a pseudo-terminal) check shows
+// "check: 1/1 moon", with --quiet nothing; with stderr a file, nothing either. The results on
+// stdout are the same each time.
+TEST(CliConventions, ProgressOnlyOnATerminalAndNeverWithQuiet) {
+    const std::string dir = makeTempDir("facet_progress");
+    const std::string cmd = kFacet + " check --model moon --count 2000 --no-vulkan";
+    std::string tty, quiet, piped;
+    ASSERT_EQ(runCommand("TERM=xterm script -qec '" + cmd + "' /dev/null", &tty), 0) << tty;
+    EXPECT_NE(tty.find("check: 1/1 moon"), std::string::npos) << tty;
+    ASSERT_EQ(runCommand("TERM=xterm script -qec '" + cmd + " --quiet' /dev/null", &quiet), 0)
+        << quiet;
+    EXPECT_EQ(quiet.find("check: 1/1"), std::string::npos) << quiet;
+    ASSERT_EQ(runCommand("(" + cmd + " 2>" + dir + "/err.txt)", &piped), 0) << piped;
+    EXPECT_EQ(facet::test::readText(dir + "/err.txt"), "");
+    EXPECT_EQ(piped.find("check: 1/1"), std::string::npos);
+    EXPECT_NE(piped.find("all backends agree"), std::string::npos) << piped;
+    EXPECT_NE(quiet.find("all backends agree"), std::string::npos) << quiet;
+}
+
+// An error in an imported file names the import chain back to the file given: one note per
+// import, innermost first, each at the import's own position.
+TEST(CliErrors, AnErrorInAnImportedFileShowsTheImportChain) {
+    const std::string dir = makeTempDir("facet_chain");
+    writeText(dir + "/c.facet", "term F broken(x: float) {\n    return lamber(x)\n}\n");
+    writeText(dir + "/b.facet", "// b\nimport \"c.facet\"\n");
+    writeText(dir + "/a.facet", "import \"b.facet\"\n");
+    std::string out;
+    EXPECT_EQ(runCommand(kFacet + " list " + dir + "/a.facet", &out), 1) << out;
+    const size_t err = out.find(dir + "/c.facet:2:12: error: ");
+    const size_t n1 = out.find(dir + "/b.facet:2:1: note: " + dir + "/c.facet is imported here");
+    const size_t n2 = out.find(dir + "/a.facet:1:1: note: " + dir + "/b.facet is imported here");
+    EXPECT_NE(err, std::string::npos) << out;
+    EXPECT_NE(n1, std::string::npos) << out;
+    EXPECT_NE(n2, std::string::npos) << out;
+    EXPECT_LT(err, n1);
+    EXPECT_LT(n1, n2);
+    // The file given itself: no note.
+    writeText(dir + "/d.facet", "term F broken(x: float) {\n    return lamber(x)\n}\n");
+    EXPECT_EQ(runCommand(kFacet + " list " + dir + "/d.facet", &out), 1) << out;
+    EXPECT_EQ(out.find("note:"), std::string::npos) << out;
+}
+
 TEST(CliConventions, DidYouMean) {
     struct Case {
         std::string args, says;

@@ -266,6 +266,41 @@ TEST(BuilderFold, ChainRoundsEachStepInTheFunctionsPrecision) {
     EXPECT_EQ(fn.nodes[r].value, static_cast<double>(in_float));
 }
 
+// What the F32 function folds a chain of constants to has the float error of every step, not one
+// rounding: the F64 function's folded constant carries a bound on it (fold_err) that the error
+// analysis uses. Here the chain of ChainRoundsEachStepInTheFunctionsPrecision and the Lambert
+// factor 0.45 / PI (examples/gallery.facet's lambert_albedo, whose green channel was 1 ulp off
+// against a bound of 0.6 ulp): the float fold, computed here with float arithmetic, lies within
+// fold_err of the double fold, and fold_err is not loose (at most 8 half-ulps of the result).
+TEST(BuilderFold, TheDoubleFoldBoundsWhatTheFloatFoldLost) {
+    struct Case {
+        const char* text;
+        double float_fold;
+    };
+    const float a = 0.1f, b = 0.2f, c = 0.3f, d = 0.7f, e = 0.9f, f = 0.11f;
+    const float pi = 3.14159265358979323846f;
+    const Case cases[] = {
+        {"((0.1 + 0.2) * 0.3 + 0.7) / 0.9 - 0.11", ((a + b) * c + d) / e - f},
+        {"0.45 / PI", 0.45f / pi},
+        {"sqrt(0.45 / PI) * 3 - 0.5", std::sqrt(0.45f / pi) * 3.0f - 0.5f},
+    };
+    for (const Case& k : cases) {
+        auto p = loadProgramFromText("fold.facet",
+                                     std::string("model m { brdf = NoL * (") + k.text + ") }");
+        const Function fn = optimize(lowerModel(*p->models.at("m"), Precision::F64));
+        const Node* folded = nullptr;
+        for (const Node& n : fn.nodes)
+            if (n.op == Op::Const && !n.is_bool && n.fold_err >= 0) folded = &n;
+        ASSERT_NE(folded, nullptr) << k.text << "\n" << printIr(fn);
+        const double lost = std::fabs(k.float_fold - folded->value);
+        EXPECT_LE(lost, folded->fold_err) << k.text;
+        const float fv = static_cast<float>(folded->value);
+        const double half_ulp = 0.5 * (double(std::nextafter(fv, 2 * fv)) - double(fv));
+        EXPECT_LE(folded->fold_err, 8 * half_ulp) << k.text;
+        EXPECT_GT(lost, 0.0) << k.text << ": the case cannot tell";
+    }
+}
+
 TEST(BuilderFold, ConstantsAreRoundedToTheFunctionsPrecision) {
     Function f32 = makeFn(Precision::F32), f64 = makeFn(Precision::F64);
     Builder b32(f32, false, false), b64(f64, false, false);

@@ -56,7 +56,12 @@ constexpr uint32_t kNone = 0xffffffffu;
 struct Node {
     Op op = Op::Const;
     uint32_t a = kNone, b = kNone, c = kNone;
-    double value = 0;      // Const (already rounded to float for F32 functions)
+    double value = 0;  // Const (already rounded to float for F32 functions)
+    /// Const of an F64 function folded from operations on constants: a bound on the absolute
+    /// error of the float value the F32 function folds the same operations to (each step
+    /// rounded to float, the operands' own errors propagated). -1 for a literal, whose float
+    /// error is its one rounding. The error analysis (runtime/src/judge) reads it.
+    double fold_err = -1;
     uint32_t index = 0;    // Param, Input
     std::string name;      // a readable name for the emitted temporary, if any
     std::string origin;    // the term this node came from ("" = the model itself)

@@ -103,8 +103,11 @@ bool runBench(const BenchOptions& o, BenchReport* r, std::string* error) {
     r->backends = backends;
     r->rows.clear();
     const unsigned reps = std::max(1u, o.repetitions);
-    for (size_t i : wanted) {
-        const Function& fn = code.f32[i];
+    for (size_t k = 0; k < wanted.size(); ++k) {
+        const Function& fn = code.f32[wanted[k]];
+        if (o.progress)
+            o.progress("bench: " + std::to_string(k + 1) + "/" + std::to_string(wanted.size()) +
+                       " " + fn.name);
         const SampleSet s = generateSamples(paramSpecs(fn), o.count, o.seed);
         const CpuModel* cpu = code.cpu->find(fn.name);
         std::unique_ptr<Kernel> kernel;

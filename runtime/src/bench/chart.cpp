@@ -287,6 +287,7 @@ bool runChart(const ChartOptions& o, ChartReport* r, std::string* error) {
                               : !model)
                 continue;
             if (!fn.traits.unguarded_of.empty()) continue;  // its NaN are the point of it
+            if (o.progress) o.progress("chart: " + std::string(fk.id) + ": " + fn.name);
             const Function& ref = *referenceOf(code.f32, fn);
             std::vector<const std::pair<std::string, double>*> settings;
             if (&ref != &fn)

@@ -68,8 +68,9 @@ namespace {
 /// of facet_bounds.h, which the compiled analysis (the cpp-bounds target) calls alike.
 double opError(const Node& n, double v, double y, const errb::Table& t) {
     switch (n.op) {
-        case Op::Const:
-            return errb::errConst(n.value);
+        case Op::Const:  // a literal's rounding, or what folding it in float may have lost
+            return n.fold_err >= 0 ? std::max(errb::errConst(n.value), n.fold_err)
+                                   : errb::errConst(n.value);
         case Op::Add:
         case Op::Sub:
         case Op::Mul:

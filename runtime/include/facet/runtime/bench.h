@@ -4,6 +4,7 @@
 // the reference), the baseline on the same samples in the same run and the ratio.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,8 @@ struct BenchOptions {
     CpuArch cpu_arch = defaultCpuArch();
     unsigned threads = 0;  // CPU threads (0: every core)
     std::string device;    // Vulkan device ("" = lavapipe)
+    /// Called with a line of progress before each function is measured (may be empty).
+    std::function<void(const std::string&)> progress;
 };
 
 struct BenchRow {

@@ -13,6 +13,7 @@
 // value, anything else its default.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,8 @@ struct ChartOptions {
     std::string device;       // Vulkan device ("" = lavapipe)
     bool use_vulkan = true;   // false: the CPU backends only (lavapipe's figures are null)
     std::string only_family;  // "" = every family; otherwise one id (fresnel, models, ...)
+    /// Called with a line of progress before each function is measured (may be empty).
+    std::function<void(const std::string&)> progress;
 };
 
 /// A relative error |a - r| / max(|r|, kChartFloor) per output lane, the largest lane per sample;
