@@ -18,6 +18,8 @@ int cmdCheck(const std::vector<std::string>& args);
 int cmdDevices();
 int cmdLab(const std::vector<std::string>& args);
 int cmdBench(const std::vector<std::string>& args);
+int cmdRender(const std::vector<std::string>& args);
+int cmdReport(const std::vector<std::string>& args);
 int cmdExport(const std::vector<std::string>& args);  // export_command.cpp
 
 namespace {
@@ -67,6 +69,21 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
      "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N]\n"
      "                                     where each method fails: the stability matrix and heat\n"
      "                                     maps, energy, reciprocity, approximation errors\n"},
+    {"render",
+     "  render [FILE] [--model M | --material M ...] -o DIR [--size PX] [--camera-distance D]\n"
+     "         [--light X,Y,Z ...] [--intensity E] [--exposure EV] [--no-vulkan] [--device D]\n"
+     "                                     a lit sphere per model or material (no name: the\n"
+     "                                     file's scenes' materials, else all) on lavapipe, the\n"
+     "                                     CPU and the double reference from the same per-pixel\n"
+     "                                     inputs, difference images and index.html; exit 1 if\n"
+     "                                     a difference is over its bound (docs/PICTURES.md)\n"},
+    {"report",
+     "  report [FILE] [--model NAME] -o DIR [--render FILE] [--count N]\n"
+     "         [--samples-per-region N] [--size PX] [--exposure EV] [--no-vulkan] ...\n"
+     "                                     one folder with index.html linking check's table and\n"
+     "                                     chart, the lab, and the gallery (the scenes of\n"
+     "                                     --render, else of FILE) on each backend; the view\n"
+     "                                     options are render's\n"},
     {"devices", "  devices                            the Vulkan devices facet can see\n"},
     {"help", "  help [COMMAND]                     this text, or one command's\n"},
 };
@@ -290,6 +307,8 @@ int main(int argc, char** argv) {
         if (cmd == "devices") return cmdDevices();
         if (cmd == "lab") return cmdLab(rest);
         if (cmd == "bench") return cmdBench(rest);
+        if (cmd == "render") return cmdRender(rest);
+        if (cmd == "report") return cmdReport(rest);
         return usageError("unknown command '" + cmd + "'" + facet::didYouMean(cmd, commandNames()));
     } catch (const facet::CompileError& e) {
         std::cerr << e.what() << "\n";

@@ -1,7 +1,9 @@
 // facet eval, facet check, facet devices: the runners behind the command line.
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +16,8 @@
 #include "facet/driver.h"
 #include "facet/files.h"
 #include "facet/lab/lab.h"
+#include "facet/lab/render.h"
+#include "facet/lab/report.h"
 #include "facet/program.h"
 #include "facet/runtime/bench.h"
 #include "facet/runtime/check.h"
@@ -48,6 +52,9 @@ struct Args {
     std::vector<std::string> files;
     std::string model, samples, backend, out, json, device, seed, count, chart, per_region;
     std::string cpu_arch, threads, term, repetitions;
+    std::string size, camera_distance, light, intensity, exposure, material, render;
+    std::vector<std::string> names;   // every --model and --material, in order (render)
+    std::vector<std::string> lights;  // every --light (render)
     bool no_vulkan = false, validation = false, interpreted_bounds = false, no_accuracy = false;
     facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
 };
@@ -72,7 +79,14 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
                   {"--cpu-arch", &a->cpu_arch},
                   {"--threads", &a->threads},
                   {"--term", &a->term},
-                  {"--repetitions", &a->repetitions}};
+                  {"--repetitions", &a->repetitions},
+                  {"--material", &a->material},
+                  {"--size", &a->size},
+                  {"--camera-distance", &a->camera_distance},
+                  {"--light", &a->light},
+                  {"--intensity", &a->intensity},
+                  {"--exposure", &a->exposure},
+                  {"--render", &a->render}};
     // Which options each command takes: any other is a usage error, never silently ignored.
     static const std::map<std::string, std::set<std::string>> kApplies = {
         {"eval",
@@ -86,6 +100,12 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
         {"bench",
          {"--model", "--term", "--backend", "--count", "--repetitions", "--threads", "--cpu-arch",
           "--seed", "--device", "--json", "--chart"}},
+        {"render",
+         {"--model", "--material", "-o", "--output", "--size", "--camera-distance", "--light",
+          "--intensity", "--exposure", "--no-vulkan", "--device"}},
+        {"report",
+         {"--model", "-o", "--output", "--render", "--count", "--samples-per-region", "--size",
+          "--camera-distance", "--light", "--intensity", "--exposure", "--no-vulkan", "--device"}},
     };
     const std::set<std::string>& applies = kApplies.at(cmd);
     for (size_t i = 0; i < args.size(); ++i) {
@@ -103,6 +123,8 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
                 if (i + 1 >= args.size()) return usage("'" + s + "' needs a value");
                 *o.value = args[++i];
                 matched = true;
+                if (s == "--model" || s == "--material") a->names.push_back(*o.value);
+                if (s == "--light") a->lights.push_back(*o.value);
             }
         if (matched) continue;
         if (s == "--no-vulkan")
@@ -415,4 +437,110 @@ int cmdBench(const std::vector<std::string>& args) {
         std::cout << "chart: " << a.chart << "\n";
     }
     return 0;
+}
+
+namespace {
+
+/// A finite number; false for anything else (trailing text included).
+bool parseNumber(const std::string& s, double* out) {
+    if (s.empty()) return false;
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s.c_str(), &end);
+    if (*end != 0 || errno == ERANGE || !std::isfinite(v)) return false;
+    *out = v;
+    return true;
+}
+
+/// The view options of render and report: 0 or a usage exit status.
+int parseView(const Args& a, facet::lab::RenderView* view) {
+    facet::lab::RenderView& v = *view;
+    size_t size = static_cast<size_t>(v.size);
+    if (!a.size.empty() && (!parseCount(a.size, &size) || size > 4096))
+        return usage("--size needs a number of pixels from 1 to 4096, found '" + a.size + "'");
+    v.size = static_cast<int>(size);
+    if (!a.camera_distance.empty() &&
+        (!parseNumber(a.camera_distance, &v.camera_distance) || !(v.camera_distance > 1)))
+        return usage("--camera-distance needs a number above 1 (sphere radii), found '" +
+                     a.camera_distance + "'");
+    if (!a.lights.empty()) v.lights.clear();
+    if (a.lights.size() > 16) return usage("at most 16 --light options");
+    for (const std::string& text : a.lights) {
+        // x,y,z: three numbers, not all zero.
+        std::array<double, 3> l{};
+        size_t b = 0;
+        bool ok = true;
+        for (int k = 0; k < 3 && ok; ++k) {
+            const size_t e = k < 2 ? text.find(',', b) : text.size();
+            ok = e != std::string::npos && parseNumber(text.substr(b, e - b), &l[k]);
+            b = e + 1;
+        }
+        if (!ok || (l[0] == 0 && l[1] == 0 && l[2] == 0))
+            return usage(
+                "--light needs a direction toward the light as x,y,z (not all 0), "
+                "found '" +
+                text + "'");
+        v.lights.push_back(l);
+    }
+    if (!a.intensity.empty() && (!parseNumber(a.intensity, &v.intensity) || v.intensity < 0))
+        return usage("--intensity needs a number >= 0 (irradiance, W/m^2), found '" + a.intensity +
+                     "'");
+    if (!a.exposure.empty() &&
+        (!parseNumber(a.exposure, &v.exposure) || std::fabs(v.exposure) > 64))
+        return usage("--exposure needs a number of stops in [-64, 64], found '" + a.exposure + "'");
+    return 0;
+}
+
+}  // namespace
+
+int cmdRender(const std::vector<std::string>& args) {
+    Args a;
+    if (int rc = parse(args, "render", &a)) return rc;
+    if (a.out.empty()) return usage("'render' needs an output folder: -o DIR");
+    facet::lab::RenderOptions o;
+    if (int rc = parseView(a, &o.view)) return rc;
+    for (const std::string& n : a.names)
+        for (size_t b = 0; b <= n.size();) {
+            const size_t e = std::min(n.find(',', b), n.size());
+            if (e > b) o.only.push_back(n.substr(b, e - b));
+            b = e + 1;
+        }
+    o.files = a.files;
+    o.out_dir = a.out;
+    o.use_vulkan = !a.no_vulkan;
+    o.device = a.device;
+    o.progress = [](const std::string& line) { std::cout << line << "\n" << std::flush; };
+    facet::lab::RenderReport r;
+    std::string err;
+    if (!facet::lab::runRender(o, &r, &err)) return fail(err);
+    std::cout << "render: " << r.images.size() << " spheres (" << r.seconds << " s) -> " << a.out
+              << "/index.html\n";
+    return r.pass() ? 0 : 1;
+}
+
+int cmdReport(const std::vector<std::string>& args) {
+    Args a;
+    if (int rc = parse(args, "report", &a)) return rc;
+    if (a.out.empty()) return usage("'report' needs an output folder: -o DIR");
+    facet::lab::ReportOptions o;
+    if (int rc = parseView(a, &o.view)) return rc;
+    if (!parseCount(a.count, &o.count) || o.count > facet::rt::kMaxCheckCount)
+        return usage("--count needs a positive integer of at most " +
+                     std::to_string(facet::rt::kMaxCheckCount) + ", found '" + a.count + "'");
+    if (int rc = countFits(o.count, facet::RecordLayout::kGeometry + 16, 1 << 20)) return rc;
+    if (!a.per_region.empty() && !parseCount(a.per_region, &o.samples_per_region))
+        return usage("--samples-per-region needs a positive integer, found '" + a.per_region + "'");
+    o.files = a.files;
+    if (!a.render.empty()) o.render_files = {a.render};
+    o.model = a.model;
+    o.out_dir = a.out;
+    o.use_vulkan = !a.no_vulkan;
+    o.device = a.device;
+    o.progress = [](const std::string& line) { std::cout << line << "\n" << std::flush; };
+    facet::lab::ReportSummary r;
+    std::string err;
+    if (!facet::lab::runReport(o, &r, &err)) return fail(err);
+    std::cout << "report: " << r.pictures << " pictures (" << r.seconds << " s) -> " << a.out
+              << "/index.html\n";
+    return r.pass() ? 0 : 1;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "facet/emit.h"
 #include "facet/lower.h"
@@ -276,6 +277,40 @@ SampleSet slice(const SampleSet& s, size_t first, size_t n) {
 
 }  // namespace
 
+void pairTolerances(const BoundsBatch& bb, size_t n, size_t ta, int tb, bool transcendental,
+                    double* al, uint8_t* un) {
+    const double* ba = bb.bound[ta].data();
+    const uint8_t* ua = bb.unstable[ta].data();
+    if (tb < 0) {
+        // Doubled: the bound is first order; the neglected terms are O(n² u²), n < 300 ops.
+        for (size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 3; ++c) {
+                al[i * 3 + c] = std::max(2 * ba[i * 3 + c], 1e-300);
+                un[i * 3 + c] = ua[i];
+            }
+    } else if (transcendental) {
+        // Two float evaluations that differ only in their transcendentals: each is within its
+        // own bound of the exact value.
+        const double* bb2 = bb.bound[static_cast<size_t>(tb)].data();
+        const uint8_t* ub = bb.unstable[static_cast<size_t>(tb)].data();
+        for (size_t i = 0; i < n; ++i)
+            for (int c = 0; c < 3; ++c) {
+                al[i * 3 + c] = std::max(2 * (ba[i * 3 + c] + bb2[i * 3 + c]), 1e-300);
+                un[i * 3 + c] = ua[i] || ub[i];
+            }
+    } else {
+        // No transcendentals: the two floats must be identical (allowed 0), and no branch is
+        // unstable between them.
+        std::fill(al, al + n * 3, 0.0);
+        std::fill(un, un + n * 3, uint8_t{0});
+    }
+}
+
+const UlpTable& backendUlps(Backend b) {
+    if (!backendInfo(b).is_float) throw std::invalid_argument("the reference has no ulp table");
+    return registration(b).ulps();
+}
+
 bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::string* error) {
     const Function& fn = code.f32[index];
     const Function& ref = code.f64[index];
@@ -404,33 +439,11 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
             interpretBoundsBatch(ref, s.data.data(), s.stride, n, tables, &bb, &ref_layout);
         for (size_t k = 0; k < pairs.size(); ++k) {
             const CheckPair& p = pairs[k];
-            const size_t ta = table_of[static_cast<size_t>(p.a)];
-            const double* ba = bb.bound[ta].data();
-            const uint8_t* ua = bb.unstable[ta].data();
-            double* al = allowed[k].data();
-            uint8_t* un = unstable[k].data();
-            if (!backendInfo(p.b).is_float) {
-                // Doubled: the bound is first order; the neglected terms are O(n² u²),
-                // n < 300 ops.
-                for (size_t i = 0; i < n; ++i)
-                    for (int c = 0; c < 3; ++c) {
-                        al[i * 3 + c] = std::max(2 * ba[i * 3 + c], 1e-300);
-                        un[i * 3 + c] = ua[i];
-                    }
-            } else if (out->transcendental) {
-                // Two float evaluations that differ only in their transcendentals: each is
-                // within its own bound of the exact value.
-                const size_t tb2 = table_of[static_cast<size_t>(p.b)];
-                const double* bb2 = bb.bound[tb2].data();
-                const uint8_t* ub = bb.unstable[tb2].data();
-                for (size_t i = 0; i < n; ++i)
-                    for (int c = 0; c < 3; ++c) {
-                        al[i * 3 + c] = std::max(2 * (ba[i * 3 + c] + bb2[i * 3 + c]), 1e-300);
-                        un[i * 3 + c] = ua[i] || ub[i];
-                    }
-            }
-            // Else: no transcendentals, the two floats must be identical (allowed 0), and
-            // no branch is unstable between them.
+            pairTolerances(bb, n, table_of[static_cast<size_t>(p.a)],
+                           backendInfo(p.b).is_float
+                               ? static_cast<int>(table_of[static_cast<size_t>(p.b)])
+                               : -1,
+                           out->transcendental, allowed[k].data(), unstable[k].data());
         }
         double tc = now();
         out->times.bounds += tc - tb;

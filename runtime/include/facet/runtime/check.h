@@ -107,6 +107,17 @@ std::vector<ParamSpec> paramSpecs(const Function& fn);
 /// True if the function reads T (an anisotropic model).
 bool needsTangent(const Function& fn);
 
+/// The per-value tolerances of one pair over records [0, n) of a bounds batch (BoundsBatch of
+/// the float backends' tables): `ta` is the pair's float backend's table, `tb` the other float
+/// backend's (-1 when the pair's b is the reference). Against the reference: twice a's bound;
+/// two float backends: twice the sum of both bounds if `transcendental`, else 0 (identical
+/// floats required). `allowed` and `unstable` take n * 3 values. What `facet check` compares
+/// with (and `facet render`'s difference images).
+void pairTolerances(const BoundsBatch& bounds, size_t n, size_t ta, int tb, bool transcendental,
+                    double* allowed, uint8_t* unstable);
+/// The transcendental error table of a float backend (throws for the reference).
+const UlpTable& backendUlps(Backend b);
+
 class Checker {
   public:
     /// Opens Vulkan unless options.use_vulkan is false. Null with *error when it cannot.
