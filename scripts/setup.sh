@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ clang libclang-rt-14-dev glslang-dev glslang-tools spirv-tools
           libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers libglm-dev googletest
-          libgtest-dev libbenchmark-dev nlohmann-json3-dev libpng-dev zlib1g-dev libmpfr-dev)
+          libgtest-dev libbenchmark-dev nlohmann-json3-dev libpng-dev zlib1g-dev libmpfr-dev
+          chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -32,3 +32,11 @@ add_test(NAME Export.MaterialXValidates
                  ${PROJECT_BINARY_DIR}/npm ${PROJECT_SOURCE_DIR}/tests/in/plastic.facet
                  ${CMAKE_CURRENT_SOURCE_DIR}/materialx_validate.cjs)
 set_tests_properties(Export.MaterialXValidates PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# `facet report` in headless Chromium: no console message, every picture loads (the page's own
+# check), a removed picture is noticed; the screenshot is left in the build folder.
+add_test(NAME Report.OpensInChromiumWithEveryPicture
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh $<TARGET_FILE:facet>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/report_small.facet ${PROJECT_BINARY_DIR}/report-test)
+set_tests_properties(Report.OpensInChromiumWithEveryPicture PROPERTIES SKIP_RETURN_CODE 77
+                     TIMEOUT 300)

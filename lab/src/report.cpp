@@ -1,0 +1,276 @@
+#include "facet/lab/report.h"
+
+#include <stdlib.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "facet/driver.h"
+#include "facet/files.h"
+#include "facet/lab/lab.h"
+#include "facet/lab/stability.h"
+#include "facet/program.h"
+#include "facet/runtime/check.h"
+
+namespace facet::lab {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+double now() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+}
+
+std::string esc(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+        if (c == '<')
+            o += "&lt;";
+        else if (c == '>')
+            o += "&gt;";
+        else if (c == '&')
+            o += "&amp;";
+        else if (c == '"')
+            o += "&quot;";
+        else
+            o += c;
+    }
+    return o;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// The files anywhere under `dir` (paths relative to `root`) named `*ext` (or exactly `name`
+// when ext is empty), sorted: a user's file puts its unit's folder in between
+// (lab/stability/<unit>/...).
+std::vector<std::string> filesIn(const fs::path& root, const std::string& dir,
+                                 const std::string& ext, const std::string& name = "") {
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (const auto& e : fs::recursive_directory_iterator(root / dir, ec))
+        if (e.is_regular_file() &&
+            (ext.empty() ? e.path().filename() == name : e.path().extension() == ext))
+            out.push_back(fs::relative(e.path(), root).string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+// A Markdown file as preformatted text, folded (a link to the file above it).
+std::string mdBlock(const fs::path& root, const std::string& rel, const std::string& title,
+                    bool open) {
+    if (!fs::exists(root / rel)) return "";
+    return "<details" + std::string(open ? " open" : "") + "><summary><a href=\"" + esc(rel) +
+           "\">" + esc(title) + "</a></summary><pre>" + esc(slurp(root / rel)) +
+           "</pre></details>\n";
+}
+
+std::string figure(const std::string& src, const std::string& caption, const char* cls = "") {
+    return "<figure class=\"" + std::string(cls) + "\"><a href=\"" + esc(src) + "\"><img src=\"" +
+           esc(src) + "\" alt=\"" + esc(caption) + "\"></a><figcaption>" + esc(caption) +
+           "</figcaption></figure>\n";
+}
+
+std::string stem(const std::string& path) {
+    return fs::path(path).stem().string();
+}
+
+}  // namespace
+
+bool runReport(const ReportOptions& o, ReportSummary* summary, std::string* error) {
+    auto say = [&](const std::string& line) {
+        if (o.progress) o.progress(line);
+    };
+    const double t0 = now();
+    *summary = ReportSummary{};
+    std::string tmpl = (fs::temp_directory_path() / "facet-report.XXXXXX").string();
+    if (!mkdtemp(tmpl.data())) return *error = "cannot create a temporary folder", false;
+    const fs::path stage = tmpl;
+    struct Cleanup {
+        fs::path p;
+        ~Cleanup() { removeTree(p.string()); }
+    } cleanup{stage};
+
+    // 1. Agreement: facet check over every model, with the table, chart and JSON report.
+    std::string check_table;
+    {
+        auto prog = loadProgram(o.files);
+        const bool stdlib = o.files.empty();
+        rt::CheckOptions copts;
+        copts.count = o.count;
+        copts.chunk = std::min<size_t>(copts.chunk, o.count);
+        copts.use_vulkan = o.use_vulkan;
+        copts.vulkan.device = o.device;
+        auto checker = rt::Checker::create(copts, error);
+        if (!checker) return false;
+        rt::UnitCode code;
+        if (!rt::prepareUnits(unitsOf(*prog, stdlib), stdlib, "", &code, error, false, o.model))
+            return false;
+        std::vector<rt::ModelCheck> checks;
+        for (size_t i = 0; i < code.f32.size(); ++i) {
+            rt::ModelCheck c;
+            if (!checker->check(code, i, &c, error)) return *error = c.name + ": " + *error, false;
+            summary->models_disagreeing += !c.pass();
+            checks.push_back(std::move(c));
+        }
+        summary->models_checked = checks.size();
+        check_table = rt::formatCheckTable(checks) + rt::formatAccuracyTable(checks);
+        for (const rt::ModelCheck& c : checks) check_table += rt::formatWorstSamples(c);
+        const std::string dir = (stage / "check").string();
+        if (!writeFileAtomic(dir + "/check.txt", check_table, error) ||
+            !writeFileAtomic(dir + "/chart.svg", rt::checkChartSvg(checks), error) ||
+            !writeFileAtomic(dir + "/report.json",
+                             rt::checkReportJson(checks, *checker, code.compile.command), error))
+            return false;
+        say("check: " + std::to_string(checks.size()) + " models, " +
+            std::to_string(summary->models_disagreeing) + " disagreeing");
+    }
+
+    // 2. The lab.
+    {
+        LabOptions lo;
+        lo.files = o.files;
+        lo.model = o.model;
+        lo.out_dir = (stage / "lab").string();
+        lo.use_vulkan = o.use_vulkan;
+        lo.device = o.device;
+        lo.samples_per_region = o.samples_per_region;
+        lo.progress = o.progress;
+        LabReport lr;
+        if (!runLab(lo, &lr, error)) return false;
+        summary->lab_pass = lr.pass();
+    }
+
+    // 3. The gallery.
+    RenderReport rr;
+    {
+        RenderOptions ro;
+        ro.files = o.render_files.empty() ? o.files : o.render_files;
+        if (o.render_files.empty() && !o.model.empty()) ro.only = {o.model};
+        ro.out_dir = (stage / "gallery").string();
+        ro.view = o.view;
+        ro.use_vulkan = o.use_vulkan;
+        ro.device = o.device;
+        ro.progress = o.progress;
+        if (!runRender(ro, &rr, error)) return false;
+        summary->render_pass = rr.pass();
+    }
+
+    // 4. The index.
+    std::ostringstream h;
+    std::string what = o.files.empty() ? "the standard library" : o.files[0];
+    h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>facet report: "
+      << esc(what)
+      << "</title>\n<style>\nbody{font-family:sans-serif;margin:1.5em;max-width:90em;color:#222}\n"
+         "pre{background:#f4f4f4;padding:.6em;overflow-x:auto;font-size:80%}\n"
+         "figure{display:inline-block;margin:.3em;text-align:center;vertical-align:top}\n"
+         "figure img{max-width:420px;border:1px solid #ccc}\nfigure.wide "
+         "img{max-width:100%}\nfigure.small img{width:128px;"
+         "image-rendering:pixelated}\nfigcaption{font-size:80%;max-width:420px}\n"
+         "table.g td{padding:2px;text-align:center;vertical-align:top;font-size:80%}\n"
+         "table.g td.c{text-align:left;max-width:24em}\ntable.g img{width:128px}\n"
+         ".ok{color:#070}.bad{color:#b00;font-weight:bold}\n</style></head><body>\n"
+         "<h1>facet report: "
+      << esc(what) << "</h1>\n<p>Generated by <code>facet report</code> (docs/PICTURES.md). "
+      << "Vulkan device: " << esc(rr.device.empty() ? "none (--no-vulkan)" : rr.device)
+      << ". <a href=\"#check\">Agreement</a> · <a href=\"#stability\">Stability</a> · "
+         "<a href=\"#accuracy\">Accuracy</a> · <a href=\"#energy\">Energy</a> · "
+         "<a href=\"#gallery\">Gallery</a></p>\n";
+    auto verdict = [](bool ok, const std::string& good, const std::string& bad) {
+        return std::string("<p class=\"") + (ok ? "ok\">" : "bad\">") + (ok ? good : bad) +
+               "</p>\n";
+    };
+    h << "<h2 id=\"check\">Agreement: lavapipe, the CPU and the double reference</h2>\n"
+      << verdict(summary->models_disagreeing == 0,
+                 "All " + std::to_string(summary->models_checked) +
+                     " models agree within their "
+                     "derived bounds (" +
+                     std::to_string(o.count) + " samples each).",
+                 std::to_string(summary->models_disagreeing) + " of " +
+                     std::to_string(summary->models_checked) + " models DISAGREE.")
+      << figure("check/chart.svg",
+                "Each float backend's largest relative error against the double reference", "wide")
+      << "<details open><summary><a href=\"check/check.txt\">check.txt</a> (the table; "
+         "<a href=\"check/report.json\">report.json</a>)</summary><pre>"
+      << esc(check_table) << "</pre></details>\n";
+
+    h << "<h2 id=\"stability\">Stability: where each method fails</h2>\n"
+      << verdict(summary->lab_pass, "No NaN, Inf or negative value in a guarded function.",
+                 "A guarded function fails (see the matrix).");
+    for (const std::string& md : filesIn(stage, "lab/stability", "", "stability.md"))
+        h << mdBlock(stage, md, md + " (the matrix)", false);
+    h << "<p>" << esc(rt::heatMapLegend()) << "</p>\n";
+    for (const std::string& svg : filesIn(stage, "lab/stability", ".svg"))
+        h << figure(svg, stem(svg));
+    h << "<h2 id=\"accuracy\">Accuracy against the exact reference</h2>\n"
+      << mdBlock(stage, "lab/accuracy/accuracy.md", "accuracy.md", true);
+    h << "<h2 id=\"energy\">Energy: E(θ), reciprocity, approximations</h2>\n"
+      << mdBlock(stage, "lab/energy/energy.md", "energy.md", false);
+    for (const std::string& svg : filesIn(stage, "lab/energy", ".svg")) h << figure(svg, stem(svg));
+
+    h << "<h2 id=\"gallery\">Gallery on each backend</h2>\n"
+      << verdict(summary->render_pass,
+                 "Every difference is within its derived bound (black: identical floats).",
+                 "A difference is over its bound (magenta pixels).")
+      << "<p><a href=\"gallery/index.html\">The contact sheet</a> and "
+         "<a href=\"gallery/render.json\">its statistics</a>. Columns: each backend, then the "
+         "differences vulkan − cpu and cpu − reference.</p>\n<table class=\"g\">\n";
+    for (const RenderedImage& r : rr.images) {
+        h << "<tr><td class=\"c\"><b>" << esc(r.name) << "</b><br>" << esc(r.doc) << "<br>"
+          << (r.pass() ? "" : "<span class=\"bad\">over the bound</span>");
+        if (r.backends.size() > 1 && rt::backendInfo(r.backends[1]).is_float)
+            h << "vk–cpu max ulp " << r.max_ulp_float[0] << "/" << r.max_ulp_float[1] << "/"
+              << r.max_ulp_float[2];
+        h << "</td>";
+        std::vector<std::string> imgs;
+        for (rt::Backend b : r.backends)
+            imgs.push_back("gallery/" + r.name + "/" + rt::backendName(b) + ".png");
+        for (const rt::PairReport& p : r.pairs)
+            if (!(p.a == rt::Backend::Vulkan && p.b == rt::Backend::Reference))
+                imgs.push_back("gallery/" + r.name + "/diff_" + p.key() + ".png");
+        for (const std::string& src : imgs)
+            h << "<td><img src=\"" << esc(src) << "\" alt=\"" << esc(stem(src)) << "\"><br>"
+              << esc(stem(src)) << "</td>";
+        h << "</tr>\n";
+    }
+    h << "</table>\n";
+    // A self-check a browser runs: every picture loaded (the HTML test reads the marker).
+    h << "<p id=\"facet-images\">pictures: not checked (scripts off)</p>\n<script>\n"
+         "window.addEventListener('load', function () {\n"
+         "  var imgs = Array.prototype.slice.call(document.images);\n"
+         "  var bad = imgs.filter(function (i) { return !(i.complete && i.naturalWidth > 0); });\n"
+         "  document.getElementById('facet-images').textContent = bad.length ?\n"
+         "    'FACET-IMAGES-FAILED ' + bad.length + ' of ' + imgs.length + ': ' +\n"
+         "      bad.map(function (i) { return i.getAttribute('src'); }).join(' ') :\n"
+         "    'FACET-IMAGES-OK ' + imgs.length + ' pictures loaded';\n"
+         "});\n</script>\n</body></html>\n";
+    if (!writeFileAtomic((stage / "index.html").string(), h.str(), error)) return false;
+
+    // The whole folder as one set.
+    std::vector<FileContents> set;
+    std::error_code ec;
+    for (const auto& e : fs::recursive_directory_iterator(stage, ec)) {
+        if (!e.is_regular_file()) continue;
+        const std::string rel = fs::relative(e.path(), stage).string();
+        if (rel.find(".tmp.") != std::string::npos) continue;
+        if (e.path().extension() == ".png" || e.path().extension() == ".svg") ++summary->pictures;
+        set.push_back({rel, slurp(e.path())});
+    }
+    if (ec) return *error = "reading " + stage.string() + ": " + ec.message(), false;
+    std::sort(set.begin(), set.end(),
+              [](const FileContents& a, const FileContents& b) { return a.path < b.path; });
+    if (!writeFileSetAtomic(o.out_dir, set, error)) return false;
+    summary->seconds = now() - t0;
+    return true;
+}
+
+}  // namespace facet::lab
