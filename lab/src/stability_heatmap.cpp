@@ -2,6 +2,8 @@
 // (stability.h, stabilityHeatMap).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <utility>
 
 #include "facet/lab/stability.h"
 #include "facet/layout.h"
@@ -109,6 +111,8 @@ bool stabilityHeatMap(const UnitCode& code, size_t index, HeatMap* out, std::str
         else
             ylo = 0.5 * p.default_value[0], yhi = 1.5 * p.default_value[0];
     }
+    out->y_lo = ylo, out->y_hi = yhi;
+    if (y_param < 0 && (kind == "D" || kind == "F")) out->y_lo = out->y_hi = 0;
     if (kind == "D") {
         out->x_axis = degrees("theta_h");
         out->y_axis = y_param < 0 ? "none"
@@ -177,6 +181,7 @@ bool stabilityHeatMap(const UnitCode& code, size_t index, HeatMap* out, std::str
     std::vector<double> cpu(cpuf.begin(), cpuf.end());
     const size_t lanes = std::min<size_t>(3, std::max<size_t>(1, fn.outputs.size()));
     out->rgb.assign(static_cast<size_t>(W) * H * 3, 0);
+    out->severity.assign(static_cast<size_t>(W) * H, 0);
     out->nan = out->inf = out->negative = 0;
     out->max_rel = 0;
     for (size_t i = 0; i < static_cast<size_t>(W) * H; ++i) {
@@ -204,9 +209,175 @@ bool stabilityHeatMap(const UnitCode& code, size_t index, HeatMap* out, std::str
         else if (rel > 0)
             px = ramp(std::log10(rel));
         if (severity == 0) out->max_rel = std::max(out->max_rel, rel);
+        out->severity[i] = static_cast<uint8_t>(severity);
         out->rgb[i * 3 + 0] = px.r, out->rgb[i * 3 + 1] = px.g, out->rgb[i * 3 + 2] = px.b;
     }
     return true;
+}
+
+namespace {
+
+std::string base64(const std::string& in) {
+    static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    size_t i = 0;
+    for (; i + 2 < in.size(); i += 3) {
+        const uint32_t v = (uint32_t(uint8_t(in[i])) << 16) | (uint32_t(uint8_t(in[i + 1])) << 8) |
+                           uint32_t(uint8_t(in[i + 2]));
+        out += k[v >> 18], out += k[(v >> 12) & 63], out += k[(v >> 6) & 63], out += k[v & 63];
+    }
+    if (i + 1 == in.size()) {
+        const uint32_t v = uint32_t(uint8_t(in[i])) << 16;
+        out += k[v >> 18], out += k[(v >> 12) & 63], out += "==";
+    } else if (i + 2 == in.size()) {
+        const uint32_t v = (uint32_t(uint8_t(in[i])) << 16) | (uint32_t(uint8_t(in[i + 1])) << 8);
+        out += k[v >> 18], out += k[(v >> 12) & 63], out += k[(v >> 6) & 63], out += '=';
+    }
+    return out;
+}
+
+std::string xmlEscape(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+        if (c == '<')
+            o += "&lt;";
+        else if (c == '>')
+            o += "&gt;";
+        else if (c == '&')
+            o += "&amp;";
+        else
+            o += c;
+    }
+    return o;
+}
+
+std::string hex(Rgb c) {
+    char b[8];
+    std::snprintf(b, sizeof b, "#%02x%02x%02x", c.r, c.g, c.b);
+    return b;
+}
+
+}  // namespace
+
+std::string heatMapSvg(const HeatMap& h) {
+    const int s = 3, mw = h.width * s, mh = h.height * s;
+    const int left = 78, top = 44, bar_x = left + mw + 34, width = bar_x + 150,
+              height = top + mh + 62;
+    std::string o;
+    char b[512];
+    std::snprintf(b, sizeof b,
+                  "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" "
+                  "viewBox=\"0 0 %d %d\" font-family=\"sans-serif\" font-size=\"12\">\n"
+                  "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+                  width, height, width, height);
+    o += b;
+    std::snprintf(b, sizeof b,
+                  "<text x=\"%d\" y=\"18\" font-size=\"15\" font-weight=\"bold\">%s (%s): CPU "
+                  "float relative error</text>\n<text x=\"%d\" y=\"34\" font-size=\"11\">max "
+                  "%.3g; NaN %zu, Inf %zu, negative %zu of %d pixels</text>\n",
+                  left, xmlEscape(h.function).c_str(), xmlEscape(h.kind).c_str(), left, h.max_rel,
+                  h.nan, h.inf, h.negative, h.width * h.height);
+    o += b;
+    // The map: nearest-neighbour scaling keeps one pixel one cell.
+    std::snprintf(b, sizeof b,
+                  "<image x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" "
+                  "style=\"image-rendering:pixelated\" preserveAspectRatio=\"none\" "
+                  "href=\"data:image/png;base64,",
+                  left, top, mw, mh);
+    o += b;
+    o += base64(encodePng(h.width, h.height, h.rgb)) + "\"/>\n";
+    std::snprintf(b, sizeof b,
+                  "<rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"%d\" fill=\"none\" "
+                  "stroke=\"black\"/>\n",
+                  left, top, mw, mh);
+    o += b;
+    // Markers: rows (right of the map) and columns (under it) that hold a failing pixel.
+    for (int row = 0; row < h.height; ++row) {
+        int worst = 0;
+        for (int col = 0; col < h.width; ++col)
+            worst = std::max<int>(worst, h.severity.empty() ? 0 : h.severity[row * h.width + col]);
+        if (worst < 2) continue;
+        const Rgb c = worst == 4 ? kNan : worst == 3 ? kInf : kNeg;
+        std::snprintf(b, sizeof b,
+                      "<rect x=\"%d\" y=\"%d\" width=\"10\" height=\"%d\" fill=\"%s\" "
+                      "stroke=\"black\" stroke-width=\"0.5\"/>\n",
+                      left + mw + 3, top + row * s, s, hex(c).c_str());
+        o += b;
+    }
+    for (int col = 0; col < h.width; ++col) {
+        int worst = 0;
+        for (int row = 0; row < h.height; ++row)
+            worst = std::max<int>(worst, h.severity.empty() ? 0 : h.severity[row * h.width + col]);
+        if (worst < 2) continue;
+        const Rgb c = worst == 4 ? kNan : worst == 3 ? kInf : kNeg;
+        std::snprintf(b, sizeof b,
+                      "<rect x=\"%d\" y=\"%d\" width=\"%d\" height=\"6\" fill=\"%s\" "
+                      "stroke=\"black\" stroke-width=\"0.5\"/>\n",
+                      left + col * s, top + mh + 2, s, hex(c).c_str());
+        o += b;
+    }
+    // Axes: five ticks each, at the pixel centres of the endpoints and between.
+    for (int k = 0; k <= 4; ++k) {
+        const double f = k / 4.0;
+        const double xv = h.x_lo + (h.x_hi - h.x_lo) * f;
+        const double px = left + (f * (h.width - 1) + 0.5) * s;
+        std::snprintf(b, sizeof b,
+                      "<line x1=\"%.1f\" y1=\"%d\" x2=\"%.1f\" y2=\"%d\" stroke=\"black\"/>"
+                      "<text x=\"%.1f\" y=\"%d\" text-anchor=\"middle\">%g</text>\n",
+                      px, top + mh + 8, px, top + mh + 13, px, top + mh + 26, xv);
+        o += b;
+        if (h.y_lo == h.y_hi) continue;
+        const double yv = h.y_lo + (h.y_hi - h.y_lo) * f;
+        const double py = top + ((1 - f) * (h.height - 1) + 0.5) * s;
+        std::snprintf(b, sizeof b,
+                      "<line x1=\"%d\" y1=\"%.1f\" x2=\"%d\" y2=\"%.1f\" stroke=\"black\"/>"
+                      "<text x=\"%d\" y=\"%.1f\" text-anchor=\"end\">%g</text>\n",
+                      left - 5, py, left, py, left - 8, py + 4, yv);
+        o += b;
+    }
+    std::snprintf(b, sizeof b, "<text x=\"%d\" y=\"%d\" text-anchor=\"middle\">%s</text>\n",
+                  left + mw / 2, top + mh + 44, xmlEscape(h.x_axis).c_str());
+    o += b;
+    std::snprintf(b, sizeof b,
+                  "<text transform=\"translate(%d %d) rotate(-90)\" "
+                  "text-anchor=\"middle\">%s</text>\n",
+                  18, top + mh / 2, xmlEscape(h.y_axis).c_str());
+    o += b;
+    // The colour bar: log10 relative error from 0 (top) to kLogMin (bottom).
+    o += "<defs><linearGradient id=\"bar\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">";
+    for (int k = 0; k <= 8; ++k) {
+        const double l = kLogMin * (1 - k / 8.0);
+        std::snprintf(b, sizeof b, "<stop offset=\"%g\" stop-color=\"%s\"/>", k / 8.0,
+                      hex(ramp(l)).c_str());
+        o += b;
+    }
+    o += "</linearGradient></defs>\n";
+    const int bar_h = mh - 110;
+    std::snprintf(b, sizeof b,
+                  "<rect x=\"%d\" y=\"%d\" width=\"18\" height=\"%d\" fill=\"url(#bar)\" "
+                  "stroke=\"black\"/>\n<text x=\"%d\" y=\"%d\">log10 rel. error</text>\n",
+                  bar_x, top, bar_h, bar_x - 20, top - 6);
+    o += b;
+    for (int k = 0; k <= 3; ++k) {
+        const double l = kLogMin * k / 3.0;
+        const double py = top + bar_h * (k / 3.0);
+        std::snprintf(b, sizeof b, "<text x=\"%d\" y=\"%.1f\">%g</text>\n", bar_x + 24, py + 4,
+                      l == 0 ? 0.0 : l);
+        o += b;
+    }
+    const std::pair<Rgb, const char*> sw[] = {
+        {kOver, ">= 1"}, {kExact, "exact"},  {kNan, "NaN"},
+        {kInf, "Inf"},   {kNeg, "negative"}, {kRefBad, "reference not finite"}};
+    int y = top + bar_h + 14;
+    for (const auto& [c, what] : sw) {
+        std::snprintf(b, sizeof b,
+                      "<rect x=\"%d\" y=\"%d\" width=\"14\" height=\"12\" fill=\"%s\" "
+                      "stroke=\"black\"/><text x=\"%d\" y=\"%d\">%s</text>\n",
+                      bar_x, y, hex(c).c_str(), bar_x + 20, y + 11, what);
+        o += b;
+        y += 16;
+    }
+    return o + "</svg>\n";
 }
 
 }  // namespace facet::rt

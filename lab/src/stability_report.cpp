@@ -171,13 +171,14 @@ bool writeStabilityReport(const std::string& dir, const StabilityMatrix& m,
             "\n## Heat maps\n\n| term | kind | x | y | NaN | Inf | neg | max rel "
             "|\n|---|---|---|---|---|---|---|---|\n";
         for (const HeatMap& h : maps) {
-            md += "| [`" + h.function + "`](heatmaps/" + h.function + ".png) | " + h.kind + " | " +
+            md += "| [`" + h.function + "`](heatmaps/" + h.function + ".svg) | " + h.kind + " | " +
                   h.x_axis + " | " + h.y_axis + " | " + std::to_string(h.nan) + " | " +
                   std::to_string(h.inf) + " | " + std::to_string(h.negative) + " | " +
                   num(h.max_rel) + " |\n";
             hm.push_back({{"function", h.function},
                           {"kind", h.kind},
                           {"file", "heatmaps/" + h.function + ".png"},
+                          {"svg", "heatmaps/" + h.function + ".svg"},
                           {"x_axis", h.x_axis},
                           {"y_axis", h.y_axis},
                           {"width", h.width},
@@ -187,7 +188,8 @@ bool writeStabilityReport(const std::string& dir, const StabilityMatrix& m,
                           {"negative", h.negative},
                           {"max_rel", h.max_rel}});
             if (!writeFileAtomic(dir + "/heatmaps/" + h.function + ".png",
-                                 encodePng(h.width, h.height, h.rgb), error))
+                                 encodePng(h.width, h.height, h.rgb), error) ||
+                !writeFileAtomic(dir + "/heatmaps/" + h.function + ".svg", heatMapSvg(h), error))
                 return false;
         }
     }

@@ -537,6 +537,21 @@ TEST(Stability, HeatMapsShowTheFailures) {
     EXPECT_EQ(h.rgb[at], 255);
     EXPECT_EQ(h.rgb[at + 1], 0);
     EXPECT_EQ(h.rgb[at + 2], 255);
+
+    // The picture a person reads (heatMapSvg): title, both axes, the colour bar, and a NaN
+    // marker beside the one failing row (alpha = 0, the bottom one: y = 44 + 127 * 3, the
+    // layout's top margin and scale), none beside the guarded form's rows.
+    const std::string svg = heatMapSvg(h);
+    EXPECT_NE(svg.find("ggx_aniso_unguarded (D)"), std::string::npos);
+    EXPECT_NE(svg.find(h.x_axis), std::string::npos);
+    EXPECT_NE(svg.find(h.y_axis), std::string::npos);
+    EXPECT_NE(svg.find("log10 rel. error"), std::string::npos);
+    EXPECT_NE(svg.find("href=\"data:image/png;base64,iVBORw0KGgo"), std::string::npos);
+    const std::string row_marker =
+        "y=\"" + std::to_string(44 + 127 * 3) + "\" width=\"10\" height=\"3\" fill=\"#ff00ff\"";
+    EXPECT_NE(svg.find(row_marker), std::string::npos) << "no NaN marker at the alpha = 0 row";
+    const std::string guarded = heatMapSvg(maps["ggx_aniso"]);
+    EXPECT_EQ(guarded.find("width=\"10\" height=\"3\""), std::string::npos);
 }
 
 }  // namespace

@@ -23,8 +23,14 @@ std::string esc(const std::string& s) {
 std::string checkChartSvg(const std::vector<ModelCheck>& checks) {
     const int row = 22, left = 290, width = 1000, plot = width - left - 150, top = 60;
     const int height = top + static_cast<int>(checks.size()) * row + 60;
-    // x axis: log10 of the relative error, from 1e-9 to 1.
-    const double lo = -9, hi = 0;
+    // x axis: log10 of the relative error, from 1e-9 to the decade above the largest error (at
+    // least 1): no bar is clipped (a relative error of 26.4 reads as 26.4, not as 1).
+    const double lo = -9;
+    double largest = 0;
+    for (const ModelCheck& c : checks)
+        for (const PairReport& p : c.pairs)
+            if (std::isfinite(p.max_rel)) largest = std::max(largest, p.max_rel);
+    const double hi = largest > 1 ? std::min(12.0, std::ceil(std::log10(largest))) : 0;
     auto x = [&](double rel) {
         double l = rel > 0 ? std::log10(rel) : lo;
         l = std::fmax(lo, std::fmin(hi, l));
@@ -80,6 +86,12 @@ std::string checkChartSvg(const std::vector<ModelCheck>& checks) {
             s << "<rect x='" << left << "' y='" << y + 3 + static_cast<int>(k) * (bar_h + 1)
               << "' width='" << x(p.max_rel) - left << "' height='" << bar_h << "' fill='"
               << color(p.a) << "'/>\n";
+            // The value itself at the bar's end.
+            char v[32];
+            std::snprintf(v, sizeof v, "%.3g", p.max_rel);
+            s << "<text x='" << x(p.max_rel) + 3 << "' y='"
+              << y + 3 + static_cast<int>(k) * (bar_h + 1) + bar_h << "' font-size='9' fill='"
+              << color(p.a) << "'>" << v << "</text>\n";
         }
         if (!right.empty())
             s << "<text x='" << width - 10 << "' y='" << y + 14

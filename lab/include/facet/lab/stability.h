@@ -126,6 +126,11 @@ struct HeatMap {
     std::string x_axis, y_axis;  // what each axis is, with its range
     int width = 128, height = 128;
     std::vector<uint8_t> rgb;  // width * height * 3, row 0 at the top (y axis maximum)
+    /// Per pixel: 0 finite and non-negative, 2 negative, 3 Inf, 4 NaN (1: only the reference
+    /// is not finite).
+    std::vector<uint8_t> severity;
+    /// The axes' numeric ranges (x left to right, y bottom to top); y_lo == y_hi: no y sweep.
+    double x_lo = 0, x_hi = 90, y_lo = 0, y_hi = 90;
     size_t nan = 0, inf = 0, negative = 0;
     double max_rel = 0;  // over the finite pixels
 };
@@ -145,6 +150,11 @@ struct HeatMap {
 bool stabilityHeatMap(const UnitCode& code, size_t index, HeatMap* out, std::string* error);
 /// The legend of the heat maps' colours, in words.
 std::string heatMapLegend();
+/// The heat map as a picture a person reads: an SVG with the map (its PNG embedded, scaled 3×,
+/// pixels kept square), a title, both axes with ticks and labels, a colour bar of the relative
+/// error, swatches for NaN, Inf, negative, exact and >= 1, and a marker beside every row and
+/// under every column that holds a NaN, Inf or negative pixel (so a single failing row shows).
+std::string heatMapSvg(const HeatMap& h);
 
 /// Writes stability.md, stability.json and heatmaps/<function>.png under `dir` (each file
 /// atomically; the folder is created).
