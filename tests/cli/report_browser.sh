@@ -13,7 +13,9 @@ rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 
 "$facet" report "$file" -o "$work/report" --count 2000 --samples-per-region 2 --size 32 \
-  > "$work/report.log" 2>&1 || { cat "$work/report.log"; fail "facet report exited $?"; }
+  > "$work/report.log" 2>&1
+rc=$?
+[ "$rc" -eq 0 ] || { cat "$work/report.log"; fail "facet report exited $rc"; }
 [ -s "$work/report/index.html" ] || fail "no index.html"
 
 # One headless run: the DOM after the load event (virtual time lets the page settle), and the
@@ -24,8 +26,9 @@ open_page() {  # open_page INDEX DOM LOG
     --dump-dom "file://$1" > "$2" 2> "$3"
 }
 
-open_page "$work/report/index.html" "$work/dom.html" "$work/console.log" \
-  || { cat "$work/console.log"; fail "chromium exited $?"; }
+open_page "$work/report/index.html" "$work/dom.html" "$work/console.log"
+rc=$?
+[ "$rc" -eq 0 ] || { cat "$work/console.log"; fail "chromium exited $rc"; }
 if grep -a "CONSOLE" "$work/console.log"; then fail "console messages (above)"; fi
 # The marker as the script writes it into <p id="facet-images"> (the script's own text, also in
 # the DOM, does not match: there a quote follows the word).
