@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -287,6 +288,56 @@ TEST(CliConventions, DidYouMean) {
     std::string out;
     EXPECT_EQ(runCommand(kFacet + " zzzzzz", &out), 2);
     EXPECT_EQ(out.find("did you mean"), std::string::npos) << out;
+}
+
+// `facet render` (docs/PICTURES.md): bad options are usage errors (2), an unknown name or an
+// error in the file is an input error (1, positioned), and nothing is written either way; a
+// good run writes the set.
+TEST(CliRender, BadInputWritesNothing) {
+    const std::string dir = makeTempDir("facet_cli_render");
+    {
+        std::ofstream bad(dir + "/bad.facet");
+        bad << "model m {\n    brdf = \n}\n";
+    }
+    const std::string out_dir = dir + "/r";
+    struct Case {
+        std::string args, says;
+        int status;
+    } cases[] = {
+        {"render --light 0,0,0 -o " + out_dir, "--light needs a direction", 2},
+        {"render --light 1,2 -o " + out_dir, "--light needs a direction", 2},
+        {"render --size 0 -o " + out_dir, "--size needs", 2},
+        {"render --camera-distance 0.5 -o " + out_dir, "--camera-distance needs", 2},
+        {"render --exposure nan -o " + out_dir, "--exposure needs", 2},
+        {"render --intensity -1 -o " + out_dir, "--intensity needs", 2},
+        {"render --count 5 -o " + out_dir, "'--count' does not apply to 'render'", 2},
+        {"render --size 8", "needs an output folder", 2},
+        {"render --model lambert_difuse --no-vulkan -o " + out_dir,
+         "(did you mean 'lambert_diffuse'?)", 1},
+        {"render " + dir + "/bad.facet -o " + out_dir, "bad.facet:3:1: error", 1},
+        {"report --backend cpu -o " + out_dir, "'--backend' does not apply to 'report'", 2},
+    };
+    for (const Case& c : cases) {
+        std::string out;
+        EXPECT_EQ(runCommand(kFacet + " " + c.args, &out), c.status) << c.args << "\n" << out;
+        EXPECT_NE(out.find(c.says), std::string::npos) << c.args << "\n" << out;
+        struct stat st {};
+        EXPECT_NE(stat(out_dir.c_str(), &st), 0) << c.args << " wrote " << out_dir;
+    }
+    std::string out;
+    ASSERT_EQ(runCommand(kFacet + " render --model lambert_diffuse,moon --size 16 --no-vulkan -o " +
+                             out_dir,
+                         &out),
+              0)
+        << out;
+    for (const char* f :
+         {"lambert_diffuse/cpu.png", "lambert_diffuse/reference.png",
+          "lambert_diffuse/diff_cpu_reference.png", "moon/cpu.png", "render.json", "index.html"}) {
+        struct stat st {};
+        EXPECT_EQ(stat((out_dir + "/" + f).c_str(), &st), 0) << f;
+    }
+    struct stat st {};
+    EXPECT_NE(stat((out_dir + "/lambert_diffuse/vulkan.png").c_str(), &st), 0) << "--no-vulkan";
 }
 
 }  // namespace
