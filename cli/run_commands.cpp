@@ -489,6 +489,8 @@ std::string svgToPng(const std::string& svg, std::string* why) {
     std::remove(out.c_str());
     if (!ok) return *why = "rsvg-convert failed", "";
     return png;
+}
+
 /// A finite number; false for anything else (trailing text included).
 bool parseNumber(const std::string& s, double* out) {
     if (s.empty()) return false;
@@ -585,6 +587,8 @@ int cmdChart(const std::vector<std::string>& args) {
     std::cout << "chart: " << a.out << "/chart.json and " << r.families.size() << " families (SVG"
               << (png_why.empty() ? ", PNG" : "") << ")\n";
     return 0;
+}
+
 int cmdRender(const std::vector<std::string>& args) {
     Args a;
     if (int rc = parse(args, "render", &a)) return rc;
