@@ -1,5 +1,6 @@
 # The facet command line: parses arguments and calls the libraries below it (generator, runtime,
 # lab); it does no library work of its own.
 add_executable(facet main.cpp run_commands.cpp export_command.cpp)
-target_link_libraries(facet PRIVATE facet::generator facet::check facet::bench facet::lab)
+target_link_libraries(facet PRIVATE facet::generator facet::check facet::bench facet::lab
+                      facet::scene)
 set_target_properties(facet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -9,6 +9,7 @@
 #include "facet/driver.h"
 #include "facet/files.h"
 #include "facet/program.h"
+#include "facet/runtime/scene.h"
 #include "facet/runtime/spirv.h"
 #include "facet/suggest.h"
 #include "facet/target.h"
@@ -37,7 +38,12 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
      "                                     T: glsl | cpp | cpp-double | spirv | all (default);\n"
      "                                     --depfile: a Makefile depfile (outputs: every file\n"
      "                                     read, imports included) for build systems;\n"
-     "                                     --print-outputs: list the files, write nothing\n"},
+     "                                     --print-outputs: list the files, write nothing\n"
+     "  emit [FILE] --scene NAME [--scene-shaders per-material|per-model] [--target T] -o DIR\n"
+     "                                     only what the scene needs: each material as the\n"
+     "                                     cheapest variant inside its budget, and scene.json,\n"
+     "                                     scene.md (docs/SCENES.md); per-model: one shader per\n"
+     "                                     model, the parameters as inputs\n"},
     {"export",
      "  export [FILE...] --format F -o DIR\n"
      "                                     the models and materials (no FILE: the standard\n"
@@ -53,13 +59,16 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
      "        [--device NAME|INDEX] [--no-vulkan] [--validation] [--seed S]\n"
      "        [--allow-nonfinite] [--renormalize] [--interpreted-bounds]\n"
      "        [--cpu-arch native|portable] [--threads N] [--no-accuracy]\n"
+     "        [--scene NAME [--scene-shaders per-material|per-model]]\n"
      "                                     run every backend and compare; exit 1 if they disagree\n"
      "                                     or a float backend has avoidable error against the\n"
-     "                                     exact reference (docs/ACCURACY.md)\n"},
+     "                                     exact reference (docs/ACCURACY.md); --scene: the\n"
+     "                                     scene's chosen variants against the full models,\n"
+     "                                     exit 1 outside its budget\n"},
     {"bench",
      "  bench [FILE] [--model NAME | --term NAME] [--backend B[,B...]] [--count N]\n"
      "        [--repetitions R] [--threads N] [--cpu-arch native|portable] [--seed S]\n"
-     "        [--device D] [--json OUT] [--chart OUT.svg]\n"
+     "        [--device D] [--json OUT] [--chart OUT.svg] [--scene NAME]\n"
      "                                     time each backend: the median of R runs in M eval/s\n"
      "                                     and ns/eval, and the ratio to a hand-written baseline\n"
      "                                     where one exists (bench/hand/)\n"},
@@ -158,26 +167,39 @@ std::string depfileEscape(const std::string& path) {
 
 int cmdEmit(const std::vector<std::string>& args) {
     std::vector<std::string> files;
-    std::string out_dir, target = "all", depfile;
+    std::string out_dir, target, depfile, scene, scene_shaders;
     bool print_outputs = false;
     for (size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
-        if (a == "-o" || a == "--output" || a == "--target" || a == "--depfile") {
+        if (a == "-o" || a == "--output" || a == "--target" || a == "--depfile" || a == "--scene" ||
+            a == "--scene-shaders") {
             if (i + 1 >= args.size()) return usageError("'" + a + "' needs a value");
-            (a == "--target" ? target : a == "--depfile" ? depfile : out_dir) = args[++i];
+            (a == "--target"          ? target
+             : a == "--depfile"       ? depfile
+             : a == "--scene"         ? scene
+             : a == "--scene-shaders" ? scene_shaders
+                                      : out_dir) = args[++i];
         } else if (a == "--print-outputs") {
             print_outputs = true;
         } else if (a.size() > 1 && a[0] == '-') {
-            return usageError("unknown option '" + a + "' for 'emit'" +
-                              facet::didYouMean(a, {"-o", "--output", "--target", "--depfile",
-                                                    "--print-outputs"}));
+            return usageError(
+                "unknown option '" + a + "' for 'emit'" +
+                facet::didYouMean(a, {"-o", "--output", "--target", "--depfile", "--print-outputs",
+                                      "--scene", "--scene-shaders"}));
         } else {
             files.push_back(a);
         }
     }
     if (out_dir.empty()) return usageError("'emit' needs an output folder: -o DIR");
+    facet::rt::SceneShaders shaders = facet::rt::SceneShaders::PerMaterial;
+    if (!scene_shaders.empty()) {
+        if (scene.empty()) return usageError("--scene-shaders needs --scene NAME");
+        if (!facet::rt::parseSceneShaders(scene_shaders, &shaders))
+            return usageError("--scene-shaders takes per-material or per-model, found '" +
+                              scene_shaders + "'");
+    }
     facet::EmitOptions opts;
-    if (target != "all") {
+    if (!target.empty() && target != "all") {
         // A comma-separated list of registered targets.
         for (size_t b = 0; b <= target.size();) {
             size_t e = std::min(target.find(',', b), target.size());
@@ -198,7 +220,44 @@ int cmdEmit(const std::vector<std::string>& args) {
     std::string summary;
     std::vector<facet::OutputFile> outs;
     try {
-        outs = facet::emitUnits(facet::unitsOf(*prog, files.empty()), opts, &summary);
+        if (!scene.empty()) {
+            // Only what the scene needs: each material as its chosen variant (docs/SCENES.md).
+            facet::rt::ScenePlan plan;
+            std::string err;
+            if (!facet::rt::planScene(*prog, scene, facet::rt::SceneOptions{}, &plan, &err)) {
+                std::cerr << "facet: error: " << err << "\n";
+                return 1;
+            }
+            // No --target: the scene's own `targets`, each a registered one.
+            if (target.empty())
+                for (const auto& [name, loc] : plan.scene->targets) {
+                    if (!facet::findTarget(name))
+                        throw facet::CompileError(
+                            loc, "unknown target '" + name + "' (" + facet::targetNames() + ")");
+                    opts.targets.push_back(name);
+                }
+            facet::UnitFunctions fns(
+                facet::Unit{plan.scene->name, {}, {}, {}},
+                facet::rt::sceneFunctions(plan, shaders, facet::Precision::F32),
+                facet::rt::sceneFunctions(plan, shaders, facet::Precision::F64));
+            outs = facet::emitFunctions(fns, opts, &summary);
+            outs.push_back({"scene.json", facet::rt::sceneJson(plan, shaders)});
+            outs.push_back({"scene.md", facet::rt::sceneMarkdown(plan, shaders)});
+            summary +=
+                "scene " + plan.scene->name + ": " +
+                std::to_string(shaders == facet::rt::SceneShaders::PerMaterial
+                                   ? plan.distinct_per_material
+                                   : plan.shared.size()) +
+                " distinct shaders (" +
+                (shaders == facet::rt::SceneShaders::PerMaterial ? "per material" : "per model") +
+                ")" + (plan.within() ? "" : "; OVER BUDGET: see scene.md") + "\n";
+            for (const auto& e : plan.entries)
+                summary += "  " + e.name + ": " + e.candidates[e.chosen].name + "\n";
+        } else {
+            outs = facet::emitUnits(facet::unitsOf(*prog, files.empty()), opts, &summary);
+        }
+    } catch (const facet::CompileError&) {
+        throw;  // positioned: main prints it as it is
     } catch (const std::runtime_error& e) {
         std::cerr << "facet: error: " << e.what() << "\n";
         return 1;

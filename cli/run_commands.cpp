@@ -17,6 +17,7 @@
 #include "facet/program.h"
 #include "facet/runtime/bench.h"
 #include "facet/runtime/check.h"
+#include "facet/runtime/scene.h"
 #include "facet/runtime/spirv.h"
 #include "facet/suggest.h"
 
@@ -47,7 +48,7 @@ int fail(const std::string& msg) {
 struct Args {
     std::vector<std::string> files;
     std::string model, samples, backend, out, json, device, seed, count, chart, per_region;
-    std::string cpu_arch, threads, term, repetitions;
+    std::string cpu_arch, threads, term, repetitions, scene, scene_shaders;
     bool no_vulkan = false, validation = false, interpreted_bounds = false, no_accuracy = false;
     facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
 };
@@ -72,7 +73,9 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
                   {"--cpu-arch", &a->cpu_arch},
                   {"--threads", &a->threads},
                   {"--term", &a->term},
-                  {"--repetitions", &a->repetitions}};
+                  {"--repetitions", &a->repetitions},
+                  {"--scene", &a->scene},
+                  {"--scene-shaders", &a->scene_shaders}};
     // Which options each command takes: any other is a usage error, never silently ignored.
     static const std::map<std::string, std::set<std::string>> kApplies = {
         {"eval",
@@ -81,11 +84,11 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
         {"check",
          {"--model", "--samples", "--json", "--device", "--seed", "--count", "--chart",
           "--no-vulkan", "--allow-nonfinite", "--renormalize", "--validation", "--cpu-arch",
-          "--threads", "--interpreted-bounds", "--no-accuracy"}},
+          "--threads", "--interpreted-bounds", "--no-accuracy", "--scene", "--scene-shaders"}},
         {"lab", {"--model", "-o", "--output", "--no-vulkan", "--samples-per-region"}},
         {"bench",
          {"--model", "--term", "--backend", "--count", "--repetitions", "--threads", "--cpu-arch",
-          "--seed", "--device", "--json", "--chart"}},
+          "--seed", "--device", "--json", "--chart", "--scene", "--scene-shaders"}},
     };
     const std::set<std::string>& applies = kApplies.at(cmd);
     for (size_t i = 0; i < args.size(); ++i) {
@@ -233,6 +236,51 @@ int cmdEval(const std::vector<std::string>& args) {
                 facet::didYouMean(a.model, modelNames(units)));
 }
 
+/// The scene's plan for check and bench --scene; 0 or an exit status.
+int sceneOf(const Args& a, const facet::Program& prog, facet::rt::ScenePlan* plan,
+            facet::rt::SceneShaders* shaders) {
+    if (a.scene.empty()) return usage("--scene-shaders needs --scene NAME");
+    if (!a.model.empty()) return usage("--model and --scene exclude each other");
+    if (!a.scene_shaders.empty() && !facet::rt::parseSceneShaders(a.scene_shaders, shaders))
+        return usage("--scene-shaders takes per-material or per-model, found '" + a.scene_shaders +
+                     "'");
+    std::string err;
+    if (!facet::rt::planScene(prog, a.scene, facet::rt::SceneOptions{}, plan, &err))
+        return fail(err);
+    return 0;
+}
+
+/// `facet check --scene NAME`: the chosen variants on every backend against the full models,
+/// inside the scene's budget (docs/SCENES.md); exit 1 otherwise.
+int checkScene(const Args& a, facet::rt::CheckOptions opts) {
+    if (!a.samples.empty()) return usage("--samples and --scene exclude each other");
+    if (a.count.empty()) opts.count = 1 << 16;
+    auto prog = facet::loadProgram(a.files);
+    facet::rt::ScenePlan plan;
+    facet::rt::SceneShaders shaders = facet::rt::SceneShaders::PerMaterial;
+    if (int rc = sceneOf(a, *prog, &plan, &shaders)) return rc;
+    std::vector<facet::rt::SceneCheckRow> rows;
+    std::string err;
+    if (!facet::rt::checkScene(plan, shaders, opts, &rows, &err))
+        return fail(err +
+                    (opts.use_vulkan ? "\n(run with --no-vulkan to check the CPU alone)" : ""));
+    bool pass = plan.within();
+    std::printf("scene %s: budget %g relative, floor %g; %zu samples per material\n",
+                plan.scene->name.c_str(), plan.tolerance, plan.floor, opts.count);
+    std::printf("%-24s %-8s %-12s %-6s %-9s %s\n", "material", "backend", "error", "pass",
+                "unstable", "worst");
+    for (const auto& r : rows) {
+        std::printf("%-24s %-8s %-12.4g %-6s %-9zu %s\n", r.entry.c_str(), r.backend.c_str(),
+                    r.error, r.pass ? "yes" : "NO", r.unstable, r.worst.c_str());
+        pass &= r.pass;
+    }
+    for (const auto& e : plan.entries)
+        if (!e.candidates[e.chosen].within) std::printf("%s: %s\n", e.name.c_str(), e.why.c_str());
+    std::printf("%s\n", pass ? "scene: every chosen variant inside the budget"
+                             : "scene: FAILED (a variant outside the budget)");
+    return pass ? 0 : 1;
+}
+
 int cmdCheck(const std::vector<std::string>& args) {
     Args a;
     if (int rc = parse(args, "check", &a)) return rc;
@@ -256,6 +304,8 @@ int cmdCheck(const std::vector<std::string>& args) {
     opts.vulkan.validation = a.validation;
     opts.interpreted_bounds = a.interpreted_bounds;
     opts.accuracy.enabled = !a.no_accuracy;
+
+    if (!a.scene.empty() || !a.scene_shaders.empty()) return checkScene(a, opts);
 
     double t0 = now();
     auto prog = facet::loadProgram(a.files);
@@ -404,7 +454,24 @@ int cmdBench(const std::vector<std::string>& args) {
     o.device = a.device;
     facet::rt::BenchReport r;
     std::string err;
-    if (!facet::rt::runBench(o, &r, &err)) return fail(err);
+    if (!a.scene.empty() || !a.scene_shaders.empty()) {
+        // Each chosen variant beside its full model (NAME__full), on the same samples.
+        if (!a.term.empty()) return usage("--term and --scene exclude each other");
+        auto prog = facet::loadProgram(a.files);
+        facet::rt::ScenePlan plan;
+        facet::rt::SceneShaders shaders = facet::rt::SceneShaders::PerMaterial;
+        if (int rc = sceneOf(a, *prog, &plan, &shaders)) return rc;
+        facet::rt::UnitCode code;
+        code.unit.name = "scene_" + plan.scene->name;
+        code.f32 = facet::rt::sceneFunctions(plan, shaders, facet::Precision::F32, true);
+        code.f64 = facet::rt::sceneFunctions(plan, shaders, facet::Precision::F64, true);
+        if (!facet::rt::compileUnitCode(&code, "", &err, o.cpu_arch)) return fail(err);
+        std::vector<size_t> wanted;
+        for (size_t i = 0; i < code.f32.size(); ++i) wanted.push_back(i);
+        if (!facet::rt::runBenchOn(o, code, wanted, &r, &err)) return fail(err);
+    } else if (!facet::rt::runBench(o, &r, &err)) {
+        return fail(err);
+    }
     std::cout << facet::rt::formatBenchTable(r);
     if (!a.json.empty()) {
         if (!facet::writeFileAtomic(a.json, facet::rt::benchJson(r), &err)) return fail(err);

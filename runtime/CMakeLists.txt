@@ -74,3 +74,11 @@ add_library(facet::bench ALIAS facet_bench)
 target_include_directories(facet_bench PUBLIC include PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(facet_bench PUBLIC facet::check PRIVATE nlohmann_json::nlohmann_json
                       Threads::Threads)
+
+# Scenes (docs/SCENES.md): each material's variants measured over the scene's domain, the
+# cheapest inside the budget chosen; `facet emit|check|bench --scene`.
+add_library(facet_scene STATIC src/scene/scene.cpp)
+add_library(facet::scene ALIAS facet_scene)
+target_include_directories(facet_scene PUBLIC include)
+target_link_libraries(facet_scene PUBLIC facet::check facet::judge facet::spirv facet::samples
+                      facet::generator PRIVATE nlohmann_json::nlohmann_json)

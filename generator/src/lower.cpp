@@ -296,12 +296,45 @@ class Lowerer {
                                !t.traits.unrewritten_of.empty() || !t.traits.unguarded_of.empty()});
     }
 
+    const TermSwap* swapOf(const Expr& call) const {
+        if (!variant_) return nullptr;
+        for (const TermSwap& s : variant_->swaps)
+            if (s.call == &call) return &s;
+        return nullptr;
+    }
+
+    /// A variant's argument: the call's argument `i`, converted between a reflectance and an
+    /// index of refraction where the two terms' roles differ.
+    Val swappedArg(const TermDecl& from, const TermDecl& to, size_t i, const Val& v) {
+        const Role a = from.params[i].role, r = to.params[i].role;
+        if (a == Role::Ior && r == Role::Reflectance) {  // f0 = ((ior - 1) / (ior + 1))^2
+            Val q = lanewise(lanewise(v, broadcastConst(1), Op::Sub),
+                             lanewise(v, broadcastConst(1), Op::Add), Op::Div);
+            return lanewise(q, q, Op::Mul);
+        }
+        if (a == Role::Reflectance && r == Role::Ior) {  // ior = (1 + sqrt(f0)) / (1 - sqrt(f0))
+            Val s = lanewise1(v, Op::Sqrt);
+            return lanewise(lanewise(broadcastConst(1), s, Op::Add),
+                            lanewise(broadcastConst(1), s, Op::Sub), Op::Div);
+        }
+        return v;
+    }
+
     /// Inlines a term call: returns (value, vis) — vis only when asked and present.
-    std::pair<Val, Val> term(const TermDecl& t, const Expr& call, const Env& caller,
+    std::pair<Val, Val> term(const TermDecl& called, const Expr& call, const Env& caller,
                              bool want_vis) {
+        const TermSwap* swap = swapOf(call);
+        const TermDecl& t = swap ? *swap->with : called;
         Env env;
         for (size_t i = 0; i < t.params.size(); ++i) {
-            Val v = expr(*call.args[i], caller);
+            Val v;
+            if (!swap) {
+                v = expr(*call.args[i], caller);
+            } else if (i < swap->mapped) {
+                v = swappedArg(called, t, i, expr(*call.args[i], caller));
+            } else {
+                v = broadcastConst(swap->settings.at(i - swap->mapped));
+            }
             if (t.params[i].type == Type::Rgb && v.type == Type::Float)
                 v = vec(v.lane[0], v.lane[0], v.lane[0]);
             env.params.push_back(v);
@@ -335,7 +368,8 @@ class Lowerer {
     }
 
     Val microfacet(const Expr& e, const Env& env) {
-        const TermDecl& g = *e.args[1]->term;
+        const TermSwap* gs = swapOf(*e.args[1]);
+        const TermDecl& g = gs ? *gs->with : *e.args[1]->term;
         Val d = term(*e.args[0]->term, *e.args[0], env, false).first;
         Val f = term(*e.args[2]->term, *e.args[2], env, false).first;
         std::string saved = b_.origin;
@@ -361,7 +395,19 @@ class Lowerer {
     Function& fn_;
     Builder b_;
     Val cache_[static_cast<int>(Input::Count)];
+
+  public:
+    const ModelVariant* variant_ = nullptr;
 };
+
+void flattenSum(const Expr& e, std::vector<const Expr*>* out) {
+    if (e.kind == Expr::Kind::Binary && e.name == "+") {
+        flattenSum(*e.args[0], out);
+        flattenSum(*e.args[1], out);
+    } else {
+        out->push_back(&e);
+    }
+}
 
 IrParam toIr(const ModelParam& p) {
     IrParam ip;
@@ -398,7 +444,17 @@ void setOutputs(Function& fn, const Val& v, bool rgb) {
 
 }  // namespace
 
+std::vector<const Expr*> topLevelLobes(const ModelDecl& model) {
+    std::vector<const Expr*> out;
+    flattenSum(*model.brdf, &out);
+    return out;
+}
+
 Function lowerModel(const ModelDecl& model, Precision p) {
+    return lowerModelVariant(model, p, nullptr);
+}
+
+Function lowerModelVariant(const ModelDecl& model, Precision p, const ModelVariant* variant) {
     Function fn;
     fn.name = model.name;
     fn.kind = Function::Kind::Model;
@@ -407,6 +463,7 @@ Function lowerModel(const ModelDecl& model, Precision p) {
     fn.traits = model.traits;
     for (const ModelParam& mp : model.params) fn.params.push_back(toIr(mp));
     Lowerer lw(fn);
+    lw.variant_ = variant;
     Lowerer::Env env = paramEnv(lw, fn.params);
     // The horizon rule first, so that its inputs lead the emitted function.
     uint32_t nol = lw.input(Input::NoL).lane[0], nov = lw.input(Input::NoV).lane[0];
@@ -417,13 +474,33 @@ Function lowerModel(const ModelDecl& model, Precision p) {
         lw.nameVal(l.name, v);
         env.lets.push_back(v);
     }
-    Val brdf = lw.expr(*model.brdf, env);
+    Val brdf;
+    if (!variant || variant->dropped.empty()) {
+        brdf = lw.expr(*model.brdf, env);
+    } else {
+        // The kept lobes summed left to right, as the `+` chain sums them; none kept: 0.
+        bool any = false;
+        for (const Expr* lobe : topLevelLobes(model)) {
+            bool drop = false;
+            for (const Expr* d : variant->dropped) drop |= d == lobe;
+            if (drop) continue;
+            Val v = lw.expr(*lobe, env);
+            brdf = any ? lw.lanewise(brdf, v, Op::Add) : v;
+            any = true;
+        }
+        if (!any) brdf = lw.broadcastConst(0);
+    }
     setOutputs(fn, brdf, true);
     return fn;
 }
 
 Function lowerMaterial(const MaterialDecl& material, Precision p) {
-    Function fn = lowerModel(*material.resolved, p);
+    return lowerMaterialVariant(material, p, nullptr);
+}
+
+Function lowerMaterialVariant(const MaterialDecl& material, Precision p,
+                              const ModelVariant* variant) {
+    Function fn = lowerModelVariant(*material.resolved, p, variant);
     std::vector<double> values(fn.params.size() * 3, 0.0);
     for (size_t i = 0; i < fn.params.size(); ++i)
         for (int c = 0; c < 3; ++c) values[i * 3 + c] = fn.params[i].default_value[c];

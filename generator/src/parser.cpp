@@ -1,5 +1,7 @@
 #include "facet/parser.h"
 
+#include <cmath>
+
 #include "facet/lexer.h"
 
 namespace facet {
@@ -446,6 +448,7 @@ class Parser {
         s->name = n.text;
         s->loc = n.loc;
         expect(Tok::LBrace, "'{' to open the scene's body");
+        bool domain_seen = false;
         for (;;) {
             noDoc(docs(), peek().loc);
             if (peek().kind == Tok::RBrace) {
@@ -478,12 +481,98 @@ class Parser {
                 s->has_tolerance = true;
                 if (!(s->tolerance > 0))
                     throw CompileError(s->tolerance_loc, "the tolerance must be a positive number");
+            } else if (isWord("floor")) {
+                Loc at = next().loc;
+                if (s->has_floor) throw CompileError(at, "'floor' is given twice");
+                expect(Tok::Assign, "'=' after 'floor'");
+                s->floor_loc = peek().loc;
+                s->floor = signedNumber("a number for the floor");
+                s->has_floor = true;
+                if (!(s->floor > 0) || !std::isfinite(s->floor))
+                    throw CompileError(s->floor_loc, "the floor must be a positive number");
+            } else if (isWord("domain")) {
+                Loc at = next().loc;
+                if (domain_seen) throw CompileError(at, "'domain' is given twice");
+                domain_seen = true;
+                sceneDomain(*s);
+            } else if (isWord("targets")) {
+                Loc at = next().loc;
+                if (!s->targets.empty()) throw CompileError(at, "'targets' is given twice");
+                expect(Tok::Assign, "'=' after 'targets'");
+                expect(Tok::LBracket, "'[' to open the list of targets");
+                for (;;) {
+                    // Target names may hold '-' (cpp-double): one name is Ident ('-' Ident)*.
+                    const Token& t = expect(Tok::Ident, "a target name");
+                    std::string text = t.text;
+                    while (peek().kind == Tok::Minus && peek(1).kind == Tok::Ident) {
+                        next();
+                        text += "-" + next().text;
+                    }
+                    s->targets.push_back({text, t.loc});
+                    if (peek().kind == Tok::Comma) {
+                        next();
+                        continue;
+                    }
+                    break;
+                }
+                expect(Tok::RBracket, "',' or ']' after a target");
             } else {
-                throw CompileError(peek().loc, "expected 'materials', 'tolerance' or '}', found " +
-                                                   describe(peek()));
+                throw CompileError(peek().loc,
+                                   "expected 'materials', 'tolerance', 'floor', 'domain', "
+                                   "'targets' or '}', found " +
+                                       describe(peek()));
             }
         }
         return s;
+    }
+
+    /// `domain { NoV >= c  NoL >= c  name in [lo, hi] ... }` (docs/SCENES.md).
+    void sceneDomain(SceneDecl& s) {
+        expect(Tok::LBrace, "'{' to open the scene's domain");
+        bool nov = false, nol = false;
+        for (;;) {
+            if (peek().kind == Tok::RBrace) {
+                next();
+                break;
+            }
+            if (isWord("NoV") || isWord("NoL")) {
+                const Token& w = next();
+                const bool is_v = w.text == "NoV";
+                if (is_v ? nov : nol)
+                    throw CompileError(w.loc, "'" + w.text + "' is bounded twice in the domain");
+                (is_v ? nov : nol) = true;
+                expect(Tok::GreaterEq, "'>=' after '" + w.text + "' (a least cosine)");
+                Loc at = peek().loc;
+                double c = signedNumber("a cosine in [0, 1)");
+                if (!(c >= 0 && c < 1))
+                    throw CompileError(at, "the least " + w.text +
+                                               " must lie in [0, 1) (a cosine; 1 leaves no "
+                                               "direction), found " +
+                                               describe(toks_[pos_ - 1]));
+                (is_v ? s.min_nov : s.min_nol) = c;
+                (is_v ? s.min_nov_loc : s.min_nol_loc) = at;
+                continue;
+            }
+            const Token& n = name(
+                "'NoV >= c', 'NoL >= c', a parameter range 'name in [lo, hi]' "
+                "or '}' in the domain");
+            for (const SceneRange& r : s.ranges)
+                if (r.name == n.text)
+                    throw CompileError(n.loc, "'" + n.text + "' is narrowed twice in the domain");
+            SceneRange r;
+            r.name = n.text;
+            r.loc = n.loc;
+            expectWord("in", "'in [lo, hi]' after the parameter '" + n.text + "'");
+            expect(Tok::LBracket, "'[' to open the range");
+            r.lo = signedNumber("the range's lower end");
+            expect(Tok::Comma, "',' between the range's ends");
+            Loc hi_at = peek().loc;
+            r.hi = signedNumber("the range's upper end");
+            expect(Tok::RBracket, "']' to close the range");
+            if (!(r.lo <= r.hi))
+                throw CompileError(hi_at, "the range's upper end is below its lower end");
+            s.ranges.push_back(r);
+        }
     }
 
     // ---- expressions -------------------------------------------------------------------

@@ -7,6 +7,12 @@
 
 namespace facet {
 
+UnitFunctions::UnitFunctions(Unit u, std::vector<Function> f32, std::vector<Function> f64)
+    : unit_(std::move(u)) {
+    lowered_[0] = std::make_unique<std::vector<Function>>(std::move(f32));
+    lowered_[1] = std::make_unique<std::vector<Function>>(std::move(f64));
+}
+
 const std::vector<Function>& UnitFunctions::of(Precision p) {
     auto& slot = lowered_[p == Precision::F32 ? 0 : 1];
     if (!slot) slot = std::make_unique<std::vector<Function>>(functionsOf(unit_, p));
@@ -114,8 +120,9 @@ std::string targetNames() {
     return s;
 }
 
-std::vector<OutputFile> emitUnits(const std::vector<Unit>& units, const EmitOptions& opts,
-                                  std::string* summary) {
+namespace {
+
+std::vector<std::string> selectedTargets(const EmitOptions& opts) {
     std::vector<std::string> selected = opts.targets;
     if (selected.empty())
         for (const Target& t : registry()) selected.push_back(t.name);
@@ -123,6 +130,23 @@ std::vector<OutputFile> emitUnits(const std::vector<Unit>& units, const EmitOpti
         if (!findTarget(s))
             throw std::invalid_argument("unknown target '" + s + "' (one of " + targetNames() +
                                         ")");
+    return selected;
+}
+
+}  // namespace
+
+std::vector<OutputFile> emitFunctions(UnitFunctions& unit, const EmitOptions& opts,
+                                      std::string* summary) {
+    const std::vector<std::string> selected = selectedTargets(opts);
+    std::vector<OutputFile> out;
+    for (const Target& t : registry())
+        if (isSelected(selected, t.name.c_str())) t.emit(unit, selected, &out, summary);
+    return out;
+}
+
+std::vector<OutputFile> emitUnits(const std::vector<Unit>& units, const EmitOptions& opts,
+                                  std::string* summary) {
+    const std::vector<std::string> selected = selectedTargets(opts);
     std::vector<OutputFile> out;
     for (const Unit& u : units) {
         UnitFunctions fns(u);

@@ -202,17 +202,50 @@ class TypeChecker {
     }
 
     void scene(const SceneDecl& s) {
-        for (const auto& [name, loc] : s.materials)
-            if (!p_.materials.count(name)) {
-                std::string hint =
-                    p_.models.count(name)  ? " ('" + name + "' is a model, a scene lists materials)"
-                    : p_.terms.count(name) ? " ('" + name + "' is a term, a scene lists materials)"
-                                           : didYouMean(name, keysOf(p_.materials));
-                throw CompileError(loc, "unknown material '" + name + "'" + hint);
+        // A scene lists materials, or models (their parameters free over the domain's ranges).
+        std::vector<const ModelDecl*> models;
+        for (size_t i = 0; i < s.materials.size(); ++i) {
+            const auto& [name, loc] = s.materials[i];
+            for (size_t j = 0; j < i; ++j)
+                if (s.materials[j].first == name)
+                    throw CompileError(loc, "'" + name + "' is listed twice in the scene");
+            if (p_.materials.count(name)) continue;
+            if (auto m = p_.models.find(name); m != p_.models.end()) {
+                models.push_back(m->second);
+                continue;
             }
+            std::string hint =
+                p_.terms.count(name)
+                    ? " ('" + name + "' is a term, a scene lists materials or models)"
+                    : didYouMean(name, keysOf(p_.materials));
+            throw CompileError(loc, "unknown material '" + name + "'" + hint);
+        }
         if (s.materials.empty())
             throw CompileError(s.loc, "scene '" + s.name + "' lists no materials");
+        // Each narrowed range names a parameter of a listed model and lies inside its range.
+        for (const SceneRange& r : s.ranges) {
+            bool found = false;
+            for (const ModelDecl* m : models)
+                for (const ModelParam& mp : m->params) {
+                    if (mp.name != r.name) continue;
+                    found = true;
+                    if (mp.type == Type::Bool)
+                        throw CompileError(r.loc, "'" + r.name + "' of model '" + m->name +
+                                                      "' is a bool: it takes no range");
+                    if (mp.has_range && (r.lo < mp.lo || r.hi > mp.hi))
+                        throw CompileError(r.loc, "the domain's range of '" + r.name +
+                                                      "' must lie inside model '" + m->name +
+                                                      "''s range [" + fmtNum(mp.lo) + ", " +
+                                                      fmtNum(mp.hi) + "]");
+                }
+            if (!found)
+                throw CompileError(r.loc, "no model listed in scene '" + s.name +
+                                              "' has a parameter '" + r.name +
+                                              "' (a material fixes its parameters; list the "
+                                              "model to let them vary)");
+        }
     }
+
 
     /// Evaluates a constant expression (numbers, rgb tuples, PI, true/false, + - * /).
     Type constValue(const Expr& e, double* out) {

@@ -186,14 +186,36 @@ struct MaterialDecl {
     const ModelDecl* resolved = nullptr;
 };
 
+/// One narrowed range of a scene's domain, `name in [lo, hi]`: a parameter of a listed model
+/// (docs/SCENES.md).
+struct SceneRange {
+    std::string name;
+    Loc loc;
+    double lo = 0, hi = 0;
+};
+
+/// A scene (docs/SCENES.md): what it shows (materials, or models with their parameters free
+/// over the domain), its error budget and the domain it is seen in.
 struct SceneDecl {
     std::string name;
     Loc loc;
     std::string doc;
-    std::vector<std::pair<std::string, Loc>> materials;
+    std::vector<std::pair<std::string, Loc>> materials;  // materials or models, as written
+    /// The relative budget: |variant - full| / max(|full|, floor) per rgb channel.
     bool has_tolerance = false;
     double tolerance = 0;
     Loc tolerance_loc;
+    /// The budget's absolute floor (the denominator's least value).
+    bool has_floor = false;
+    double floor = 0;
+    Loc floor_loc;
+    /// The domain: the least view and light cosines (`NoV >= c`, `NoL >= c`), narrowed
+    /// parameter ranges.
+    double min_nov = 0, min_nol = 0;
+    Loc min_nov_loc, min_nol_loc;
+    std::vector<SceneRange> ranges;
+    /// What it ships to: `targets = [glsl, spirv, ...]` (emit's default targets).
+    std::vector<std::pair<std::string, Loc>> targets;
 };
 
 struct ImportDecl {

@@ -19,6 +19,8 @@ namespace facet {
 class UnitFunctions {
   public:
     explicit UnitFunctions(Unit u) : unit_(std::move(u)) {}
+    /// A unit of functions lowered elsewhere (a scene's variants): `of` returns these.
+    UnitFunctions(Unit u, std::vector<Function> f32, std::vector<Function> f64);
     const Unit& unit() const { return unit_; }
     /// Terms (and G terms' visibility forms), models, materials, in declaration order.
     const std::vector<Function>& of(Precision p);
@@ -41,6 +43,10 @@ struct Target {
                        std::vector<OutputFile>* out, std::string* summary)>
         emit;
 };
+
+/// emitUnits for one unit of functions lowered elsewhere (UnitFunctions' second constructor).
+std::vector<OutputFile> emitFunctions(UnitFunctions& unit, const EmitOptions& opts,
+                                      std::string* summary = nullptr);
 
 /// Every registered target, in registration order (the order `--target all` emits them).
 const std::vector<Target>& targets();

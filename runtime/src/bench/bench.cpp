@@ -95,6 +95,11 @@ std::string fmt(const char* f, double v) {
 
 }  // namespace
 
+namespace {
+bool benchFunctions(const BenchOptions& o, const UnitCode& code, const std::vector<size_t>& wanted,
+                    bool stdlib, BenchReport* r, std::string* error);
+}  // namespace
+
 bool runBench(const BenchOptions& o, BenchReport* r, std::string* error) {
     if (!o.model.empty() && !o.term.empty())
         return *error = "--model and --term exclude each other", false;
@@ -116,7 +121,18 @@ bool runBench(const BenchOptions& o, BenchReport* r, std::string* error) {
                         : o.model.empty() ? "nothing to measure: no model or material"
                                           : "no model or material '" + o.model + "'",
                false;
+    return benchFunctions(o, code, wanted, stdlib, r, error);
+}
 
+bool runBenchOn(const BenchOptions& o, const UnitCode& code, const std::vector<size_t>& wanted,
+                BenchReport* r, std::string* error) {
+    return benchFunctions(o, code, wanted, false, r, error);
+}
+
+namespace {
+
+bool benchFunctions(const BenchOptions& o, const UnitCode& code, const std::vector<size_t>& wanted,
+                    bool stdlib, BenchReport* r, std::string* error) {
     std::vector<Backend> backends = o.backends;
     const bool asked_vulkan =
         std::find(backends.begin(), backends.end(), Backend::Vulkan) != backends.end();
@@ -208,6 +224,8 @@ bool runBench(const BenchOptions& o, BenchReport* r, std::string* error) {
     }
     return true;
 }
+
+}  // namespace
 
 std::string formatBenchTable(const BenchReport& r) {
     std::string out =

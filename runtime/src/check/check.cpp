@@ -8,6 +8,7 @@
 #include "facet/lower.h"
 #include "facet/passes.h"
 #include "facet/runtime/spirv.h"
+#include "facet/target.h"
 
 namespace facet::rt {
 
@@ -115,6 +116,11 @@ bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::strin
         return true;
     }
     if (out->f32.empty()) return true;  // nothing to compile (no such model)
+    return compileUnitCode(out, cache_dir, error, arch);
+}
+
+bool compileUnitCode(UnitCode* out, const std::string& cache_dir, std::string* error,
+                     CpuArch arch) {
     // One C++ source for everything lowered: only the functions checked (each is self-contained,
     // its terms inlined), whatever file they came from.
     const std::string& name = out->unit.name;
@@ -122,7 +128,8 @@ bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::strin
     src.unit = name;
     src.symbol = abiSymbol(name);
     const std::string bounds_file = "cpp-bounds/" + name + "_bounds.cpp";
-    for (OutputFile& f : emitUnits({out->unit}, EmitOptions{{"cpp", "cpp-double", "cpp-bounds"}})) {
+    UnitFunctions lowered(out->unit, out->f32, out->f64);
+    for (OutputFile& f : emitFunctions(lowered, EmitOptions{{"cpp", "cpp-double", "cpp-bounds"}})) {
         // The CPU runner compiles the ABI source alone: the bounds go into the same object.
         if (f.path == "cpp/" + name + "_abi.cpp")
             f.contents +=

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "facet/runtime/backend.h"
+#include "facet/runtime/check.h"
 #include "facet/runtime/cpu.h"
 
 namespace facet::rt {
@@ -49,6 +50,10 @@ struct BenchReport {
 /// cannot run is left out.
 bool runBench(const BenchOptions& options, BenchReport* report, std::string* error);
 
+/// runBench over functions prepared elsewhere (a scene's variants: runtime/scene.h): the
+/// functions `wanted` (indices into code.f32) of `code`, no hand-written baseline.
+bool runBenchOn(const BenchOptions& options, const UnitCode& code,
+                const std::vector<size_t>& wanted, BenchReport* report, std::string* error);
 /// The table `facet bench` prints.
 std::string formatBenchTable(const BenchReport& report);
 /// The JSON report: every row with its figures (no NaN: a figure that cannot be had is null).
