@@ -252,7 +252,7 @@ int sceneOf(const Args& a, const facet::Program& prog, facet::rt::ScenePlan* pla
 
 /// `facet check --scene NAME`: the chosen variants on every backend against the full models,
 /// inside the scene's budget (docs/SCENES.md); exit 1 otherwise.
-int checkScene(const Args& a, facet::rt::CheckOptions opts) {
+int checkScene(const Args& a, facet::rt::CheckOptions opts, facet::rt::CpuArch arch) {
     if (!a.samples.empty()) return usage("--samples and --scene exclude each other");
     if (a.count.empty()) opts.count = 1 << 16;
     auto prog = facet::loadProgram(a.files);
@@ -261,7 +261,7 @@ int checkScene(const Args& a, facet::rt::CheckOptions opts) {
     if (int rc = sceneOf(a, *prog, &plan, &shaders)) return rc;
     std::vector<facet::rt::SceneCheckRow> rows;
     std::string err;
-    if (!facet::rt::checkScene(plan, shaders, opts, &rows, &err))
+    if (!facet::rt::checkScene(plan, shaders, opts, &rows, &err, arch))
         return fail(err +
                     (opts.use_vulkan ? "\n(run with --no-vulkan to check the CPU alone)" : ""));
     bool pass = plan.within();
@@ -305,7 +305,7 @@ int cmdCheck(const std::vector<std::string>& args) {
     opts.interpreted_bounds = a.interpreted_bounds;
     opts.accuracy.enabled = !a.no_accuracy;
 
-    if (!a.scene.empty() || !a.scene_shaders.empty()) return checkScene(a, opts);
+    if (!a.scene.empty() || !a.scene_shaders.empty()) return checkScene(a, opts, arch);
 
     double t0 = now();
     auto prog = facet::loadProgram(a.files);
@@ -465,7 +465,7 @@ int cmdBench(const std::vector<std::string>& args) {
         code.unit.name = "scene_" + plan.scene->name;
         code.f32 = facet::rt::sceneFunctions(plan, shaders, facet::Precision::F32, true);
         code.f64 = facet::rt::sceneFunctions(plan, shaders, facet::Precision::F64, true);
-        if (!facet::rt::compileUnitCode(&code, "", &err, o.cpu_arch)) return fail(err);
+        if (!facet::rt::compileUnitCode(&code, "", &err, o.cpu_arch, false)) return fail(err);
         std::vector<size_t> wanted;
         for (size_t i = 0; i < code.f32.size(); ++i) wanted.push_back(i);
         if (!facet::rt::runBenchOn(o, code, wanted, &r, &err)) return fail(err);

@@ -119,8 +119,8 @@ bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::strin
     return compileUnitCode(out, cache_dir, error, arch);
 }
 
-bool compileUnitCode(UnitCode* out, const std::string& cache_dir, std::string* error,
-                     CpuArch arch) {
+bool compileUnitCode(UnitCode* out, const std::string& cache_dir, std::string* error, CpuArch arch,
+                     bool with_bounds) {
     // One C++ source for everything lowered: only the functions checked (each is self-contained,
     // its terms inlined), whatever file they came from.
     const std::string& name = out->unit.name;
@@ -129,9 +129,11 @@ bool compileUnitCode(UnitCode* out, const std::string& cache_dir, std::string* e
     src.symbol = abiSymbol(name);
     const std::string bounds_file = "cpp-bounds/" + name + "_bounds.cpp";
     UnitFunctions lowered(out->unit, out->f32, out->f64);
-    for (OutputFile& f : emitFunctions(lowered, EmitOptions{{"cpp", "cpp-double", "cpp-bounds"}})) {
+    EmitOptions targets{{"cpp", "cpp-double"}};
+    if (with_bounds) targets.targets.push_back("cpp-bounds");
+    for (OutputFile& f : emitFunctions(lowered, targets)) {
         // The CPU runner compiles the ABI source alone: the bounds go into the same object.
-        if (f.path == "cpp/" + name + "_abi.cpp")
+        if (with_bounds && f.path == "cpp/" + name + "_abi.cpp")
             f.contents +=
                 "\n// The unit's running error analysis (cpp-bounds), in the same library.\n"
                 "#include \"../" +

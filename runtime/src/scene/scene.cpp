@@ -616,12 +616,13 @@ std::string sceneMarkdown(const ScenePlan& plan, SceneShaders shaders) {
 }
 
 bool checkScene(const ScenePlan& plan, SceneShaders shaders, const CheckOptions& options,
-                std::vector<SceneCheckRow>* rows, std::string* error) {
+                std::vector<SceneCheckRow>* rows, std::string* error, CpuArch arch) {
     UnitCode code;
     code.unit.name = "scene_" + plan.scene->name;
     code.f32 = sceneFunctions(plan, shaders, Precision::F32, true);
     code.f64 = sceneFunctions(plan, shaders, Precision::F64, true);
-    if (!compileUnitCode(&code, options.cache_dir, error)) return false;
+    // Only evaluated (Checker::eval): no running error analysis compiled.
+    if (!compileUnitCode(&code, options.cache_dir, error, arch, false)) return false;
     std::unique_ptr<Checker> checker = Checker::create(options, error);
     if (!checker) return false;
     auto index = [&](const std::string& n) {

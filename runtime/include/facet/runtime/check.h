@@ -101,8 +101,10 @@ bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::strin
 /// Compiles the CPU code (and the running error analysis) of functions lowered elsewhere:
 /// out->unit names the unit, out->f32 and out->f64 hold its optimized functions (a scene's
 /// variants, runtime/scene.h); the same cached shared object prepareUnits builds for a file.
+/// Without `with_bounds` the running error analysis is left out (Checker::eval alone needs
+/// none; Checker::check does).
 bool compileUnitCode(UnitCode* out, const std::string& cache_dir, std::string* error,
-                     CpuArch arch = defaultCpuArch());
+                     CpuArch arch = defaultCpuArch(), bool with_bounds = true);
 /// prepareUnits of one unit.
 bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, UnitCode* out,
                  std::string* error, bool with_terms = false);

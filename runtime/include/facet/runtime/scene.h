@@ -115,6 +115,7 @@ struct SceneCheckRow {
     bool pass = false;
 };
 bool checkScene(const ScenePlan& plan, SceneShaders shaders, const CheckOptions& options,
-                std::vector<SceneCheckRow>* rows, std::string* error);
+                std::vector<SceneCheckRow>* rows, std::string* error,
+                CpuArch arch = defaultCpuArch());
 
 }  // namespace facet::rt
