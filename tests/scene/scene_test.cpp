@@ -139,6 +139,43 @@ TEST(ScenePlan, AVariantOutsideTheBudgetIsNeverChosen) {
         << clear.candidates[clear.chosen].name;
 }
 
+// A term called in a `let` is swapped too, and combined with each dropped lobe (it lies in none).
+// Expected: one option as written plus one per term declaring @approximates(dielectric) (found
+// here from the program's traits, not from facet's enumeration), each with no lobe dropped and
+// with lobe 1 dropped; with lobe 2 dropped the let is dead, so its swaps give the same IR as the
+// drop alone and merge into it: (1 + k) * 2 + 1 candidates.
+TEST(ScenePlan, ACallInALetIsSwappedAndCombinedWithEveryDrop) {
+    auto prog = loadProgramFromText("t.facet", R"(
+model let_coat {
+    param ior: float in [1, 3] = 1.5
+    let fr = dielectric(ior)
+    brdf = lambert(0.5) + fr * ggx(0.25)
+}
+material let_coat_m = let_coat()
+scene s {
+    materials = [let_coat_m]
+    domain { NoV >= 0.1  NoL >= 0.1 }
+}
+)");
+    std::vector<std::string> approx;
+    for (const TermDecl* t : prog->term_order)
+        if (t->traits.approximates == "dielectric" && t->params.size() == 1)
+            approx.push_back(t->name);
+    ASSERT_FALSE(approx.empty());
+    ScenePlan plan;
+    std::string err;
+    ASSERT_TRUE(planScene(*prog, "s", small(), &plan, &err)) << err;
+    std::set<std::string> names;
+    for (const SceneCandidate& c : plan.entries[0].candidates) names.insert(c.name);
+    EXPECT_EQ(names.size(), (1 + approx.size()) * 2 + 1);
+    EXPECT_TRUE(names.count("drop lobe 2 (ggx)"));
+    for (const std::string& a : approx) {
+        EXPECT_TRUE(names.count("dielectric -> " + a)) << a;
+        EXPECT_TRUE(names.count("dielectric -> " + a + "; drop lobe 1 (lambert)")) << a;
+        EXPECT_FALSE(names.count("dielectric -> " + a + "; drop lobe 2 (ggx)")) << a;
+    }
+}
+
 // A tighter budget never selects a cheaper variant than a looser one: the example scenes'
 // materials planned at budgets from 1e-4 to 0.2, the chosen cost (SPIR-V instructions, then IR
 // operations) never rises as the budget loosens.

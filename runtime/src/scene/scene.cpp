@@ -133,7 +133,7 @@ std::vector<Enumerated> enumerate(const Program& p, const ModelDecl& m) {
                 const size_t drop = d == drops ? SIZE_MAX : d;
                 bool redundant = false;  // a swap inside the dropped lobe changes nothing
                 for (size_t i = 0; i < sites.size(); ++i)
-                    redundant |= pick[i] != 0 && sites[i].lobe == drop;
+                    redundant |= drop != SIZE_MAX && pick[i] != 0 && sites[i].lobe == drop;
                 if (!redundant) combos.push_back({pick, drop});
             }
             size_t i = 0;
