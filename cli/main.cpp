@@ -251,8 +251,14 @@ int cmdEmit(const std::vector<std::string>& args) {
                 " distinct shaders (" +
                 (shaders == facet::rt::SceneShaders::PerMaterial ? "per material" : "per model") +
                 ")" + (plan.within() ? "" : "; OVER BUDGET: see scene.md") + "\n";
-            for (const auto& e : plan.entries)
-                summary += "  " + e.name + ": " + e.candidates[e.chosen].name + "\n";
+            if (shaders == facet::rt::SceneShaders::PerMaterial) {
+                for (const auto& e : plan.entries)
+                    summary += "  " + e.name + ": " + e.candidates[e.chosen].name + "\n";
+            } else {
+                for (const auto& sh : plan.shared)
+                    summary += "  " + sh.model->name + ": " +
+                               plan.entries[sh.entries[0]].candidates[sh.chosen].name + "\n";
+            }
         } else {
             outs = facet::emitUnits(facet::unitsOf(*prog, files.empty()), opts, &summary);
         }

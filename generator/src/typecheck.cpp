@@ -246,7 +246,6 @@ class TypeChecker {
         }
     }
 
-
     /// Evaluates a constant expression (numbers, rgb tuples, PI, true/false, + - * /).
     Type constValue(const Expr& e, double* out) {
         switch (e.kind) {

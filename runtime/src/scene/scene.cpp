@@ -451,6 +451,7 @@ bool planScene(const Program& p, const std::string& name, const SceneOptions& op
         if (!any) sh.chosen = 0;
         sh.within = any;
         sh.spirv = model_spirv[sh.chosen];
+        sh.spirv_as_written = model_spirv[0];
         sh.ops = model_ops[sh.chosen];
         plan->shared.push_back(std::move(sh));
     }
@@ -551,6 +552,7 @@ std::string sceneJson(const ScenePlan& plan, SceneShaders shaders) {
         o["entries"] = names;
         o["chosen"] = plan.entries[sh.entries[0]].candidates[sh.chosen].name;
         o["spirv_instructions"] = sh.spirv;
+        o["spirv_instructions_as_written"] = sh.spirv_as_written;
         o["ir_ops"] = sh.ops;
         o["within_budget"] = sh.within;
         shs.push_back(o);
@@ -600,15 +602,15 @@ std::string sceneMarkdown(const ScenePlan& plan, SceneShaders shaders) {
         o << "\n";
     }
     if (shaders == SceneShaders::PerModel) {
-        o << "## One shader per model\n\n| model | materials | chosen | SPIR-V | inside |\n"
-             "|---|---|---|---|---|\n";
+        o << "## One shader per model\n\n| model | materials | chosen | SPIR-V (as written) | "
+             "inside |\n|---|---|---|---|---|\n";
         for (const SceneShared& sh : plan.shared) {
             std::string names;
             for (size_t ei : sh.entries)
                 names += (names.empty() ? "" : ", ") + plan.entries[ei].name;
             o << "| " << sh.model->name << " | " << names << " | "
-              << plan.entries[sh.entries[0]].candidates[sh.chosen].name << " | " << sh.spirv
-              << " | " << (sh.within ? "yes" : "no") << " |\n";
+              << plan.entries[sh.entries[0]].candidates[sh.chosen].name << " | " << sh.spirv << " ("
+              << sh.spirv_as_written << ") | " << (sh.within ? "yes" : "no") << " |\n";
         }
         o << "\n";
     }

@@ -61,6 +61,7 @@ struct SceneShared {
     std::vector<size_t> entries;  // indices into ScenePlan::entries
     size_t chosen = 0;            // candidate index (the same enumeration for every entry)
     size_t spirv = 0, ops = 0;    // of the unspecialized variant
+    size_t spirv_as_written = 0;  // of the model as written, unspecialized
     bool within = false;
 };
 
