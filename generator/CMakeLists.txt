@@ -73,3 +73,8 @@ add_library(facet::stdlib_bounds ALIAS facet_stdlib_bounds)
 # -fno-trapping-math lets the loops with selects vectorize (no result changes: traps are off);
 # the emitted functions carry target_clones for the host's vector unit.
 target_compile_options(facet_stdlib_bounds PRIVATE -O3 -fno-trapping-math -w)
+if(FACET_SANITIZE)
+  # Three clones of 0.7 MB of straight-line code under the sanitizers took over 90 minutes to
+  # compile on 2 cores; one clone checks the same code.
+  target_compile_definitions(facet_stdlib_bounds PRIVATE FACET_BOUNDS_NO_CLONES)
+endif()
