@@ -330,7 +330,7 @@ TEST(CliConventions, ProgressOnlyOnATerminalAndNeverWithQuiet) {
 }
 
 // An error in an imported file names the import chain back to the file given: one note per
-// import, innermost first, each at the import's own position.
+// import, innermost first, each at the position of the import's path.
 TEST(CliErrors, AnErrorInAnImportedFileShowsTheImportChain) {
     const std::string dir = makeTempDir("facet_chain");
     writeText(dir + "/c.facet", "term F broken(x: float) {\n    return lamber(x)\n}\n");
@@ -339,8 +339,8 @@ TEST(CliErrors, AnErrorInAnImportedFileShowsTheImportChain) {
     std::string out;
     EXPECT_EQ(runCommand(kFacet + " list " + dir + "/a.facet", &out), 1) << out;
     const size_t err = out.find(dir + "/c.facet:2:12: error: ");
-    const size_t n1 = out.find(dir + "/b.facet:2:1: note: " + dir + "/c.facet is imported here");
-    const size_t n2 = out.find(dir + "/a.facet:1:1: note: " + dir + "/b.facet is imported here");
+    const size_t n1 = out.find(dir + "/b.facet:2:8: note: " + dir + "/c.facet is imported here");
+    const size_t n2 = out.find(dir + "/a.facet:1:8: note: " + dir + "/b.facet is imported here");
     EXPECT_NE(err, std::string::npos) << out;
     EXPECT_NE(n1, std::string::npos) << out;
     EXPECT_NE(n2, std::string::npos) << out;

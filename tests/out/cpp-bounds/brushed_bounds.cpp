@@ -1041,12 +1041,12 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
         double v26[kBlock], e26[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v26[j] = 0.08999999999999997;
-            e26[j] = 0.0 + errConst(0.08999999999999997);
+            e26[j] = 0.0 + std::max(errConst(0.08999999999999997), 2.9951333968547544e-08);
         }
         double v27[kBlock], e27[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v27[j] = 0.07999999999999996;
-            e27[j] = 0.0 + errConst(0.07999999999999996);
+            e27[j] = 0.0 + std::max(errConst(0.07999999999999996), 2.041459079560326e-08);
         }
         double v28[kBlock], e28[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {

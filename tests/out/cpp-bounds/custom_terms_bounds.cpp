@@ -589,7 +589,7 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v53[kBlock], e53[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v53[j] = 6.283185307179586;
-            e53[j] = 0.0 + errConst(6.283185307179586);
+            e53[j] = 0.0 + std::max(errConst(6.283185307179586), 4.1326413935394157e-07);
         }
         double v54[kBlock], e54[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {

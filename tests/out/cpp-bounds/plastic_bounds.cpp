@@ -716,7 +716,7 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
         double v78[kBlock], e78[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v78[j] = 0.96;
-            e78[j] = 0.0 + errConst(0.96);
+            e78[j] = 0.0 + std::max(errConst(0.96), 3.069639206015884e-08);
         }
         double v79[kBlock], e79[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1040,17 +1040,17 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
         double v24[kBlock], e24[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v24[j] = 0.25464790894703254;
-            e24[j] = 0.0 + errConst(0.25464790894703254);
+            e24[j] = 0.0 + std::max(errConst(0.25464790894703254), 2.5781934669144432e-08);
         }
         double v25[kBlock], e25[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v25[j] = 0.03183098861837907;
-            e25[j] = 0.0 + errConst(0.03183098861837907);
+            e25[j] = 0.0 + std::max(errConst(0.03183098861837907), 3.222741833643054e-09);
         }
         double v26[kBlock], e26[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v26[j] = 0.0081;
-            e26[j] = 0.0 + errConst(0.0081);
+            e26[j] = 0.0 + std::max(errConst(0.0081), 2.4236740132854738e-09);
         }
         double v27[kBlock], e27[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1274,7 +1274,7 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
         double v70[kBlock], e70[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v70[j] = 0.96;
-            e70[j] = 0.0 + errConst(0.96);
+            e70[j] = 0.0 + std::max(errConst(0.96), 3.069639206015884e-08);
         }
         double v71[kBlock], e71[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1349,7 +1349,7 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
         double v85[kBlock], e85[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v85[j] = 0.9919;
-            e85[j] = 0.0 + errConst(0.9919);
+            e85[j] = 0.0 + std::max(errConst(0.9919), 3.2225996400980784e-08);
         }
         double v86[kBlock], e86[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
