@@ -17,9 +17,12 @@ set +e
 rc=${PIPESTATUS[0]}
 "$build/bin/facet" lab -o "$out/lab" | tee "$out/lab.txt"
 [ "${PIPESTATUS[0]}" -eq 0 ] || rc=1
+# Speed against accuracy: every term and model, cost against error (docs/CHART.md).
+"$build/bin/facet" chart -o "$out/speed-accuracy" --quiet | tail -1
+[ "${PIPESTATUS[0]}" -eq 0 ] || rc=1
 # One page linking everything (check at a smaller count, the lab, the course's gallery).
 "$build/bin/facet" report --render examples/gallery.facet -o "$out/report" | tee "$out/report.txt"
 [ "${PIPESTATUS[0]}" -eq 0 ] || rc=1
 set -e
-echo "facet: report $out/report.json, chart $out/chart.svg, table $out/check.txt, lab $out/lab/, library $out/library.txt, everything: $out/report/index.html"
+echo "facet: report $out/report.json, chart $out/chart.svg, table $out/check.txt, lab $out/lab/, speed against accuracy $out/speed-accuracy/, library $out/library.txt, everything: $out/report/index.html"
 exit "$rc"
