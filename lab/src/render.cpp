@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "facet/driver.h"
+#include "facet/escape.h"
 #include "facet/files.h"
 #include "facet/lab/stability.h"
 #include "facet/program.h"
@@ -43,23 +44,6 @@ void ramp(double t, uint8_t* px) {
     px[0] = static_cast<uint8_t>(std::lround(255 * r));
     px[1] = static_cast<uint8_t>(std::lround(255 * g));
     px[2] = static_cast<uint8_t>(std::lround(255 * b));
-}
-
-std::string htmlEscape(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '<')
-            o += "&lt;";
-        else if (c == '>')
-            o += "&gt;";
-        else if (c == '&')
-            o += "&amp;";
-        else if (c == '"')
-            o += "&quot;";
-        else
-            o += c;
-    }
-    return o;
 }
 
 }  // namespace
@@ -420,7 +404,7 @@ bool runRender(const RenderOptions& o, RenderReport* report, std::string* error)
             "identical, dark red to white = log<sub>2</sub> of the ulp distance (1 to "
             "2<sup>24</sup>), magenta = over the derived bound, cyan = NaN/Inf in one only. "
             "Device: "
-         << htmlEscape(report->device.empty() ? "none (--no-vulkan)" : report->device)
+         << xmlEscape(report->device.empty() ? "none (--no-vulkan)" : report->device)
          << ".</p>\n<table>\n<tr><th>material</th>";
     for (const rt::BackendInfo& b : rt::kBackends)
         if (checker->available(b.id)) html << "<th>" << b.name << "</th>";
@@ -430,14 +414,14 @@ bool runRender(const RenderOptions& o, RenderReport* report, std::string* error)
         RenderedImage r;
         if (!renderFunction(*checker, code, idx, view, &r, error)) return false;
         try {
-            html << "<tr><td class=\"c\"><b>" << htmlEscape(r.name) << "</b> (" << r.kind << ")<br>"
-                 << htmlEscape(r.doc) << "<br><span" << (r.pass() ? "" : " class=\"fail\"") << ">"
-                 << htmlEscape(statsLine(r)) << "</span></td>";
+            html << "<tr><td class=\"c\"><b>" << xmlEscape(r.name) << "</b> (" << r.kind << ")<br>"
+                 << xmlEscape(r.doc) << "<br><span" << (r.pass() ? "" : " class=\"fail\"") << ">"
+                 << xmlEscape(statsLine(r)) << "</span></td>";
             for (rt::Backend b : r.backends) {
                 const std::string path = r.name + "/" + rt::backendName(b) + ".png";
                 files.push_back(
                     {path, rt::encodePng(view.size, view.size, backendPicture(r, view, b))});
-                html << "<td><img src=\"" << htmlEscape(path) << "\" alt=\"" << htmlEscape(r.name)
+                html << "<td><img src=\"" << xmlEscape(path) << "\" alt=\"" << xmlEscape(r.name)
                      << " on " << rt::backendName(b) << "\"></td>";
             }
             for (const rt::PairReport& p : r.pairs) {
@@ -445,7 +429,7 @@ bool runRender(const RenderOptions& o, RenderReport* report, std::string* error)
                 const std::string path = r.name + "/diff_" + p.key() + ".png";
                 files.push_back({path, rt::encodePng(view.size, view.size,
                                                      differencePicture(r, view, p.a, p.b))});
-                html << "<td><img src=\"" << htmlEscape(path) << "\" alt=\"difference " << p.key()
+                html << "<td><img src=\"" << xmlEscape(path) << "\" alt=\"difference " << p.key()
                      << "\"></td>";
             }
         } catch (const std::exception& e) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "facet/escape.h"
 #include "facet/lab/stability.h"
 #include "facet/layout.h"
 
@@ -234,21 +235,6 @@ std::string base64(const std::string& in) {
         out += k[v >> 18], out += k[(v >> 12) & 63], out += k[(v >> 6) & 63], out += '=';
     }
     return out;
-}
-
-std::string xmlEscape(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '<')
-            o += "&lt;";
-        else if (c == '>')
-            o += "&gt;";
-        else if (c == '&')
-            o += "&amp;";
-        else
-            o += c;
-    }
-    return o;
 }
 
 std::string hex(Rgb c) {

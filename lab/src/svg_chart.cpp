@@ -4,28 +4,12 @@
 #include <cstdio>
 #include <sstream>
 
+#include "facet/escape.h"
 #include "facet/lab/energy.h"
 
 namespace facet::energy {
 
 namespace {
-
-std::string esc(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '<')
-            o += "&lt;";
-        else if (c == '>')
-            o += "&gt;";
-        else if (c == '&')
-            o += "&amp;";
-        else if (c == '"')
-            o += "&quot;";
-        else
-            o += c;
-    }
-    return o;
-}
 
 std::string num(double v) {
     char b[32];
@@ -88,7 +72,8 @@ std::string svgLineChart(const SvgChart& c) {
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
     o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
     o << "<text x=\"" << num(left + pw / 2)
-      << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << esc(c.title) << "</text>\n";
+      << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << xmlEscape(c.title)
+      << "</text>\n";
     // Grid, ticks and labels.
     const double xs = niceStep(x1 - x0, 9), ys = niceStep(y1 - y0, 8);
     for (double x = std::ceil(x0 / xs - 1e-9) * xs; x <= x1 + 1e-9 * xs; x += xs) {
@@ -111,9 +96,9 @@ std::string svgLineChart(const SvgChart& c) {
     o << "<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(pw)
       << "\" height=\"" << num(ph) << "\" fill=\"none\" stroke=\"black\"/>\n";
     o << "<text x=\"" << num(left + pw / 2) << "\" y=\"" << num(H - 12)
-      << "\" text-anchor=\"middle\">" << esc(c.x_label) << "</text>\n";
+      << "\" text-anchor=\"middle\">" << xmlEscape(c.x_label) << "</text>\n";
     o << "<text transform=\"translate(18 " << num(top + ph / 2)
-      << ") rotate(-90)\" text-anchor=\"middle\">" << esc(c.y_label) << "</text>\n";
+      << ") rotate(-90)\" text-anchor=\"middle\">" << xmlEscape(c.y_label) << "</text>\n";
     if (std::isfinite(c.reference_y) && c.reference_y >= y0 && c.reference_y <= y1)
         o << "<line x1=\"" << num(left) << "\" y1=\"" << num(Y(c.reference_y)) << "\" x2=\""
           << num(left + pw) << "\" y2=\"" << num(Y(c.reference_y))
@@ -134,7 +119,7 @@ std::string svgLineChart(const SvgChart& c) {
           << num(left + pw + 36) << "\" y2=\"" << num(ly) << "\" stroke=\"" << col
           << "\" stroke-width=\"2\"/>\n";
         o << "<text x=\"" << num(left + pw + 42) << "\" y=\"" << num(ly + 4) << "\">"
-          << esc(s.label) << "</text>\n";
+          << xmlEscape(s.label) << "</text>\n";
     }
     o << "</svg>\n";
     return o.str();

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "facet/emit.h"
+#include "facet/escape.h"
 #include "facet/program.h"
 #include "facet/runtime/check.h"
 #include "facet/runtime/spirv.h"
@@ -250,12 +251,6 @@ std::string benchChartSvg(const BenchReport& r) {
     for (const BenchRow& row : r.rows) top = std::max(top, row.ns_per_eval);
     if (!(top > 0)) top = 1;
     const int h = 40 + static_cast<int>(r.rows.size()) * (bar_h + gap) + 20;
-    auto esc = [](const std::string& s) {
-        std::string o;
-        for (char c : s)
-            o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-        return o;
-    };
     const char* colour[] = {"#4e79a7", "#f28e2b", "#59a14f"};
     std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" +
                       std::to_string(left + width + 90) + "\" height=\"" + std::to_string(h) +
@@ -267,7 +262,7 @@ std::string benchChartSvg(const BenchReport& r) {
     for (const BenchRow& row : r.rows) {
         const int w = static_cast<int>(width * row.ns_per_eval / top + 0.5);
         out += "<text x=\"" + std::to_string(left - 6) + "\" y=\"" + std::to_string(y + 11) +
-               "\" text-anchor=\"end\">" + esc(row.name) + " (" + backendName(row.backend) +
+               "\" text-anchor=\"end\">" + xmlEscape(row.name) + " (" + backendName(row.backend) +
                ")</text>\n";
         out += "<rect x=\"" + std::to_string(left) + "\" y=\"" + std::to_string(y) + "\" width=\"" +
                std::to_string(std::max(w, 1)) + "\" height=\"" + std::to_string(bar_h) +

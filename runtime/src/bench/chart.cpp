@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "facet/emit.h"
+#include "facet/escape.h"
 #include "facet/program.h"
 #include "facet/runtime/check.h"
 #include "facet/runtime/exact.h"
@@ -65,10 +66,6 @@ struct Source {
     double value[3] = {0, 0, 0};
 };
 
-std::string roleWord(Role r) {
-    return roleName(r);
-}
-
 // The variant's parameters from the reference's, by role (see chart.h); *words says how.
 std::vector<Source> mapParams(const Function& a, const Function& r,
                               const std::pair<std::string, double>* setting, std::string* words) {
@@ -110,7 +107,7 @@ std::vector<Source> mapParams(const Function& a, const Function& r,
                       " + 1))^2";
             }
             if (p.role != Role::None && s.kind == Source::Constant)
-                how += " (no " + roleWord(p.role) + " in " + r.name + ")";
+                how += " (no " + std::string(roleName(p.role)) + " in " + r.name + ")";
         }
         out.push_back(s);
         if (!words->empty()) *words += ", ";
@@ -430,18 +427,12 @@ std::string chartSvg(const ChartReport& r, const ChartFamily& f) {
     const int pw = 330, ph = 300, ml = 58, mt = 46, gap = 40;
     const int W = ml + 4 * (pw + gap),
               H = mt + ph + 50 + 16 * static_cast<int>(f.points.size() / 4 + 1);
-    auto esc = [](const std::string& s) {
-        std::string o;
-        for (char c : s)
-            o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-        return o;
-    };
     std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(W) +
                       "\" height=\"" + std::to_string(H) +
                       "\" font-family=\"sans-serif\" font-size=\"10\">\n<rect width=\"100%\" "
                       "height=\"100%\" fill=\"white\"/>\n";
-    out += "<text x=\"8\" y=\"18\" font-size=\"14\">" + esc(f.title) + ": error against cost (" +
-           std::to_string(r.count) + " samples; front in red)</text>\n";
+    out += "<text x=\"8\" y=\"18\" font-size=\"14\">" + xmlEscape(f.title) +
+           ": error against cost (" + std::to_string(r.count) + " samples; front in red)</text>\n";
     // A floor for drawing only: errors below it (exact results) sit on the bottom line.
     const double efloor = 1e-17;
     struct Panel {
@@ -522,7 +513,7 @@ std::string chartSvg(const ChartReport& r, const ChartFamily& f) {
             out += "<circle cx=\"" + fmtG("%.1f", X(p.x)) + "\" cy=\"" + fmtG("%.1f", Y(p.y)) +
                    "\" r=\"4\" fill=\"" + colours[p.i % 10] + "\"" +
                    (p.front ? " stroke=\"#d62728\" stroke-width=\"2\"" : "") + "><title>" +
-                   esc(f.points[p.i].label) + "</title></circle>\n";
+                   xmlEscape(f.points[p.i].label) + "</title></circle>\n";
             out += "<text x=\"" + fmtG("%.1f", X(p.x) + 5) + "\" y=\"" + fmtG("%.1f", Y(p.y) - 4) +
                    "\" font-size=\"8\" fill=\"#444\">" + std::to_string(p.i + 1) + "</text>\n";
         }
@@ -537,8 +528,8 @@ std::string chartSvg(const ChartReport& r, const ChartFamily& f) {
         const ChartPoint& p = f.points[i];
         out += "<text x=\"" + std::to_string(ml + col * (pw + gap)) + "\" y=\"" +
                std::to_string(mt + ph + 34 + row * 16) + "\" fill=\"" + colours[i % 10] + "\">" +
-               std::to_string(i + 1) + ". " + esc(p.label) +
-               (p.reference != p.function ? " vs " + esc(p.reference) : "") + "</text>\n";
+               std::to_string(i + 1) + ". " + xmlEscape(p.label) +
+               (p.reference != p.function ? " vs " + xmlEscape(p.reference) : "") + "</text>\n";
     }
     return out + "</svg>\n";
 }

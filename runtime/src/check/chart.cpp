@@ -5,20 +5,10 @@
 #include <cstdio>
 #include <sstream>
 
+#include "facet/escape.h"
 #include "facet/runtime/check.h"
 
 namespace facet::rt {
-
-namespace {
-
-std::string esc(const std::string& s) {
-    std::string o;
-    for (char c : s)
-        o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-    return o;
-}
-
-}  // namespace
 
 std::string checkChartSvg(const std::vector<ModelCheck>& checks) {
     const int row = 22, left = 290, width = 1000, plot = width - left - 150, top = 60;
@@ -73,7 +63,7 @@ std::string checkChartSvg(const std::vector<ModelCheck>& checks) {
         const ModelCheck& c = checks[i];
         int y = top + static_cast<int>(i) * row;
         s << "<text x='" << left - 8 << "' y='" << y + 14 << "' text-anchor='end'"
-          << (c.pass() ? "" : " font-weight='bold'") << ">" << esc(c.name) << "</text>\n";
+          << (c.pass() ? "" : " font-weight='bold'") << ">" << xmlEscape(c.name) << "</text>\n";
         const int bar_h = bars.empty() ? 7 : std::max(2, 15 / static_cast<int>(bars.size()));
         std::string right;
         for (const PairReport& p : c.pairs) {
