@@ -146,12 +146,22 @@ class Rewriter {
         else
             return kNone;
         if (at(sq).a != at(sq).b) return kNone;
+        const std::string name = b.name;
+        b.name.clear();
+        uint32_t s = oneMinusSquare(b, at(sq).a);
+        if (s == kNone) return b.name = name, kNone;
+        if (negate) s = b.op(Op::Neg, s);
+        if (!name.empty() && b.fn().nodes[s].name.empty()) b.fn().nodes[s].name = name;
+        return s;
+    }
+
+    /// 1 − c² as |a × b|² for the unit cosine c (node of the source function), built in b
+    /// from the mapped operands; kNone (and nothing built) when c is not one.
+    uint32_t oneMinusSquare(Builder& b, uint32_t c) {
         Vec3 a, v;
         uint32_t dot;
         double lo;
-        if (!matchUnitCosine(at(sq).a, &a, &v, &dot, &lo)) return kNone;
-        const std::string name = b.name;
-        b.name.clear();
+        if (!matchUnitCosine(c, &a, &v, &dot, &lo)) return kNone;
         // a × b = (ay bz − az by, az bx − ax bz, ax by − ay bx), as the lowering's cross().
         auto comp = [&](int i, int j) {
             return b.op(Op::Sub, b.op(Op::Mul, map_[a.c[i]], map_[v.c[j]]),
@@ -165,9 +175,58 @@ class Rewriter {
             const double rest = evalOp(p, Op::Sub, 1.0, evalOp(p, Op::Mul, lo, lo));
             s = b.op(Op::Select, b.op(Op::Gt, map_[dot], b.constant(lo)), s, b.constant(rest));
         }
-        if (negate) s = b.op(Op::Neg, s);
-        if (!name.empty() && b.fn().nodes[s].name.empty()) b.fn().nodes[s].name = name;
         return s;
+    }
+
+    /// Rule split_square: (s − 1)·c² + 1 = s·c² + (1 − c²), then 1 − c² = |a × b|² (rule
+    /// lagrange) for the unit cosine c. GGX's denominator as engines write it (Walter et al.
+    /// 2007, eq. 33, expanded: NoH² (α² − 1) + 1): at small α and NoH → 1 the left side is
+    /// the difference of two numbers near 1, so it keeps only the ~6e-8 rounding of the float
+    /// cosine against a true value ~α² (at α = 1e-3, 1e-6: 6 % off); the right side is a sum
+    /// of two non-negative terms (for s >= 0) each correct to a few ulps. Matched: 1 + (s − 1)·c²
+    /// and 1 − (1 − s)·c², in either operand order, c² as c·c or (s − 1)·c·c. Domain: c a
+    /// unit cosine (as lagrange); s any (the identity is exact algebra). Applied only with
+    /// lagrange on: without it the split form cancels in 1 − c² just the same.
+    uint32_t splitSquare(Builder& b, const Node& n) {
+        uint32_t prod;
+        bool minus;  // 1 − (1 − s)·c²
+        if (n.op == Op::Add && isConst(n.b, 1.0))
+            prod = n.a, minus = false;
+        else if (n.op == Op::Add && isConst(n.a, 1.0))
+            prod = n.b, minus = false;
+        else if (n.op == Op::Sub && isConst(n.a, 1.0))
+            prod = n.b, minus = true;
+        else
+            return kNone;
+        if (at(prod).op != Op::Mul) return kNone;
+        // The factor (s − 1) or (1 − s), and the cosine c with c² written c·c beside it or
+        // as ((s − 1)·c)·c.
+        auto factorOf = [&](uint32_t f, uint32_t* s) {
+            const Node& d = at(f);
+            if (d.op != Op::Sub) return false;
+            if (!minus && isConst(d.b, 1.0)) return *s = d.a, true;
+            if (minus && isConst(d.a, 1.0)) return *s = d.b, true;
+            return false;
+        };
+        uint32_t s = kNone, c = kNone, sq = kNone;
+        const Node& p = at(prod);
+        for (int k = 0; k < 2 && c == kNone; ++k) {
+            const uint32_t f = k == 0 ? p.a : p.b, g = k == 0 ? p.b : p.a;
+            if (factorOf(f, &s) && at(g).op == Op::Mul && at(g).a == at(g).b) {
+                c = at(g).a, sq = g;  // (s − 1)·(c·c)
+            } else if (at(f).op == Op::Mul && at(f).b == g && factorOf(at(f).a, &s)) {
+                c = g;  // ((s − 1)·c)·c
+            }
+        }
+        if (c == kNone) return kNone;
+        const std::string name = b.name;
+        b.name.clear();
+        const uint32_t rest = oneMinusSquare(b, c);
+        if (rest == kNone) return b.name = name, kNone;
+        const uint32_t c2 = sq != kNone ? map_[sq] : b.op(Op::Mul, map_[c], map_[c]);
+        const uint32_t r = b.op(Op::Add, b.op(Op::Mul, map_[s], c2), rest);
+        if (!name.empty() && b.fn().nodes[r].name.empty()) b.fn().nodes[r].name = name;
+        return r;
     }
 
     /// Rule sqrt1pm1: sqrt(1 + x) − 1 = x / (sqrt(1 + x) + 1) (multiplied and divided by the
@@ -246,7 +305,8 @@ class Rewriter {
 
     uint32_t rewrite(Builder& b, const Node& n) {
         uint32_t r = kNone;
-        if (rules_.lagrange) r = lagrange(b, n);
+        if (rules_.lagrange && rules_.split_square) r = splitSquare(b, n);
+        if (r == kNone && rules_.lagrange) r = lagrange(b, n);
         if (r == kNone && rules_.sqrt1pm1) r = sqrt1pm1(b, n);
         if (r == kNone && rules_.half_angle) r = halfAngle(b, n);
         return r;

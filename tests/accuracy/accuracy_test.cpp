@@ -258,6 +258,20 @@ TEST(Rewrite, LagrangeIdentity) {
     expectIdentity("let c = max(NoH, 0)\nreturn 1 - c * c + alpha", only, recs);
 }
 
+TEST(Rewrite, SplitSquareIdentity) {
+    AccuracyRewrites only;
+    only.sqrt1pm1 = only.half_angle = false;
+    const std::vector<Rec> recs = identityRecords();
+    expectIdentity("let a2 = alpha * alpha\nreturn (a2 - 1) * (NoH * NoH) + 1", only, recs);
+    expectIdentity("let c = clamp(NoH, 0, 1)\nreturn 1 + c * c * (alpha - 1)", only, recs);
+    expectIdentity("let c = max(NoH, 0)\nreturn (alpha - 1) * c * c + 1", only, recs);
+    expectIdentity("return 1 - (1 - alpha) * NoH * NoH", only, recs);
+    // Not a unit cosine: left as written.
+    const Function f = testTerm("return (alpha - 1) * (alpha * alpha) + 1", Precision::F64, &only);
+    EXPECT_EQ(printIr(f), printIr(testTerm("return (alpha - 1) * (alpha * alpha) + 1",
+                                           Precision::F64, nullptr)));
+}
+
 TEST(Rewrite, Sqrt1pm1Identity) {
     AccuracyRewrites only;
     only.lagrange = only.half_angle = false;
@@ -292,8 +306,7 @@ TEST(Rewrite, RulesTurnOffAndUnrewrittenTermsAreLeft) {
 
 /// The largest float relative error against the exact (Intended) value over the records where
 /// the inputs allow it: kappa · u <= 1e-6 (issue 9's goal), beside the largest kappa · u there.
-double maxFloatError(const std::string& name, const std::vector<Rec>& recs) {
-    const Function f32 = term(name, Precision::F32), f64 = term(name, Precision::F64);
+double maxFloatError(const Function& f32, const Function& f64, const std::vector<Rec>& recs) {
     ExactEvaluator ex(f64);
     double worst = 0;
     for (const Rec& r : recs) {
@@ -304,6 +317,10 @@ double maxFloatError(const std::string& name, const std::vector<Rec>& recs) {
         worst = std::max(worst, std::fabs(got[0] - e.value[0]) / std::fabs(e.value[0]));
     }
     return worst;
+}
+
+double maxFloatError(const std::string& name, const std::vector<Rec>& recs) {
+    return maxFloatError(term(name, Precision::F32), term(name, Precision::F64), recs);
 }
 
 /// Near the mirror direction at alpha = 1e-3: H within 3 alpha of N.
@@ -336,10 +353,30 @@ TEST(Rewrite, GgxAndBeckmannNearTheMirrorInFloat) {
     EXPECT_GT(bk_u, 1e-3);
 }
 
+/// GGX as engines write its denominator, NoH² (α² − 1) + 1 (Walter et al. 2007, eq. 33
+/// expanded), a user's term rather than the library's: rule split_square takes it from the
+/// unrewritten form's loss to the library ggx's accuracy near the mirror at alpha 1e-3.
+const char* kEngineGgx =
+    "let a2 = max(alpha * alpha, 1e-18)\nlet c = clamp(NoH, 0, 1)\n"
+    "let d = (a2 - 1) * (c * c) + 1\nreturn a2 / (PI * d * d)";
+
+TEST(Rewrite, EngineFormGgxNearTheMirrorInFloat) {
+    const std::vector<Rec> recs = nearMirror(1e-3, 400);
+    AccuracyRewrites off;
+    off.split_square = false;
+    const Function f64 = testTerm(kEngineGgx, Precision::F64, nullptr);
+    const double on =
+        maxFloatError(testTerm(kEngineGgx, Precision::F32, &defaultAccuracyRewrites()), f64, recs);
+    const double without = maxFloatError(testTerm(kEngineGgx, Precision::F32, &off), f64, recs);
+    std::printf("engine-form ggx near mirror, float vs exact: %.3g (without split_square %.3g)\n",
+                on, without);
+    EXPECT_LE(on, 1e-6);
+    EXPECT_GT(without, 1e-3);
+}
+
 // ---- avoidable error -------------------------------------------------------------------------
 
-AccuracyReport judge(const std::string& name) {
-    const Function f32 = term(name, Precision::F32), f64 = term(name, Precision::F64);
+AccuracyReport judge(const Function& f32, const Function& f64) {
     std::vector<ParamSpec> params = f64.params;
     SampleSet s = nearMirrorSamples(params, 300, 5);
     std::vector<double> got(s.count() * 3);
@@ -352,6 +389,10 @@ AccuracyReport judge(const std::string& name) {
                          {{Backend::Cpu, got}}, AccuracyOptions{});
 }
 
+AccuracyReport judge(const std::string& name) {
+    return judge(term(name, Precision::F32), term(name, Precision::F64));
+}
+
 TEST(Avoidable, FailsOnGgxUnrewrittenAndPassesOnGgx) {
     const AccuracyReport u = judge("ggx_unrewritten"), g = judge("ggx");
     std::printf("%s", accuracyMarkdown({{"ggx_unrewritten", u}, {"ggx", g}}).c_str());
@@ -359,6 +400,15 @@ TEST(Avoidable, FailsOnGgxUnrewrittenAndPassesOnGgx) {
     EXPECT_FALSE(g.fails());
     EXPECT_TRUE(judge("beckmann_unrewritten").fails());
     EXPECT_FALSE(judge("beckmann").fails());
+}
+
+TEST(Avoidable, EngineFormGgxPassesOnlyWithSplitSquare) {
+    AccuracyRewrites off;
+    off.split_square = false;
+    const Function f64 = testTerm(kEngineGgx, Precision::F64, nullptr);
+    EXPECT_TRUE(judge(testTerm(kEngineGgx, Precision::F32, &off), f64).fails());
+    EXPECT_FALSE(
+        judge(testTerm(kEngineGgx, Precision::F32, &defaultAccuracyRewrites()), f64).fails());
 }
 
 }  // namespace

@@ -30,6 +30,9 @@ Function eliminateDeadCode(const Function& fn);
 struct AccuracyRewrites {
     /// 1 − dot(a, b)² → |a × b|² for unit a, b (GGX and Beckmann D near the mirror direction).
     bool lagrange = true;
+    /// (s − 1)·c² + 1 → s·c² + |a × b|² for a unit cosine c (GGX's denominator as engines
+    /// write it); needs lagrange.
+    bool split_square = true;
     /// sqrt(1 + x) − 1 → x / (sqrt(1 + x) + 1) (Smith Λ at small α or normal incidence).
     bool sqrt1pm1 = true;
     /// L·H, V·H → |L + V| / 2 for unit L, V (near L = −V, where V·H cancels and can flip sign).
