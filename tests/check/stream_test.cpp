@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <random>
 
 #include "../support/test_util.h"
 #include "facet/runtime/check.h"
@@ -66,7 +67,7 @@ TEST(Stream, P99IsExactBelowTheHistogramsLimitAndAnUpperBoundAbove) {
         b.push_back(1.0);
         allowed.push_back(1.0);
     }
-    PairAccumulator acc(Backend::Cpu, Backend::Reference, "", 1.0);
+    PairAccumulator acc(Backend::Cpu, Backend::Reference, "");
     for (size_t first = 0; first < a.size(); first += 99)  // chunks of 33 samples
         acc.add(first / 3, std::min<size_t>(99, a.size() - first), a.data() + first,
                 b.data() + first, allowed.data() + first, nullptr, nullptr, 0, nullptr);
@@ -78,7 +79,7 @@ TEST(Stream, P99IsExactBelowTheHistogramsLimitAndAnUpperBoundAbove) {
 
     // Distances 100000 + i for i in [0, 200): all past kExactUlps = 65536, in [2^16, 2^17):
     // the p99 (100000 + 198) is reported as the bucket's top edge, 2^17 - 1, and marked.
-    PairAccumulator big(Backend::Cpu, Backend::Reference, "", 1.0);
+    PairAccumulator big(Backend::Cpu, Backend::Reference, "");
     std::vector<double> a2, b2(200, 1.0), al2(200, 1.0);
     for (uint64_t i = 0; i < 200; ++i) a2.push_back(ulpsAboveOne(100000 + i));
     big.add(0, 200, a2.data(), b2.data(), al2.data(), nullptr, nullptr, 0, nullptr);
@@ -96,10 +97,44 @@ TEST(Stream, MaxRelUsesTheFloorOfTheWholeStream) {
     std::vector<double> a = {1e-9 + 1e-10, 1e-9, 1e-9, 1.0, 1.0, 1.0};
     std::vector<double> b = {1e-9, 1e-9, 1e-9, 1.0, 1.0, 1.0};
     std::vector<double> allowed(6, 1.0);
-    PairAccumulator acc(Backend::Vulkan, Backend::Reference, "", 1.0);
+    PairAccumulator acc(Backend::Vulkan, Backend::Reference, "");
     acc.add(0, 3, a.data(), b.data(), allowed.data(), nullptr, nullptr, 0, nullptr);
     acc.add(1, 3, a.data() + 3, b.data() + 3, allowed.data() + 3, nullptr, nullptr, 0, nullptr);
     EXPECT_NEAR(acc.finish().max_rel, 1e-10 / 1e-6, 1e-12);
+}
+
+TEST(Stream, MaxRelIsTheWholeStreamsInOnePassWhateverTheOrder) {
+    // |b| over 30 decades, differences over 20, with the stream's largest |b| placed first,
+    // last or nowhere special: the streamed max_rel (one pass, the floor known only at the end)
+    // equals the definition computed directly here over the whole stream, bit for bit.
+    std::mt19937_64 g(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (int order = 0; order < 3; ++order) {
+        std::vector<double> a, b;
+        for (int i = 0; i < 3000; ++i) {
+            const double bi = (u(g) < 0.5 ? -1 : 1) * std::pow(10.0, -24 + 30 * u(g));
+            b.push_back(i % 97 == 0 ? 0.0 : bi);
+            a.push_back(b.back() + std::fabs(bi) * std::pow(10.0, -12 + 20 * u(g)));
+        }
+        auto big = std::max_element(b.begin(), b.end(),
+                                    [](double x, double y) { return std::fabs(x) < std::fabs(y); });
+        const size_t at = static_cast<size_t>(big - b.begin());
+        const size_t to = order == 0 ? 0 : order == 1 ? b.size() - 1 : at;
+        std::swap(b[at], b[to]), std::swap(a[at], a[to]);
+        double largest = 0;
+        for (double x : b) largest = std::max(largest, std::fabs(x));
+        const double floor = std::max(1e-6 * largest, 1e-30);
+        double want = 0;
+        for (size_t i = 0; i < a.size(); ++i)
+            want = std::max(want, std::fabs(a[i] - b[i]) / std::max(std::fabs(b[i]), floor));
+        std::vector<double> allowed(a.size(), 1e300);
+        PairAccumulator acc(Backend::Cpu, Backend::Reference, "");
+        for (size_t first = 0; first < a.size(); first += 300)
+            acc.add(first / 3, 300, a.data() + first, b.data() + first, allowed.data() + first,
+                    nullptr, nullptr, 0, nullptr);
+        EXPECT_EQ(acc.finish().max_rel, want) << "order " << order;
+        EXPECT_EQ(comparePair(Backend::Cpu, Backend::Reference, a, b, allowed, "").max_rel, want);
+    }
 }
 
 TEST(Stream, WorstValuesKeepTheirSamplesInputs) {
@@ -111,7 +146,7 @@ TEST(Stream, WorstValuesKeepTheirSamplesInputs) {
     a[4] = 1.5;                 // sample 1, channel g: over tolerance
     a[8] = ulpsAboveOne(1000);  // sample 2, channel b: within tolerance, 1000 ulps
     a[0] = ulpsAboveOne(3);     // sample 0, channel r: 3 ulps
-    PairAccumulator acc(Backend::Vulkan, Backend::Cpu, "", 1.0);
+    PairAccumulator acc(Backend::Vulkan, Backend::Cpu, "");
     acc.add(0, 3, a.data(), b.data(), allowed.data(), nullptr, records.data(), 2, regions.data());
     acc.add(1, 6, a.data() + 3, b.data() + 3, allowed.data() + 3, nullptr, records.data() + 2, 2,
             regions.data() + 1);
@@ -176,7 +211,6 @@ TEST(Stream, AChunkedCheckReportsWhatOnePassReports) {
             EXPECT_EQ(a.pairs[k].b, b.pairs[k].b);
             expectSameReport(a.pairs[k], b.pairs[k], std::string(name) + " " + a.pairs[k].key());
         }
-        EXPECT_GT(b.times.floor_pass, 0.0) << "more than one chunk: the floor pass ran";
     }
 }
 

@@ -350,7 +350,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
             generateSampleRange(specs, total, opts_.seed, first, n, s);
         out->times.samples += now() - ts;
     };
-    // A single chunk can take the user's set itself (moved): keep it for a second pass.
+    // A single chunk can take the user's set itself (moved).
     const bool one_chunk = total <= chunk;
 
     // The backends that run here, each made ready once.
@@ -377,33 +377,6 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     std::vector<double>* values = scratch_->values;
     for (size_t b = 0; b < kBackendCount; ++b) values[b].clear();  // none from the last model
     SampleSet& s = scratch_->samples;
-    // The relative error's floor needs each pair's largest |b| over all samples: with more than
-    // one chunk, a first pass runs the backends on the pairs' b side to find it.
-    double largest[kBackendCount] = {};
-    auto noteLargest = [&](Backend b) {
-        for (double x : values[static_cast<size_t>(b)])
-            if (std::isfinite(x))
-                largest[static_cast<size_t>(b)] =
-                    std::max(largest[static_cast<size_t>(b)], std::fabs(x));
-    };
-    if (!one_chunk) {
-        double tf = now();
-        ModelCheck scratch;
-        for (size_t first = 0; first < total; first += chunk) {
-            chunkAt(first, &s);
-            for (Backend b : out->backends) {
-                bool is_b = false;
-                for (const CheckPair& p : pairs) is_b |= p.b == b;
-                if (!is_b) continue;
-                if (!run(b, prepared[static_cast<size_t>(b)], s, &values[static_cast<size_t>(b)],
-                         &scratch, error))
-                    return false;
-                noteLargest(b);
-            }
-        }
-        out->times.floor_pass = now() - tf;
-    }
-
     std::vector<PairAccumulator> acc;
     std::vector<std::vector<double>>& allowed = scratch_->allowed;
     std::vector<std::vector<uint8_t>>& unstable = scratch_->unstable;
@@ -423,8 +396,6 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
                 opts_.test_perturb(backendName(b), &values[static_cast<size_t>(b)]);
         }
         if (acc.empty()) {
-            if (one_chunk)
-                for (Backend b : out->backends) noteLargest(b);
             for (const CheckPair& p : pairs) {
                 const bool to_ref = !backendInfo(p.b).is_float;
                 std::string words =
@@ -433,7 +404,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
                         ? "sum of both targets' doubled running error bounds (transcendentals "
                           "differ)"
                         : "0 ulp: only + - * / sqrt, select, min, max, all exactly rounded on both";
-                acc.emplace_back(p.a, p.b, words, largest[static_cast<size_t>(p.b)]);
+                acc.emplace_back(p.a, p.b, words);
             }
         }
         // Per-value tolerances from first-order error bounds (judge.h).
@@ -472,7 +443,8 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
 
     // Accuracy against the exact reference, on a bounded subset (accuracy.h): the stream's first
     // samples, the float-vs-reference pairs' worst samples, and the near-mirror samples.
-    SampleSet sub = from_csv ? slice(s, 0, std::min(opts_.accuracy.subset, s.count()))
+    const SampleSet& whole = one_chunk ? s : user;  // a user's set: moved into s if one chunk
+    SampleSet sub = from_csv ? slice(whole, 0, std::min(opts_.accuracy.subset, whole.count()))
                              : generateSampleRange(specs, total, opts_.seed, 0,
                                                    std::min(opts_.accuracy.subset, total));
     std::vector<std::string> regions;

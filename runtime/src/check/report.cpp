@@ -184,8 +184,7 @@ std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker
               {"pipeline", c.times.pipeline},
               {"vulkan_gpu", c.times.vulkan_gpu},
               {"bounds", c.times.bounds},
-              {"compare", c.times.compare},
-              {"floor_pass", c.times.floor_pass}}},
+              {"compare", c.times.compare}}},
             {"columns", c.columns}};
         for (Backend b : c.backends)
             m["seconds"][std::string(backendName(b)) + "_run"] =

@@ -29,9 +29,8 @@ int log2Floor(uint64_t u) {
 
 }  // namespace
 
-PairAccumulator::PairAccumulator(Backend a, Backend b, std::string tolerance_words,
-                                 double largest_b)
-    : floor_(std::max(1e-6 * largest_b, 1e-30)), exact_(kExactUlps, 0) {
+PairAccumulator::PairAccumulator(Backend a, Backend b, std::string tolerance_words)
+    : exact_(kExactUlps, 0) {
     r_.a = a;
     r_.b = b;
     r_.tolerance = std::move(tolerance_words);
@@ -51,6 +50,30 @@ void PairAccumulator::keep(std::vector<Worst>* list, bool failure, Worst w, cons
     if (list->size() > kWorst) list->pop_back();
 }
 
+// max_rel is max_i diff_i / max(|b_i|, F), F = 1e-6 × the largest |b| of the whole stream,
+// known only at its end. As a function of F each value is g_i(F) = diff_i / max(|b_i|, F),
+// non-increasing; g_k >= g_i for every F when diff_k >= diff_i and r_k >= r_i (r = diff / |b|;
+// this holds for the rounded quotients too, division being monotone). So the values no other
+// value dominates that way, a front sorted by diff ascending and so r descending, give the
+// maximum exactly; a value with |b_i| at or below the floor so far (which only grows) counts as
+// diff_i / F, and of those only the largest diff is kept.
+void PairAccumulator::noteRelative(double diff, double abs_b) {
+    if (!(diff > 0)) return;
+    if (abs_b <= 1e-6 * largest_b_) {
+        small_diff_ = std::max(small_diff_, diff);
+        return;
+    }
+    const RelPoint p{diff, abs_b, diff / abs_b};
+    auto at = std::lower_bound(rel_front_.begin(), rel_front_.end(), diff,
+                               [](const RelPoint& x, double d) { return x.diff < d; });
+    if (at != rel_front_.end() && at->r >= p.r) return;  // dominated
+    auto from = at;
+    while (from != rel_front_.begin() && (from - 1)->r <= p.r) --from;
+    auto to = at;
+    while (to != rel_front_.end() && to->diff <= diff && to->r <= p.r) ++to;
+    rel_front_.insert(rel_front_.erase(from, to), p);
+}
+
 void PairAccumulator::add(size_t first_sample, size_t n, const double* a, const double* b,
                           const double* allowed_abs, const uint8_t* unstable, const float* records,
                           uint32_t stride, const uint8_t* regions) {
@@ -59,6 +82,7 @@ void PairAccumulator::add(size_t first_sample, size_t n, const double* a, const 
         const float fa = static_cast<float>(a[i]), fb = static_cast<float>(b[i]);
         const bool finite_a = std::isfinite(a[i]), finite_b = std::isfinite(b[i]);
         const uint64_t u = ulpDistance(fa, fb);
+        if (finite_b) largest_b_ = std::max(largest_b_, std::fabs(b[i]));
         // The distance that enters the p99 and the largest distances: 0 for NaN against a
         // number and at unstable branches.
         uint64_t dist = u == UINT64_MAX ? 0 : u;
@@ -73,7 +97,7 @@ void PairAccumulator::add(size_t first_sample, size_t n, const double* a, const 
                 dist = 0;
             } else {
                 r_.max_ulp = std::max(r_.max_ulp, dist);
-                r_.max_rel = std::max(r_.max_rel, diff / std::max(std::fabs(b[i]), floor_));
+                noteRelative(diff, std::fabs(b[i]));
             }
             const bool ok =
                 allowed_abs[i] == 0 ? fa == fb || (fa == 0 && fb == 0) : diff <= allowed_abs[i];
@@ -100,6 +124,10 @@ void PairAccumulator::add(size_t first_sample, size_t n, const double* a, const 
 
 PairReport PairAccumulator::finish() const {
     PairReport r = r_;
+    const double floor = std::max(1e-6 * largest_b_, 1e-30);
+    r.max_rel = small_diff_ / floor;
+    for (const RelPoint& p : rel_front_)
+        r.max_rel = std::max(r.max_rel, p.diff / std::max(p.abs_b, floor));
     if (r.values) {
         // The k-th smallest distance (0-based), k = floor(0.99 n), at most n - 1.
         const uint64_t k = std::min<uint64_t>(
@@ -135,10 +163,7 @@ PairReport PairAccumulator::finish() const {
 PairReport comparePair(Backend a_backend, Backend b_backend, const std::vector<double>& a,
                        const std::vector<double>& b, const std::vector<double>& allowed_abs,
                        const std::string& tolerance_words, const std::vector<uint8_t>* unstable) {
-    double largest = 0;
-    for (double x : b)
-        if (std::isfinite(x)) largest = std::max(largest, std::fabs(x));
-    PairAccumulator acc(a_backend, b_backend, tolerance_words, largest);
+    PairAccumulator acc(a_backend, b_backend, tolerance_words);
     acc.add(0, a.size(), a.data(), b.data(), allowed_abs.data(),
             unstable ? unstable->data() : nullptr, nullptr, 0, nullptr);
     return acc.finish();

@@ -47,9 +47,6 @@ struct CheckOptions {
 struct CheckTimes {
     double glslang = 0, pipeline = 0, samples = 0, vulkan_gpu = 0, bounds = 0, compare = 0;
     double run[kBackendCount] = {};  // per Backend: running it (Vulkan: upload and download too)
-    // The first pass over the samples when there is more than one chunk: the largest |b| of
-    // each pair (the relative error's floor), before the comparison pass.
-    double floor_pass = 0;
 };
 
 struct ModelCheck {

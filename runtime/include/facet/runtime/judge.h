@@ -138,14 +138,14 @@ struct PairReport {
 /// length: counts, max ulp and max relative error as running values, the p99 ulp from a
 /// histogram (exact counts for distances below kExactUlps, one bucket per power of two above),
 /// and the worst values with their samples' inputs. The result is the same as comparing the
-/// whole stream at once, given `largest_b`: the largest finite |b| over the whole stream (the
-/// relative error's floor is 1e-6 of it).
+/// whole stream at once, the relative error's floor included (1e-6 of the largest finite |b|
+/// over the whole stream, known only at the end: compare.cpp, noteRelative, keeps what it takes).
 class PairAccumulator {
   public:
     static constexpr size_t kWorst = 5;
     static constexpr uint64_t kExactUlps = uint64_t{1} << 16;
 
-    PairAccumulator(Backend a, Backend b, std::string tolerance_words, double largest_b);
+    PairAccumulator(Backend a, Backend b, std::string tolerance_words);
     /// The next `n` values of the stream (3 per sample: r, g, b), starting at sample
     /// `first_sample`. `allowed_abs[i]` is the absolute tolerance of value i (0 = the two must be
     /// identical floats). Values whose `unstable` flag is set (may be null) are checked but not
@@ -159,8 +159,13 @@ class PairAccumulator {
   private:
     void keep(std::vector<PairReport::Worst>* list, bool failure, PairReport::Worst w,
               const float* records, uint32_t stride, size_t chunk_sample, const uint8_t* regions);
+    void noteRelative(double diff, double abs_b);
+    struct RelPoint {
+        double diff, abs_b, r;
+    };
     PairReport r_;
-    double floor_;
+    double largest_b_ = 0, small_diff_ = 0;
+    std::vector<RelPoint> rel_front_;                 // diff ascending, r descending
     std::vector<uint64_t> exact_;                     // [ulp] for ulp < kExactUlps
     std::array<uint64_t, 64> log2_{};                 // [floor(log2(ulp))] for ulp >= kExactUlps
     std::vector<PairReport::Worst> fails_, largest_;  // each sorted, at most kWorst
