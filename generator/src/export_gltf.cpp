@@ -5,15 +5,18 @@
 // loss (another Fresnel curve, a conductor reduced to its normal-incidence reflectance) is
 // reported too, in each material's `extras.facet.approximations`. docs/EXPORT.md has the table.
 //
-// The mapping is knowledge about the glTF format, not about a term: it is keyed by the
-// models whose whole BRDF has a glTF counterpart (docs/EXPORT.md says why each one does).
+// Which models map, and how, is knowledge about each model: its `@gltf("field", EXPR, "note")`
+// traits (docs/LANGUAGE.md), so a user's model maps as the library's do. What glTF's fields
+// are is knowledge about the format, kept here (gltfFields).
 #include <algorithm>
 #include <array>
-#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "facet/export.h"
+#include "facet/lower.h"
+#include "facet/semantics.h"
 
 namespace facet {
 
@@ -38,63 +41,76 @@ ordered_json rgba(const std::array<double, 3>& c) {
     return {c[0], c[1], c[2], 1.0};
 }
 
-// One model's mapping: the parameters it consumes and how it fills a glTF material.
-struct Mapping {
-    std::vector<std::string> params;
-    std::function<void(const Values&, ordered_json& mat, std::vector<std::string>& approx)> fill;
-};
+// A field's value for a material: the model's `@gltf` expression lowered in double and
+// evaluated at the material's parameter values (the constant folder's arithmetic).
+std::array<double, 3> fieldValue(const ModelDecl& model, size_t field, const Values& v) {
+    const Function fn = lowerGltfField(model, field, Precision::F64);
+    std::vector<double> x(fn.nodes.size(), 0.0);
+    auto at = [&](uint32_t i) { return i == kNone ? 0.0 : x[i]; };
+    for (size_t i = 0; i < fn.nodes.size(); ++i) {
+        const Node& n = fn.nodes[i];
+        if (n.op == Op::Const)
+            x[i] = n.value;
+        else if (n.op == Op::Param)
+            x[i] = v.at(fn.params[n.index / 3].name)[n.index % 3];
+        else
+            x[i] = evalOp(Precision::F64, n.op, at(n.a), at(n.b), at(n.c));
+    }
+    std::array<double, 3> out{};
+    for (size_t c = 0; c < 3; ++c) out[c] = x[fn.outputs[std::min(c, fn.outputs.size() - 1)]];
+    return out;
+}
 
-const std::map<std::string, Mapping>& mappings() {
-    static const std::map<std::string, Mapping> m = {
-        // standard: glTF's own model (GGX, height-correlated Smith, Schlick, f0 = mix(0.04,
-        // base_color, metallic)); glTF weights the dielectric's diffuse by (1 - F), facet's
-        // standard by (1 - metallic) alone.
-        {"standard",
-         {{"base_color", "metallic", "roughness"},
-          [](const Values& v, ordered_json& mat, std::vector<std::string>& approx) {
-              mat["pbrMetallicRoughness"] = {{"baseColorFactor", rgba(v.at("base_color"))},
-                                             {"metallicFactor", v.at("metallic")[0]},
-                                             {"roughnessFactor", v.at("roughness")[0]}};
-              approx.push_back(
-                  "diffuse: glTF weights the dielectric diffuse by (1 - F), facet's standard "
-                  "by (1 - metallic) only");
-          }}},
-        // metal: conductor Fresnel from n + i k; glTF's metal is Schlick's curve from
-        // baseColor = F0 = ((n - 1)^2 + k^2) / ((n + 1)^2 + k^2), the same at normal incidence.
-        {"metal",
-         {{"n", "k", "roughness"},
-          [](const Values& v, ordered_json& mat, std::vector<std::string>& approx) {
-              std::array<double, 3> f0{};
-              for (int c = 0; c < 3; ++c) {
-                  const double n = v.at("n")[c], k = v.at("k")[c];
-                  f0[c] = ((n - 1) * (n - 1) + k * k) / ((n + 1) * (n + 1) + k * k);
-              }
-              mat["pbrMetallicRoughness"] = {{"baseColorFactor", rgba(f0)},
-                                             {"metallicFactor", 1.0},
-                                             {"roughnessFactor", v.at("roughness")[0]}};
-              approx.push_back(
-                  "n, k: reduced to baseColorFactor = F0 = ((n-1)^2+k^2)/((n+1)^2+k^2); glTF's "
-                  "Schlick Fresnel departs from the conductor Fresnel towards grazing");
-          }}},
-        // dielectric_ggx: Lambert albedo + GGX with the exact dielectric Fresnel of `ior`;
-        // glTF: metallic 0, KHR_materials_ior (glTF's f0 = ((ior - 1)/(ior + 1))^2, Schlick).
-        {"dielectric_ggx",
-         {{"albedo", "ior", "roughness"},
-          [](const Values& v, ordered_json& mat, std::vector<std::string>& approx) {
-              mat["pbrMetallicRoughness"] = {{"baseColorFactor", rgba(v.at("albedo"))},
-                                             {"metallicFactor", 0.0},
-                                             {"roughnessFactor", v.at("roughness")[0]}};
-              mat["extensions"]["KHR_materials_ior"] = {{"ior", v.at("ior")[0]}};
-              approx.push_back(
-                  "ior: glTF's Fresnel is Schlick's from f0 = ((ior-1)/(ior+1))^2, facet's the "
-                  "exact dielectric Fresnel; glTF weights the diffuse by (1 - F), facet does "
-                  "not");
-          }}},
-    };
-    return m;
+// The parameters an expression reads.
+void paramsRead(const Expr& e, std::set<int>* out) {
+    if (e.kind == Expr::Kind::Name && e.ref == Ref::Param) out->insert(e.slot);
+    for (const auto& a : e.args) paramsRead(*a, out);
+}
+
+// Sets `field` of a glTF material from a value: a core field in pbrMetallicRoughness (or the
+// material, emissiveFactor), `EXTENSION.field` in the material's extensions.
+void setField(const GltfField& f, const std::array<double, 3>& v, ordered_json& mat) {
+    const std::string name = f.name;
+    const size_t dot = name.find('.');
+    ordered_json value =
+        f.rgb ? (name == "baseColorFactor" ? rgba(v) : ordered_json{v[0], v[1], v[2]})
+              : ordered_json(v[0]);
+    if (dot != std::string::npos)
+        mat["extensions"][name.substr(0, dot)][name.substr(dot + 1)] = value;
+    else if (name == "emissiveFactor")
+        mat[name] = value;
+    else
+        mat["pbrMetallicRoughness"][name] = value;
 }
 
 }  // namespace
+
+const std::vector<GltfField>& gltfFields() {
+    // glTF 2.0 §5.19 (material, pbrMetallicRoughness) and the ratified KHR material
+    // extensions' factors (Khronos glTF repository, extensions/2.0/Khronos/*/README.md).
+    static const std::vector<GltfField> f = {
+        {"baseColorFactor", true},
+        {"metallicFactor", false},
+        {"roughnessFactor", false},
+        {"emissiveFactor", true},
+        {"KHR_materials_ior.ior", false},
+        {"KHR_materials_specular.specularFactor", false},
+        {"KHR_materials_specular.specularColorFactor", true},
+        {"KHR_materials_clearcoat.clearcoatFactor", false},
+        {"KHR_materials_clearcoat.clearcoatRoughnessFactor", false},
+        {"KHR_materials_anisotropy.anisotropyStrength", false},
+        {"KHR_materials_anisotropy.anisotropyRotation", false},
+        {"KHR_materials_sheen.sheenColorFactor", true},
+        {"KHR_materials_sheen.sheenRoughnessFactor", false},
+    };
+    return f;
+}
+
+const GltfField* findGltfField(const std::string& name) {
+    for (const GltfField& f : gltfFields())
+        if (name == f.name) return &f;
+    return nullptr;
+}
 
 std::string exportGltf(const Program& p, bool stdlib, std::vector<std::string>* unmapped) {
     ordered_json j;
@@ -103,27 +119,33 @@ std::string exportGltf(const Program& p, bool stdlib, std::vector<std::string>* 
     std::vector<std::string> extensions, report;
     for (const Unit& u : unitsOf(p, stdlib)) {
         for (const ModelDecl* m : u.models)
-            if (!mappings().count(m->name))
+            if (m->traits.gltf.empty())
                 report.push_back("model " + m->name +
                                  ": no glTF counterpart (its materials are not exported)");
         for (const MaterialDecl* mat : u.materials) {
             if (!mat->resolved) continue;
-            const std::string& model = mat->resolved->name;
-            auto it = mappings().find(model);
-            if (it == mappings().end()) {
-                report.push_back("material " + mat->name + " (" + model +
+            const ModelDecl& model = *mat->resolved;
+            if (model.traits.gltf.empty()) {
+                report.push_back("material " + mat->name + " (" + model.name +
                                  "): its model has no glTF counterpart");
                 continue;
             }
             ordered_json gm;
             gm["name"] = mat->name;
             std::vector<std::string> approx, left;
-            it->second.fill(valuesOf(*mat), gm, approx);
-            for (const ModelParam& mp : mat->resolved->params) {
-                const auto& used = it->second.params;
-                if (std::find(used.begin(), used.end(), mp.name) == used.end()) {
+            std::set<int> read;
+            const Values values = valuesOf(*mat);
+            for (size_t k = 0; k < model.traits.gltf.size(); ++k) {
+                const Traits::Gltf& g = model.traits.gltf[k];
+                setField(*findGltfField(g.field), fieldValue(model, k, values), gm);
+                if (!g.note.empty()) approx.push_back(g.field + ": " + g.note);
+                paramsRead(*g.value, &read);
+            }
+            for (size_t i = 0; i < model.params.size(); ++i) {
+                const ModelParam& mp = model.params[i];
+                if (!read.count(static_cast<int>(i))) {
                     left.push_back(mp.name);
-                    report.push_back("material " + mat->name + " (" + model + "): parameter " +
+                    report.push_back("material " + mat->name + " (" + model.name + "): parameter " +
                                      mp.name + " has no glTF counterpart");
                 }
             }
@@ -132,7 +154,7 @@ std::string exportGltf(const Program& p, bool stdlib, std::vector<std::string>* 
                     if (std::find(extensions.begin(), extensions.end(), e.key()) ==
                         extensions.end())
                         extensions.push_back(e.key());
-            gm["extras"]["facet"] = {{"model", model},
+            gm["extras"]["facet"] = {{"model", model.name},
                                      {"unmapped", left},
                                      {"approximations", approx},
                                      {"doc", mat->doc}};

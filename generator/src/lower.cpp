@@ -556,6 +556,19 @@ Function lowerAlbedo(const TermDecl& term, Precision p) {
     return fn;
 }
 
+Function lowerGltfField(const ModelDecl& model, size_t field, Precision p) {
+    const Traits::Gltf& g = model.traits.gltf.at(field);
+    Function fn;
+    fn.name = model.name + "_gltf";
+    fn.kind = Function::Kind::Model;
+    fn.precision = p;
+    for (const ModelParam& mp : model.params) fn.params.push_back(toIr(mp));
+    Lowerer lw(fn);
+    Lowerer::Env env = paramEnv(lw, fn.params);
+    setOutputs(fn, lw.expr(*g.value, env), false);
+    return fn;
+}
+
 Function lowerTerm(const TermDecl& term, Precision p, bool vis) {
     Function fn = termShell(term, p, vis);
     Lowerer lw(fn);

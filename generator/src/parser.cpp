@@ -162,16 +162,35 @@ class Parser {
                                    "expected an annotation's name after '@', found " + describe(n));
             next();
             Annotation a{n.text, at, {}, nullptr};
-            if (a.name == "albedo" && peek().kind == Tok::LParen) {
+            const bool gltf = a.name == "gltf";
+            if ((a.name == "albedo" || gltf) && peek().kind == Tok::LParen) {
                 next();
+                if (gltf) {  // `@gltf("field", EXPR, "note")`: the field first
+                    if (peek().kind != Tok::String)
+                        throw CompileError(peek().loc,
+                                           "expected a glTF field's name (a string) after "
+                                           "'@gltf(', found " +
+                                               describe(peek()));
+                    TraitArg field;
+                    field.kind = TraitArg::Kind::String;
+                    field.loc = peek().loc;
+                    field.text = next().text;
+                    a.args.push_back(field);
+                    if (peek().kind != Tok::Comma)
+                        throw CompileError(peek().loc,
+                                           "expected ',' and the field's value after the field "
+                                           "of '@gltf(...)', found " +
+                                               describe(peek()));
+                    next();
+                }
                 a.expr = std::shared_ptr<Expr>(expr().release());
                 if (peek().kind == Tok::Comma) {  // the convention, in words
                     next();
                     if (peek().kind != Tok::String)
                         throw CompileError(peek().loc,
                                            "expected a string after the expression "
-                                           "of '@albedo(...)', found " +
-                                               describe(peek()));
+                                           "of '@" +
+                                               a.name + "(...)', found " + describe(peek()));
                     TraitArg why;
                     why.kind = TraitArg::Kind::String;
                     why.loc = peek().loc;
@@ -181,8 +200,8 @@ class Parser {
                 if (peek().kind != Tok::RParen)
                     throw CompileError(peek().loc,
                                        "expected ')' after the expression of "
-                                       "'@albedo(...)', found " +
-                                           describe(peek()));
+                                       "'@" +
+                                           a.name + "(...)', found " + describe(peek()));
                 next();
             } else if (peek().kind == Tok::LParen) {
                 next();

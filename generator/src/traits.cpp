@@ -3,6 +3,7 @@
 // declarations they name.
 #include <set>
 
+#include "facet/export.h"
 #include "facet/program.h"
 
 namespace facet {
@@ -33,7 +34,7 @@ namespace {
 
 const char* kTermTraits =
     "@pairs, @approximates, @unguarded, @unrewritten, @claims, @lobe, @kinks, @albedo";
-const char* kModelTraits = "@claims, @lobe, @furnace";
+const char* kModelTraits = "@claims, @lobe, @furnace, @gltf";
 const char* kRoles = "width, roughness, exponent, angle, reflectance, ior, albedo";
 
 std::string aKind(TermKind k) {
@@ -285,10 +286,40 @@ class TraitChecker {
                                "'@claims(bound)' needs '@approximates(...)': bound by what?");
     }
 
+    /// `@gltf("field", EXPR, "note")`: a known field, once per model, of its type.
+    static Traits::Gltf gltf(const ModelDecl& m, const Annotation& a) {
+        if (!a.expr || a.args.empty())
+            throw CompileError(a.loc,
+                               "'@gltf' needs a field and its value: '@gltf(\"field\", "
+                               "EXPR, \"what the mapping loses\")'");
+        const TraitArg& f = a.args[0];
+        const GltfField* field = findGltfField(f.text);
+        if (!field) {
+            std::string known;
+            for (const GltfField& g : gltfFields())
+                known += std::string(known.empty() ? "" : ", ") + g.name;
+            throw CompileError(f.loc, "unknown glTF field '" + f.text + "' (" + known + ")");
+        }
+        for (const Traits::Gltf& g : m.traits.gltf)
+            if (g.field == f.text)
+                throw CompileError(
+                    f.loc, "duplicate '@gltf(\"" + f.text + "\", ...)': first given at " +
+                               std::to_string(g.loc.line) + ":" + std::to_string(g.loc.col));
+        if (!field->rgb && a.expr->type != Type::Float)
+            throw CompileError(a.expr->loc,
+                               "glTF's " + f.text + " is a float, found " + typeName(a.expr->type));
+        Traits::Gltf g;
+        g.field = f.text;
+        g.value = a.expr;
+        g.loc = f.loc;
+        if (a.args.size() > 1) g.note = a.args[1].text;
+        return g;
+    }
+
     void model(ModelDecl& m) {
         Traits& tr = m.traits;
         for (const Annotation& a : m.annotations) {
-            if (a.name != "furnace") once(m.annotations, a);
+            if (a.name != "furnace" && a.name != "gltf") once(m.annotations, a);
             if (a.name == "claims") {
                 tr.claim = claim(a, &tr.claim_why);
                 if (tr.claim == ClaimTrait::Normalized || tr.claim == ClaimTrait::Bound)
@@ -320,6 +351,8 @@ class TraitChecker {
                     fc.set.push_back({g.text, g.number});
                 }
                 tr.furnace.push_back(fc);
+            } else if (a.name == "gltf") {
+                tr.gltf.push_back(gltf(m, a));
             } else {
                 throw CompileError(a.loc, "unknown trait '@" + a.name +
                                               "' on a model (a model takes " + kModelTraits + ")");

@@ -142,6 +142,19 @@ class TypeChecker {
             checkRange(p, p.value, *p.default_value, "default");
             bindName(s, p.name, p.loc, p.type, Ref::Param, static_cast<int>(i));
         }
+        for (Annotation& a : m.annotations) {
+            if (a.name != "gltf" || !a.expr) continue;
+            // Over the parameters alone (the scope before the lets): a material's constants.
+            const Type t = expr(*a.expr, s, true);
+            if (!numeric(t))
+                throw CompileError(a.expr->loc, "'@gltf(...)' is a float or an rgb value, found " +
+                                                    std::string(typeName(t)));
+            if (const Expr* in = firstInput(*a.expr))
+                throw CompileError(in->loc,
+                                   "'@gltf(...)' is a function of the parameters: it cannot "
+                                   "read '" +
+                                       in->name + "'");
+        }
         lets(s, m.lets, false);
         Type bt = expr(*m.brdf, s, false);
         if (!numeric(bt))

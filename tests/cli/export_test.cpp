@@ -470,6 +470,55 @@ TEST(ExportGltf, AParameterWithoutACounterpartIsReported) {
     EXPECT_NE(out.find("material glowing (glow)"), std::string::npos) << out;
 }
 
+TEST(ExportGltf, AUserModelMapsThroughItsGltfTraits) {
+    // The mapping is the model's own: expressions over its parameters, evaluated in double at
+    // the material's values (expected values by hand: 0.8 / 2 = 0.4, sqrt(0.09) = 0.3).
+    const std::string d = makeTempDir("facet_export_traits");
+    facet::test::writeText(
+        d + "/p.facet",
+        "@gltf(\"baseColorFactor\", tint * 0.5)\n"
+        "@gltf(\"metallicFactor\", 0)\n"
+        "@gltf(\"roughnessFactor\", sqrt(alpha), \"facet's alpha is glTF's roughness squared\")\n"
+        "@gltf(\"KHR_materials_clearcoat.clearcoatFactor\", coat)\n"
+        "@gltf(\"emissiveFactor\", 0)\n"
+        "model my_paint {\n"
+        "    param tint: rgb in [0, 1] = (0.5, 0.5, 0.5)\n"
+        "    param alpha: float in [0.01, 1] = 0.25\n"
+        "    param coat: float in [0, 1] = 0\n"
+        "    param unused: float in [0, 1] = 0.5\n"
+        "    brdf = lambert(tint) * (1 - coat * unused) + microfacet(ggx(alpha), "
+        "smith_ggx_correlated(alpha), schlick(0.04))\n"
+        "}\n"
+        "material car = my_paint(tint = (0.8, 0.2, 0.1), alpha = 0.09, coat = 1)\n"
+        "material plain = my_paint()\n");
+    std::string out;
+    const std::string dir = exportTo("gltf", d + "/p.facet", &out);
+    const json j = json::parse(readText(dir + "/p.gltf"));
+    ASSERT_EQ(j["materials"].size(), 2u);
+    const json& car = j["materials"][0];
+    EXPECT_EQ(car["name"], "car");
+    const json& pbr = car["pbrMetallicRoughness"];
+    ASSERT_EQ(pbr["baseColorFactor"].size(), 4u);
+    const double base[3] = {0.4, 0.1, 0.05};
+    for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(pbr["baseColorFactor"][c].get<double>(), base[c]);
+    EXPECT_EQ(pbr["baseColorFactor"][3].get<double>(), 1.0);
+    EXPECT_EQ(pbr["metallicFactor"].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(pbr["roughnessFactor"].get<double>(), 0.3);
+    EXPECT_EQ(car["extensions"]["KHR_materials_clearcoat"]["clearcoatFactor"].get<double>(), 1.0);
+    EXPECT_EQ(car["emissiveFactor"], json::array({0.0, 0.0, 0.0}));
+    EXPECT_EQ(j["extensionsUsed"], json::array({"KHR_materials_clearcoat"}));
+    // The defaults for a material that sets nothing.
+    EXPECT_DOUBLE_EQ(j["materials"][1]["pbrMetallicRoughness"]["roughnessFactor"].get<double>(),
+                     0.5);
+    EXPECT_EQ(car["extras"]["facet"]["approximations"],
+              json::array({"roughnessFactor: facet's alpha is glTF's roughness squared"}));
+    EXPECT_EQ(car["extras"]["facet"]["unmapped"], json::array({"unused"}));
+    EXPECT_NE(out.find("material car (my_paint): parameter unused has no glTF counterpart"),
+              std::string::npos)
+        << out;
+    EXPECT_EQ(out.find("model my_paint: no glTF counterpart"), std::string::npos) << out;
+}
+
 // ---- the command ----
 
 TEST(ExportCli, AnUnwritableTargetLeavesNothing) {

@@ -70,8 +70,9 @@ struct Annotation {
     std::string name;
     Loc loc;
     std::vector<TraitArg> args;
-    /// `@albedo(EXPR)`: the one trait whose argument is an expression (over the term's
-    /// parameters), parsed by the expression parser and typed by the checker.
+    /// `@albedo(EXPR)` and `@gltf("field", EXPR)`: the traits whose argument is an expression
+    /// (over the term's or model's parameters), parsed by the expression parser and typed by
+    /// the checker.
     std::shared_ptr<Expr> expr;
 };
 
@@ -116,6 +117,16 @@ struct Traits {
     /// lab integrates E(0) and compares (docs/LANGUAGE.md, "Traits").
     std::shared_ptr<const Expr> albedo;
     std::string albedo_why;  // its convention, in words (the optional string after it)
+    /// A model's glTF 2.0 material, `@gltf("field", EXPR, "what the mapping loses")` once per
+    /// field (`facet export --format gltf`; the fields in export_gltf.cpp, docs/EXPORT.md): the
+    /// field's value as a function of the model's parameters. A model without one has no glTF
+    /// counterpart; a parameter no field reads is reported as unmapped.
+    struct Gltf {
+        std::string field, note;
+        std::shared_ptr<const Expr> value;
+        Loc loc;
+    };
+    std::vector<Gltf> gltf;
 };
 
 struct TermParam {

@@ -37,6 +37,17 @@ ExportResult exportLibrary(const Program& p, ExportFormat format, bool stdlib,
 /// The pieces, for tests.
 std::string exportJson(const Program& p, bool stdlib);
 std::string exportMaterialX(const Program& p, bool stdlib);
+/// A glTF 2.0 material field a model's `@gltf("name", EXPR)` can set: `name` is the field's
+/// name in the core material's `pbrMetallicRoughness` (or the material itself, for
+/// emissiveFactor), or `EXTENSION.field` for a KHR material extension's field.
+struct GltfField {
+    const char* name;
+    bool rgb;  // an RGB colour (written RGBA for baseColorFactor), else a float
+};
+const std::vector<GltfField>& gltfFields();
+/// The field of that name, or null.
+const GltfField* findGltfField(const std::string& name);
+
 /// glTF 2.0 JSON; each thing that does not map is appended to `unmapped`.
 std::string exportGltf(const Program& p, bool stdlib, std::vector<std::string>* unmapped);
 

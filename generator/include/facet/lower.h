@@ -38,5 +38,7 @@ Function lowerTerm(const TermDecl& term, Precision p, bool vis);
 /// A term's `@albedo(EXPR)` (Traits::albedo) as a function of its parameters (the outputs read
 /// no geometry); the term must have one.
 Function lowerAlbedo(const TermDecl& term, Precision p);
+/// A model's `@gltf` field (traits.gltf[field]) as a function of the model's parameters.
+Function lowerGltfField(const ModelDecl& model, size_t field, Precision p);
 
 }  // namespace facet
