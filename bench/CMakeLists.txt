@@ -8,7 +8,9 @@ if(NOT TARGET benchmark::benchmark)
 endif()
 
 file(GLOB FACET_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(facet_benchmarks ${FACET_BENCH_SOURCES})
+# pin_vulkan_libraries: lavapipe's per-instance leak stays named for LeakSanitizer (lsan.supp).
+add_executable(facet_benchmarks ${FACET_BENCH_SOURCES}
+                                ${PROJECT_SOURCE_DIR}/tests/support/pin_vulkan_libraries.cpp)
 target_include_directories(facet_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(facet_benchmarks PRIVATE facet::check facet::cpu facet::vulkan facet::spirv
                       facet::samples facet::judge facet::generator benchmark::benchmark
@@ -18,7 +20,8 @@ target_compile_options(facet_benchmarks PRIVATE -O3 -march=native)
 
 add_test(NAME Bench.Smoke
          COMMAND facet_benchmarks --smoke --benchmark_min_time=0.001)
-set_tests_properties(Bench.Smoke PROPERTIES TIMEOUT 300 LABELS bench)
+set_tests_properties(Bench.Smoke PROPERTIES TIMEOUT 300 LABELS bench ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/runtime/lsan.supp")
 # The hand-written shaders (bench/hand/*.comp) are read and compiled at run time; the hand
 # Vulkan host links the loader directly (facet's runner opens it with dlopen).
 target_compile_definitions(facet_benchmarks PRIVATE

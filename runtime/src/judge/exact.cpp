@@ -10,11 +10,23 @@
 
 namespace facet::rt::mp {
 
+/// MPFR keeps caches per thread (constants such as log 2, tables of exp): a thread that ends
+/// without freeing them leaks them (LeakSanitizer names them under mpfr_exp_2). Made on a
+/// thread's first number, freed as that thread exits. Only with thread-local caches (Debian's
+/// MPFR has them); a shared cache stays MPFR's own.
+struct ThreadCaches {
+    ~ThreadCaches() {
+        if (mpfr_buildopt_tls_p()) mpfr_free_cache2(MPFR_FREE_LOCAL_CACHE);
+    }
+};
+
 /// A multiple-precision real with value semantics; the precision of new values is the
 /// thread's current one (Mp::bits).
 class Mp {
   public:
     static int& bits() {
+        thread_local ThreadCaches caches;
+        (void)caches;
         thread_local int b = kExactBits;
         return b;
     }
