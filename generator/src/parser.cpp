@@ -115,6 +115,13 @@ class Parser {
                 return tokName(t.kind);
         }
     }
+    static TraitArg stringArg(const Token& t) {
+        TraitArg arg;
+        arg.kind = TraitArg::Kind::String;
+        arg.loc = t.loc;
+        arg.text = t.text;
+        return arg;
+    }
     const Token& expect(Tok k, const std::string& what) {
         const Token& t = peek();
         if (t.kind != k) throw CompileError(t.loc, "expected " + what + ", found " + describe(t));
@@ -166,43 +173,20 @@ class Parser {
             if ((a.name == "albedo" || gltf) && peek().kind == Tok::LParen) {
                 next();
                 if (gltf) {  // `@gltf("field", EXPR, "note")`: the field first
-                    if (peek().kind != Tok::String)
-                        throw CompileError(peek().loc,
-                                           "expected a glTF field's name (a string) after "
-                                           "'@gltf(', found " +
-                                               describe(peek()));
-                    TraitArg field;
-                    field.kind = TraitArg::Kind::String;
-                    field.loc = peek().loc;
-                    field.text = next().text;
-                    a.args.push_back(field);
-                    if (peek().kind != Tok::Comma)
-                        throw CompileError(peek().loc,
-                                           "expected ',' and the field's value after the field "
-                                           "of '@gltf(...)', found " +
-                                               describe(peek()));
-                    next();
+                    a.args.push_back(stringArg(expect(Tok::String,
+                                                      "a glTF field's name (a string) after "
+                                                      "'@gltf('")));
+                    expect(Tok::Comma,
+                           "',' and the field's value after the field of "
+                           "'@gltf(...)'");
                 }
                 a.expr = std::shared_ptr<Expr>(expr().release());
                 if (peek().kind == Tok::Comma) {  // the convention, in words
                     next();
-                    if (peek().kind != Tok::String)
-                        throw CompileError(peek().loc,
-                                           "expected a string after the expression "
-                                           "of '@" +
-                                               a.name + "(...)', found " + describe(peek()));
-                    TraitArg why;
-                    why.kind = TraitArg::Kind::String;
-                    why.loc = peek().loc;
-                    why.text = next().text;
-                    a.args.push_back(why);
+                    a.args.push_back(stringArg(expect(
+                        Tok::String, "a string after the expression of '@" + a.name + "(...)'")));
                 }
-                if (peek().kind != Tok::RParen)
-                    throw CompileError(peek().loc,
-                                       "expected ')' after the expression of "
-                                       "'@" +
-                                           a.name + "(...)', found " + describe(peek()));
-                next();
+                expect(Tok::RParen, "')' after the expression of '@" + a.name + "(...)'");
             } else if (peek().kind == Tok::LParen) {
                 next();
                 while (peek().kind != Tok::RParen) {

@@ -37,12 +37,18 @@ class Rewriter {
         for (size_t i = 0; i < fn_.nodes.size(); ++i) {
             const Node& n = fn_.nodes[i];
             b.origin = n.origin;
-            b.name = n.name;
+            // A rule's new nodes are unnamed; its result takes the node's name (unless it is
+            // a node that has one already).
             uint32_t r = kNone;
             if (!whole_fn_unrewritten && !unrewrittenOrigin(n.origin)) r = rewrite(b, n);
-            if (r == kNone) r = copy(b, n);
+            if (r == kNone) {
+                b.name = n.name;
+                r = copy(b, n);
+                b.name.clear();
+            } else if (!n.name.empty() && b.fn().nodes[r].name.empty()) {
+                b.fn().nodes[r].name = n.name;
+            }
             map_[i] = r;
-            b.name.clear();
         }
         for (uint32_t o : fn_.outputs) out.outputs.push_back(map_[o]);
         out.guard = fn_.guard == kNone ? kNone : map_[fn_.guard];
@@ -146,13 +152,9 @@ class Rewriter {
         else
             return kNone;
         if (at(sq).a != at(sq).b) return kNone;
-        const std::string name = b.name;
-        b.name.clear();
-        uint32_t s = oneMinusSquare(b, at(sq).a);
-        if (s == kNone) return b.name = name, kNone;
-        if (negate) s = b.op(Op::Neg, s);
-        if (!name.empty() && b.fn().nodes[s].name.empty()) b.fn().nodes[s].name = name;
-        return s;
+        const uint32_t s = oneMinusSquare(b, at(sq).a);
+        if (s == kNone) return kNone;
+        return negate ? b.op(Op::Neg, s) : s;
     }
 
     /// 1 − c² as |a × b|² for the unit cosine c (node of the source function), built in b
@@ -219,14 +221,10 @@ class Rewriter {
             }
         }
         if (c == kNone) return kNone;
-        const std::string name = b.name;
-        b.name.clear();
         const uint32_t rest = oneMinusSquare(b, c);
-        if (rest == kNone) return b.name = name, kNone;
+        if (rest == kNone) return kNone;
         const uint32_t c2 = sq != kNone ? map_[sq] : b.op(Op::Mul, map_[c], map_[c]);
-        const uint32_t r = b.op(Op::Add, b.op(Op::Mul, map_[s], c2), rest);
-        if (!name.empty() && b.fn().nodes[r].name.empty()) b.fn().nodes[r].name = name;
-        return r;
+        return b.op(Op::Add, b.op(Op::Mul, map_[s], c2), rest);
     }
 
     /// Rule sqrt1pm1: sqrt(1 + x) − 1 = x / (sqrt(1 + x) + 1) (multiplied and divided by the
@@ -247,15 +245,11 @@ class Rewriter {
             x = at(sum).a;
         else
             return kNone;
-        const std::string name = b.name;
-        b.name.clear();
         const uint32_t root = map_[n.a];
         const uint32_t one = b.constant(1.0);
         const uint32_t conj = b.op(Op::Div, map_[x], b.op(Op::Add, root, one));
         const uint32_t plain = b.op(Op::Sub, root, one);
-        const uint32_t r = b.op(Op::Select, b.op(Op::Lt, map_[x], b.constant(0x1p64)), conj, plain);
-        if (!name.empty() && b.fn().nodes[r].name.empty()) b.fn().nodes[r].name = name;
-        return r;
+        return b.op(Op::Select, b.op(Op::Lt, map_[x], b.constant(0x1p64)), conj, plain);
     }
 
     /// The geometric input vector g (N, L, V, T = 0..3), or -1.
@@ -295,12 +289,8 @@ class Rewriter {
         if (!matchDot(at(len).a, &p, &q)) return kNone;
         for (int k = 0; k < 3; ++k)
             if (p.c[k] != at(h.c[k]).a || q.c[k] != at(h.c[k]).a) return kNone;
-        const std::string name = b.name;
-        b.name.clear();
-        const uint32_t r = b.op(Op::Add, b.op(Op::Mul, b.constant(0.5), map_[len]),
-                                b.op(Op::Mul, b.constant(0.0), map_[h.c[0]]));
-        if (!name.empty() && b.fn().nodes[r].name.empty()) b.fn().nodes[r].name = name;
-        return r;
+        return b.op(Op::Add, b.op(Op::Mul, b.constant(0.5), map_[len]),
+                    b.op(Op::Mul, b.constant(0.0), map_[h.c[0]]));
     }
 
     uint32_t rewrite(Builder& b, const Node& n) {
