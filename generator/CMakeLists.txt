@@ -72,8 +72,16 @@ add_library(facet_stdlib_bounds STATIC ${FACET_STDLIB_OUT}/cpp-bounds/facet_stdl
 add_library(facet::stdlib_bounds ALIAS facet_stdlib_bounds)
 # -fno-trapping-math lets the loops with selects vectorize (no result changes: traps are off);
 # the emitted functions carry target_clones for the host's vector unit.
-target_compile_options(facet_stdlib_bounds PRIVATE -O3 -fno-trapping-math -w)
-if(FACET_SANITIZE)
+option(FACET_QUICK_BOUNDS
+  "Compile the standard library's bounds as one clone at -O1 (the same values, slower checks; for builds that regenerate the library often, such as tests/mutation/run.sh)" OFF)
+if(FACET_QUICK_BOUNDS)
+  # -O1 without clones: the same IEEE operations in the same order (-ffp-contract=off), so the
+  # same bits; the file compiles in a fraction of the time.
+  target_compile_options(facet_stdlib_bounds PRIVATE -O1 -fno-trapping-math -w)
+else()
+  target_compile_options(facet_stdlib_bounds PRIVATE -O3 -fno-trapping-math -w)
+endif()
+if(FACET_SANITIZE OR FACET_QUICK_BOUNDS)
   # Three clones of 0.7 MB of straight-line code under the sanitizers took over 90 minutes to
   # compile on 2 cores; one clone checks the same code.
   target_compile_definitions(facet_stdlib_bounds PRIVATE FACET_BOUNDS_NO_CLONES)

@@ -516,13 +516,15 @@ def main():
     if args.resume:
         todo = [m for m in todo if m["id"] not in done]
 
-    if not os.path.isdir(os.path.join(args.build_dir)) or \
-            not os.path.exists(os.path.join(args.build_dir, "CMakeCache.txt")):
-        print("mutation: configuring %s" % args.build_dir, flush=True)
-        cfg = ["cmake", "-S", ROOT, "-B", args.build_dir, "-G", "Ninja",
-               "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache"]
-        if subprocess.call(cfg, cwd=ROOT) != 0:
-            return 1
+    # Configured every run (cheap when nothing changed). FACET_QUICK_BOUNDS: the standard
+    # library's compiled bounds as one clone at -O1, the same values; a mutant of a term or of
+    # the bounds header regenerates that 0.7 MB file, which at -O3 with three clones takes
+    # 10 minutes or more on 2 cores.
+    print("mutation: configuring %s" % args.build_dir, flush=True)
+    cfg = ["cmake", "-S", ROOT, "-B", args.build_dir, "-G", "Ninja",
+           "-DCMAKE_CXX_COMPILER_LAUNCHER=ccache", "-DFACET_QUICK_BOUNDS=ON"]
+    if subprocess.call(cfg, cwd=ROOT, stdout=subprocess.DEVNULL) != 0:
+        return 1
     log = os.path.join(args.build_dir, "mutation.log")
     open(log, "w").close()
     touched = sorted({m["file"] for m in todo})
