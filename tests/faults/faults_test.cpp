@@ -149,14 +149,18 @@ pid_t start(const std::string& cmd) {
 }
 
 // Runs `cmd`, kills it with SIGKILL after `delay` seconds if it is still running. True if it
-// was killed.
-bool runAndKill(const std::string& cmd, double delay) {
+// was killed; if it finished first, `*took` (may be null) gets how long it ran.
+bool runAndKill(const std::string& cmd, double delay, double* took = nullptr) {
+    const double t0 = now();
     const pid_t pid = start(cmd);
     if (pid <= 0) return false;
-    const double until = now() + delay;
+    const double until = t0 + delay;
     int st = 0;
     while (now() < until) {
-        if (waitpid(pid, &st, WNOHANG) == pid) return false;
+        if (waitpid(pid, &st, WNOHANG) == pid) {
+            if (took) *took = now() - t0;
+            return false;
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     kill(pid, SIGKILL);
@@ -227,16 +231,19 @@ TEST(FaultsKill, EmitKilledAtRandomMomentsLeavesTheOldOrTheNewSet) {
     ASSERT_EQ(test::runCommand(old_cmd + dir + "/old", &out), 0) << out;
     double t0 = now();
     ASSERT_EQ(test::runCommand(new_cmd + dir + "/new", &out), 0) << out;
-    const double seconds = now() - t0;
+    double seconds = now() - t0;
     const auto old_set = tree(dir + "/old"), new_set = tree(dir + "/new");
     ASSERT_GT(new_set.size(), 12u);
     ASSERT_NE(old_set, new_set);
 
     std::mt19937 rng(13);
-    // Files are written at the end of a run: most moments fall in its second half.
-    std::uniform_real_distribution<double> moment(0.3 * seconds, 1.1 * seconds);
-    int killed = 0;
-    for (int t = 0; t < 20; ++t) {
+    // Files are written at the end of a run: most moments fall in its second half, as a fraction
+    // of the run's duration. That duration is the last uninterrupted run's: on a loaded machine
+    // one timed run says little about the next (a fixed scale once killed 5 of 20), so the tries
+    // go on until 20 were killed (at most 60).
+    std::uniform_real_distribution<double> moment(0.3, 1.1);
+    int killed = 0, t = 0;
+    for (; t < 60 && killed < 20; ++t) {
         // Four folders in turn: 0 does not exist before the run, 1 holds the old set, 2 the old
         // set and a file of the user's (then each top-level folder is replaced on its own), 3
         // whatever the last try there left. The DIR.tmp.PID of a killed try is removed by a later
@@ -252,7 +259,7 @@ TEST(FaultsKill, EmitKilledAtRandomMomentsLeavesTheOldOrTheNewSet) {
             ASSERT_TRUE(test::writeText(target + "/notes.txt", "mine"));
         }
         const auto before = tree(target);
-        killed += runAndKill(new_cmd + target, moment(rng));
+        killed += runAndKill(new_cmd + target, moment(rng) * seconds, &seconds);
         auto now_set = tree(target);
         if (kind == 2) {
             EXPECT_EQ(now_set["/notes.txt"], "mine");
@@ -272,7 +279,7 @@ TEST(FaultsKill, EmitKilledAtRandomMomentsLeavesTheOldOrTheNewSet) {
             EXPECT_TRUE(now_set == before || now_set == new_set) << "try " << t;
         }
     }
-    EXPECT_GE(killed, 10) << "most tries should be killed before they finish";
+    EXPECT_EQ(killed, 20) << "of " << t << " tries: the runs should be killed before they finish";
     // The next run into each folder completes the set and removes what killed runs left.
     for (int kind = 0; kind < 4; ++kind) {
         const std::string target = dir + "/t" + std::to_string(kind);
