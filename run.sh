@@ -15,13 +15,18 @@ set +e
 "$build/bin/facet" check --count "${FACET_COUNT:-1000000}" --json "$out/report.json" --chart "$out/chart.svg" \
   | tee "$out/check.txt"
 rc=${PIPESTATUS[0]}
-"$build/bin/facet" lab -o "$out/lab" | tee "$out/lab.txt"
+# Lobe overlays: the seed's four cosine lobes, and the microfacet models, each at its defaults.
+overlays=(--overlay lambert_phong,lambert_blinn_phong,lambert_phong_normalized,lambert_blinn_phong_normalized
+          --overlay standard,cook_torrance_beckmann,dielectric_ggx)
+"$build/bin/facet" lab -o "$out/lab" "${overlays[@]}" | tee "$out/lab.txt"
 [ "${PIPESTATUS[0]}" -eq 0 ] || rc=1
 # Speed against accuracy: every term and model, cost against error (docs/CHART.md).
 "$build/bin/facet" chart -o "$out/speed-accuracy" --quiet | tail -1
 [ "${PIPESTATUS[0]}" -eq 0 ] || rc=1
-# One page linking everything (check at a smaller count, the lab, the course's gallery).
-"$build/bin/facet" report --render examples/gallery.facet -o "$out/report" | tee "$out/report.txt"
+# One page linking everything (check at a smaller count, the lab, the chart above, the course's
+# gallery).
+"$build/bin/facet" report --render examples/gallery.facet -o "$out/report" "${overlays[@]}" \
+  --speed-accuracy "$out/speed-accuracy" | tee "$out/report.txt"
 [ "${PIPESTATUS[0]}" -eq 0 ] || rc=1
 set -e
 echo "facet: report $out/report.json, chart $out/chart.svg, table $out/check.txt, lab $out/lab/, speed against accuracy $out/speed-accuracy/, library $out/library.txt, everything: $out/report/index.html"

@@ -90,8 +90,10 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
      "                                     front marked (docs/CHART.md)\n"},
     {"lab",
      "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N] [--quiet]\n"
+     "      [--overlay A,B,... ...]\n"
      "                                     where each method fails: the stability matrix and heat\n"
-     "                                     maps, energy, reciprocity, approximation errors\n"},
+     "                                     maps, energy, reciprocity, approximation errors; lobe\n"
+     "                                     plots (polar, theta_h/theta_d slices, overlays)\n"},
     {"render",
      "  render [FILE] [--model M | --material M ...] -o DIR [--size PX] [--camera-distance D]\n"
      "         [--light X,Y,Z ...] [--intensity E] [--exposure EV] [--no-vulkan] [--device D]\n"
@@ -103,10 +105,11 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
     {"report",
      "  report [FILE] [--model NAME] -o DIR [--render FILE] [--count N]\n"
      "         [--samples-per-region N] [--size PX] [--exposure EV] [--no-vulkan] ...\n"
+     "         [--overlay A,B,... ...] [--speed-accuracy CHART_DIR]\n"
      "                                     one folder with index.html linking check's table and\n"
-     "                                     chart, the lab, and the gallery (the scenes of\n"
-     "                                     --render, else of FILE) on each backend; the view\n"
-     "                                     options are render's\n"},
+     "                                     chart, the lab, facet chart's charts (from CHART_DIR)\n"
+     "                                     and the gallery (the scenes of --render, else of FILE)\n"
+     "                                     on each backend; the view options are render's\n"},
     {"devices", "  devices                            the Vulkan devices facet can see\n"},
     {"help", "  help [COMMAND]                     this text, or one command's\n"},
 };

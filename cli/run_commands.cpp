@@ -14,6 +14,7 @@
 #include <iostream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,8 @@ struct Args {
     std::string size, camera_distance, light, intensity, exposure, material, render;
     std::vector<std::string> names;   // every --model and --material, in order (render)
     std::vector<std::string> lights;  // every --light (render)
+    std::vector<std::vector<std::string>> overlays;  // every --overlay A,B,... (lab, report)
+    std::string overlay, speed_accuracy;
     bool no_vulkan = false, validation = false, interpreted_bounds = false, no_accuracy = false;
     bool quiet = false;  // no progress on stderr (there is none either when it is not a terminal)
     facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
@@ -98,7 +101,9 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
                   {"--exposure", &a->exposure},
                   {"--render", &a->render},
                   {"--scene", &a->scene},
-                  {"--scene-shaders", &a->scene_shaders}};
+                  {"--scene-shaders", &a->scene_shaders},
+                  {"--overlay", &a->overlay},
+                  {"--speed-accuracy", &a->speed_accuracy}};
     // Which options each command takes: any other is a usage error, never silently ignored.
     static const std::map<std::string, std::set<std::string>> kApplies = {
         {"eval",
@@ -109,7 +114,9 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
           "--no-vulkan", "--allow-nonfinite", "--renormalize", "--validation", "--cpu-arch",
           "--threads", "--interpreted-bounds", "--no-accuracy", "--quiet", "--scene",
           "--scene-shaders"}},
-        {"lab", {"--model", "-o", "--output", "--no-vulkan", "--samples-per-region", "--quiet"}},
+        {"lab",
+         {"--model", "-o", "--output", "--no-vulkan", "--samples-per-region", "--quiet",
+          "--overlay"}},
         {"bench",
          {"--model", "--term", "--backend", "--count", "--repetitions", "--threads", "--cpu-arch",
           "--seed", "--device", "--json", "--chart", "--quiet", "--scene", "--scene-shaders"}},
@@ -121,7 +128,8 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
           "--intensity", "--exposure", "--no-vulkan", "--device"}},
         {"report",
          {"--model", "-o", "--output", "--render", "--count", "--samples-per-region", "--size",
-          "--camera-distance", "--light", "--intensity", "--exposure", "--no-vulkan", "--device"}},
+          "--camera-distance", "--light", "--intensity", "--exposure", "--no-vulkan", "--device",
+          "--overlay", "--speed-accuracy"}},
     };
     const std::set<std::string>& applies = kApplies.at(cmd);
     for (size_t i = 0; i < args.size(); ++i) {
@@ -141,6 +149,14 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
                 matched = true;
                 if (s == "--model" || s == "--material") a->names.push_back(*o.value);
                 if (s == "--light") a->lights.push_back(*o.value);
+                if (s == "--overlay") {
+                    std::vector<std::string> names;
+                    std::stringstream in(*o.value);
+                    for (std::string n; std::getline(in, n, ',');)
+                        if (!n.empty()) names.push_back(n);
+                    if (names.empty()) return usage("--overlay needs model names: A,B,...");
+                    a->overlays.push_back(std::move(names));
+                }
             }
         if (matched) continue;
         if (s == "--no-vulkan")
@@ -449,6 +465,7 @@ int cmdLab(const std::vector<std::string>& args) {
     o.out_dir = a.out;
     o.use_vulkan = !a.no_vulkan;
     o.device = a.device;
+    o.overlays = a.overlays;
     // The lab's lines are its findings (stdout); --quiet keeps only the summary.
     if (!a.quiet)
         o.progress = [](const std::string& line) { std::cout << line << "\n" << std::flush; };
@@ -700,6 +717,8 @@ int cmdReport(const std::vector<std::string>& args) {
     o.out_dir = a.out;
     o.use_vulkan = !a.no_vulkan;
     o.device = a.device;
+    o.overlays = a.overlays;
+    o.speed_accuracy_dir = a.speed_accuracy;
     o.progress = [](const std::string& line) { std::cout << line << "\n" << std::flush; };
     facet::lab::ReportSummary r;
     std::string err;

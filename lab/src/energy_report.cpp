@@ -56,10 +56,6 @@ nlohmann::json toJson(const Vec3& v) {
     return {v.x, v.y, v.z};
 }
 
-bool plotted(const EnergyResult& r) {
-    return r.group != "model defaults";
-}
-
 }  // namespace
 
 EnergyReport runEnergyLab(const Library& lib, const EnergyLabOptions& opts) {
@@ -167,7 +163,7 @@ bool writeEnergyReport(const EnergyReport& r, const std::string& dir, std::strin
                               {"min_E", c.min_E},
                               {"max_error", c.max_error}});
         jc["curves"] = curves;
-        if (plotted(e)) jc["svg"] = "energy/" + fileName(e.name) + ".svg";
+        jc["svg"] = "energy/" + fileName(e.name) + ".svg";
         je.push_back(jc);
     }
     js["energy"] = je;
@@ -291,8 +287,9 @@ bool writeEnergyReport(const EnergyReport& r, const std::string& dir, std::strin
 
     if (!writeFileAtomic(dir + "/energy.md", md.str(), error)) return false;
     if (!writeFileAtomic(dir + "/energy.json", js.dump(1) + "\n", error)) return false;
+    // A chart per case, each model at its defaults included (a user's model without @furnace
+    // gets its E(theta) there).
     for (const EnergyResult& e : r.energy) {
-        if (!plotted(e)) continue;
         SvgChart c;
         c.title = "E(theta_v): " + e.name;
         c.x_label = "view angle theta_v (degrees)";

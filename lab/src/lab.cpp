@@ -6,6 +6,7 @@
 #include "facet/driver.h"
 #include "facet/files.h"
 #include "facet/lab/energy.h"
+#include "facet/lab/lobes.h"
 #include "facet/lab/stability.h"
 #include "facet/program.h"
 #include "facet/runtime/check.h"
@@ -138,6 +139,16 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
          << " approximations against their references (" << er.seconds << " s) -> " << o.out_dir
          << "/energy";
     say(line.str());
+
+    // 4. The lobes: polar plots in the plane of incidence and theta_h / theta_d slices of every
+    // model and material, and the overlays asked for.
+    lobes::LobePlotOptions lopts;
+    lopts.only = o.model;
+    lopts.overlays = o.overlays;
+    lobes::LobePlots plots;
+    if (!lobes::writeLobePlots(*lib, lopts, o.out_dir + "/lobes", &plots, error)) return false;
+    report->lobe_plots = plots.files.size();
+    say("lobes: " + std::to_string(plots.files.size()) + " plots -> " + o.out_dir + "/lobes");
     report->seconds = now() - t0;
     return true;
 }

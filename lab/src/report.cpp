@@ -128,6 +128,7 @@ bool runReport(const ReportOptions& o, ReportSummary* summary, std::string* erro
         lo.use_vulkan = o.use_vulkan;
         lo.device = o.device;
         lo.samples_per_region = o.samples_per_region;
+        lo.overlays = o.overlays;
         lo.progress = o.progress;
         LabReport lr;
         if (!runLab(lo, &lr, error)) return false;
@@ -149,7 +150,25 @@ bool runReport(const ReportOptions& o, ReportSummary* summary, std::string* erro
         summary->render_pass = rr.pass();
     }
 
-    // 4. The index.
+    // 4. Speed against accuracy, as `facet chart` measured it (copied: the folder stays
+    // self-contained).
+    if (!o.speed_accuracy_dir.empty()) {
+        std::error_code ec;
+        const fs::path from(o.speed_accuracy_dir);
+        if (!fs::is_regular_file(from / "chart.json", ec))
+            return *error = "--speed-accuracy " + o.speed_accuracy_dir +
+                            ": no chart.json there (write it with facet chart -o DIR)",
+                   false;
+        for (const auto& e : fs::directory_iterator(from, ec))
+            if (e.is_regular_file() &&
+                (e.path().extension() == ".svg" || e.path().filename() == "chart.json") &&
+                !writeFileAtomic((stage / "speed-accuracy" / e.path().filename()).string(),
+                                 slurp(e.path()), error))
+                return false;
+        if (ec) return *error = "reading " + from.string() + ": " + ec.message(), false;
+    }
+
+    // 5. The index.
     std::ostringstream h;
     std::string what = o.files.empty() ? "the standard library" : o.files[0];
     h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>facet report: "
@@ -168,7 +187,9 @@ bool runReport(const ReportOptions& o, ReportSummary* summary, std::string* erro
       << "Vulkan device: " << xmlEscape(rr.device.empty() ? "none (--no-vulkan)" : rr.device)
       << ". <a href=\"#check\">Agreement</a> · <a href=\"#stability\">Stability</a> · "
          "<a href=\"#accuracy\">Accuracy</a> · <a href=\"#energy\">Energy</a> · "
-         "<a href=\"#gallery\">Gallery</a></p>\n";
+         "<a href=\"#lobes\">Lobes</a> · "
+      << (o.speed_accuracy_dir.empty() ? "" : "<a href=\"#speed\">Speed against accuracy</a> · ")
+      << "<a href=\"#gallery\">Gallery</a></p>\n";
     auto verdict = [](bool ok, const std::string& good, const std::string& bad) {
         return std::string("<p class=\"") + (ok ? "ok\">" : "bad\">") + (ok ? good : bad) +
                "</p>\n";
@@ -200,6 +221,18 @@ bool runReport(const ReportOptions& o, ReportSummary* summary, std::string* erro
     h << "<h2 id=\"energy\">Energy: E(θ), reciprocity, approximations</h2>\n"
       << mdBlock(stage, "lab/energy/energy.md", "energy.md", false);
     for (const std::string& svg : filesIn(stage, "lab/energy", ".svg")) h << figure(svg, stem(svg));
+    h << "<h2 id=\"lobes\">Lobes: f in the plane of incidence, θh and θd slices</h2>\n<p>Each "
+         "model and material at its defaults, in double: a polar plot per incidence angle (the "
+         "dashed ray its light), and slices in Rusinkiewicz's half/difference angles (φd = "
+         "90°, as BRDF Explorer draws them); luminance of f by Rec. 709's weights.</p>\n";
+    for (const std::string& svg : filesIn(stage, "lab/lobes", ".svg")) h << figure(svg, stem(svg));
+    if (!o.speed_accuracy_dir.empty()) {
+        h << "<h2 id=\"speed\">Speed against accuracy</h2>\n<p>From <code>facet chart</code> "
+             "(docs/CHART.md): per family, each variant's cost against its error, the Pareto "
+             "front marked; <a href=\"speed-accuracy/chart.json\">chart.json</a>.</p>\n";
+        for (const std::string& svg : filesIn(stage, "speed-accuracy", ".svg"))
+            h << figure(svg, stem(svg), "wide");
+    }
 
     h << "<h2 id=\"gallery\">Gallery on each backend</h2>\n"
       << verdict(summary->render_pass,

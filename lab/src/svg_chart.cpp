@@ -45,7 +45,18 @@ const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
 
 }  // namespace
 
-std::string svgLineChart(const SvgChart& c) {
+std::string svgLineChart(const SvgChart& chart) {
+    // A logarithmic axis is a linear one over log10(y), with decade labels.
+    SvgChart logged;
+    if (chart.log_y) {
+        logged = chart;
+        for (SvgSeries& s : logged.series)
+            for (double& y : s.y) y = y > 0 ? std::log10(y) : NAN;
+        logged.reference_y = chart.reference_y > 0 ? std::log10(chart.reference_y) : NAN;
+        logged.y_min = chart.y_min > 0 ? std::log10(chart.y_min) : -1;
+        logged.y_max = chart.y_max > 0 ? std::log10(chart.y_max) : 0;
+    }
+    const SvgChart& c = chart.log_y ? logged : chart;
     const double W = 720, H = 440, left = 70, right = 170, top = 40, bottom = 55;
     const double pw = W - left - right, ph = H - top - bottom;
     double y0 = c.y_min, y1 = c.y_max;
@@ -57,9 +68,13 @@ std::string svgLineChart(const SvgChart& c) {
         if (std::isfinite(c.reference_y))
             y0 = std::min(y0, c.reference_y), y1 = std::max(y1, c.reference_y);
         if (!std::isfinite(y0)) y0 = 0, y1 = 1;
-        y0 = std::min(y0, 0.0);
-        const double pad = 0.05 * (y1 - y0 > 0 ? y1 - y0 : 1);
-        y1 += pad;
+        if (c.log_y) {
+            y0 = std::floor(y0), y1 = std::ceil(y1);
+        } else {
+            y0 = std::min(y0, 0.0);
+            const double pad = 0.05 * (y1 - y0 > 0 ? y1 - y0 : 1);
+            y1 += pad;
+        }
     }
     if (!(y1 > y0)) y1 = y0 + 1;
     const double x0 = c.x_min, x1 = c.x_max > c.x_min ? c.x_max : c.x_min + 1;
@@ -75,7 +90,8 @@ std::string svgLineChart(const SvgChart& c) {
       << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << xmlEscape(c.title)
       << "</text>\n";
     // Grid, ticks and labels.
-    const double xs = niceStep(x1 - x0, 9), ys = niceStep(y1 - y0, 8);
+    const double xs = niceStep(x1 - x0, 9),
+                 ys = c.log_y ? std::max(1.0, std::ceil((y1 - y0) / 8)) : niceStep(y1 - y0, 8);
     for (double x = std::ceil(x0 / xs - 1e-9) * xs; x <= x1 + 1e-9 * xs; x += xs) {
         o << "<line x1=\"" << num(X(x)) << "\" y1=\"" << num(top) << "\" x2=\"" << num(X(x))
           << "\" y2=\"" << num(top + ph) << "\" stroke=\"#e8e8e8\"/>\n";
@@ -90,7 +106,8 @@ std::string svgLineChart(const SvgChart& c) {
         o << "<line x1=\"" << num(left - 5) << "\" y1=\"" << num(Y(y)) << "\" x2=\"" << num(left)
           << "\" y2=\"" << num(Y(y)) << "\" stroke=\"black\"/>\n";
         o << "<text x=\"" << num(left - 8) << "\" y=\"" << num(Y(y) + 4)
-          << "\" text-anchor=\"end\">" << tickLabel(y, ys) << "</text>\n";
+          << "\" text-anchor=\"end\">" << (c.log_y ? "1e" + tickLabel(y, 1) : tickLabel(y, ys))
+          << "</text>\n";
     }
     // Axes and their labels.
     o << "<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(pw)

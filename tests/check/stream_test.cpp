@@ -137,6 +137,26 @@ TEST(Stream, MaxRelIsTheWholeStreamsInOnePassWhateverTheOrder) {
     }
 }
 
+TEST(Stream, ErrorAgainstBoundIsTheLargestQuotientOverTheBoundedValues) {
+    // Values (diff, allowed): (0.5, 1) -> 0.5, (3, 2) -> 1.5 (over: fails), (0, 0) identical
+    // (not bounded), (1e-3, 1e-2) -> 0.1, one per chunk of one sample: the pair's worst error
+    // against its bound is 1.5, whatever chunk it came in.
+    std::vector<double> b = {1, 1, 1, 2, 2, 2}, a = {1.5, 4, 1, 2.001, 2, 2};
+    std::vector<double> allowed = {1, 2, 0, 1e-2, 1e300, 1e300};
+    PairAccumulator acc(Backend::Cpu, Backend::Reference, "");
+    acc.add(0, 3, a.data(), b.data(), allowed.data(), nullptr, nullptr, 0, nullptr);
+    acc.add(1, 3, a.data() + 3, b.data() + 3, allowed.data() + 3, nullptr, nullptr, 0, nullptr);
+    const PairReport r = acc.finish();
+    EXPECT_TRUE(r.bounded);
+    EXPECT_EQ(r.max_over_bound, 1.5);
+    EXPECT_EQ(r.over_tolerance, 1u);
+    // Every allowance 0 (a 0-ulp pair): nothing is bounded, the quotient stays 0.
+    std::vector<double> zero(6, 0);
+    const PairReport e = comparePair(Backend::Vulkan, Backend::Cpu, b, b, zero, "");
+    EXPECT_FALSE(e.bounded);
+    EXPECT_EQ(e.max_over_bound, 0);
+}
+
 TEST(Stream, WorstValuesKeepTheirSamplesInputs) {
     // Three samples of stride 2; the second sample's g channel fails, the third's b channel is
     // the farthest apart of the rest.

@@ -12,11 +12,19 @@ if [ -z "$chromium" ]; then echo "SKIP: no chromium (apt-get install chromium)";
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 
+# facet chart's speed against accuracy, which the report copies in (--speed-accuracy), and the
+# file's first two models or materials overlaid in the lab's lobe plots (--overlay).
+"$facet" chart "$file" -o "$work/chart" --count 2000 --repetitions 1 --quiet > "$work/chart.log" 2>&1 \
+  || { cat "$work/chart.log"; fail "facet chart failed"; }
+overlay=$("$facet" list "$file" | awk '/^Models:|^Materials:/{on=1; next} /^[A-Z]/{on=0} on && /^  [a-z_0-9]+/{print $1}' | head -2 | paste -sd, -)
+[ -n "$overlay" ] || fail "no model in $file to overlay"
 "$facet" report "$file" -o "$work/report" --count 2000 --samples-per-region 2 --size 32 \
-  > "$work/report.log" 2>&1
+  --overlay "$overlay" --speed-accuracy "$work/chart" > "$work/report.log" 2>&1
 rc=$?
 [ "$rc" -eq 0 ] || { cat "$work/report.log"; fail "facet report exited $rc"; }
 [ -s "$work/report/index.html" ] || fail "no index.html"
+[ -s "$work/report/lab/lobes/overlay_${overlay//,/_}.svg" ] || fail "no overlay lobe plot for $overlay"
+ls "$work/report/speed-accuracy/"*.svg > /dev/null 2>&1 || fail "facet chart's charts not copied"
 
 # One headless run: the DOM after the load event (virtual time lets the page settle), and the
 # console on stderr.
@@ -36,8 +44,9 @@ marker='<p id="facet-images">FACET-IMAGES-'
 grep -ao "${marker}[A-Z]* [^<]*" "$work/dom.html" || true
 grep -aq "${marker}OK [0-9]" "$work/dom.html" || fail "the page's picture check did not pass"
 n=$(grep -ao "${marker}OK [0-9]*" "$work/dom.html" | grep -o "[0-9]*$")
-# The check's chart, the user term's heat map, the material on three backends and two differences.
-[ "${n:-0}" -ge 7 ] || fail "only ${n:-0} pictures on the page"
+# The check's chart, the user term's heat map, the material on three backends and two differences,
+# three lobe plots per model and material and the overlay, the speed-against-accuracy chart.
+[ "${n:-0}" -ge 15 ] || fail "only ${n:-0} pictures on the page"
 for src in check/chart.svg lab/stability/report_small/heatmaps/my_lobe.svg \
            gallery/my_red/vulkan.png gallery/my_red/diff_vulkan_cpu.png; do
   grep -aq "src=\"$src\"" "$work/dom.html" || fail "no picture $src on the page"

@@ -204,4 +204,37 @@ TEST(CheckChart, ErrorsAboveOneAreNotClipped) {
     EXPECT_NE(svg.find(at), std::string::npos) << at;
 }
 
+// The chart's second panel: each pair's worst error against its derived bound, on an axis from
+// 1e-6 that always holds the tolerance line at 1; a 0-ulp pair is marked "=" instead.
+TEST(CheckChart, ErrorAgainstBoundWithTheToleranceLine) {
+    facet::rt::ModelCheck c;
+    c.name = "m";
+    facet::rt::PairReport ref, floats;
+    ref.a = Backend::Cpu;
+    ref.b = Backend::Reference;
+    ref.bounded = true;
+    ref.max_over_bound = 0.031;
+    floats.a = Backend::Vulkan;
+    floats.b = Backend::Cpu;
+    c.pairs = {ref, floats};
+    std::string svg = facet::rt::checkChartSvg({c});
+    EXPECT_NE(svg.find(">tolerance<"), std::string::npos);
+    EXPECT_NE(svg.find(">0.031<"), std::string::npos);
+    EXPECT_NE(svg.find(">= vulkan–cpu<"), std::string::npos);
+    // From 1e-6 to 1e1 (the decade above 1, the smallest top) over 300 px from x = 1040: the
+    // tolerance line at 1040 + 6/7 * 300, the bar to log10(0.031).
+    auto has = [&](double x, const std::string& before) {
+        const std::string at = before + std::to_string(x).substr(0, 6);
+        return svg.find(at) != std::string::npos;
+    };
+    EXPECT_TRUE(has(1040 + 6.0 / 7 * 300, "<line x1='")) << svg;
+    EXPECT_TRUE(has((std::log10(0.031) + 6) / 7 * 300, "width='"));
+    // A pair over its bound: the axis reaches the decade above it, the value is drawn in bold.
+    c.pairs[0].max_over_bound = 240;
+    c.pairs[0].over_tolerance = 3;
+    svg = facet::rt::checkChartSvg({c});
+    EXPECT_NE(svg.find(">1e3<"), std::string::npos);
+    EXPECT_NE(svg.find("font-weight='bold'>240<"), std::string::npos);
+}
+
 }  // namespace

@@ -168,7 +168,7 @@ TEST_F(UserTraits, LabDerivesEveryCaseFromTheTraits) {
     EXPECT_EQ(dn, 9);  // the width role's sweep: 0.002 .. 1
 
     // The D x G furnace case (the D's own Smith G: claimed conserving), and the model's.
-    bool dg = false, model = false;
+    bool dg = false, model = false, defaults = false;
     for (const json& e : ej["energy"]) {
         if (e["name"] == "my_tr + my_smith") {
             dg = true;
@@ -179,6 +179,10 @@ TEST_F(UserTraits, LabDerivesEveryCaseFromTheTraits) {
             EXPECT_TRUE(
                 exists(lab + "/energy/" + e["svg"].get<std::string>()));  // the E(theta) chart
         }
+        // Every case has its E(theta) chart, a user's model at its defaults included.
+        ASSERT_TRUE(e.contains("svg")) << e["name"];
+        EXPECT_TRUE(exists(lab + "/energy/" + e["svg"].get<std::string>())) << e["svg"];
+        if (e["name"] == "my_metal (defaults)") defaults = true;
         if (e["name"] == "my_metal") {
             model = true;
             EXPECT_EQ(e["sweep"], "r");
@@ -188,6 +192,7 @@ TEST_F(UserTraits, LabDerivesEveryCaseFromTheTraits) {
     }
     EXPECT_TRUE(dg);
     EXPECT_TRUE(model);
+    EXPECT_TRUE(defaults);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The chart of `facet check`: per model, how far each float backend is from the double
-// reference (p99 and max relative error, log scale) and the lavapipe–CPU distance in ulps.
+// reference (max relative error, log scale), the lavapipe–CPU distance in ulps, and each pair's
+// worst error against its derived bound (log scale, the tolerance line at 1).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,7 +12,10 @@
 namespace facet::rt {
 
 std::string checkChartSvg(const std::vector<ModelCheck>& checks) {
-    const int row = 22, left = 290, width = 1000, plot = width - left - 150, top = 60;
+    // Two panels: the relative error (x from `left`, `plot` wide), then the error against the
+    // bound (x from `left2`, `plot2` wide); the ulp distances in the margin between them.
+    const int row = 22, left = 290, plot = 560, top = 60;
+    const int left2 = left + plot + 190, plot2 = 300, width = left2 + plot2 + 60;
     const int height = top + static_cast<int>(checks.size()) * row + 60;
     // x axis: log10 of the relative error, from 1e-9 to the decade above the largest error (at
     // least 1): no bar is clipped (a relative error of 26.4 reads as 26.4, not as 1).
@@ -51,8 +55,34 @@ std::string checkChartSvg(const std::vector<ModelCheck>& checks) {
           << "</text>";
         lx += 110;
     }
-    s << "<text x='" << lx << "' y='38'>right: float backends against each other, max / p99 ulp; "
+    s << "<text x='" << lx << "' y='38'>then: float backends against each other, max / p99 ulp; "
       << "bold = failed</text>\n";
+    // The second panel's axis: log10 of error / bound, from 1e-6 to the decade above the largest
+    // (at least 10, so the tolerance line at 1 is always inside).
+    const double lo2 = -6;
+    double worst_ratio = 0;
+    for (const ModelCheck& c : checks)
+        for (const PairReport& p : c.pairs)
+            if (p.bounded && std::isfinite(p.max_over_bound))
+                worst_ratio = std::max(worst_ratio, p.max_over_bound);
+    const double hi2 = std::max(1.0, std::min(12.0, std::ceil(std::log10(worst_ratio * 1.0001))));
+    auto x2 = [&](double ratio) {
+        double l = ratio > 0 ? std::log10(ratio) : lo2;
+        l = std::fmax(lo2, std::fmin(hi2, l));
+        return left2 + (l - lo2) / (hi2 - lo2) * plot2;
+    };
+    s << "<text x='" << left2 << "' y='20' font-size='14'>worst error / its derived bound</text>"
+      << "<text x='" << left2 << "' y='38'>every pair; above 1 it fails; = : identical floats "
+      << "required</text>\n";
+    for (int d = static_cast<int>(lo2); d <= static_cast<int>(hi2); ++d) {
+        const double px = x2(std::pow(10.0, d));
+        s << "<line x1='" << px << "' y1='" << top - 5 << "' x2='" << px << "' y2='" << height - 45
+          << "' stroke='#ddd'/><text x='" << px << "' y='" << height - 30
+          << "' text-anchor='middle'>1e" << d << "</text>\n";
+    }
+    s << "<line x1='" << x2(1) << "' y1='" << top - 12 << "' x2='" << x2(1) << "' y2='"
+      << height - 45 << "' stroke='#d00' stroke-width='1.5' stroke-dasharray='6 3'/><text x='"
+      << x2(1) + 3 << "' y='" << top - 4 << "' fill='#d00' font-size='10'>tolerance</text>\n";
     for (int d = static_cast<int>(lo); d <= static_cast<int>(hi); ++d) {
         double px = x(std::pow(10.0, d));
         s << "<line x1='" << px << "' y1='" << top - 5 << "' x2='" << px << "' y2='" << height - 45
@@ -84,11 +114,36 @@ std::string checkChartSvg(const std::vector<ModelCheck>& checks) {
               << color(p.a) << "'>" << v << "</text>\n";
         }
         if (!right.empty())
-            s << "<text x='" << width - 10 << "' y='" << y + 14
+            s << "<text x='" << left2 - 20 << "' y='" << y + 14
               << "' text-anchor='end' font-size='10'>" << right << "</text>\n";
+        // The second panel: a bar per pair to its worst error / bound, or "=" where the pair had
+        // to be identical (black when it was, bold red when not).
+        const int pair_h = std::max(2, 15 / std::max<int>(1, static_cast<int>(c.pairs.size())));
+        for (size_t k = 0; k < c.pairs.size(); ++k) {
+            const PairReport& p = c.pairs[k];
+            const int py = y + 3 + static_cast<int>(k) * (pair_h + 1);
+            const bool vs_reference = !backendInfo(p.b).is_float;
+            const char* col = vs_reference ? color(p.a) : "#555";
+            if (!p.bounded) {
+                s << "<text x='" << left2 + 2 << "' y='" << py + pair_h << "' font-size='10'"
+                  << (p.pass() ? " fill='black'>" : " fill='#d00' font-weight='bold'>") << "= "
+                  << backendName(p.a) << "–" << backendName(p.b) << "</text>\n";
+                continue;
+            }
+            s << "<rect x='" << left2 << "' y='" << py << "' width='"
+              << x2(p.max_over_bound) - left2 << "' height='" << pair_h << "' fill='" << col
+              << "'/>\n";
+            char v[32];
+            std::snprintf(v, sizeof v, "%.3g", p.max_over_bound);
+            s << "<text x='" << x2(p.max_over_bound) + 3 << "' y='" << py + pair_h
+              << "' font-size='9' fill='" << col << "'" << (p.pass() ? "" : " font-weight='bold'")
+              << ">" << v << "</text>\n";
+        }
     }
     s << "<text x='" << left + plot / 2 << "' y='" << height - 10
       << "' text-anchor='middle'>relative error (log scale)</text>\n";
+    s << "<text x='" << left2 + plot2 / 2 << "' y='" << height - 10
+      << "' text-anchor='middle'>|a − b| / allowed (log scale; grey: vulkan–cpu)</text>\n";
     s << "</svg>\n";
     return s.str();
 }

@@ -152,6 +152,8 @@ std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker
                                     {"p99_ulp", p.p99_ulp},
                                     {"p99_exact", p.p99_exact},
                                     {"max_rel", p.max_rel},
+                                    {"bounded", p.bounded},
+                                    {"max_over_bound", p.max_over_bound},
                                     {"pass", p.pass()}};
         o["worst"] = nlohmann::ordered_json::array();
         for (const auto& w : p.worst) {

@@ -101,6 +101,10 @@ void PairAccumulator::add(size_t first_sample, size_t n, const double* a, const 
             }
             const bool ok =
                 allowed_abs[i] == 0 ? fa == fb || (fa == 0 && fb == 0) : diff <= allowed_abs[i];
+            if (allowed_abs[i] > 0) {
+                r_.bounded = true;
+                r_.max_over_bound = std::max(r_.max_over_bound, diff / allowed_abs[i]);
+            }
             if (!ok) {
                 ++r_.over_tolerance;
                 failed = true;

@@ -301,6 +301,9 @@ struct SvgChart {
     bool auto_y = true;
     double y_min = 0, y_max = 1;
     double reference_y = 1;  // a dashed horizontal line (E = 1); NaN for none
+    /// A logarithmic y axis (decades labelled 1e-2, 1e-1, ...): values <= 0 are left out, the
+    /// automatic range is whole decades.
+    bool log_y = false;
 };
 /// A line chart: axes, ticks and tick labels, axis labels, title, one polyline per series and
 /// a legend.

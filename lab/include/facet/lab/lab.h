@@ -1,6 +1,6 @@
 // `facet lab` as a library: the stability matrix and heat maps of every term and model, then
-// energy, reciprocity and the approximations against their references, written under one
-// folder. The command line parses arguments and calls runLab.
+// energy, reciprocity and the approximations against their references, and the BRDF lobe
+// plots, written under one folder. The command line parses arguments and calls runLab.
 #pragma once
 
 #include <cstddef>
@@ -20,6 +20,8 @@ struct LabOptions {
     /// Samples per function of the accuracy table's agreement pass (its exact-reference subset
     /// is AccuracyOptions' fixed size on top).
     size_t accuracy_count = 4096;
+    /// Lobe plots (DIR/lobes, lobes.h): these overlays besides every model's own plots.
+    std::vector<std::vector<std::string>> overlays;
     /// Called with each line of progress and findings as the lab goes (may be empty).
     std::function<void(const std::string&)> progress;
 };
@@ -31,6 +33,7 @@ struct LabReport {
     /// the exact reference (runtime accuracy.h), @unrewritten and @unguarded forms excepted.
     size_t accuracy_failing = 0;
     size_t energy_cases = 0, approximations = 0;
+    size_t lobe_plots = 0;  // SVG files under DIR/lobes
     double seconds = 0;
     bool pass() const { return failing == 0 && accuracy_failing == 0; }
 };

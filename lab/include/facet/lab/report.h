@@ -1,7 +1,8 @@
 // `facet report` as a library: one folder with an index.html that links everything facet
 // measures about a file (or the standard library): the agreement table and chart of
-// `facet check`, the lab (stability matrix and heat maps, accuracy, energy) and the rendered
-// gallery on each backend with its difference images. docs/PICTURES.md describes it.
+// `facet check`, the lab (stability matrix and heat maps, accuracy, energy, lobes), `facet
+// chart`'s speed against accuracy when given, and the rendered gallery on each backend with its
+// difference images. docs/PICTURES.md describes it.
 #pragma once
 
 #include <cstddef>
@@ -21,6 +22,10 @@ struct ReportOptions {
     std::string out_dir;            // DIR/index.html, DIR/check/, DIR/lab/, DIR/gallery/
     size_t count = 100000;          // samples per model of the agreement check
     size_t samples_per_region = 0;  // the lab's (0: its default)
+    std::vector<std::vector<std::string>> overlays;  // the lab's lobe overlays
+    /// A folder `facet chart` wrote (speed against accuracy): its SVG charts and chart.json are
+    /// copied into DIR/speed-accuracy and shown ("" = none; the report does not time anything).
+    std::string speed_accuracy_dir;
     RenderView view;
     bool use_vulkan = true;
     std::string device;

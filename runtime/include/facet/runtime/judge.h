@@ -120,6 +120,11 @@ struct PairReport {
     // power-of-two bucket (or max_ulp, if smaller) and p99_exact is false.
     bool p99_exact = true;
     double max_rel = 0;  // |a − b| / max(|b|, floor), floor = 1e-6 × the largest |b|
+    /// The error against its bound: the largest |a − b| / allowed over the values with a nonzero
+    /// allowance, unstable ones included (they are checked too); 1 is the tolerance, above it
+    /// the pair fails. `bounded` is false when every value had to be identical (0 ulp).
+    double max_over_bound = 0;
+    bool bounded = false;
     struct Worst {
         size_t sample = 0;
         int channel = 0;
