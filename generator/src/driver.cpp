@@ -93,6 +93,9 @@ std::string listProgram(const Program& p, ListScope scope) {
             out << "\n";
             if (!mp.doc.empty()) out << "            " << firstLine(mp.doc) << "\n";
         }
+        for (const Traits::Gltf& g : m->traits.gltf)
+            out << "        glTF " << g.field << " = " << g.text
+                << (g.note.empty() ? "" : "  (" + g.note + ")") << "\n";
     }
     bool any = false;
     for (const MaterialDecl* m : p.material_order) {

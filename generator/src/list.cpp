@@ -80,6 +80,13 @@ ordered_json traitsOf(const Traits& t) {
         fj["why"] = f.why;
         j["furnace"].push_back(fj);
     }
+    for (const Traits::Gltf& g : t.gltf) {
+        ordered_json gj;
+        gj["field"] = g.field;
+        gj["value"] = g.text;
+        gj["loss"] = g.note;
+        j["gltf"].push_back(gj);
+    }
     return j;
 }
 

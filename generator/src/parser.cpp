@@ -86,6 +86,29 @@ class Parser {
     }
 
   private:
+    /// The source text from `from` up to (not including) `to`, both in this file, with each run
+    /// of whitespace as one space and none at the ends.
+    std::string sourceBetween(const Loc& from, const Loc& to) const {
+        const SourceFile& f = *module_.file;
+        auto offset = [&](const Loc& l) {
+            return l.line >= 1 && l.line <= f.line_starts.size()
+                       ? std::min(f.text.size(), f.line_starts[l.line - 1] + l.col - 1)
+                       : f.text.size();
+        };
+        const size_t a = offset(from), b = std::max(a, offset(to));
+        std::string out;
+        for (size_t i = a; i < b; ++i) {
+            const char c = f.text[i];
+            const bool space = c == ' ' || c == '\t' || c == '\n' || c == '\r';
+            if (!space)
+                out += c;
+            else if (!out.empty() && out.back() != ' ')
+                out += ' ';
+        }
+        while (!out.empty() && out.back() == ' ') out.pop_back();
+        return out;
+    }
+
     const Token& peek(size_t ahead = 0) const {
         size_t i = pos_ + ahead;
         return i < toks_.size() ? toks_[i] : toks_.back();
@@ -168,7 +191,7 @@ class Parser {
                 throw CompileError(n.loc,
                                    "expected an annotation's name after '@', found " + describe(n));
             next();
-            Annotation a{n.text, at, {}, nullptr};
+            Annotation a{n.text, at, {}, nullptr, {}};
             const bool gltf = a.name == "gltf";
             if ((a.name == "albedo" || gltf) && peek().kind == Tok::LParen) {
                 next();
@@ -180,7 +203,9 @@ class Parser {
                            "',' and the field's value after the field of "
                            "'@gltf(...)'");
                 }
+                const Loc from = peek().loc;
                 a.expr = std::shared_ptr<Expr>(expr().release());
+                a.expr_text = sourceBetween(from, peek().loc);
                 if (peek().kind == Tok::Comma) {  // the convention, in words
                     next();
                     a.args.push_back(stringArg(expect(

@@ -311,6 +311,7 @@ class TraitChecker {
         Traits::Gltf g;
         g.field = f.text;
         g.value = a.expr;
+        g.text = a.expr_text;
         g.loc = f.loc;
         if (a.args.size() > 1) g.note = a.args[1].text;
         return g;

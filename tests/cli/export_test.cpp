@@ -517,6 +517,17 @@ TEST(ExportGltf, AUserModelMapsThroughItsGltfTraits) {
               std::string::npos)
         << out;
     EXPECT_EQ(out.find("model my_paint: no glTF counterpart"), std::string::npos) << out;
+    // `facet list --json` shows each mapping as written (whitespace runs as one space).
+    std::string listed;
+    ASSERT_EQ(runCommand(kFacet + " list --json " + d + "/p.facet 2>&1", &listed), 0) << listed;
+    const json lj = json::parse(listed);
+    ASSERT_EQ(lj["models"].size(), 1u);
+    const json& g = lj["models"][0]["traits"]["gltf"];
+    ASSERT_EQ(g.size(), 5u) << g;
+    EXPECT_EQ(g[0], json({{"field", "baseColorFactor"}, {"value", "tint * 0.5"}, {"loss", ""}}));
+    EXPECT_EQ(g[2], json({{"field", "roughnessFactor"},
+                          {"value", "sqrt(alpha)"},
+                          {"loss", "facet's alpha is glTF's roughness squared"}}));
 }
 
 // ---- the command ----

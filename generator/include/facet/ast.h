@@ -74,6 +74,8 @@ struct Annotation {
     /// (over the term's or model's parameters), parsed by the expression parser and typed by
     /// the checker.
     std::shared_ptr<Expr> expr;
+    /// The expression as written (whitespace runs as one space), for listings.
+    std::string expr_text;
 };
 
 /// What the lab may claim about a function's energy: `@claims(...)`.
@@ -123,6 +125,7 @@ struct Traits {
     /// counterpart; a parameter no field reads is reported as unmapped.
     struct Gltf {
         std::string field, note;
+        std::string text;  // the value's expression as written
         std::shared_ptr<const Expr> value;
         Loc loc;
     };
