@@ -45,47 +45,88 @@ class Parser {
   public:
     explicit Parser(const SourceFile& f) : toks_(lex(f)) { module_.file = &f; }
 
+    /// Parses the whole file. A syntax error in one declaration does not end the parse: the
+    /// parser records it, skips to the next line that starts with a declaration (or an
+    /// annotation or doc comment) and goes on, so a file's independent mistakes are reported
+    /// together (up to kMaxErrors), then thrown as one CompileError.
     Module run() {
+        std::vector<CompileError> errors;
         for (;;) {
-            std::string doc = docs();
-            std::vector<Annotation> notes = annotations();  // after the doc comment
-            const Token& t = peek();
-            if (!notes.empty() && !isWord("term") && !isWord("model"))
-                throw CompileError(notes.front().loc,
-                                   "an annotation stands before a 'term', a 'model', a term's "
-                                   "parameter or a model's 'param', not before " +
-                                       describe(t));
-            if (t.kind == Tok::End) {
-                if (!doc.empty())
-                    throw CompileError(t.loc, "doc comment is not followed by a declaration");
-                break;
-            }
-            if (isWord("import")) {
-                if (!doc.empty())
-                    throw CompileError(t.loc, "a doc comment cannot document an import");
-                next();
-                const Token& s = expect(Tok::String, "a quoted file path after 'import'");
-                module_.imports.push_back({s.text, s.loc});
-            } else if (isWord("term")) {
-                module_.terms.push_back(term(doc));
-                module_.terms.back()->annotations = std::move(notes);
-            } else if (isWord("model")) {
-                module_.models.push_back(model(doc));
-                module_.models.back()->annotations = std::move(notes);
-            } else if (isWord("material")) {
-                module_.materials.push_back(material(doc));
-            } else if (isWord("scene")) {
-                module_.scenes.push_back(scene(doc));
-            } else {
-                throw CompileError(
-                    t.loc, "expected 'import', 'term', 'model', 'material' or 'scene', found " +
-                               describe(t));
+            const size_t at = pos_;
+            try {
+                if (!declaration()) break;
+            } catch (const CompileError& e) {
+                errors.push_back(e);
+                if (errors.size() >= kMaxErrors) break;
+                resync(at);
             }
         }
+        if (!errors.empty()) throw CompileError(errors);
         return std::move(module_);
     }
 
   private:
+    static constexpr size_t kMaxErrors = 20;
+
+    /// After an error in the declaration that began at token `from`: from the token where the
+    /// error was found (at least one past `from`), the first that begins a line with `import`,
+    /// `term`, `model`, `material`, `scene`, an annotation or a doc comment (or the end).
+    void resync(size_t from) {
+        if (pos_ <= from) {  // no progress: step over the token the declaration began with
+            pos_ = from;
+            next();
+        }
+        for (;;) {
+            const Token& t = peek();
+            if (t.kind == Tok::End) return;
+            const bool starts =
+                t.loc.col == 1 && (t.kind == Tok::At || t.kind == Tok::DocComment ||
+                                   (t.kind == Tok::Ident &&
+                                    (t.text == "import" || t.text == "term" || t.text == "model" ||
+                                     t.text == "material" || t.text == "scene")));
+            if (starts) return;
+            next();
+        }
+    }
+
+    /// One top-level declaration (with its doc comment and annotations); false at the end.
+    bool declaration() {
+        std::string doc = docs();
+        std::vector<Annotation> notes = annotations();  // after the doc comment
+        const Token& t = peek();
+        if (!notes.empty() && !isWord("term") && !isWord("model"))
+            throw CompileError(notes.front().loc,
+                               "an annotation stands before a 'term', a 'model', a term's "
+                               "parameter or a model's 'param', not before " +
+                                   describe(t));
+        if (t.kind == Tok::End) {
+            if (!doc.empty())
+                throw CompileError(t.loc, "doc comment is not followed by a declaration");
+            return false;
+        }
+        if (isWord("import")) {
+            if (!doc.empty()) throw CompileError(t.loc, "a doc comment cannot document an import");
+            next();
+            const Token& s = expect(Tok::String, "a quoted file path after 'import'");
+            module_.imports.push_back({s.text, s.loc});
+        } else if (isWord("term")) {
+            module_.terms.push_back(term(doc));
+            module_.terms.back()->annotations = std::move(notes);
+        } else if (isWord("model")) {
+            module_.models.push_back(model(doc));
+            module_.models.back()->annotations = std::move(notes);
+        } else if (isWord("material")) {
+            module_.materials.push_back(material(doc));
+        } else if (isWord("scene")) {
+            module_.scenes.push_back(scene(doc));
+        } else {
+            throw CompileError(
+                t.loc,
+                "expected 'import', 'term', 'model', 'material' or 'scene', found " + describe(t));
+        }
+        return true;
+    }
+
     /// The source text from `from` up to (not including) `to`, both in this file, with each run
     /// of whitespace as one space and none at the ends.
     std::string sourceBetween(const Loc& from, const Loc& to) const {

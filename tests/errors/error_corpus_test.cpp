@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "facet/program.h"
+#include "test_util.h"
 
 namespace {
 
@@ -106,6 +107,60 @@ TEST_P(ErrorCorpus, FailsWhereAndHowItsFirstLineSays) {
         EXPECT_NE(what.find("\n    " + text + "\n    " + caret + "^"), std::string::npos)
             << "no source line and caret in:\n"
             << what;
+        // Each file holds one mistake: the parser's recovery after it must not report another.
+        size_t errors = 0;
+        for (size_t at = what.find(": error: "); at != std::string::npos;
+             at = what.find(": error: ", at + 1))
+            ++errors;
+        EXPECT_EQ(errors, 1u) << what;
+    }
+}
+
+// Independent mistakes in one file are reported together, in order: the parser skips to the
+// next declaration after each (tests/errors/several/three_mistakes.facet names them).
+TEST(ErrorRecovery, ThreeIndependentSyntaxErrorsAreReportedTogether) {
+    const std::string path = kDir + "/several/three_mistakes.facet";
+    try {
+        facet::loadProgram({path});
+        FAIL() << "loaded without an error";
+    } catch (const facet::CompileError& e) {
+        const std::string what = e.what();
+        // The first is the exception's own position; all three are in what(), in file order.
+        EXPECT_EQ(e.loc().line, 6u) << what;
+        const char* want[] = {":6:1: error: expected an expression, found '}'",
+                              ":14:1: error: expected a parameter name, found keyword 'model'",
+                              ":15:13: error: expected ':' and the parameter's type"};
+        size_t from = 0;
+        for (const char* w : want) {
+            const size_t at = what.find(w, from);
+            EXPECT_NE(at, std::string::npos) << w << " (in order) in:\n" << what;
+            if (at != std::string::npos) from = at;
+        }
+        // And nothing else: no error where the parser resumed.
+        size_t errors = 0;
+        for (size_t at = what.find(": error: "); at != std::string::npos;
+             at = what.find(": error: ", at + 1))
+            ++errors;
+        EXPECT_EQ(errors, 3u) << what;
+    }
+}
+
+// Recovery stops at 20 errors (a file of garbage does not print thousands).
+TEST(ErrorRecovery, AtMostTwentyErrorsPerFile) {
+    std::string text;
+    for (int i = 0; i < 50; ++i) text += "model m" + std::to_string(i) + " { brdf = }\n";
+    const std::string path = facet::test::makeTempDir("facet_recovery") + "/many.facet";
+    ASSERT_TRUE(facet::test::writeText(path, text));
+    try {
+        facet::loadProgram({path});
+        FAIL() << "loaded without an error";
+    } catch (const facet::CompileError& e) {
+        const std::string what = e.what();
+        size_t errors = 0;
+        for (size_t at = what.find(": error: "); at != std::string::npos;
+             at = what.find(": error: ", at + 1))
+            ++errors;
+        EXPECT_EQ(errors, 20u);
     }
 }
 

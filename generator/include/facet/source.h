@@ -36,10 +36,24 @@ class CompileError : public std::runtime_error {
   public:
     CompileError(const Loc& loc, const std::string& message)
         : std::runtime_error(formatDiagnostic(loc, message)), loc_(loc), message_(message) {}
+    /// Several errors of one file as one: the first's position and message, and every error's
+    /// diagnostic in `what()`, in order, each on its own lines.
+    explicit CompileError(const std::vector<CompileError>& errors)
+        : std::runtime_error(joined(errors)),
+          loc_(errors.front().loc_),
+          message_(errors.front().message_) {}
     const Loc& loc() const { return loc_; }
     const std::string& message() const { return message_; }
 
   private:
+    static std::string joined(const std::vector<CompileError>& errors) {
+        std::string all;
+        for (const CompileError& e : errors) {
+            if (!all.empty() && all.back() != '\n') all += '\n';
+            all += e.what();
+        }
+        return all;
+    }
     Loc loc_;
     std::string message_;
 };
