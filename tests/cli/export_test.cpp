@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdlib>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -589,11 +590,51 @@ TEST(Materials, EachConductorsNormalIncidenceReflectanceIsPhysical) {
             f0[mat->name].push_back(r);
         }
     }
-    for (const char* m : {"gold", "silver", "copper", "aluminium", "chromium"})
+    for (const char* m : {"gold", "silver", "copper", "aluminium", "chromium", "iron", "titanium"})
         ASSERT_EQ(f0[m].size(), 3u) << m;
     EXPECT_GT(f0["gold"][0] - f0["gold"][2], 0.4);
     EXPECT_GT(f0["copper"][0] - f0["copper"][2], 0.3);
     EXPECT_LT(std::fabs(f0["silver"][0] - f0["silver"][2]), 0.05);
+}
+
+// Iron's and titanium's n + i k, derived again here from their sources (the material's doc
+// comments): n + i k = sqrt(e) of the permittivity at 630 / 532 / 465 nm.
+TEST(Materials, IronAndTitaniumFromTheirSources) {
+    auto nk = [&](const std::string& name, int c) {
+        double n = -1, k = -1;
+        for (const facet::MaterialArg& a : lib().materials.at(name)->args)
+            (a.name == "n" ? n : k) = a.evaluated[c];
+        return std::complex<double>(n, k);
+    };
+    const double lambda[3] = {630, 532, 465};
+    // Titanium: Rakić et al. 1998, Appl. Opt. 37, 5271, the Lorentz-Drude model (their eq. 3)
+    // e(w) = 1 - f0 wp^2 / (w (w + i G0)) + sum_j f_j wp^2 / (w_j^2 - w^2 - i w G_j), with
+    // their Ti parameters (eV); hbar w = 1239.841984 eV nm / lambda.
+    const double wp = 7.29, f0 = 0.148, g0 = 0.082;
+    const double osc[4][3] = {
+        {0.899, 2.276, 0.777}, {0.393, 2.518, 1.545}, {0.187, 1.663, 2.509}, {0.001, 1.762, 19.43}};
+    for (int c = 0; c < 3; ++c) {
+        const double w = 1239.841984 / lambda[c];
+        std::complex<double> e = 1.0 - f0 * wp * wp / (w * std::complex<double>(w, g0));
+        for (const auto& o : osc)
+            e += o[0] * wp * wp / std::complex<double>(o[2] * o[2] - w * w, -w * o[1]);
+        const std::complex<double> want = std::sqrt(e), got = nk("titanium", c);
+        EXPECT_NEAR(got.real(), want.real(), 6e-5) << "titanium channel " << c;
+        EXPECT_NEAR(got.imag(), want.imag(), 6e-5) << "titanium channel " << c;
+    }
+    // Iron: Palik via Lumerical, the two tabulated rows (nm, e1, e2) around each wavelength.
+    const double rows[3][2][3] = {{{631.829, -7.2591, 23.6826}, {627.358, -7.23529, 23.5971}},
+                                  {{533.066, -6.63988, 21.4592}, {529.88, -6.61607, 21.3737}},
+                                  {{465.849, -6.0683, 19.4068}, {463.415, -6.04448, 19.3213}}};
+    for (int c = 0; c < 3; ++c) {
+        const auto& a = rows[c][0];
+        const auto& b = rows[c][1];
+        const double t = (lambda[c] - b[0]) / (a[0] - b[0]);
+        const std::complex<double> e(b[1] + t * (a[1] - b[1]), b[2] + t * (a[2] - b[2]));
+        const std::complex<double> want = std::sqrt(e), got = nk("iron", c);
+        EXPECT_NEAR(got.real(), want.real(), 6e-5) << "iron channel " << c;
+        EXPECT_NEAR(got.imag(), want.imag(), 6e-5) << "iron channel " << c;
+    }
 }
 
 }  // namespace
