@@ -11,35 +11,23 @@
 #include "facet/escape.h"
 #include "facet/files.h"
 #include "facet/suggest.h"
+#include "svg_util.h"
 
 namespace facet::lobes {
+
+using svg::kColours;
+using svg::niceStep;
+using svg::num;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180;
 
-const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                          "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
-
-std::string num(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.2f", v);
-    return b;
-}
 std::string shortNum(double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.3g", v);
     return b;
-}
-
-// A "nice" ring step (1, 2 or 5 times a power of ten) for about n rings up to `top`.
-double ringStep(double top, int n) {
-    if (!(top > 0) || !std::isfinite(top)) return 1;
-    const double raw = top / n, p = std::pow(10.0, std::floor(std::log10(raw)));
-    for (double m : {1.0, 2.0, 5.0, 10.0})
-        if (m * p >= raw) return m * p;
-    return 10 * p;
 }
 
 struct PolarCurve {
@@ -57,7 +45,7 @@ std::string polarSvg(const std::string& title, const std::string& note,
     for (const PolarCurve& c : curves)
         for (double v : c.f)
             if (std::isfinite(v)) top = std::max(top, v);
-    const double step = ringStep(top, 4);
+    const double step = niceStep(top, 4);
     const double rmax = top > 0 ? std::ceil(top / step - 1e-9) * step : 1;
     // A point at angle theta from N and radius r, as "x,y"; a ray from the centre to it.
     auto P = [&](double theta_deg, double r) {
@@ -110,11 +98,7 @@ std::string polarSvg(const std::string& title, const std::string& note,
             if (std::isfinite(c.f[k])) o << P(c.theta_o[k], std::max(c.f[k], 0.0)) << ' ';
         o << "\"/>\n";
         const double ly = 70 + 18 * static_cast<double>(i);
-        o << "<line x1=\"" << num(cx + R + 30) << "\" y1=\"" << num(ly) << "\" x2=\""
-          << num(cx + R + 54) << "\" y2=\"" << num(ly) << "\" stroke=\"" << col
-          << "\" stroke-width=\"2\"/>\n";
-        o << "<text x=\"" << num(cx + R + 60) << "\" y=\"" << num(ly + 4) << "\">"
-          << xmlEscape(c.label) << "</text>\n";
+        o << svg::legendEntry(cx + R + 30, ly, col, c.label);
     }
     o << "</svg>\n";
     return o.str();

@@ -6,16 +6,15 @@
 
 #include "facet/escape.h"
 #include "facet/lab/energy.h"
+#include "svg_util.h"
 
 namespace facet::energy {
 
-namespace {
+using svg::kColours;
+using svg::niceStep;
+using svg::num;
 
-std::string num(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.2f", v);
-    return b;
-}
+namespace {
 
 std::string tickLabel(double v, double step) {
     char b[32];
@@ -30,18 +29,6 @@ std::string tickLabel(double v, double step) {
         std::snprintf(b, sizeof b, "%.3g", v);
     return b;
 }
-
-// A "nice" tick step (1, 2 or 5 times a power of ten) for about `n` ticks over `span`.
-double niceStep(double span, int n) {
-    if (!(span > 0)) return 1;
-    const double raw = span / n, p = std::pow(10.0, std::floor(std::log10(raw)));
-    for (double m : {1.0, 2.0, 5.0, 10.0})
-        if (m * p >= raw) return m * p;
-    return 10 * p;
-}
-
-const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                          "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
 }  // namespace
 
@@ -132,11 +119,7 @@ std::string svgLineChart(const SvgChart& chart) {
         }
         o << "\"/>\n";
         const double ly = top + 10 + 18 * i;
-        o << "<line x1=\"" << num(left + pw + 12) << "\" y1=\"" << num(ly) << "\" x2=\""
-          << num(left + pw + 36) << "\" y2=\"" << num(ly) << "\" stroke=\"" << col
-          << "\" stroke-width=\"2\"/>\n";
-        o << "<text x=\"" << num(left + pw + 42) << "\" y=\"" << num(ly + 4) << "\">"
-          << xmlEscape(s.label) << "</text>\n";
+        o << svg::legendEntry(left + pw + 12, ly, col, s.label);
     }
     o << "</svg>\n";
     return o.str();

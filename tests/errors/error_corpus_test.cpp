@@ -45,6 +45,15 @@ std::vector<std::string> corpusFiles() {
     return names;
 }
 
+// How many diagnostics a (possibly combined) CompileError's text holds.
+size_t errorCount(const std::string& what) {
+    size_t n = 0;
+    for (size_t at = what.find(": error: "); at != std::string::npos;
+         at = what.find(": error: ", at + 1))
+        ++n;
+    return n;
+}
+
 std::string firstLine(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::string line;
@@ -108,11 +117,7 @@ TEST_P(ErrorCorpus, FailsWhereAndHowItsFirstLineSays) {
             << "no source line and caret in:\n"
             << what;
         // Each file holds one mistake: the parser's recovery after it must not report another.
-        size_t errors = 0;
-        for (size_t at = what.find(": error: "); at != std::string::npos;
-             at = what.find(": error: ", at + 1))
-            ++errors;
-        EXPECT_EQ(errors, 1u) << what;
+        EXPECT_EQ(errorCount(what), 1u) << what;
     }
 }
 
@@ -137,11 +142,7 @@ TEST(ErrorRecovery, ThreeIndependentSyntaxErrorsAreReportedTogether) {
             if (at != std::string::npos) from = at;
         }
         // And nothing else: no error where the parser resumed.
-        size_t errors = 0;
-        for (size_t at = what.find(": error: "); at != std::string::npos;
-             at = what.find(": error: ", at + 1))
-            ++errors;
-        EXPECT_EQ(errors, 3u) << what;
+        EXPECT_EQ(errorCount(what), 3u) << what;
     }
 }
 
@@ -156,11 +157,7 @@ TEST(ErrorRecovery, AtMostTwentyErrorsPerFile) {
         FAIL() << "loaded without an error";
     } catch (const facet::CompileError& e) {
         const std::string what = e.what();
-        size_t errors = 0;
-        for (size_t at = what.find(": error: "); at != std::string::npos;
-             at = what.find(": error: ", at + 1))
-            ++errors;
-        EXPECT_EQ(errors, 20u);
+        EXPECT_EQ(errorCount(what), 20u);
     }
 }
 
