@@ -124,13 +124,26 @@ Function eliminateDeadCode(const Function& fn) {
 
 namespace {
 
+/// The rules whose output no rule matches again, so that running them twice changes nothing:
+/// every default rule except sqrt1pm1, whose fallback branch (x >= 2^64) is its own pattern
+/// sqrt(1 + x) - 1 and would be wrapped in a second select. sqrt1pm1 runs once, late.
+Function rewriteBeforeFolding(const Function& fn) {
+    AccuracyRewrites rules = defaultAccuracyRewrites();
+    rules.sqrt1pm1 = false;
+    return rewriteForAccuracy(fn, rules);
+}
+
 const std::pair<const char*, Function (*)(const Function&)> kPipeline[] = {
+    // First on the graph as lowered, before anything folds: a material's constants would fold
+    // s - 1 (GGX's alpha^2 - 1) to one float, and that rounding is the cancellation
+    // split_square removes; s * c^2 + |a x b|^2 folds only s, harmlessly.
+    {"rewrite-accuracy-early", rewriteBeforeFolding},
     {"fold-constants", foldConstants},
     {"lower-integer-powers", lowerIntegerPowers},
     {"fold-constants", foldConstants},
-    // After the folds (a material's constant parameters are constants by then, and pow(c, 2)
-    // is c * c, the form the rules match) and before CSE (which merges the cross products two
-    // terms of a model both compute) and DCE (which drops the rewritten originals).
+    // Again after the folds (pow(c, 2) is c * c by then, the form the rules match) and before
+    // CSE (which merges the cross products two terms of a model both compute) and DCE (which
+    // drops the rewritten originals).
     {"rewrite-accuracy", rewriteForAccuracy},
     {"cse", eliminateCommonSubexpressions},
     {"dce", eliminateDeadCode},

@@ -33,13 +33,19 @@ Function term(const std::string& name, Precision p) {
 }
 
 /// A term of a test program, lowered without the pipeline, then rewritten with `rules` (or not).
-Function testTerm(const std::string& body, Precision p, const AccuracyRewrites* rules) {
+/// The term `t(alpha)` with this body, as lowered (nothing folded or rewritten).
+Function loweredTerm(const std::string& body, Precision p) {
     static std::map<std::string, std::unique_ptr<Program>> progs;
     auto& prog = progs[body];
     if (!prog)
         prog = loadProgramFromText(
             "t.facet", "term D t(@role(width) alpha: float in [0, 1]) {\n" + body + "\n}\n");
-    Function f = foldConstants(lowerTerm(*prog->terms.at("t"), p, false));
+    return lowerTerm(*prog->terms.at("t"), p, false);
+}
+
+/// The term folded, then rewritten by `rules` (none: folded only).
+Function testTerm(const std::string& body, Precision p, const AccuracyRewrites* rules) {
+    Function f = foldConstants(loweredTerm(body, p));
     return rules ? rewriteForAccuracy(f, *rules) : f;
 }
 
@@ -372,6 +378,26 @@ TEST(Rewrite, EngineFormGgxNearTheMirrorInFloat) {
                 on, without);
     EXPECT_LE(on, 1e-6);
     EXPECT_GT(without, 1e-3);
+}
+
+// A material of the engine-form GGX bakes alpha in: a2 - 1 is then a constant expression. Folded
+// to one float before split_square sees it (the order testTerm takes), its rounding, ~3e-8
+// against alpha^2 = 1e-6, is the very cancellation the rule removes; optimize(), the pipeline
+// every model and material goes through, rewrites before it folds.
+TEST(Rewrite, EngineFormGgxWithAConstantAlphaKeepsItsAccuracyThroughThePipeline) {
+    std::string body = kEngineGgx;
+    body.replace(body.find("alpha * alpha"), 13, "0.001 * 0.001");
+    const std::vector<Rec> recs = nearMirror(1e-3, 400);
+    const Function f64 = loweredTerm(body, Precision::F64);
+    const double piped = maxFloatError(optimize(loweredTerm(body, Precision::F32)), f64, recs);
+    const double folded_first =
+        maxFloatError(testTerm(body, Precision::F32, &defaultAccuracyRewrites()), f64, recs);
+    std::printf(
+        "engine-form ggx, alpha the constant 1e-3, float vs exact: %.3g (folded before "
+        "the rewrite %.3g)\n",
+        piped, folded_first);
+    EXPECT_LE(piped, 1e-6);
+    EXPECT_GT(folded_first, 1e-3);
 }
 
 // ---- avoidable error -------------------------------------------------------------------------

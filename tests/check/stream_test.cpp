@@ -157,6 +157,28 @@ TEST(Stream, ErrorAgainstBoundIsTheLargestQuotientOverTheBoundedValues) {
     EXPECT_EQ(e.max_over_bound, 0);
 }
 
+TEST(UlpDistance, CountsTheFloatsBetweenTwoValuesAcrossZero) {
+    // Derived from the binary32 format, not from the implementation: [0, 1) holds 2^23
+    // subnormals (zero included) and 126 normal binades (exponents -126 .. -1) of 2^23 floats
+    // each, 127 * 2^23 in all; -1 lies as many floats below -0 as 1 above +0, and +0 and -0 are
+    // one value. Small cases are counted with nextafter.
+    const uint64_t below_one = 127ull << 23;
+    EXPECT_EQ(ulpDistance(1.0f, 0.0f), below_one);
+    EXPECT_EQ(ulpDistance(1.0f, -1.0f), 2 * below_one);
+    EXPECT_EQ(ulpDistance(-1.0f, 1.0f), 2 * below_one);
+    EXPECT_EQ(ulpDistance(0.0f, -0.0f), 0u);
+    const float tiny = std::nextafter(0.0f, 1.0f);
+    EXPECT_EQ(std::nextafter(std::nextafter(tiny, -1.0f), -1.0f), -tiny);  // two steps
+    EXPECT_EQ(ulpDistance(tiny, -tiny), 2u);
+    EXPECT_EQ(ulpDistance(-2.0f, std::nextafter(-2.0f, -4.0f)), 1u);
+    EXPECT_EQ(ulpDistance(NAN, NAN), 0u);
+    EXPECT_EQ(ulpDistance(NAN, 1.0f), UINT64_MAX);
+    // The pair statistics see it: a sign flip is the largest distance, not a match.
+    std::vector<double> a = {0.5, 1, 1}, b = {-0.5, 1, 1}, allowed(3, 1e300);
+    const PairReport r = comparePair(Backend::Cpu, Backend::Reference, a, b, allowed, "");
+    EXPECT_EQ(r.max_ulp, 2 * (126ull << 23));  // [0, 0.5): one binade fewer
+}
+
 TEST(Stream, WorstValuesKeepTheirSamplesInputs) {
     // Three samples of stride 2; the second sample's g channel fails, the third's b channel is
     // the farthest apart of the rest.

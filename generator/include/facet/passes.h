@@ -49,8 +49,9 @@ AccuracyRewrites& defaultAccuracyRewrites();
 Function rewriteForAccuracy(const Function& fn, const AccuracyRewrites& rules);
 Function rewriteForAccuracy(const Function& fn);  // with defaultAccuracyRewrites()
 
-/// The standard pipeline: fold, lower integer powers, fold again (powers of constants), the
-/// accuracy rewrites, CSE, dead-code elimination.
+/// The standard pipeline: the accuracy rewrites that must see constants unfolded, fold, lower
+/// integer powers, fold again (powers of constants), the accuracy rewrites, CSE, dead-code
+/// elimination.
 Function optimize(const Function& fn);
 
 /// Names of the passes `optimize` runs, in order (for reports and --help).
