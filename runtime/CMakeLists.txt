@@ -62,7 +62,7 @@ target_link_libraries(facet_judge PUBLIC facet::generator PRIVATE facet::stdlib_
 
 # facet check / facet eval: the backends run side by side and judged.
 add_library(facet_check STATIC src/check/check.cpp src/check/report.cpp src/check/chart.cpp
-            src/check/accuracy_report.cpp)
+            src/check/accuracy_report.cpp src/check/transcendentals.cpp)
 add_library(facet::check ALIAS facet_check)
 target_include_directories(facet_check PUBLIC include)
 target_link_libraries(facet_check PUBLIC facet::judge facet::cpu facet::vulkan facet::spirv facet::samples

@@ -25,6 +25,16 @@ rc=$?
 [ -s "$work/report/index.html" ] || fail "no index.html"
 [ -s "$work/report/lab/lobes/overlay_${overlay//,/_}.svg" ] || fail "no overlay lobe plot for $overlay"
 ls "$work/report/speed-accuracy/"*.svg > /dev/null 2>&1 || fail "facet chart's charts not copied"
+# The lab's table of each backend's transcendentals, and their effect on the file's pow models:
+# the term and the model (pow(NoH, n), n a parameter), not the material (n = 60 is lowered to
+# multiplications: no transcendental left).
+t="$work/report/lab/accuracy/transcendentals.json"
+for want in '"backend": "vulkan"' '"backend": "cpu"' '"model": "my_lobe"' '"model": "my_plastic"'; do
+  grep -q "$want" "$t" || fail "$t lacks $want"
+done
+if grep -q '"model": "my_red"' "$t"; then fail "my_red has no transcendental, yet is in $t"; fi
+grep -q "Each backend's transcendentals" "$work/report/lab/accuracy/accuracy.md" \
+  || fail "accuracy.md lacks the transcendentals table"
 
 # One headless run: the DOM after the load event (virtual time lets the page settle), and the
 # console on stderr.

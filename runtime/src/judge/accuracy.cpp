@@ -157,6 +157,8 @@ AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
                     cell.max_rel = std::max(cell.max_rel, rel);
                     if (std::isfinite(kappa))
                         cell.max_kappa_u = std::max(cell.max_kappa_u, kappa * kFloatUnitRoundoff);
+                    if (kappa * kFloatUnitRoundoff <= 1e-6)
+                        cell.max_rel_conditioned = std::max(cell.max_rel_conditioned, rel);
                     if (score > 1) {
                         ++cell.avoidable;
                         cell.max_avoidable = std::max(cell.max_avoidable, rel);
@@ -250,6 +252,7 @@ std::string accuracyJson(const std::vector<std::pair<std::string, AccuracyReport
                  "\", \"region\": \"" + c.region + "\", \"values\": " + std::to_string(c.values) +
                  ", \"max_rel\": " + jnum(c.max_rel) + ", \"p99_rel\": " + jnum(c.p99_rel) +
                  ", \"max_kappa_u\": " + jnum(c.max_kappa_u) +
+                 ", \"max_rel_conditioned\": " + jnum(c.max_rel_conditioned) +
                  ", \"avoidable\": " + std::to_string(c.avoidable) +
                  ", \"max_avoidable_rel\": " + jnum(c.max_avoidable) +
                  ", \"failing\": " + std::to_string(c.failing) +

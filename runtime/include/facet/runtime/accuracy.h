@@ -43,7 +43,10 @@ struct AccuracyCell {
     size_t failing = 0;    // avoidable and above AccuracyOptions::fail_above
     double max_rel = 0, p99_rel = 0;  // relative error against the exact (Intended) value
     double max_kappa_u = 0;           // the largest finite kappa · u among the values
-    double max_avoidable = 0;         // the largest relative error among the avoidable values
+    /// The largest relative error over the values whose inputs allow float accuracy, kappa · u
+    /// <= 1e-6 (issue 9's goal: within 1e-5 there): what evaluation lost, not the inputs.
+    double max_rel_conditioned = 0;
+    double max_avoidable = 0;  // the largest relative error among the avoidable values
     /// The value with the largest error over its allowance (e / (k · max(kappa, 1) · u)).
     struct Worst {
         size_t sample = 0;

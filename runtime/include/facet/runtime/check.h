@@ -142,6 +142,7 @@ class Checker {
     /// True if the backend can run here (Vulkan: only when it was opened).
     bool available(Backend b) const;
     const VulkanContext* vulkan() const { return vk_.get(); }
+    VulkanContext* vulkan() { return vk_.get(); }
     double vulkanStartSeconds() const { return vk_start_s_; }
 
   private:
