@@ -90,8 +90,10 @@ class Rewriter {
     }
 
     /// A unit vector by construction: a geometric input (N, L, V, T are unit by the language's
-    /// contract) or normalize(x) = x / sqrt(dot(x, x)).
+    /// contract), normalize(x) = x / sqrt(dot(x, x)), or a reflection 2 (a·b) a − b of unit a, b
+    /// (R = reflect(L, N): |R|² = 4 (a·b)² − 4 (a·b)² + 1).
     bool isUnit(const Vec3& v) const {
+        if (isReflection(v)) return true;
         bool input = true;
         for (int k = 0; k < 3; ++k) {
             const Node& n = at(v.c[k]);
@@ -115,16 +117,41 @@ class Rewriter {
         return true;
     }
 
+    /// v = 2 (a·b) a − b, componentwise (t · a_k) − b_k with one t = 2 · dot(a, b), a and b unit.
+    bool isReflection(const Vec3& v) const {
+        Vec3 a, r;
+        uint32_t t = kNone;
+        for (int k = 0; k < 3; ++k) {
+            const Node& d = at(v.c[k]);
+            if (d.op != Op::Sub || at(d.a).op != Op::Mul) return false;
+            const Node& m = at(d.a);
+            if (t != kNone && m.a != t) return false;
+            t = m.a;
+            a.c[k] = m.b;
+            r.c[k] = d.b;
+        }
+        const Node& tn = at(t);
+        if (tn.op != Op::Mul || !isConst(tn.a, 2.0)) return false;
+        Vec3 p, q;
+        if (!matchDot(tn.b, &p, &q)) return false;
+        auto same = [](const Vec3& x, const Vec3& y) {
+            return x.c[0] == y.c[0] && x.c[1] == y.c[1] && x.c[2] == y.c[2];
+        };
+        const bool pair = (same(p, a) && same(q, r)) || (same(p, r) && same(q, a));
+        return pair && !same(a, r) && isUnit(a) && isUnit(r);
+    }
+
     /// c = dot(a, b) of unit vectors, bare or clamped below at a constant lo in [0, 1) and
     /// optionally above at 1: clamp(dot, lo, 1) or max(dot, lo).
     bool matchUnitCosine(uint32_t i, Vec3* a, Vec3* v, uint32_t* dot, double* lo) const {
         *lo = std::nan("");
         uint32_t d = i;
         if (at(d).op == Op::Min && isConst(at(d).b, 1.0)) d = at(d).a;
-        if (at(d).op == Op::Max && at(at(d).b).op == Op::Const) {
-            *lo = at(at(d).b).value;
+        if (at(d).op == Op::Max && (at(at(d).b).op == Op::Const || at(at(d).a).op == Op::Const)) {
+            const bool first = at(at(d).a).op == Op::Const;  // max(lo, dot), as terms write it
+            *lo = at(first ? at(d).a : at(d).b).value;
             if (!(*lo >= 0 && *lo < 1)) return false;
-            d = at(d).a;
+            d = first ? at(d).b : at(d).a;
         } else if (d != i) {
             return false;  // min(dot, 1) alone: not a form the library writes
         }
@@ -157,6 +184,18 @@ class Rewriter {
         return negate ? b.op(Op::Neg, s) : s;
     }
 
+    /// |a × b|² built in b from the mapped components of a and v.
+    uint32_t crossSquared(Builder& b, const Vec3& a, const Vec3& v) {
+        // a × b = (ay bz − az by, az bx − ax bz, ax by − ay bx), as the lowering's cross().
+        auto comp = [&](int i, int j) {
+            return b.op(Op::Sub, b.op(Op::Mul, map_[a.c[i]], map_[v.c[j]]),
+                        b.op(Op::Mul, map_[a.c[j]], map_[v.c[i]]));
+        };
+        const uint32_t cx = comp(1, 2), cy = comp(2, 0), cz = comp(0, 1);
+        return b.op(Op::Add, b.op(Op::Add, b.op(Op::Mul, cx, cx), b.op(Op::Mul, cy, cy)),
+                    b.op(Op::Mul, cz, cz));
+    }
+
     /// 1 − c² as |a × b|² for the unit cosine c (node of the source function), built in b
     /// from the mapped operands; kNone (and nothing built) when c is not one.
     uint32_t oneMinusSquare(Builder& b, uint32_t c) {
@@ -164,14 +203,7 @@ class Rewriter {
         uint32_t dot;
         double lo;
         if (!matchUnitCosine(c, &a, &v, &dot, &lo)) return kNone;
-        // a × b = (ay bz − az by, az bx − ax bz, ax by − ay bx), as the lowering's cross().
-        auto comp = [&](int i, int j) {
-            return b.op(Op::Sub, b.op(Op::Mul, map_[a.c[i]], map_[v.c[j]]),
-                        b.op(Op::Mul, map_[a.c[j]], map_[v.c[i]]));
-        };
-        const uint32_t cx = comp(1, 2), cy = comp(2, 0), cz = comp(0, 1);
-        uint32_t s = b.op(Op::Add, b.op(Op::Add, b.op(Op::Mul, cx, cx), b.op(Op::Mul, cy, cy)),
-                          b.op(Op::Mul, cz, cz));
+        uint32_t s = crossSquared(b, a, v);
         if (!std::isnan(lo)) {
             const Precision p = fn_.precision;
             const double rest = evalOp(p, Op::Sub, 1.0, evalOp(p, Op::Mul, lo, lo));
@@ -252,6 +284,77 @@ class Rewriter {
         return b.op(Op::Select, b.op(Op::Lt, map_[x], b.constant(0x1p64)), conj, plain);
     }
 
+    /// log(1 − s) = −s (1 + s/2 + s²/3 + ... + s⁶/7) + O(s⁸), for |s| < 2^-8 (pow_cosine's
+    /// and pow_one_minus' range: the cut terms are below |s|^7/8 of the sum), built in b.
+    uint32_t logOneMinusSeries(Builder& b, uint32_t s) {
+        auto k = [&](double x) { return b.constant(x); };
+        // Horner from the last term: 1/6 + s/7, then 1/5 + s (...), ..., 1 + s (...).
+        uint32_t poly = b.op(Op::Add, k(1.0 / 6), b.op(Op::Mul, s, k(1.0 / 7)));
+        for (int j = 5; j >= 1; --j) poly = b.op(Op::Add, k(1.0 / j), b.op(Op::Mul, s, poly));
+        return b.op(Op::Neg, b.op(Op::Mul, s, poly));
+    }
+
+    /// Rule pow_one_minus: (1 − d)^n = exp(n · log(1 − d)), with log(1 − d) by its series where
+    /// |d| < 2^-8; pow(1 − d, n) as written elsewhere. Matched: pow(1 − d, n) and pow(max(lo,
+    /// 1 − d), n), lo a constant in [0, 0.99] (then 1 − d > lo wherever the series applies).
+    /// 1 − d rounds to an absolute ~6e-8 near 1, which pow multiplies by n (at n = 10^3..10^4,
+    /// 1e-4..1e-3); the series keeps d's own accuracy, so the rule gains where d is computed
+    /// well: a term that writes its base as 1 − (a small, accurate quantity), as the
+    /// Heidrich-Seidel lobe does. Where d cancels itself the two forms are as accurate. Domain:
+    /// n finite. Late run only, as pow_cosine (its fallback is its own pattern; integer powers
+    /// must be multiplications first).
+    uint32_t powOneMinus(Builder& b, const Node& n) {
+        if (n.op != Op::Pow) return kNone;
+        uint32_t base = n.a;
+        if (at(base).op == Op::Max) {
+            const bool first = at(at(base).a).op == Op::Const;
+            const uint32_t lo = first ? at(base).a : at(base).b;
+            if (at(lo).op != Op::Const || !(at(lo).value >= 0 && at(lo).value <= 0.99))
+                return kNone;
+            base = first ? at(base).b : at(base).a;
+        }
+        if (at(base).op != Op::Sub || !isConst(at(base).a, 1.0)) return kNone;
+        const uint32_t d = map_[at(base).b];
+        const uint32_t series = b.op(Op::Exp, b.op(Op::Mul, map_[n.b], logOneMinusSeries(b, d)));
+        const uint32_t plain = b.op(Op::Pow, map_[n.a], map_[n.b]);
+        const uint32_t below =
+            b.op(Op::Select, b.op(Op::Gt, d, b.constant(-0x1p-8)), series, plain);
+        return b.op(Op::Select, b.op(Op::Lt, d, b.constant(0x1p-8)), below, plain);
+    }
+
+    /// Rule pow_cosine: c^n = (c²)^(n/2) = exp((n/2) · log(1 − s)), s = |a × b|² (Lagrange's
+    /// identity, as lagrange), for the unit cosine c = a·b > 0, with log(1 − s) by its series
+    /// −s (1 + s/2 + s²/3 + ... + s⁶/7) where s < 2^-8. A float cosine near 1 is known only to
+    /// its rounding, ~6e-8, and c^n multiplies that by n: near the peak of a cosine-power lobe
+    /// at n = 10^3..10^4 (Blinn-Phong, Phong) the result is 1e-4..1e-3 off where the exact
+    /// value, flat at its peak, is known to float accuracy; s is a sum of squares, each correct
+    /// to a few ulps, so (n/2) · log(1 − s) is as good as exp's input can be. Seven terms, so
+    /// that the double lowering (the same IR: the reference and the bounds) loses nothing: the
+    /// cut terms are below s^7/8 of the exponent, so of the result below (n s / 2) · s^7/8,
+    /// which is <= 8.7e-17 wherever the value exceeds e^-50 (there n s / 2 <= 50). Beyond
+    /// s = 2^-8 (c < 0.998) the cosine's own sensitivity allows the loss, and the form is
+    /// pow(c, n) as written; also where a·b <= lo (the clamp's floor, 0 for a bare cosine) or
+    /// is NaN. Domain: a, b unit; n finite (at n = ±Inf and s = 0 the series form is NaN where
+    /// pow(1, Inf) is 1). In the late run only: integer exponents up to 64 are multiplications
+    /// by then, and a constant one never becomes exp.
+    uint32_t powCosine(Builder& b, const Node& n) {
+        if (n.op != Op::Pow) return kNone;
+        Vec3 a, v;
+        uint32_t dot;
+        double lo;
+        if (!matchUnitCosine(n.a, &a, &v, &dot, &lo)) return kNone;
+        const uint32_t s = crossSquared(b, a, v);
+        auto k = [&](double x) { return b.constant(x); };
+        const uint32_t log1ms = logOneMinusSeries(b, s);
+        const Node& e = at(n.b);
+        const uint32_t half_n =
+            e.op == Op::Const ? b.constant(e.value * 0.5) : b.op(Op::Mul, map_[n.b], k(0.5));
+        const uint32_t series = b.op(Op::Exp, b.op(Op::Mul, half_n, log1ms));
+        const uint32_t plain = b.op(Op::Pow, map_[n.a], map_[n.b]);
+        const uint32_t near = b.op(Op::Select, b.op(Op::Lt, s, k(0x1p-8)), series, plain);
+        return b.op(Op::Select, b.op(Op::Gt, map_[dot], k(std::isnan(lo) ? 0.0 : lo)), near, plain);
+    }
+
     /// The geometric input vector g (N, L, V, T = 0..3), or -1.
     int inputVector(const Vec3& v) const {
         for (int k = 0; k < 3; ++k)
@@ -299,6 +402,8 @@ class Rewriter {
         if (r == kNone && rules_.lagrange) r = lagrange(b, n);
         if (r == kNone && rules_.sqrt1pm1) r = sqrt1pm1(b, n);
         if (r == kNone && rules_.half_angle) r = halfAngle(b, n);
+        if (r == kNone && rules_.pow_cosine) r = powCosine(b, n);
+        if (r == kNone && rules_.pow_one_minus) r = powOneMinus(b, n);
         return r;
     }
 

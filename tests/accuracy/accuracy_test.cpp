@@ -380,6 +380,91 @@ TEST(Rewrite, EngineFormGgxNearTheMirrorInFloat) {
     EXPECT_GT(without, 1e-3);
 }
 
+TEST(Rewrite, PowCosineAgreesWithPowToItsSeriesTruncation) {
+    // log(1 - s) is cut after s^7/7: the result's relative error is below (n s / 2) s^7/8,
+    // at most 9000 / 2 * 2^-8 * 2^-56 / 8 = 1.2e-16 here (n <= 9000, s < 2^-8): an identity to
+    // double rounding, as the others.
+    AccuracyRewrites only;
+    only.lagrange = only.sqrt1pm1 = only.half_angle = false;
+    std::vector<Rec> recs = identityRecords();
+    for (double width : {1e-3, 1e-2, 4e-2})
+        for (const Rec& r : nearMirror(width, 100)) recs.push_back(r);
+    for (Rec& r : recs) r.r[12] = 0.5f;  // the exponents below: 5000.5, 9000 and 2500.5
+    expectIdentity("return pow(max(0, NoH), 5000 + alpha)", only, recs);
+    expectIdentity("return pow(clamp(NoH, 0, 1), 18000 * alpha)", only, recs);
+    expectIdentity("return pow(max(NoH, 0), 2500.5)", only, recs);
+    // V·R, R = 2 (N·L) N − L: a reflection of unit vectors is unit (the Phong lobes).
+    expectIdentity("return pow(max(0, VoR), 5000 + alpha)", only, recs);
+    // Not a unit cosine (NoH scaled): left as written.
+    const std::string scaled = "return pow(max(0, 0.5 * NoH), 5000 + alpha)";
+    EXPECT_EQ(printIr(testTerm(scaled, Precision::F64, &only)),
+              printIr(testTerm(scaled, Precision::F64, nullptr)));
+}
+
+// Issue 9's remaining avoidable loss: a cosine-power lobe at n = 5000 near its peak. A float
+// NoH near 1 is known to ~6e-8 and NoH^n multiplies that by n: ~3e-4; from |N x H|^2 the lobe
+// is as accurate as exp allows.
+TEST(Rewrite, CosinePowerLobeNearItsPeakInFloat) {
+    std::vector<Rec> recs = nearMirror(1e-2, 400);
+    for (Rec& r : recs) r.r[12] = 5000;
+    const std::string body = "return pow(max(0, NoH), alpha)";
+    AccuracyRewrites off = defaultAccuracyRewrites();
+    off.pow_cosine = false;
+    const Function f64 = loweredTerm(body, Precision::F64);
+    const double on =
+        maxFloatError(testTerm(body, Precision::F32, &defaultAccuracyRewrites()), f64, recs);
+    const double without = maxFloatError(testTerm(body, Precision::F32, &off), f64, recs);
+    std::printf("NoH^5000 near its peak, float vs exact: %.3g (without pow_cosine %.3g)\n", on,
+                without);
+    EXPECT_LE(on, 1e-5);
+    EXPECT_GT(without, 1e-4);
+}
+
+TEST(Rewrite, PowOneMinusAgreesWithPowToItsSeriesTruncation) {
+    // As pow_cosine's series: the result's relative error is below (n |d|) |d|^7/8, here at most
+    // 3000.5 * 2^-8 * 2^-56 / 8 = 1.4e-16 (|d| < 2^-8).
+    AccuracyRewrites only;
+    only.lagrange = only.sqrt1pm1 = only.half_angle = only.pow_cosine = false;
+    std::vector<Rec> recs = identityRecords();
+    for (double width : {1e-3, 1e-2, 4e-2})
+        for (const Rec& r : nearMirror(width, 100)) recs.push_back(r);
+    for (Rec& r : recs) r.r[12] = 0.5f;
+    expectIdentity("return pow(max(0, 1 - (1 - NoH) * alpha), 3000 + alpha)", only, recs);
+    // d < 0 (a base above 1), small enough not to overflow: 1.001^3000 = e^3.
+    expectIdentity("return pow(1 - (NoH - 1) * alpha * 0.001, 3000 + alpha)", only, recs);
+    // Not one minus something: left as written.
+    const std::string other = "return pow(2 - NoH, 3000 + alpha)";
+    EXPECT_EQ(printIr(testTerm(other, Precision::F64, &only)),
+              printIr(testTerm(other, Precision::F64, nullptr)));
+}
+
+// The Heidrich-Seidel lobe at n = 5000 near its peak (VoT = -LoT): its base as a difference of
+// two products near 1 (heidrich_seidel_unguarded, TERMS.md's form) against the library's
+// 1 - (lt + vt)^2 / (1 + lt vt + sin_l sin_v) taken through pow_one_minus.
+TEST(Rewrite, HeidrichSeidelNearItsPeakInFloat) {
+    std::mt19937_64 g(5);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<Rec> recs;
+    const double nn[3] = {0, 0, 1};
+    for (int i = 0; i < 400; ++i) {
+        const double t = 1.3 * u(g), p = 2 * M_PI * u(g), d = 0.04 * (u(g) - 0.5);
+        const double l[3] = {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)};
+        double v[3] = {-l[0] + d, l[1], l[2]};  // mirrored across the plane normal to T = x
+        const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        for (double& c : v) c /= len;
+        recs.push_back(rec(nn, l, v, 5000));  // T = (1, 0, 0); the exponent n = 5000
+    }
+    const double lib = maxFloatError("heidrich_seidel", recs);
+    const double as_written = maxFloatError(term("heidrich_seidel_unguarded", Precision::F32),
+                                            term("heidrich_seidel", Precision::F64), recs);
+    std::printf(
+        "heidrich_seidel n = 5000 near its peak, float vs exact: %.3g (as TERMS.md writes "
+        "it %.3g)\n",
+        lib, as_written);
+    EXPECT_LE(lib, 1e-5);
+    EXPECT_GT(as_written, 1e-4);
+}
+
 // A material of the engine-form GGX bakes alpha in: a2 - 1 is then a constant expression. Folded
 // to one float before split_square sees it (the order testTerm takes), its rounding, ~3e-8
 // against alpha^2 = 1e-6, is the very cancellation the rule removes; optimize(), the pipeline

@@ -37,6 +37,12 @@ struct AccuracyRewrites {
     bool sqrt1pm1 = true;
     /// L·H, V·H → |L + V| / 2 for unit L, V (near L = −V, where V·H cancels and can flip sign).
     bool half_angle = true;
+    /// pow(a·b, n) → exp((n/2) · log(1 − |a × b|²)) by its series near a·b = 1, for unit a, b
+    /// (cosine-power lobes at high exponents near their peak). Transcendental either way.
+    bool pow_cosine = true;
+    /// pow(1 − d, n) → exp(n · log(1 − d)) by its series for small d (a base written as one
+    /// minus a small, accurate quantity: the Heidrich-Seidel lobe).
+    bool pow_one_minus = true;
 };
 /// The rules `optimize` applies. The standard library's CPU code is generated at build time
 /// with the defaults: change them only in a process that evaluates its own lowerings (tests,

@@ -299,7 +299,7 @@ constexpr std::size_t kBlock = 32;  // records per block
 #define FACET_BOUNDS_CLONES
 #endif
 
-// brushed: 110 nodes.
+// brushed: 123 nodes.
 FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const float* __restrict records, unsigned stride,
         const Table* table, double* __restrict value, double* __restrict bound,
         unsigned char* __restrict unstable) {
@@ -646,78 +646,78 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         }
         double v65[kBlock], e65[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v65[j] = v6[j] * v58[j];
-            e65[j] = propMul(v6[j], v58[j], e6[j], e58[j]) + errRounded(v65[j]);
+            v65[j] = (-1.0);
+            e65[j] = 0.0 + std::max(errConst((-1.0)), 0.0);
         }
         double v66[kBlock], e66[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v66[j] = v5[j] * v59[j];
-            e66[j] = propMul(v5[j], v59[j], e5[j], e59[j]) + errRounded(v66[j]);
+            v66[j] = facet::lib::max(v64[j], v65[j]);
+            e66[j] = propMinMax(v64[j], v65[j], e64[j], e65[j], v66[j]) + 0.0;
         }
         double v67[kBlock], e67[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v67[j] = v66[j] - v65[j];
-            e67[j] = propSum(e66[j], e65[j]) + errRounded(v67[j]);
+            v67[j] = facet::lib::min(v66[j], v27[j]);
+            e67[j] = propMinMax(v66[j], v27[j], e66[j], e27[j], v67[j]) + 0.0;
         }
         double v68[kBlock], e68[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v68[j] = v4[j] * v59[j];
-            e68[j] = propMul(v4[j], v59[j], e4[j], e59[j]) + errRounded(v68[j]);
+            v68[j] = v16[j] * v58[j];
+            e68[j] = propMul(v16[j], v58[j], e16[j], e58[j]) + errRounded(v68[j]);
         }
         double v69[kBlock], e69[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v69[j] = v6[j] * v57[j];
-            e69[j] = propMul(v6[j], v57[j], e6[j], e57[j]) + errRounded(v69[j]);
+            v69[j] = v15[j] * v57[j];
+            e69[j] = propMul(v15[j], v57[j], e15[j], e57[j]) + errRounded(v69[j]);
         }
         double v70[kBlock], e70[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v70[j] = v69[j] - v68[j];
+            v70[j] = v69[j] + v68[j];
             e70[j] = propSum(e69[j], e68[j]) + errRounded(v70[j]);
         }
         double v71[kBlock], e71[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v71[j] = v5[j] * v57[j];
-            e71[j] = propMul(v5[j], v57[j], e5[j], e57[j]) + errRounded(v71[j]);
+            v71[j] = v17[j] * v59[j];
+            e71[j] = propMul(v17[j], v59[j], e17[j], e59[j]) + errRounded(v71[j]);
         }
         double v72[kBlock], e72[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v72[j] = v4[j] * v58[j];
-            e72[j] = propMul(v4[j], v58[j], e4[j], e58[j]) + errRounded(v72[j]);
+            v72[j] = v70[j] + v71[j];
+            e72[j] = propSum(e70[j], e71[j]) + errRounded(v72[j]);
         }
         double v73[kBlock], e73[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v73[j] = v72[j] - v71[j];
-            e73[j] = propSum(e72[j], e71[j]) + errRounded(v73[j]);
+            v73[j] = facet::lib::max(v72[j], v65[j]);
+            e73[j] = propMinMax(v72[j], v65[j], e72[j], e65[j], v73[j]) + 0.0;
         }
         double v74[kBlock], e74[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v74[j] = v73[j] * v73[j];
-            e74[j] = propMul(v73[j], v73[j], e73[j], e73[j]) + errRounded(v74[j]);
+            v74[j] = facet::lib::min(v73[j], v27[j]);
+            e74[j] = propMinMax(v73[j], v27[j], e73[j], e27[j], v74[j]) + 0.0;
         }
         double v75[kBlock], e75[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v75[j] = v70[j] * v70[j];
-            e75[j] = propMul(v70[j], v70[j], e70[j], e70[j]) + errRounded(v75[j]);
+            v75[j] = v67[j] * v67[j];
+            e75[j] = propMul(v67[j], v67[j], e67[j], e67[j]) + errRounded(v75[j]);
         }
         double v76[kBlock], e76[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v76[j] = v67[j] * v67[j];
-            e76[j] = propMul(v67[j], v67[j], e67[j], e67[j]) + errRounded(v76[j]);
+            v76[j] = v27[j] - v75[j];
+            e76[j] = propSum(e27[j], e75[j]) + errRounded(v76[j]);
         }
         double v77[kBlock], e77[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v77[j] = v76[j] + v75[j];
-            e77[j] = propSum(e76[j], e75[j]) + errRounded(v77[j]);
+            v77[j] = std::sqrt(v76[j]);
+            e77[j] = spreadSqrt(v76[j], e76[j], v77[j]) + errRounded(v77[j]);
         }
         double v78[kBlock], e78[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v78[j] = v77[j] + v74[j];
-            e78[j] = propSum(e77[j], e74[j]) + errRounded(v78[j]);
+            v78[j] = v74[j] * v74[j];
+            e78[j] = propMul(v74[j], v74[j], e74[j], e74[j]) + errRounded(v78[j]);
         }
         double v79[kBlock], e79[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v79[j] = facet::lib::max(v23[j], v78[j]);
-            e79[j] = propMinMax(v23[j], v78[j], e23[j], e78[j], v79[j]) + 0.0;
+            v79[j] = v27[j] - v78[j];
+            e79[j] = propSum(e27[j], e78[j]) + errRounded(v79[j]);
         }
         double v80[kBlock], e80[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -726,88 +726,88 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         }
         double v81[kBlock], e81[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v81[j] = v16[j] * v58[j];
-            e81[j] = propMul(v16[j], v58[j], e16[j], e58[j]) + errRounded(v81[j]);
+            v81[j] = v67[j] + v74[j];
+            e81[j] = propSum(e67[j], e74[j]) + errRounded(v81[j]);
         }
         double v82[kBlock], e82[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v82[j] = v15[j] * v57[j];
-            e82[j] = propMul(v15[j], v57[j], e15[j], e57[j]) + errRounded(v82[j]);
+            v82[j] = v81[j] * v81[j];
+            e82[j] = propMul(v81[j], v81[j], e81[j], e81[j]) + errRounded(v82[j]);
         }
         double v83[kBlock], e83[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v83[j] = v82[j] + v81[j];
-            e83[j] = propSum(e82[j], e81[j]) + errRounded(v83[j]);
+            v83[j] = v67[j] * v74[j];
+            e83[j] = propMul(v67[j], v74[j], e67[j], e74[j]) + errRounded(v83[j]);
         }
         double v84[kBlock], e84[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v84[j] = v17[j] * v59[j];
-            e84[j] = propMul(v17[j], v59[j], e17[j], e59[j]) + errRounded(v84[j]);
+            v84[j] = v27[j] + v83[j];
+            e84[j] = propSum(e27[j], e83[j]) + errRounded(v84[j]);
         }
         double v85[kBlock], e85[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v85[j] = v83[j] + v84[j];
-            e85[j] = propSum(e83[j], e84[j]) + errRounded(v85[j]);
+            v85[j] = v77[j] * v80[j];
+            e85[j] = propMul(v77[j], v80[j], e77[j], e80[j]) + errRounded(v85[j]);
         }
         double v86[kBlock], e86[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v86[j] = v17[j] * v58[j];
-            e86[j] = propMul(v17[j], v58[j], e17[j], e58[j]) + errRounded(v86[j]);
+            v86[j] = v84[j] + v85[j];
+            e86[j] = propSum(e84[j], e85[j]) + errRounded(v86[j]);
         }
         double v87[kBlock], e87[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v87[j] = v16[j] * v59[j];
-            e87[j] = propMul(v16[j], v59[j], e16[j], e59[j]) + errRounded(v87[j]);
+            v87[j] = 1.0e-30;
+            e87[j] = 0.0 + errConst(1.0e-30);
         }
         double v88[kBlock], e88[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v88[j] = v87[j] - v86[j];
-            e88[j] = propSum(e87[j], e86[j]) + errRounded(v88[j]);
+            v88[j] = facet::lib::max(v86[j], v87[j]);
+            e88[j] = propMinMax(v86[j], v87[j], e86[j], e87[j], v88[j]) + 0.0;
         }
         double v89[kBlock], e89[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v89[j] = v15[j] * v59[j];
-            e89[j] = propMul(v15[j], v59[j], e15[j], e59[j]) + errRounded(v89[j]);
+            v89[j] = v82[j] / v88[j];
+            e89[j] = propDiv(v82[j], v88[j], e82[j], e88[j]) + errRounded(v89[j]);
         }
         double v90[kBlock], e90[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v90[j] = v17[j] * v57[j];
-            e90[j] = propMul(v17[j], v57[j], e17[j], e57[j]) + errRounded(v90[j]);
+            v90[j] = v27[j] - v89[j];
+            e90[j] = propSum(e27[j], e89[j]) + errRounded(v90[j]);
         }
         double v91[kBlock], e91[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v91[j] = v90[j] - v89[j];
-            e91[j] = propSum(e90[j], e89[j]) + errRounded(v91[j]);
+            v91[j] = facet::lib::max(v23[j], v90[j]);
+            e91[j] = propMinMax(v23[j], v90[j], e23[j], e90[j], v91[j]) + 0.0;
         }
         double v92[kBlock], e92[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v92[j] = v16[j] * v57[j];
-            e92[j] = propMul(v16[j], v57[j], e16[j], e57[j]) + errRounded(v92[j]);
+            v92[j] = 0.14285714285714285;
+            e92[j] = 0.0 + errConst(0.14285714285714285);
         }
         double v93[kBlock], e93[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v93[j] = v15[j] * v58[j];
-            e93[j] = propMul(v15[j], v58[j], e15[j], e58[j]) + errRounded(v93[j]);
+            v93[j] = v89[j] * v92[j];
+            e93[j] = propMul(v89[j], v92[j], e89[j], e92[j]) + errRounded(v93[j]);
         }
         double v94[kBlock], e94[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v94[j] = v93[j] - v92[j];
-            e94[j] = propSum(e93[j], e92[j]) + errRounded(v94[j]);
+            v94[j] = 0.16666666666666666;
+            e94[j] = 0.0 + errConst(0.16666666666666666);
         }
         double v95[kBlock], e95[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v95[j] = v94[j] * v94[j];
-            e95[j] = propMul(v94[j], v94[j], e94[j], e94[j]) + errRounded(v95[j]);
+            v95[j] = v94[j] + v93[j];
+            e95[j] = propSum(e94[j], e93[j]) + errRounded(v95[j]);
         }
         double v96[kBlock], e96[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v96[j] = v91[j] * v91[j];
-            e96[j] = propMul(v91[j], v91[j], e91[j], e91[j]) + errRounded(v96[j]);
+            v96[j] = v89[j] * v95[j];
+            e96[j] = propMul(v89[j], v95[j], e89[j], e95[j]) + errRounded(v96[j]);
         }
         double v97[kBlock], e97[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v97[j] = v88[j] * v88[j];
-            e97[j] = propMul(v88[j], v88[j], e88[j], e88[j]) + errRounded(v97[j]);
+            v97[j] = 0.2;
+            e97[j] = 0.0 + errConst(0.2);
         }
         double v98[kBlock], e98[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -816,79 +816,152 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         }
         double v99[kBlock], e99[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v99[j] = v98[j] + v95[j];
-            e99[j] = propSum(e98[j], e95[j]) + errRounded(v99[j]);
+            v99[j] = v89[j] * v98[j];
+            e99[j] = propMul(v89[j], v98[j], e89[j], e98[j]) + errRounded(v99[j]);
         }
         double v100[kBlock], e100[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v100[j] = facet::lib::max(v23[j], v99[j]);
-            e100[j] = propMinMax(v23[j], v99[j], e23[j], e99[j], v100[j]) + 0.0;
+            v100[j] = 0.25;
+            e100[j] = 0.0 + errConst(0.25);
         }
         double v101[kBlock], e101[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v101[j] = std::sqrt(v100[j]);
-            e101[j] = spreadSqrt(v100[j], e100[j], v101[j]) + errRounded(v101[j]);
+            v101[j] = v100[j] + v99[j];
+            e101[j] = propSum(e100[j], e99[j]) + errRounded(v101[j]);
         }
         double v102[kBlock], e102[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v102[j] = v80[j] * v101[j];
-            e102[j] = propMul(v80[j], v101[j], e80[j], e101[j]) + errRounded(v102[j]);
+            v102[j] = v89[j] * v101[j];
+            e102[j] = propMul(v89[j], v101[j], e89[j], e101[j]) + errRounded(v102[j]);
         }
         double v103[kBlock], e103[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v103[j] = v64[j] * v85[j];
-            e103[j] = propMul(v64[j], v85[j], e64[j], e85[j]) + errRounded(v103[j]);
+            v103[j] = 0.3333333333333333;
+            e103[j] = 0.0 + errConst(0.3333333333333333);
         }
         double v104[kBlock], e104[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v104[j] = v102[j] - v103[j];
-            e104[j] = propSum(e102[j], e103[j]) + errRounded(v104[j]);
+            v104[j] = v103[j] + v102[j];
+            e104[j] = propSum(e103[j], e102[j]) + errRounded(v104[j]);
         }
         double v105[kBlock], e105[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v105[j] = facet::lib::max(v23[j], v104[j]);
-            e105[j] = propMinMax(v23[j], v104[j], e23[j], e104[j], v105[j]) + 0.0;
+            v105[j] = v89[j] * v104[j];
+            e105[j] = propMul(v89[j], v104[j], e89[j], e104[j]) + errRounded(v105[j]);
         }
         double v106[kBlock], e106[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v106[j] = powCall(v105[j], v3[j]);
-            e106[j] = propPow(v105[j], v3[j], e105[j], e3[j], v106[j]) + errLib(v106[j], T.pow, powExtra(v106[j], v3[j], T.log2_abs), true, T.ftz);
+            v106[j] = v42[j] + v105[j];
+            e106[j] = propSum(e42[j], e105[j]) + errRounded(v106[j]);
         }
         double v107[kBlock], e107[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v107[j] = v54[j] * v106[j];
-            e107[j] = propMul(v54[j], v106[j], e54[j], e106[j]) + errRounded(v107[j]);
+            v107[j] = v89[j] * v106[j];
+            e107[j] = propMul(v89[j], v106[j], e89[j], e106[j]) + errRounded(v107[j]);
         }
         double v108[kBlock], e108[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v108[j] = v55[j] * v106[j];
-            e108[j] = propMul(v55[j], v106[j], e55[j], e106[j]) + errRounded(v108[j]);
+            v108[j] = v27[j] + v107[j];
+            e108[j] = propSum(e27[j], e107[j]) + errRounded(v108[j]);
         }
         double v109[kBlock], e109[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v109[j] = v56[j] * v106[j];
-            e109[j] = propMul(v56[j], v106[j], e56[j], e106[j]) + errRounded(v109[j]);
+            v109[j] = v89[j] * v108[j];
+            e109[j] = propMul(v89[j], v108[j], e89[j], e108[j]) + errRounded(v109[j]);
+        }
+        double v110[kBlock], e110[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v110[j] = -v109[j];
+            e110[j] = e109[j] + 0.0;
+        }
+        double v111[kBlock], e111[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v111[j] = v3[j] * v110[j];
+            e111[j] = propMul(v3[j], v110[j], e3[j], e110[j]) + errRounded(v111[j]);
+        }
+        double v112[kBlock], e112[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v112[j] = std::exp(v111[j]);
+            e112[j] = spread1(expD, v111[j], e111[j], v112[j]) + errLib(v112[j], T.exp, 0.0, true, T.ftz);
+        }
+        double v113[kBlock], e113[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v113[j] = powCall(v91[j], v3[j]);
+            e113[j] = propPow(v91[j], v3[j], e91[j], e3[j], v113[j]) + errLib(v113[j], T.pow, powExtra(v113[j], v3[j], T.log2_abs), true, T.ftz);
+        }
+        double v114[kBlock], e114[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v114[j] = (-0.00390625);
+            e114[j] = 0.0 + errConst((-0.00390625));
+        }
+        double v115[kBlock], e115[kBlock];
+        bool u115[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v115[j] = (v89[j] > v114[j]) ? 1.0 : 0.0;
+            u115[j] = unstableCompare(v89[j], v114[j], e89[j], e114[j]);
+            e115[j] = 0.0 + 0.0;
+        }
+        double v116[kBlock], e116[kBlock];
+        bool u116[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v116[j] = v115[j] != 0 ? v112[j] : v113[j];
+            u116[j] = unstableSelect(v115[j], u115[j], false, false);
+            e116[j] = propSelect(v115[j], v112[j], v113[j], e112[j], e113[j], u115[j]) + 0.0;
+        }
+        double v117[kBlock], e117[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v117[j] = 0.00390625;
+            e117[j] = 0.0 + errConst(0.00390625);
+        }
+        double v118[kBlock], e118[kBlock];
+        bool u118[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v118[j] = (v89[j] < v117[j]) ? 1.0 : 0.0;
+            u118[j] = unstableCompare(v89[j], v117[j], e89[j], e117[j]);
+            e118[j] = 0.0 + 0.0;
+        }
+        double v119[kBlock], e119[kBlock];
+        bool u119[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v119[j] = v118[j] != 0 ? v116[j] : v113[j];
+            u119[j] = unstableSelect(v118[j], u118[j], u116[j], false);
+            e119[j] = propSelect(v118[j], v116[j], v113[j], e116[j], e113[j], u118[j]) + 0.0;
+        }
+        double v120[kBlock], e120[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v120[j] = v54[j] * v119[j];
+            e120[j] = propMul(v54[j], v119[j], e54[j], e119[j]) + errRounded(v120[j]);
+        }
+        double v121[kBlock], e121[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v121[j] = v55[j] * v119[j];
+            e121[j] = propMul(v55[j], v119[j], e55[j], e119[j]) + errRounded(v121[j]);
+        }
+        double v122[kBlock], e122[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v122[j] = v56[j] * v119[j];
+            e122[j] = propMul(v56[j], v119[j], e56[j], e119[j]) + errRounded(v122[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
             const bool lit = v26[j] != 0;
             const bool flip = u26[j];
             bool any = false;
-            value[i * 3 + 0] = lit ? v107[j] : 0.0;
-            bound[i * 3 + 0] = laneBound(v107[j], e107[j], lit, flip);
+            value[i * 3 + 0] = lit ? v120[j] : 0.0;
+            bound[i * 3 + 0] = laneBound(v120[j], e120[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 1] = lit ? v108[j] : 0.0;
-            bound[i * 3 + 1] = laneBound(v108[j], e108[j], lit, flip);
+            value[i * 3 + 1] = lit ? v121[j] : 0.0;
+            bound[i * 3 + 1] = laneBound(v121[j], e121[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 2] = lit ? v109[j] : 0.0;
-            bound[i * 3 + 2] = laneBound(v109[j], e109[j], lit, flip);
+            value[i * 3 + 2] = lit ? v122[j] : 0.0;
+            bound[i * 3 + 2] = laneBound(v122[j], e122[j], lit, flip);
             any = any || flip;
             unstable[i] = any ? 1 : 0;
         }
     }
 }
 
-// brushed_aluminium: 108 nodes.
+// brushed_aluminium: 94 nodes.
 FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t count, const float* __restrict records, unsigned stride,
         const Table* table, double* __restrict value, double* __restrict bound,
         unsigned char* __restrict unstable) {
@@ -1210,78 +1283,78 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
         }
         double v60[kBlock], e60[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v60[j] = v4[j] * v53[j];
-            e60[j] = propMul(v4[j], v53[j], e4[j], e53[j]) + errRounded(v60[j]);
+            v60[j] = (-1.0);
+            e60[j] = 0.0 + std::max(errConst((-1.0)), 0.0);
         }
         double v61[kBlock], e61[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v61[j] = v3[j] * v54[j];
-            e61[j] = propMul(v3[j], v54[j], e3[j], e54[j]) + errRounded(v61[j]);
+            v61[j] = facet::lib::max(v59[j], v60[j]);
+            e61[j] = propMinMax(v59[j], v60[j], e59[j], e60[j], v61[j]) + 0.0;
         }
         double v62[kBlock], e62[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v62[j] = v61[j] - v60[j];
-            e62[j] = propSum(e61[j], e60[j]) + errRounded(v62[j]);
+            v62[j] = facet::lib::min(v61[j], v25[j]);
+            e62[j] = propMinMax(v61[j], v25[j], e61[j], e25[j], v62[j]) + 0.0;
         }
         double v63[kBlock], e63[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v63[j] = v2[j] * v54[j];
-            e63[j] = propMul(v2[j], v54[j], e2[j], e54[j]) + errRounded(v63[j]);
+            v63[j] = v14[j] * v53[j];
+            e63[j] = propMul(v14[j], v53[j], e14[j], e53[j]) + errRounded(v63[j]);
         }
         double v64[kBlock], e64[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v64[j] = v4[j] * v52[j];
-            e64[j] = propMul(v4[j], v52[j], e4[j], e52[j]) + errRounded(v64[j]);
+            v64[j] = v13[j] * v52[j];
+            e64[j] = propMul(v13[j], v52[j], e13[j], e52[j]) + errRounded(v64[j]);
         }
         double v65[kBlock], e65[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v65[j] = v64[j] - v63[j];
+            v65[j] = v64[j] + v63[j];
             e65[j] = propSum(e64[j], e63[j]) + errRounded(v65[j]);
         }
         double v66[kBlock], e66[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v66[j] = v3[j] * v52[j];
-            e66[j] = propMul(v3[j], v52[j], e3[j], e52[j]) + errRounded(v66[j]);
+            v66[j] = v15[j] * v54[j];
+            e66[j] = propMul(v15[j], v54[j], e15[j], e54[j]) + errRounded(v66[j]);
         }
         double v67[kBlock], e67[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v67[j] = v2[j] * v53[j];
-            e67[j] = propMul(v2[j], v53[j], e2[j], e53[j]) + errRounded(v67[j]);
+            v67[j] = v65[j] + v66[j];
+            e67[j] = propSum(e65[j], e66[j]) + errRounded(v67[j]);
         }
         double v68[kBlock], e68[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v68[j] = v67[j] - v66[j];
-            e68[j] = propSum(e67[j], e66[j]) + errRounded(v68[j]);
+            v68[j] = facet::lib::max(v67[j], v60[j]);
+            e68[j] = propMinMax(v67[j], v60[j], e67[j], e60[j], v68[j]) + 0.0;
         }
         double v69[kBlock], e69[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v69[j] = v68[j] * v68[j];
-            e69[j] = propMul(v68[j], v68[j], e68[j], e68[j]) + errRounded(v69[j]);
+            v69[j] = facet::lib::min(v68[j], v25[j]);
+            e69[j] = propMinMax(v68[j], v25[j], e68[j], e25[j], v69[j]) + 0.0;
         }
         double v70[kBlock], e70[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v70[j] = v65[j] * v65[j];
-            e70[j] = propMul(v65[j], v65[j], e65[j], e65[j]) + errRounded(v70[j]);
+            v70[j] = v62[j] * v62[j];
+            e70[j] = propMul(v62[j], v62[j], e62[j], e62[j]) + errRounded(v70[j]);
         }
         double v71[kBlock], e71[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v71[j] = v62[j] * v62[j];
-            e71[j] = propMul(v62[j], v62[j], e62[j], e62[j]) + errRounded(v71[j]);
+            v71[j] = v25[j] - v70[j];
+            e71[j] = propSum(e25[j], e70[j]) + errRounded(v71[j]);
         }
         double v72[kBlock], e72[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v72[j] = v71[j] + v70[j];
-            e72[j] = propSum(e71[j], e70[j]) + errRounded(v72[j]);
+            v72[j] = std::sqrt(v71[j]);
+            e72[j] = spreadSqrt(v71[j], e71[j], v72[j]) + errRounded(v72[j]);
         }
         double v73[kBlock], e73[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v73[j] = v72[j] + v69[j];
-            e73[j] = propSum(e72[j], e69[j]) + errRounded(v73[j]);
+            v73[j] = v69[j] * v69[j];
+            e73[j] = propMul(v69[j], v69[j], e69[j], e69[j]) + errRounded(v73[j]);
         }
         double v74[kBlock], e74[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v74[j] = facet::lib::max(v21[j], v73[j]);
-            e74[j] = propMinMax(v21[j], v73[j], e21[j], e73[j], v74[j]) + 0.0;
+            v74[j] = v25[j] - v73[j];
+            e74[j] = propSum(e25[j], e73[j]) + errRounded(v74[j]);
         }
         double v75[kBlock], e75[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1290,73 +1363,73 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
         }
         double v76[kBlock], e76[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v76[j] = v14[j] * v53[j];
-            e76[j] = propMul(v14[j], v53[j], e14[j], e53[j]) + errRounded(v76[j]);
+            v76[j] = v62[j] + v69[j];
+            e76[j] = propSum(e62[j], e69[j]) + errRounded(v76[j]);
         }
         double v77[kBlock], e77[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v77[j] = v13[j] * v52[j];
-            e77[j] = propMul(v13[j], v52[j], e13[j], e52[j]) + errRounded(v77[j]);
+            v77[j] = v76[j] * v76[j];
+            e77[j] = propMul(v76[j], v76[j], e76[j], e76[j]) + errRounded(v77[j]);
         }
         double v78[kBlock], e78[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v78[j] = v77[j] + v76[j];
-            e78[j] = propSum(e77[j], e76[j]) + errRounded(v78[j]);
+            v78[j] = v62[j] * v69[j];
+            e78[j] = propMul(v62[j], v69[j], e62[j], e69[j]) + errRounded(v78[j]);
         }
         double v79[kBlock], e79[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v79[j] = v15[j] * v54[j];
-            e79[j] = propMul(v15[j], v54[j], e15[j], e54[j]) + errRounded(v79[j]);
+            v79[j] = v25[j] + v78[j];
+            e79[j] = propSum(e25[j], e78[j]) + errRounded(v79[j]);
         }
         double v80[kBlock], e80[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v80[j] = v78[j] + v79[j];
-            e80[j] = propSum(e78[j], e79[j]) + errRounded(v80[j]);
+            v80[j] = v72[j] * v75[j];
+            e80[j] = propMul(v72[j], v75[j], e72[j], e75[j]) + errRounded(v80[j]);
         }
         double v81[kBlock], e81[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v81[j] = v15[j] * v53[j];
-            e81[j] = propMul(v15[j], v53[j], e15[j], e53[j]) + errRounded(v81[j]);
+            v81[j] = v79[j] + v80[j];
+            e81[j] = propSum(e79[j], e80[j]) + errRounded(v81[j]);
         }
         double v82[kBlock], e82[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v82[j] = v14[j] * v54[j];
-            e82[j] = propMul(v14[j], v54[j], e14[j], e54[j]) + errRounded(v82[j]);
+            v82[j] = 1.0e-30;
+            e82[j] = 0.0 + errConst(1.0e-30);
         }
         double v83[kBlock], e83[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v83[j] = v82[j] - v81[j];
-            e83[j] = propSum(e82[j], e81[j]) + errRounded(v83[j]);
+            v83[j] = facet::lib::max(v81[j], v82[j]);
+            e83[j] = propMinMax(v81[j], v82[j], e81[j], e82[j], v83[j]) + 0.0;
         }
         double v84[kBlock], e84[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v84[j] = v13[j] * v54[j];
-            e84[j] = propMul(v13[j], v54[j], e13[j], e54[j]) + errRounded(v84[j]);
+            v84[j] = v77[j] / v83[j];
+            e84[j] = propDiv(v77[j], v83[j], e77[j], e83[j]) + errRounded(v84[j]);
         }
         double v85[kBlock], e85[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v85[j] = v15[j] * v52[j];
-            e85[j] = propMul(v15[j], v52[j], e15[j], e52[j]) + errRounded(v85[j]);
+            v85[j] = v25[j] - v84[j];
+            e85[j] = propSum(e25[j], e84[j]) + errRounded(v85[j]);
         }
         double v86[kBlock], e86[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v86[j] = v85[j] - v84[j];
-            e86[j] = propSum(e85[j], e84[j]) + errRounded(v86[j]);
+            v86[j] = facet::lib::max(v21[j], v85[j]);
+            e86[j] = propMinMax(v21[j], v85[j], e21[j], e85[j], v86[j]) + 0.0;
         }
         double v87[kBlock], e87[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v87[j] = v14[j] * v52[j];
-            e87[j] = propMul(v14[j], v52[j], e14[j], e52[j]) + errRounded(v87[j]);
+            v87[j] = v86[j] * v86[j];
+            e87[j] = propMul(v86[j], v86[j], e86[j], e86[j]) + errRounded(v87[j]);
         }
         double v88[kBlock], e88[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v88[j] = v13[j] * v53[j];
-            e88[j] = propMul(v13[j], v53[j], e13[j], e53[j]) + errRounded(v88[j]);
+            v88[j] = v87[j] * v87[j];
+            e88[j] = propMul(v87[j], v87[j], e87[j], e87[j]) + errRounded(v88[j]);
         }
         double v89[kBlock], e89[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v89[j] = v88[j] - v87[j];
-            e89[j] = propSum(e88[j], e87[j]) + errRounded(v89[j]);
+            v89[j] = v88[j] * v88[j];
+            e89[j] = propMul(v88[j], v88[j], e88[j], e88[j]) + errRounded(v89[j]);
         }
         double v90[kBlock], e90[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1365,102 +1438,32 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
         }
         double v91[kBlock], e91[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v91[j] = v86[j] * v86[j];
-            e91[j] = propMul(v86[j], v86[j], e86[j], e86[j]) + errRounded(v91[j]);
+            v91[j] = v90[j] * v90[j];
+            e91[j] = propMul(v90[j], v90[j], e90[j], e90[j]) + errRounded(v91[j]);
         }
         double v92[kBlock], e92[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v92[j] = v83[j] * v83[j];
-            e92[j] = propMul(v83[j], v83[j], e83[j], e83[j]) + errRounded(v92[j]);
+            v92[j] = v50[j] * v91[j];
+            e92[j] = propMul(v50[j], v91[j], e50[j], e91[j]) + errRounded(v92[j]);
         }
         double v93[kBlock], e93[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v93[j] = v92[j] + v91[j];
-            e93[j] = propSum(e92[j], e91[j]) + errRounded(v93[j]);
-        }
-        double v94[kBlock], e94[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v94[j] = v93[j] + v90[j];
-            e94[j] = propSum(e93[j], e90[j]) + errRounded(v94[j]);
-        }
-        double v95[kBlock], e95[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v95[j] = facet::lib::max(v21[j], v94[j]);
-            e95[j] = propMinMax(v21[j], v94[j], e21[j], e94[j], v95[j]) + 0.0;
-        }
-        double v96[kBlock], e96[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v96[j] = std::sqrt(v95[j]);
-            e96[j] = spreadSqrt(v95[j], e95[j], v96[j]) + errRounded(v96[j]);
-        }
-        double v97[kBlock], e97[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v97[j] = v75[j] * v96[j];
-            e97[j] = propMul(v75[j], v96[j], e75[j], e96[j]) + errRounded(v97[j]);
-        }
-        double v98[kBlock], e98[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v98[j] = v59[j] * v80[j];
-            e98[j] = propMul(v59[j], v80[j], e59[j], e80[j]) + errRounded(v98[j]);
-        }
-        double v99[kBlock], e99[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v99[j] = v97[j] - v98[j];
-            e99[j] = propSum(e97[j], e98[j]) + errRounded(v99[j]);
-        }
-        double v100[kBlock], e100[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v100[j] = facet::lib::max(v21[j], v99[j]);
-            e100[j] = propMinMax(v21[j], v99[j], e21[j], e99[j], v100[j]) + 0.0;
-        }
-        double v101[kBlock], e101[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v101[j] = v100[j] * v100[j];
-            e101[j] = propMul(v100[j], v100[j], e100[j], e100[j]) + errRounded(v101[j]);
-        }
-        double v102[kBlock], e102[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v102[j] = v101[j] * v101[j];
-            e102[j] = propMul(v101[j], v101[j], e101[j], e101[j]) + errRounded(v102[j]);
-        }
-        double v103[kBlock], e103[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v103[j] = v102[j] * v102[j];
-            e103[j] = propMul(v102[j], v102[j], e102[j], e102[j]) + errRounded(v103[j]);
-        }
-        double v104[kBlock], e104[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v104[j] = v103[j] * v103[j];
-            e104[j] = propMul(v103[j], v103[j], e103[j], e103[j]) + errRounded(v104[j]);
-        }
-        double v105[kBlock], e105[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v105[j] = v104[j] * v104[j];
-            e105[j] = propMul(v104[j], v104[j], e104[j], e104[j]) + errRounded(v105[j]);
-        }
-        double v106[kBlock], e106[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v106[j] = v50[j] * v105[j];
-            e106[j] = propMul(v50[j], v105[j], e50[j], e105[j]) + errRounded(v106[j]);
-        }
-        double v107[kBlock], e107[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v107[j] = v51[j] * v105[j];
-            e107[j] = propMul(v51[j], v105[j], e51[j], e105[j]) + errRounded(v107[j]);
+            v93[j] = v51[j] * v91[j];
+            e93[j] = propMul(v51[j], v91[j], e51[j], e91[j]) + errRounded(v93[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
             const bool lit = v24[j] != 0;
             const bool flip = u24[j];
             bool any = false;
-            value[i * 3 + 0] = lit ? v106[j] : 0.0;
-            bound[i * 3 + 0] = laneBound(v106[j], e106[j], lit, flip);
+            value[i * 3 + 0] = lit ? v92[j] : 0.0;
+            bound[i * 3 + 0] = laneBound(v92[j], e92[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 1] = lit ? v107[j] : 0.0;
-            bound[i * 3 + 1] = laneBound(v107[j], e107[j], lit, flip);
+            value[i * 3 + 1] = lit ? v93[j] : 0.0;
+            bound[i * 3 + 1] = laneBound(v93[j], e93[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 2] = lit ? v107[j] : 0.0;
-            bound[i * 3 + 2] = laneBound(v107[j], e107[j], lit, flip);
+            value[i * 3 + 2] = lit ? v93[j] : 0.0;
+            bound[i * 3 + 2] = laneBound(v93[j], e93[j], lit, flip);
             any = any || flip;
             unstable[i] = any ? 1 : 0;
         }
@@ -1471,8 +1474,8 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
 
 extern "C" const FacetBoundsEntry* facet_bounds_brushed(std::size_t* count) {
     static const FacetBoundsEntry table[] = {
-        {"brushed", 110, bounds_model_brushed},
-        {"brushed_aluminium", 108, bounds_material_brushed_aluminium},
+        {"brushed", 123, bounds_model_brushed},
+        {"brushed_aluminium", 94, bounds_material_brushed_aluminium},
     };
     *count = 2;
     return table;

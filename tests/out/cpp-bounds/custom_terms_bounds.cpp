@@ -299,7 +299,7 @@ constexpr std::size_t kBlock = 32;  // records per block
 #define FACET_BOUNDS_CLONES
 #endif
 
-// toy: 62 nodes.
+// toy: 103 nodes.
 FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float* __restrict records, unsigned stride,
         const Table* table, double* __restrict value, double* __restrict bound,
         unsigned char* __restrict unstable) {
@@ -598,52 +598,265 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         }
         double v55[kBlock], e55[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v55[j] = powCall(v51[j], v0[j]);
-            e55[j] = propPow(v51[j], v0[j], e51[j], e0[j], v55[j]) + errLib(v55[j], T.pow, powExtra(v55[j], v0[j], T.log2_abs), true, T.ftz);
+            v55[j] = v10[j] * v44[j];
+            e55[j] = propMul(v10[j], v44[j], e10[j], e44[j]) + errRounded(v55[j]);
         }
         double v56[kBlock], e56[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v56[j] = v54[j] * v55[j];
-            e56[j] = propMul(v54[j], v55[j], e54[j], e55[j]) + errRounded(v56[j]);
+            v56[j] = v9[j] * v45[j];
+            e56[j] = propMul(v9[j], v45[j], e9[j], e45[j]) + errRounded(v56[j]);
         }
         double v57[kBlock], e57[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v57[j] = 0.25;
-            e57[j] = 0.0 + errConst(0.25);
+            v57[j] = v56[j] - v55[j];
+            e57[j] = propSum(e56[j], e55[j]) + errRounded(v57[j]);
         }
         double v58[kBlock], e58[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v58[j] = v57[j] * v56[j];
-            e58[j] = propMul(v57[j], v56[j], e57[j], e56[j]) + errRounded(v58[j]);
+            v58[j] = v8[j] * v45[j];
+            e58[j] = propMul(v8[j], v45[j], e8[j], e45[j]) + errRounded(v58[j]);
         }
         double v59[kBlock], e59[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v59[j] = v31[j] * v58[j];
-            e59[j] = propMul(v31[j], v58[j], e31[j], e58[j]) + errRounded(v59[j]);
+            v59[j] = v10[j] * v43[j];
+            e59[j] = propMul(v10[j], v43[j], e10[j], e43[j]) + errRounded(v59[j]);
         }
         double v60[kBlock], e60[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v60[j] = v32[j] * v58[j];
-            e60[j] = propMul(v32[j], v58[j], e32[j], e58[j]) + errRounded(v60[j]);
+            v60[j] = v59[j] - v58[j];
+            e60[j] = propSum(e59[j], e58[j]) + errRounded(v60[j]);
         }
         double v61[kBlock], e61[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v61[j] = v33[j] * v58[j];
-            e61[j] = propMul(v33[j], v58[j], e33[j], e58[j]) + errRounded(v61[j]);
+            v61[j] = v9[j] * v43[j];
+            e61[j] = propMul(v9[j], v43[j], e9[j], e43[j]) + errRounded(v61[j]);
+        }
+        double v62[kBlock], e62[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v62[j] = v8[j] * v44[j];
+            e62[j] = propMul(v8[j], v44[j], e8[j], e44[j]) + errRounded(v62[j]);
+        }
+        double v63[kBlock], e63[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v63[j] = v62[j] - v61[j];
+            e63[j] = propSum(e62[j], e61[j]) + errRounded(v63[j]);
+        }
+        double v64[kBlock], e64[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v64[j] = v63[j] * v63[j];
+            e64[j] = propMul(v63[j], v63[j], e63[j], e63[j]) + errRounded(v64[j]);
+        }
+        double v65[kBlock], e65[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v65[j] = v60[j] * v60[j];
+            e65[j] = propMul(v60[j], v60[j], e60[j], e60[j]) + errRounded(v65[j]);
+        }
+        double v66[kBlock], e66[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v66[j] = v57[j] * v57[j];
+            e66[j] = propMul(v57[j], v57[j], e57[j], e57[j]) + errRounded(v66[j]);
+        }
+        double v67[kBlock], e67[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v67[j] = v66[j] + v65[j];
+            e67[j] = propSum(e66[j], e65[j]) + errRounded(v67[j]);
+        }
+        double v68[kBlock], e68[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v68[j] = v67[j] + v64[j];
+            e68[j] = propSum(e67[j], e64[j]) + errRounded(v68[j]);
+        }
+        double v69[kBlock], e69[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v69[j] = 0.14285714285714285;
+            e69[j] = 0.0 + errConst(0.14285714285714285);
+        }
+        double v70[kBlock], e70[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v70[j] = v68[j] * v69[j];
+            e70[j] = propMul(v68[j], v69[j], e68[j], e69[j]) + errRounded(v70[j]);
+        }
+        double v71[kBlock], e71[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v71[j] = 0.16666666666666666;
+            e71[j] = 0.0 + errConst(0.16666666666666666);
+        }
+        double v72[kBlock], e72[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v72[j] = v71[j] + v70[j];
+            e72[j] = propSum(e71[j], e70[j]) + errRounded(v72[j]);
+        }
+        double v73[kBlock], e73[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v73[j] = v68[j] * v72[j];
+            e73[j] = propMul(v68[j], v72[j], e68[j], e72[j]) + errRounded(v73[j]);
+        }
+        double v74[kBlock], e74[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v74[j] = 0.2;
+            e74[j] = 0.0 + errConst(0.2);
+        }
+        double v75[kBlock], e75[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v75[j] = v74[j] + v73[j];
+            e75[j] = propSum(e74[j], e73[j]) + errRounded(v75[j]);
+        }
+        double v76[kBlock], e76[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v76[j] = v68[j] * v75[j];
+            e76[j] = propMul(v68[j], v75[j], e68[j], e75[j]) + errRounded(v76[j]);
+        }
+        double v77[kBlock], e77[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v77[j] = 0.25;
+            e77[j] = 0.0 + errConst(0.25);
+        }
+        double v78[kBlock], e78[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v78[j] = v77[j] + v76[j];
+            e78[j] = propSum(e77[j], e76[j]) + errRounded(v78[j]);
+        }
+        double v79[kBlock], e79[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v79[j] = v68[j] * v78[j];
+            e79[j] = propMul(v68[j], v78[j], e68[j], e78[j]) + errRounded(v79[j]);
+        }
+        double v80[kBlock], e80[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v80[j] = 0.3333333333333333;
+            e80[j] = 0.0 + errConst(0.3333333333333333);
+        }
+        double v81[kBlock], e81[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v81[j] = v80[j] + v79[j];
+            e81[j] = propSum(e80[j], e79[j]) + errRounded(v81[j]);
+        }
+        double v82[kBlock], e82[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v82[j] = v68[j] * v81[j];
+            e82[j] = propMul(v68[j], v81[j], e68[j], e81[j]) + errRounded(v82[j]);
+        }
+        double v83[kBlock], e83[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v83[j] = 0.5;
+            e83[j] = 0.0 + errConst(0.5);
+        }
+        double v84[kBlock], e84[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v84[j] = v83[j] + v82[j];
+            e84[j] = propSum(e83[j], e82[j]) + errRounded(v84[j]);
+        }
+        double v85[kBlock], e85[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v85[j] = v68[j] * v84[j];
+            e85[j] = propMul(v68[j], v84[j], e68[j], e84[j]) + errRounded(v85[j]);
+        }
+        double v86[kBlock], e86[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v86[j] = v29[j] + v85[j];
+            e86[j] = propSum(e29[j], e85[j]) + errRounded(v86[j]);
+        }
+        double v87[kBlock], e87[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v87[j] = v68[j] * v86[j];
+            e87[j] = propMul(v68[j], v86[j], e68[j], e86[j]) + errRounded(v87[j]);
+        }
+        double v88[kBlock], e88[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v88[j] = -v87[j];
+            e88[j] = e87[j] + 0.0;
+        }
+        double v89[kBlock], e89[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v89[j] = v0[j] * v83[j];
+            e89[j] = propMul(v0[j], v83[j], e0[j], e83[j]) + errRounded(v89[j]);
+        }
+        double v90[kBlock], e90[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v90[j] = v89[j] * v88[j];
+            e90[j] = propMul(v89[j], v88[j], e89[j], e88[j]) + errRounded(v90[j]);
+        }
+        double v91[kBlock], e91[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v91[j] = std::exp(v90[j]);
+            e91[j] = spread1(expD, v90[j], e90[j], v91[j]) + errLib(v91[j], T.exp, 0.0, true, T.ftz);
+        }
+        double v92[kBlock], e92[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v92[j] = powCall(v51[j], v0[j]);
+            e92[j] = propPow(v51[j], v0[j], e51[j], e0[j], v92[j]) + errLib(v92[j], T.pow, powExtra(v92[j], v0[j], T.log2_abs), true, T.ftz);
+        }
+        double v93[kBlock], e93[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v93[j] = 0.00390625;
+            e93[j] = 0.0 + errConst(0.00390625);
+        }
+        double v94[kBlock], e94[kBlock];
+        bool u94[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v94[j] = (v68[j] < v93[j]) ? 1.0 : 0.0;
+            u94[j] = unstableCompare(v68[j], v93[j], e68[j], e93[j]);
+            e94[j] = 0.0 + 0.0;
+        }
+        double v95[kBlock], e95[kBlock];
+        bool u95[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v95[j] = v94[j] != 0 ? v91[j] : v92[j];
+            u95[j] = unstableSelect(v94[j], u94[j], false, false);
+            e95[j] = propSelect(v94[j], v91[j], v92[j], e91[j], e92[j], u94[j]) + 0.0;
+        }
+        double v96[kBlock], e96[kBlock];
+        bool u96[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v96[j] = (v50[j] > v24[j]) ? 1.0 : 0.0;
+            u96[j] = unstableCompare(v50[j], v24[j], e50[j], e24[j]);
+            e96[j] = 0.0 + 0.0;
+        }
+        double v97[kBlock], e97[kBlock];
+        bool u97[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v97[j] = v96[j] != 0 ? v95[j] : v92[j];
+            u97[j] = unstableSelect(v96[j], u96[j], u95[j], false);
+            e97[j] = propSelect(v96[j], v95[j], v92[j], e95[j], e92[j], u96[j]) + 0.0;
+        }
+        double v98[kBlock], e98[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v98[j] = v54[j] * v97[j];
+            e98[j] = propMul(v54[j], v97[j], e54[j], e97[j]) + errRounded(v98[j]);
+        }
+        double v99[kBlock], e99[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v99[j] = v77[j] * v98[j];
+            e99[j] = propMul(v77[j], v98[j], e77[j], e98[j]) + errRounded(v99[j]);
+        }
+        double v100[kBlock], e100[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v100[j] = v31[j] * v99[j];
+            e100[j] = propMul(v31[j], v99[j], e31[j], e99[j]) + errRounded(v100[j]);
+        }
+        double v101[kBlock], e101[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v101[j] = v32[j] * v99[j];
+            e101[j] = propMul(v32[j], v99[j], e32[j], e99[j]) + errRounded(v101[j]);
+        }
+        double v102[kBlock], e102[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v102[j] = v33[j] * v99[j];
+            e102[j] = propMul(v33[j], v99[j], e33[j], e99[j]) + errRounded(v102[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
             const bool lit = v27[j] != 0;
             const bool flip = u27[j];
             bool any = false;
-            value[i * 3 + 0] = lit ? v59[j] : 0.0;
-            bound[i * 3 + 0] = laneBound(v59[j], e59[j], lit, flip);
+            value[i * 3 + 0] = lit ? v100[j] : 0.0;
+            bound[i * 3 + 0] = laneBound(v100[j], e100[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 1] = lit ? v60[j] : 0.0;
-            bound[i * 3 + 1] = laneBound(v60[j], e60[j], lit, flip);
+            value[i * 3 + 1] = lit ? v101[j] : 0.0;
+            bound[i * 3 + 1] = laneBound(v101[j], e101[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 2] = lit ? v61[j] : 0.0;
-            bound[i * 3 + 2] = laneBound(v61[j], e61[j], lit, flip);
+            value[i * 3 + 2] = lit ? v102[j] : 0.0;
+            bound[i * 3 + 2] = laneBound(v102[j], e102[j], lit, flip);
             any = any || flip;
             unstable[i] = any ? 1 : 0;
         }
@@ -654,7 +867,7 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
 
 extern "C" const FacetBoundsEntry* facet_bounds_custom_terms(std::size_t* count) {
     static const FacetBoundsEntry table[] = {
-        {"toy", 62, bounds_model_toy},
+        {"toy", 103, bounds_model_toy},
     };
     *count = 1;
     return table;

@@ -116,19 +116,18 @@ inline glm::dvec3 model_brushed(const facet::GeometryD& g, glm::dvec3 tint, doub
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const double t67 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
-    const double t70 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
-    const double t73 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
-    const double sin_l = std::sqrt(facet::lib::max(0.0, ((t67 * t67) + (t70 * t70)) + (t73 * t73)));
+    const double lt = facet::lib::min(facet::lib::max(LoT, -1.0), 1.0);
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const double t88 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
-    const double t91 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
-    const double t94 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
-    const double sin_v = std::sqrt(facet::lib::max(0.0, ((t88 * t88) + (t91 * t91)) + (t94 * t94)));
-    const double t106 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n);
-    return glm::dvec3(((tint.x + ((1.0 - tint.x) * t50)) * t106), ((tint.y + ((1.0 - tint.y) * t50)) * t106), ((tint.z + ((1.0 - tint.z) * t50)) * t106));
+    const double vt = facet::lib::min(facet::lib::max(VoT, -1.0), 1.0);
+    const double sin_l = std::sqrt(1.0 - (lt * lt));
+    const double sin_v = std::sqrt(1.0 - (vt * vt));
+    const double x = (lt + vt);
+    const double t89 = ((x * x) / facet::lib::max((1.0 + (lt * vt)) + (sin_l * sin_v), 1.0e-30));
+    const double t113 = facet::lib::pow(facet::lib::max(0.0, 1.0 - t89), n);
+    const double t119 = ((t89 < 0.00390625) ? ((t89 > (-0.00390625)) ? std::exp(n * (-(t89 * (1.0 + (t89 * (0.5 + (t89 * (0.3333333333333333 + (t89 * (0.25 + (t89 * (0.2 + (t89 * (0.16666666666666666 + (t89 * 0.14285714285714285))))))))))))))) : t113) : t113);
+    return glm::dvec3(((tint.x + ((1.0 - tint.x) * t50)) * t119), ((tint.y + ((1.0 - tint.y) * t50)) * t119), ((tint.z + ((1.0 - tint.z) * t50)) * t119));
 }
 
 /// The parameters of model_brushed, at their declared defaults.
@@ -180,22 +179,21 @@ inline void model_brushed_batch(std::size_t count,
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const double t67 = ((L_y[i] * T_z[i]) - (L_z[i] * T_y[i]));
-        const double t70 = ((L_z[i] * T_x[i]) - (L_x[i] * T_z[i]));
-        const double t73 = ((L_x[i] * T_y[i]) - (L_y[i] * T_x[i]));
-        const double sin_l = std::sqrt(facet::lib::max(0.0, ((t67 * t67) + (t70 * t70)) + (t73 * t73)));
+        const double lt = facet::lib::min(facet::lib::max(LoT, -1.0), 1.0);
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const double t88 = ((V_y[i] * T_z[i]) - (V_z[i] * T_y[i]));
-        const double t91 = ((V_z[i] * T_x[i]) - (V_x[i] * T_z[i]));
-        const double t94 = ((V_x[i] * T_y[i]) - (V_y[i] * T_x[i]));
-        const double sin_v = std::sqrt(facet::lib::max(0.0, ((t88 * t88) + (t91 * t91)) + (t94 * t94)));
-        const double t106 = facet::lib::pow(facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT)), n[i]);
+        const double vt = facet::lib::min(facet::lib::max(VoT, -1.0), 1.0);
+        const double sin_l = std::sqrt(1.0 - (lt * lt));
+        const double sin_v = std::sqrt(1.0 - (vt * vt));
+        const double x = (lt + vt);
+        const double t89 = ((x * x) / facet::lib::max((1.0 + (lt * vt)) + (sin_l * sin_v), 1.0e-30));
+        const double t113 = facet::lib::pow(facet::lib::max(0.0, 1.0 - t89), n[i]);
+        const double t119 = ((t89 < 0.00390625) ? ((t89 > (-0.00390625)) ? std::exp(n[i] * (-(t89 * (1.0 + (t89 * (0.5 + (t89 * (0.3333333333333333 + (t89 * (0.25 + (t89 * (0.2 + (t89 * (0.16666666666666666 + (t89 * 0.14285714285714285))))))))))))))) : t113) : t113);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        const double res_r = ((tint_r[i] + ((1.0 - tint_r[i]) * t50)) * t106);
-        const double res_g = ((tint_g[i] + ((1.0 - tint_g[i]) * t50)) * t106);
-        const double res_b = ((tint_b[i] + ((1.0 - tint_b[i]) * t50)) * t106);
+        const double res_r = ((tint_r[i] + ((1.0 - tint_r[i]) * t50)) * t119);
+        const double res_g = ((tint_g[i] + ((1.0 - tint_g[i]) * t50)) * t119);
+        const double res_b = ((tint_b[i] + ((1.0 - tint_b[i]) * t50)) * t119);
         out_r[i] = facet::lib::keep(lit, res_r);
         out_g[i] = facet::lib::keep(lit, res_g);
         out_b[i] = facet::lib::keep(lit, res_b);
@@ -222,26 +220,23 @@ inline glm::dvec3 material_brushed_aluminium(const facet::GeometryD& g) {
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const double t62 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
-    const double t65 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
-    const double t68 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
-    const double sin_l = std::sqrt(facet::lib::max(0.0, ((t62 * t62) + (t65 * t65)) + (t68 * t68)));
+    const double lt = facet::lib::min(facet::lib::max(LoT, -1.0), 1.0);
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const double VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const double t83 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
-    const double t86 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
-    const double t89 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
-    const double sin_v = std::sqrt(facet::lib::max(0.0, ((t83 * t83) + (t86 * t86)) + (t89 * t89)));
-    const double t100 = facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT));
-    const double t101 = (t100 * t100);
-    const double t102 = (t101 * t101);
-    const double t103 = (t102 * t102);
-    const double t104 = (t103 * t103);
-    const double t105 = (t104 * t104);
+    const double vt = facet::lib::min(facet::lib::max(VoT, -1.0), 1.0);
+    const double sin_l = std::sqrt(1.0 - (lt * lt));
+    const double sin_v = std::sqrt(1.0 - (vt * vt));
+    const double x = (lt + vt);
+    const double t86 = facet::lib::max(0.0, 1.0 - ((x * x) / facet::lib::max((1.0 + (lt * vt)) + (sin_l * sin_v), 1.0e-30)));
+    const double t87 = (t86 * t86);
+    const double t88 = (t87 * t87);
+    const double t89 = (t88 * t88);
+    const double t90 = (t89 * t89);
+    const double t91 = (t90 * t90);
     // brushed_aluminium
-    const double t107 = ((0.92 + (0.07999999999999996 * t47)) * t105);
-    return glm::dvec3(((0.91 + (0.08999999999999997 * t47)) * t105), t107, t107);
+    const double t93 = ((0.92 + (0.07999999999999996 * t47)) * t91);
+    return glm::dvec3(((0.91 + (0.08999999999999997 * t47)) * t91), t93, t93);
 }
 
 /// Batched material_brushed_aluminium: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -276,29 +271,26 @@ inline void material_brushed_aluminium_batch(std::size_t count,
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const double t62 = ((L_y[i] * T_z[i]) - (L_z[i] * T_y[i]));
-        const double t65 = ((L_z[i] * T_x[i]) - (L_x[i] * T_z[i]));
-        const double t68 = ((L_x[i] * T_y[i]) - (L_y[i] * T_x[i]));
-        const double sin_l = std::sqrt(facet::lib::max(0.0, ((t62 * t62) + (t65 * t65)) + (t68 * t68)));
+        const double lt = facet::lib::min(facet::lib::max(LoT, -1.0), 1.0);
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const double VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const double t83 = ((V_y[i] * T_z[i]) - (V_z[i] * T_y[i]));
-        const double t86 = ((V_z[i] * T_x[i]) - (V_x[i] * T_z[i]));
-        const double t89 = ((V_x[i] * T_y[i]) - (V_y[i] * T_x[i]));
-        const double sin_v = std::sqrt(facet::lib::max(0.0, ((t83 * t83) + (t86 * t86)) + (t89 * t89)));
-        const double t100 = facet::lib::max(0.0, (sin_l * sin_v) - (LoT * VoT));
-        const double t101 = (t100 * t100);
-        const double t102 = (t101 * t101);
-        const double t103 = (t102 * t102);
-        const double t104 = (t103 * t103);
-        const double t105 = (t104 * t104);
+        const double vt = facet::lib::min(facet::lib::max(VoT, -1.0), 1.0);
+        const double sin_l = std::sqrt(1.0 - (lt * lt));
+        const double sin_v = std::sqrt(1.0 - (vt * vt));
+        const double x = (lt + vt);
+        const double t86 = facet::lib::max(0.0, 1.0 - ((x * x) / facet::lib::max((1.0 + (lt * vt)) + (sin_l * sin_v), 1.0e-30)));
+        const double t87 = (t86 * t86);
+        const double t88 = (t87 * t87);
+        const double t89 = (t88 * t88);
+        const double t90 = (t89 * t89);
+        const double t91 = (t90 * t90);
         // brushed_aluminium
-        const double t107 = ((0.92 + (0.07999999999999996 * t47)) * t105);
+        const double t93 = ((0.92 + (0.07999999999999996 * t47)) * t91);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        const double res_r = ((0.91 + (0.08999999999999997 * t47)) * t105);
-        const double res_g = t107;
-        const double res_b = t107;
+        const double res_r = ((0.91 + (0.08999999999999997 * t47)) * t91);
+        const double res_g = t93;
+        const double res_b = t93;
         out_r[i] = facet::lib::keep(lit, res_r);
         out_g[i] = facet::lib::keep(lit, res_g);
         out_b[i] = facet::lib::keep(lit, res_b);

@@ -117,19 +117,18 @@ inline glm::vec3 model_brushed(const facet::Geometry& g, glm::vec3 tint, float n
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const float t67 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
-    const float t70 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
-    const float t73 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
-    const float sin_l = std::sqrt(facet::lib::max(0.0f, ((t67 * t67) + (t70 * t70)) + (t73 * t73)));
+    const float lt = facet::lib::min(facet::lib::max(LoT, -1.0f), 1.0f);
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const float t88 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
-    const float t91 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
-    const float t94 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
-    const float sin_v = std::sqrt(facet::lib::max(0.0f, ((t88 * t88) + (t91 * t91)) + (t94 * t94)));
-    const float t106 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n);
-    return glm::vec3(((tint.x + ((1.0f - tint.x) * t50)) * t106), ((tint.y + ((1.0f - tint.y) * t50)) * t106), ((tint.z + ((1.0f - tint.z) * t50)) * t106));
+    const float vt = facet::lib::min(facet::lib::max(VoT, -1.0f), 1.0f);
+    const float sin_l = std::sqrt(1.0f - (lt * lt));
+    const float sin_v = std::sqrt(1.0f - (vt * vt));
+    const float x = (lt + vt);
+    const float t89 = ((x * x) / facet::lib::max((1.0f + (lt * vt)) + (sin_l * sin_v), 1.0e-30f));
+    const float t113 = facet::lib::pow(facet::lib::max(0.0f, 1.0f - t89), n);
+    const float t119 = ((t89 < 0.00390625f) ? ((t89 > (-0.00390625f)) ? std::exp(n * (-(t89 * (1.0f + (t89 * (0.5f + (t89 * (0.33333334f + (t89 * (0.25f + (t89 * (0.2f + (t89 * (0.16666667f + (t89 * 0.14285715f))))))))))))))) : t113) : t113);
+    return glm::vec3(((tint.x + ((1.0f - tint.x) * t50)) * t119), ((tint.y + ((1.0f - tint.y) * t50)) * t119), ((tint.z + ((1.0f - tint.z) * t50)) * t119));
 }
 
 /// The parameters of model_brushed, at their declared defaults.
@@ -181,22 +180,21 @@ inline void model_brushed_batch(std::size_t count,
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const float t67 = ((L_y[i] * T_z[i]) - (L_z[i] * T_y[i]));
-        const float t70 = ((L_z[i] * T_x[i]) - (L_x[i] * T_z[i]));
-        const float t73 = ((L_x[i] * T_y[i]) - (L_y[i] * T_x[i]));
-        const float sin_l = std::sqrt(facet::lib::max(0.0f, ((t67 * t67) + (t70 * t70)) + (t73 * t73)));
+        const float lt = facet::lib::min(facet::lib::max(LoT, -1.0f), 1.0f);
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const float t88 = ((V_y[i] * T_z[i]) - (V_z[i] * T_y[i]));
-        const float t91 = ((V_z[i] * T_x[i]) - (V_x[i] * T_z[i]));
-        const float t94 = ((V_x[i] * T_y[i]) - (V_y[i] * T_x[i]));
-        const float sin_v = std::sqrt(facet::lib::max(0.0f, ((t88 * t88) + (t91 * t91)) + (t94 * t94)));
-        const float t106 = facet::lib::pow(facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT)), n[i]);
+        const float vt = facet::lib::min(facet::lib::max(VoT, -1.0f), 1.0f);
+        const float sin_l = std::sqrt(1.0f - (lt * lt));
+        const float sin_v = std::sqrt(1.0f - (vt * vt));
+        const float x = (lt + vt);
+        const float t89 = ((x * x) / facet::lib::max((1.0f + (lt * vt)) + (sin_l * sin_v), 1.0e-30f));
+        const float t113 = facet::lib::pow(facet::lib::max(0.0f, 1.0f - t89), n[i]);
+        const float t119 = ((t89 < 0.00390625f) ? ((t89 > (-0.00390625f)) ? std::exp(n[i] * (-(t89 * (1.0f + (t89 * (0.5f + (t89 * (0.33333334f + (t89 * (0.25f + (t89 * (0.2f + (t89 * (0.16666667f + (t89 * 0.14285715f))))))))))))))) : t113) : t113);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        const float res_r = ((tint_r[i] + ((1.0f - tint_r[i]) * t50)) * t106);
-        const float res_g = ((tint_g[i] + ((1.0f - tint_g[i]) * t50)) * t106);
-        const float res_b = ((tint_b[i] + ((1.0f - tint_b[i]) * t50)) * t106);
+        const float res_r = ((tint_r[i] + ((1.0f - tint_r[i]) * t50)) * t119);
+        const float res_g = ((tint_g[i] + ((1.0f - tint_g[i]) * t50)) * t119);
+        const float res_b = ((tint_b[i] + ((1.0f - tint_b[i]) * t50)) * t119);
         out_r[i] = facet::lib::keep(lit, res_r);
         out_g[i] = facet::lib::keep(lit, res_g);
         out_b[i] = facet::lib::keep(lit, res_b);
@@ -223,26 +221,23 @@ inline glm::vec3 material_brushed_aluminium(const facet::Geometry& g) {
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const float t62 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
-    const float t65 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
-    const float t68 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
-    const float sin_l = std::sqrt(facet::lib::max(0.0f, ((t62 * t62) + (t65 * t65)) + (t68 * t68)));
+    const float lt = facet::lib::min(facet::lib::max(LoT, -1.0f), 1.0f);
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     const float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    const float t83 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
-    const float t86 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
-    const float t89 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
-    const float sin_v = std::sqrt(facet::lib::max(0.0f, ((t83 * t83) + (t86 * t86)) + (t89 * t89)));
-    const float t100 = facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT));
-    const float t101 = (t100 * t100);
-    const float t102 = (t101 * t101);
-    const float t103 = (t102 * t102);
-    const float t104 = (t103 * t103);
-    const float t105 = (t104 * t104);
+    const float vt = facet::lib::min(facet::lib::max(VoT, -1.0f), 1.0f);
+    const float sin_l = std::sqrt(1.0f - (lt * lt));
+    const float sin_v = std::sqrt(1.0f - (vt * vt));
+    const float x = (lt + vt);
+    const float t86 = facet::lib::max(0.0f, 1.0f - ((x * x) / facet::lib::max((1.0f + (lt * vt)) + (sin_l * sin_v), 1.0e-30f)));
+    const float t87 = (t86 * t86);
+    const float t88 = (t87 * t87);
+    const float t89 = (t88 * t88);
+    const float t90 = (t89 * t89);
+    const float t91 = (t90 * t90);
     // brushed_aluminium
-    const float t107 = ((0.92f + (0.07999998f * t47)) * t105);
-    return glm::vec3(((0.91f + (0.089999974f * t47)) * t105), t107, t107);
+    const float t93 = ((0.92f + (0.07999998f * t47)) * t91);
+    return glm::vec3(((0.91f + (0.089999974f * t47)) * t91), t93, t93);
 }
 
 /// Batched material_brushed_aluminium: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -277,29 +272,26 @@ inline void material_brushed_aluminium_batch(std::size_t count,
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float LoT = (((L_x[i] * T_x[i]) + (L_y[i] * T_y[i])) + (L_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const float t62 = ((L_y[i] * T_z[i]) - (L_z[i] * T_y[i]));
-        const float t65 = ((L_z[i] * T_x[i]) - (L_x[i] * T_z[i]));
-        const float t68 = ((L_x[i] * T_y[i]) - (L_y[i] * T_x[i]));
-        const float sin_l = std::sqrt(facet::lib::max(0.0f, ((t62 * t62) + (t65 * t65)) + (t68 * t68)));
+        const float lt = facet::lib::min(facet::lib::max(LoT, -1.0f), 1.0f);
         // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
         const float VoT = (((V_x[i] * T_x[i]) + (V_y[i] * T_y[i])) + (V_z[i] * T_z[i]));
         // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-        const float t83 = ((V_y[i] * T_z[i]) - (V_z[i] * T_y[i]));
-        const float t86 = ((V_z[i] * T_x[i]) - (V_x[i] * T_z[i]));
-        const float t89 = ((V_x[i] * T_y[i]) - (V_y[i] * T_x[i]));
-        const float sin_v = std::sqrt(facet::lib::max(0.0f, ((t83 * t83) + (t86 * t86)) + (t89 * t89)));
-        const float t100 = facet::lib::max(0.0f, (sin_l * sin_v) - (LoT * VoT));
-        const float t101 = (t100 * t100);
-        const float t102 = (t101 * t101);
-        const float t103 = (t102 * t102);
-        const float t104 = (t103 * t103);
-        const float t105 = (t104 * t104);
+        const float vt = facet::lib::min(facet::lib::max(VoT, -1.0f), 1.0f);
+        const float sin_l = std::sqrt(1.0f - (lt * lt));
+        const float sin_v = std::sqrt(1.0f - (vt * vt));
+        const float x = (lt + vt);
+        const float t86 = facet::lib::max(0.0f, 1.0f - ((x * x) / facet::lib::max((1.0f + (lt * vt)) + (sin_l * sin_v), 1.0e-30f)));
+        const float t87 = (t86 * t86);
+        const float t88 = (t87 * t87);
+        const float t89 = (t88 * t88);
+        const float t90 = (t89 * t89);
+        const float t91 = (t90 * t90);
         // brushed_aluminium
-        const float t107 = ((0.92f + (0.07999998f * t47)) * t105);
+        const float t93 = ((0.92f + (0.07999998f * t47)) * t91);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        const float res_r = ((0.91f + (0.089999974f * t47)) * t105);
-        const float res_g = t107;
-        const float res_b = t107;
+        const float res_r = ((0.91f + (0.089999974f * t47)) * t91);
+        const float res_g = t93;
+        const float res_b = t93;
         out_r[i] = facet::lib::keep(lit, res_r);
         out_g[i] = facet::lib::keep(lit, res_g);
         out_b[i] = facet::lib::keep(lit, res_b);

@@ -110,7 +110,12 @@ inline float term_cosine_lobe(const facet::Geometry& g, float m) {
     const float NoH = (((g.N.x * H_x) + (g.N.y * H_y)) + (g.N.z * H_z));
     // D cosine_lobe: A user-defined D term: a clamped cosine lobe, to pin how a file's own terms are emitted.
     const float c = facet::lib::max(0.0f, NoH);
-    return (((m + 2.0f) / 6.2831855f) * facet::lib::pow(c, m));
+    const float t35 = ((g.N.y * H_z) - (g.N.z * H_y));
+    const float t38 = ((g.N.z * H_x) - (g.N.x * H_z));
+    const float t41 = ((g.N.x * H_y) - (g.N.y * H_x));
+    const float t46 = (((t35 * t35) + (t38 * t38)) + (t41 * t41));
+    const float t71 = facet::lib::pow(c, m);
+    return (((m + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t46 < 0.00390625f) ? std::exp((m * 0.5f) * (-(t46 * (1.0f + (t46 * (0.5f + (t46 * (0.33333334f + (t46 * (0.25f + (t46 * (0.2f + (t46 * (0.16666667f + (t46 * 0.14285715f))))))))))))))) : t71) : t71));
 }
 
 /// Batched term_cosine_lobe: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -141,9 +146,14 @@ inline void term_cosine_lobe_batch(std::size_t count,
         const float NoH = (((N_x[i] * H_x) + (N_y[i] * H_y)) + (N_z[i] * H_z));
         // D cosine_lobe: A user-defined D term: a clamped cosine lobe, to pin how a file's own terms are emitted.
         const float c = facet::lib::max(0.0f, NoH);
-        out_r[i] = (((m[i] + 2.0f) / 6.2831855f) * facet::lib::pow(c, m[i]));
-        out_g[i] = (((m[i] + 2.0f) / 6.2831855f) * facet::lib::pow(c, m[i]));
-        out_b[i] = (((m[i] + 2.0f) / 6.2831855f) * facet::lib::pow(c, m[i]));
+        const float t35 = ((N_y[i] * H_z) - (N_z[i] * H_y));
+        const float t38 = ((N_z[i] * H_x) - (N_x[i] * H_z));
+        const float t41 = ((N_x[i] * H_y) - (N_y[i] * H_x));
+        const float t46 = (((t35 * t35) + (t38 * t38)) + (t41 * t41));
+        const float t71 = facet::lib::pow(c, m[i]);
+        out_r[i] = (((m[i] + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t46 < 0.00390625f) ? std::exp((m[i] * 0.5f) * (-(t46 * (1.0f + (t46 * (0.5f + (t46 * (0.33333334f + (t46 * (0.25f + (t46 * (0.2f + (t46 * (0.16666667f + (t46 * 0.14285715f))))))))))))))) : t71) : t71));
+        out_g[i] = (((m[i] + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t46 < 0.00390625f) ? std::exp((m[i] * 0.5f) * (-(t46 * (1.0f + (t46 * (0.5f + (t46 * (0.33333334f + (t46 * (0.25f + (t46 * (0.2f + (t46 * (0.16666667f + (t46 * 0.14285715f))))))))))))))) : t71) : t71));
+        out_b[i] = (((m[i] + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t46 < 0.00390625f) ? std::exp((m[i] * 0.5f) * (-(t46 * (1.0f + (t46 * (0.5f + (t46 * (0.33333334f + (t46 * (0.25f + (t46 * (0.2f + (t46 * (0.16666667f + (t46 * 0.14285715f))))))))))))))) : t71) : t71));
     }
 }
 
@@ -227,9 +237,14 @@ inline glm::vec3 model_toy(const facet::Geometry& g, float m, bool bright, glm::
     const float NoH = (((g.N.x * H_x) + (g.N.y * H_y)) + (g.N.z * H_z));
     // D cosine_lobe: A user-defined D term: a clamped cosine lobe, to pin how a file's own terms are emitted.
     const float c = facet::lib::max(0.0f, NoH);
+    const float t57 = ((g.N.y * H_z) - (g.N.z * H_y));
+    const float t60 = ((g.N.z * H_x) - (g.N.x * H_z));
+    const float t63 = ((g.N.x * H_y) - (g.N.y * H_x));
+    const float t68 = (((t57 * t57) + (t60 * t60)) + (t63 * t63));
+    const float t92 = facet::lib::pow(c, m);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    const float t58 = (0.25f * (((m + 2.0f) / 6.2831855f) * facet::lib::pow(c, m)));
-    return glm::vec3(((tint.x * boost) * t58), ((tint.y * boost) * t58), ((tint.z * boost) * t58));
+    const float t99 = (0.25f * (((m + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t68 < 0.00390625f) ? std::exp((m * 0.5f) * (-(t68 * (1.0f + (t68 * (0.5f + (t68 * (0.33333334f + (t68 * (0.25f + (t68 * (0.2f + (t68 * (0.16666667f + (t68 * 0.14285715f))))))))))))))) : t92) : t92)));
+    return glm::vec3(((tint.x * boost) * t99), ((tint.y * boost) * t99), ((tint.z * boost) * t99));
 }
 
 /// The parameters of model_toy, at their declared defaults.
@@ -282,12 +297,17 @@ inline void model_toy_batch(std::size_t count,
         const float NoH = (((N_x[i] * H_x) + (N_y[i] * H_y)) + (N_z[i] * H_z));
         // D cosine_lobe: A user-defined D term: a clamped cosine lobe, to pin how a file's own terms are emitted.
         const float c = facet::lib::max(0.0f, NoH);
+        const float t57 = ((N_y[i] * H_z) - (N_z[i] * H_y));
+        const float t60 = ((N_z[i] * H_x) - (N_x[i] * H_z));
+        const float t63 = ((N_x[i] * H_y) - (N_y[i] * H_x));
+        const float t68 = (((t57 * t57) + (t60 * t60)) + (t63 * t63));
+        const float t92 = facet::lib::pow(c, m[i]);
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-        const float t58 = (0.25f * (((m[i] + 2.0f) / 6.2831855f) * facet::lib::pow(c, m[i])));
+        const float t99 = (0.25f * (((m[i] + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t68 < 0.00390625f) ? std::exp((m[i] * 0.5f) * (-(t68 * (1.0f + (t68 * (0.5f + (t68 * (0.33333334f + (t68 * (0.25f + (t68 * (0.2f + (t68 * (0.16666667f + (t68 * 0.14285715f))))))))))))))) : t92) : t92)));
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        const float res_r = ((tint_r[i] * boost) * t58);
-        const float res_g = ((tint_g[i] * boost) * t58);
-        const float res_b = ((tint_b[i] * boost) * t58);
+        const float res_r = ((tint_r[i] * boost) * t99);
+        const float res_g = ((tint_g[i] * boost) * t99);
+        const float res_b = ((tint_b[i] * boost) * t99);
         out_r[i] = facet::lib::keep(lit, res_r);
         out_g[i] = facet::lib::keep(lit, res_g);
         out_b[i] = facet::lib::keep(lit, res_b);

@@ -62,21 +62,20 @@ vec3 facet_brushed(FacetGeometry g, vec3 tint, float n) {
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    precise float t67 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
-    precise float t70 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
-    precise float t73 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
-    precise float sin_l = sqrt(facet_max(0.0, ((t67 * t67) + (t70 * t70)) + (t73 * t73)));
+    precise float lt = facet_min(facet_max(LoT, -1.0), 1.0);
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    precise float t88 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
-    precise float t91 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
-    precise float t94 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
-    precise float sin_v = sqrt(facet_max(0.0, ((t88 * t88) + (t91 * t91)) + (t94 * t94)));
-    precise float t106 = facet_pow(facet_max(0.0, (sin_l * sin_v) - (LoT * VoT)), n);
-    precise float facet_f_r = ((tint.r + ((1.0 - tint.r) * t50)) * t106);
-    precise float facet_f_g = ((tint.g + ((1.0 - tint.g) * t50)) * t106);
-    precise float facet_f_b = ((tint.b + ((1.0 - tint.b) * t50)) * t106);
+    precise float vt = facet_min(facet_max(VoT, -1.0), 1.0);
+    precise float sin_l = sqrt(1.0 - (lt * lt));
+    precise float sin_v = sqrt(1.0 - (vt * vt));
+    precise float x = (lt + vt);
+    precise float t89 = ((x * x) / facet_max((1.0 + (lt * vt)) + (sin_l * sin_v), 1.0e-30));
+    precise float t113 = facet_pow(facet_max(0.0, 1.0 - t89), n);
+    precise float t119 = ((t89 < 0.00390625) ? ((t89 > (-0.00390625)) ? exp(n * (-(t89 * (1.0 + (t89 * (0.5 + (t89 * (0.33333334 + (t89 * (0.25 + (t89 * (0.2 + (t89 * (0.16666667 + (t89 * 0.14285715))))))))))))))) : t113) : t113);
+    precise float facet_f_r = ((tint.r + ((1.0 - tint.r) * t50)) * t119);
+    precise float facet_f_g = ((tint.g + ((1.0 - tint.g) * t50)) * t119);
+    precise float facet_f_b = ((tint.b + ((1.0 - tint.b) * t50)) * t119);
     return vec3(facet_f_r, facet_f_g, facet_f_b);
 }
 
@@ -118,27 +117,24 @@ vec3 facet_material_brushed_aluminium(FacetGeometry g) {
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    precise float t62 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
-    precise float t65 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
-    precise float t68 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
-    precise float sin_l = sqrt(facet_max(0.0, ((t62 * t62) + (t65 * t65)) + (t68 * t68)));
+    precise float lt = facet_min(facet_max(LoT, -1.0), 1.0);
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    precise float t83 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
-    precise float t86 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
-    precise float t89 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
-    precise float sin_v = sqrt(facet_max(0.0, ((t83 * t83) + (t86 * t86)) + (t89 * t89)));
-    precise float t100 = facet_max(0.0, (sin_l * sin_v) - (LoT * VoT));
-    precise float t101 = (t100 * t100);
-    precise float t102 = (t101 * t101);
-    precise float t103 = (t102 * t102);
-    precise float t104 = (t103 * t103);
-    precise float t105 = (t104 * t104);
+    precise float vt = facet_min(facet_max(VoT, -1.0), 1.0);
+    precise float sin_l = sqrt(1.0 - (lt * lt));
+    precise float sin_v = sqrt(1.0 - (vt * vt));
+    precise float x = (lt + vt);
+    precise float t86 = facet_max(0.0, 1.0 - ((x * x) / facet_max((1.0 + (lt * vt)) + (sin_l * sin_v), 1.0e-30)));
+    precise float t87 = (t86 * t86);
+    precise float t88 = (t87 * t87);
+    precise float t89 = (t88 * t88);
+    precise float t90 = (t89 * t89);
+    precise float t91 = (t90 * t90);
     // brushed_aluminium
-    precise float t107 = ((0.92 + (0.07999998 * t47)) * t105);
-    precise float facet_f_r = ((0.91 + (0.089999974 * t47)) * t105);
-    return vec3(facet_f_r, t107, t107);
+    precise float t93 = ((0.92 + (0.07999998 * t47)) * t91);
+    precise float facet_f_r = ((0.91 + (0.089999974 * t47)) * t91);
+    return vec3(facet_f_r, t93, t93);
 }
 
 #endif

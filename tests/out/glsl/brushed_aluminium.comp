@@ -74,27 +74,24 @@ vec3 facet_material_brushed_aluminium(FacetGeometry g) {
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float LoT = (((g.L.x * g.T.x) + (g.L.y * g.T.y)) + (g.L.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    precise float t62 = ((g.L.y * g.T.z) - (g.L.z * g.T.y));
-    precise float t65 = ((g.L.z * g.T.x) - (g.L.x * g.T.z));
-    precise float t68 = ((g.L.x * g.T.y) - (g.L.y * g.T.x));
-    precise float sin_l = sqrt(facet_max(0.0, ((t62 * t62) + (t65 * t65)) + (t68 * t68)));
+    precise float lt = facet_min(facet_max(LoT, -1.0), 1.0);
     // geometry: H = normalize(L + V), R = 2 NoL N - L, cosines
     precise float VoT = (((g.V.x * g.T.x) + (g.V.y * g.T.y)) + (g.V.z * g.T.z));
     // specular heidrich_seidel: Heidrich-Seidel anisotropic strand lobe (the strand normal most aligned with the mirror
-    precise float t83 = ((g.V.y * g.T.z) - (g.V.z * g.T.y));
-    precise float t86 = ((g.V.z * g.T.x) - (g.V.x * g.T.z));
-    precise float t89 = ((g.V.x * g.T.y) - (g.V.y * g.T.x));
-    precise float sin_v = sqrt(facet_max(0.0, ((t83 * t83) + (t86 * t86)) + (t89 * t89)));
-    precise float t100 = facet_max(0.0, (sin_l * sin_v) - (LoT * VoT));
-    precise float t101 = (t100 * t100);
-    precise float t102 = (t101 * t101);
-    precise float t103 = (t102 * t102);
-    precise float t104 = (t103 * t103);
-    precise float t105 = (t104 * t104);
+    precise float vt = facet_min(facet_max(VoT, -1.0), 1.0);
+    precise float sin_l = sqrt(1.0 - (lt * lt));
+    precise float sin_v = sqrt(1.0 - (vt * vt));
+    precise float x = (lt + vt);
+    precise float t86 = facet_max(0.0, 1.0 - ((x * x) / facet_max((1.0 + (lt * vt)) + (sin_l * sin_v), 1.0e-30)));
+    precise float t87 = (t86 * t86);
+    precise float t88 = (t87 * t87);
+    precise float t89 = (t88 * t88);
+    precise float t90 = (t89 * t89);
+    precise float t91 = (t90 * t90);
     // brushed_aluminium
-    precise float t107 = ((0.92 + (0.07999998 * t47)) * t105);
-    precise float facet_f_r = ((0.91 + (0.089999974 * t47)) * t105);
-    return vec3(facet_f_r, t107, t107);
+    precise float t93 = ((0.92 + (0.07999998 * t47)) * t91);
+    precise float facet_f_r = ((0.91 + (0.089999974 * t47)) * t91);
+    return vec3(facet_f_r, t93, t93);
 }
 
 void main() {
