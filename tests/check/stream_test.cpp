@@ -157,6 +157,19 @@ TEST(Stream, ErrorAgainstBoundIsTheLargestQuotientOverTheBoundedValues) {
     EXPECT_EQ(e.max_over_bound, 0);
 }
 
+TEST(Stream, NonFiniteValuesMatchOnlyTheSameNonFiniteValue) {
+    // Inf and -Inf, Inf and NaN, a number and NaN: each a mismatch; Inf and Inf, -Inf and -Inf,
+    // NaN and NaN (any sign): a match; three samples of three lanes. Allowances are huge, so only
+    // non-finiteness decides.
+    const double inf = INFINITY, nan = NAN;
+    std::vector<double> a = {inf, inf, 1, inf, -inf, nan, -nan, 2, 2},
+                        b = {-inf, nan, nan, inf, -inf, nan, nan, 2, 2};
+    std::vector<double> allowed(a.size(), 1e300);
+    const PairReport r = comparePair(Backend::Cpu, Backend::Reference, a, b, allowed, "");
+    EXPECT_EQ(r.nonfinite_mismatch, 3u);
+    EXPECT_EQ(r.over_tolerance, 0u);
+}
+
 TEST(UlpDistance, CountsTheFloatsBetweenTwoValuesAcrossZero) {
     // Derived from the binary32 format, not from the implementation: [0, 1) holds 2^23
     // subnormals (zero included) and 126 normal binades (exponents -126 .. -1) of 2^23 floats

@@ -84,6 +84,31 @@ TEST(Bounds, SumOfTiesAttainsTheBound) {
     EXPECT_DOUBLE_EQ(lb.value[0], 1 + 11 * 0x1p-24);
 }
 
+// An unstable select: (x * y < z) ? 1 : 5 with x = y = 1 + 2^-23, z = 1 + 2^-22. The exact
+// product 1 + 2^-22 + 2^-46 exceeds z by 2^-46, less than the product's rounding bound (half
+// an ulp, 2^-23 / 2), so a float evaluation may take either branch (this one's product rounds
+// to z exactly): the bound must cover the jump |1 - 5| = 4 between the branches, whose own
+// errors are 0. Taking the branch's error alone would give 0.
+TEST(Bounds, AnUnstableSelectCoversTheJumpBetweenItsBranches) {
+    Expr e;
+    const uint32_t cond = e.b.op(Op::Lt, e.b.op(Op::Mul, e.in(0), e.in(1)), e.in(2));
+    const uint32_t r = e.b.op(Op::Select, cond, e.in(3), e.in(4));
+    const float x = 1 + 0x1p-23f;
+    float rec[12] = {x, x, 1 + 0x1p-22f, 1, 5};
+    ASSERT_EQ(x * x, 1 + 0x1p-22f);  // the float product is z: the float comparison is false
+    const LaneBounds lb = e.bounds(rec, r);
+    for (int t = 0; t < 2; ++t) {
+        EXPECT_TRUE(lb.unstable[t]) << t;
+        EXPECT_GE(lb.bound[t][0], 4.0) << t;
+        EXPECT_LE(lb.bound[t][0], 4.0 * (1 + 1e-12)) << t;
+    }
+    // Far from the edge (z = 2) the select is stable and the taken branch's error, 0, is all.
+    rec[2] = 2;
+    const LaneBounds far = e.bounds(rec, r);
+    EXPECT_FALSE(far.unstable[0]);
+    EXPECT_EQ(far.bound[0][0], 0.0);
+}
+
 // Random positive terms: the bound is within 1% of W (the first-order worst case written
 // above) and never below the true error of a float evaluation.
 TEST(Bounds, SumOfRandomTermsIsWithinOnePercentOfTheWorstCase) {
