@@ -275,6 +275,29 @@ TEST(EnergyLab, GgxCorrelatedSmithAtAlphaOneIsOneMinusLn2) {
     EXPECT_EQ(found, 2u);
 }
 
+// The quadrature's error estimate |E_2m - E_m| is honest: on a coarse rule (2 points per panel)
+// it is nonzero and bounds the refined value's actual error against a fine rule (16 points,
+// whose own estimate is far smaller), for GGX + correlated Smith at alpha 0.5 over view angles.
+TEST(EnergyLab, QuadratureErrorEstimateBoundsTheActualError) {
+    const EnergyCase* ggx = nullptr;
+    for (const EnergyCase& c : cases())
+        if (c.name == "ggx + smith_ggx_correlated") ggx = &c;
+    ASSERT_NE(ggx, nullptr);
+    QuadratureOptions coarse, fine;
+    coarse.points = 2;
+    fine.points = 16;
+    for (double deg : {0.0, 45.0, 80.0}) {
+        const double t = deg * kPi / 180;
+        double err = 0, err_fine = 0;
+        const double e = directionalAlbedo(lib(), ggx->make(0.5), ggx->lobe(0.5), t, coarse, &err);
+        const double ref =
+            directionalAlbedo(lib(), ggx->make(0.5), ggx->lobe(0.5), t, fine, &err_fine);
+        EXPECT_GT(err, 0) << deg;
+        EXPECT_LT(err_fine, 0.01 * err) << deg;
+        EXPECT_LE(std::fabs(e - ref), err + err_fine) << deg;
+    }
+}
+
 // Reciprocity: the only non-reciprocal functions are the Phong lobes written as BRDFs
 // (max(0, VoR)^n / NoL) and the models built on them; Lommel-Seeliger is reciprocal.
 TEST(EnergyLab, ReciprocityAndNonNegativity) {

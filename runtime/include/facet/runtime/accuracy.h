@@ -27,11 +27,11 @@ struct AccuracyOptions {
     /// u = 2^-24: more than k roundings of the inputs' own error (the floor kappa >= 1: one
     /// rounding of the result is always allowed).
     double k = 64;
-    /// A check fails on an avoidable error above this relative error: 1 %, the size of the losses
-    /// the rewrites removed (GGX and Beckmann D at the mirror: 10-40 %; Cook-Torrance at
-    /// L ≈ −V: 100 %). The remaining avoidable losses of the library are below 1.1e-3 (pow of a
-    /// float cosine near 1 at exponents 1e3-1e4, docs/ACCURACY.md): reported, not failed.
-    double fail_above = 1e-2;
+    /// A check fails on an avoidable error above this relative error: 1e-3 (it was 1 %, the size
+    /// of the losses the rewrites removed). Issue 9's goal is 1e-5; the one guarded function of
+    /// the library above that is kelemen's G (3.4e-4 in the lab's table, at grazing L ≈ −V:
+    /// NoL and NoV each cancel, their product does not need to), so 1e-5 would fail it: not yet.
+    double fail_above = 1e-3;
 };
 
 /// One float backend over one region of samples ("all": every sample).
@@ -60,7 +60,7 @@ struct AccuracyReport {
     bool ran = false;
     size_t samples = 0;  // the subset's size
     double seconds = 0;  // the exact reference's time
-    double k = 64, fail_above = 1e-2;
+    double k = 64, fail_above = 1e-3;
     std::vector<AccuracyCell> cells;  // per backend: "all" first, then each region present
     bool fails() const;
     /// The "all" cell of a backend; null if it did not run.
