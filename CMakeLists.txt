@@ -32,6 +32,11 @@ add_compile_options(-ffp-contract=off -fno-math-errno)
 if(FACET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # g++ 12 under ASan warns "may be used uninitialized" inside <regex>'s own std::function
+  # moves (tests/generator/emit_compile_test.cpp); a false positive that -Werror makes fatal.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 find_package(glslang CONFIG REQUIRED)
