@@ -380,16 +380,23 @@ TEST(Rewrite, EngineFormGgxNearTheMirrorInFloat) {
     EXPECT_GT(without, 1e-3);
 }
 
+/// The identity records and near-mirror ones at three widths (where the pow rules' series
+/// applies), alpha 0.5 in each.
+std::vector<Rec> seriesRecords() {
+    std::vector<Rec> recs = identityRecords();
+    for (double width : {1e-3, 1e-2, 4e-2})
+        for (const Rec& r : nearMirror(width, 100)) recs.push_back(r);
+    for (Rec& r : recs) r.r[12] = 0.5f;
+    return recs;
+}
+
 TEST(Rewrite, PowCosineAgreesWithPowToItsSeriesTruncation) {
     // log(1 - s) is cut after s^7/7: the result's relative error is below (n s / 2) s^7/8,
     // at most 9000 / 2 * 2^-8 * 2^-56 / 8 = 1.2e-16 here (n <= 9000, s < 2^-8): an identity to
     // double rounding, as the others.
     AccuracyRewrites only;
     only.lagrange = only.sqrt1pm1 = only.half_angle = false;
-    std::vector<Rec> recs = identityRecords();
-    for (double width : {1e-3, 1e-2, 4e-2})
-        for (const Rec& r : nearMirror(width, 100)) recs.push_back(r);
-    for (Rec& r : recs) r.r[12] = 0.5f;  // the exponents below: 5000.5, 9000 and 2500.5
+    const std::vector<Rec> recs = seriesRecords();  // the exponents below: 5000.5, 9000, 2500.5
     expectIdentity("return pow(max(0, NoH), 5000 + alpha)", only, recs);
     expectIdentity("return pow(clamp(NoH, 0, 1), 18000 * alpha)", only, recs);
     expectIdentity("return pow(max(NoH, 0), 2500.5)", only, recs);
@@ -425,10 +432,7 @@ TEST(Rewrite, PowOneMinusAgreesWithPowToItsSeriesTruncation) {
     // 3000.5 * 2^-8 * 2^-56 / 8 = 1.4e-16 (|d| < 2^-8).
     AccuracyRewrites only;
     only.lagrange = only.sqrt1pm1 = only.half_angle = only.pow_cosine = false;
-    std::vector<Rec> recs = identityRecords();
-    for (double width : {1e-3, 1e-2, 4e-2})
-        for (const Rec& r : nearMirror(width, 100)) recs.push_back(r);
-    for (Rec& r : recs) r.r[12] = 0.5f;
+    const std::vector<Rec> recs = seriesRecords();
     expectIdentity("return pow(max(0, 1 - (1 - NoH) * alpha), 3000 + alpha)", only, recs);
     // d < 0 (a base above 1), small enough not to overflow: 1.001^3000 = e^3.
     expectIdentity("return pow(1 - (NoH - 1) * alpha * 0.001, 3000 + alpha)", only, recs);

@@ -10,6 +10,7 @@
 
 #include "facet/runtime/spirv.h"
 #include "facet/runtime/vulkan.h"
+#include "facet_bounds.h"
 
 namespace facet::rt {
 
@@ -113,8 +114,8 @@ TranscendentalErrors measureTranscendentals(Backend backend, const std::string& 
             if ((f == 2 || f == 3) && abs_term > 0 && std::fabs(exact[f]) < 1) continue;
             if (f == 4) {
                 // Half an ulp of the correctly rounded result is the rounding itself.
-                const double allowed = (table.pow + 0.5) * ulpOf(want) +
-                                       std::fabs(exact[f]) * M_LN2 * std::fabs(a) * table.log2_abs;
+                const double allowed =
+                    (table.pow + 0.5) * ulpOf(want) + errb::powExtra(exact[f], a, table.log2_abs);
                 r.pow_over += err > allowed;
             }
             r.max_ulp[f] = std::max(r.max_ulp[f], ulpDistance(got, want));
