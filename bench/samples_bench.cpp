@@ -1,6 +1,7 @@
 // Sample generation: generateSampleRange, as `facet check` streams it, for `standard`'s
-// parameters (1M samples a chunk). Counter: items_per_second (samples). Threads: every core
-// (the generator splits a range; the stream does not depend on the split).
+// parameters (1M samples a chunk, into the same set each time). Counter: items_per_second
+// (samples). Threads: every core (the generator splits a range; the stream does not depend on the
+// split).
 #include <benchmark/benchmark.h>
 
 #include "bench_util.h"
@@ -17,8 +18,9 @@ void BM_Samples(benchmark::State& state) {
         for (const facet::ModelDecl* m : u.models)
             if (m->name == "standard") params = facet::lowerModel(*m, facet::Precision::F32).params;
     const size_t n = facet::bench::sized(1 << 20);
+    facet::rt::SampleSet s;  // reused, as facet check reuses its chunk's set
     for (auto _ : state) {
-        facet::rt::SampleSet s = facet::rt::generateSampleRange(params, n, 1, 0, n);
+        facet::rt::generateSampleRange(params, n, 1, 0, n, &s);
         benchmark::DoNotOptimize(s.data.data());
     }
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * n));

@@ -413,6 +413,7 @@ int cmdCheck(const std::vector<std::string>& args) {
         sum.samples += c.times.samples, sum.glslang += c.times.glslang,
             sum.pipeline += c.times.pipeline, sum.vulkan_gpu += c.times.vulkan_gpu;
         sum.bounds += c.times.bounds, sum.compare += c.times.compare;
+        sum.accuracy += c.times.accuracy;
         for (size_t b = 0; b < facet::rt::kBackendCount; ++b) sum.run[b] += c.times.run[b];
     }
     std::string runs;
@@ -429,10 +430,12 @@ int cmdCheck(const std::vector<std::string>& args) {
     }
     std::printf(
         "times (s): load %.3f, vulkan start-up %.3f, glslang+spirv-val+spirv-opt %.3f, vulkan "
-        "pipeline %.3f, c++ build %.3f%s, samples %.3f%s, error bounds %.3f, compare %.3f\n",
+        "pipeline %.3f, c++ build %.3f%s, samples %.3f%s, error bounds %.3f, compare %.3f, "
+        "accuracy "
+        "%.3f\n",
         load_s, checker->vulkanStartSeconds(), sum.glslang, sum.pipeline, compile_s,
         builtin ? " (built in)" : (cache_hit ? " (cached)" : ""), sum.samples, runs.c_str(),
-        sum.bounds, sum.compare);
+        sum.bounds, sum.compare, sum.accuracy);
     std::cout << "cpu: " << code.compile.command;
     if (!builtin)
         std::cout << (cache_hit ? " (cached)"

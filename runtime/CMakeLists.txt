@@ -41,6 +41,11 @@ target_include_directories(facet_samples PUBLIC
 target_link_libraries(facet_samples PUBLIC facet::generator)
 # The generator's output must be the same bits everywhere: no fused multiply-add.
 target_compile_options(facet_samples PRIVATE -ffp-contract=off)
+# The stratified directions are computed a block at a time in loops for the vector unit (GCC 12
+# vectorizes loops from -O3; -fno-trapping-math lets it turn the selects into blends). Neither
+# changes a value: IEEE operations in source order, no contraction.
+set_source_files_properties(src/samples/generate.cpp PROPERTIES COMPILE_OPTIONS
+  "-O3;-fno-trapping-math")
 
 # The CPU runner: the standard library linked in, user files compiled into cached shared objects.
 add_library(facet_cpu STATIC src/cpu/library.cpp src/cpu/run.cpp)

@@ -144,7 +144,8 @@ bool renderFunction(rt::Checker& checker, const rt::UnitCode& code, size_t index
     rt::BoundsBatch bb;
     const RecordLayout ref_layout = RecordLayout::of(ref);
     if (FacetBoundsFn compiled = code.bounds.find(ref))
-        rt::evaluateBoundsBatch(compiled, s.data.data(), s.stride, n, tables, &bb);
+        rt::evaluateBoundsBatch(compiled, s.data.data(), s.stride, n, tables, &bb, 0,
+                                rt::usesTranscendentals(ref));
     else
         rt::interpretBoundsBatch(ref, s.data.data(), s.stride, n, tables, &bb, &ref_layout);
     std::vector<uint8_t> unstable(n * 3);

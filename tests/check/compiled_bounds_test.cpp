@@ -64,7 +64,9 @@ void expectSame(const Function& fn, FacetBoundsFn compiled, Tally* tally) {
     const std::vector<const UlpTable*> tables = {&lavapipeUlps(), &glibcUlps()};
     BoundsBatch want, got;
     interpretBoundsBatch(fn, rec.data(), stride, n, tables, &want);
-    evaluateBoundsBatch(compiled, rec.data(), stride, n, tables, &got, 2);
+    // As facet check runs it: a function without transcendentals is analysed for one table and
+    // copied to the other, which the interpreter, table by table, checks.
+    evaluateBoundsBatch(compiled, rec.data(), stride, n, tables, &got, 2, usesTranscendentals(fn));
     size_t bad = 0;
     for (size_t i = 0; i < n && bad < 5; ++i) {
         for (int c = 0; c < 3; ++c) {

@@ -226,7 +226,10 @@ void expectSameReport(const PairReport& x, const PairReport& y, const std::strin
     EXPECT_EQ(x.unstable, y.unstable) << what;
     EXPECT_EQ(x.max_ulp, y.max_ulp) << what;
     EXPECT_EQ(x.p99_ulp, y.p99_ulp) << what;
+    EXPECT_EQ(x.p99_exact, y.p99_exact) << what;
     EXPECT_EQ(x.max_rel, y.max_rel) << what;
+    EXPECT_EQ(x.bounded, y.bounded) << what;
+    EXPECT_EQ(x.max_over_bound, y.max_over_bound) << what;
     ASSERT_EQ(x.worst.size(), y.worst.size()) << what;
     for (size_t i = 0; i < x.worst.size(); ++i) {
         EXPECT_EQ(x.worst[i].sample, y.worst[i].sample) << what << " worst " << i;
@@ -235,6 +238,68 @@ void expectSameReport(const PairReport& x, const PairReport& y, const std::strin
         EXPECT_EQ(x.worst[i].inputs, y.worst[i].inputs) << what << " worst " << i;
         EXPECT_EQ(x.worst[i].region, y.worst[i].region) << what << " worst " << i;
     }
+}
+
+TEST(Stream, AnySplitOverThreadsReportsWhatOneThreadReports) {
+    // 150000 samples in two chunks (60000: one part; 90000: parts from sample 105000 on with 2
+    // or more threads): random ulp distances below 50, unstable values, |b| over 12 decades;
+    // planted: a NaN against a number (sample 120000) and the largest excess and relative error
+    // (140000), both in the later part, and ties of 60 ulps across the part boundary (104995,
+    // 105002, 105009, 105016), of which the report has room for two. Every field of the
+    // report, the worst lists' order among ties included, is the one-thread report's.
+    const size_t samples = 150000, n = samples * 3;
+    std::vector<double> a(n), b(n), allowed(n);
+    std::vector<uint8_t> unstable(n), regions(samples);
+    std::vector<float> records(samples * 2);
+    auto above = [](double x, uint32_t ulps) {
+        const float f = static_cast<float>(x);
+        uint32_t bits;
+        std::memcpy(&bits, &f, 4);
+        bits += ulps;
+        float r;
+        std::memcpy(&r, &bits, 4);
+        return static_cast<double>(r);
+    };
+    std::mt19937_64 g(17);
+    for (size_t i = 0; i < n; ++i) {
+        const uint64_t r = g();
+        b[i] = std::ldexp(1.0 + static_cast<double>(r % 1000) / 1000, -static_cast<int>(r % 40));
+        const uint32_t ulps = (r >> 20) % 7 == 0 ? static_cast<uint32_t>((r >> 24) % 50) : 0;
+        a[i] = above(b[i], ulps);
+        allowed[i] = ulps == 0 && (r >> 30) % 5 == 0 ? 0.0 : 1e-3 * b[i];  // 0: must be equal
+        unstable[i] = (r >> 50) % 13 == 0;
+    }
+    for (size_t s : {104995u, 105002u, 105009u, 105016u}) {
+        b[s * 3 + 1] = 1, a[s * 3 + 1] = above(1, 60), unstable[s * 3 + 1] = 0;
+        allowed[s * 3 + 1] = 1;
+    }
+    a[120000 * 3 + 2] = std::nan("");
+    b[140000 * 3] = 1, a[140000 * 3] = 4, allowed[140000 * 3] = 1e-3, unstable[140000 * 3] = 0;
+    for (size_t s = 0; s < samples; ++s) {
+        regions[s] = static_cast<uint8_t>(s % 9);
+        records[s * 2] = static_cast<float>(s), records[s * 2 + 1] = -static_cast<float>(s);
+    }
+    auto report = [&](unsigned threads) {
+        PairAccumulator acc(Backend::Vulkan, Backend::Reference, "");
+        const size_t cut = 60000;
+        acc.add(0, cut * 3, a.data(), b.data(), allowed.data(), unstable.data(), records.data(), 2,
+                regions.data(), threads);
+        acc.add(cut, n - cut * 3, a.data() + cut * 3, b.data() + cut * 3, allowed.data() + cut * 3,
+                unstable.data() + cut * 3, records.data() + cut * 2, 2, regions.data() + cut,
+                threads);
+        return acc.finish();
+    };
+    const PairReport one = report(1);
+    EXPECT_EQ(one.over_tolerance, 1u);
+    EXPECT_EQ(one.nonfinite_mismatch, 1u);
+    EXPECT_EQ(one.max_rel, 3.0);
+    // The failures, then the largest distances after 140000 (listed there already).
+    const std::vector<size_t> want = {120000, 140000, 104995, 105002};
+    ASSERT_EQ(one.worst.size(), want.size());
+    for (size_t i = 0; i < want.size(); ++i) EXPECT_EQ(one.worst[i].sample, want[i]);
+    EXPECT_EQ(one.worst[3].inputs, (std::vector<float>{105002.0f, -105002.0f}));
+    for (unsigned threads : {2u, 3u, 7u})
+        expectSameReport(report(threads), one, std::to_string(threads) + " threads");
 }
 
 TEST(Stream, AChunkedCheckReportsWhatOnePassReports) {

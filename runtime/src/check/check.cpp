@@ -414,7 +414,8 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
             unstable[k].assign(n * 3, 0);
         }
         if (compiled)
-            evaluateBoundsBatch(compiled, s.data.data(), s.stride, n, tables, &bb);
+            evaluateBoundsBatch(compiled, s.data.data(), s.stride, n, tables, &bb, 0,
+                                out->transcendental);
         else
             interpretBoundsBatch(ref, s.data.data(), s.stride, n, tables, &bb, &ref_layout);
         for (size_t k = 0; k < pairs.size(); ++k) {
@@ -443,6 +444,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
 
     // Accuracy against the exact reference, on a bounded subset (accuracy.h): the stream's first
     // samples, the float-vs-reference pairs' worst samples, and the near-mirror samples.
+    const double ta = now();
     const SampleSet& whole = one_chunk ? s : user;  // a user's set: moved into s if one chunk
     SampleSet sub = from_csv ? slice(whole, 0, std::min(opts_.accuracy.subset, whole.count()))
                              : generateSampleRange(specs, total, opts_.seed, 0,
@@ -474,6 +476,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
             return false;
     }
     out->accuracy = judgeAccuracy(ref, sub, regions, got, opts_.accuracy);
+    out->times.accuracy += now() - ta;
     return true;
 }
 

@@ -186,7 +186,8 @@ std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker
               {"pipeline", c.times.pipeline},
               {"vulkan_gpu", c.times.vulkan_gpu},
               {"bounds", c.times.bounds},
-              {"compare", c.times.compare}}},
+              {"compare", c.times.compare},
+              {"accuracy", c.times.accuracy}}},
             {"columns", c.columns}};
         for (Backend b : c.backends)
             m["seconds"][std::string(backendName(b)) + "_run"] =

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <thread>
 
 #include "facet/layout.h"
 #include "facet/runtime/exact.h"
@@ -119,14 +120,24 @@ AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
     const size_t n = samples.count();
     rep.samples = n;
     const auto t0 = std::chrono::steady_clock::now();
-    ExactEvaluator ex(f64);
+    // Every sample alone, split over the cores in contiguous parts (an evaluator each: it holds
+    // its working numbers); the result does not depend on the split.
     std::vector<ExactSample> exact(n);
+    const size_t parts = std::max<size_t>(
+        1, std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), n / 16));
+    auto work = [&](size_t part) {
+        ExactEvaluator ex(f64);
+        for (size_t i = n * part / parts; i < n * (part + 1) / parts; ++i)
+            exact[i] = ex.sample(samples.record(i));
+    };
+    std::vector<std::thread> pool;
+    for (size_t p = 1; p < parts; ++p) pool.emplace_back(work, p);
+    work(0);
+    for (std::thread& t : pool) t.join();
     double largest = 0;
-    for (size_t i = 0; i < n; ++i) {
-        exact[i] = ex.sample(samples.record(i));
-        for (double v : exact[i].value)
+    for (const ExactSample& e : exact)
+        for (double v : e.value)
             if (std::isfinite(v)) largest = std::max(largest, std::fabs(v));
-    }
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // The relative error's floor, as the pairs': 1e-6 of the largest exact |value|.
     const double floor = std::max(1e-6 * largest, std::numeric_limits<double>::min());

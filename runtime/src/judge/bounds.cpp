@@ -1,4 +1,5 @@
 // A double interpreter over the IR with reverse-mode derivatives, for first-order error bounds.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -280,20 +281,39 @@ void shape(BoundsBatch* out, size_t n, size_t nt) {
 
 void evaluateBoundsBatch(FacetBoundsFn fn, const float* records, uint32_t stride, size_t n,
                          const std::vector<const UlpTable*>& tables, BoundsBatch* out,
-                         unsigned threads) {
+                         unsigned threads, bool reads_tables) {
     const size_t nt = tables.size();
     shape(out, n, nt);
     std::vector<errb::Table> tabs;
     for (const UlpTable* t : tables) tabs.push_back(boundTable(*t));
+    // A table whose analysis another one's already gives is not run again: the same entries,
+    // or a function that reads none (a table holds only transcendentals' errors and their
+    // flush-to-zero term). same_as[t] is the earlier table it copies (t itself: run).
+    std::vector<size_t> same_as(nt);
+    for (size_t t = 0; t < nt; ++t) {
+        same_as[t] = t;
+        for (size_t u = 0; u < t && same_as[t] == t; ++u)
+            if (!reads_tables || std::memcmp(&tabs[u], &tabs[t], sizeof(errb::Table)) == 0)
+                same_as[t] = u;
+    }
     if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
     // Blocks of whole records: every record is computed alone, so the split changes nothing.
     const size_t min_block = 4096;
     const size_t parts = std::max<size_t>(1, std::min<size_t>(threads, n / min_block));
     auto work = [&](size_t part) {
         const size_t lo = n * part / parts, hi = n * (part + 1) / parts;
-        for (size_t t = 0; t < nt; ++t)
+        for (size_t t = 0; t < nt; ++t) {
+            if (same_as[t] != t) {
+                const size_t u = same_as[t];
+                std::copy(out->bound[u].begin() + lo * 3, out->bound[u].begin() + hi * 3,
+                          out->bound[t].begin() + lo * 3);
+                std::copy(out->unstable[u].begin() + lo, out->unstable[u].begin() + hi,
+                          out->unstable[t].begin() + lo);
+                continue;
+            }
             fn(hi - lo, records + lo * stride, stride, &tabs[t], out->value.data() + lo * 3,
                out->bound[t].data() + lo * 3, out->unstable[t].data() + lo);
+        }
     };
     std::vector<std::thread> pool;
     for (size_t p = 1; p < parts; ++p) pool.emplace_back(work, p);

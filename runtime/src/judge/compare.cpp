@@ -2,6 +2,7 @@
 // for the p99, the worst values with their inputs.
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 #include "facet/runtime/judge.h"
 
@@ -76,7 +77,57 @@ void PairAccumulator::noteRelative(double diff, double abs_b) {
 
 void PairAccumulator::add(size_t first_sample, size_t n, const double* a, const double* b,
                           const double* allowed_abs, const uint8_t* unstable, const float* records,
-                          uint32_t stride, const uint8_t* regions) {
+                          uint32_t stride, const uint8_t* regions, unsigned threads) {
+    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+    const size_t samples = n / 3, min_part = 32768;
+    const size_t parts =
+        n % 3 != 0 ? 1 : std::max<size_t>(1, std::min<size_t>(threads, samples / min_part));
+    if (parts == 1) {
+        addSerial(first_sample, n, a, b, allowed_abs, unstable, records, stride, regions);
+        return;
+    }
+    // Part p holds samples [samples·p/parts, samples·(p+1)/parts); part 0 goes into this one.
+    std::vector<PairAccumulator> later(parts - 1, PairAccumulator(r_.a, r_.b, ""));
+    auto work = [&](size_t p) {
+        const size_t lo = samples * p / parts, hi = samples * (p + 1) / parts;
+        PairAccumulator& into = p == 0 ? *this : later[p - 1];
+        into.addSerial(first_sample + lo, (hi - lo) * 3, a + lo * 3, b + lo * 3,
+                       allowed_abs + lo * 3, unstable ? unstable + lo * 3 : nullptr,
+                       records ? records + lo * stride : nullptr, stride,
+                       regions ? regions + lo : nullptr);
+    };
+    std::vector<std::thread> pool;
+    for (size_t p = 1; p < parts; ++p) pool.emplace_back(work, p);
+    work(0);
+    for (std::thread& t : pool) t.join();
+    for (const PairAccumulator& part : later) merge(part);
+}
+
+void PairAccumulator::merge(const PairAccumulator& later) {
+    const PairReport& o = later.r_;
+    r_.values += o.values;
+    r_.nonfinite_mismatch += o.nonfinite_mismatch;
+    r_.over_tolerance += o.over_tolerance;
+    r_.unstable += o.unstable;
+    r_.max_ulp = std::max(r_.max_ulp, o.max_ulp);
+    r_.bounded = r_.bounded || o.bounded;
+    r_.max_over_bound = std::max(r_.max_over_bound, o.max_over_bound);
+    for (size_t d = 0; d < kExactUlps; ++d) exact_[d] += later.exact_[d];
+    for (size_t e = 0; e < log2_.size(); ++e) log2_[e] += later.log2_[e];
+    // The relative error: each value's contribution is diff / max(|b|, floor) whichever list it
+    // sits in (see noteRelative), so the later points are noted again against the larger |b|.
+    largest_b_ = std::max(largest_b_, later.largest_b_);
+    small_diff_ = std::max(small_diff_, later.small_diff_);
+    for (const RelPoint& p : later.rel_front_) noteRelative(p.diff, p.abs_b);
+    // Each list is the stream's first kWorst by its order, ties to the earlier value: the
+    // later part's entries, in their order, after ours among equals.
+    for (const Worst& w : later.fails_) keep(&fails_, true, w, nullptr, 0, 0, nullptr);
+    for (const Worst& w : later.largest_) keep(&largest_, false, w, nullptr, 0, 0, nullptr);
+}
+
+void PairAccumulator::addSerial(size_t first_sample, size_t n, const double* a, const double* b,
+                                const double* allowed_abs, const uint8_t* unstable,
+                                const float* records, uint32_t stride, const uint8_t* regions) {
     r_.values += n;
     for (size_t i = 0; i < n; ++i) {
         const float fa = static_cast<float>(a[i]), fb = static_cast<float>(b[i]);

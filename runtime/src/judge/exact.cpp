@@ -21,7 +21,9 @@ struct ThreadCaches {
 };
 
 /// A multiple-precision real with value semantics; the precision of new values is the
-/// thread's current one (Mp::bits).
+/// thread's current one (Mp::bits). A value of up to kInlineBits keeps its significand in the
+/// object (MPFR's custom interface): the interpreter makes a value per operation, and an
+/// allocation each was a third of the exact reference's time.
 class Mp {
   public:
     static int& bits() {
@@ -30,31 +32,31 @@ class Mp {
         thread_local int b = kExactBits;
         return b;
     }
-    Mp() {
-        mpfr_init2(v_, bits());
-        mpfr_set_zero(v_, 1);
-    }
+    Mp() { init(bits()); }
     Mp(double d) {  // NOLINT: implicit, as a double converts to it exactly
-        mpfr_init2(v_, bits());
+        init(bits());
         mpfr_set_d(v_, d, MPFR_RNDN);
     }
     Mp(const Mp& o) {
-        mpfr_init2(v_, mpfr_get_prec(o.v_));
+        init(mpfr_get_prec(o.v_));
         mpfr_set(v_, o.v_, MPFR_RNDN);
     }
-    Mp(Mp&& o) noexcept {
-        mpfr_init2(v_, mpfr_get_prec(o.v_));
-        mpfr_swap(v_, o.v_);
-    }
+    Mp(Mp&& o) noexcept : Mp(static_cast<const Mp&>(o)) {}
     Mp& operator=(const Mp& o) {
         if (this != &o) mpfr_set(v_, o.v_, MPFR_RNDN);
         return *this;
     }
+    /// Takes the other's precision, as a swap of the two would.
     Mp& operator=(Mp&& o) noexcept {
-        mpfr_swap(v_, o.v_);
+        if (this == &o) return *this;
+        if (mpfr_get_prec(v_) != mpfr_get_prec(o.v_)) {
+            release();
+            init(mpfr_get_prec(o.v_));
+        }
+        mpfr_set(v_, o.v_, MPFR_RNDN);
         return *this;
     }
-    ~Mp() { mpfr_clear(v_); }
+    ~Mp() { release(); }
 
     double toDouble() const { return mpfr_get_d(v_, MPFR_RNDN); }
     bool isNan() const { return mpfr_nan_p(v_) != 0; }
@@ -88,7 +90,21 @@ class Mp {
     friend bool operator!=(const Mp& a, const Mp& b) { return !mpfr_equal_p(a.v_, b.v_); }
 
   private:
+    static constexpr int kInlineLimbs = 2;
+    static constexpr mpfr_prec_t kInlineBits = kInlineLimbs * GMP_NUMB_BITS;
+    void init(mpfr_prec_t prec) {
+        if (prec <= kInlineBits) {
+            mpfr_custom_init(limbs_, prec);
+            mpfr_custom_init_set(v_, MPFR_ZERO_KIND, 0, prec, limbs_);
+        } else {
+            mpfr_init2(v_, prec);
+        }
+    }
+    void release() {
+        if (mpfr_custom_get_significand(v_) != static_cast<void*>(limbs_)) mpfr_clear(v_);
+    }
     mpfr_t v_;
+    mp_limb_t limbs_[kInlineLimbs];
 };
 
 // The functions evalOpAs finds by argument-dependent lookup: the mathematical functions,

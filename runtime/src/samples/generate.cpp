@@ -1,6 +1,7 @@
 // generateSamples: stratified directions and parameters plus the edge regions.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <thread>
 
 #include "facet/runtime/detmath.h"
@@ -122,19 +123,16 @@ struct Permutation {
             r.k[round] = k = detail::mix64(k + 0x9E3779B97F4A7C15ull);
         return r;
     }
-    uint64_t operator()(uint64_t i, const Keys& keys) const {
-        if (n <= 1) return 0;
-        // Cycle walking ends only from inside [0, n): the cycle through i returns there. From
-        // outside it might never (a cycle wholly in [n, mask]); no caller does, but fold it in.
-        if (i >= n) i %= n;
-        do {
-            for (int round = 0; round < 4; ++round) {
-                const uint64_t k = keys.k[round];
-                i = (i ^ k) & mask;
-                i = (i * (k | 1)) & mask;
-                i ^= i >> shift;
-            }
-        } while (i >= n);
+    /// One pass of the four rounds over [0, mask]; cycle walking repeats it until the value is
+    /// back in [0, n). It ends from inside [0, n) (the cycle through i returns there); from
+    /// outside it might never (a cycle wholly in [n, mask]), and no caller starts there.
+    static uint64_t rounds(uint64_t i, const Keys& keys, uint64_t mask, int shift) {
+        for (int round = 0; round < 4; ++round) {
+            const uint64_t k = keys.k[round];
+            i = (i ^ k) & mask;
+            i = (i * (k | 1)) & mask;
+            i ^= i >> shift;
+        }
         return i;
     }
 };
@@ -163,7 +161,9 @@ struct LaneSampler {
         if (log_uniform) log2_ratio = detail::log2Det(hi / lo);
     }
     double operator()(double u) const {
-        const double v = log_uniform ? lo * detail::exp2Det(u * log2_ratio) : lo + u * (hi - lo);
+        return clamp(log_uniform ? lo * detail::exp2Det(u * log2_ratio) : lo + u * (hi - lo));
+    }
+    double clamp(double v) const {
         return std::min(std::max(v, std::min(lo, hi)), std::max(lo, hi));
     }
 };
@@ -205,6 +205,223 @@ std::vector<EdgeCase> edgeCases(size_t param_count) {
     return cases;
 }
 
+// sin and cos of 2 pi u as sinCos2Pi computes them, the quadrant chosen by selects instead of a
+// switch on an integer (exact: q is a small integer, q - 4 floor(q / 4) its residue), so that a
+// loop of it vectorizes. The same operations in the same order: the same bits.
+inline void sinCos2PiSelect(double u, double* s, double* c) {
+    const double t = u * 4;
+    const double q = std::floor(t + 0.5);
+    const double x = (t - q) * (detail::kPi / 2);
+    const double x2 = x * x;
+    double sp = 1.0 / 1307674368000;
+    sp = 1.0 / 6227020800 - x2 * sp;
+    sp = 1.0 / 39916800 - x2 * sp;
+    sp = 1.0 / 362880 - x2 * sp;
+    sp = 1.0 / 5040 - x2 * sp;
+    sp = 1.0 / 120 - x2 * sp;
+    sp = 1.0 / 6 - x2 * sp;
+    const double sx = x - x * x2 * sp;
+    double cp = 1.0 / 20922789888000;
+    cp = 1.0 / 87178291200 - x2 * cp;
+    cp = 1.0 / 479001600 - x2 * cp;
+    cp = 1.0 / 3628800 - x2 * cp;
+    cp = 1.0 / 40320 - x2 * cp;
+    cp = 1.0 / 720 - x2 * cp;
+    cp = 1.0 / 24 - x2 * cp;
+    cp = 0.5 - x2 * cp;
+    const double cx = 1 - x2 * cp;
+    const double quadrant = q - 4 * std::floor(q * 0.25);
+    *s = quadrant == 0 ? sx : quadrant == 1 ? cx : quadrant == 2 ? -sx : -cx;
+    *c = quadrant == 0 ? cx : quadrant == 1 ? -sx : quadrant == 2 ? -cx : sx;
+}
+
+/// The stratified samples' directions for a block of samples, in columns: every step is a loop
+/// over the block that the compiler vectorizes (target_clones picks AVX2 or AVX-512 where the
+/// host has them). The operations and their order are randomFrame's, local's and store's, so
+/// the floats are the scalar generator's (tests/samples/samples_fast_test.cpp). The random
+/// draws that feed it are made per sample before (the generator's state is a chain).
+struct DirectionBlock {
+    static constexpr size_t kB = 64;
+    size_t m = 0;                   // samples in the block
+    uint64_t index[kB], k[kB];      // each sample's index in the set and rank among the stratified
+    float* rec[kB];                 // its record
+    uint64_t state[kB], draw[kB];   // its generator's initial state; the frame's draws
+    bool axis[kB];                  // an axis frame, given in axis_t, axis_b, axis_n
+    double uz[kB], ua[kB], ub[kB];  // randomFrame's three draws (ignored for an axis frame)
+    double cl[kB], pl[kB], cv[kB], pv[kB];  // L's and V's cos theta and azimuth uniforms
+    double axis_t[3][kB], axis_b[3][kB], axis_n[3][kB];
+    double t[3][kB], b[3][kB], n[3][kB];  // the frame
+    float out[12][kB];                    // N, L, V, T as stored (record order)
+};
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    !defined(FACET_SAMPLES_NO_CLONES) && !defined(__SANITIZE_ADDRESS__)
+#define FACET_SAMPLES_CLONES \
+    __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+#else
+#define FACET_SAMPLES_CLONES
+#endif
+
+// normalize(a) of detmath.h, on columns.
+#define FACET_NORMALIZE3(x, y, z)                             \
+    do {                                                      \
+        const double len_ = std::sqrt(x * x + y * y + z * z); \
+        x = x / len_, y = y / len_, z = z / len_;             \
+    } while (0)
+
+FACET_SAMPLES_CLONES __attribute__((noinline)) void directionsOf(DirectionBlock* blk) {
+    DirectionBlock& d = *blk;
+    const size_t m = d.m;
+    // randomFrame.
+    for (size_t j = 0; j < m; ++j) {
+        const double z = 2 * d.uz[j] - 1;
+        const double r = std::sqrt(std::max(0.0, 1 - z * z));
+        double s = 0, c = 0;
+        sinCos2PiSelect(d.ua[j], &s, &c);
+        double nx = r * c, ny = r * s, nz = z;
+        FACET_NORMALIZE3(nx, ny, nz);
+        d.n[0][j] = nx, d.n[1][j] = ny, d.n[2][j] = nz;
+    }
+    for (size_t j = 0; j < m; ++j) {
+        const double nx = d.n[0][j], ny = d.n[1][j], nz = d.n[2][j];
+        double s = 0, c = 0;
+        const double ax = std::fabs(nx), ay = std::fabs(ny), az = std::fabs(nz);
+        // randomFrame's helper axis: x if |n.x| is the least, else y if |n.y| <= |n.z|, else z
+        // (as 0 and 1, so that the loop has no branch; 1 - hx - hy is exact).
+        const double hx = ax <= ay ? (ax <= az ? 1.0 : 0.0) : 0.0;
+        const double hy = hx == 0 ? (ay <= az ? 1.0 : 0.0) : 0.0;
+        const double hz = 1.0 - hx - hy;
+        const double ha = -(hx * nx + hy * ny + hz * nz);
+        double t0x = hx + ha * nx, t0y = hy + ha * ny, t0z = hz + ha * nz;
+        FACET_NORMALIZE3(t0x, t0y, t0z);
+        const double b0x = ny * t0z - nz * t0y, b0y = nz * t0x - nx * t0z,
+                     b0z = nx * t0y - ny * t0x;
+        sinCos2PiSelect(d.ub[j], &s, &c);
+        double tx = c * t0x + s * b0x, ty = c * t0y + s * b0y, tz = c * t0z + s * b0z;
+        FACET_NORMALIZE3(tx, ty, tz);
+        const double ta = -(tx * nx + ty * ny + tz * nz);
+        tx = tx + ta * nx, ty = ty + ta * ny, tz = tz + ta * nz;
+        FACET_NORMALIZE3(tx, ty, tz);
+        const double bx = ny * tz - nz * ty, by = nz * tx - nx * tz, bz = nx * ty - ny * tx;
+        d.t[0][j] = tx, d.t[1][j] = ty, d.t[2][j] = tz;
+        d.b[0][j] = bx, d.b[1][j] = by, d.b[2][j] = bz;
+    }
+    for (size_t j = 0; j < m; ++j)  // the axis frames, as given
+        if (d.axis[j])
+            for (int c = 0; c < 3; ++c)
+                d.t[c][j] = d.axis_t[c][j], d.b[c][j] = d.axis_b[c][j], d.n[c][j] = d.axis_n[c][j];
+    // writeFrame: N and T normalized again and rounded.
+    for (size_t j = 0; j < m; ++j) {
+        double x = d.n[0][j], y = d.n[1][j], z = d.n[2][j];
+        FACET_NORMALIZE3(x, y, z);
+        d.out[0][j] = static_cast<float>(x), d.out[1][j] = static_cast<float>(y);
+        d.out[2][j] = static_cast<float>(z);
+        x = d.t[0][j], y = d.t[1][j], z = d.t[2][j];
+        FACET_NORMALIZE3(x, y, z);
+        d.out[9][j] = static_cast<float>(x), d.out[10][j] = static_cast<float>(y);
+        d.out[11][j] = static_cast<float>(z);
+    }
+    // store(f.world(local(cos theta, u phi))) for L (record floats 3-5) and V (6-8).
+    for (int which = 0; which < 2; ++which) {
+        const double* uc = which == 0 ? d.cl : d.cv;
+        const double* up = which == 0 ? d.pl : d.pv;
+        float* const o[3] = {d.out[3 + 3 * which], d.out[4 + 3 * which], d.out[5 + 3 * which]};
+        for (size_t j = 0; j < m; ++j) {
+            const double ct = kMinCos + (1 - kMinCos) * uc[j];
+            const double st = std::sqrt(std::max(0.0, 1 - ct * ct));
+            double sp = 0, cp = 0;
+            sinCos2PiSelect(up[j], &sp, &cp);
+            double lx = st * cp, ly = st * sp, lz = ct;
+            FACET_NORMALIZE3(lx, ly, lz);
+            double wx = lx * d.t[0][j] + ly * d.b[0][j] + lz * d.n[0][j];
+            double wy = lx * d.t[1][j] + ly * d.b[1][j] + lz * d.n[1][j];
+            double wz = lx * d.t[2][j] + ly * d.b[2][j] + lz * d.n[2][j];
+            FACET_NORMALIZE3(wx, wy, wz);
+            o[0][j] = static_cast<float>(wx), o[1][j] = static_cast<float>(wy);
+            o[2][j] = static_cast<float>(wz);
+        }
+    }
+}
+#undef FACET_NORMALIZE3
+
+constexpr uint64_t kGolden = 0x9E3779B97F4A7C15ull;  // SplitMix64's increment (detmath.h)
+
+/// Rng(seed, 1, index[j])'s state, per lane.
+FACET_SAMPLES_CLONES void streamStates(size_t m, uint64_t seed, const uint64_t* index,
+                                       uint64_t* state) {
+    for (size_t j = 0; j < m; ++j)
+        state[j] = detail::mix64(
+            seed ^ detail::mix64(1 * 0xD1B54A32D192ED03ull ^ detail::mix64(index[j] + 1)));
+}
+
+/// Rng::open01 of each lane's draw number c = draw[j] + after (1-based): next() called c times
+/// from a state returns mix64(state + c · kGolden), the additions wrapping as they do there.
+/// With `stratum`: (stratum[j] + that draw) / n, a stratified value.
+FACET_SAMPLES_CLONES void uniforms(size_t m, const uint64_t* state, const uint64_t* draw,
+                                   uint64_t after, const uint64_t* stratum, double n, double* out) {
+    for (size_t j = 0; j < m; ++j) {
+        const uint64_t x = detail::mix64(state[j] + (draw[j] + after) * kGolden);
+        // x >> 11 < 2^53 and a stratum < 2^53: exact conversions, through int64 as through
+        // uint64 (which has no vector instruction before AVX-512).
+        const double u = (static_cast<double>(static_cast<int64_t>(x >> 11)) + 0.5) * 0x1p-53;
+        out[j] = stratum ? (static_cast<double>(static_cast<int64_t>(stratum[j])) + u) / n : u;
+    }
+}
+
+/// The permutation of each lane's k[j] (< n, m <= DirectionBlock::kB): a pass of rounds on
+/// every lane, then passes over the lanes still outside [0, n), gathered into a short list (a
+/// walk lane by lane would wait on each multiplication in turn).
+FACET_SAMPLES_CLONES void permuted(size_t m, const Permutation& p, const Permutation::Keys& keys,
+                                   const uint64_t* k, uint64_t* out) {
+    // Locals: the loops' stores could otherwise alias them.
+    const uint64_t mask = p.mask, n = p.n;
+    const int shift = p.shift;
+    const Permutation::Keys key = keys;
+    for (size_t j = 0; j < m; ++j) out[j] = Permutation::rounds(k[j], key, mask, shift);
+    size_t lane[DirectionBlock::kB], pending = 0;
+    uint64_t walk[DirectionBlock::kB];
+    // The lists are built without a branch (each entry written, the count advanced only for a
+    // lane out of range: a branch on it would be mispredicted often); a lane's value is stored
+    // at every pass, the last store being the one in range.
+    for (size_t j = 0; j < m; ++j) {
+        lane[pending] = j, walk[pending] = out[j];
+        pending += out[j] >= n ? 1 : 0;
+    }
+    while (pending > 0) {
+        for (size_t q = 0; q < pending; ++q)
+            walk[q] = Permutation::rounds(walk[q], key, mask, shift);
+        size_t still = 0;
+        for (size_t q = 0; q < pending; ++q) {
+            out[lane[q]] = walk[q];
+            lane[still] = lane[q], walk[still] = walk[q];
+            still += walk[q] >= n ? 1 : 0;
+        }
+        pending = still;
+    }
+}
+
+/// LaneSampler's log-uniform values lo · exp2Det(u · log2_ratio) per lane, exp2Det's
+/// ldexp(p, e) as p · 2^e (the same correctly rounded result where 2^e is a normal double);
+/// `slow[j]` marks a lane whose e is outside that range, for the caller to compute as
+/// LaneSampler does.
+FACET_SAMPLES_CLONES void logUniformValues(size_t m, double lo, double log2_ratio, const double* u,
+                                           double* out, bool* slow) {
+    for (size_t j = 0; j < m; ++j) {
+        const double y = u[j] * log2_ratio;
+        const double e = std::floor(y + 0.5);
+        const double x = (y - e) * detail::kLn2;
+        double p = 1;
+        for (int k = 18; k >= 1; --k) p = 1 + x * p / k;
+        const double ec = std::min(std::max(e, -1022.0), 1023.0);
+        const uint64_t bits =
+            static_cast<uint64_t>(static_cast<int64_t>(static_cast<int>(ec)) + 1023) << 52;
+        double scale;
+        std::memcpy(&scale, &bits, sizeof scale);
+        out[j] = lo * (p * scale);
+        slow[j] = e != ec;
+    }
+}
+
 class Generator {
   public:
     // `strata`: the number of stratified samples (the Latin hypercube's size).
@@ -221,29 +438,69 @@ class Generator {
             keys_.push_back(Permutation::roundKeys(seed_ ^ detail::mix64(d + 101)));
     }
 
-    void stratified(size_t i, uint64_t k, float* rec) const {
-        Rng rng(seed_, 1, i);
-        const Frame f = k % 8 == 0 ? axisFrame(rng) : randomFrame(rng);
-        size_t dim = 0;
+    /// Stratified samples: blk->index[j] the sample, blk->k[j] its rank among the stratified
+    /// ones, blk->rec[j] its record, for j < blk->m. What stratified sampling draws, in columns:
+    /// each lane's draws are numbered as one generator per sample makes them (the frame's one or
+    /// three, then one per dimension), so the values are those of a sample drawn alone.
+    void stratifiedBlock(DirectionBlock* blk) const {
+        DirectionBlock& d = *blk;
+        const size_t m = d.m;
+        streamStates(m, seed_, d.index, d.state);
+        for (size_t j = 0; j < m; ++j) {
+            d.axis[j] = d.k[j] % 8 == 0;
+            d.draw[j] = d.axis[j] ? 1 : 3;  // the frame's draws
+        }
+        for (size_t j = 0; j < m; ++j) {
+            if (!d.axis[j]) continue;
+            Rng rng(seed_, 1, d.index[j]);
+            const Frame f = axisFrame(rng);
+            d.axis_t[0][j] = f.t.x, d.axis_t[1][j] = f.t.y, d.axis_t[2][j] = f.t.z;
+            d.axis_b[0][j] = f.b.x, d.axis_b[1][j] = f.b.y, d.axis_b[2][j] = f.b.z;
+            d.axis_n[0][j] = f.n.x, d.axis_n[1][j] = f.n.y, d.axis_n[2][j] = f.n.z;
+        }
+        // randomFrame's three draws (on an axis frame's lane: a frame that is not kept).
+        static constexpr uint64_t kNone[DirectionBlock::kB] = {};
+        uniforms(m, d.state, kNone, 1, nullptr, 1, d.uz);
+        uniforms(m, d.state, kNone, 2, nullptr, 1, d.ua);
+        uniforms(m, d.state, kNone, 3, nullptr, 1, d.ub);
+        // One stratified value per dimension: (its stratum + a draw) / n.
         const double n = static_cast<double>(perm_.n);
-        auto u = [&]() {
-            const uint64_t stratum = perm_(k, keys_[dim++]);
-            return (static_cast<double>(stratum) + rng.open01()) / n;
+        size_t dim = 0;
+        auto column = [&](double* out) {
+            uint64_t stratum[DirectionBlock::kB];
+            if (perm_.n <= 1)
+                std::fill(stratum, stratum + m, uint64_t{0});
+            else
+                permuted(m, perm_, keys_[dim], d.k, stratum);
+            uniforms(m, d.state, d.draw, 1 + dim, stratum, n, out);
+            ++dim;
         };
-        const double cl = stratCos(u()), pl = u(), cv = stratCos(u()), pv = u();
-        writeFrame(f, rec);
-        store(rec + kL, f.world(local(cl, pl)));
-        store(rec + kV, f.world(local(cv, pv)));
-        float* out = rec + kParams;
+        column(d.cl), column(d.pl), column(d.cv), column(d.pv);
+        directionsOf(&d);
+        for (size_t j = 0; j < m; ++j)
+            for (int f = 0; f < 12; ++f) d.rec[j][f] = d.out[f][j];
+        // The parameters, lane by lane in record order.
         int bools = 0;
-        size_t lane_index = 0;
+        size_t lane_index = 0, at = kParams;
+        double u[DirectionBlock::kB], v[DirectionBlock::kB];
+        bool slow[DirectionBlock::kB];
         for (const ParamSpec& p : params_) {
-            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index) {
+            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index, ++at) {
                 if (p.type == Type::Bool) {
-                    *out++ = static_cast<float>((k >> (bools++ % 32)) & 1);
-                } else {
-                    *out++ = static_cast<float>(lanes_[lane_index](u()));
+                    const int bit = bools++ % 32;
+                    for (size_t j = 0; j < m; ++j)
+                        d.rec[j][at] = static_cast<float>((d.k[j] >> bit) & 1);
+                    continue;
                 }
+                const LaneSampler& ls = lanes_[lane_index];
+                column(u);
+                if (ls.log_uniform) {
+                    logUniformValues(m, ls.lo, ls.log2_ratio, u, v, slow);
+                    for (size_t j = 0; j < m; ++j) v[j] = slow[j] ? ls(u[j]) : ls.clamp(v[j]);
+                } else {
+                    for (size_t j = 0; j < m; ++j) v[j] = ls(u[j]);
+                }
+                for (size_t j = 0; j < m; ++j) d.rec[j][at] = static_cast<float>(v[j]);
             }
         }
     }
@@ -295,7 +552,8 @@ class Generator {
                 store(vv, f.world(randomUpper(rng)));
                 endpoints(c.region == Region::ParamHigh, v, rec);
                 break;
-            default:
+            default:  // not a region of edgeCases()
+                std::fill(l, l + 3, 0.0f), std::fill(vv, vv + 3, 0.0f);
                 break;
         }
     }
@@ -422,7 +680,9 @@ void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uin
     set.stride = static_cast<uint32_t>(set.columns.size());
     first = std::min(first, count);
     n = std::min(n, count - first);
-    set.data.assign(n * set.stride, 0.0f);
+    // Every float of every record is written below (no zero fill: reusing a set of the same
+    // size touches each page once).
+    set.data.resize(n * set.stride);
     set.region.assign(n, static_cast<uint8_t>(Region::Stratified));
 
     const size_t edges = count / 100 * 15 + count % 100 * 15 / 100;
@@ -440,6 +700,13 @@ void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uin
         size_t acc = count == 0 ? 0 : static_cast<size_t>(done % count);
         size_t j = count == 0 ? 0 : static_cast<size_t>(done / count);
         size_t k = lo - j;
+        // Stratified samples gather into a block whose directions are computed together.
+        DirectionBlock blk;
+        auto flush = [&]() {
+            if (blk.m == 0) return;
+            gen.stratifiedBlock(&blk);
+            blk.m = 0;
+        };
         for (size_t i = lo; i < hi; ++i) {
             float* rec = set.data.data() + (i - first) * set.stride;
             acc += edges;
@@ -450,9 +717,11 @@ void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uin
                 set.region[i - first] = static_cast<uint8_t>(c.region);
                 ++j;
             } else {
-                gen.stratified(i, k++, rec);
+                blk.index[blk.m] = i, blk.k[blk.m] = k++, blk.rec[blk.m] = rec;
+                if (++blk.m == DirectionBlock::kB) flush();
             }
         }
+        flush();
     };
     const size_t min_block = 8192;
     const size_t threads = std::max(1u, std::thread::hardware_concurrency());

@@ -46,6 +46,7 @@ struct CheckOptions {
 /// Timings of one model's check, in seconds.
 struct CheckTimes {
     double glslang = 0, pipeline = 0, samples = 0, vulkan_gpu = 0, bounds = 0, compare = 0;
+    double accuracy = 0;  // the exact reference's subset: its samples, runs and judgement
     double run[kBackendCount] = {};  // per Backend: running it (Vulkan: upload and download too)
 };
 

@@ -92,10 +92,12 @@ struct BoundsBatch {
     std::vector<std::vector<uint8_t>> unstable;
 };
 /// Runs a compiled analysis over the records on `threads` threads (0: every core); the result
-/// does not depend on the thread count.
+/// does not depend on the thread count. `reads_tables`: false for a function without
+/// transcendentals (usesTranscendentals), whose bounds are then the same for every table and
+/// computed once; tables with equal entries are computed once either way.
 void evaluateBoundsBatch(FacetBoundsFn fn, const float* records, uint32_t stride, size_t n,
                          const std::vector<const UlpTable*>& tables, BoundsBatch* out,
-                         unsigned threads = 0);
+                         unsigned threads = 0, bool reads_tables = true);
 /// The same by the interpreter, record by record (the oracle; and for functions with no
 /// compiled analysis).
 void interpretBoundsBatch(const Function& fn, const float* records, uint32_t stride, size_t n,
@@ -155,13 +157,20 @@ class PairAccumulator {
     /// `first_sample`. `allowed_abs[i]` is the absolute tolerance of value i (0 = the two must be
     /// identical floats). Values whose `unstable` flag is set (may be null) are checked but not
     /// counted in the ulp and relative-error statistics. `records` (may be null) holds the
-    /// chunk's samples, `stride` floats each, `regions` (may be null) their regions.
+    /// chunk's samples, `stride` floats each, `regions` (may be null) their regions. A long run
+    /// is split over `threads` threads (0: every core) at sample boundaries, each part into an
+    /// accumulator of its own, merged in stream order: the report is the same for any split.
     void add(size_t first_sample, size_t n, const double* a, const double* b,
              const double* allowed_abs, const uint8_t* unstable, const float* records,
-             uint32_t stride, const uint8_t* regions);
+             uint32_t stride, const uint8_t* regions, unsigned threads = 0);
     PairReport finish() const;
 
   private:
+    void addSerial(size_t first_sample, size_t n, const double* a, const double* b,
+                   const double* allowed_abs, const uint8_t* unstable, const float* records,
+                   uint32_t stride, const uint8_t* regions);
+    /// Takes in the values `later` saw, all of them after this one's in the stream.
+    void merge(const PairAccumulator& later);
     void keep(std::vector<PairReport::Worst>* list, bool failure, PairReport::Worst w,
               const float* records, uint32_t stride, size_t chunk_sample, const uint8_t* regions);
     void noteRelative(double diff, double abs_b);
