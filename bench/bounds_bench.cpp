@@ -1,7 +1,9 @@
 // Error bounds: the compiled running error analysis (the cpp-bounds target, linked in for the
 // standard library) against the IR interpreter it replaced (evaluateWithBounds), on the same
-// records of `standard` with both float backends' tables, as `facet check` runs them.
-// Counter: items_per_second (records). The interpreter is the baseline: compare the two rows.
+// records with both float backends' tables: `standard` (no transcendentals) and
+// `blinn_phong_schlick` (pow). Counter: items_per_second (records, both tables). The interpreter
+// is the baseline: compare the rows. The compiled rows' arguments: threads, and whether tables
+// a function does not read are computed once (1, as `facet check` runs it) or each (0).
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -50,9 +52,10 @@ void BM_BoundsCompiled(benchmark::State& state, const char* model) {
     const FacetBoundsFn fn = s.code.bounds.find(*s.fn);
     facet::rt::BoundsBatch out;
     for (auto _ : state) {
-        facet::rt::evaluateBoundsBatch(fn, s.samples.data.data(), s.samples.stride,
-                                       s.samples.count(), s.tables, &out,
-                                       static_cast<unsigned>(state.range(0)));
+        facet::rt::evaluateBoundsBatch(
+            fn, s.samples.data.data(), s.samples.stride, s.samples.count(), s.tables, &out,
+            static_cast<unsigned>(state.range(0)),
+            state.range(1) == 0 || facet::rt::usesTranscendentals(*s.fn));
         benchmark::DoNotOptimize(out.bound[0].data());
     }
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * s.samples.count()));
@@ -62,8 +65,17 @@ BENCHMARK_CAPTURE(BM_BoundsInterpreted, standard, "standard")
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BoundsCompiled, standard, "standard")
-    ->Arg(1)
-    ->Arg(2)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BoundsInterpreted, blinn_phong_schlick, "blinn_phong_schlick")
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BoundsCompiled, blinn_phong_schlick, "blinn_phong_schlick")
+    ->Args({1, 0})
+    ->Args({2, 1})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

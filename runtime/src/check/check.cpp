@@ -409,9 +409,9 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
         }
         // Per-value tolerances from first-order error bounds (judge.h).
         double tb = now();
-        for (size_t k = 0; k < pairs.size(); ++k) {
-            allowed[k].assign(n * 3, 0.0);
-            unstable[k].assign(n * 3, 0);
+        for (size_t k = 0; k < pairs.size(); ++k) {  // every entry is written below
+            allowed[k].resize(n * 3);
+            unstable[k].resize(n * 3);
         }
         if (compiled)
             evaluateBoundsBatch(compiled, s.data.data(), s.stride, n, tables, &bb, 0,
