@@ -232,13 +232,17 @@ inline double powCall(double x, double y) {
     // clang-format on
     return lib::pow(x, y);
 }
-/// pow over the four corners of [x ± ea] × [y ± eb] (x clamped at 0).
+/// pow over the corners of [x ± ea] × [y ± eb] (x clamped at 0): four, or two where an operand
+/// is exact (its two corners are then one point: x - 0 and x + 0 differ at most in the sign of
+/// a zero, which lib::pow does not see), so an exact exponent costs two calls, not four.
 inline double propPow(double x, double y, double ea, double eb, double r) {
     if (ea == 0 && eb == 0) return 0.0;
+    const double xs[2] = {x - ea, x + ea}, ys[2] = {y - eb, y + eb};
+    const int nx = ea == 0 ? 1 : 2, ny = eb == 0 ? 1 : 2;
     double w = 0;
-    for (double xa : {x - ea, x + ea})
-        for (double yb : {y - eb, y + eb})
-            w = std::max(w, std::fabs(powCall(std::max(xa, 0.0), yb) - r));
+    for (int i = 0; i < nx; ++i)
+        for (int k = 0; k < ny; ++k)
+            w = std::max(w, std::fabs(powCall(std::max(xs[i], 0.0), ys[k]) - r));
     return std::isnan(w) ? kInf : w;
 }
 /// min and max (r the result): the operand taken, unless the two are within their errors.
