@@ -15,6 +15,7 @@
 #include "facet/passes.h"
 #include "facet/program.h"
 #include "facet/runtime/exact.h"
+#include "facet/runtime/samples.h"
 #include "facet/semantics.h"
 
 namespace facet::rt {
@@ -96,47 +97,90 @@ std::vector<Rec> randomRecords(size_t n, uint64_t seed, bool near) {
 // operands where double is accurate to a few ulps: the MPFR type's operators and functions
 // mean what the op does (the op semantics themselves are one template, semantics_generic.h).
 TEST(Exact, EveryOpMatchesEvalOpInDouble) {
-    const double xs[] = {0.75, -0.5, 2.5, 0.0, 1.0};
-    const double ys[] = {0.3, 0.3, -1.25, 0.0, 1.0};
-    for (int o = static_cast<int>(Op::Add); o <= static_cast<int>(Op::Select); ++o) {
-        const Op op = static_cast<Op>(o);
-        for (size_t k = 0; k < 5; ++k) {
-            Function fn;
-            fn.precision = Precision::F64;
-            Builder b(fn, false, false);
-            Node in;
-            in.op = Op::Input;
-            in.index = 0;
-            uint32_t x = b.add(in);
-            in.index = 1;
-            uint32_t y = b.add(in);
-            in.index = 2;
-            uint32_t z = b.add(in);
-            const int ar = opArity(op);
-            uint32_t r = b.op(op, x, ar > 1 ? y : kNone, ar > 2 ? z : kNone);
-            // A bool result becomes 0 / 1 through a select, as models use it.
-            if (fn.nodes[r].is_bool) r = b.op(Op::Select, r, b.constant(1), b.constant(0));
-            fn.outputs = {r};
-            double rec[12] = {xs[k], ys[k], 7.0};
-            ExactEvaluator ex(fn);
-            double got[3];
-            ex.value(rec, ExactMode::AsGiven, got);
-            double want = evalOp(Precision::F64, op, xs[k], ys[k], 7.0);
-            if (fn.nodes[fn.outputs[0]].op == Op::Select && op != Op::Select)
-                want = want != 0 ? 1 : 0;
-            if (std::isnan(want)) {
-                EXPECT_TRUE(std::isnan(got[0])) << opName(op) << " at " << xs[k];
-                continue;
+    for (ExactArithmetic arith : {ExactArithmetic::Mpfr, ExactArithmetic::DoubleDouble}) {
+        const double xs[] = {0.75, -0.5, 2.5, 0.0, 1.0};
+        const double ys[] = {0.3, 0.3, -1.25, 0.0, 1.0};
+        for (int o = static_cast<int>(Op::Add); o <= static_cast<int>(Op::Select); ++o) {
+            const Op op = static_cast<Op>(o);
+            for (size_t k = 0; k < 5; ++k) {
+                Function fn;
+                fn.precision = Precision::F64;
+                Builder b(fn, false, false);
+                Node in;
+                in.op = Op::Input;
+                in.index = 0;
+                uint32_t x = b.add(in);
+                in.index = 1;
+                uint32_t y = b.add(in);
+                in.index = 2;
+                uint32_t z = b.add(in);
+                const int ar = opArity(op);
+                uint32_t r = b.op(op, x, ar > 1 ? y : kNone, ar > 2 ? z : kNone);
+                // A bool result becomes 0 / 1 through a select, as models use it.
+                if (fn.nodes[r].is_bool) r = b.op(Op::Select, r, b.constant(1), b.constant(0));
+                fn.outputs = {r};
+                double rec[12] = {xs[k], ys[k], 7.0};
+                ExactEvaluator ex(fn, kExactBits, arith);
+                double got[3];
+                ex.value(rec, ExactMode::AsGiven, got);
+                double want = evalOp(Precision::F64, op, xs[k], ys[k], 7.0);
+                if (fn.nodes[fn.outputs[0]].op == Op::Select && op != Op::Select)
+                    want = want != 0 ? 1 : 0;
+                if (std::isnan(want)) {
+                    EXPECT_TRUE(std::isnan(got[0])) << opName(op) << " at " << xs[k];
+                    continue;
+                }
+                if (std::isinf(want)) {
+                    EXPECT_EQ(got[0], want) << opName(op) << " at " << xs[k];
+                    continue;
+                }
+                // Erf: the double library's erf is within 1 ulp; pow, exp, log: within 1 ulp.
+                EXPECT_NEAR(got[0], want, 4e-16 * std::fabs(want) + 1e-300)
+                    << opName(op) << "(" << xs[k] << ", " << ys[k] << ")"
+                    << (arith == ExactArithmetic::Mpfr ? " mpfr" : " double-double");
             }
-            if (std::isinf(want)) {
-                EXPECT_EQ(got[0], want) << opName(op) << " at " << xs[k];
-                continue;
-            }
-            // Erf: the double library's erf is within 1 ulp; pow, exp, log: within 1 ulp.
-            EXPECT_NEAR(got[0], want, 4e-16 * std::fabs(want) + 1e-300)
-                << opName(op) << "(" << xs[k] << ", " << ys[k] << ")";
         }
     }
+}
+
+// The double-double arithmetic against MPFR, its oracle: every standard model on the stream's
+// first samples (the edge regions among them) and near-mirror samples, value, AsGiven value and
+// kappa. Values are rounded to double from about 106 bits and from 128: equal but where the
+// exact value lies within 2^-106 of a rounding boundary (relative 1e-15 allows 4 ulps). Kappa
+// is a quotient of differences at the scale 8 · 2^-24 (relative 1e-9 allows a loss of 2^-74 in
+// them); where f is 0 both say +Inf.
+TEST(Exact, DoubleDoubleAgreesWithMpfrOnEveryStandardModel) {
+    size_t models = 0, compared = 0, identical = 0;
+    for (const Unit& u : unitsOf(stdlib(), true))
+        for (const ModelDecl* m : u.models) {
+            const Function f64 = optimize(lowerModel(*m, Precision::F64));
+            SampleSet s = generateSamples(f64.params, 400, 3);
+            const SampleSet mirror = nearMirrorSamples(f64.params, 100, 3);
+            s.data.insert(s.data.end(), mirror.data.begin(), mirror.data.end());
+            ExactEvaluator mp(f64), dd(f64, kExactBits, ExactArithmetic::DoubleDouble);
+            ++models;
+            for (size_t i = 0; i < s.count(); ++i) {
+                const ExactSample a = mp.sample(s.record(i)), b = dd.sample(s.record(i));
+                for (int c = 0; c < 3; ++c) {
+                    auto close = [](double x, double y, double rel) {
+                        if (std::isnan(x) || std::isnan(y)) return std::isnan(x) && std::isnan(y);
+                        if (std::isinf(x) || std::isinf(y)) return x == y;
+                        return std::fabs(x - y) <= rel * std::fabs(x) + 1e-300;
+                    };
+                    ++compared;
+                    identical += a.value[c] == b.value[c] && a.kappa[c] == b.kappa[c];
+                    EXPECT_TRUE(close(a.value[c], b.value[c], 1e-15))
+                        << m->name << " sample " << i << ": " << a.value[c] << " " << b.value[c];
+                    EXPECT_TRUE(close(a.as_given[c], b.as_given[c], 1e-15)) << m->name << " " << i;
+                    EXPECT_TRUE(close(a.kappa[c], b.kappa[c], 1e-9))
+                        << m->name << " sample " << i << ": kappa " << a.kappa[c] << " "
+                        << b.kappa[c];
+                }
+            }
+        }
+    EXPECT_GE(models, 15u);
+    std::printf("%zu values of %zu models: %zu identical in value and kappa\n", compared, models,
+                identical);
 }
 
 // GGX D at NoH = 1 is alpha² / (pi alpha⁴) = 1 / (pi alpha²) (Walter et al. 2007, eq. 33 with

@@ -150,7 +150,7 @@ SampleSet remap(const SampleSet& ref, const Function& a, const std::vector<Sourc
 std::vector<double> exactValues(const Function& f64, const SampleSet& s, unsigned threads) {
     std::vector<double> out(s.count() * 3);
     timing::split(s.count(), threads, [&](size_t lo, size_t n) {
-        ExactEvaluator ev(f64);
+        ExactEvaluator ev(f64, kExactBits, ExactArithmetic::DoubleDouble);
         for (size_t i = lo; i < lo + n; ++i)
             ev.value(s.record(i), ExactMode::AsGiven, out.data() + i * 3);
     });

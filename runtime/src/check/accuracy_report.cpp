@@ -16,10 +16,13 @@ std::string formatAccuracyTable(const std::vector<ModelCheck>& checks) {
         if (c.accuracy.ran && !first) first = &c.accuracy;
     char line[512];
     std::snprintf(line, sizeof line,
-                  "accuracy against the exact reference (MPFR, %d bits, directions renormalized): "
+                  "accuracy against the exact reference (%s, directions renormalized): "
                   "avoidable = error > %g * max(kappa, 1) * 2^-24; a model fails on an avoidable "
                   "error above %g\n",
-                  kExactBits, first->k, first->fail_above);
+                  first->arithmetic == ExactArithmetic::Mpfr
+                      ? "MPFR, 128 bits"
+                      : "double-double; MPFR, 128 bits, for transcendentals and tiny values",
+                  first->k, first->fail_above);
     out += line;
     std::snprintf(line, sizeof line, "%-34s %-7s %7s %10s %10s %10s %9s %10s %7s  %s\n", "model",
                   "backend", "values", "max rel", "p99 rel", "max k*u", "avoidable", "(max rel)",

@@ -117,6 +117,7 @@ AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
     rep.ran = true;
     rep.k = options.k;
     rep.fail_above = options.fail_above;
+    rep.arithmetic = options.arithmetic;
     const size_t n = samples.count();
     rep.samples = n;
     const auto t0 = std::chrono::steady_clock::now();
@@ -126,7 +127,7 @@ AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
     const size_t parts = std::max<size_t>(
         1, std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), n / 16));
     auto work = [&](size_t part) {
-        ExactEvaluator ex(f64);
+        ExactEvaluator ex(f64, kExactBits, options.arithmetic);
         for (size_t i = n * part / parts; i < n * (part + 1) / parts; ++i)
             exact[i] = ex.sample(samples.record(i));
     };

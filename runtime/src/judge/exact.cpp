@@ -8,6 +8,8 @@
 #include <limits>
 #include <utility>
 
+#include "double_double.h"
+
 namespace facet::rt::mp {
 
 /// MPFR keeps caches per thread (constants such as log 2, tables of exp): a thread that ends
@@ -136,7 +138,55 @@ inline Mp pow(const Mp& x, const Mp& y) {
 
 }  // namespace facet::rt::mp
 
+namespace facet::rt::dd {
+
+/// A transcendental function of a double-double: in MPFR at 128 bits on the exact value hi + lo
+/// (two doubles of |lo| <= ulp(hi) / 2 sum exactly in 107 bits), rounded back to a pair.
+template <typename F>
+Dd viaMpfr(const Dd& x, F f) {
+    const int saved = mp::Mp::bits();
+    mp::Mp::bits() = kExactBits;
+    const mp::Mp r = f(mp::Mp(x.hi()) + mp::Mp(x.lo()));
+    const double hi = r.toDouble();
+    const double lo = std::isfinite(hi) ? (r - mp::Mp(hi)).toDouble() : 0.0;
+    mp::Mp::bits() = saved;
+    return Dd::raw(hi, lo);
+}
+inline Dd exp(const Dd& x) {
+    return viaMpfr(x, [](const mp::Mp& m) { return mp::exp(m); });
+}
+inline Dd exp2(const Dd& x) {
+    return viaMpfr(x, [](const mp::Mp& m) { return mp::exp2(m); });
+}
+inline Dd log(const Dd& x) {
+    return viaMpfr(x, [](const mp::Mp& m) { return mp::log(m); });
+}
+inline Dd log2(const Dd& x) {
+    return viaMpfr(x, [](const mp::Mp& m) { return mp::log2(m); });
+}
+inline Dd erf(const Dd& x) {
+    return viaMpfr(x, [](const mp::Mp& m) { return mp::erf(m); });
+}
+inline Dd pow(const Dd& x, const Dd& y) {
+    const int saved = mp::Mp::bits();
+    mp::Mp::bits() = kExactBits;
+    const mp::Mp r = mp::pow(mp::Mp(x.hi()) + mp::Mp(x.lo()), mp::Mp(y.hi()) + mp::Mp(y.lo()));
+    const double hi = r.toDouble();
+    const double lo = std::isfinite(hi) ? (r - mp::Mp(hi)).toDouble() : 0.0;
+    mp::Mp::bits() = saved;
+    return Dd::raw(hi, lo);
+}
+
+}  // namespace facet::rt::dd
+
 namespace std {
+template <>
+class numeric_limits<facet::rt::dd::Dd> {
+  public:
+    static constexpr bool is_specialized = true;
+    static facet::rt::dd::Dd quiet_NaN() { return std::numeric_limits<double>::quiet_NaN(); }
+    static facet::rt::dd::Dd infinity() { return std::numeric_limits<double>::infinity(); }
+};
 template <>
 class numeric_limits<facet::rt::mp::Mp> {
   public:
@@ -192,16 +242,16 @@ void interpret(const Function& fn, const RecordLayout& layout, const T* record,
     }
 }
 
-}  // namespace
-
-struct ExactEvaluator::Impl {
+/// The evaluator over number type T: Mp (MPFR at `bits`) or dd::Dd (double-double).
+template <typename T>
+struct Eval {
     const Function& fn;
     RecordLayout layout;
     int bits;
-    std::vector<Mp> values, record, work;
+    std::vector<T> values, record, work;
     std::vector<bool> perturbable;  // record floats that kappa perturbs
 
-    Impl(const Function& f, int b) : fn(f), layout(RecordLayout::of(f)), bits(b) {
+    Eval(const Function& f, int b) : fn(f), layout(RecordLayout::of(f)), bits(b) {
         perturbable.assign(layout.floats, true);
         for (size_t p = 0; p < fn.params.size(); ++p)
             if (fn.params[p].type == Type::Bool) perturbable[layout.offset[p]] = false;
@@ -211,23 +261,22 @@ struct ExactEvaluator::Impl {
     template <typename R>
     void load(const R* rec) {
         record.resize(layout.floats);
-        for (uint32_t i = 0; i < layout.floats; ++i) record[i] = Mp(static_cast<double>(rec[i]));
+        for (uint32_t i = 0; i < layout.floats; ++i) record[i] = T(static_cast<double>(rec[i]));
     }
-    void normalize(std::vector<Mp>* r) {
+    void normalize(std::vector<T>* r) {
         for (uint32_t g = 0; g < kGeomFloats; g += 3) {
-            Mp len =
-                sqrt((*r)[g] * (*r)[g] + (*r)[g + 1] * (*r)[g + 1] + (*r)[g + 2] * (*r)[g + 2]);
-            if (len == Mp(0.0) || len.isNan()) continue;  // a zero vector stays as it is
+            T len = sqrt((*r)[g] * (*r)[g] + (*r)[g + 1] * (*r)[g + 1] + (*r)[g + 2] * (*r)[g + 2]);
+            if (len == T(0.0) || len.isNan()) continue;  // a zero vector stays as it is
             for (int c = 0; c < 3; ++c) (*r)[g + c] = (*r)[g + c] / len;
         }
     }
-    void run(const std::vector<Mp>& r, ExactMode mode, Mp out[3]) {
+    void run(const std::vector<T>& r, ExactMode mode, T out[3]) {
         if (mode == ExactMode::Intended) {
             work = r;
             normalize(&work);
-            interpret<Mp>(fn, layout, work.data(), &values, out);
+            interpret<T>(fn, layout, work.data(), &values, out);
         } else {
-            interpret<Mp>(fn, layout, r.data(), &values, out);
+            interpret<T>(fn, layout, r.data(), &values, out);
         }
     }
 
@@ -236,7 +285,7 @@ struct ExactEvaluator::Impl {
         const int saved = Mp::bits();
         Mp::bits() = bits;
         load(rec);
-        Mp r[3];
+        T r[3];
         run(record, mode, r);
         for (int c = 0; c < 3; ++c) out[c] = r[c].toDouble();
         Mp::bits() = saved;
@@ -248,7 +297,7 @@ struct ExactEvaluator::Impl {
         Mp::bits() = bits;
         load(rec);
         ExactSample s;
-        Mp f[3], g[3];
+        T f[3], g[3];
         run(record, ExactMode::AsGiven, g);
         run(record, ExactMode::Intended, f);
         for (int c = 0; c < 3; ++c) {
@@ -264,23 +313,23 @@ struct ExactEvaluator::Impl {
         // L + V (and so H) together, up to several single roundings at once, and a flip of a
         // branch (H's sign against V at L ≈ −V) must show at the size the inputs' rounding
         // reaches, not only at one component's.
-        const Mp h(8 * kFloatUnitRoundoff);
+        const T h(8 * kFloatUnitRoundoff);
         double kappa[3] = {0, 0, 0};
         bool f_zero[3];
-        for (int c = 0; c < 3; ++c) f_zero[c] = f[c] == Mp(0.0);
-        std::vector<Mp> pert = record;
+        for (int c = 0; c < 3; ++c) f_zero[c] = f[c] == T(0.0);
+        std::vector<T> pert = record;
         for (uint32_t i = 0; i < layout.floats; ++i) {
-            if (!perturbable[i] || record[i] == Mp(0.0)) continue;  // exact in float
+            if (!perturbable[i] || record[i] == T(0.0)) continue;  // exact in float
             if (i >= RecordLayout::kT && i < RecordLayout::kT + 3 && !layout.reads_tangent)
                 continue;
             double worst[3] = {0, 0, 0};
             for (int sign : {1, -1}) {
                 pert[i] = sign > 0 ? record[i] + record[i] * h : record[i] - record[i] * h;
-                Mp fp[3];
+                T fp[3];
                 run(pert, ExactMode::Intended, fp);
                 for (int c = 0; c < 3; ++c) {
-                    Mp d = fabs(fp[c] - f[c]);
-                    if (d == Mp(0.0)) continue;
+                    T d = fabs(fp[c] - f[c]);
+                    if (d == T(0.0)) continue;
                     worst[c] = f_zero[c] || d.isNan()
                                    ? std::numeric_limits<double>::infinity()
                                    : std::max(worst[c], (d / (fabs(f[c]) * h)).toDouble());
@@ -295,25 +344,65 @@ struct ExactEvaluator::Impl {
     }
 };
 
-ExactEvaluator::ExactEvaluator(const Function& fn, int bits)
-    : impl_(std::make_unique<Impl>(fn, bits)) {}
+}  // namespace
+
+struct ExactEvaluator::Impl {
+    Impl(const Function& f, int b, ExactArithmetic arith) : fn(f), bits(b) {
+        if (arith == ExactArithmetic::DoubleDouble)
+            dd = std::make_unique<Eval<dd::Dd>>(fn, bits);
+        else
+            mp = std::make_unique<Eval<Mp>>(fn, bits);
+    }
+    const RecordLayout& layout() const { return dd ? dd->layout : mp->layout; }
+    Eval<Mp>& oracle() {
+        if (!mp) mp = std::make_unique<Eval<Mp>>(fn, bits);
+        return *mp;
+    }
+    /// A double-double result the oracle must give instead: a value that is 0, not finite or
+    /// below 2^-900, where a pair of doubles may have lost its low half or underflowed (MPFR's
+    /// exponent range does not end at double's: exp(-1000) is 0 in a pair, not in MPFR).
+    static bool outOfRange(const double v[3]) {
+        for (int c = 0; c < 3; ++c)
+            if (!(std::fabs(v[c]) >= 0x1p-900) || std::isinf(v[c])) return true;
+        return false;
+    }
+    template <typename R>
+    ExactSample sample(const R* record) {
+        if (!dd) return mp->sampleOf(record);
+        const ExactSample s = dd->sampleOf(record);
+        return outOfRange(s.value) || outOfRange(s.as_given) ? oracle().sampleOf(record) : s;
+    }
+    template <typename R>
+    void value(const R* record, ExactMode mode, double out[3]) {
+        if (!dd) return mp->valueOf(record, mode, out);
+        dd->valueOf(record, mode, out);
+        if (outOfRange(out)) oracle().valueOf(record, mode, out);
+    }
+    const Function& fn;
+    int bits;
+    std::unique_ptr<Eval<Mp>> mp;
+    std::unique_ptr<Eval<dd::Dd>> dd;
+};
+
+ExactEvaluator::ExactEvaluator(const Function& fn, int bits, ExactArithmetic arith)
+    : impl_(std::make_unique<Impl>(fn, bits, arith)) {}
 ExactEvaluator::~ExactEvaluator() = default;
 
 const RecordLayout& ExactEvaluator::layout() const {
-    return impl_->layout;
+    return impl_->layout();
 }
 
 void ExactEvaluator::value(const double* record, ExactMode mode, double out[3]) {
-    impl_->valueOf(record, mode, out);
+    impl_->value(record, mode, out);
 }
 void ExactEvaluator::value(const float* record, ExactMode mode, double out[3]) {
-    impl_->valueOf(record, mode, out);
+    impl_->value(record, mode, out);
 }
 ExactSample ExactEvaluator::sample(const float* record) {
-    return impl_->sampleOf(record);
+    return impl_->sample(record);
 }
 ExactSample ExactEvaluator::sample(const double* record) {
-    return impl_->sampleOf(record);
+    return impl_->sample(record);
 }
 
 void evaluateF32(const Function& fn, const float* record, float out[3]) {

@@ -11,6 +11,7 @@
 
 #include "facet/ir.h"
 #include "facet/runtime/backend.h"
+#include "facet/runtime/exact.h"
 #include "facet/runtime/samples.h"
 
 namespace facet::rt {
@@ -32,6 +33,9 @@ struct AccuracyOptions {
     /// the library above that is kelemen's G (3.4e-4 in the lab's table, at grazing L ≈ −V:
     /// NoL and NoV each cancel, their product does not need to), so 1e-5 would fail it: not yet.
     double fail_above = 1e-3;
+    /// The exact reference's arithmetic (exact.h): double-double, MPFR where a sample's value
+    /// leaves a pair's range; ExactArithmetic::Mpfr for MPFR throughout (the oracle).
+    ExactArithmetic arithmetic = ExactArithmetic::DoubleDouble;
 };
 
 /// One float backend over one region of samples ("all": every sample).
@@ -61,6 +65,7 @@ struct AccuracyReport {
     size_t samples = 0;  // the subset's size
     double seconds = 0;  // the exact reference's time
     double k = 64, fail_above = 1e-3;
+    ExactArithmetic arithmetic = ExactArithmetic::DoubleDouble;  // the reference's
     std::vector<AccuracyCell> cells;  // per backend: "all" first, then each region present
     bool fails() const;
     /// The "all" cell of a backend; null if it did not run.

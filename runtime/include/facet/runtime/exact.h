@@ -42,13 +42,22 @@ struct ExactSample {
     double kappa[3] = {0, 0, 0};
 };
 
+/// The arithmetic of an ExactEvaluator. Mpfr: GNU MPFR at the given precision (the oracle).
+/// DoubleDouble: pairs of doubles, about 106 bits, for + - * / sqrt (runtime/src/judge/
+/// double_double.h), the transcendentals in MPFR at 128 bits on the pair's exact value; a
+/// sample whose value is 0, not finite or below 2^-900 (where a pair underflows and MPFR does
+/// not) is evaluated in MPFR instead. Values and kappa agree with MPFR's (Exact.DoubleDouble-
+/// AgreesWithMpfrOnEveryStandardModel: doubles within 4 ulps, kappa within 1e-9).
+enum class ExactArithmetic : uint8_t { Mpfr, DoubleDouble };
+
 /// Evaluates one function (use its F64 lowering: its constants are not rounded to float; a
 /// constant such as PI is then exact to double, 1e-16, far below float's rounding). Not thread
 /// safe (it reuses its buffers); cheap to construct. About 100 ns per op at 128 bits: a model
 /// of 200 ops costs ~20 µs per value and ~30 values per ExactSample.
 class ExactEvaluator {
   public:
-    explicit ExactEvaluator(const Function& fn, int bits = kExactBits);
+    explicit ExactEvaluator(const Function& fn, int bits = kExactBits,
+                            ExactArithmetic arith = ExactArithmetic::Mpfr);
     ~ExactEvaluator();
     ExactEvaluator(const ExactEvaluator&) = delete;
     ExactEvaluator& operator=(const ExactEvaluator&) = delete;
