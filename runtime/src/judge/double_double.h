@@ -7,11 +7,12 @@
 // precision floating point arithmetic", ARITH 15, 2001; the "IEEE" add, which keeps its error
 // bound when the operands cancel). No fused multiply-add: the file is compiled with
 // -ffp-contract=off, and TwoProduct splits instead. Non-finite results are returned with lo = 0
-// (the error terms of an infinite or NaN sum are NaN). The transcendental functions are not
-// here: exact.cpp evaluates them in MPFR on the exact value hi + lo.
+// (the error terms of an infinite or NaN sum are NaN). exp and log are QD's (below); exact.cpp
+// builds exp2, log2 and pow on them and evaluates erf in MPFR on the exact value hi + lo.
 #pragma once
 
 #include <cmath>
+#include <limits>
 
 namespace facet::rt::dd {
 
@@ -76,6 +77,8 @@ class Dd {
         return raw(h, lo);
     }
     friend Dd fabs(const Dd& a) { return a.hi_ < 0 || (a.hi_ == 0 && a.lo_ < 0) ? -a : a; }
+    /// a · 2^e, exact (both halves scaled) while the result's halves stay normal.
+    friend Dd ldexp(const Dd& a, int e) { return raw(std::ldexp(a.hi_, e), std::ldexp(a.lo_, e)); }
 
     // IEEE comparisons (false when either is NaN, except !=), on the pair in order.
     friend bool operator<(const Dd& a, const Dd& b) {
@@ -121,5 +124,35 @@ class Dd {
 
     double hi_ = 0, lo_ = 0;
 };
+
+/// ln 2 as a pair (its first 106 bits).
+inline const Dd kLn2 = Dd::raw(6.931471805599452862e-01, 2.319046813846299558e-17);
+
+/// e^a, as QD computes it: a = m ln 2 + r, |r| <= ln 2 / 2; s = e^(r / 2^10) − 1 by its Taylor
+/// series (|r / 2^10| < 3.4e-4: eleven terms reach 1e-40); then s ← 2s + s² ten times gives
+/// e^r − 1 without the cancellation of squaring e^(r / 2^10) itself; e^a = (1 + s) 2^m. Relative
+/// error about 1e-31 (Exact.DoubleDoubleAgreesWithMpfrOnEveryStandardModel checks it against
+/// MPFR on the models with exp and pow).
+inline Dd expDd(const Dd& a) {
+    if (a.isNan()) return a;
+    if (a.hi() > 709.78) return std::numeric_limits<double>::infinity();
+    if (a.hi() < -745.2) return 0.0;
+    const double m = std::floor(a.hi() / kLn2.hi() + 0.5);
+    const Dd r = ldexp(a - kLn2 * m, -10);
+    Dd term = r, s = r;
+    for (int n = 2; n <= 11; ++n) {
+        term = term * r / static_cast<double>(n);
+        s = s + term;
+    }
+    for (int k = 0; k < 10; ++k) s = s * 2.0 + s * s;
+    return ldexp(s + 1.0, static_cast<int>(m));
+}
+/// ln a by one Newton step from the double logarithm x0: x0 + a e^(−x0) − 1 (the step doubles
+/// the 53 correct bits). ln 0 = −Inf, ln of a negative number or NaN is NaN, ln +Inf = +Inf.
+inline Dd logDd(const Dd& a) {
+    if (!(a.hi() > 0) || std::isinf(a.hi())) return std::log(a.hi());
+    const double x0 = std::log(a.hi());
+    return Dd(x0) + (a * expDd(-x0) - 1.0);
+}
 
 }  // namespace facet::rt::dd

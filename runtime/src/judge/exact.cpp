@@ -140,7 +140,7 @@ inline Mp pow(const Mp& x, const Mp& y) {
 
 namespace facet::rt::dd {
 
-/// A transcendental function of a double-double: in MPFR at 128 bits on the exact value hi + lo
+/// erf of a double-double: in MPFR at 128 bits on the exact value hi + lo
 /// (two doubles of |lo| <= ulp(hi) / 2 sum exactly in 107 bits), rounded back to a pair.
 template <typename F>
 Dd viaMpfr(const Dd& x, F f) {
@@ -153,28 +153,23 @@ Dd viaMpfr(const Dd& x, F f) {
     return Dd::raw(hi, lo);
 }
 inline Dd exp(const Dd& x) {
-    return viaMpfr(x, [](const mp::Mp& m) { return mp::exp(m); });
+    return expDd(x);
 }
 inline Dd exp2(const Dd& x) {
-    return viaMpfr(x, [](const mp::Mp& m) { return mp::exp2(m); });
+    return expDd(x * kLn2);
 }
 inline Dd log(const Dd& x) {
-    return viaMpfr(x, [](const mp::Mp& m) { return mp::log(m); });
+    return logDd(x);
 }
 inline Dd log2(const Dd& x) {
-    return viaMpfr(x, [](const mp::Mp& m) { return mp::log2(m); });
+    return logDd(x) / kLn2;
 }
 inline Dd erf(const Dd& x) {
     return viaMpfr(x, [](const mp::Mp& m) { return mp::erf(m); });
 }
+/// x^y for x > 0 (lib::pow, the only caller, decides x <= 0 and NaN y): e^(y ln x).
 inline Dd pow(const Dd& x, const Dd& y) {
-    const int saved = mp::Mp::bits();
-    mp::Mp::bits() = kExactBits;
-    const mp::Mp r = mp::pow(mp::Mp(x.hi()) + mp::Mp(x.lo()), mp::Mp(y.hi()) + mp::Mp(y.lo()));
-    const double hi = r.toDouble();
-    const double lo = std::isfinite(hi) ? (r - mp::Mp(hi)).toDouble() : 0.0;
-    mp::Mp::bits() = saved;
-    return Dd::raw(hi, lo);
+    return expDd(y * logDd(x));
 }
 
 }  // namespace facet::rt::dd
