@@ -43,8 +43,8 @@ struct ExactSample {
 };
 
 /// The arithmetic of an ExactEvaluator. Mpfr: GNU MPFR at the given precision (the oracle).
-/// DoubleDouble: pairs of doubles, about 106 bits, for + - * / sqrt (runtime/src/judge/
-/// double_double.h), the transcendentals in MPFR at 128 bits on the pair's exact value; a
+/// DoubleDouble: pairs of doubles, about 106 bits (runtime/src/judge/double_double.h): + - * /
+/// sqrt exp log, and exp2 log2 pow from them; erf in MPFR at 128 bits on the pair's value; a
 /// sample whose value is 0, not finite or below 2^-900 (where a pair underflows and MPFR does
 /// not) is evaluated in MPFR instead. Values and kappa agree with MPFR's (Exact.DoubleDouble-
 /// AgreesWithMpfrOnEveryStandardModel: doubles within 4 ulps, kappa within 1e-9).
