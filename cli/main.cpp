@@ -1,7 +1,10 @@
 // facet: the command line over the libraries (thin: parse arguments, call, report).
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -374,9 +377,31 @@ int cmdEmit(const std::vector<std::string>& args) {
     return 0;
 }
 
+// A check's large buffers (a chunk's records, bounds and results; lavapipe's device memory) are
+// first touched once per run: in 4 KiB pages that is some 40 000 page faults per million samples,
+// more time than the work of a one-model `facet check --count 1000000` (1.27 s wall -> 0.43 s
+// with huge pages, measured here). glibc (2.35 on) backs malloc's large blocks by transparent
+// huge pages under the tunable glibc.malloc.hugetlb=1, which it reads only at process start: so
+// facet runs itself again, once, with it added (FACET_HUGEPAGES=0: not). Values do not change.
+void reexecWithHugePages(char** argv) {
+#if defined(__linux__) && !defined(__SANITIZE_ADDRESS__)
+    const char* off = std::getenv("FACET_HUGEPAGES");
+    if (off && std::string(off) == "0") return;
+    const char* given = std::getenv("GLIBC_TUNABLES");
+    std::string tunables = given ? given : "";
+    if (tunables.find("glibc.malloc.hugetlb") != std::string::npos) return;  // already chosen
+    tunables += (tunables.empty() ? "" : ":") + std::string("glibc.malloc.hugetlb=1");
+    if (setenv("GLIBC_TUNABLES", tunables.c_str(), 1) != 0) return;
+    execv("/proc/self/exe", argv);  // returns only if it failed: go on as we are
+#else
+    (void)argv;
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    reexecWithHugePages(argv);
     facet::rt::registerSpirvTarget();
     std::vector<std::string> args;
     for (int i = 1; i < argc; ++i) {
