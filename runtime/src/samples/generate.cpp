@@ -209,27 +209,8 @@ std::vector<EdgeCase> edgeCases(size_t param_count) {
 // switch on an integer (exact: q is a small integer, q - 4 floor(q / 4) its residue), so that a
 // loop of it vectorizes. The same operations in the same order: the same bits.
 inline void sinCos2PiSelect(double u, double* s, double* c) {
-    const double t = u * 4;
-    const double q = std::floor(t + 0.5);
-    const double x = (t - q) * (detail::kPi / 2);
-    const double x2 = x * x;
-    double sp = 1.0 / 1307674368000;
-    sp = 1.0 / 6227020800 - x2 * sp;
-    sp = 1.0 / 39916800 - x2 * sp;
-    sp = 1.0 / 362880 - x2 * sp;
-    sp = 1.0 / 5040 - x2 * sp;
-    sp = 1.0 / 120 - x2 * sp;
-    sp = 1.0 / 6 - x2 * sp;
-    const double sx = x - x * x2 * sp;
-    double cp = 1.0 / 20922789888000;
-    cp = 1.0 / 87178291200 - x2 * cp;
-    cp = 1.0 / 479001600 - x2 * cp;
-    cp = 1.0 / 3628800 - x2 * cp;
-    cp = 1.0 / 40320 - x2 * cp;
-    cp = 1.0 / 720 - x2 * cp;
-    cp = 1.0 / 24 - x2 * cp;
-    cp = 0.5 - x2 * cp;
-    const double cx = 1 - x2 * cp;
+    double sx = 0, cx = 0;
+    const double q = detail::sinCosQuarterTurns(u, &sx, &cx);
     const double quadrant = q - 4 * std::floor(q * 0.25);
     *s = quadrant == 0 ? sx : quadrant == 1 ? cx : quadrant == 2 ? -sx : -cx;
     *c = quadrant == 0 ? cx : quadrant == 1 ? -sx : quadrant == 2 ? -cx : sx;
@@ -262,49 +243,41 @@ struct DirectionBlock {
 #define FACET_SAMPLES_CLONES
 #endif
 
-// normalize(a) of detmath.h, on columns.
-#define FACET_NORMALIZE3(x, y, z)                             \
-    do {                                                      \
-        const double len_ = std::sqrt(x * x + y * y + z * z); \
-        x = x / len_, y = y / len_, z = z / len_;             \
-    } while (0)
-
+// The loops below use detmath.h's V3 helpers, as randomFrame, local and store do; GCC keeps a
+// V3 in registers and vectorizes each loop over the block.
 FACET_SAMPLES_CLONES __attribute__((noinline)) void directionsOf(DirectionBlock* blk) {
     DirectionBlock& d = *blk;
     const size_t m = d.m;
+    auto column = [&](double(*c)[DirectionBlock::kB], size_t j) {
+        return V3{c[0][j], c[1][j], c[2][j]};
+    };
+    auto setColumn = [&](double(*c)[DirectionBlock::kB], size_t j, V3 v) {
+        c[0][j] = v.x, c[1][j] = v.y, c[2][j] = v.z;
+    };
     // randomFrame.
     for (size_t j = 0; j < m; ++j) {
         const double z = 2 * d.uz[j] - 1;
         const double r = std::sqrt(std::max(0.0, 1 - z * z));
         double s = 0, c = 0;
         sinCos2PiSelect(d.ua[j], &s, &c);
-        double nx = r * c, ny = r * s, nz = z;
-        FACET_NORMALIZE3(nx, ny, nz);
-        d.n[0][j] = nx, d.n[1][j] = ny, d.n[2][j] = nz;
+        setColumn(d.n, j, normalize({r * c, r * s, z}));
     }
     for (size_t j = 0; j < m; ++j) {
-        const double nx = d.n[0][j], ny = d.n[1][j], nz = d.n[2][j];
-        double s = 0, c = 0;
-        const double ax = std::fabs(nx), ay = std::fabs(ny), az = std::fabs(nz);
+        const V3 n = column(d.n, j);
         // randomFrame's helper axis: x if |n.x| is the least, else y if |n.y| <= |n.z|, else z
         // (as 0 and 1, so that the loop has no branch; 1 - hx - hy is exact).
+        const double ax = std::fabs(n.x), ay = std::fabs(n.y), az = std::fabs(n.z);
         const double hx = ax <= ay ? (ax <= az ? 1.0 : 0.0) : 0.0;
         const double hy = hx == 0 ? (ay <= az ? 1.0 : 0.0) : 0.0;
-        const double hz = 1.0 - hx - hy;
-        const double ha = -(hx * nx + hy * ny + hz * nz);
-        double t0x = hx + ha * nx, t0y = hy + ha * ny, t0z = hz + ha * nz;
-        FACET_NORMALIZE3(t0x, t0y, t0z);
-        const double b0x = ny * t0z - nz * t0y, b0y = nz * t0x - nx * t0z,
-                     b0z = nx * t0y - ny * t0x;
+        const V3 a{hx, hy, 1.0 - hx - hy};
+        const V3 t0 = normalize(a + (-dot(a, n)) * n);
+        const V3 b0 = cross(n, t0);
+        double s = 0, c = 0;
         sinCos2PiSelect(d.ub[j], &s, &c);
-        double tx = c * t0x + s * b0x, ty = c * t0y + s * b0y, tz = c * t0z + s * b0z;
-        FACET_NORMALIZE3(tx, ty, tz);
-        const double ta = -(tx * nx + ty * ny + tz * nz);
-        tx = tx + ta * nx, ty = ty + ta * ny, tz = tz + ta * nz;
-        FACET_NORMALIZE3(tx, ty, tz);
-        const double bx = ny * tz - nz * ty, by = nz * tx - nx * tz, bz = nx * ty - ny * tx;
-        d.t[0][j] = tx, d.t[1][j] = ty, d.t[2][j] = tz;
-        d.b[0][j] = bx, d.b[1][j] = by, d.b[2][j] = bz;
+        V3 t = normalize(c * t0 + s * b0);
+        t = normalize(t + (-dot(t, n)) * n);
+        setColumn(d.t, j, t);
+        setColumn(d.b, j, cross(n, t));
     }
     for (size_t j = 0; j < m; ++j)  // the axis frames, as given
         if (d.axis[j])
@@ -312,14 +285,11 @@ FACET_SAMPLES_CLONES __attribute__((noinline)) void directionsOf(DirectionBlock*
                 d.t[c][j] = d.axis_t[c][j], d.b[c][j] = d.axis_b[c][j], d.n[c][j] = d.axis_n[c][j];
     // writeFrame: N and T normalized again and rounded.
     for (size_t j = 0; j < m; ++j) {
-        double x = d.n[0][j], y = d.n[1][j], z = d.n[2][j];
-        FACET_NORMALIZE3(x, y, z);
-        d.out[0][j] = static_cast<float>(x), d.out[1][j] = static_cast<float>(y);
-        d.out[2][j] = static_cast<float>(z);
-        x = d.t[0][j], y = d.t[1][j], z = d.t[2][j];
-        FACET_NORMALIZE3(x, y, z);
-        d.out[9][j] = static_cast<float>(x), d.out[10][j] = static_cast<float>(y);
-        d.out[11][j] = static_cast<float>(z);
+        const V3 n = normalize(column(d.n, j)), t = normalize(column(d.t, j));
+        d.out[0][j] = static_cast<float>(n.x), d.out[1][j] = static_cast<float>(n.y);
+        d.out[2][j] = static_cast<float>(n.z);
+        d.out[9][j] = static_cast<float>(t.x), d.out[10][j] = static_cast<float>(t.y);
+        d.out[11][j] = static_cast<float>(t.z);
     }
     // store(f.world(local(cos theta, u phi))) for L (record floats 3-5) and V (6-8).
     for (int which = 0; which < 2; ++which) {
@@ -327,22 +297,18 @@ FACET_SAMPLES_CLONES __attribute__((noinline)) void directionsOf(DirectionBlock*
         const double* up = which == 0 ? d.pl : d.pv;
         float* const o[3] = {d.out[3 + 3 * which], d.out[4 + 3 * which], d.out[5 + 3 * which]};
         for (size_t j = 0; j < m; ++j) {
-            const double ct = kMinCos + (1 - kMinCos) * uc[j];
+            const double ct = stratCos(uc[j]);
             const double st = std::sqrt(std::max(0.0, 1 - ct * ct));
             double sp = 0, cp = 0;
             sinCos2PiSelect(up[j], &sp, &cp);
-            double lx = st * cp, ly = st * sp, lz = ct;
-            FACET_NORMALIZE3(lx, ly, lz);
-            double wx = lx * d.t[0][j] + ly * d.b[0][j] + lz * d.n[0][j];
-            double wy = lx * d.t[1][j] + ly * d.b[1][j] + lz * d.n[1][j];
-            double wz = lx * d.t[2][j] + ly * d.b[2][j] + lz * d.n[2][j];
-            FACET_NORMALIZE3(wx, wy, wz);
-            o[0][j] = static_cast<float>(wx), o[1][j] = static_cast<float>(wy);
-            o[2][j] = static_cast<float>(wz);
+            const V3 l = normalize({st * cp, st * sp, ct});
+            const V3 w =
+                normalize(l.x * column(d.t, j) + l.y * column(d.b, j) + l.z * column(d.n, j));
+            o[0][j] = static_cast<float>(w.x), o[1][j] = static_cast<float>(w.y);
+            o[2][j] = static_cast<float>(w.z);
         }
     }
 }
-#undef FACET_NORMALIZE3
 
 constexpr uint64_t kGolden = 0x9E3779B97F4A7C15ull;  // SplitMix64's increment (detmath.h)
 

@@ -36,8 +36,9 @@ class Rng {
 inline constexpr double kPi = 3.141592653589793238462643383279502884;
 inline constexpr double kLn2 = 0.693147180559945309417232121458176568;
 
-// sin and cos of 2 pi u, to about 1 ulp.
-inline void sinCos2Pi(double u, double* s, double* c) {
+// The reduction and polynomials of sinCos2Pi: q the nearest quarter turn to u (a small
+// integer), *sx and *cx the sine and cosine of what is left, in [-pi/4, pi/4], to about 1 ulp.
+inline double sinCosQuarterTurns(double u, double* sx, double* cx) {
     const double t = u * 4;  // quarter turns
     const double q = std::floor(t + 0.5);
     const double x = (t - q) * (kPi / 2);  // [-pi/4, pi/4]
@@ -50,7 +51,7 @@ inline void sinCos2Pi(double u, double* s, double* c) {
     sp = 1.0 / 5040 - x2 * sp;
     sp = 1.0 / 120 - x2 * sp;
     sp = 1.0 / 6 - x2 * sp;
-    const double sx = x - x * x2 * sp;
+    *sx = x - x * x2 * sp;
     double cp = 1.0 / 20922789888000;  // 1/16!
     cp = 1.0 / 87178291200 - x2 * cp;  // 1/14!
     cp = 1.0 / 479001600 - x2 * cp;
@@ -59,7 +60,14 @@ inline void sinCos2Pi(double u, double* s, double* c) {
     cp = 1.0 / 720 - x2 * cp;
     cp = 1.0 / 24 - x2 * cp;
     cp = 0.5 - x2 * cp;
-    const double cx = 1 - x2 * cp;
+    *cx = 1 - x2 * cp;
+    return q;
+}
+
+// sin and cos of 2 pi u, to about 1 ulp.
+inline void sinCos2Pi(double u, double* s, double* c) {
+    double sx = 0, cx = 0;
+    const double q = sinCosQuarterTurns(u, &sx, &cx);
     const int quadrant = static_cast<int>(static_cast<int64_t>(q) & 3);
     switch (quadrant) {
         case 0:
