@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <limits>
 #include <map>
-#include <thread>
 
 #include "facet/layout.h"
 #include "facet/runtime/exact.h"
+#include "facet/runtime/parts.h"
 
 namespace facet::rt {
 
@@ -124,17 +124,10 @@ AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
     // Every sample alone, split over the cores in contiguous parts (an evaluator each: it holds
     // its working numbers); the result does not depend on the split.
     std::vector<ExactSample> exact(n);
-    const size_t parts = std::max<size_t>(
-        1, std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), n / 16));
-    auto work = [&](size_t part) {
+    forEachPart(n, partsFor(n, 16), [&](size_t, size_t lo, size_t hi) {
         ExactEvaluator ex(f64, kExactBits, options.arithmetic);
-        for (size_t i = n * part / parts; i < n * (part + 1) / parts; ++i)
-            exact[i] = ex.sample(samples.record(i));
-    };
-    std::vector<std::thread> pool;
-    for (size_t p = 1; p < parts; ++p) pool.emplace_back(work, p);
-    work(0);
-    for (std::thread& t : pool) t.join();
+        for (size_t i = lo; i < hi; ++i) exact[i] = ex.sample(samples.record(i));
+    });
     double largest = 0;
     for (const ExactSample& e : exact)
         for (double v : e.value)

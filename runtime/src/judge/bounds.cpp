@@ -3,10 +3,10 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <thread>
 
 #include "facet/layout.h"
 #include "facet/runtime/judge.h"
+#include "facet/runtime/parts.h"
 #include "facet/semantics.h"
 #include "facet_bounds.h"
 #include "facet_prelude.h"
@@ -296,12 +296,8 @@ void evaluateBoundsBatch(FacetBoundsFn fn, const float* records, uint32_t stride
             if (!reads_tables || std::memcmp(&tabs[u], &tabs[t], sizeof(errb::Table)) == 0)
                 same_as[t] = u;
     }
-    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
     // Blocks of whole records: every record is computed alone, so the split changes nothing.
-    const size_t min_block = 4096;
-    const size_t parts = std::max<size_t>(1, std::min<size_t>(threads, n / min_block));
-    auto work = [&](size_t part) {
-        const size_t lo = n * part / parts, hi = n * (part + 1) / parts;
+    forEachPart(n, partsFor(n, 4096, threads), [&](size_t, size_t lo, size_t hi) {
         for (size_t t = 0; t < nt; ++t) {
             if (same_as[t] != t) {
                 const size_t u = same_as[t];
@@ -314,11 +310,7 @@ void evaluateBoundsBatch(FacetBoundsFn fn, const float* records, uint32_t stride
             fn(hi - lo, records + lo * stride, stride, &tabs[t], out->value.data() + lo * 3,
                out->bound[t].data() + lo * 3, out->unstable[t].data() + lo);
         }
-    };
-    std::vector<std::thread> pool;
-    for (size_t p = 1; p < parts; ++p) pool.emplace_back(work, p);
-    work(0);
-    for (std::thread& th : pool) th.join();
+    });
 }
 
 void interpretBoundsBatch(const Function& fn, const float* records, uint32_t stride, size_t n,

@@ -2,9 +2,9 @@
 // for the p99, the worst values with their inputs.
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "facet/runtime/judge.h"
+#include "facet/runtime/parts.h"
 
 namespace facet::rt {
 
@@ -78,28 +78,21 @@ void PairAccumulator::noteRelative(double diff, double abs_b) {
 void PairAccumulator::add(size_t first_sample, size_t n, const double* a, const double* b,
                           const double* allowed_abs, const uint8_t* unstable, const float* records,
                           uint32_t stride, const uint8_t* regions, unsigned threads) {
-    if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-    const size_t samples = n / 3, min_part = 32768;
-    const size_t parts =
-        n % 3 != 0 ? 1 : std::max<size_t>(1, std::min<size_t>(threads, samples / min_part));
+    const size_t samples = n / 3;
+    const size_t parts = n % 3 != 0 ? 1 : partsFor(samples, 32768, threads);
     if (parts == 1) {
         addSerial(first_sample, n, a, b, allowed_abs, unstable, records, stride, regions);
         return;
     }
-    // Part p holds samples [samples·p/parts, samples·(p+1)/parts); part 0 goes into this one.
+    // Each part of the samples into an accumulator of its own, part 0 into this one.
     std::vector<PairAccumulator> later(parts - 1, PairAccumulator(r_.a, r_.b, ""));
-    auto work = [&](size_t p) {
-        const size_t lo = samples * p / parts, hi = samples * (p + 1) / parts;
+    forEachPart(samples, parts, [&](size_t p, size_t lo, size_t hi) {
         PairAccumulator& into = p == 0 ? *this : later[p - 1];
         into.addSerial(first_sample + lo, (hi - lo) * 3, a + lo * 3, b + lo * 3,
                        allowed_abs + lo * 3, unstable ? unstable + lo * 3 : nullptr,
                        records ? records + lo * stride : nullptr, stride,
                        regions ? regions + lo : nullptr);
-    };
-    std::vector<std::thread> pool;
-    for (size_t p = 1; p < parts; ++p) pool.emplace_back(work, p);
-    work(0);
-    for (std::thread& t : pool) t.join();
+    });
     for (const PairAccumulator& part : later) merge(part);
 }
 

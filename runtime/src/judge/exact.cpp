@@ -140,18 +140,6 @@ inline Mp pow(const Mp& x, const Mp& y) {
 
 namespace facet::rt::dd {
 
-/// erf of a double-double: in MPFR at 128 bits on the exact value hi + lo
-/// (two doubles of |lo| <= ulp(hi) / 2 sum exactly in 107 bits), rounded back to a pair.
-template <typename F>
-Dd viaMpfr(const Dd& x, F f) {
-    const int saved = mp::Mp::bits();
-    mp::Mp::bits() = kExactBits;
-    const mp::Mp r = f(mp::Mp(x.hi()) + mp::Mp(x.lo()));
-    const double hi = r.toDouble();
-    const double lo = std::isfinite(hi) ? (r - mp::Mp(hi)).toDouble() : 0.0;
-    mp::Mp::bits() = saved;
-    return Dd::raw(hi, lo);
-}
 inline Dd exp(const Dd& x) {
     return expDd(x);
 }
@@ -164,8 +152,16 @@ inline Dd log(const Dd& x) {
 inline Dd log2(const Dd& x) {
     return logDd(x) / kLn2;
 }
+/// erf in MPFR at 128 bits on the exact value hi + lo (two doubles of |lo| <= ulp(hi) / 2 sum
+/// exactly in 107 bits), rounded back to a pair.
 inline Dd erf(const Dd& x) {
-    return viaMpfr(x, [](const mp::Mp& m) { return mp::erf(m); });
+    const int saved = mp::Mp::bits();
+    mp::Mp::bits() = kExactBits;
+    const mp::Mp r = mp::erf(mp::Mp(x.hi()) + mp::Mp(x.lo()));
+    const double hi = r.toDouble();
+    const double lo = std::isfinite(hi) ? (r - mp::Mp(hi)).toDouble() : 0.0;
+    mp::Mp::bits() = saved;
+    return Dd::raw(hi, lo);
 }
 /// x^y for x > 0 (lib::pow, the only caller, decides x <= 0 and NaN y): e^(y ln x).
 inline Dd pow(const Dd& x, const Dd& y) {

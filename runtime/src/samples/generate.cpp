@@ -2,9 +2,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <thread>
 
 #include "facet/runtime/detmath.h"
+#include "facet/runtime/parts.h"
 #include "facet/runtime/samples.h"
 
 namespace facet::rt {
@@ -689,14 +689,8 @@ void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uin
         }
         flush();
     };
-    const size_t min_block = 8192;
-    const size_t threads = std::max(1u, std::thread::hardware_concurrency());
-    const size_t parts = std::max<size_t>(1, std::min(threads, n / min_block));
-    std::vector<std::thread> pool;
-    for (size_t p = 1; p < parts; ++p)
-        pool.emplace_back(fill, first + n * p / parts, first + n * (p + 1) / parts);
-    fill(first, first + n / parts);
-    for (std::thread& t : pool) t.join();
+    forEachPart(n, partsFor(n, 8192),
+                [&](size_t, size_t lo, size_t hi) { fill(first + lo, first + hi); });
 }
 
 }  // namespace facet::rt
