@@ -284,22 +284,29 @@ class Rewriter {
         return b.op(Op::Select, b.op(Op::Lt, map_[x], b.constant(0x1p64)), conj, plain);
     }
 
-    /// log(1 − s) = −s (1 + s/2 + s²/3 + ... + s⁶/7) + O(s⁸), for |s| < 2^-8 (pow_cosine's
-    /// and pow_one_minus' range: the cut terms are below |s|^7/8 of the sum), built in b.
+    /// log(1 − s) = 2 atanh(z), z = s / (s − 2) (so that (1 + z) / (1 − z) = 1 − s), with
+    /// atanh(z) = z (1 + z²/3 + z⁴/5 + ... + z¹⁰/11) + O(z¹³), for |s| < 2^-4 (pow_cosine's
+    /// and pow_one_minus' range), built in b. There |z| < 2^-4 / (2 − 2^-4) < 0.0323, z² <
+    /// 1.05e-3, and the cut terms are below z¹²/13 < 1e-19 of the sum: nothing in double
+    /// either. In float z carries s's error and two roundings, and the sum one more: the log
+    /// is as accurate as s itself, sixteen times further from s = 0 than the plain series
+    /// −Σ s^k/k to k = 7 was at the same accuracy (it reached 2^-8).
     uint32_t logOneMinusSeries(Builder& b, uint32_t s) {
         auto k = [&](double x) { return b.constant(x); };
-        // Horner from the last term: 1/6 + s/7, then 1/5 + s (...), ..., 1 + s (...).
-        uint32_t poly = b.op(Op::Add, k(1.0 / 6), b.op(Op::Mul, s, k(1.0 / 7)));
-        for (int j = 5; j >= 1; --j) poly = b.op(Op::Add, k(1.0 / j), b.op(Op::Mul, s, poly));
-        return b.op(Op::Neg, b.op(Op::Mul, s, poly));
+        const uint32_t z = b.op(Op::Div, s, b.op(Op::Sub, s, k(2.0)));
+        const uint32_t z2 = b.op(Op::Mul, z, z);
+        // Horner from the last term: 1/9 + z²/11, then 1/7 + z² (...), ..., 1 + z² (...).
+        uint32_t poly = b.op(Op::Add, k(1.0 / 9), b.op(Op::Mul, z2, k(1.0 / 11)));
+        for (int j = 7; j >= 1; j -= 2) poly = b.op(Op::Add, k(1.0 / j), b.op(Op::Mul, z2, poly));
+        return b.op(Op::Mul, b.op(Op::Mul, k(2.0), z), poly);
     }
 
     /// Rule pow_one_minus: (1 − d)^n = exp(n · log(1 − d)), with log(1 − d) by its series where
-    /// |d| < 2^-8; pow(1 − d, n) as written elsewhere. Matched: pow(1 − d, n) and pow(max(lo,
-    /// 1 − d), n), lo a constant in [0, 0.99] (then 1 − d > lo wherever the series applies).
-    /// 1 − d rounds to an absolute ~6e-8 near 1, which pow multiplies by n (at n = 10^3..10^4,
-    /// 1e-4..1e-3); the series keeps d's own accuracy, so the rule gains where d is computed
-    /// well: a term that writes its base as 1 − (a small, accurate quantity), as the
+    /// |d| < 2^-4; pow(1 − d, n) as written elsewhere. Matched: pow(1 − d, n) and pow(max(lo,
+    /// 1 − d), n), lo a constant in [0, 0.9] (then 1 − d > 1 − 2^-4 > lo wherever the series
+    /// applies). 1 − d rounds to an absolute ~6e-8 near 1, which pow multiplies by n (at n =
+    /// 10^3..10^4, 1e-4..1e-3); the series keeps d's own accuracy, so the rule gains where d is
+    /// computed well: a term that writes its base as 1 − (a small, accurate quantity), as the
     /// Heidrich-Seidel lobe does. Where d cancels itself the two forms are as accurate. Domain:
     /// n finite. Late run only, as pow_cosine (its fallback is its own pattern; integer powers
     /// must be multiplications first).
@@ -309,8 +316,7 @@ class Rewriter {
         if (at(base).op == Op::Max) {
             const bool first = at(at(base).a).op == Op::Const;
             const uint32_t lo = first ? at(base).a : at(base).b;
-            if (at(lo).op != Op::Const || !(at(lo).value >= 0 && at(lo).value <= 0.99))
-                return kNone;
+            if (at(lo).op != Op::Const || !(at(lo).value >= 0 && at(lo).value <= 0.9)) return kNone;
             base = first ? at(base).b : at(base).a;
         }
         if (at(base).op != Op::Sub || !isConst(at(base).a, 1.0)) return kNone;
@@ -318,21 +324,22 @@ class Rewriter {
         const uint32_t series = b.op(Op::Exp, b.op(Op::Mul, map_[n.b], logOneMinusSeries(b, d)));
         const uint32_t plain = b.op(Op::Pow, map_[n.a], map_[n.b]);
         const uint32_t below =
-            b.op(Op::Select, b.op(Op::Gt, d, b.constant(-0x1p-8)), series, plain);
-        return b.op(Op::Select, b.op(Op::Lt, d, b.constant(0x1p-8)), below, plain);
+            b.op(Op::Select, b.op(Op::Gt, d, b.constant(-0x1p-4)), series, plain);
+        return b.op(Op::Select, b.op(Op::Lt, d, b.constant(0x1p-4)), below, plain);
     }
 
     /// Rule pow_cosine: c^n = (c²)^(n/2) = exp((n/2) · log(1 − s)), s = |a × b|² (Lagrange's
-    /// identity, as lagrange), for the unit cosine c = a·b > 0, with log(1 − s) by its series
-    /// −s (1 + s/2 + s²/3 + ... + s⁶/7) where s < 2^-8. A float cosine near 1 is known only to
-    /// its rounding, ~6e-8, and c^n multiplies that by n: near the peak of a cosine-power lobe
-    /// at n = 10^3..10^4 (Blinn-Phong, Phong) the result is 1e-4..1e-3 off where the exact
-    /// value, flat at its peak, is known to float accuracy; s is a sum of squares, each correct
-    /// to a few ulps, so (n/2) · log(1 − s) is as good as exp's input can be. Seven terms, so
-    /// that the double lowering (the same IR: the reference and the bounds) loses nothing: the
-    /// cut terms are below s^7/8 of the exponent, so of the result below (n s / 2) · s^7/8,
-    /// which is <= 8.7e-17 wherever the value exceeds e^-50 (there n s / 2 <= 50). Beyond
-    /// s = 2^-8 (c < 0.998) the cosine's own sensitivity allows the loss, and the form is
+    /// identity, as lagrange), for the unit cosine c = a·b > 0, with log(1 − s) by
+    /// logOneMinusSeries where s < 2^-4. A float cosine near 1 is known only to its rounding,
+    /// ~6e-8, and c^n multiplies that by n: near the peak of a cosine-power lobe at n =
+    /// 10^3..10^4 (Blinn-Phong, Phong) the result is 1e-4..1e-3 off where the exact value, flat
+    /// at its peak, is known to float accuracy; s is a sum of squares, each correct to a few
+    /// ulps, so (n/2) · log(1 − s) is as good as exp's input can be. The double lowering (the
+    /// same IR: the reference and the bounds) loses nothing: the series' cut is below 1e-19 of
+    /// the exponent, so of the result below 5e-18 wherever the value exceeds e^-50. Beyond
+    /// s = 2^-4 (c < 0.968) pow(c, n)'s loss, ~n u, is within 4 times the inputs' own,
+    /// n tan(θ) u (at 2^-8, the series' former reach, it was 16 times, and normalized
+    /// Blinn-Phong at n = 2800 lost 8e-5 of its lobe on the CPU there), and the form is
     /// pow(c, n) as written; also where a·b <= lo (the clamp's floor, 0 for a bare cosine) or
     /// is NaN. Domain: a, b unit; n finite (at n = ±Inf and s = 0 the series form is NaN where
     /// pow(1, Inf) is 1). In the late run only: integer exponents up to 64 are multiplications
@@ -351,7 +358,7 @@ class Rewriter {
             e.op == Op::Const ? b.constant(e.value * 0.5) : b.op(Op::Mul, map_[n.b], k(0.5));
         const uint32_t series = b.op(Op::Exp, b.op(Op::Mul, half_n, log1ms));
         const uint32_t plain = b.op(Op::Pow, map_[n.a], map_[n.b]);
-        const uint32_t near = b.op(Op::Select, b.op(Op::Lt, s, k(0x1p-8)), series, plain);
+        const uint32_t near = b.op(Op::Select, b.op(Op::Lt, s, k(0x1p-4)), series, plain);
         return b.op(Op::Select, b.op(Op::Gt, map_[dot], k(std::isnan(lo) ? 0.0 : lo)), near, plain);
     }
 

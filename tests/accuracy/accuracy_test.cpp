@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -424,20 +425,20 @@ TEST(Rewrite, EngineFormGgxNearTheMirrorInFloat) {
     EXPECT_GT(without, 1e-3);
 }
 
-/// The identity records and near-mirror ones at three widths (where the pow rules' series
-/// applies), alpha 0.5 in each.
+/// The identity records and near-mirror ones at four widths (where the pow rules' series
+/// applies, s < 2^-4, and at 0.1 on both sides of that bound), alpha 0.5 in each.
 std::vector<Rec> seriesRecords() {
     std::vector<Rec> recs = identityRecords();
-    for (double width : {1e-3, 1e-2, 4e-2})
+    for (double width : {1e-3, 1e-2, 4e-2, 1e-1})
         for (const Rec& r : nearMirror(width, 100)) recs.push_back(r);
     for (Rec& r : recs) r.r[12] = 0.5f;
     return recs;
 }
 
 TEST(Rewrite, PowCosineAgreesWithPowToItsSeriesTruncation) {
-    // log(1 - s) is cut after s^7/7: the result's relative error is below (n s / 2) s^7/8,
-    // at most 9000 / 2 * 2^-8 * 2^-56 / 8 = 1.2e-16 here (n <= 9000, s < 2^-8): an identity to
-    // double rounding, as the others.
+    // log(1 - s) = 2 atanh(s / (s - 2)) is cut after z^11/11: below 1e-19 of the exponent
+    // (s < 2^-4), so the result's relative error is below (n s / 2) 1e-19 <= 2.9e-17 here
+    // (n <= 9000): an identity to double rounding, as the others.
     AccuracyRewrites only;
     only.lagrange = only.sqrt1pm1 = only.half_angle = false;
     const std::vector<Rec> recs = seriesRecords();  // the exponents below: 5000.5, 9000, 2500.5
@@ -472,8 +473,8 @@ TEST(Rewrite, CosinePowerLobeNearItsPeakInFloat) {
 }
 
 TEST(Rewrite, PowOneMinusAgreesWithPowToItsSeriesTruncation) {
-    // As pow_cosine's series: the result's relative error is below (n |d|) |d|^7/8, here at most
-    // 3000.5 * 2^-8 * 2^-56 / 8 = 1.4e-16 (|d| < 2^-8).
+    // As pow_cosine's series: the result's relative error is below (n |d|) 1e-19, here at most
+    // 3000.5 * 2^-4 * 1e-19 = 1.9e-17 (|d| < 2^-4).
     AccuracyRewrites only;
     only.lagrange = only.sqrt1pm1 = only.half_angle = only.pow_cosine = false;
     const std::vector<Rec> recs = seriesRecords();
@@ -568,6 +569,173 @@ TEST(Avoidable, EngineFormGgxPassesOnlyWithSplitSquare) {
     EXPECT_TRUE(judge(testTerm(kEngineGgx, Precision::F32, &off), f64).fails());
     EXPECT_FALSE(
         judge(testTerm(kEngineGgx, Precision::F32, &defaultAccuracyRewrites()), f64).fails());
+}
+
+// ---- the terms' own rewrites (their doc comments) ----------------------------------------
+
+/// A record of any length: N, L, V, T, then the parameters in order.
+using AnyRec = std::vector<float>;
+
+/// The largest float relative error against the exact value over every channel of `recs` where
+/// the inputs allow float accuracy (kappa · u <= 1e-6).
+double maxFloatErrorAny(const Function& f32, const Function& f64, const std::vector<AnyRec>& recs) {
+    ExactEvaluator ex(f64);
+    double worst = 0;
+    for (const AnyRec& r : recs) {
+        float got[3];
+        evaluateF32(f32, r.data(), got);
+        const ExactSample e = ex.sample(r.data());
+        for (int c = 0; c < 3; ++c) {
+            if (e.value[c] == 0 || !(e.kappa[c] * kFloatUnitRoundoff <= 1e-6)) continue;
+            worst = std::max(worst, std::fabs(got[c] - e.value[c]) / std::fabs(e.value[c]));
+        }
+    }
+    return worst;
+}
+
+/// A term of its own small program (the form a library term had before its rewrite), through
+/// the same pipeline as the library's.
+Function ownTerm(const std::string& text, const std::string& name, Precision p) {
+    static std::map<std::string, std::unique_ptr<Program>> progs;
+    auto& prog = progs[text];
+    if (!prog) prog = loadProgramFromText("own.facet", text);
+    return optimize(lowerTerm(*prog->terms.at(name), p, false));
+}
+
+std::array<double, 3> unitOf(std::array<double, 3> v) {
+    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (double& c : v) c /= len;
+    return v;
+}
+
+/// N random; L and V just above the horizon at opposite azimuths (elevations and the azimuth
+/// gap log-uniform in [1e-7, 1e-2]): L close to -V, both grazing, G near its maximum.
+std::vector<AnyRec> grazingOppositeRecords(size_t n, uint64_t seed) {
+    std::mt19937_64 g(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::normal_distribution<double> gauss;
+    std::vector<AnyRec> out;
+    for (size_t i = 0; i < n; ++i) {
+        const std::array<double, 3> nn = unitOf({gauss(g), gauss(g), gauss(g)});
+        const std::array<double, 3> a = std::fabs(nn[0]) < 0.9 ? std::array<double, 3>{1, 0, 0}
+                                                               : std::array<double, 3>{0, 1, 0};
+        const std::array<double, 3> t =
+            unitOf({nn[1] * a[2] - nn[2] * a[1], nn[2] * a[0] - nn[0] * a[2],
+                    nn[0] * a[1] - nn[1] * a[0]});
+        const std::array<double, 3> b = {nn[1] * t[2] - nn[2] * t[1], nn[2] * t[0] - nn[0] * t[2],
+                                         nn[0] * t[1] - nn[1] * t[0]};
+        auto logU = [&] { return std::pow(10.0, -7 + 5 * u(g)); };
+        const double phi = 2 * M_PI * u(g), e1 = logU(), e2 = logU();
+        const double phi_v = phi + M_PI + (u(g) < 0.5 ? -1 : 1) * logU();
+        std::array<double, 3> l, v;
+        for (int c = 0; c < 3; ++c) {
+            l[c] = std::cos(phi) * t[c] + std::sin(phi) * b[c] + e1 * nn[c];
+            v[c] = std::cos(phi_v) * t[c] + std::sin(phi_v) * b[c] + e2 * nn[c];
+        }
+        l = unitOf(l), v = unitOf(v);
+        AnyRec r(12, 0.0f);
+        for (int c = 0; c < 3; ++c) {
+            r[c] = static_cast<float>(nn[c]);
+            r[3 + c] = static_cast<float>(l[c]);
+            r[6 + c] = static_cast<float>(v[c]);
+            r[9 + c] = static_cast<float>(t[c]);
+        }
+        out.push_back(r);
+    }
+    return out;
+}
+
+// kelemen's G, NoL NoV / VoH^2, at grazing L ≈ -V: computed as 4 m (N·s - m) / (s·s) it keeps
+// float accuracy where G itself is insensitive to its inputs; the form TERMS.md writes (the
+// unguarded term) lost 3.4e-4 in the lab there.
+// The exact value is the unguarded term's (the formula as TERMS.md writes it, in higher
+// precision), so the test also checks the rewrite's identity: both directions are above the
+// horizon here, where the guards change nothing.
+TEST(TermRewrite, KelemenAtGrazingOppositeDirectionsInFloat) {
+    const std::vector<AnyRec> recs = grazingOppositeRecords(2000, 11);
+    const Function f64 = term("kelemen_unguarded", Precision::F64);
+    const double lib = maxFloatErrorAny(term("kelemen", Precision::F32), f64, recs);
+    const double as_written =
+        maxFloatErrorAny(term("kelemen_unguarded", Precision::F32), f64, recs);
+    std::printf("kelemen at grazing L ~ -V, float vs exact: %.3g (as TERMS.md writes it %.3g)\n",
+                lib, as_written);
+    EXPECT_LE(lib, 1e-5);
+    EXPECT_GT(as_written, 1e-4);
+}
+
+/// N = z, H tilted from N, L and V mirrored about H with L·H = c; the parameters after T drawn
+/// by `param` (one float at a time).
+template <typename C, typename P>
+std::vector<AnyRec> halfAngleRecords(size_t n, uint64_t seed, size_t params, C cosine, P param) {
+    std::mt19937_64 g(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<AnyRec> out;
+    for (size_t i = 0; i < n; ++i) {
+        const double th = 0.5 * u(g), ph = 2 * M_PI * u(g);
+        const std::array<double, 3> h = {std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph),
+                                         std::cos(th)};
+        // p: a unit vector normal to h; L = c h + s p, V = c h - s p.
+        const std::array<double, 3> p =
+            unitOf({std::cos(th) * std::cos(ph), std::cos(th) * std::sin(ph), -std::sin(th)});
+        const double c = cosine(g), s = std::sqrt(1 - c * c);
+        AnyRec r(12 + params, 0.0f);
+        r[2] = 1, r[9] = 1;
+        for (int k = 0; k < 3; ++k) {
+            r[3 + k] = static_cast<float>(c * h[k] + s * p[k]);
+            r[6 + k] = static_cast<float>(c * h[k] - s * p[k]);
+        }
+        for (size_t k = 0; k < params; ++k) r[12 + k] = static_cast<float>(param(g, k));
+        out.push_back(r);
+    }
+    return out;
+}
+
+// f82 near c = 1/7, where F = f82 may be small beside schlick(1/7): as written, a difference of
+// two values near schlick(1/7) (2.9e-5 in the lab); the term computes f82 plus parts that vanish
+// there, exactly factored.
+TEST(TermRewrite, F82NearItsPeakInFloat) {
+    std::uniform_real_distribution<double> u(0, 1);
+    const std::vector<AnyRec> recs = halfAngleRecords(
+        3000, 12, 6, [&](std::mt19937_64& g) { return 1.0 / 7 + 0.1 * (u(g) - 0.5); },
+        [&](std::mt19937_64& g, size_t k) { return k < 3 ? u(g) : std::pow(u(g), 3.0); });
+    const char* hoffman =
+        "term F f82_as_written(f0: rgb in [0, 1], f82: rgb in [0, 1]) {\n"
+        "    let c = clamp(LoH, 0, 1)\n"
+        "    let schlick_c = f0 + (1 - f0) * pow(1 - c, 5)\n"
+        "    let schlick_peak = f0 + (1 - f0) * pow(6 / 7, 5)\n"
+        "    let a = (schlick_peak - f82) / ((1 / 7) * pow(6 / 7, 6))\n"
+        "    return clamp(schlick_c - a * c * pow(1 - c, 6), 0, 1)\n}\n";
+    // The exact value is the formula's as written, so that the rearrangement's identity is
+    // checked too.
+    const Function f64 = ownTerm(hoffman, "f82_as_written", Precision::F64);
+    const double lib = maxFloatErrorAny(term("f82", Precision::F32), f64, recs);
+    const double as_written =
+        maxFloatErrorAny(ownTerm(hoffman, "f82_as_written", Precision::F32), f64, recs);
+    std::printf("f82 near c = 1/7, float vs exact: %.3g (as written %.3g)\n", lib, as_written);
+    EXPECT_LE(lib, 3e-6);
+    EXPECT_GT(as_written, 2e-5);
+    // Beyond c = 0.3 the term is the formula as written; over all of [0, 1] still accurate.
+    const std::vector<AnyRec> all = halfAngleRecords(
+        3000, 13, 6, [&](std::mt19937_64& g) { return u(g); },
+        [&](std::mt19937_64& g, size_t k) { return k < 3 ? u(g) : std::pow(u(g), 3.0); });
+    EXPECT_LE(maxFloatErrorAny(term("f82", Precision::F32), f64, all), 1e-5);
+}
+
+// conductor where t0 = n^2 - k^2 - s^2 < 0 (n below s, a small k): a^2 + b^2 + t0 cancels as
+// written (the unguarded term); the term writes it as a sum of non-negative parts.
+TEST(TermRewrite, ConductorWithANegativeT0InFloat) {
+    std::uniform_real_distribution<double> u(0, 1);
+    const std::vector<AnyRec> recs = halfAngleRecords(
+        3000, 14, 6, [&](std::mt19937_64& g) { return 0.2 + 0.75 * u(g); },
+        [&](std::mt19937_64& g, size_t k) { return k < 3 ? 0.1 + 0.3 * u(g) : 0.1 * u(g); });
+    // The exact value is the unguarded term's (c = LoH > 0 here: the guard changes nothing).
+    const Function f64 = term("conductor_unguarded", Precision::F64);
+    const double lib = maxFloatErrorAny(term("conductor", Precision::F32), f64, recs);
+    const double as_written =
+        maxFloatErrorAny(term("conductor_unguarded", Precision::F32), f64, recs);
+    std::printf("conductor with t0 < 0, float vs exact: %.3g (as written %.3g)\n", lib, as_written);
+    EXPECT_LE(lib, 2e-6);
+    EXPECT_GT(as_written, 4e-6);
 }
 
 }  // namespace

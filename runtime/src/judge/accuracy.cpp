@@ -162,8 +162,22 @@ AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
                     cell.max_rel = std::max(cell.max_rel, rel);
                     if (std::isfinite(kappa))
                         cell.max_kappa_u = std::max(cell.max_kappa_u, kappa * kFloatUnitRoundoff);
-                    if (kappa * kFloatUnitRoundoff <= 1e-6)
-                        cell.max_rel_conditioned = std::max(cell.max_rel_conditioned, rel);
+                    auto worstValue = [&] {
+                        const float* r = samples.record(i);
+                        return AccuracyCell::Worst{i,
+                                                   static_cast<int>(c),
+                                                   g,
+                                                   e,
+                                                   exact[i].as_given[c],
+                                                   rel,
+                                                   kappa * kFloatUnitRoundoff,
+                                                   std::vector<float>(r, r + samples.stride)};
+                    };
+                    if (kappa * kFloatUnitRoundoff <= 1e-6 &&
+                        (cell.worst_conditioned.inputs.empty() || rel > cell.max_rel_conditioned)) {
+                        cell.max_rel_conditioned = rel;
+                        cell.worst_conditioned = worstValue();
+                    }
                     if (score > 1) {
                         ++cell.avoidable;
                         cell.max_avoidable = std::max(cell.max_avoidable, rel);
@@ -172,15 +186,7 @@ AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
                     auto it = worst_score.find(key);
                     if (it == worst_score.end() || score > it->second) {
                         worst_score[key] = score;
-                        const float* r = samples.record(i);
-                        cell.worst = {i,
-                                      static_cast<int>(c),
-                                      g,
-                                      e,
-                                      exact[i].as_given[c],
-                                      rel,
-                                      kappa * kFloatUnitRoundoff,
-                                      std::vector<float>(r, r + samples.stride)};
+                        cell.worst = worstValue();
                     }
                 }
             }
@@ -243,6 +249,19 @@ std::string accuracyMarkdown(const std::vector<std::pair<std::string, AccuracyRe
     return s;
 }
 
+namespace {
+
+std::string worstJson(const AccuracyCell::Worst& w) {
+    if (w.inputs.empty()) return "null";
+    return "{\"sample\": " + std::to_string(w.sample) +
+           ", \"channel\": " + std::to_string(w.channel) + ", \"got\": " + jnum(w.got) +
+           ", \"exact\": " + jnum(w.exact) + ", \"as_given\": " + jnum(w.as_given) +
+           ", \"rel\": " + jnum(w.rel) + ", \"kappa_u\": " + jnum(w.kappa_u) + ", \"inputs\": [" +
+           record(w.inputs) + "]}";
+}
+
+}  // namespace
+
 std::string accuracyJson(const std::vector<std::pair<std::string, AccuracyReport>>& reports) {
     std::string s = "{\n";
     for (size_t m = 0; m < reports.size(); ++m) {
@@ -261,12 +280,9 @@ std::string accuracyJson(const std::vector<std::pair<std::string, AccuracyReport
                  ", \"avoidable\": " + std::to_string(c.avoidable) +
                  ", \"max_avoidable_rel\": " + jnum(c.max_avoidable) +
                  ", \"failing\": " + std::to_string(c.failing) +
-                 ", \"worst\": {\"sample\": " + std::to_string(c.worst.sample) +
-                 ", \"channel\": " + std::to_string(c.worst.channel) +
-                 ", \"got\": " + jnum(c.worst.got) + ", \"exact\": " + jnum(c.worst.exact) +
-                 ", \"as_given\": " + jnum(c.worst.as_given) + ", \"rel\": " + jnum(c.worst.rel) +
-                 ", \"kappa_u\": " + jnum(c.worst.kappa_u) + ", \"inputs\": [" +
-                 record(c.worst.inputs) + "]}}" + (i + 1 < rep.cells.size() ? ",\n" : "\n");
+                 ", \"worst\": " + worstJson(c.worst) +
+                 ", \"worst_conditioned\": " + worstJson(c.worst_conditioned) + "}" +
+                 (i + 1 < rep.cells.size() ? ",\n" : "\n");
         }
         s += std::string("  ]}") + (m + 1 < reports.size() ? ",\n" : "\n");
     }

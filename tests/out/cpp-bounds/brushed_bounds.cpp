@@ -303,7 +303,7 @@ constexpr std::size_t kBlock = 32;  // records per block
 #define FACET_BOUNDS_CLONES
 #endif
 
-// brushed: 123 nodes.
+// brushed: 125 nodes.
 FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const float* __restrict records, unsigned stride,
         const Table* table, double* __restrict value, double* __restrict bound,
         unsigned char* __restrict unstable) {
@@ -785,180 +785,190 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         }
         double v92[kBlock], e92[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v92[j] = 0.14285714285714285;
-            e92[j] = 0.0 + errConst(0.14285714285714285);
+            v92[j] = 2.0;
+            e92[j] = 0.0 + errConst(2.0);
         }
         double v93[kBlock], e93[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v93[j] = v89[j] * v92[j];
-            e93[j] = propMul(v89[j], v92[j], e89[j], e92[j]) + errRounded(v93[j]);
+            v93[j] = v89[j] - v92[j];
+            e93[j] = propSum(e89[j], e92[j]) + errRounded(v93[j]);
         }
         double v94[kBlock], e94[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v94[j] = 0.16666666666666666;
-            e94[j] = 0.0 + errConst(0.16666666666666666);
+            v94[j] = v89[j] / v93[j];
+            e94[j] = propDiv(v89[j], v93[j], e89[j], e93[j]) + errRounded(v94[j]);
         }
         double v95[kBlock], e95[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v95[j] = v94[j] + v93[j];
-            e95[j] = propSum(e94[j], e93[j]) + errRounded(v95[j]);
+            v95[j] = v94[j] * v94[j];
+            e95[j] = propMul(v94[j], v94[j], e94[j], e94[j]) + errRounded(v95[j]);
         }
         double v96[kBlock], e96[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v96[j] = v89[j] * v95[j];
-            e96[j] = propMul(v89[j], v95[j], e89[j], e95[j]) + errRounded(v96[j]);
+            v96[j] = 0.09090909090909091;
+            e96[j] = 0.0 + errConst(0.09090909090909091);
         }
         double v97[kBlock], e97[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v97[j] = 0.2;
-            e97[j] = 0.0 + errConst(0.2);
+            v97[j] = v95[j] * v96[j];
+            e97[j] = propMul(v95[j], v96[j], e95[j], e96[j]) + errRounded(v97[j]);
         }
         double v98[kBlock], e98[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v98[j] = v97[j] + v96[j];
-            e98[j] = propSum(e97[j], e96[j]) + errRounded(v98[j]);
+            v98[j] = 0.1111111111111111;
+            e98[j] = 0.0 + errConst(0.1111111111111111);
         }
         double v99[kBlock], e99[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v99[j] = v89[j] * v98[j];
-            e99[j] = propMul(v89[j], v98[j], e89[j], e98[j]) + errRounded(v99[j]);
+            v99[j] = v98[j] + v97[j];
+            e99[j] = propSum(e98[j], e97[j]) + errRounded(v99[j]);
         }
         double v100[kBlock], e100[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v100[j] = 0.25;
-            e100[j] = 0.0 + errConst(0.25);
+            v100[j] = v95[j] * v99[j];
+            e100[j] = propMul(v95[j], v99[j], e95[j], e99[j]) + errRounded(v100[j]);
         }
         double v101[kBlock], e101[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v101[j] = v100[j] + v99[j];
-            e101[j] = propSum(e100[j], e99[j]) + errRounded(v101[j]);
+            v101[j] = 0.14285714285714285;
+            e101[j] = 0.0 + errConst(0.14285714285714285);
         }
         double v102[kBlock], e102[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v102[j] = v89[j] * v101[j];
-            e102[j] = propMul(v89[j], v101[j], e89[j], e101[j]) + errRounded(v102[j]);
+            v102[j] = v101[j] + v100[j];
+            e102[j] = propSum(e101[j], e100[j]) + errRounded(v102[j]);
         }
         double v103[kBlock], e103[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v103[j] = 0.3333333333333333;
-            e103[j] = 0.0 + errConst(0.3333333333333333);
+            v103[j] = v95[j] * v102[j];
+            e103[j] = propMul(v95[j], v102[j], e95[j], e102[j]) + errRounded(v103[j]);
         }
         double v104[kBlock], e104[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v104[j] = v103[j] + v102[j];
-            e104[j] = propSum(e103[j], e102[j]) + errRounded(v104[j]);
+            v104[j] = 0.2;
+            e104[j] = 0.0 + errConst(0.2);
         }
         double v105[kBlock], e105[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v105[j] = v89[j] * v104[j];
-            e105[j] = propMul(v89[j], v104[j], e89[j], e104[j]) + errRounded(v105[j]);
+            v105[j] = v104[j] + v103[j];
+            e105[j] = propSum(e104[j], e103[j]) + errRounded(v105[j]);
         }
         double v106[kBlock], e106[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v106[j] = v42[j] + v105[j];
-            e106[j] = propSum(e42[j], e105[j]) + errRounded(v106[j]);
+            v106[j] = v95[j] * v105[j];
+            e106[j] = propMul(v95[j], v105[j], e95[j], e105[j]) + errRounded(v106[j]);
         }
         double v107[kBlock], e107[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v107[j] = v89[j] * v106[j];
-            e107[j] = propMul(v89[j], v106[j], e89[j], e106[j]) + errRounded(v107[j]);
+            v107[j] = 0.3333333333333333;
+            e107[j] = 0.0 + errConst(0.3333333333333333);
         }
         double v108[kBlock], e108[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v108[j] = v27[j] + v107[j];
-            e108[j] = propSum(e27[j], e107[j]) + errRounded(v108[j]);
+            v108[j] = v107[j] + v106[j];
+            e108[j] = propSum(e107[j], e106[j]) + errRounded(v108[j]);
         }
         double v109[kBlock], e109[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v109[j] = v89[j] * v108[j];
-            e109[j] = propMul(v89[j], v108[j], e89[j], e108[j]) + errRounded(v109[j]);
+            v109[j] = v95[j] * v108[j];
+            e109[j] = propMul(v95[j], v108[j], e95[j], e108[j]) + errRounded(v109[j]);
         }
         double v110[kBlock], e110[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v110[j] = -v109[j];
-            e110[j] = e109[j] + 0.0;
+            v110[j] = v27[j] + v109[j];
+            e110[j] = propSum(e27[j], e109[j]) + errRounded(v110[j]);
         }
         double v111[kBlock], e111[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v111[j] = v3[j] * v110[j];
-            e111[j] = propMul(v3[j], v110[j], e3[j], e110[j]) + errRounded(v111[j]);
+            v111[j] = v92[j] * v94[j];
+            e111[j] = propMul(v92[j], v94[j], e92[j], e94[j]) + errRounded(v111[j]);
         }
         double v112[kBlock], e112[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v112[j] = std::exp(v111[j]);
-            e112[j] = spread1(expD, v111[j], e111[j], v112[j]) + errLib(v112[j], T.exp, 0.0, true, T.ftz);
+            v112[j] = v111[j] * v110[j];
+            e112[j] = propMul(v111[j], v110[j], e111[j], e110[j]) + errRounded(v112[j]);
         }
         double v113[kBlock], e113[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v113[j] = powCall(v91[j], v3[j]);
-            e113[j] = propPow(v91[j], v3[j], e91[j], e3[j], v113[j]) + errLib(v113[j], T.pow, powExtra(v113[j], v3[j], T.log2_abs), true, T.ftz);
+            v113[j] = v3[j] * v112[j];
+            e113[j] = propMul(v3[j], v112[j], e3[j], e112[j]) + errRounded(v113[j]);
         }
         double v114[kBlock], e114[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v114[j] = (-0.00390625);
-            e114[j] = 0.0 + errConst((-0.00390625));
+            v114[j] = std::exp(v113[j]);
+            e114[j] = spread1(expD, v113[j], e113[j], v114[j]) + errLib(v114[j], T.exp, 0.0, true, T.ftz);
         }
         double v115[kBlock], e115[kBlock];
-        bool u115[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v115[j] = (v89[j] > v114[j]) ? 1.0 : 0.0;
-            u115[j] = unstableCompare(v89[j], v114[j], e89[j], e114[j]);
-            e115[j] = 0.0 + 0.0;
+            v115[j] = powCall(v91[j], v3[j]);
+            e115[j] = propPow(v91[j], v3[j], e91[j], e3[j], v115[j]) + errLib(v115[j], T.pow, powExtra(v115[j], v3[j], T.log2_abs), true, T.ftz);
         }
         double v116[kBlock], e116[kBlock];
-        bool u116[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v116[j] = v115[j] != 0 ? v112[j] : v113[j];
-            u116[j] = unstableSelect(v115[j], u115[j], false, false);
-            e116[j] = propSelect(v115[j], v112[j], v113[j], e112[j], e113[j], u115[j]) + 0.0;
+            v116[j] = (-0.0625);
+            e116[j] = 0.0 + errConst((-0.0625));
         }
         double v117[kBlock], e117[kBlock];
+        bool u117[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v117[j] = 0.00390625;
-            e117[j] = 0.0 + errConst(0.00390625);
+            v117[j] = (v89[j] > v116[j]) ? 1.0 : 0.0;
+            u117[j] = unstableCompare(v89[j], v116[j], e89[j], e116[j]);
+            e117[j] = 0.0 + 0.0;
         }
         double v118[kBlock], e118[kBlock];
         bool u118[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v118[j] = (v89[j] < v117[j]) ? 1.0 : 0.0;
-            u118[j] = unstableCompare(v89[j], v117[j], e89[j], e117[j]);
-            e118[j] = 0.0 + 0.0;
+            v118[j] = v117[j] != 0 ? v114[j] : v115[j];
+            u118[j] = unstableSelect(v117[j], u117[j], false, false);
+            e118[j] = propSelect(v117[j], v114[j], v115[j], e114[j], e115[j], u117[j]) + 0.0;
         }
         double v119[kBlock], e119[kBlock];
-        bool u119[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v119[j] = v118[j] != 0 ? v116[j] : v113[j];
-            u119[j] = unstableSelect(v118[j], u118[j], u116[j], false);
-            e119[j] = propSelect(v118[j], v116[j], v113[j], e116[j], e113[j], u118[j]) + 0.0;
+            v119[j] = 0.0625;
+            e119[j] = 0.0 + errConst(0.0625);
         }
         double v120[kBlock], e120[kBlock];
+        bool u120[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v120[j] = v54[j] * v119[j];
-            e120[j] = propMul(v54[j], v119[j], e54[j], e119[j]) + errRounded(v120[j]);
+            v120[j] = (v89[j] < v119[j]) ? 1.0 : 0.0;
+            u120[j] = unstableCompare(v89[j], v119[j], e89[j], e119[j]);
+            e120[j] = 0.0 + 0.0;
         }
         double v121[kBlock], e121[kBlock];
+        bool u121[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v121[j] = v55[j] * v119[j];
-            e121[j] = propMul(v55[j], v119[j], e55[j], e119[j]) + errRounded(v121[j]);
+            v121[j] = v120[j] != 0 ? v118[j] : v115[j];
+            u121[j] = unstableSelect(v120[j], u120[j], u118[j], false);
+            e121[j] = propSelect(v120[j], v118[j], v115[j], e118[j], e115[j], u120[j]) + 0.0;
         }
         double v122[kBlock], e122[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v122[j] = v56[j] * v119[j];
-            e122[j] = propMul(v56[j], v119[j], e56[j], e119[j]) + errRounded(v122[j]);
+            v122[j] = v54[j] * v121[j];
+            e122[j] = propMul(v54[j], v121[j], e54[j], e121[j]) + errRounded(v122[j]);
+        }
+        double v123[kBlock], e123[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v123[j] = v55[j] * v121[j];
+            e123[j] = propMul(v55[j], v121[j], e55[j], e121[j]) + errRounded(v123[j]);
+        }
+        double v124[kBlock], e124[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v124[j] = v56[j] * v121[j];
+            e124[j] = propMul(v56[j], v121[j], e56[j], e121[j]) + errRounded(v124[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
             const bool lit = v26[j] != 0;
             const bool flip = u26[j];
             bool any = false;
-            value[i * 3 + 0] = lit ? v120[j] : 0.0;
-            bound[i * 3 + 0] = laneBound(v120[j], e120[j], lit, flip);
+            value[i * 3 + 0] = lit ? v122[j] : 0.0;
+            bound[i * 3 + 0] = laneBound(v122[j], e122[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 1] = lit ? v121[j] : 0.0;
-            bound[i * 3 + 1] = laneBound(v121[j], e121[j], lit, flip);
+            value[i * 3 + 1] = lit ? v123[j] : 0.0;
+            bound[i * 3 + 1] = laneBound(v123[j], e123[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 2] = lit ? v122[j] : 0.0;
-            bound[i * 3 + 2] = laneBound(v122[j], e122[j], lit, flip);
+            value[i * 3 + 2] = lit ? v124[j] : 0.0;
+            bound[i * 3 + 2] = laneBound(v124[j], e124[j], lit, flip);
             any = any || flip;
             unstable[i] = any ? 1 : 0;
         }
@@ -1478,7 +1488,7 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
 
 extern "C" const FacetBoundsEntry* facet_bounds_brushed(std::size_t* count) {
     static const FacetBoundsEntry table[] = {
-        {"brushed", 123, bounds_model_brushed},
+        {"brushed", 125, bounds_model_brushed},
         {"brushed_aluminium", 94, bounds_material_brushed_aluminium},
     };
     *count = 2;

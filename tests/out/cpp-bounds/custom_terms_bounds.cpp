@@ -303,7 +303,7 @@ constexpr std::size_t kBlock = 32;  // records per block
 #define FACET_BOUNDS_CLONES
 #endif
 
-// toy: 103 nodes.
+// toy: 105 nodes.
 FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float* __restrict records, unsigned stride,
         const Table* table, double* __restrict value, double* __restrict bound,
         unsigned char* __restrict unstable) {
@@ -672,33 +672,33 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         }
         double v69[kBlock], e69[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v69[j] = 0.14285714285714285;
-            e69[j] = 0.0 + errConst(0.14285714285714285);
+            v69[j] = v68[j] - v28[j];
+            e69[j] = propSum(e68[j], e28[j]) + errRounded(v69[j]);
         }
         double v70[kBlock], e70[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v70[j] = v68[j] * v69[j];
-            e70[j] = propMul(v68[j], v69[j], e68[j], e69[j]) + errRounded(v70[j]);
+            v70[j] = v68[j] / v69[j];
+            e70[j] = propDiv(v68[j], v69[j], e68[j], e69[j]) + errRounded(v70[j]);
         }
         double v71[kBlock], e71[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v71[j] = 0.16666666666666666;
-            e71[j] = 0.0 + errConst(0.16666666666666666);
+            v71[j] = v70[j] * v70[j];
+            e71[j] = propMul(v70[j], v70[j], e70[j], e70[j]) + errRounded(v71[j]);
         }
         double v72[kBlock], e72[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v72[j] = v71[j] + v70[j];
-            e72[j] = propSum(e71[j], e70[j]) + errRounded(v72[j]);
+            v72[j] = 0.09090909090909091;
+            e72[j] = 0.0 + errConst(0.09090909090909091);
         }
         double v73[kBlock], e73[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v73[j] = v68[j] * v72[j];
-            e73[j] = propMul(v68[j], v72[j], e68[j], e72[j]) + errRounded(v73[j]);
+            v73[j] = v71[j] * v72[j];
+            e73[j] = propMul(v71[j], v72[j], e71[j], e72[j]) + errRounded(v73[j]);
         }
         double v74[kBlock], e74[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v74[j] = 0.2;
-            e74[j] = 0.0 + errConst(0.2);
+            v74[j] = 0.1111111111111111;
+            e74[j] = 0.0 + errConst(0.1111111111111111);
         }
         double v75[kBlock], e75[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -707,13 +707,13 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         }
         double v76[kBlock], e76[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v76[j] = v68[j] * v75[j];
-            e76[j] = propMul(v68[j], v75[j], e68[j], e75[j]) + errRounded(v76[j]);
+            v76[j] = v71[j] * v75[j];
+            e76[j] = propMul(v71[j], v75[j], e71[j], e75[j]) + errRounded(v76[j]);
         }
         double v77[kBlock], e77[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v77[j] = 0.25;
-            e77[j] = 0.0 + errConst(0.25);
+            v77[j] = 0.14285714285714285;
+            e77[j] = 0.0 + errConst(0.14285714285714285);
         }
         double v78[kBlock], e78[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -722,13 +722,13 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         }
         double v79[kBlock], e79[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v79[j] = v68[j] * v78[j];
-            e79[j] = propMul(v68[j], v78[j], e68[j], e78[j]) + errRounded(v79[j]);
+            v79[j] = v71[j] * v78[j];
+            e79[j] = propMul(v71[j], v78[j], e71[j], e78[j]) + errRounded(v79[j]);
         }
         double v80[kBlock], e80[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v80[j] = 0.3333333333333333;
-            e80[j] = 0.0 + errConst(0.3333333333333333);
+            v80[j] = 0.2;
+            e80[j] = 0.0 + errConst(0.2);
         }
         double v81[kBlock], e81[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -737,13 +737,13 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         }
         double v82[kBlock], e82[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v82[j] = v68[j] * v81[j];
-            e82[j] = propMul(v68[j], v81[j], e68[j], e81[j]) + errRounded(v82[j]);
+            v82[j] = v71[j] * v81[j];
+            e82[j] = propMul(v71[j], v81[j], e71[j], e81[j]) + errRounded(v82[j]);
         }
         double v83[kBlock], e83[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v83[j] = 0.5;
-            e83[j] = 0.0 + errConst(0.5);
+            v83[j] = 0.3333333333333333;
+            e83[j] = 0.0 + errConst(0.3333333333333333);
         }
         double v84[kBlock], e84[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -752,8 +752,8 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         }
         double v85[kBlock], e85[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v85[j] = v68[j] * v84[j];
-            e85[j] = propMul(v68[j], v84[j], e68[j], e84[j]) + errRounded(v85[j]);
+            v85[j] = v71[j] * v84[j];
+            e85[j] = propMul(v71[j], v84[j], e71[j], e84[j]) + errRounded(v85[j]);
         }
         double v86[kBlock], e86[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -762,105 +762,115 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         }
         double v87[kBlock], e87[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v87[j] = v68[j] * v86[j];
-            e87[j] = propMul(v68[j], v86[j], e68[j], e86[j]) + errRounded(v87[j]);
+            v87[j] = v28[j] * v70[j];
+            e87[j] = propMul(v28[j], v70[j], e28[j], e70[j]) + errRounded(v87[j]);
         }
         double v88[kBlock], e88[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v88[j] = -v87[j];
-            e88[j] = e87[j] + 0.0;
+            v88[j] = v87[j] * v86[j];
+            e88[j] = propMul(v87[j], v86[j], e87[j], e86[j]) + errRounded(v88[j]);
         }
         double v89[kBlock], e89[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v89[j] = v0[j] * v83[j];
-            e89[j] = propMul(v0[j], v83[j], e0[j], e83[j]) + errRounded(v89[j]);
+            v89[j] = 0.5;
+            e89[j] = 0.0 + errConst(0.5);
         }
         double v90[kBlock], e90[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v90[j] = v89[j] * v88[j];
-            e90[j] = propMul(v89[j], v88[j], e89[j], e88[j]) + errRounded(v90[j]);
+            v90[j] = v0[j] * v89[j];
+            e90[j] = propMul(v0[j], v89[j], e0[j], e89[j]) + errRounded(v90[j]);
         }
         double v91[kBlock], e91[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v91[j] = std::exp(v90[j]);
-            e91[j] = spread1(expD, v90[j], e90[j], v91[j]) + errLib(v91[j], T.exp, 0.0, true, T.ftz);
+            v91[j] = v90[j] * v88[j];
+            e91[j] = propMul(v90[j], v88[j], e90[j], e88[j]) + errRounded(v91[j]);
         }
         double v92[kBlock], e92[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v92[j] = powCall(v51[j], v0[j]);
-            e92[j] = propPow(v51[j], v0[j], e51[j], e0[j], v92[j]) + errLib(v92[j], T.pow, powExtra(v92[j], v0[j], T.log2_abs), true, T.ftz);
+            v92[j] = std::exp(v91[j]);
+            e92[j] = spread1(expD, v91[j], e91[j], v92[j]) + errLib(v92[j], T.exp, 0.0, true, T.ftz);
         }
         double v93[kBlock], e93[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v93[j] = 0.00390625;
-            e93[j] = 0.0 + errConst(0.00390625);
+            v93[j] = powCall(v51[j], v0[j]);
+            e93[j] = propPow(v51[j], v0[j], e51[j], e0[j], v93[j]) + errLib(v93[j], T.pow, powExtra(v93[j], v0[j], T.log2_abs), true, T.ftz);
         }
         double v94[kBlock], e94[kBlock];
-        bool u94[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v94[j] = (v68[j] < v93[j]) ? 1.0 : 0.0;
-            u94[j] = unstableCompare(v68[j], v93[j], e68[j], e93[j]);
-            e94[j] = 0.0 + 0.0;
+            v94[j] = 0.0625;
+            e94[j] = 0.0 + errConst(0.0625);
         }
         double v95[kBlock], e95[kBlock];
         bool u95[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v95[j] = v94[j] != 0 ? v91[j] : v92[j];
-            u95[j] = unstableSelect(v94[j], u94[j], false, false);
-            e95[j] = propSelect(v94[j], v91[j], v92[j], e91[j], e92[j], u94[j]) + 0.0;
+            v95[j] = (v68[j] < v94[j]) ? 1.0 : 0.0;
+            u95[j] = unstableCompare(v68[j], v94[j], e68[j], e94[j]);
+            e95[j] = 0.0 + 0.0;
         }
         double v96[kBlock], e96[kBlock];
         bool u96[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v96[j] = (v50[j] > v24[j]) ? 1.0 : 0.0;
-            u96[j] = unstableCompare(v50[j], v24[j], e50[j], e24[j]);
-            e96[j] = 0.0 + 0.0;
+            v96[j] = v95[j] != 0 ? v92[j] : v93[j];
+            u96[j] = unstableSelect(v95[j], u95[j], false, false);
+            e96[j] = propSelect(v95[j], v92[j], v93[j], e92[j], e93[j], u95[j]) + 0.0;
         }
         double v97[kBlock], e97[kBlock];
         bool u97[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v97[j] = v96[j] != 0 ? v95[j] : v92[j];
-            u97[j] = unstableSelect(v96[j], u96[j], u95[j], false);
-            e97[j] = propSelect(v96[j], v95[j], v92[j], e95[j], e92[j], u96[j]) + 0.0;
+            v97[j] = (v50[j] > v24[j]) ? 1.0 : 0.0;
+            u97[j] = unstableCompare(v50[j], v24[j], e50[j], e24[j]);
+            e97[j] = 0.0 + 0.0;
         }
         double v98[kBlock], e98[kBlock];
+        bool u98[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v98[j] = v54[j] * v97[j];
-            e98[j] = propMul(v54[j], v97[j], e54[j], e97[j]) + errRounded(v98[j]);
+            v98[j] = v97[j] != 0 ? v96[j] : v93[j];
+            u98[j] = unstableSelect(v97[j], u97[j], u96[j], false);
+            e98[j] = propSelect(v97[j], v96[j], v93[j], e96[j], e93[j], u97[j]) + 0.0;
         }
         double v99[kBlock], e99[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v99[j] = v77[j] * v98[j];
-            e99[j] = propMul(v77[j], v98[j], e77[j], e98[j]) + errRounded(v99[j]);
+            v99[j] = v54[j] * v98[j];
+            e99[j] = propMul(v54[j], v98[j], e54[j], e98[j]) + errRounded(v99[j]);
         }
         double v100[kBlock], e100[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v100[j] = v31[j] * v99[j];
-            e100[j] = propMul(v31[j], v99[j], e31[j], e99[j]) + errRounded(v100[j]);
+            v100[j] = 0.25;
+            e100[j] = 0.0 + errConst(0.25);
         }
         double v101[kBlock], e101[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v101[j] = v32[j] * v99[j];
-            e101[j] = propMul(v32[j], v99[j], e32[j], e99[j]) + errRounded(v101[j]);
+            v101[j] = v100[j] * v99[j];
+            e101[j] = propMul(v100[j], v99[j], e100[j], e99[j]) + errRounded(v101[j]);
         }
         double v102[kBlock], e102[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v102[j] = v33[j] * v99[j];
-            e102[j] = propMul(v33[j], v99[j], e33[j], e99[j]) + errRounded(v102[j]);
+            v102[j] = v31[j] * v101[j];
+            e102[j] = propMul(v31[j], v101[j], e31[j], e101[j]) + errRounded(v102[j]);
+        }
+        double v103[kBlock], e103[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v103[j] = v32[j] * v101[j];
+            e103[j] = propMul(v32[j], v101[j], e32[j], e101[j]) + errRounded(v103[j]);
+        }
+        double v104[kBlock], e104[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v104[j] = v33[j] * v101[j];
+            e104[j] = propMul(v33[j], v101[j], e33[j], e101[j]) + errRounded(v104[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
             const bool lit = v27[j] != 0;
             const bool flip = u27[j];
             bool any = false;
-            value[i * 3 + 0] = lit ? v100[j] : 0.0;
-            bound[i * 3 + 0] = laneBound(v100[j], e100[j], lit, flip);
+            value[i * 3 + 0] = lit ? v102[j] : 0.0;
+            bound[i * 3 + 0] = laneBound(v102[j], e102[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 1] = lit ? v101[j] : 0.0;
-            bound[i * 3 + 1] = laneBound(v101[j], e101[j], lit, flip);
+            value[i * 3 + 1] = lit ? v103[j] : 0.0;
+            bound[i * 3 + 1] = laneBound(v103[j], e103[j], lit, flip);
             any = any || flip;
-            value[i * 3 + 2] = lit ? v102[j] : 0.0;
-            bound[i * 3 + 2] = laneBound(v102[j], e102[j], lit, flip);
+            value[i * 3 + 2] = lit ? v104[j] : 0.0;
+            bound[i * 3 + 2] = laneBound(v104[j], e104[j], lit, flip);
             any = any || flip;
             unstable[i] = any ? 1 : 0;
         }
@@ -871,7 +881,7 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
 
 extern "C" const FacetBoundsEntry* facet_bounds_custom_terms(std::size_t* count) {
     static const FacetBoundsEntry table[] = {
-        {"toy", 103, bounds_model_toy},
+        {"toy", 105, bounds_model_toy},
     };
     *count = 1;
     return table;

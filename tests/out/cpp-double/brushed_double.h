@@ -125,9 +125,11 @@ inline glm::dvec3 model_brushed(const facet::GeometryD& g, glm::dvec3 tint, doub
     const double sin_v = std::sqrt(1.0 - (vt * vt));
     const double x = (lt + vt);
     const double t89 = ((x * x) / facet::lib::max((1.0 + (lt * vt)) + (sin_l * sin_v), 1.0e-30));
-    const double t113 = facet::lib::pow(facet::lib::max(0.0, 1.0 - t89), n);
-    const double t119 = ((t89 < 0.00390625) ? ((t89 > (-0.00390625)) ? std::exp(n * (-(t89 * (1.0 + (t89 * (0.5 + (t89 * (0.3333333333333333 + (t89 * (0.25 + (t89 * (0.2 + (t89 * (0.16666666666666666 + (t89 * 0.14285714285714285))))))))))))))) : t113) : t113);
-    return glm::dvec3(((tint.x + ((1.0 - tint.x) * t50)) * t119), ((tint.y + ((1.0 - tint.y) * t50)) * t119), ((tint.z + ((1.0 - tint.z) * t50)) * t119));
+    const double t94 = (t89 / (t89 - 2.0));
+    const double t95 = (t94 * t94);
+    const double t115 = facet::lib::pow(facet::lib::max(0.0, 1.0 - t89), n);
+    const double t121 = ((t89 < 0.0625) ? ((t89 > (-0.0625)) ? std::exp(n * ((2.0 * t94) * (1.0 + (t95 * (0.3333333333333333 + (t95 * (0.2 + (t95 * (0.14285714285714285 + (t95 * (0.1111111111111111 + (t95 * 0.09090909090909091)))))))))))) : t115) : t115);
+    return glm::dvec3(((tint.x + ((1.0 - tint.x) * t50)) * t121), ((tint.y + ((1.0 - tint.y) * t50)) * t121), ((tint.z + ((1.0 - tint.z) * t50)) * t121));
 }
 
 /// The parameters of model_brushed, at their declared defaults.
@@ -188,12 +190,14 @@ inline void model_brushed_batch(std::size_t count,
         const double sin_v = std::sqrt(1.0 - (vt * vt));
         const double x = (lt + vt);
         const double t89 = ((x * x) / facet::lib::max((1.0 + (lt * vt)) + (sin_l * sin_v), 1.0e-30));
-        const double t113 = facet::lib::pow(facet::lib::max(0.0, 1.0 - t89), n[i]);
-        const double t119 = ((t89 < 0.00390625) ? ((t89 > (-0.00390625)) ? std::exp(n[i] * (-(t89 * (1.0 + (t89 * (0.5 + (t89 * (0.3333333333333333 + (t89 * (0.25 + (t89 * (0.2 + (t89 * (0.16666666666666666 + (t89 * 0.14285714285714285))))))))))))))) : t113) : t113);
+        const double t94 = (t89 / (t89 - 2.0));
+        const double t95 = (t94 * t94);
+        const double t115 = facet::lib::pow(facet::lib::max(0.0, 1.0 - t89), n[i]);
+        const double t121 = ((t89 < 0.0625) ? ((t89 > (-0.0625)) ? std::exp(n[i] * ((2.0 * t94) * (1.0 + (t95 * (0.3333333333333333 + (t95 * (0.2 + (t95 * (0.14285714285714285 + (t95 * (0.1111111111111111 + (t95 * 0.09090909090909091)))))))))))) : t115) : t115);
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        const double res_r = ((tint_r[i] + ((1.0 - tint_r[i]) * t50)) * t119);
-        const double res_g = ((tint_g[i] + ((1.0 - tint_g[i]) * t50)) * t119);
-        const double res_b = ((tint_b[i] + ((1.0 - tint_b[i]) * t50)) * t119);
+        const double res_r = ((tint_r[i] + ((1.0 - tint_r[i]) * t50)) * t121);
+        const double res_g = ((tint_g[i] + ((1.0 - tint_g[i]) * t50)) * t121);
+        const double res_b = ((tint_b[i] + ((1.0 - tint_b[i]) * t50)) * t121);
         out_r[i] = facet::lib::keep(lit, res_r);
         out_g[i] = facet::lib::keep(lit, res_g);
         out_b[i] = facet::lib::keep(lit, res_b);

@@ -113,8 +113,10 @@ inline double term_cosine_lobe(const facet::GeometryD& g, double m) {
     const double t38 = ((g.N.z * H_x) - (g.N.x * H_z));
     const double t41 = ((g.N.x * H_y) - (g.N.y * H_x));
     const double t46 = (((t35 * t35) + (t38 * t38)) + (t41 * t41));
-    const double t71 = facet::lib::pow(c, m);
-    return (((m + 2.0) / 6.283185307179586) * ((NoH > 0.0) ? ((t46 < 0.00390625) ? std::exp((m * 0.5) * (-(t46 * (1.0 + (t46 * (0.5 + (t46 * (0.3333333333333333 + (t46 * (0.25 + (t46 * (0.2 + (t46 * (0.16666666666666666 + (t46 * 0.14285714285714285))))))))))))))) : t71) : t71));
+    const double t48 = (t46 / (t46 - 2.0));
+    const double t49 = (t48 * t48);
+    const double t72 = facet::lib::pow(c, m);
+    return (((m + 2.0) / 6.283185307179586) * ((NoH > 0.0) ? ((t46 < 0.0625) ? std::exp((m * 0.5) * ((2.0 * t48) * (1.0 + (t49 * (0.3333333333333333 + (t49 * (0.2 + (t49 * (0.14285714285714285 + (t49 * (0.1111111111111111 + (t49 * 0.09090909090909091)))))))))))) : t72) : t72));
 }
 
 /// Batched term_cosine_lobe: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -149,10 +151,12 @@ inline void term_cosine_lobe_batch(std::size_t count,
         const double t38 = ((N_z[i] * H_x) - (N_x[i] * H_z));
         const double t41 = ((N_x[i] * H_y) - (N_y[i] * H_x));
         const double t46 = (((t35 * t35) + (t38 * t38)) + (t41 * t41));
-        const double t71 = facet::lib::pow(c, m[i]);
-        out_r[i] = (((m[i] + 2.0) / 6.283185307179586) * ((NoH > 0.0) ? ((t46 < 0.00390625) ? std::exp((m[i] * 0.5) * (-(t46 * (1.0 + (t46 * (0.5 + (t46 * (0.3333333333333333 + (t46 * (0.25 + (t46 * (0.2 + (t46 * (0.16666666666666666 + (t46 * 0.14285714285714285))))))))))))))) : t71) : t71));
-        out_g[i] = (((m[i] + 2.0) / 6.283185307179586) * ((NoH > 0.0) ? ((t46 < 0.00390625) ? std::exp((m[i] * 0.5) * (-(t46 * (1.0 + (t46 * (0.5 + (t46 * (0.3333333333333333 + (t46 * (0.25 + (t46 * (0.2 + (t46 * (0.16666666666666666 + (t46 * 0.14285714285714285))))))))))))))) : t71) : t71));
-        out_b[i] = (((m[i] + 2.0) / 6.283185307179586) * ((NoH > 0.0) ? ((t46 < 0.00390625) ? std::exp((m[i] * 0.5) * (-(t46 * (1.0 + (t46 * (0.5 + (t46 * (0.3333333333333333 + (t46 * (0.25 + (t46 * (0.2 + (t46 * (0.16666666666666666 + (t46 * 0.14285714285714285))))))))))))))) : t71) : t71));
+        const double t48 = (t46 / (t46 - 2.0));
+        const double t49 = (t48 * t48);
+        const double t72 = facet::lib::pow(c, m[i]);
+        out_r[i] = (((m[i] + 2.0) / 6.283185307179586) * ((NoH > 0.0) ? ((t46 < 0.0625) ? std::exp((m[i] * 0.5) * ((2.0 * t48) * (1.0 + (t49 * (0.3333333333333333 + (t49 * (0.2 + (t49 * (0.14285714285714285 + (t49 * (0.1111111111111111 + (t49 * 0.09090909090909091)))))))))))) : t72) : t72));
+        out_g[i] = (((m[i] + 2.0) / 6.283185307179586) * ((NoH > 0.0) ? ((t46 < 0.0625) ? std::exp((m[i] * 0.5) * ((2.0 * t48) * (1.0 + (t49 * (0.3333333333333333 + (t49 * (0.2 + (t49 * (0.14285714285714285 + (t49 * (0.1111111111111111 + (t49 * 0.09090909090909091)))))))))))) : t72) : t72));
+        out_b[i] = (((m[i] + 2.0) / 6.283185307179586) * ((NoH > 0.0) ? ((t46 < 0.0625) ? std::exp((m[i] * 0.5) * ((2.0 * t48) * (1.0 + (t49 * (0.3333333333333333 + (t49 * (0.2 + (t49 * (0.14285714285714285 + (t49 * (0.1111111111111111 + (t49 * 0.09090909090909091)))))))))))) : t72) : t72));
     }
 }
 
@@ -240,10 +244,12 @@ inline glm::dvec3 model_toy(const facet::GeometryD& g, double m, bool bright, gl
     const double t60 = ((g.N.z * H_x) - (g.N.x * H_z));
     const double t63 = ((g.N.x * H_y) - (g.N.y * H_x));
     const double t68 = (((t57 * t57) + (t60 * t60)) + (t63 * t63));
-    const double t92 = facet::lib::pow(c, m);
+    const double t70 = (t68 / (t68 - 2.0));
+    const double t71 = (t70 * t70);
+    const double t93 = facet::lib::pow(c, m);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    const double t99 = (0.25 * (((m + 2.0) / 6.283185307179586) * ((NoH > 0.0) ? ((t68 < 0.00390625) ? std::exp((m * 0.5) * (-(t68 * (1.0 + (t68 * (0.5 + (t68 * (0.3333333333333333 + (t68 * (0.25 + (t68 * (0.2 + (t68 * (0.16666666666666666 + (t68 * 0.14285714285714285))))))))))))))) : t92) : t92)));
-    return glm::dvec3(((tint.x * boost) * t99), ((tint.y * boost) * t99), ((tint.z * boost) * t99));
+    const double t101 = (0.25 * (((m + 2.0) / 6.283185307179586) * ((NoH > 0.0) ? ((t68 < 0.0625) ? std::exp((m * 0.5) * ((2.0 * t70) * (1.0 + (t71 * (0.3333333333333333 + (t71 * (0.2 + (t71 * (0.14285714285714285 + (t71 * (0.1111111111111111 + (t71 * 0.09090909090909091)))))))))))) : t93) : t93)));
+    return glm::dvec3(((tint.x * boost) * t101), ((tint.y * boost) * t101), ((tint.z * boost) * t101));
 }
 
 /// The parameters of model_toy, at their declared defaults.
@@ -300,13 +306,15 @@ inline void model_toy_batch(std::size_t count,
         const double t60 = ((N_z[i] * H_x) - (N_x[i] * H_z));
         const double t63 = ((N_x[i] * H_y) - (N_y[i] * H_x));
         const double t68 = (((t57 * t57) + (t60 * t60)) + (t63 * t63));
-        const double t92 = facet::lib::pow(c, m[i]);
+        const double t70 = (t68 / (t68 - 2.0));
+        const double t71 = (t70 * t70);
+        const double t93 = facet::lib::pow(c, m[i]);
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-        const double t99 = (0.25 * (((m[i] + 2.0) / 6.283185307179586) * ((NoH > 0.0) ? ((t68 < 0.00390625) ? std::exp((m[i] * 0.5) * (-(t68 * (1.0 + (t68 * (0.5 + (t68 * (0.3333333333333333 + (t68 * (0.25 + (t68 * (0.2 + (t68 * (0.16666666666666666 + (t68 * 0.14285714285714285))))))))))))))) : t92) : t92)));
+        const double t101 = (0.25 * (((m[i] + 2.0) / 6.283185307179586) * ((NoH > 0.0) ? ((t68 < 0.0625) ? std::exp((m[i] * 0.5) * ((2.0 * t70) * (1.0 + (t71 * (0.3333333333333333 + (t71 * (0.2 + (t71 * (0.14285714285714285 + (t71 * (0.1111111111111111 + (t71 * 0.09090909090909091)))))))))))) : t93) : t93)));
         const bool lit = ((NoL > 0.0) && (NoV > 0.0));
-        const double res_r = ((tint_r[i] * boost) * t99);
-        const double res_g = ((tint_g[i] * boost) * t99);
-        const double res_b = ((tint_b[i] * boost) * t99);
+        const double res_r = ((tint_r[i] * boost) * t101);
+        const double res_g = ((tint_g[i] * boost) * t101);
+        const double res_b = ((tint_b[i] * boost) * t101);
         out_r[i] = facet::lib::keep(lit, res_r);
         out_g[i] = facet::lib::keep(lit, res_g);
         out_b[i] = facet::lib::keep(lit, res_b);

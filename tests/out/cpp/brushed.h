@@ -126,9 +126,11 @@ inline glm::vec3 model_brushed(const facet::Geometry& g, glm::vec3 tint, float n
     const float sin_v = std::sqrt(1.0f - (vt * vt));
     const float x = (lt + vt);
     const float t89 = ((x * x) / facet::lib::max((1.0f + (lt * vt)) + (sin_l * sin_v), 1.0e-30f));
-    const float t113 = facet::lib::pow(facet::lib::max(0.0f, 1.0f - t89), n);
-    const float t119 = ((t89 < 0.00390625f) ? ((t89 > (-0.00390625f)) ? std::exp(n * (-(t89 * (1.0f + (t89 * (0.5f + (t89 * (0.33333334f + (t89 * (0.25f + (t89 * (0.2f + (t89 * (0.16666667f + (t89 * 0.14285715f))))))))))))))) : t113) : t113);
-    return glm::vec3(((tint.x + ((1.0f - tint.x) * t50)) * t119), ((tint.y + ((1.0f - tint.y) * t50)) * t119), ((tint.z + ((1.0f - tint.z) * t50)) * t119));
+    const float t94 = (t89 / (t89 - 2.0f));
+    const float t95 = (t94 * t94);
+    const float t115 = facet::lib::pow(facet::lib::max(0.0f, 1.0f - t89), n);
+    const float t121 = ((t89 < 0.0625f) ? ((t89 > (-0.0625f)) ? std::exp(n * ((2.0f * t94) * (1.0f + (t95 * (0.33333334f + (t95 * (0.2f + (t95 * (0.14285715f + (t95 * (0.11111111f + (t95 * 0.09090909f)))))))))))) : t115) : t115);
+    return glm::vec3(((tint.x + ((1.0f - tint.x) * t50)) * t121), ((tint.y + ((1.0f - tint.y) * t50)) * t121), ((tint.z + ((1.0f - tint.z) * t50)) * t121));
 }
 
 /// The parameters of model_brushed, at their declared defaults.
@@ -189,12 +191,14 @@ inline void model_brushed_batch(std::size_t count,
         const float sin_v = std::sqrt(1.0f - (vt * vt));
         const float x = (lt + vt);
         const float t89 = ((x * x) / facet::lib::max((1.0f + (lt * vt)) + (sin_l * sin_v), 1.0e-30f));
-        const float t113 = facet::lib::pow(facet::lib::max(0.0f, 1.0f - t89), n[i]);
-        const float t119 = ((t89 < 0.00390625f) ? ((t89 > (-0.00390625f)) ? std::exp(n[i] * (-(t89 * (1.0f + (t89 * (0.5f + (t89 * (0.33333334f + (t89 * (0.25f + (t89 * (0.2f + (t89 * (0.16666667f + (t89 * 0.14285715f))))))))))))))) : t113) : t113);
+        const float t94 = (t89 / (t89 - 2.0f));
+        const float t95 = (t94 * t94);
+        const float t115 = facet::lib::pow(facet::lib::max(0.0f, 1.0f - t89), n[i]);
+        const float t121 = ((t89 < 0.0625f) ? ((t89 > (-0.0625f)) ? std::exp(n[i] * ((2.0f * t94) * (1.0f + (t95 * (0.33333334f + (t95 * (0.2f + (t95 * (0.14285715f + (t95 * (0.11111111f + (t95 * 0.09090909f)))))))))))) : t115) : t115);
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        const float res_r = ((tint_r[i] + ((1.0f - tint_r[i]) * t50)) * t119);
-        const float res_g = ((tint_g[i] + ((1.0f - tint_g[i]) * t50)) * t119);
-        const float res_b = ((tint_b[i] + ((1.0f - tint_b[i]) * t50)) * t119);
+        const float res_r = ((tint_r[i] + ((1.0f - tint_r[i]) * t50)) * t121);
+        const float res_g = ((tint_g[i] + ((1.0f - tint_g[i]) * t50)) * t121);
+        const float res_b = ((tint_b[i] + ((1.0f - tint_b[i]) * t50)) * t121);
         out_r[i] = facet::lib::keep(lit, res_r);
         out_g[i] = facet::lib::keep(lit, res_g);
         out_b[i] = facet::lib::keep(lit, res_b);

@@ -114,8 +114,10 @@ inline float term_cosine_lobe(const facet::Geometry& g, float m) {
     const float t38 = ((g.N.z * H_x) - (g.N.x * H_z));
     const float t41 = ((g.N.x * H_y) - (g.N.y * H_x));
     const float t46 = (((t35 * t35) + (t38 * t38)) + (t41 * t41));
-    const float t71 = facet::lib::pow(c, m);
-    return (((m + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t46 < 0.00390625f) ? std::exp((m * 0.5f) * (-(t46 * (1.0f + (t46 * (0.5f + (t46 * (0.33333334f + (t46 * (0.25f + (t46 * (0.2f + (t46 * (0.16666667f + (t46 * 0.14285715f))))))))))))))) : t71) : t71));
+    const float t48 = (t46 / (t46 - 2.0f));
+    const float t49 = (t48 * t48);
+    const float t72 = facet::lib::pow(c, m);
+    return (((m + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t46 < 0.0625f) ? std::exp((m * 0.5f) * ((2.0f * t48) * (1.0f + (t49 * (0.33333334f + (t49 * (0.2f + (t49 * (0.14285715f + (t49 * (0.11111111f + (t49 * 0.09090909f)))))))))))) : t72) : t72));
 }
 
 /// Batched term_cosine_lobe: structure of arrays, one element per sample (bool parameters as 0/1).
@@ -150,10 +152,12 @@ inline void term_cosine_lobe_batch(std::size_t count,
         const float t38 = ((N_z[i] * H_x) - (N_x[i] * H_z));
         const float t41 = ((N_x[i] * H_y) - (N_y[i] * H_x));
         const float t46 = (((t35 * t35) + (t38 * t38)) + (t41 * t41));
-        const float t71 = facet::lib::pow(c, m[i]);
-        out_r[i] = (((m[i] + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t46 < 0.00390625f) ? std::exp((m[i] * 0.5f) * (-(t46 * (1.0f + (t46 * (0.5f + (t46 * (0.33333334f + (t46 * (0.25f + (t46 * (0.2f + (t46 * (0.16666667f + (t46 * 0.14285715f))))))))))))))) : t71) : t71));
-        out_g[i] = (((m[i] + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t46 < 0.00390625f) ? std::exp((m[i] * 0.5f) * (-(t46 * (1.0f + (t46 * (0.5f + (t46 * (0.33333334f + (t46 * (0.25f + (t46 * (0.2f + (t46 * (0.16666667f + (t46 * 0.14285715f))))))))))))))) : t71) : t71));
-        out_b[i] = (((m[i] + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t46 < 0.00390625f) ? std::exp((m[i] * 0.5f) * (-(t46 * (1.0f + (t46 * (0.5f + (t46 * (0.33333334f + (t46 * (0.25f + (t46 * (0.2f + (t46 * (0.16666667f + (t46 * 0.14285715f))))))))))))))) : t71) : t71));
+        const float t48 = (t46 / (t46 - 2.0f));
+        const float t49 = (t48 * t48);
+        const float t72 = facet::lib::pow(c, m[i]);
+        out_r[i] = (((m[i] + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t46 < 0.0625f) ? std::exp((m[i] * 0.5f) * ((2.0f * t48) * (1.0f + (t49 * (0.33333334f + (t49 * (0.2f + (t49 * (0.14285715f + (t49 * (0.11111111f + (t49 * 0.09090909f)))))))))))) : t72) : t72));
+        out_g[i] = (((m[i] + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t46 < 0.0625f) ? std::exp((m[i] * 0.5f) * ((2.0f * t48) * (1.0f + (t49 * (0.33333334f + (t49 * (0.2f + (t49 * (0.14285715f + (t49 * (0.11111111f + (t49 * 0.09090909f)))))))))))) : t72) : t72));
+        out_b[i] = (((m[i] + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t46 < 0.0625f) ? std::exp((m[i] * 0.5f) * ((2.0f * t48) * (1.0f + (t49 * (0.33333334f + (t49 * (0.2f + (t49 * (0.14285715f + (t49 * (0.11111111f + (t49 * 0.09090909f)))))))))))) : t72) : t72));
     }
 }
 
@@ -241,10 +245,12 @@ inline glm::vec3 model_toy(const facet::Geometry& g, float m, bool bright, glm::
     const float t60 = ((g.N.z * H_x) - (g.N.x * H_z));
     const float t63 = ((g.N.x * H_y) - (g.N.y * H_x));
     const float t68 = (((t57 * t57) + (t60 * t60)) + (t63 * t63));
-    const float t92 = facet::lib::pow(c, m);
+    const float t70 = (t68 / (t68 - 2.0f));
+    const float t71 = (t70 * t70);
+    const float t93 = facet::lib::pow(c, m);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    const float t99 = (0.25f * (((m + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t68 < 0.00390625f) ? std::exp((m * 0.5f) * (-(t68 * (1.0f + (t68 * (0.5f + (t68 * (0.33333334f + (t68 * (0.25f + (t68 * (0.2f + (t68 * (0.16666667f + (t68 * 0.14285715f))))))))))))))) : t92) : t92)));
-    return glm::vec3(((tint.x * boost) * t99), ((tint.y * boost) * t99), ((tint.z * boost) * t99));
+    const float t101 = (0.25f * (((m + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t68 < 0.0625f) ? std::exp((m * 0.5f) * ((2.0f * t70) * (1.0f + (t71 * (0.33333334f + (t71 * (0.2f + (t71 * (0.14285715f + (t71 * (0.11111111f + (t71 * 0.09090909f)))))))))))) : t93) : t93)));
+    return glm::vec3(((tint.x * boost) * t101), ((tint.y * boost) * t101), ((tint.z * boost) * t101));
 }
 
 /// The parameters of model_toy, at their declared defaults.
@@ -301,13 +307,15 @@ inline void model_toy_batch(std::size_t count,
         const float t60 = ((N_z[i] * H_x) - (N_x[i] * H_z));
         const float t63 = ((N_x[i] * H_y) - (N_y[i] * H_x));
         const float t68 = (((t57 * t57) + (t60 * t60)) + (t63 * t63));
-        const float t92 = facet::lib::pow(c, m[i]);
+        const float t70 = (t68 / (t68 - 2.0f));
+        const float t71 = (t70 * t70);
+        const float t93 = facet::lib::pow(c, m[i]);
         // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-        const float t99 = (0.25f * (((m[i] + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t68 < 0.00390625f) ? std::exp((m[i] * 0.5f) * (-(t68 * (1.0f + (t68 * (0.5f + (t68 * (0.33333334f + (t68 * (0.25f + (t68 * (0.2f + (t68 * (0.16666667f + (t68 * 0.14285715f))))))))))))))) : t92) : t92)));
+        const float t101 = (0.25f * (((m[i] + 2.0f) / 6.2831855f) * ((NoH > 0.0f) ? ((t68 < 0.0625f) ? std::exp((m[i] * 0.5f) * ((2.0f * t70) * (1.0f + (t71 * (0.33333334f + (t71 * (0.2f + (t71 * (0.14285715f + (t71 * (0.11111111f + (t71 * 0.09090909f)))))))))))) : t93) : t93)));
         const bool lit = ((NoL > 0.0f) && (NoV > 0.0f));
-        const float res_r = ((tint_r[i] * boost) * t99);
-        const float res_g = ((tint_g[i] * boost) * t99);
-        const float res_b = ((tint_b[i] * boost) * t99);
+        const float res_r = ((tint_r[i] * boost) * t101);
+        const float res_g = ((tint_g[i] * boost) * t101);
+        const float res_b = ((tint_b[i] * boost) * t101);
         out_r[i] = facet::lib::keep(lit, res_r);
         out_g[i] = facet::lib::keep(lit, res_g);
         out_b[i] = facet::lib::keep(lit, res_b);

@@ -83,11 +83,13 @@ vec3 facet_brushed(FacetGeometry g, vec3 tint, float n) {
     precise float sin_v = sqrt(1.0 - (vt * vt));
     precise float x = (lt + vt);
     precise float t89 = ((x * x) / facet_max((1.0 + (lt * vt)) + (sin_l * sin_v), 1.0e-30));
-    precise float t113 = facet_pow(facet_max(0.0, 1.0 - t89), n);
-    precise float t119 = ((t89 < 0.00390625) ? ((t89 > (-0.00390625)) ? exp(n * (-(t89 * (1.0 + (t89 * (0.5 + (t89 * (0.33333334 + (t89 * (0.25 + (t89 * (0.2 + (t89 * (0.16666667 + (t89 * 0.14285715))))))))))))))) : t113) : t113);
-    precise float facet_f_r = ((tint.r + ((1.0 - tint.r) * t50)) * t119);
-    precise float facet_f_g = ((tint.g + ((1.0 - tint.g) * t50)) * t119);
-    precise float facet_f_b = ((tint.b + ((1.0 - tint.b) * t50)) * t119);
+    precise float t94 = (t89 / (t89 - 2.0));
+    precise float t95 = (t94 * t94);
+    precise float t115 = facet_pow(facet_max(0.0, 1.0 - t89), n);
+    precise float t121 = ((t89 < 0.0625) ? ((t89 > (-0.0625)) ? exp(n * ((2.0 * t94) * (1.0 + (t95 * (0.33333334 + (t95 * (0.2 + (t95 * (0.14285715 + (t95 * (0.11111111 + (t95 * 0.09090909)))))))))))) : t115) : t115);
+    precise float facet_f_r = ((tint.r + ((1.0 - tint.r) * t50)) * t121);
+    precise float facet_f_g = ((tint.g + ((1.0 - tint.g) * t50)) * t121);
+    precise float facet_f_b = ((tint.b + ((1.0 - tint.b) * t50)) * t121);
     return vec3(facet_f_r, facet_f_g, facet_f_b);
 }
 

@@ -74,12 +74,14 @@ vec3 facet_toy(FacetGeometry g, float m, bool bright, vec3 tint) {
     precise float t60 = ((g.N.z * H_x) - (g.N.x * H_z));
     precise float t63 = ((g.N.x * H_y) - (g.N.y * H_x));
     precise float t68 = (((t57 * t57) + (t60 * t60)) + (t63 * t63));
-    precise float t92 = facet_pow(c, m);
+    precise float t70 = (t68 / (t68 - 2.0));
+    precise float t71 = (t70 * t70);
+    precise float t93 = facet_pow(c, m);
     // microfacet: F * G * D / (4 NoL NoV), or F * Vis * D
-    precise float t99 = (0.25 * (((m + 2.0) / 6.2831855) * ((NoH > 0.0) ? ((t68 < 0.00390625) ? exp((m * 0.5) * (-(t68 * (1.0 + (t68 * (0.5 + (t68 * (0.33333334 + (t68 * (0.25 + (t68 * (0.2 + (t68 * (0.16666667 + (t68 * 0.14285715))))))))))))))) : t92) : t92)));
-    precise float facet_f_r = ((tint.r * boost) * t99);
-    precise float facet_f_g = ((tint.g * boost) * t99);
-    precise float facet_f_b = ((tint.b * boost) * t99);
+    precise float t101 = (0.25 * (((m + 2.0) / 6.2831855) * ((NoH > 0.0) ? ((t68 < 0.0625) ? exp((m * 0.5) * ((2.0 * t70) * (1.0 + (t71 * (0.33333334 + (t71 * (0.2 + (t71 * (0.14285715 + (t71 * (0.11111111 + (t71 * 0.09090909)))))))))))) : t93) : t93)));
+    precise float facet_f_r = ((tint.r * boost) * t101);
+    precise float facet_f_g = ((tint.g * boost) * t101);
+    precise float facet_f_b = ((tint.b * boost) * t101);
     return vec3(facet_f_r, facet_f_g, facet_f_b);
 }
 

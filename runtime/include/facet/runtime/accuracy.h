@@ -28,11 +28,10 @@ struct AccuracyOptions {
     /// u = 2^-24: more than k roundings of the inputs' own error (the floor kappa >= 1: one
     /// rounding of the result is always allowed).
     double k = 64;
-    /// A check fails on an avoidable error above this relative error: 1e-3 (it was 1 %, the size
-    /// of the losses the rewrites removed). Issue 9's goal is 1e-5; the one guarded function of
-    /// the library above that is kelemen's G (3.4e-4 in the lab's table, at grazing L ≈ −V:
-    /// NoL and NoV each cancel, their product does not need to), so 1e-5 would fail it: not yet.
-    double fail_above = 1e-3;
+    /// A check fails on an avoidable error above this relative error: 1e-5, issue 9's goal (it
+    /// was 1 %, the size of the losses the rewrites removed, then 1e-3 while kelemen's G lost
+    /// 3.4e-4 at grazing L ≈ −V). The lab's table finds no avoidable value in the library.
+    double fail_above = 1e-5;
     /// The exact reference's arithmetic (exact.h): double-double, MPFR where a sample's value
     /// leaves a pair's range; ExactArithmetic::Mpfr for MPFR throughout (the oracle).
     ExactArithmetic arithmetic = ExactArithmetic::DoubleDouble;
@@ -51,20 +50,25 @@ struct AccuracyCell {
     /// <= 1e-6 (issue 9's goal: within 1e-5 there): what evaluation lost, not the inputs.
     double max_rel_conditioned = 0;
     double max_avoidable = 0;  // the largest relative error among the avoidable values
-    /// The value with the largest error over its allowance (e / (k · max(kappa, 1) · u)).
+    /// A value and its sample's record.
     struct Worst {
         size_t sample = 0;
         int channel = 0;
         double got = 0, exact = 0, as_given = 0, rel = 0, kappa_u = 0;
         std::vector<float> inputs;
-    } worst;
+    };
+    /// The value with the largest error over its allowance (e / (k · max(kappa, 1) · u)).
+    Worst worst;
+    /// The value of max_rel_conditioned (its sample's record empty if no value had kappa · u
+    /// <= 1e-6): where the goal's measure is worst.
+    Worst worst_conditioned;
 };
 
 struct AccuracyReport {
     bool ran = false;
     size_t samples = 0;  // the subset's size
     double seconds = 0;  // the exact reference's time
-    double k = 64, fail_above = 1e-3;
+    double k = 64, fail_above = 1e-5;
     ExactArithmetic arithmetic = ExactArithmetic::DoubleDouble;  // the reference's
     std::vector<AccuracyCell> cells;  // per backend: "all" first, then each region present
     bool fails() const;
