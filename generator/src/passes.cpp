@@ -126,12 +126,13 @@ namespace {
 
 /// The rules whose output no rule matches again, so that running them twice changes nothing:
 /// every default rule except sqrt1pm1, whose fallback branch (x >= 2^64) is its own pattern
-/// sqrt(1 + x) - 1 and would be wrapped in a second select, and pow_cosine and pow_one_minus,
-/// likewise (their fallback is the pow), which must also wait until integer powers are
-/// multiplications: a material's pow(c, 60) must not become an exp. Both run once, late.
+/// sqrt(1 + x) - 1 and would be wrapped in a second select, expm1 likewise (1 - exp(y) beyond
+/// the series), and pow_cosine and pow_one_minus, likewise (their fallback is the pow), which
+/// must also wait until integer powers are multiplications: a material's pow(c, 60) must not
+/// become an exp. They run once, late.
 Function rewriteBeforeFolding(const Function& fn) {
     AccuracyRewrites rules = defaultAccuracyRewrites();
-    rules.sqrt1pm1 = false;
+    rules.sqrt1pm1 = rules.expm1 = false;
     rules.pow_cosine = rules.pow_one_minus = false;
     return rewriteForAccuracy(fn, rules);
 }

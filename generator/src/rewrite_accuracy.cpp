@@ -5,6 +5,7 @@
 // comparisons and selects, which every target rounds the same way, so lavapipe and the CPU
 // still agree bit for bit where they did. docs/ACCURACY.md has the measured gains.
 #include <cmath>
+#include <vector>
 
 #include "facet/passes.h"
 #include "facet/semantics.h"
@@ -284,6 +285,40 @@ class Rewriter {
         return b.op(Op::Select, b.op(Op::Lt, map_[x], b.constant(0x1p64)), conj, plain);
     }
 
+    /// Rule expm1: 1 − exp(y) = −expm1(y) and exp(y) − 1 = expm1(y), with expm1(y) =
+    /// y (1 + y/2 + y²/6 + ... + y⁹/10!) where |y| < 2^-4, as written elsewhere. Near y = 0 the
+    /// left sides cancel: exp(y) rounds to ~6e-8 absolute near 1, so in float 1 − exp(−x) is
+    /// off by ~6e-8 / x (0 below x = 2^-25), where the series keeps y's own accuracy (a few
+    /// ulps). The cut terms are below y^10/11! < 2.3e-20 of the sum: nothing in double either.
+    /// Domain: y any (NaN takes the written form, NaN either way). Late run only: the fallback
+    /// is its own pattern.
+    uint32_t expm1(Builder& b, const Node& n) {
+        if (n.op != Op::Sub) return kNone;
+        bool negate;
+        uint32_t e;
+        if (isConst(n.a, 1.0) && at(n.b).op == Op::Exp)
+            negate = true, e = n.b;
+        else if (isConst(n.b, 1.0) && at(n.a).op == Op::Exp)
+            negate = false, e = n.a;
+        else
+            return kNone;
+        auto k = [&](double x) { return b.constant(x); };
+        const uint32_t y = map_[at(e).a];
+        // Horner from the last term: 1/9! + y/10!, then 1/8! + y (...), ..., 1 + y (...).
+        double fact = 1;
+        std::vector<double> inv(11);  // inv[j] = 1/j!
+        for (int j = 0; j <= 10; ++j) {
+            if (j > 0) fact *= j;
+            inv[j] = 1 / fact;
+        }
+        uint32_t poly = b.op(Op::Add, k(inv[9]), b.op(Op::Mul, y, k(inv[10])));
+        for (int j = 8; j >= 1; --j) poly = b.op(Op::Add, k(inv[j]), b.op(Op::Mul, y, poly));
+        uint32_t series = b.op(Op::Mul, y, poly);
+        if (negate) series = b.op(Op::Neg, series);
+        const uint32_t plain = b.op(Op::Sub, map_[n.a], map_[n.b]);
+        return b.op(Op::Select, b.op(Op::Lt, b.op(Op::Abs, y), k(0x1p-4)), series, plain);
+    }
+
     /// log(1 − s) = 2 atanh(z), z = s / (s − 2) (so that (1 + z) / (1 − z) = 1 − s), with
     /// atanh(z) = z (1 + z²/3 + z⁴/5 + ... + z¹⁰/11) + O(z¹³), for |s| < 2^-4 (pow_cosine's
     /// and pow_one_minus' range), built in b. There |z| < 2^-4 / (2 − 2^-4) < 0.0323, z² <
@@ -411,6 +446,7 @@ class Rewriter {
         if (r == kNone && rules_.half_angle) r = halfAngle(b, n);
         if (r == kNone && rules_.pow_cosine) r = powCosine(b, n);
         if (r == kNone && rules_.pow_one_minus) r = powOneMinus(b, n);
+        if (r == kNone && rules_.expm1) r = expm1(b, n);
         return r;
     }
 

@@ -331,6 +331,21 @@ TEST(Rewrite, Sqrt1pm1Identity) {
     expectIdentity("return sqrt(alpha * (1 - NoV * NoV) / (NoV * NoV) + 1) - 1", only, recs);
 }
 
+TEST(Rewrite, Expm1Identity) {
+    // Truncated after y^9/10!: below 2.3e-20 of the sum (|y| < 2^-4), an identity to double
+    // rounding; the records' alpha in [1e-4, 1] puts y on both sides of 2^-4.
+    AccuracyRewrites only;
+    only.lagrange = only.half_angle = only.sqrt1pm1 = only.pow_cosine = only.pow_one_minus = false;
+    const std::vector<Rec> recs = identityRecords();
+    expectIdentity("return 1 - exp(-alpha * NoL)", only, recs);
+    expectIdentity("return exp(alpha * NoH * 0.25) - 1", only, recs);
+    expectIdentity("return exp(-alpha / max(NoV, 0.01)) - 1", only, recs);
+    // exp(y) - 2: left as written.
+    const std::string other = "return exp(-alpha * NoL) - 2";
+    EXPECT_EQ(printIr(testTerm(other, Precision::F64, &only)),
+              printIr(testTerm(other, Precision::F64, nullptr)));
+}
+
 TEST(Rewrite, HalfAngleIdentity) {
     AccuracyRewrites only;
     only.lagrange = only.sqrt1pm1 = false;
@@ -470,6 +485,26 @@ TEST(Rewrite, CosinePowerLobeNearItsPeakInFloat) {
                 without);
     EXPECT_LE(on, 1e-5);
     EXPECT_GT(without, 1e-4);
+}
+
+// 1 - exp(-x) near x = 0 in float: exp(-x) near 1 is known to ~6e-8 absolute, so the difference
+// is off by ~6e-8 / x (0 below x = 2^-25); by the series it keeps x's accuracy.
+TEST(Rewrite, OneMinusExpNearZeroInFloat) {
+    std::vector<Rec> recs = identityRecords();
+    std::mt19937_64 g(9);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (Rec& r : recs) r.r[12] = static_cast<float>(std::pow(10.0, -8 + 7 * u(g)));
+    const std::string body = "return 1 - exp(-alpha * max(NoL, 0.5))";
+    AccuracyRewrites off = defaultAccuracyRewrites();
+    off.expm1 = false;
+    const Function f64 = loweredTerm(body, Precision::F64);
+    const double on =
+        maxFloatError(testTerm(body, Precision::F32, &defaultAccuracyRewrites()), f64, recs);
+    const double without = maxFloatError(testTerm(body, Precision::F32, &off), f64, recs);
+    std::printf("1 - exp(-x) at x in [1e-8, 1e-1], float vs exact: %.3g (without expm1 %.3g)\n", on,
+                without);
+    EXPECT_LE(on, 1e-6);
+    EXPECT_GT(without, 1e-2);
 }
 
 TEST(Rewrite, PowOneMinusAgreesWithPowToItsSeriesTruncation) {

@@ -43,6 +43,8 @@ struct AccuracyRewrites {
     /// pow(1 − d, n) → exp(n · log(1 − d)) by its series for small d (a base written as one
     /// minus a small, accurate quantity: the Heidrich-Seidel lobe).
     bool pow_one_minus = true;
+    /// 1 − exp(y), exp(y) − 1 → ∓expm1(y) by its series for small |y| (where they cancel).
+    bool expm1 = true;
 };
 /// The rules `optimize` applies. The standard library's CPU code is generated at build time
 /// with the defaults: change them only in a process that evaluates its own lowerings (tests,
