@@ -19,8 +19,9 @@ namespace {
 std::string V(uint32_t k) {
     return "v" + std::to_string(k) + "[j]";
 }
-std::string E(uint32_t k) {
-    return k == kNone ? "0.0" : "e" + std::to_string(k) + "[j]";
+/// Node k's bound for table t (an index expression: "t", "0", "1").
+std::string E(uint32_t k, const std::string& t) {
+    return k == kNone ? "0.0" : "e" + std::to_string(k) + "[" + t + "][j]";
 }
 
 /// Whether node k has an instability flag of its own (otherwise it is never unstable).
@@ -112,15 +113,16 @@ std::string valueExpr(const Function& fn, const RecordLayout& layout, uint32_t k
     throw std::logic_error("cpp-bounds: unknown op");
 }
 
-/// The bound inherited from the operands (the interpreter's `prop`).
-std::string flagOf(const Function& fn, uint32_t i) {
-    return hasFlag(fn.nodes[i]) ? "u" + std::to_string(i) + "[j]" : std::string("false");
+/// Node i's instability flag for table t.
+std::string flagOf(const Function& fn, uint32_t i, const std::string& t) {
+    return hasFlag(fn.nodes[i]) ? "u" + std::to_string(i) + "[" + t + "][j]" : std::string("false");
 }
 
-std::string propExpr(const Function& fn, uint32_t k) {
+/// The bound inherited from the operands (the interpreter's `prop`), for table t.
+std::string propExpr(const Function& fn, uint32_t k, const std::string& t) {
     const Node& n = fn.nodes[k];
     const std::string x = n.a != kNone ? V(n.a) : "0.0", y = n.b != kNone ? V(n.b) : "0.0",
-                      ea = E(n.a), eb = E(n.b), r = V(k);
+                      ea = E(n.a, t), eb = E(n.b, t), r = V(k);
     switch (n.op) {
         case Op::Add:
         case Op::Sub:
@@ -150,17 +152,17 @@ std::string propExpr(const Function& fn, uint32_t k) {
         case Op::Max:
             return "propMinMax(" + x + ", " + y + ", " + ea + ", " + eb + ", " + r + ")";
         case Op::Select:
-            return "propSelect(" + x + ", " + y + ", " + V(n.c) + ", " + eb + ", " + E(n.c) + ", " +
-                   flagOf(fn, n.a) + ")";
+            return "propSelect(" + x + ", " + y + ", " + V(n.c) + ", " + eb + ", " + E(n.c, t) +
+                   ", " + flagOf(fn, n.a, t) + ")";
         default:
             return "0.0";
     }
 }
 
-/// The operation's own error (the interpreter's opError).
-std::string errExpr(const Node& n, uint32_t k) {
+/// The operation's own error (the interpreter's opError) under table t.
+std::string errExpr(const Node& n, uint32_t k, const std::string& t) {
     if (n.is_bool) return "0.0";
-    const std::string v = V(k);
+    const std::string v = V(k), T = "T[" + t + "]";
     switch (n.op) {
         case Op::Const:  // as the interpreter's opError: a literal's rounding, or its fold error
             return n.fold_err >= 0
@@ -174,26 +176,26 @@ std::string errExpr(const Node& n, uint32_t k) {
         case Op::Sqrt:
             return "errRounded(" + v + ")";
         case Op::Exp:
-            return "errLib(" + v + ", T.exp, 0.0, true, T.ftz)";
+            return "errLib(" + v + ", " + T + ".exp, 0.0, true, " + T + ".ftz)";
         case Op::Exp2:
-            return "errLib(" + v + ", T.exp2, 0.0, true, T.ftz)";
+            return "errLib(" + v + ", " + T + ".exp2, 0.0, true, " + T + ".ftz)";
         case Op::Log:
-            return "errLib(" + v + ", T.log, T.log_abs, false, T.ftz)";
+            return "errLib(" + v + ", " + T + ".log, " + T + ".log_abs, false, " + T + ".ftz)";
         case Op::Log2:
-            return "errLib(" + v + ", T.log2, T.log2_abs, false, T.ftz)";
+            return "errLib(" + v + ", " + T + ".log2, " + T + ".log2_abs, false, " + T + ".ftz)";
         case Op::Pow:
-            return "errLib(" + v + ", T.pow, powExtra(" + v + ", " + V(n.b) +
-                   ", T.log2_abs), true, T.ftz)";
+            return "errLib(" + v + ", " + T + ".pow, powExtra(" + v + ", " + V(n.b) + ", " + T +
+                   ".log2_abs), true, " + T + ".ftz)";
         case Op::Erf:
-            return "errLib(" + v + ", 4 + T.exp, 0.0, false, T.ftz)";
+            return "errLib(" + v + ", 4 + " + T + ".exp, 0.0, false, " + T + ".ftz)";
         default:
             return "0.0";
     }
 }
 
-std::string flagExpr(const Function& fn, uint32_t k) {
+std::string flagExpr(const Function& fn, uint32_t k, const std::string& t) {
     const Node& n = fn.nodes[k];
-    auto u = [&](uint32_t i) { return flagOf(fn, i); };
+    auto u = [&](uint32_t i) { return flagOf(fn, i, t); };
     switch (n.op) {
         case Op::And:
         case Op::Or:
@@ -203,67 +205,142 @@ std::string flagExpr(const Function& fn, uint32_t k) {
         case Op::Select:
             return "unstableSelect(" + V(n.a) + ", " + u(n.a) + ", " + u(n.b) + ", " + u(n.c) + ")";
         default:  // comparisons
-            return "unstableCompare(" + V(n.a) + ", " + V(n.b) + ", " + E(n.a) + ", " + E(n.b) +
-                   ")";
+            return "unstableCompare(" + V(n.a) + ", " + V(n.b) + ", " + E(n.a, t) + ", " +
+                   E(n.b, t) + ")";
     }
+}
+
+/// Whether node k's inherited bound calls the C library (the corners of pow, exp, log, erf,
+/// sqrt): for a second table it is taken from the first where its operands' bounds are the
+/// same there (upstream of any transcendental they are), the same call on the same arguments.
+bool costlyProp(Op op) {
+    switch (op) {
+        case Op::Sqrt:
+        case Op::Exp:
+        case Op::Exp2:
+        case Op::Log:
+        case Op::Log2:
+        case Op::Erf:
+        case Op::Pow:
+            return true;
+        default:
+            return false;
+    }
+}
+
+/// Indents every line of `code` by `by` spaces more.
+std::string indented(const std::string& code, size_t by) {
+    std::string out;
+    size_t at = 0;
+    while (at < code.size()) {
+        const size_t end = code.find('\n', at);
+        out += std::string(by, ' ') + code.substr(at, end - at + 1);
+        at = end == std::string::npos ? code.size() : end + 1;
+    }
+    return out;
 }
 
 std::string boundsFunction(const Function& fn) {
     // Column by column: the records go in blocks of kBlock, and each node is one loop over its
-    // block (value, flag, bound), so that a compiler vectorizes each loop on its own (a node
-    // that calls the C library's exp or pow stays a scalar loop without holding up the rest).
-    // Every loop runs the whole block (a partial last block is padded): no epilogues.
+    // block, so that a compiler vectorizes each loop on its own (a node that calls the C
+    // library's exp or pow stays a scalar loop without holding up the rest). Every loop runs
+    // the whole block (a partial last block is padded): no epilogues. A function with
+    // transcendentals reads its error tables: up to kTables of them in one pass, the values
+    // once (one loop per node), then flag and bound per table. One without reads none (its
+    // bounds are the same under every table): one table's, copied to the second.
+    bool reads = false;
+    for (const Node& n : fn.nodes) reads = reads || opIsTranscendental(n.op);
+    const std::string tables = reads ? "kTables" : "1";
     const RecordLayout layout = RecordLayout::of(fn);
-    std::string out = "// " + fn.name + ": " + std::to_string(fn.nodes.size()) + " nodes.\n";
+    std::string out = "// " + fn.name + ": " + std::to_string(fn.nodes.size()) + " nodes" +
+                      (reads ? "" : ", no error table read") + ".\n";
     out += "FACET_BOUNDS_CLONES static void bounds_" + cppFunctionName(fn) +
            "(std::size_t count, const float* __restrict records, unsigned stride,\n"
-           "        const Table* table, double* __restrict value, double* __restrict bound,\n"
-           "        unsigned char* __restrict unstable) {\n"
-           "    const Table T = *table;\n"
-           "    std::vector<float> tail;  // the last, partial block, padded with zeros\n"
-           "    for (std::size_t i0 = 0; i0 < count; i0 += kBlock) {\n"
-           "        const std::size_t m = count - i0 < kBlock ? count - i0 : kBlock;\n"
-           "        const float* __restrict r = records + i0 * stride;\n"
-           "        if (m < kBlock) {\n"
-           "            tail.assign(kBlock * stride, 0.0f);\n"
-           "            std::copy(r, r + m * stride, tail.begin());\n"
-           "            r = tail.data();\n"
-           "        }\n";
+           "        const Table* tables, unsigned nt, double* __restrict value,\n"
+           "        double* const* bound, unsigned char* const* unstable) {\n";
+    if (reads) out += "    const Table T[kTables] = {tables[0], nt > 1 ? tables[1] : tables[0]};\n";
+    out +=
+        "    std::vector<float> tail;  // the last, partial block, padded with zeros\n"
+        "    for (std::size_t i0 = 0; i0 < count; i0 += kBlock) {\n"
+        "        const std::size_t m = count - i0 < kBlock ? count - i0 : kBlock;\n"
+        "        const float* __restrict r = records + i0 * stride;\n"
+        "        if (m < kBlock) {\n"
+        "            tail.assign(kBlock * stride, 0.0f);\n"
+        "            std::copy(r, r + m * stride, tail.begin());\n"
+        "            r = tail.data();\n"
+        "        }\n";
     for (uint32_t k = 0; k < fn.nodes.size(); ++k) {
         const Node& n = fn.nodes[k];
         const std::string id = std::to_string(k);
-        out += "        double v" + id + "[kBlock], e" + id + "[kBlock];\n";
-        if (hasFlag(n)) out += "        bool u" + id + "[kBlock];\n";
-        out += "        for (std::size_t j = 0; j < kBlock; ++j) {\n";
-        out += "            v" + id + "[j] = " + valueExpr(fn, layout, k) + ";\n";
-        // A select's bound reads its condition's flag: the flag first.
-        if (hasFlag(n)) out += "            u" + id + "[j] = " + flagExpr(fn, k) + ";\n";
-        out += "            e" + id + "[j] = " + propExpr(fn, k) + " + " + errExpr(n, k) + ";\n";
-        out += "        }\n";
+        out += "        double v" + id + "[kBlock], e" + id + "[" + tables + "][kBlock];\n";
+        if (hasFlag(n)) out += "        bool u" + id + "[" + tables + "][kBlock];\n";
+        // Table t's flag and bound from its inherited part `prop`; a select's bound reads its
+        // condition's flag: the flag first.
+        auto boundOf = [&](const std::string& t, const std::string& prop) {
+            std::string body;
+            if (hasFlag(n)) body += "u" + id + "[" + t + "][j] = " + flagExpr(fn, k, t) + ";\n";
+            body += "e" + id + "[" + t + "][j] = " + prop + " + " + errExpr(n, k, t) + ";\n";
+            return body;
+        };
+        const std::string value = "v" + id + "[j] = " + valueExpr(fn, layout, k) + ";\n";
+        if (!reads) {
+            out += "        for (std::size_t j = 0; j < kBlock; ++j) {\n" + indented(value, 12) +
+                   indented(boundOf("0", propExpr(fn, k, "0")), 12) + "        }\n";
+            continue;
+        }
+        out += "        for (std::size_t j = 0; j < kBlock; ++j) " + value;
+        if (!costlyProp(n.op)) {
+            out +=
+                "        for (unsigned t = 0; t < nt; ++t)\n"
+                "            for (std::size_t j = 0; j < kBlock; ++j) {\n" +
+                indented(boundOf("t", propExpr(fn, k, "t")), 16) + "            }\n";
+            continue;
+        }
+        // The library calls of the inherited bound once where the operands' bounds agree.
+        std::string same = n.a != kNone ? E(n.a, "1") + " == " + E(n.a, "0") : "true";
+        if (n.b != kNone) same += " && " + E(n.b, "1") + " == " + E(n.b, "0");
+        out += "        double p" + id + "[kBlock];\n";
+        out += "        for (std::size_t j = 0; j < kBlock; ++j) {\n" +
+               indented("p" + id + "[j] = " + propExpr(fn, k, "0") + ";\n", 12) +
+               indented(boundOf("0", "p" + id + "[j]"), 12) + "        }\n";
+        out +=
+            "        if (nt > 1)\n"
+            "            for (std::size_t j = 0; j < kBlock; ++j) {\n" +
+            indented(boundOf("1", "(" + same + " ? p" + id + "[j] : " + propExpr(fn, k, "1") + ")"),
+                     16) +
+            "            }\n";
     }
     const bool guarded = fn.guard != kNone;
     const bool guard_flag = guarded && hasFlag(fn.nodes[fn.guard]);
+    const std::string t = reads ? "t" : "0";
+    std::string lanes =
+        "const bool flip = " + (guard_flag ? flagOf(fn, fn.guard, t) : std::string("false")) +
+        ";\nbool any = false;\n";
+    for (uint32_t lane = 0; lane < 3; ++lane) {
+        const std::string at = "[i * 3 + " + std::to_string(lane) + "]";
+        if (lane >= fn.outputs.size()) {
+            lanes += "bound[t]" + at + " = 0.0;\n";
+            continue;
+        }
+        const uint32_t o = fn.outputs[lane];
+        lanes += "bound[t]" + at + " = laneBound(" + V(o) + ", " + E(o, t) + ", lit, flip);\n";
+        lanes += "any = any || flip" +
+                 (hasFlag(fn.nodes[o]) ? " || " + flagOf(fn, o, t) : std::string()) + ";\n";
+    }
+    lanes += "unstable[t][i] = any ? 1 : 0;\n";
     out += "        for (std::size_t j = 0; j < m; ++j) {\n";
     out += "            const std::size_t i = i0 + j;\n";
     out +=
         "            const bool lit = " + (guarded ? V(fn.guard) + " != 0" : std::string("true")) +
         ";\n";
-    out += "            const bool flip = " +
-           (guard_flag ? flagOf(fn, fn.guard) : std::string("false")) + ";\n";
-    out += "            bool any = false;\n";
-    for (uint32_t lane = 0; lane < 3; ++lane) {
-        const std::string at = "[i * 3 + " + std::to_string(lane) + "]";
-        if (lane >= fn.outputs.size()) {
-            out += "            value" + at + " = 0.0;\n            bound" + at + " = 0.0;\n";
-            continue;
-        }
-        const uint32_t o = fn.outputs[lane];
-        out += "            value" + at + " = lit ? " + V(o) + " : 0.0;\n";
-        out += "            bound" + at + " = laneBound(" + V(o) + ", " + E(o) + ", lit, flip);\n";
-        out += "            any = any || flip" +
-               (hasFlag(fn.nodes[o]) ? " || " + flagOf(fn, o) : std::string()) + ";\n";
-    }
-    out += "            unstable[i] = any ? 1 : 0;\n        }\n    }\n}\n";
+    for (uint32_t lane = 0; lane < 3; ++lane)
+        out += "            value[i * 3 + " + std::to_string(lane) + "] = " +
+               (lane < fn.outputs.size() ? "lit ? " + V(fn.outputs[lane]) + " : 0.0"
+                                         : std::string("0.0")) +
+               ";\n";
+    // Without tables the second one's bounds are the first's (the same computation).
+    out += "            for (unsigned t = 0; t < nt; ++t) {\n" + indented(lanes, 16) +
+           "            }\n        }\n    }\n}\n";
     return out;
 }
 
@@ -283,14 +360,15 @@ std::string emitCppBounds(const std::string& unit, const std::vector<Function>& 
     std::string out = generatedBanner("//", unit);
     out +=
         "// The running error analysis of `facet check` (runtime/src/judge/bounds.cpp), compiled:\n"
-        "// per model, for one error table, the double value, the bound and the instability\n"
-        "// flag of each record. Compile with -ffp-contract=off.\n\n";
+        "// per model, for one or two error tables, the double value, the bound and the\n"
+        "// instability flag of each record. Compile with -ffp-contract=off.\n\n";
     out += "#include <algorithm>\n#include <vector>\n\n";
     out += templateText("cpp/facet_prelude.h") + "\n";
     out += templateText("cpp/facet_bounds.h") + "\n";
     out +=
         "namespace {\nusing namespace facet::errb;\n\n"
         "constexpr std::size_t kBlock = 32;  // records per block\n"
+        "constexpr unsigned kTables = 2;     // error tables per pass (FacetBoundsFn)\n"
         "// The host's vector unit where the compiler can pick one at run time.\n"
         "#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \\\n"
         "    !defined(FACET_BOUNDS_NO_CLONES)\n"

@@ -17,6 +17,20 @@ const char* opName(Op op) {
     return names[static_cast<int>(op)];
 }
 
+bool opIsTranscendental(Op op) {
+    switch (op) {
+        case Op::Exp:
+        case Op::Exp2:
+        case Op::Log:
+        case Op::Log2:
+        case Op::Pow:
+        case Op::Erf:
+            return true;
+        default:
+            return false;
+    }
+}
+
 int opArity(Op op) {
     switch (op) {
         case Op::Const:
@@ -185,8 +199,8 @@ bool Builder::tryFold(Node& n) {
     n.op = Op::Const;
     n.value = r;
     // An ill-conditioned fold (a divisor within its own error of 0) has no finite bound.
-    n.fold_err = err < std::numeric_limits<double>::max() ? err
-                                                          : std::numeric_limits<double>::max();
+    n.fold_err =
+        err < std::numeric_limits<double>::max() ? err : std::numeric_limits<double>::max();
     return true;
 }
 

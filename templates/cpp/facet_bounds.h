@@ -176,11 +176,13 @@ inline double laneBound(double value, double e, bool lit, bool flip) {
 }  // namespace facet
 
 extern "C" {
-/// A compiled analysis of one model over `count` records of `stride` floats for one error table:
-/// value[i * 3 + c] and bound[i * 3 + c] per output lane, unstable[i] per record.
+/// A compiled analysis of one model over `count` records of `stride` floats for `nt` (1 or 2)
+/// error tables at once: value[i * 3 + c] per output lane, and per table t bound[t][i * 3 + c]
+/// and unstable[t][i] per record. The values are computed once; a second table's bounds reuse
+/// the first's library calls (pow's corners) wherever the operands' bounds agree.
 typedef void (*FacetBoundsFn)(std::size_t count, const float* records, unsigned stride,
-                              const facet::errb::Table* table, double* value, double* bound,
-                              unsigned char* unstable);
+                              const facet::errb::Table* tables, unsigned nt, double* value,
+                              double* const* bound, unsigned char* const* unstable);
 struct FacetBoundsEntry {
     const char* name;
     unsigned nodes;  // of the lowering it was emitted from (a check that it is the same)

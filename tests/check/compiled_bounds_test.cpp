@@ -55,18 +55,9 @@ struct Tally {
     std::set<Op> ops;
 };
 
-/// Compares the two analyses of `fn` bit for bit on its records.
-void expectSame(const Function& fn, FacetBoundsFn compiled, Tally* tally) {
-    ASSERT_TRUE(compiled) << fn.name << ": no compiled bounds";
-    const uint32_t stride = RecordLayout::of(fn).floats;
-    const std::vector<float> rec = recordsFor(fn, 3000);
-    const size_t n = rec.size() / stride;
-    const std::vector<const UlpTable*> tables = {&lavapipeUlps(), &glibcUlps()};
-    BoundsBatch want, got;
-    interpretBoundsBatch(fn, rec.data(), stride, n, tables, &want);
-    // As facet check runs it: a function without transcendentals is analysed for one table and
-    // copied to the other, which the interpreter, table by table, checks.
-    evaluateBoundsBatch(compiled, rec.data(), stride, n, tables, &got, 2, usesTranscendentals(fn));
+/// want and got agree bit for bit (a NaN value as any NaN), at most five failures reported.
+void expectBatchesEqual(const Function& fn, const std::vector<const UlpTable*>& tables,
+                        const BoundsBatch& want, const BoundsBatch& got, size_t n) {
     size_t bad = 0;
     for (size_t i = 0; i < n && bad < 5; ++i) {
         for (int c = 0; c < 3; ++c) {
@@ -89,6 +80,26 @@ void expectSame(const Function& fn, FacetBoundsFn compiled, Tally* tally) {
                 ++bad, ADD_FAILURE() << fn.name << " record " << i << " " << tables[t]->name
                                      << ": unstable " << int(got.unstable[t][i]) << ", interpreter "
                                      << int(want.unstable[t][i]);
+    }
+}
+
+/// Compares the two analyses of `fn` bit for bit on its records.
+void expectSame(const Function& fn, FacetBoundsFn compiled, Tally* tally) {
+    ASSERT_TRUE(compiled) << fn.name << ": no compiled bounds";
+    const uint32_t stride = RecordLayout::of(fn).floats;
+    const std::vector<float> rec = recordsFor(fn, 3000);
+    const size_t n = rec.size() / stride;
+    const std::vector<const UlpTable*> tables = {&lavapipeUlps(), &glibcUlps()};
+    BoundsBatch want;
+    interpretBoundsBatch(fn, rec.data(), stride, n, tables, &want);
+    // As facet check runs it: a function without transcendentals is analysed for one table and
+    // copied to the other, which the interpreter, table by table, checks; and both tables in
+    // one pass of the compiled function whatever it reads (its own copy for one that reads no
+    // table).
+    for (bool reads : {usesTranscendentals(fn), true}) {
+        BoundsBatch got;
+        evaluateBoundsBatch(compiled, rec.data(), stride, n, tables, &got, 2, reads);
+        expectBatchesEqual(fn, tables, want, got, n);
     }
     tally->records += n;
     for (size_t t = 0; t < tables.size(); ++t)
@@ -136,7 +147,8 @@ TEST(CompiledBounds, EveryStandardModelMatchesTheInterpreterBitForBit) {
 }
 
 // Every IR operation, in one model compiled as a user's file (the cached shared object's
-// table, found by its symbol).
+// table, found by its symbol). `w` puts library calls downstream of others, where the two
+// tables' operand bounds differ and the second table's corners cannot be the first's.
 const char* kEveryOp = R"(
 model every_op {
     param k: float in [0.01, 4] = 1
@@ -150,7 +162,8 @@ model every_op {
     let t = (NoL < 0.5 || !(NoV >= k)) && NoH != LoH && flag && !(VoH == 0.25) && LoH <= 0.9
     let u = (NoL > NoV && t) || (!(NoL > NoV) && (flag || NoV < 0.3))
     let s = u ? sqrt(NoL * NoV) : c / (1 + d)
-    brdf = tint * (s + e * 0.1 + b) / PI
+    let w = pow(exp(-k * NoL), 1.5 + NoV) + sqrt(log(2 + k * NoV)) + erf(exp2(NoH) - 1.5)
+    brdf = tint * (s + e * 0.1 + b + w) / PI
 }
 )";
 

@@ -48,6 +48,9 @@ enum class Op : uint8_t {
 const char* opName(Op op);
 int opArity(Op op);
 bool opIsBool(Op op);  // result is bool
+/// exp, exp2, log, log2, pow, erf: the operations each backend computes to its own accuracy
+/// (a library call, not an IEEE basic operation), whose errors the bounds read from a table.
+bool opIsTranscendental(Op op);
 
 enum class Precision : uint8_t { F32, F64 };
 

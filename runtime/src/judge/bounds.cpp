@@ -33,17 +33,8 @@ errb::Table boundTable(const UlpTable& t) {
 }
 
 bool usesTranscendentals(const Function& fn) {
-    for (const Node& n : fn.nodes) switch (n.op) {
-            case Op::Exp:
-            case Op::Exp2:
-            case Op::Log:
-            case Op::Log2:
-            case Op::Pow:
-            case Op::Erf:
-                return true;
-            default:
-                break;
-        }
+    for (const Node& n : fn.nodes)
+        if (opIsTranscendental(n.op)) return true;
     return false;
 }
 
@@ -296,19 +287,31 @@ void evaluateBoundsBatch(FacetBoundsFn fn, const float* records, uint32_t stride
             if (!reads_tables || std::memcmp(&tabs[u], &tabs[t], sizeof(errb::Table)) == 0)
                 same_as[t] = u;
     }
+    // The tables to run, two per pass (the compiled function's most: one value pass for both).
+    std::vector<size_t> run;
+    for (size_t t = 0; t < nt; ++t)
+        if (same_as[t] == t) run.push_back(t);
     // Blocks of whole records: every record is computed alone, so the split changes nothing.
     forEachPart(n, partsFor(n, 4096, threads), [&](size_t, size_t lo, size_t hi) {
-        for (size_t t = 0; t < nt; ++t) {
-            if (same_as[t] != t) {
-                const size_t u = same_as[t];
-                std::copy(out->bound[u].begin() + lo * 3, out->bound[u].begin() + hi * 3,
-                          out->bound[t].begin() + lo * 3);
-                std::copy(out->unstable[u].begin() + lo, out->unstable[u].begin() + hi,
-                          out->unstable[t].begin() + lo);
-                continue;
+        for (size_t g = 0; g < run.size(); g += 2) {
+            const unsigned pass = run.size() - g > 1 ? 2 : 1;
+            errb::Table pair[2] = {tabs[run[g]], tabs[run[g + pass - 1]]};
+            double* bound[2];
+            unsigned char* unstable[2];
+            for (unsigned p = 0; p < pass; ++p) {
+                bound[p] = out->bound[run[g + p]].data() + lo * 3;
+                unstable[p] = out->unstable[run[g + p]].data() + lo;
             }
-            fn(hi - lo, records + lo * stride, stride, &tabs[t], out->value.data() + lo * 3,
-               out->bound[t].data() + lo * 3, out->unstable[t].data() + lo);
+            fn(hi - lo, records + lo * stride, stride, pair, pass, out->value.data() + lo * 3,
+               bound, unstable);
+        }
+        for (size_t t = 0; t < nt; ++t) {
+            if (same_as[t] == t) continue;
+            const size_t u = same_as[t];
+            std::copy(out->bound[u].begin() + lo * 3, out->bound[u].begin() + hi * 3,
+                      out->bound[t].begin() + lo * 3);
+            std::copy(out->unstable[u].begin() + lo, out->unstable[u].begin() + hi,
+                      out->unstable[t].begin() + lo);
         }
     });
 }
