@@ -2,11 +2,10 @@
 // standard library) against the IR interpreter it replaced (evaluateWithBounds), on the same
 // records with both float backends' tables: `standard` (no transcendentals) and
 // `blinn_phong_schlick` (pow). Counter: items_per_second (records, both tables). The interpreter
-// is the baseline: compare the rows. The compiled rows' arguments: threads, and how the two
-// tables are run: 1 as `facet check` runs them (both in one pass, values and shared library
-// calls once; a function that reads no table computed once), 0 both in one pass even where
-// the function reads none, 2 one pass per table (before the two-table pass: the baseline for
-// its gain, on the pow model).
+// is the baseline: compare the rows. The compiled rows' arguments: threads, and whether tables
+// a function does not read are computed once (1, as `facet check` runs it) or each (0). A
+// function with transcendentals runs both tables in one pass either way (the values and the
+// library calls of equal operand bounds once).
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -54,19 +53,11 @@ void BM_BoundsCompiled(benchmark::State& state, const char* model) {
     const Setup& s = setup(model, facet::bench::sized(1 << 20));
     const FacetBoundsFn fn = s.code.bounds.find(*s.fn);
     facet::rt::BoundsBatch out;
-    facet::rt::BoundsBatch second;
-    const unsigned threads = static_cast<unsigned>(state.range(0));
     for (auto _ : state) {
-        if (state.range(1) == 2) {
-            for (size_t t = 0; t < s.tables.size(); ++t)
-                facet::rt::evaluateBoundsBatch(fn, s.samples.data.data(), s.samples.stride,
-                                               s.samples.count(), {s.tables[t]},
-                                               t == 0 ? &out : &second, threads);
-        } else {
-            facet::rt::evaluateBoundsBatch(
-                fn, s.samples.data.data(), s.samples.stride, s.samples.count(), s.tables, &out,
-                threads, state.range(1) == 0 || facet::rt::usesTranscendentals(*s.fn));
-        }
+        facet::rt::evaluateBoundsBatch(
+            fn, s.samples.data.data(), s.samples.stride, s.samples.count(), s.tables, &out,
+            static_cast<unsigned>(state.range(0)),
+            state.range(1) == 0 || facet::rt::usesTranscendentals(*s.fn));
         benchmark::DoNotOptimize(out.bound[0].data());
     }
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * s.samples.count()));
@@ -86,7 +77,6 @@ BENCHMARK_CAPTURE(BM_BoundsInterpreted, blinn_phong_schlick, "blinn_phong_schlic
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BoundsCompiled, blinn_phong_schlick, "blinn_phong_schlick")
     ->Args({1, 0})
-    ->Args({2, 2})
     ->Args({2, 1})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

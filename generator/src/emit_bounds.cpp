@@ -245,9 +245,10 @@ std::string boundsFunction(const Function& fn) {
     // block, so that a compiler vectorizes each loop on its own (a node that calls the C
     // library's exp or pow stays a scalar loop without holding up the rest). Every loop runs
     // the whole block (a partial last block is padded): no epilogues. A function with
-    // transcendentals reads its error tables: up to kTables of them in one pass, the values
-    // once (one loop per node), then flag and bound per table. One without reads none (its
-    // bounds are the same under every table): one table's, copied to the second.
+    // transcendentals reads its error tables: both of them in one pass, value, flags and bounds
+    // in the node's one loop (a call for one table runs it as both, and only the cheap part
+    // twice: equal tables share every library call). One without reads none (its bounds are
+    // the same under every table): one table's, copied to the second.
     bool reads = false;
     for (const Node& n : fn.nodes) reads = reads || opIsTranscendental(n.op);
     const std::string tables = reads ? "kTables" : "1";
@@ -283,32 +284,20 @@ std::string boundsFunction(const Function& fn) {
             return body;
         };
         const std::string value = "v" + id + "[j] = " + valueExpr(fn, layout, k) + ";\n";
+        std::string body = value;
         if (!reads) {
-            out += "        for (std::size_t j = 0; j < kBlock; ++j) {\n" + indented(value, 12) +
-                   indented(boundOf("0", propExpr(fn, k, "0")), 12) + "        }\n";
-            continue;
+            body += boundOf("0", propExpr(fn, k, "0"));
+        } else if (!costlyProp(n.op)) {
+            body += boundOf("0", propExpr(fn, k, "0")) + boundOf("1", propExpr(fn, k, "1"));
+        } else {
+            // The library calls of the inherited bound once where the operands' bounds agree.
+            std::string same = n.a != kNone ? E(n.a, "1") + " == " + E(n.a, "0") : "true";
+            if (n.b != kNone) same += " && " + E(n.b, "1") + " == " + E(n.b, "0");
+            body += "const double p = " + propExpr(fn, k, "0") + ";\n" + boundOf("0", "p") +
+                    boundOf("1", "(" + same + " ? p : " + propExpr(fn, k, "1") + ")");
         }
-        out += "        for (std::size_t j = 0; j < kBlock; ++j) " + value;
-        if (!costlyProp(n.op)) {
-            out +=
-                "        for (unsigned t = 0; t < nt; ++t)\n"
-                "            for (std::size_t j = 0; j < kBlock; ++j) {\n" +
-                indented(boundOf("t", propExpr(fn, k, "t")), 16) + "            }\n";
-            continue;
-        }
-        // The library calls of the inherited bound once where the operands' bounds agree.
-        std::string same = n.a != kNone ? E(n.a, "1") + " == " + E(n.a, "0") : "true";
-        if (n.b != kNone) same += " && " + E(n.b, "1") + " == " + E(n.b, "0");
-        out += "        double p" + id + "[kBlock];\n";
-        out += "        for (std::size_t j = 0; j < kBlock; ++j) {\n" +
-               indented("p" + id + "[j] = " + propExpr(fn, k, "0") + ";\n", 12) +
-               indented(boundOf("0", "p" + id + "[j]"), 12) + "        }\n";
-        out +=
-            "        if (nt > 1)\n"
-            "            for (std::size_t j = 0; j < kBlock; ++j) {\n" +
-            indented(boundOf("1", "(" + same + " ? p" + id + "[j] : " + propExpr(fn, k, "1") + ")"),
-                     16) +
-            "            }\n";
+        out += "        for (std::size_t j = 0; j < kBlock; ++j) {\n" + indented(body, 12) +
+               "        }\n";
     }
     const bool guarded = fn.guard != kNone;
     const bool guard_flag = guarded && hasFlag(fn.nodes[fn.guard]);
