@@ -321,794 +321,781 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
             r = tail.data();
         }
         double v0[kBlock], e0[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v0[j] = static_cast<double>(r[j * stride + 12]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e0[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v0[j] = static_cast<double>(r[j * stride + 12]);
+            e0[0][j] = 0.0 + 0.0;
+            e0[1][j] = 0.0 + 0.0;
+        }
         double v1[kBlock], e1[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v1[j] = static_cast<double>(r[j * stride + 13]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e1[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v1[j] = static_cast<double>(r[j * stride + 13]);
+            e1[0][j] = 0.0 + 0.0;
+            e1[1][j] = 0.0 + 0.0;
+        }
         double v2[kBlock], e2[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v2[j] = static_cast<double>(r[j * stride + 14]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e2[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v2[j] = static_cast<double>(r[j * stride + 14]);
+            e2[0][j] = 0.0 + 0.0;
+            e2[1][j] = 0.0 + 0.0;
+        }
         double v3[kBlock], e3[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v3[j] = static_cast<double>(r[j * stride + 15]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e3[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v3[j] = static_cast<double>(r[j * stride + 15]);
+            e3[0][j] = 0.0 + 0.0;
+            e3[1][j] = 0.0 + 0.0;
+        }
         double v4[kBlock], e4[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v4[j] = static_cast<double>(r[j * stride + 3]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e4[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v4[j] = static_cast<double>(r[j * stride + 3]);
+            e4[0][j] = 0.0 + 0.0;
+            e4[1][j] = 0.0 + 0.0;
+        }
         double v5[kBlock], e5[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v5[j] = static_cast<double>(r[j * stride + 4]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e5[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v5[j] = static_cast<double>(r[j * stride + 4]);
+            e5[0][j] = 0.0 + 0.0;
+            e5[1][j] = 0.0 + 0.0;
+        }
         double v6[kBlock], e6[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v6[j] = static_cast<double>(r[j * stride + 5]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e6[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v6[j] = static_cast<double>(r[j * stride + 5]);
+            e6[0][j] = 0.0 + 0.0;
+            e6[1][j] = 0.0 + 0.0;
+        }
         double v7[kBlock], e7[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v7[j] = static_cast<double>(r[j * stride + 0]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e7[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v7[j] = static_cast<double>(r[j * stride + 0]);
+            e7[0][j] = 0.0 + 0.0;
+            e7[1][j] = 0.0 + 0.0;
+        }
         double v8[kBlock], e8[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v8[j] = static_cast<double>(r[j * stride + 1]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e8[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v8[j] = static_cast<double>(r[j * stride + 1]);
+            e8[0][j] = 0.0 + 0.0;
+            e8[1][j] = 0.0 + 0.0;
+        }
         double v9[kBlock], e9[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v9[j] = static_cast<double>(r[j * stride + 2]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e9[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v9[j] = static_cast<double>(r[j * stride + 2]);
+            e9[0][j] = 0.0 + 0.0;
+            e9[1][j] = 0.0 + 0.0;
+        }
         double v10[kBlock], e10[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v10[j] = v8[j] * v5[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e10[t][j] = propMul(v8[j], v5[j], e8[t][j], e5[t][j]) + errRounded(v10[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v10[j] = v8[j] * v5[j];
+            e10[0][j] = propMul(v8[j], v5[j], e8[0][j], e5[0][j]) + errRounded(v10[j]);
+            e10[1][j] = propMul(v8[j], v5[j], e8[1][j], e5[1][j]) + errRounded(v10[j]);
+        }
         double v11[kBlock], e11[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v11[j] = v7[j] * v4[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e11[t][j] = propMul(v7[j], v4[j], e7[t][j], e4[t][j]) + errRounded(v11[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v11[j] = v7[j] * v4[j];
+            e11[0][j] = propMul(v7[j], v4[j], e7[0][j], e4[0][j]) + errRounded(v11[j]);
+            e11[1][j] = propMul(v7[j], v4[j], e7[1][j], e4[1][j]) + errRounded(v11[j]);
+        }
         double v12[kBlock], e12[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v12[j] = v11[j] + v10[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e12[t][j] = propSum(e11[t][j], e10[t][j]) + errRounded(v12[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v12[j] = v11[j] + v10[j];
+            e12[0][j] = propSum(e11[0][j], e10[0][j]) + errRounded(v12[j]);
+            e12[1][j] = propSum(e11[1][j], e10[1][j]) + errRounded(v12[j]);
+        }
         double v13[kBlock], e13[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v13[j] = v9[j] * v6[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e13[t][j] = propMul(v9[j], v6[j], e9[t][j], e6[t][j]) + errRounded(v13[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v13[j] = v9[j] * v6[j];
+            e13[0][j] = propMul(v9[j], v6[j], e9[0][j], e6[0][j]) + errRounded(v13[j]);
+            e13[1][j] = propMul(v9[j], v6[j], e9[1][j], e6[1][j]) + errRounded(v13[j]);
+        }
         double v14[kBlock], e14[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v14[j] = v12[j] + v13[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e14[t][j] = propSum(e12[t][j], e13[t][j]) + errRounded(v14[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v14[j] = v12[j] + v13[j];
+            e14[0][j] = propSum(e12[0][j], e13[0][j]) + errRounded(v14[j]);
+            e14[1][j] = propSum(e12[1][j], e13[1][j]) + errRounded(v14[j]);
+        }
         double v15[kBlock], e15[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v15[j] = static_cast<double>(r[j * stride + 6]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e15[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v15[j] = static_cast<double>(r[j * stride + 6]);
+            e15[0][j] = 0.0 + 0.0;
+            e15[1][j] = 0.0 + 0.0;
+        }
         double v16[kBlock], e16[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v16[j] = static_cast<double>(r[j * stride + 7]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e16[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v16[j] = static_cast<double>(r[j * stride + 7]);
+            e16[0][j] = 0.0 + 0.0;
+            e16[1][j] = 0.0 + 0.0;
+        }
         double v17[kBlock], e17[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v17[j] = static_cast<double>(r[j * stride + 8]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e17[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v17[j] = static_cast<double>(r[j * stride + 8]);
+            e17[0][j] = 0.0 + 0.0;
+            e17[1][j] = 0.0 + 0.0;
+        }
         double v18[kBlock], e18[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v18[j] = v8[j] * v16[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e18[t][j] = propMul(v8[j], v16[j], e8[t][j], e16[t][j]) + errRounded(v18[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v18[j] = v8[j] * v16[j];
+            e18[0][j] = propMul(v8[j], v16[j], e8[0][j], e16[0][j]) + errRounded(v18[j]);
+            e18[1][j] = propMul(v8[j], v16[j], e8[1][j], e16[1][j]) + errRounded(v18[j]);
+        }
         double v19[kBlock], e19[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v19[j] = v7[j] * v15[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e19[t][j] = propMul(v7[j], v15[j], e7[t][j], e15[t][j]) + errRounded(v19[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v19[j] = v7[j] * v15[j];
+            e19[0][j] = propMul(v7[j], v15[j], e7[0][j], e15[0][j]) + errRounded(v19[j]);
+            e19[1][j] = propMul(v7[j], v15[j], e7[1][j], e15[1][j]) + errRounded(v19[j]);
+        }
         double v20[kBlock], e20[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v20[j] = v19[j] + v18[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e20[t][j] = propSum(e19[t][j], e18[t][j]) + errRounded(v20[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v20[j] = v19[j] + v18[j];
+            e20[0][j] = propSum(e19[0][j], e18[0][j]) + errRounded(v20[j]);
+            e20[1][j] = propSum(e19[1][j], e18[1][j]) + errRounded(v20[j]);
+        }
         double v21[kBlock], e21[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v21[j] = v9[j] * v17[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e21[t][j] = propMul(v9[j], v17[j], e9[t][j], e17[t][j]) + errRounded(v21[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v21[j] = v9[j] * v17[j];
+            e21[0][j] = propMul(v9[j], v17[j], e9[0][j], e17[0][j]) + errRounded(v21[j]);
+            e21[1][j] = propMul(v9[j], v17[j], e9[1][j], e17[1][j]) + errRounded(v21[j]);
+        }
         double v22[kBlock], e22[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v22[j] = v20[j] + v21[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e22[t][j] = propSum(e20[t][j], e21[t][j]) + errRounded(v22[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v22[j] = v20[j] + v21[j];
+            e22[0][j] = propSum(e20[0][j], e21[0][j]) + errRounded(v22[j]);
+            e22[1][j] = propSum(e20[1][j], e21[1][j]) + errRounded(v22[j]);
+        }
         double v23[kBlock], e23[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v23[j] = 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e23[t][j] = 0.0 + errConst(0.0);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v23[j] = 0.0;
+            e23[0][j] = 0.0 + errConst(0.0);
+            e23[1][j] = 0.0 + errConst(0.0);
+        }
         double v24[kBlock], e24[kTables][kBlock];
         bool u24[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v24[j] = (v22[j] > v23[j]) ? 1.0 : 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u24[t][j] = unstableCompare(v22[j], v23[j], e22[t][j], e23[t][j]);
-                e24[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v24[j] = (v22[j] > v23[j]) ? 1.0 : 0.0;
+            u24[0][j] = unstableCompare(v22[j], v23[j], e22[0][j], e23[0][j]);
+            e24[0][j] = 0.0 + 0.0;
+            u24[1][j] = unstableCompare(v22[j], v23[j], e22[1][j], e23[1][j]);
+            e24[1][j] = 0.0 + 0.0;
+        }
         double v25[kBlock], e25[kTables][kBlock];
         bool u25[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v25[j] = (v14[j] > v23[j]) ? 1.0 : 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u25[t][j] = unstableCompare(v14[j], v23[j], e14[t][j], e23[t][j]);
-                e25[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v25[j] = (v14[j] > v23[j]) ? 1.0 : 0.0;
+            u25[0][j] = unstableCompare(v14[j], v23[j], e14[0][j], e23[0][j]);
+            e25[0][j] = 0.0 + 0.0;
+            u25[1][j] = unstableCompare(v14[j], v23[j], e14[1][j], e23[1][j]);
+            e25[1][j] = 0.0 + 0.0;
+        }
         double v26[kBlock], e26[kTables][kBlock];
         bool u26[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v26[j] = ((v25[j] != 0) && (v24[j] != 0)) ? 1.0 : 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u26[t][j] = u25[t][j] || u24[t][j];
-                e26[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v26[j] = ((v25[j] != 0) && (v24[j] != 0)) ? 1.0 : 0.0;
+            u26[0][j] = u25[0][j] || u24[0][j];
+            e26[0][j] = 0.0 + 0.0;
+            u26[1][j] = u25[1][j] || u24[1][j];
+            e26[1][j] = 0.0 + 0.0;
+        }
         double v27[kBlock], e27[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v27[j] = 1.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e27[t][j] = 0.0 + errConst(1.0);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v27[j] = 1.0;
+            e27[0][j] = 0.0 + errConst(1.0);
+            e27[1][j] = 0.0 + errConst(1.0);
+        }
         double v28[kBlock], e28[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v28[j] = v27[j] - v0[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e28[t][j] = propSum(e27[t][j], e0[t][j]) + errRounded(v28[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v28[j] = v27[j] - v0[j];
+            e28[0][j] = propSum(e27[0][j], e0[0][j]) + errRounded(v28[j]);
+            e28[1][j] = propSum(e27[1][j], e0[1][j]) + errRounded(v28[j]);
+        }
         double v29[kBlock], e29[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v29[j] = v27[j] - v1[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e29[t][j] = propSum(e27[t][j], e1[t][j]) + errRounded(v29[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v29[j] = v27[j] - v1[j];
+            e29[0][j] = propSum(e27[0][j], e1[0][j]) + errRounded(v29[j]);
+            e29[1][j] = propSum(e27[1][j], e1[1][j]) + errRounded(v29[j]);
+        }
         double v30[kBlock], e30[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v30[j] = v27[j] - v2[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e30[t][j] = propSum(e27[t][j], e2[t][j]) + errRounded(v30[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v30[j] = v27[j] - v2[j];
+            e30[0][j] = propSum(e27[0][j], e2[0][j]) + errRounded(v30[j]);
+            e30[1][j] = propSum(e27[1][j], e2[1][j]) + errRounded(v30[j]);
+        }
         double v31[kBlock], e31[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v31[j] = v6[j] + v17[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e31[t][j] = propSum(e6[t][j], e17[t][j]) + errRounded(v31[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v31[j] = v6[j] + v17[j];
+            e31[0][j] = propSum(e6[0][j], e17[0][j]) + errRounded(v31[j]);
+            e31[1][j] = propSum(e6[1][j], e17[1][j]) + errRounded(v31[j]);
+        }
         double v32[kBlock], e32[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v32[j] = v5[j] + v16[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e32[t][j] = propSum(e5[t][j], e16[t][j]) + errRounded(v32[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v32[j] = v5[j] + v16[j];
+            e32[0][j] = propSum(e5[0][j], e16[0][j]) + errRounded(v32[j]);
+            e32[1][j] = propSum(e5[1][j], e16[1][j]) + errRounded(v32[j]);
+        }
         double v33[kBlock], e33[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v33[j] = v4[j] + v15[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e33[t][j] = propSum(e4[t][j], e15[t][j]) + errRounded(v33[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v33[j] = v4[j] + v15[j];
+            e33[0][j] = propSum(e4[0][j], e15[0][j]) + errRounded(v33[j]);
+            e33[1][j] = propSum(e4[1][j], e15[1][j]) + errRounded(v33[j]);
+        }
         double v34[kBlock], e34[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v34[j] = v32[j] * v32[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e34[t][j] = propMul(v32[j], v32[j], e32[t][j], e32[t][j]) + errRounded(v34[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v34[j] = v32[j] * v32[j];
+            e34[0][j] = propMul(v32[j], v32[j], e32[0][j], e32[0][j]) + errRounded(v34[j]);
+            e34[1][j] = propMul(v32[j], v32[j], e32[1][j], e32[1][j]) + errRounded(v34[j]);
+        }
         double v35[kBlock], e35[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v35[j] = v33[j] * v33[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e35[t][j] = propMul(v33[j], v33[j], e33[t][j], e33[t][j]) + errRounded(v35[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v35[j] = v33[j] * v33[j];
+            e35[0][j] = propMul(v33[j], v33[j], e33[0][j], e33[0][j]) + errRounded(v35[j]);
+            e35[1][j] = propMul(v33[j], v33[j], e33[1][j], e33[1][j]) + errRounded(v35[j]);
+        }
         double v36[kBlock], e36[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v36[j] = v35[j] + v34[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e36[t][j] = propSum(e35[t][j], e34[t][j]) + errRounded(v36[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v36[j] = v35[j] + v34[j];
+            e36[0][j] = propSum(e35[0][j], e34[0][j]) + errRounded(v36[j]);
+            e36[1][j] = propSum(e35[1][j], e34[1][j]) + errRounded(v36[j]);
+        }
         double v37[kBlock], e37[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v37[j] = v31[j] * v31[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e37[t][j] = propMul(v31[j], v31[j], e31[t][j], e31[t][j]) + errRounded(v37[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v37[j] = v31[j] * v31[j];
+            e37[0][j] = propMul(v31[j], v31[j], e31[0][j], e31[0][j]) + errRounded(v37[j]);
+            e37[1][j] = propMul(v31[j], v31[j], e31[1][j], e31[1][j]) + errRounded(v37[j]);
+        }
         double v38[kBlock], e38[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v38[j] = v36[j] + v37[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e38[t][j] = propSum(e36[t][j], e37[t][j]) + errRounded(v38[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v38[j] = v36[j] + v37[j];
+            e38[0][j] = propSum(e36[0][j], e37[0][j]) + errRounded(v38[j]);
+            e38[1][j] = propSum(e36[1][j], e37[1][j]) + errRounded(v38[j]);
+        }
         double v39[kBlock], e39[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v39[j] = std::sqrt(v38[j]);
-        double p39[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            p39[j] = spreadSqrt(v38[j], e38[0][j], v39[j]);
-            e39[0][j] = p39[j] + errRounded(v39[j]);
+            v39[j] = std::sqrt(v38[j]);
+            const double p = spreadSqrt(v38[j], e38[0][j], v39[j]);
+            e39[0][j] = p + errRounded(v39[j]);
+            e39[1][j] = (e38[1][j] == e38[0][j] ? p : spreadSqrt(v38[j], e38[1][j], v39[j])) + errRounded(v39[j]);
         }
-        if (nt > 1)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e39[1][j] = (e38[1][j] == e38[0][j] ? p39[j] : spreadSqrt(v38[j], e38[1][j], v39[j])) + errRounded(v39[j]);
-            }
         double v40[kBlock], e40[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v40[j] = v33[j] / v39[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e40[t][j] = propDiv(v33[j], v39[j], e33[t][j], e39[t][j]) + errRounded(v40[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v40[j] = v33[j] / v39[j];
+            e40[0][j] = propDiv(v33[j], v39[j], e33[0][j], e39[0][j]) + errRounded(v40[j]);
+            e40[1][j] = propDiv(v33[j], v39[j], e33[1][j], e39[1][j]) + errRounded(v40[j]);
+        }
         double v41[kBlock], e41[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v41[j] = v23[j] * v40[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e41[t][j] = propMul(v23[j], v40[j], e23[t][j], e40[t][j]) + errRounded(v41[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v41[j] = v23[j] * v40[j];
+            e41[0][j] = propMul(v23[j], v40[j], e23[0][j], e40[0][j]) + errRounded(v41[j]);
+            e41[1][j] = propMul(v23[j], v40[j], e23[1][j], e40[1][j]) + errRounded(v41[j]);
+        }
         double v42[kBlock], e42[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v42[j] = 0.5;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e42[t][j] = 0.0 + errConst(0.5);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v42[j] = 0.5;
+            e42[0][j] = 0.0 + errConst(0.5);
+            e42[1][j] = 0.0 + errConst(0.5);
+        }
         double v43[kBlock], e43[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v43[j] = v42[j] * v39[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e43[t][j] = propMul(v42[j], v39[j], e42[t][j], e39[t][j]) + errRounded(v43[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v43[j] = v42[j] * v39[j];
+            e43[0][j] = propMul(v42[j], v39[j], e42[0][j], e39[0][j]) + errRounded(v43[j]);
+            e43[1][j] = propMul(v42[j], v39[j], e42[1][j], e39[1][j]) + errRounded(v43[j]);
+        }
         double v44[kBlock], e44[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v44[j] = v43[j] + v41[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e44[t][j] = propSum(e43[t][j], e41[t][j]) + errRounded(v44[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v44[j] = v43[j] + v41[j];
+            e44[0][j] = propSum(e43[0][j], e41[0][j]) + errRounded(v44[j]);
+            e44[1][j] = propSum(e43[1][j], e41[1][j]) + errRounded(v44[j]);
+        }
         double v45[kBlock], e45[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v45[j] = facet::lib::max(v44[j], v23[j]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e45[t][j] = propMinMax(v44[j], v23[j], e44[t][j], e23[t][j], v45[j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v45[j] = facet::lib::max(v44[j], v23[j]);
+            e45[0][j] = propMinMax(v44[j], v23[j], e44[0][j], e23[0][j], v45[j]) + 0.0;
+            e45[1][j] = propMinMax(v44[j], v23[j], e44[1][j], e23[1][j], v45[j]) + 0.0;
+        }
         double v46[kBlock], e46[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v46[j] = facet::lib::min(v45[j], v27[j]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e46[t][j] = propMinMax(v45[j], v27[j], e45[t][j], e27[t][j], v46[j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v46[j] = facet::lib::min(v45[j], v27[j]);
+            e46[0][j] = propMinMax(v45[j], v27[j], e45[0][j], e27[0][j], v46[j]) + 0.0;
+            e46[1][j] = propMinMax(v45[j], v27[j], e45[1][j], e27[1][j], v46[j]) + 0.0;
+        }
         double v47[kBlock], e47[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v47[j] = v27[j] - v46[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e47[t][j] = propSum(e27[t][j], e46[t][j]) + errRounded(v47[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v47[j] = v27[j] - v46[j];
+            e47[0][j] = propSum(e27[0][j], e46[0][j]) + errRounded(v47[j]);
+            e47[1][j] = propSum(e27[1][j], e46[1][j]) + errRounded(v47[j]);
+        }
         double v48[kBlock], e48[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v48[j] = v47[j] * v47[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e48[t][j] = propMul(v47[j], v47[j], e47[t][j], e47[t][j]) + errRounded(v48[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v48[j] = v47[j] * v47[j];
+            e48[0][j] = propMul(v47[j], v47[j], e47[0][j], e47[0][j]) + errRounded(v48[j]);
+            e48[1][j] = propMul(v47[j], v47[j], e47[1][j], e47[1][j]) + errRounded(v48[j]);
+        }
         double v49[kBlock], e49[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v49[j] = v48[j] * v48[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e49[t][j] = propMul(v48[j], v48[j], e48[t][j], e48[t][j]) + errRounded(v49[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v49[j] = v48[j] * v48[j];
+            e49[0][j] = propMul(v48[j], v48[j], e48[0][j], e48[0][j]) + errRounded(v49[j]);
+            e49[1][j] = propMul(v48[j], v48[j], e48[1][j], e48[1][j]) + errRounded(v49[j]);
+        }
         double v50[kBlock], e50[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v50[j] = v47[j] * v49[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e50[t][j] = propMul(v47[j], v49[j], e47[t][j], e49[t][j]) + errRounded(v50[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v50[j] = v47[j] * v49[j];
+            e50[0][j] = propMul(v47[j], v49[j], e47[0][j], e49[0][j]) + errRounded(v50[j]);
+            e50[1][j] = propMul(v47[j], v49[j], e47[1][j], e49[1][j]) + errRounded(v50[j]);
+        }
         double v51[kBlock], e51[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v51[j] = v28[j] * v50[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e51[t][j] = propMul(v28[j], v50[j], e28[t][j], e50[t][j]) + errRounded(v51[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v51[j] = v28[j] * v50[j];
+            e51[0][j] = propMul(v28[j], v50[j], e28[0][j], e50[0][j]) + errRounded(v51[j]);
+            e51[1][j] = propMul(v28[j], v50[j], e28[1][j], e50[1][j]) + errRounded(v51[j]);
+        }
         double v52[kBlock], e52[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v52[j] = v29[j] * v50[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e52[t][j] = propMul(v29[j], v50[j], e29[t][j], e50[t][j]) + errRounded(v52[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v52[j] = v29[j] * v50[j];
+            e52[0][j] = propMul(v29[j], v50[j], e29[0][j], e50[0][j]) + errRounded(v52[j]);
+            e52[1][j] = propMul(v29[j], v50[j], e29[1][j], e50[1][j]) + errRounded(v52[j]);
+        }
         double v53[kBlock], e53[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v53[j] = v30[j] * v50[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e53[t][j] = propMul(v30[j], v50[j], e30[t][j], e50[t][j]) + errRounded(v53[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v53[j] = v30[j] * v50[j];
+            e53[0][j] = propMul(v30[j], v50[j], e30[0][j], e50[0][j]) + errRounded(v53[j]);
+            e53[1][j] = propMul(v30[j], v50[j], e30[1][j], e50[1][j]) + errRounded(v53[j]);
+        }
         double v54[kBlock], e54[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v54[j] = v0[j] + v51[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e54[t][j] = propSum(e0[t][j], e51[t][j]) + errRounded(v54[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v54[j] = v0[j] + v51[j];
+            e54[0][j] = propSum(e0[0][j], e51[0][j]) + errRounded(v54[j]);
+            e54[1][j] = propSum(e0[1][j], e51[1][j]) + errRounded(v54[j]);
+        }
         double v55[kBlock], e55[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v55[j] = v1[j] + v52[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e55[t][j] = propSum(e1[t][j], e52[t][j]) + errRounded(v55[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v55[j] = v1[j] + v52[j];
+            e55[0][j] = propSum(e1[0][j], e52[0][j]) + errRounded(v55[j]);
+            e55[1][j] = propSum(e1[1][j], e52[1][j]) + errRounded(v55[j]);
+        }
         double v56[kBlock], e56[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v56[j] = v2[j] + v53[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e56[t][j] = propSum(e2[t][j], e53[t][j]) + errRounded(v56[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v56[j] = v2[j] + v53[j];
+            e56[0][j] = propSum(e2[0][j], e53[0][j]) + errRounded(v56[j]);
+            e56[1][j] = propSum(e2[1][j], e53[1][j]) + errRounded(v56[j]);
+        }
         double v57[kBlock], e57[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v57[j] = static_cast<double>(r[j * stride + 9]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e57[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v57[j] = static_cast<double>(r[j * stride + 9]);
+            e57[0][j] = 0.0 + 0.0;
+            e57[1][j] = 0.0 + 0.0;
+        }
         double v58[kBlock], e58[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v58[j] = static_cast<double>(r[j * stride + 10]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e58[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v58[j] = static_cast<double>(r[j * stride + 10]);
+            e58[0][j] = 0.0 + 0.0;
+            e58[1][j] = 0.0 + 0.0;
+        }
         double v59[kBlock], e59[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v59[j] = static_cast<double>(r[j * stride + 11]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e59[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v59[j] = static_cast<double>(r[j * stride + 11]);
+            e59[0][j] = 0.0 + 0.0;
+            e59[1][j] = 0.0 + 0.0;
+        }
         double v60[kBlock], e60[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v60[j] = v5[j] * v58[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e60[t][j] = propMul(v5[j], v58[j], e5[t][j], e58[t][j]) + errRounded(v60[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v60[j] = v5[j] * v58[j];
+            e60[0][j] = propMul(v5[j], v58[j], e5[0][j], e58[0][j]) + errRounded(v60[j]);
+            e60[1][j] = propMul(v5[j], v58[j], e5[1][j], e58[1][j]) + errRounded(v60[j]);
+        }
         double v61[kBlock], e61[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v61[j] = v4[j] * v57[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e61[t][j] = propMul(v4[j], v57[j], e4[t][j], e57[t][j]) + errRounded(v61[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v61[j] = v4[j] * v57[j];
+            e61[0][j] = propMul(v4[j], v57[j], e4[0][j], e57[0][j]) + errRounded(v61[j]);
+            e61[1][j] = propMul(v4[j], v57[j], e4[1][j], e57[1][j]) + errRounded(v61[j]);
+        }
         double v62[kBlock], e62[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v62[j] = v61[j] + v60[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e62[t][j] = propSum(e61[t][j], e60[t][j]) + errRounded(v62[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v62[j] = v61[j] + v60[j];
+            e62[0][j] = propSum(e61[0][j], e60[0][j]) + errRounded(v62[j]);
+            e62[1][j] = propSum(e61[1][j], e60[1][j]) + errRounded(v62[j]);
+        }
         double v63[kBlock], e63[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v63[j] = v6[j] * v59[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e63[t][j] = propMul(v6[j], v59[j], e6[t][j], e59[t][j]) + errRounded(v63[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v63[j] = v6[j] * v59[j];
+            e63[0][j] = propMul(v6[j], v59[j], e6[0][j], e59[0][j]) + errRounded(v63[j]);
+            e63[1][j] = propMul(v6[j], v59[j], e6[1][j], e59[1][j]) + errRounded(v63[j]);
+        }
         double v64[kBlock], e64[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v64[j] = v62[j] + v63[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e64[t][j] = propSum(e62[t][j], e63[t][j]) + errRounded(v64[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v64[j] = v62[j] + v63[j];
+            e64[0][j] = propSum(e62[0][j], e63[0][j]) + errRounded(v64[j]);
+            e64[1][j] = propSum(e62[1][j], e63[1][j]) + errRounded(v64[j]);
+        }
         double v65[kBlock], e65[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v65[j] = (-1.0);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e65[t][j] = 0.0 + std::max(errConst((-1.0)), 0.0);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v65[j] = (-1.0);
+            e65[0][j] = 0.0 + std::max(errConst((-1.0)), 0.0);
+            e65[1][j] = 0.0 + std::max(errConst((-1.0)), 0.0);
+        }
         double v66[kBlock], e66[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v66[j] = facet::lib::max(v64[j], v65[j]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e66[t][j] = propMinMax(v64[j], v65[j], e64[t][j], e65[t][j], v66[j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v66[j] = facet::lib::max(v64[j], v65[j]);
+            e66[0][j] = propMinMax(v64[j], v65[j], e64[0][j], e65[0][j], v66[j]) + 0.0;
+            e66[1][j] = propMinMax(v64[j], v65[j], e64[1][j], e65[1][j], v66[j]) + 0.0;
+        }
         double v67[kBlock], e67[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v67[j] = facet::lib::min(v66[j], v27[j]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e67[t][j] = propMinMax(v66[j], v27[j], e66[t][j], e27[t][j], v67[j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v67[j] = facet::lib::min(v66[j], v27[j]);
+            e67[0][j] = propMinMax(v66[j], v27[j], e66[0][j], e27[0][j], v67[j]) + 0.0;
+            e67[1][j] = propMinMax(v66[j], v27[j], e66[1][j], e27[1][j], v67[j]) + 0.0;
+        }
         double v68[kBlock], e68[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v68[j] = v16[j] * v58[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e68[t][j] = propMul(v16[j], v58[j], e16[t][j], e58[t][j]) + errRounded(v68[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v68[j] = v16[j] * v58[j];
+            e68[0][j] = propMul(v16[j], v58[j], e16[0][j], e58[0][j]) + errRounded(v68[j]);
+            e68[1][j] = propMul(v16[j], v58[j], e16[1][j], e58[1][j]) + errRounded(v68[j]);
+        }
         double v69[kBlock], e69[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v69[j] = v15[j] * v57[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e69[t][j] = propMul(v15[j], v57[j], e15[t][j], e57[t][j]) + errRounded(v69[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v69[j] = v15[j] * v57[j];
+            e69[0][j] = propMul(v15[j], v57[j], e15[0][j], e57[0][j]) + errRounded(v69[j]);
+            e69[1][j] = propMul(v15[j], v57[j], e15[1][j], e57[1][j]) + errRounded(v69[j]);
+        }
         double v70[kBlock], e70[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v70[j] = v69[j] + v68[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e70[t][j] = propSum(e69[t][j], e68[t][j]) + errRounded(v70[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v70[j] = v69[j] + v68[j];
+            e70[0][j] = propSum(e69[0][j], e68[0][j]) + errRounded(v70[j]);
+            e70[1][j] = propSum(e69[1][j], e68[1][j]) + errRounded(v70[j]);
+        }
         double v71[kBlock], e71[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v71[j] = v17[j] * v59[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e71[t][j] = propMul(v17[j], v59[j], e17[t][j], e59[t][j]) + errRounded(v71[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v71[j] = v17[j] * v59[j];
+            e71[0][j] = propMul(v17[j], v59[j], e17[0][j], e59[0][j]) + errRounded(v71[j]);
+            e71[1][j] = propMul(v17[j], v59[j], e17[1][j], e59[1][j]) + errRounded(v71[j]);
+        }
         double v72[kBlock], e72[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v72[j] = v70[j] + v71[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e72[t][j] = propSum(e70[t][j], e71[t][j]) + errRounded(v72[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v72[j] = v70[j] + v71[j];
+            e72[0][j] = propSum(e70[0][j], e71[0][j]) + errRounded(v72[j]);
+            e72[1][j] = propSum(e70[1][j], e71[1][j]) + errRounded(v72[j]);
+        }
         double v73[kBlock], e73[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v73[j] = facet::lib::max(v72[j], v65[j]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e73[t][j] = propMinMax(v72[j], v65[j], e72[t][j], e65[t][j], v73[j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v73[j] = facet::lib::max(v72[j], v65[j]);
+            e73[0][j] = propMinMax(v72[j], v65[j], e72[0][j], e65[0][j], v73[j]) + 0.0;
+            e73[1][j] = propMinMax(v72[j], v65[j], e72[1][j], e65[1][j], v73[j]) + 0.0;
+        }
         double v74[kBlock], e74[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v74[j] = facet::lib::min(v73[j], v27[j]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e74[t][j] = propMinMax(v73[j], v27[j], e73[t][j], e27[t][j], v74[j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v74[j] = facet::lib::min(v73[j], v27[j]);
+            e74[0][j] = propMinMax(v73[j], v27[j], e73[0][j], e27[0][j], v74[j]) + 0.0;
+            e74[1][j] = propMinMax(v73[j], v27[j], e73[1][j], e27[1][j], v74[j]) + 0.0;
+        }
         double v75[kBlock], e75[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v75[j] = v67[j] * v67[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e75[t][j] = propMul(v67[j], v67[j], e67[t][j], e67[t][j]) + errRounded(v75[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v75[j] = v67[j] * v67[j];
+            e75[0][j] = propMul(v67[j], v67[j], e67[0][j], e67[0][j]) + errRounded(v75[j]);
+            e75[1][j] = propMul(v67[j], v67[j], e67[1][j], e67[1][j]) + errRounded(v75[j]);
+        }
         double v76[kBlock], e76[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v76[j] = v27[j] - v75[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e76[t][j] = propSum(e27[t][j], e75[t][j]) + errRounded(v76[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v76[j] = v27[j] - v75[j];
+            e76[0][j] = propSum(e27[0][j], e75[0][j]) + errRounded(v76[j]);
+            e76[1][j] = propSum(e27[1][j], e75[1][j]) + errRounded(v76[j]);
+        }
         double v77[kBlock], e77[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v77[j] = std::sqrt(v76[j]);
-        double p77[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            p77[j] = spreadSqrt(v76[j], e76[0][j], v77[j]);
-            e77[0][j] = p77[j] + errRounded(v77[j]);
+            v77[j] = std::sqrt(v76[j]);
+            const double p = spreadSqrt(v76[j], e76[0][j], v77[j]);
+            e77[0][j] = p + errRounded(v77[j]);
+            e77[1][j] = (e76[1][j] == e76[0][j] ? p : spreadSqrt(v76[j], e76[1][j], v77[j])) + errRounded(v77[j]);
         }
-        if (nt > 1)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e77[1][j] = (e76[1][j] == e76[0][j] ? p77[j] : spreadSqrt(v76[j], e76[1][j], v77[j])) + errRounded(v77[j]);
-            }
         double v78[kBlock], e78[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v78[j] = v74[j] * v74[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e78[t][j] = propMul(v74[j], v74[j], e74[t][j], e74[t][j]) + errRounded(v78[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v78[j] = v74[j] * v74[j];
+            e78[0][j] = propMul(v74[j], v74[j], e74[0][j], e74[0][j]) + errRounded(v78[j]);
+            e78[1][j] = propMul(v74[j], v74[j], e74[1][j], e74[1][j]) + errRounded(v78[j]);
+        }
         double v79[kBlock], e79[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v79[j] = v27[j] - v78[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e79[t][j] = propSum(e27[t][j], e78[t][j]) + errRounded(v79[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v79[j] = v27[j] - v78[j];
+            e79[0][j] = propSum(e27[0][j], e78[0][j]) + errRounded(v79[j]);
+            e79[1][j] = propSum(e27[1][j], e78[1][j]) + errRounded(v79[j]);
+        }
         double v80[kBlock], e80[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v80[j] = std::sqrt(v79[j]);
-        double p80[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            p80[j] = spreadSqrt(v79[j], e79[0][j], v80[j]);
-            e80[0][j] = p80[j] + errRounded(v80[j]);
+            v80[j] = std::sqrt(v79[j]);
+            const double p = spreadSqrt(v79[j], e79[0][j], v80[j]);
+            e80[0][j] = p + errRounded(v80[j]);
+            e80[1][j] = (e79[1][j] == e79[0][j] ? p : spreadSqrt(v79[j], e79[1][j], v80[j])) + errRounded(v80[j]);
         }
-        if (nt > 1)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e80[1][j] = (e79[1][j] == e79[0][j] ? p80[j] : spreadSqrt(v79[j], e79[1][j], v80[j])) + errRounded(v80[j]);
-            }
         double v81[kBlock], e81[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v81[j] = v67[j] + v74[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e81[t][j] = propSum(e67[t][j], e74[t][j]) + errRounded(v81[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v81[j] = v67[j] + v74[j];
+            e81[0][j] = propSum(e67[0][j], e74[0][j]) + errRounded(v81[j]);
+            e81[1][j] = propSum(e67[1][j], e74[1][j]) + errRounded(v81[j]);
+        }
         double v82[kBlock], e82[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v82[j] = v81[j] * v81[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e82[t][j] = propMul(v81[j], v81[j], e81[t][j], e81[t][j]) + errRounded(v82[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v82[j] = v81[j] * v81[j];
+            e82[0][j] = propMul(v81[j], v81[j], e81[0][j], e81[0][j]) + errRounded(v82[j]);
+            e82[1][j] = propMul(v81[j], v81[j], e81[1][j], e81[1][j]) + errRounded(v82[j]);
+        }
         double v83[kBlock], e83[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v83[j] = v67[j] * v74[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e83[t][j] = propMul(v67[j], v74[j], e67[t][j], e74[t][j]) + errRounded(v83[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v83[j] = v67[j] * v74[j];
+            e83[0][j] = propMul(v67[j], v74[j], e67[0][j], e74[0][j]) + errRounded(v83[j]);
+            e83[1][j] = propMul(v67[j], v74[j], e67[1][j], e74[1][j]) + errRounded(v83[j]);
+        }
         double v84[kBlock], e84[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v84[j] = v27[j] + v83[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e84[t][j] = propSum(e27[t][j], e83[t][j]) + errRounded(v84[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v84[j] = v27[j] + v83[j];
+            e84[0][j] = propSum(e27[0][j], e83[0][j]) + errRounded(v84[j]);
+            e84[1][j] = propSum(e27[1][j], e83[1][j]) + errRounded(v84[j]);
+        }
         double v85[kBlock], e85[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v85[j] = v77[j] * v80[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e85[t][j] = propMul(v77[j], v80[j], e77[t][j], e80[t][j]) + errRounded(v85[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v85[j] = v77[j] * v80[j];
+            e85[0][j] = propMul(v77[j], v80[j], e77[0][j], e80[0][j]) + errRounded(v85[j]);
+            e85[1][j] = propMul(v77[j], v80[j], e77[1][j], e80[1][j]) + errRounded(v85[j]);
+        }
         double v86[kBlock], e86[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v86[j] = v84[j] + v85[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e86[t][j] = propSum(e84[t][j], e85[t][j]) + errRounded(v86[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v86[j] = v84[j] + v85[j];
+            e86[0][j] = propSum(e84[0][j], e85[0][j]) + errRounded(v86[j]);
+            e86[1][j] = propSum(e84[1][j], e85[1][j]) + errRounded(v86[j]);
+        }
         double v87[kBlock], e87[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v87[j] = 1.0e-30;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e87[t][j] = 0.0 + errConst(1.0e-30);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v87[j] = 1.0e-30;
+            e87[0][j] = 0.0 + errConst(1.0e-30);
+            e87[1][j] = 0.0 + errConst(1.0e-30);
+        }
         double v88[kBlock], e88[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v88[j] = facet::lib::max(v86[j], v87[j]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e88[t][j] = propMinMax(v86[j], v87[j], e86[t][j], e87[t][j], v88[j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v88[j] = facet::lib::max(v86[j], v87[j]);
+            e88[0][j] = propMinMax(v86[j], v87[j], e86[0][j], e87[0][j], v88[j]) + 0.0;
+            e88[1][j] = propMinMax(v86[j], v87[j], e86[1][j], e87[1][j], v88[j]) + 0.0;
+        }
         double v89[kBlock], e89[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v89[j] = v82[j] / v88[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e89[t][j] = propDiv(v82[j], v88[j], e82[t][j], e88[t][j]) + errRounded(v89[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v89[j] = v82[j] / v88[j];
+            e89[0][j] = propDiv(v82[j], v88[j], e82[0][j], e88[0][j]) + errRounded(v89[j]);
+            e89[1][j] = propDiv(v82[j], v88[j], e82[1][j], e88[1][j]) + errRounded(v89[j]);
+        }
         double v90[kBlock], e90[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v90[j] = v27[j] - v89[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e90[t][j] = propSum(e27[t][j], e89[t][j]) + errRounded(v90[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v90[j] = v27[j] - v89[j];
+            e90[0][j] = propSum(e27[0][j], e89[0][j]) + errRounded(v90[j]);
+            e90[1][j] = propSum(e27[1][j], e89[1][j]) + errRounded(v90[j]);
+        }
         double v91[kBlock], e91[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v91[j] = facet::lib::max(v23[j], v90[j]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e91[t][j] = propMinMax(v23[j], v90[j], e23[t][j], e90[t][j], v91[j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v91[j] = facet::lib::max(v23[j], v90[j]);
+            e91[0][j] = propMinMax(v23[j], v90[j], e23[0][j], e90[0][j], v91[j]) + 0.0;
+            e91[1][j] = propMinMax(v23[j], v90[j], e23[1][j], e90[1][j], v91[j]) + 0.0;
+        }
         double v92[kBlock], e92[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v92[j] = 2.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e92[t][j] = 0.0 + errConst(2.0);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v92[j] = 2.0;
+            e92[0][j] = 0.0 + errConst(2.0);
+            e92[1][j] = 0.0 + errConst(2.0);
+        }
         double v93[kBlock], e93[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v93[j] = v89[j] - v92[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e93[t][j] = propSum(e89[t][j], e92[t][j]) + errRounded(v93[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v93[j] = v89[j] - v92[j];
+            e93[0][j] = propSum(e89[0][j], e92[0][j]) + errRounded(v93[j]);
+            e93[1][j] = propSum(e89[1][j], e92[1][j]) + errRounded(v93[j]);
+        }
         double v94[kBlock], e94[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v94[j] = v89[j] / v93[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e94[t][j] = propDiv(v89[j], v93[j], e89[t][j], e93[t][j]) + errRounded(v94[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v94[j] = v89[j] / v93[j];
+            e94[0][j] = propDiv(v89[j], v93[j], e89[0][j], e93[0][j]) + errRounded(v94[j]);
+            e94[1][j] = propDiv(v89[j], v93[j], e89[1][j], e93[1][j]) + errRounded(v94[j]);
+        }
         double v95[kBlock], e95[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v95[j] = v94[j] * v94[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e95[t][j] = propMul(v94[j], v94[j], e94[t][j], e94[t][j]) + errRounded(v95[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v95[j] = v94[j] * v94[j];
+            e95[0][j] = propMul(v94[j], v94[j], e94[0][j], e94[0][j]) + errRounded(v95[j]);
+            e95[1][j] = propMul(v94[j], v94[j], e94[1][j], e94[1][j]) + errRounded(v95[j]);
+        }
         double v96[kBlock], e96[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v96[j] = 0.09090909090909091;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e96[t][j] = 0.0 + errConst(0.09090909090909091);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v96[j] = 0.09090909090909091;
+            e96[0][j] = 0.0 + errConst(0.09090909090909091);
+            e96[1][j] = 0.0 + errConst(0.09090909090909091);
+        }
         double v97[kBlock], e97[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v97[j] = v95[j] * v96[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e97[t][j] = propMul(v95[j], v96[j], e95[t][j], e96[t][j]) + errRounded(v97[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v97[j] = v95[j] * v96[j];
+            e97[0][j] = propMul(v95[j], v96[j], e95[0][j], e96[0][j]) + errRounded(v97[j]);
+            e97[1][j] = propMul(v95[j], v96[j], e95[1][j], e96[1][j]) + errRounded(v97[j]);
+        }
         double v98[kBlock], e98[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v98[j] = 0.1111111111111111;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e98[t][j] = 0.0 + errConst(0.1111111111111111);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v98[j] = 0.1111111111111111;
+            e98[0][j] = 0.0 + errConst(0.1111111111111111);
+            e98[1][j] = 0.0 + errConst(0.1111111111111111);
+        }
         double v99[kBlock], e99[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v99[j] = v98[j] + v97[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e99[t][j] = propSum(e98[t][j], e97[t][j]) + errRounded(v99[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v99[j] = v98[j] + v97[j];
+            e99[0][j] = propSum(e98[0][j], e97[0][j]) + errRounded(v99[j]);
+            e99[1][j] = propSum(e98[1][j], e97[1][j]) + errRounded(v99[j]);
+        }
         double v100[kBlock], e100[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v100[j] = v95[j] * v99[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e100[t][j] = propMul(v95[j], v99[j], e95[t][j], e99[t][j]) + errRounded(v100[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v100[j] = v95[j] * v99[j];
+            e100[0][j] = propMul(v95[j], v99[j], e95[0][j], e99[0][j]) + errRounded(v100[j]);
+            e100[1][j] = propMul(v95[j], v99[j], e95[1][j], e99[1][j]) + errRounded(v100[j]);
+        }
         double v101[kBlock], e101[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v101[j] = 0.14285714285714285;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e101[t][j] = 0.0 + errConst(0.14285714285714285);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v101[j] = 0.14285714285714285;
+            e101[0][j] = 0.0 + errConst(0.14285714285714285);
+            e101[1][j] = 0.0 + errConst(0.14285714285714285);
+        }
         double v102[kBlock], e102[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v102[j] = v101[j] + v100[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e102[t][j] = propSum(e101[t][j], e100[t][j]) + errRounded(v102[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v102[j] = v101[j] + v100[j];
+            e102[0][j] = propSum(e101[0][j], e100[0][j]) + errRounded(v102[j]);
+            e102[1][j] = propSum(e101[1][j], e100[1][j]) + errRounded(v102[j]);
+        }
         double v103[kBlock], e103[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v103[j] = v95[j] * v102[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e103[t][j] = propMul(v95[j], v102[j], e95[t][j], e102[t][j]) + errRounded(v103[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v103[j] = v95[j] * v102[j];
+            e103[0][j] = propMul(v95[j], v102[j], e95[0][j], e102[0][j]) + errRounded(v103[j]);
+            e103[1][j] = propMul(v95[j], v102[j], e95[1][j], e102[1][j]) + errRounded(v103[j]);
+        }
         double v104[kBlock], e104[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v104[j] = 0.2;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e104[t][j] = 0.0 + errConst(0.2);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v104[j] = 0.2;
+            e104[0][j] = 0.0 + errConst(0.2);
+            e104[1][j] = 0.0 + errConst(0.2);
+        }
         double v105[kBlock], e105[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v105[j] = v104[j] + v103[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e105[t][j] = propSum(e104[t][j], e103[t][j]) + errRounded(v105[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v105[j] = v104[j] + v103[j];
+            e105[0][j] = propSum(e104[0][j], e103[0][j]) + errRounded(v105[j]);
+            e105[1][j] = propSum(e104[1][j], e103[1][j]) + errRounded(v105[j]);
+        }
         double v106[kBlock], e106[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v106[j] = v95[j] * v105[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e106[t][j] = propMul(v95[j], v105[j], e95[t][j], e105[t][j]) + errRounded(v106[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v106[j] = v95[j] * v105[j];
+            e106[0][j] = propMul(v95[j], v105[j], e95[0][j], e105[0][j]) + errRounded(v106[j]);
+            e106[1][j] = propMul(v95[j], v105[j], e95[1][j], e105[1][j]) + errRounded(v106[j]);
+        }
         double v107[kBlock], e107[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v107[j] = 0.3333333333333333;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e107[t][j] = 0.0 + errConst(0.3333333333333333);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v107[j] = 0.3333333333333333;
+            e107[0][j] = 0.0 + errConst(0.3333333333333333);
+            e107[1][j] = 0.0 + errConst(0.3333333333333333);
+        }
         double v108[kBlock], e108[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v108[j] = v107[j] + v106[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e108[t][j] = propSum(e107[t][j], e106[t][j]) + errRounded(v108[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v108[j] = v107[j] + v106[j];
+            e108[0][j] = propSum(e107[0][j], e106[0][j]) + errRounded(v108[j]);
+            e108[1][j] = propSum(e107[1][j], e106[1][j]) + errRounded(v108[j]);
+        }
         double v109[kBlock], e109[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v109[j] = v95[j] * v108[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e109[t][j] = propMul(v95[j], v108[j], e95[t][j], e108[t][j]) + errRounded(v109[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v109[j] = v95[j] * v108[j];
+            e109[0][j] = propMul(v95[j], v108[j], e95[0][j], e108[0][j]) + errRounded(v109[j]);
+            e109[1][j] = propMul(v95[j], v108[j], e95[1][j], e108[1][j]) + errRounded(v109[j]);
+        }
         double v110[kBlock], e110[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v110[j] = v27[j] + v109[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e110[t][j] = propSum(e27[t][j], e109[t][j]) + errRounded(v110[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v110[j] = v27[j] + v109[j];
+            e110[0][j] = propSum(e27[0][j], e109[0][j]) + errRounded(v110[j]);
+            e110[1][j] = propSum(e27[1][j], e109[1][j]) + errRounded(v110[j]);
+        }
         double v111[kBlock], e111[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v111[j] = v92[j] * v94[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e111[t][j] = propMul(v92[j], v94[j], e92[t][j], e94[t][j]) + errRounded(v111[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v111[j] = v92[j] * v94[j];
+            e111[0][j] = propMul(v92[j], v94[j], e92[0][j], e94[0][j]) + errRounded(v111[j]);
+            e111[1][j] = propMul(v92[j], v94[j], e92[1][j], e94[1][j]) + errRounded(v111[j]);
+        }
         double v112[kBlock], e112[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v112[j] = v111[j] * v110[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e112[t][j] = propMul(v111[j], v110[j], e111[t][j], e110[t][j]) + errRounded(v112[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v112[j] = v111[j] * v110[j];
+            e112[0][j] = propMul(v111[j], v110[j], e111[0][j], e110[0][j]) + errRounded(v112[j]);
+            e112[1][j] = propMul(v111[j], v110[j], e111[1][j], e110[1][j]) + errRounded(v112[j]);
+        }
         double v113[kBlock], e113[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v113[j] = v3[j] * v112[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e113[t][j] = propMul(v3[j], v112[j], e3[t][j], e112[t][j]) + errRounded(v113[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v113[j] = v3[j] * v112[j];
+            e113[0][j] = propMul(v3[j], v112[j], e3[0][j], e112[0][j]) + errRounded(v113[j]);
+            e113[1][j] = propMul(v3[j], v112[j], e3[1][j], e112[1][j]) + errRounded(v113[j]);
+        }
         double v114[kBlock], e114[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v114[j] = std::exp(v113[j]);
-        double p114[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            p114[j] = spread1(expD, v113[j], e113[0][j], v114[j]);
-            e114[0][j] = p114[j] + errLib(v114[j], T[0].exp, 0.0, true, T[0].ftz);
+            v114[j] = std::exp(v113[j]);
+            const double p = spread1(expD, v113[j], e113[0][j], v114[j]);
+            e114[0][j] = p + errLib(v114[j], T[0].exp, 0.0, true, T[0].ftz);
+            e114[1][j] = (e113[1][j] == e113[0][j] ? p : spread1(expD, v113[j], e113[1][j], v114[j])) + errLib(v114[j], T[1].exp, 0.0, true, T[1].ftz);
         }
-        if (nt > 1)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e114[1][j] = (e113[1][j] == e113[0][j] ? p114[j] : spread1(expD, v113[j], e113[1][j], v114[j])) + errLib(v114[j], T[1].exp, 0.0, true, T[1].ftz);
-            }
         double v115[kBlock], e115[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v115[j] = powCall(v91[j], v3[j]);
-        double p115[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            p115[j] = propPow(v91[j], v3[j], e91[0][j], e3[0][j], v115[j]);
-            e115[0][j] = p115[j] + errLib(v115[j], T[0].pow, powExtra(v115[j], v3[j], T[0].log2_abs), true, T[0].ftz);
+            v115[j] = powCall(v91[j], v3[j]);
+            const double p = propPow(v91[j], v3[j], e91[0][j], e3[0][j], v115[j]);
+            e115[0][j] = p + errLib(v115[j], T[0].pow, powExtra(v115[j], v3[j], T[0].log2_abs), true, T[0].ftz);
+            e115[1][j] = (e91[1][j] == e91[0][j] && e3[1][j] == e3[0][j] ? p : propPow(v91[j], v3[j], e91[1][j], e3[1][j], v115[j])) + errLib(v115[j], T[1].pow, powExtra(v115[j], v3[j], T[1].log2_abs), true, T[1].ftz);
         }
-        if (nt > 1)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e115[1][j] = (e91[1][j] == e91[0][j] && e3[1][j] == e3[0][j] ? p115[j] : propPow(v91[j], v3[j], e91[1][j], e3[1][j], v115[j])) + errLib(v115[j], T[1].pow, powExtra(v115[j], v3[j], T[1].log2_abs), true, T[1].ftz);
-            }
         double v116[kBlock], e116[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v116[j] = (-0.0625);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e116[t][j] = 0.0 + errConst((-0.0625));
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v116[j] = (-0.0625);
+            e116[0][j] = 0.0 + errConst((-0.0625));
+            e116[1][j] = 0.0 + errConst((-0.0625));
+        }
         double v117[kBlock], e117[kTables][kBlock];
         bool u117[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v117[j] = (v89[j] > v116[j]) ? 1.0 : 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u117[t][j] = unstableCompare(v89[j], v116[j], e89[t][j], e116[t][j]);
-                e117[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v117[j] = (v89[j] > v116[j]) ? 1.0 : 0.0;
+            u117[0][j] = unstableCompare(v89[j], v116[j], e89[0][j], e116[0][j]);
+            e117[0][j] = 0.0 + 0.0;
+            u117[1][j] = unstableCompare(v89[j], v116[j], e89[1][j], e116[1][j]);
+            e117[1][j] = 0.0 + 0.0;
+        }
         double v118[kBlock], e118[kTables][kBlock];
         bool u118[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v118[j] = v117[j] != 0 ? v114[j] : v115[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u118[t][j] = unstableSelect(v117[j], u117[t][j], false, false);
-                e118[t][j] = propSelect(v117[j], v114[j], v115[j], e114[t][j], e115[t][j], u117[t][j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v118[j] = v117[j] != 0 ? v114[j] : v115[j];
+            u118[0][j] = unstableSelect(v117[j], u117[0][j], false, false);
+            e118[0][j] = propSelect(v117[j], v114[j], v115[j], e114[0][j], e115[0][j], u117[0][j]) + 0.0;
+            u118[1][j] = unstableSelect(v117[j], u117[1][j], false, false);
+            e118[1][j] = propSelect(v117[j], v114[j], v115[j], e114[1][j], e115[1][j], u117[1][j]) + 0.0;
+        }
         double v119[kBlock], e119[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v119[j] = 0.0625;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e119[t][j] = 0.0 + errConst(0.0625);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v119[j] = 0.0625;
+            e119[0][j] = 0.0 + errConst(0.0625);
+            e119[1][j] = 0.0 + errConst(0.0625);
+        }
         double v120[kBlock], e120[kTables][kBlock];
         bool u120[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v120[j] = (v89[j] < v119[j]) ? 1.0 : 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u120[t][j] = unstableCompare(v89[j], v119[j], e89[t][j], e119[t][j]);
-                e120[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v120[j] = (v89[j] < v119[j]) ? 1.0 : 0.0;
+            u120[0][j] = unstableCompare(v89[j], v119[j], e89[0][j], e119[0][j]);
+            e120[0][j] = 0.0 + 0.0;
+            u120[1][j] = unstableCompare(v89[j], v119[j], e89[1][j], e119[1][j]);
+            e120[1][j] = 0.0 + 0.0;
+        }
         double v121[kBlock], e121[kTables][kBlock];
         bool u121[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v121[j] = v120[j] != 0 ? v118[j] : v115[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u121[t][j] = unstableSelect(v120[j], u120[t][j], u118[t][j], false);
-                e121[t][j] = propSelect(v120[j], v118[j], v115[j], e118[t][j], e115[t][j], u120[t][j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v121[j] = v120[j] != 0 ? v118[j] : v115[j];
+            u121[0][j] = unstableSelect(v120[j], u120[0][j], u118[0][j], false);
+            e121[0][j] = propSelect(v120[j], v118[j], v115[j], e118[0][j], e115[0][j], u120[0][j]) + 0.0;
+            u121[1][j] = unstableSelect(v120[j], u120[1][j], u118[1][j], false);
+            e121[1][j] = propSelect(v120[j], v118[j], v115[j], e118[1][j], e115[1][j], u120[1][j]) + 0.0;
+        }
         double v122[kBlock], e122[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v122[j] = v54[j] * v121[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e122[t][j] = propMul(v54[j], v121[j], e54[t][j], e121[t][j]) + errRounded(v122[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v122[j] = v54[j] * v121[j];
+            e122[0][j] = propMul(v54[j], v121[j], e54[0][j], e121[0][j]) + errRounded(v122[j]);
+            e122[1][j] = propMul(v54[j], v121[j], e54[1][j], e121[1][j]) + errRounded(v122[j]);
+        }
         double v123[kBlock], e123[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v123[j] = v55[j] * v121[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e123[t][j] = propMul(v55[j], v121[j], e55[t][j], e121[t][j]) + errRounded(v123[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v123[j] = v55[j] * v121[j];
+            e123[0][j] = propMul(v55[j], v121[j], e55[0][j], e121[0][j]) + errRounded(v123[j]);
+            e123[1][j] = propMul(v55[j], v121[j], e55[1][j], e121[1][j]) + errRounded(v123[j]);
+        }
         double v124[kBlock], e124[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v124[j] = v56[j] * v121[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e124[t][j] = propMul(v56[j], v121[j], e56[t][j], e121[t][j]) + errRounded(v124[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v124[j] = v56[j] * v121[j];
+            e124[0][j] = propMul(v56[j], v121[j], e56[0][j], e121[0][j]) + errRounded(v124[j]);
+            e124[1][j] = propMul(v56[j], v121[j], e56[1][j], e121[1][j]) + errRounded(v124[j]);
+        }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
             const bool lit = v26[j] != 0;

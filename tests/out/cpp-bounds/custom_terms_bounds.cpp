@@ -321,666 +321,662 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
             r = tail.data();
         }
         double v0[kBlock], e0[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v0[j] = static_cast<double>(r[j * stride + 12]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e0[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v0[j] = static_cast<double>(r[j * stride + 12]);
+            e0[0][j] = 0.0 + 0.0;
+            e0[1][j] = 0.0 + 0.0;
+        }
         double v1[kBlock], e1[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v1[j] = (static_cast<double>(r[j * stride + 13]) != 0) ? 1.0 : 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e1[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v1[j] = (static_cast<double>(r[j * stride + 13]) != 0) ? 1.0 : 0.0;
+            e1[0][j] = 0.0 + 0.0;
+            e1[1][j] = 0.0 + 0.0;
+        }
         double v2[kBlock], e2[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v2[j] = static_cast<double>(r[j * stride + 14]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e2[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v2[j] = static_cast<double>(r[j * stride + 14]);
+            e2[0][j] = 0.0 + 0.0;
+            e2[1][j] = 0.0 + 0.0;
+        }
         double v3[kBlock], e3[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v3[j] = static_cast<double>(r[j * stride + 15]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e3[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v3[j] = static_cast<double>(r[j * stride + 15]);
+            e3[0][j] = 0.0 + 0.0;
+            e3[1][j] = 0.0 + 0.0;
+        }
         double v4[kBlock], e4[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v4[j] = static_cast<double>(r[j * stride + 16]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e4[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v4[j] = static_cast<double>(r[j * stride + 16]);
+            e4[0][j] = 0.0 + 0.0;
+            e4[1][j] = 0.0 + 0.0;
+        }
         double v5[kBlock], e5[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v5[j] = static_cast<double>(r[j * stride + 3]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e5[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v5[j] = static_cast<double>(r[j * stride + 3]);
+            e5[0][j] = 0.0 + 0.0;
+            e5[1][j] = 0.0 + 0.0;
+        }
         double v6[kBlock], e6[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v6[j] = static_cast<double>(r[j * stride + 4]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e6[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v6[j] = static_cast<double>(r[j * stride + 4]);
+            e6[0][j] = 0.0 + 0.0;
+            e6[1][j] = 0.0 + 0.0;
+        }
         double v7[kBlock], e7[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v7[j] = static_cast<double>(r[j * stride + 5]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e7[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v7[j] = static_cast<double>(r[j * stride + 5]);
+            e7[0][j] = 0.0 + 0.0;
+            e7[1][j] = 0.0 + 0.0;
+        }
         double v8[kBlock], e8[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v8[j] = static_cast<double>(r[j * stride + 0]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e8[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v8[j] = static_cast<double>(r[j * stride + 0]);
+            e8[0][j] = 0.0 + 0.0;
+            e8[1][j] = 0.0 + 0.0;
+        }
         double v9[kBlock], e9[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v9[j] = static_cast<double>(r[j * stride + 1]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e9[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v9[j] = static_cast<double>(r[j * stride + 1]);
+            e9[0][j] = 0.0 + 0.0;
+            e9[1][j] = 0.0 + 0.0;
+        }
         double v10[kBlock], e10[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v10[j] = static_cast<double>(r[j * stride + 2]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e10[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v10[j] = static_cast<double>(r[j * stride + 2]);
+            e10[0][j] = 0.0 + 0.0;
+            e10[1][j] = 0.0 + 0.0;
+        }
         double v11[kBlock], e11[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v11[j] = v9[j] * v6[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e11[t][j] = propMul(v9[j], v6[j], e9[t][j], e6[t][j]) + errRounded(v11[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v11[j] = v9[j] * v6[j];
+            e11[0][j] = propMul(v9[j], v6[j], e9[0][j], e6[0][j]) + errRounded(v11[j]);
+            e11[1][j] = propMul(v9[j], v6[j], e9[1][j], e6[1][j]) + errRounded(v11[j]);
+        }
         double v12[kBlock], e12[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v12[j] = v8[j] * v5[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e12[t][j] = propMul(v8[j], v5[j], e8[t][j], e5[t][j]) + errRounded(v12[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v12[j] = v8[j] * v5[j];
+            e12[0][j] = propMul(v8[j], v5[j], e8[0][j], e5[0][j]) + errRounded(v12[j]);
+            e12[1][j] = propMul(v8[j], v5[j], e8[1][j], e5[1][j]) + errRounded(v12[j]);
+        }
         double v13[kBlock], e13[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v13[j] = v12[j] + v11[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e13[t][j] = propSum(e12[t][j], e11[t][j]) + errRounded(v13[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v13[j] = v12[j] + v11[j];
+            e13[0][j] = propSum(e12[0][j], e11[0][j]) + errRounded(v13[j]);
+            e13[1][j] = propSum(e12[1][j], e11[1][j]) + errRounded(v13[j]);
+        }
         double v14[kBlock], e14[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v14[j] = v10[j] * v7[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e14[t][j] = propMul(v10[j], v7[j], e10[t][j], e7[t][j]) + errRounded(v14[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v14[j] = v10[j] * v7[j];
+            e14[0][j] = propMul(v10[j], v7[j], e10[0][j], e7[0][j]) + errRounded(v14[j]);
+            e14[1][j] = propMul(v10[j], v7[j], e10[1][j], e7[1][j]) + errRounded(v14[j]);
+        }
         double v15[kBlock], e15[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v15[j] = v13[j] + v14[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e15[t][j] = propSum(e13[t][j], e14[t][j]) + errRounded(v15[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v15[j] = v13[j] + v14[j];
+            e15[0][j] = propSum(e13[0][j], e14[0][j]) + errRounded(v15[j]);
+            e15[1][j] = propSum(e13[1][j], e14[1][j]) + errRounded(v15[j]);
+        }
         double v16[kBlock], e16[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v16[j] = static_cast<double>(r[j * stride + 6]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e16[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v16[j] = static_cast<double>(r[j * stride + 6]);
+            e16[0][j] = 0.0 + 0.0;
+            e16[1][j] = 0.0 + 0.0;
+        }
         double v17[kBlock], e17[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v17[j] = static_cast<double>(r[j * stride + 7]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e17[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v17[j] = static_cast<double>(r[j * stride + 7]);
+            e17[0][j] = 0.0 + 0.0;
+            e17[1][j] = 0.0 + 0.0;
+        }
         double v18[kBlock], e18[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v18[j] = static_cast<double>(r[j * stride + 8]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e18[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v18[j] = static_cast<double>(r[j * stride + 8]);
+            e18[0][j] = 0.0 + 0.0;
+            e18[1][j] = 0.0 + 0.0;
+        }
         double v19[kBlock], e19[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v19[j] = v9[j] * v17[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e19[t][j] = propMul(v9[j], v17[j], e9[t][j], e17[t][j]) + errRounded(v19[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v19[j] = v9[j] * v17[j];
+            e19[0][j] = propMul(v9[j], v17[j], e9[0][j], e17[0][j]) + errRounded(v19[j]);
+            e19[1][j] = propMul(v9[j], v17[j], e9[1][j], e17[1][j]) + errRounded(v19[j]);
+        }
         double v20[kBlock], e20[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v20[j] = v8[j] * v16[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e20[t][j] = propMul(v8[j], v16[j], e8[t][j], e16[t][j]) + errRounded(v20[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v20[j] = v8[j] * v16[j];
+            e20[0][j] = propMul(v8[j], v16[j], e8[0][j], e16[0][j]) + errRounded(v20[j]);
+            e20[1][j] = propMul(v8[j], v16[j], e8[1][j], e16[1][j]) + errRounded(v20[j]);
+        }
         double v21[kBlock], e21[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v21[j] = v20[j] + v19[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e21[t][j] = propSum(e20[t][j], e19[t][j]) + errRounded(v21[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v21[j] = v20[j] + v19[j];
+            e21[0][j] = propSum(e20[0][j], e19[0][j]) + errRounded(v21[j]);
+            e21[1][j] = propSum(e20[1][j], e19[1][j]) + errRounded(v21[j]);
+        }
         double v22[kBlock], e22[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v22[j] = v10[j] * v18[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e22[t][j] = propMul(v10[j], v18[j], e10[t][j], e18[t][j]) + errRounded(v22[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v22[j] = v10[j] * v18[j];
+            e22[0][j] = propMul(v10[j], v18[j], e10[0][j], e18[0][j]) + errRounded(v22[j]);
+            e22[1][j] = propMul(v10[j], v18[j], e10[1][j], e18[1][j]) + errRounded(v22[j]);
+        }
         double v23[kBlock], e23[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v23[j] = v21[j] + v22[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e23[t][j] = propSum(e21[t][j], e22[t][j]) + errRounded(v23[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v23[j] = v21[j] + v22[j];
+            e23[0][j] = propSum(e21[0][j], e22[0][j]) + errRounded(v23[j]);
+            e23[1][j] = propSum(e21[1][j], e22[1][j]) + errRounded(v23[j]);
+        }
         double v24[kBlock], e24[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v24[j] = 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e24[t][j] = 0.0 + errConst(0.0);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v24[j] = 0.0;
+            e24[0][j] = 0.0 + errConst(0.0);
+            e24[1][j] = 0.0 + errConst(0.0);
+        }
         double v25[kBlock], e25[kTables][kBlock];
         bool u25[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v25[j] = (v23[j] > v24[j]) ? 1.0 : 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u25[t][j] = unstableCompare(v23[j], v24[j], e23[t][j], e24[t][j]);
-                e25[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v25[j] = (v23[j] > v24[j]) ? 1.0 : 0.0;
+            u25[0][j] = unstableCompare(v23[j], v24[j], e23[0][j], e24[0][j]);
+            e25[0][j] = 0.0 + 0.0;
+            u25[1][j] = unstableCompare(v23[j], v24[j], e23[1][j], e24[1][j]);
+            e25[1][j] = 0.0 + 0.0;
+        }
         double v26[kBlock], e26[kTables][kBlock];
         bool u26[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v26[j] = (v15[j] > v24[j]) ? 1.0 : 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u26[t][j] = unstableCompare(v15[j], v24[j], e15[t][j], e24[t][j]);
-                e26[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v26[j] = (v15[j] > v24[j]) ? 1.0 : 0.0;
+            u26[0][j] = unstableCompare(v15[j], v24[j], e15[0][j], e24[0][j]);
+            e26[0][j] = 0.0 + 0.0;
+            u26[1][j] = unstableCompare(v15[j], v24[j], e15[1][j], e24[1][j]);
+            e26[1][j] = 0.0 + 0.0;
+        }
         double v27[kBlock], e27[kTables][kBlock];
         bool u27[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v27[j] = ((v26[j] != 0) && (v25[j] != 0)) ? 1.0 : 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u27[t][j] = u26[t][j] || u25[t][j];
-                e27[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v27[j] = ((v26[j] != 0) && (v25[j] != 0)) ? 1.0 : 0.0;
+            u27[0][j] = u26[0][j] || u25[0][j];
+            e27[0][j] = 0.0 + 0.0;
+            u27[1][j] = u26[1][j] || u25[1][j];
+            e27[1][j] = 0.0 + 0.0;
+        }
         double v28[kBlock], e28[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v28[j] = 2.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e28[t][j] = 0.0 + errConst(2.0);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v28[j] = 2.0;
+            e28[0][j] = 0.0 + errConst(2.0);
+            e28[1][j] = 0.0 + errConst(2.0);
+        }
         double v29[kBlock], e29[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v29[j] = 1.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e29[t][j] = 0.0 + errConst(1.0);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v29[j] = 1.0;
+            e29[0][j] = 0.0 + errConst(1.0);
+            e29[1][j] = 0.0 + errConst(1.0);
+        }
         double v30[kBlock], e30[kTables][kBlock];
         bool u30[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v30[j] = v1[j] != 0 ? v28[j] : v29[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u30[t][j] = unstableSelect(v1[j], false, false, false);
-                e30[t][j] = propSelect(v1[j], v28[j], v29[j], e28[t][j], e29[t][j], false) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v30[j] = v1[j] != 0 ? v28[j] : v29[j];
+            u30[0][j] = unstableSelect(v1[j], false, false, false);
+            e30[0][j] = propSelect(v1[j], v28[j], v29[j], e28[0][j], e29[0][j], false) + 0.0;
+            u30[1][j] = unstableSelect(v1[j], false, false, false);
+            e30[1][j] = propSelect(v1[j], v28[j], v29[j], e28[1][j], e29[1][j], false) + 0.0;
+        }
         double v31[kBlock], e31[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v31[j] = v2[j] * v30[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e31[t][j] = propMul(v2[j], v30[j], e2[t][j], e30[t][j]) + errRounded(v31[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v31[j] = v2[j] * v30[j];
+            e31[0][j] = propMul(v2[j], v30[j], e2[0][j], e30[0][j]) + errRounded(v31[j]);
+            e31[1][j] = propMul(v2[j], v30[j], e2[1][j], e30[1][j]) + errRounded(v31[j]);
+        }
         double v32[kBlock], e32[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v32[j] = v3[j] * v30[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e32[t][j] = propMul(v3[j], v30[j], e3[t][j], e30[t][j]) + errRounded(v32[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v32[j] = v3[j] * v30[j];
+            e32[0][j] = propMul(v3[j], v30[j], e3[0][j], e30[0][j]) + errRounded(v32[j]);
+            e32[1][j] = propMul(v3[j], v30[j], e3[1][j], e30[1][j]) + errRounded(v32[j]);
+        }
         double v33[kBlock], e33[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v33[j] = v4[j] * v30[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e33[t][j] = propMul(v4[j], v30[j], e4[t][j], e30[t][j]) + errRounded(v33[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v33[j] = v4[j] * v30[j];
+            e33[0][j] = propMul(v4[j], v30[j], e4[0][j], e30[0][j]) + errRounded(v33[j]);
+            e33[1][j] = propMul(v4[j], v30[j], e4[1][j], e30[1][j]) + errRounded(v33[j]);
+        }
         double v34[kBlock], e34[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v34[j] = v7[j] + v18[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e34[t][j] = propSum(e7[t][j], e18[t][j]) + errRounded(v34[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v34[j] = v7[j] + v18[j];
+            e34[0][j] = propSum(e7[0][j], e18[0][j]) + errRounded(v34[j]);
+            e34[1][j] = propSum(e7[1][j], e18[1][j]) + errRounded(v34[j]);
+        }
         double v35[kBlock], e35[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v35[j] = v6[j] + v17[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e35[t][j] = propSum(e6[t][j], e17[t][j]) + errRounded(v35[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v35[j] = v6[j] + v17[j];
+            e35[0][j] = propSum(e6[0][j], e17[0][j]) + errRounded(v35[j]);
+            e35[1][j] = propSum(e6[1][j], e17[1][j]) + errRounded(v35[j]);
+        }
         double v36[kBlock], e36[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v36[j] = v5[j] + v16[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e36[t][j] = propSum(e5[t][j], e16[t][j]) + errRounded(v36[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v36[j] = v5[j] + v16[j];
+            e36[0][j] = propSum(e5[0][j], e16[0][j]) + errRounded(v36[j]);
+            e36[1][j] = propSum(e5[1][j], e16[1][j]) + errRounded(v36[j]);
+        }
         double v37[kBlock], e37[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v37[j] = v35[j] * v35[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e37[t][j] = propMul(v35[j], v35[j], e35[t][j], e35[t][j]) + errRounded(v37[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v37[j] = v35[j] * v35[j];
+            e37[0][j] = propMul(v35[j], v35[j], e35[0][j], e35[0][j]) + errRounded(v37[j]);
+            e37[1][j] = propMul(v35[j], v35[j], e35[1][j], e35[1][j]) + errRounded(v37[j]);
+        }
         double v38[kBlock], e38[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v38[j] = v36[j] * v36[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e38[t][j] = propMul(v36[j], v36[j], e36[t][j], e36[t][j]) + errRounded(v38[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v38[j] = v36[j] * v36[j];
+            e38[0][j] = propMul(v36[j], v36[j], e36[0][j], e36[0][j]) + errRounded(v38[j]);
+            e38[1][j] = propMul(v36[j], v36[j], e36[1][j], e36[1][j]) + errRounded(v38[j]);
+        }
         double v39[kBlock], e39[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v39[j] = v38[j] + v37[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e39[t][j] = propSum(e38[t][j], e37[t][j]) + errRounded(v39[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v39[j] = v38[j] + v37[j];
+            e39[0][j] = propSum(e38[0][j], e37[0][j]) + errRounded(v39[j]);
+            e39[1][j] = propSum(e38[1][j], e37[1][j]) + errRounded(v39[j]);
+        }
         double v40[kBlock], e40[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v40[j] = v34[j] * v34[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e40[t][j] = propMul(v34[j], v34[j], e34[t][j], e34[t][j]) + errRounded(v40[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v40[j] = v34[j] * v34[j];
+            e40[0][j] = propMul(v34[j], v34[j], e34[0][j], e34[0][j]) + errRounded(v40[j]);
+            e40[1][j] = propMul(v34[j], v34[j], e34[1][j], e34[1][j]) + errRounded(v40[j]);
+        }
         double v41[kBlock], e41[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v41[j] = v39[j] + v40[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e41[t][j] = propSum(e39[t][j], e40[t][j]) + errRounded(v41[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v41[j] = v39[j] + v40[j];
+            e41[0][j] = propSum(e39[0][j], e40[0][j]) + errRounded(v41[j]);
+            e41[1][j] = propSum(e39[1][j], e40[1][j]) + errRounded(v41[j]);
+        }
         double v42[kBlock], e42[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v42[j] = std::sqrt(v41[j]);
-        double p42[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            p42[j] = spreadSqrt(v41[j], e41[0][j], v42[j]);
-            e42[0][j] = p42[j] + errRounded(v42[j]);
+            v42[j] = std::sqrt(v41[j]);
+            const double p = spreadSqrt(v41[j], e41[0][j], v42[j]);
+            e42[0][j] = p + errRounded(v42[j]);
+            e42[1][j] = (e41[1][j] == e41[0][j] ? p : spreadSqrt(v41[j], e41[1][j], v42[j])) + errRounded(v42[j]);
         }
-        if (nt > 1)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e42[1][j] = (e41[1][j] == e41[0][j] ? p42[j] : spreadSqrt(v41[j], e41[1][j], v42[j])) + errRounded(v42[j]);
-            }
         double v43[kBlock], e43[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v43[j] = v36[j] / v42[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e43[t][j] = propDiv(v36[j], v42[j], e36[t][j], e42[t][j]) + errRounded(v43[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v43[j] = v36[j] / v42[j];
+            e43[0][j] = propDiv(v36[j], v42[j], e36[0][j], e42[0][j]) + errRounded(v43[j]);
+            e43[1][j] = propDiv(v36[j], v42[j], e36[1][j], e42[1][j]) + errRounded(v43[j]);
+        }
         double v44[kBlock], e44[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v44[j] = v35[j] / v42[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e44[t][j] = propDiv(v35[j], v42[j], e35[t][j], e42[t][j]) + errRounded(v44[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v44[j] = v35[j] / v42[j];
+            e44[0][j] = propDiv(v35[j], v42[j], e35[0][j], e42[0][j]) + errRounded(v44[j]);
+            e44[1][j] = propDiv(v35[j], v42[j], e35[1][j], e42[1][j]) + errRounded(v44[j]);
+        }
         double v45[kBlock], e45[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v45[j] = v34[j] / v42[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e45[t][j] = propDiv(v34[j], v42[j], e34[t][j], e42[t][j]) + errRounded(v45[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v45[j] = v34[j] / v42[j];
+            e45[0][j] = propDiv(v34[j], v42[j], e34[0][j], e42[0][j]) + errRounded(v45[j]);
+            e45[1][j] = propDiv(v34[j], v42[j], e34[1][j], e42[1][j]) + errRounded(v45[j]);
+        }
         double v46[kBlock], e46[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v46[j] = v9[j] * v44[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e46[t][j] = propMul(v9[j], v44[j], e9[t][j], e44[t][j]) + errRounded(v46[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v46[j] = v9[j] * v44[j];
+            e46[0][j] = propMul(v9[j], v44[j], e9[0][j], e44[0][j]) + errRounded(v46[j]);
+            e46[1][j] = propMul(v9[j], v44[j], e9[1][j], e44[1][j]) + errRounded(v46[j]);
+        }
         double v47[kBlock], e47[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v47[j] = v8[j] * v43[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e47[t][j] = propMul(v8[j], v43[j], e8[t][j], e43[t][j]) + errRounded(v47[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v47[j] = v8[j] * v43[j];
+            e47[0][j] = propMul(v8[j], v43[j], e8[0][j], e43[0][j]) + errRounded(v47[j]);
+            e47[1][j] = propMul(v8[j], v43[j], e8[1][j], e43[1][j]) + errRounded(v47[j]);
+        }
         double v48[kBlock], e48[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v48[j] = v47[j] + v46[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e48[t][j] = propSum(e47[t][j], e46[t][j]) + errRounded(v48[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v48[j] = v47[j] + v46[j];
+            e48[0][j] = propSum(e47[0][j], e46[0][j]) + errRounded(v48[j]);
+            e48[1][j] = propSum(e47[1][j], e46[1][j]) + errRounded(v48[j]);
+        }
         double v49[kBlock], e49[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v49[j] = v10[j] * v45[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e49[t][j] = propMul(v10[j], v45[j], e10[t][j], e45[t][j]) + errRounded(v49[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v49[j] = v10[j] * v45[j];
+            e49[0][j] = propMul(v10[j], v45[j], e10[0][j], e45[0][j]) + errRounded(v49[j]);
+            e49[1][j] = propMul(v10[j], v45[j], e10[1][j], e45[1][j]) + errRounded(v49[j]);
+        }
         double v50[kBlock], e50[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v50[j] = v48[j] + v49[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e50[t][j] = propSum(e48[t][j], e49[t][j]) + errRounded(v50[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v50[j] = v48[j] + v49[j];
+            e50[0][j] = propSum(e48[0][j], e49[0][j]) + errRounded(v50[j]);
+            e50[1][j] = propSum(e48[1][j], e49[1][j]) + errRounded(v50[j]);
+        }
         double v51[kBlock], e51[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v51[j] = facet::lib::max(v24[j], v50[j]);
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e51[t][j] = propMinMax(v24[j], v50[j], e24[t][j], e50[t][j], v51[j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v51[j] = facet::lib::max(v24[j], v50[j]);
+            e51[0][j] = propMinMax(v24[j], v50[j], e24[0][j], e50[0][j], v51[j]) + 0.0;
+            e51[1][j] = propMinMax(v24[j], v50[j], e24[1][j], e50[1][j], v51[j]) + 0.0;
+        }
         double v52[kBlock], e52[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v52[j] = v0[j] + v28[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e52[t][j] = propSum(e0[t][j], e28[t][j]) + errRounded(v52[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v52[j] = v0[j] + v28[j];
+            e52[0][j] = propSum(e0[0][j], e28[0][j]) + errRounded(v52[j]);
+            e52[1][j] = propSum(e0[1][j], e28[1][j]) + errRounded(v52[j]);
+        }
         double v53[kBlock], e53[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v53[j] = 6.283185307179586;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e53[t][j] = 0.0 + std::max(errConst(6.283185307179586), 4.1326413935394157e-07);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v53[j] = 6.283185307179586;
+            e53[0][j] = 0.0 + std::max(errConst(6.283185307179586), 4.1326413935394157e-07);
+            e53[1][j] = 0.0 + std::max(errConst(6.283185307179586), 4.1326413935394157e-07);
+        }
         double v54[kBlock], e54[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v54[j] = v52[j] / v53[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e54[t][j] = propDiv(v52[j], v53[j], e52[t][j], e53[t][j]) + errRounded(v54[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v54[j] = v52[j] / v53[j];
+            e54[0][j] = propDiv(v52[j], v53[j], e52[0][j], e53[0][j]) + errRounded(v54[j]);
+            e54[1][j] = propDiv(v52[j], v53[j], e52[1][j], e53[1][j]) + errRounded(v54[j]);
+        }
         double v55[kBlock], e55[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v55[j] = v10[j] * v44[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e55[t][j] = propMul(v10[j], v44[j], e10[t][j], e44[t][j]) + errRounded(v55[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v55[j] = v10[j] * v44[j];
+            e55[0][j] = propMul(v10[j], v44[j], e10[0][j], e44[0][j]) + errRounded(v55[j]);
+            e55[1][j] = propMul(v10[j], v44[j], e10[1][j], e44[1][j]) + errRounded(v55[j]);
+        }
         double v56[kBlock], e56[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v56[j] = v9[j] * v45[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e56[t][j] = propMul(v9[j], v45[j], e9[t][j], e45[t][j]) + errRounded(v56[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v56[j] = v9[j] * v45[j];
+            e56[0][j] = propMul(v9[j], v45[j], e9[0][j], e45[0][j]) + errRounded(v56[j]);
+            e56[1][j] = propMul(v9[j], v45[j], e9[1][j], e45[1][j]) + errRounded(v56[j]);
+        }
         double v57[kBlock], e57[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v57[j] = v56[j] - v55[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e57[t][j] = propSum(e56[t][j], e55[t][j]) + errRounded(v57[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v57[j] = v56[j] - v55[j];
+            e57[0][j] = propSum(e56[0][j], e55[0][j]) + errRounded(v57[j]);
+            e57[1][j] = propSum(e56[1][j], e55[1][j]) + errRounded(v57[j]);
+        }
         double v58[kBlock], e58[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v58[j] = v8[j] * v45[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e58[t][j] = propMul(v8[j], v45[j], e8[t][j], e45[t][j]) + errRounded(v58[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v58[j] = v8[j] * v45[j];
+            e58[0][j] = propMul(v8[j], v45[j], e8[0][j], e45[0][j]) + errRounded(v58[j]);
+            e58[1][j] = propMul(v8[j], v45[j], e8[1][j], e45[1][j]) + errRounded(v58[j]);
+        }
         double v59[kBlock], e59[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v59[j] = v10[j] * v43[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e59[t][j] = propMul(v10[j], v43[j], e10[t][j], e43[t][j]) + errRounded(v59[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v59[j] = v10[j] * v43[j];
+            e59[0][j] = propMul(v10[j], v43[j], e10[0][j], e43[0][j]) + errRounded(v59[j]);
+            e59[1][j] = propMul(v10[j], v43[j], e10[1][j], e43[1][j]) + errRounded(v59[j]);
+        }
         double v60[kBlock], e60[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v60[j] = v59[j] - v58[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e60[t][j] = propSum(e59[t][j], e58[t][j]) + errRounded(v60[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v60[j] = v59[j] - v58[j];
+            e60[0][j] = propSum(e59[0][j], e58[0][j]) + errRounded(v60[j]);
+            e60[1][j] = propSum(e59[1][j], e58[1][j]) + errRounded(v60[j]);
+        }
         double v61[kBlock], e61[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v61[j] = v9[j] * v43[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e61[t][j] = propMul(v9[j], v43[j], e9[t][j], e43[t][j]) + errRounded(v61[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v61[j] = v9[j] * v43[j];
+            e61[0][j] = propMul(v9[j], v43[j], e9[0][j], e43[0][j]) + errRounded(v61[j]);
+            e61[1][j] = propMul(v9[j], v43[j], e9[1][j], e43[1][j]) + errRounded(v61[j]);
+        }
         double v62[kBlock], e62[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v62[j] = v8[j] * v44[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e62[t][j] = propMul(v8[j], v44[j], e8[t][j], e44[t][j]) + errRounded(v62[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v62[j] = v8[j] * v44[j];
+            e62[0][j] = propMul(v8[j], v44[j], e8[0][j], e44[0][j]) + errRounded(v62[j]);
+            e62[1][j] = propMul(v8[j], v44[j], e8[1][j], e44[1][j]) + errRounded(v62[j]);
+        }
         double v63[kBlock], e63[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v63[j] = v62[j] - v61[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e63[t][j] = propSum(e62[t][j], e61[t][j]) + errRounded(v63[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v63[j] = v62[j] - v61[j];
+            e63[0][j] = propSum(e62[0][j], e61[0][j]) + errRounded(v63[j]);
+            e63[1][j] = propSum(e62[1][j], e61[1][j]) + errRounded(v63[j]);
+        }
         double v64[kBlock], e64[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v64[j] = v63[j] * v63[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e64[t][j] = propMul(v63[j], v63[j], e63[t][j], e63[t][j]) + errRounded(v64[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v64[j] = v63[j] * v63[j];
+            e64[0][j] = propMul(v63[j], v63[j], e63[0][j], e63[0][j]) + errRounded(v64[j]);
+            e64[1][j] = propMul(v63[j], v63[j], e63[1][j], e63[1][j]) + errRounded(v64[j]);
+        }
         double v65[kBlock], e65[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v65[j] = v60[j] * v60[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e65[t][j] = propMul(v60[j], v60[j], e60[t][j], e60[t][j]) + errRounded(v65[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v65[j] = v60[j] * v60[j];
+            e65[0][j] = propMul(v60[j], v60[j], e60[0][j], e60[0][j]) + errRounded(v65[j]);
+            e65[1][j] = propMul(v60[j], v60[j], e60[1][j], e60[1][j]) + errRounded(v65[j]);
+        }
         double v66[kBlock], e66[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v66[j] = v57[j] * v57[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e66[t][j] = propMul(v57[j], v57[j], e57[t][j], e57[t][j]) + errRounded(v66[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v66[j] = v57[j] * v57[j];
+            e66[0][j] = propMul(v57[j], v57[j], e57[0][j], e57[0][j]) + errRounded(v66[j]);
+            e66[1][j] = propMul(v57[j], v57[j], e57[1][j], e57[1][j]) + errRounded(v66[j]);
+        }
         double v67[kBlock], e67[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v67[j] = v66[j] + v65[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e67[t][j] = propSum(e66[t][j], e65[t][j]) + errRounded(v67[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v67[j] = v66[j] + v65[j];
+            e67[0][j] = propSum(e66[0][j], e65[0][j]) + errRounded(v67[j]);
+            e67[1][j] = propSum(e66[1][j], e65[1][j]) + errRounded(v67[j]);
+        }
         double v68[kBlock], e68[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v68[j] = v67[j] + v64[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e68[t][j] = propSum(e67[t][j], e64[t][j]) + errRounded(v68[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v68[j] = v67[j] + v64[j];
+            e68[0][j] = propSum(e67[0][j], e64[0][j]) + errRounded(v68[j]);
+            e68[1][j] = propSum(e67[1][j], e64[1][j]) + errRounded(v68[j]);
+        }
         double v69[kBlock], e69[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v69[j] = v68[j] - v28[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e69[t][j] = propSum(e68[t][j], e28[t][j]) + errRounded(v69[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v69[j] = v68[j] - v28[j];
+            e69[0][j] = propSum(e68[0][j], e28[0][j]) + errRounded(v69[j]);
+            e69[1][j] = propSum(e68[1][j], e28[1][j]) + errRounded(v69[j]);
+        }
         double v70[kBlock], e70[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v70[j] = v68[j] / v69[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e70[t][j] = propDiv(v68[j], v69[j], e68[t][j], e69[t][j]) + errRounded(v70[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v70[j] = v68[j] / v69[j];
+            e70[0][j] = propDiv(v68[j], v69[j], e68[0][j], e69[0][j]) + errRounded(v70[j]);
+            e70[1][j] = propDiv(v68[j], v69[j], e68[1][j], e69[1][j]) + errRounded(v70[j]);
+        }
         double v71[kBlock], e71[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v71[j] = v70[j] * v70[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e71[t][j] = propMul(v70[j], v70[j], e70[t][j], e70[t][j]) + errRounded(v71[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v71[j] = v70[j] * v70[j];
+            e71[0][j] = propMul(v70[j], v70[j], e70[0][j], e70[0][j]) + errRounded(v71[j]);
+            e71[1][j] = propMul(v70[j], v70[j], e70[1][j], e70[1][j]) + errRounded(v71[j]);
+        }
         double v72[kBlock], e72[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v72[j] = 0.09090909090909091;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e72[t][j] = 0.0 + errConst(0.09090909090909091);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v72[j] = 0.09090909090909091;
+            e72[0][j] = 0.0 + errConst(0.09090909090909091);
+            e72[1][j] = 0.0 + errConst(0.09090909090909091);
+        }
         double v73[kBlock], e73[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v73[j] = v71[j] * v72[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e73[t][j] = propMul(v71[j], v72[j], e71[t][j], e72[t][j]) + errRounded(v73[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v73[j] = v71[j] * v72[j];
+            e73[0][j] = propMul(v71[j], v72[j], e71[0][j], e72[0][j]) + errRounded(v73[j]);
+            e73[1][j] = propMul(v71[j], v72[j], e71[1][j], e72[1][j]) + errRounded(v73[j]);
+        }
         double v74[kBlock], e74[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v74[j] = 0.1111111111111111;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e74[t][j] = 0.0 + errConst(0.1111111111111111);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v74[j] = 0.1111111111111111;
+            e74[0][j] = 0.0 + errConst(0.1111111111111111);
+            e74[1][j] = 0.0 + errConst(0.1111111111111111);
+        }
         double v75[kBlock], e75[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v75[j] = v74[j] + v73[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e75[t][j] = propSum(e74[t][j], e73[t][j]) + errRounded(v75[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v75[j] = v74[j] + v73[j];
+            e75[0][j] = propSum(e74[0][j], e73[0][j]) + errRounded(v75[j]);
+            e75[1][j] = propSum(e74[1][j], e73[1][j]) + errRounded(v75[j]);
+        }
         double v76[kBlock], e76[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v76[j] = v71[j] * v75[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e76[t][j] = propMul(v71[j], v75[j], e71[t][j], e75[t][j]) + errRounded(v76[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v76[j] = v71[j] * v75[j];
+            e76[0][j] = propMul(v71[j], v75[j], e71[0][j], e75[0][j]) + errRounded(v76[j]);
+            e76[1][j] = propMul(v71[j], v75[j], e71[1][j], e75[1][j]) + errRounded(v76[j]);
+        }
         double v77[kBlock], e77[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v77[j] = 0.14285714285714285;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e77[t][j] = 0.0 + errConst(0.14285714285714285);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v77[j] = 0.14285714285714285;
+            e77[0][j] = 0.0 + errConst(0.14285714285714285);
+            e77[1][j] = 0.0 + errConst(0.14285714285714285);
+        }
         double v78[kBlock], e78[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v78[j] = v77[j] + v76[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e78[t][j] = propSum(e77[t][j], e76[t][j]) + errRounded(v78[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v78[j] = v77[j] + v76[j];
+            e78[0][j] = propSum(e77[0][j], e76[0][j]) + errRounded(v78[j]);
+            e78[1][j] = propSum(e77[1][j], e76[1][j]) + errRounded(v78[j]);
+        }
         double v79[kBlock], e79[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v79[j] = v71[j] * v78[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e79[t][j] = propMul(v71[j], v78[j], e71[t][j], e78[t][j]) + errRounded(v79[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v79[j] = v71[j] * v78[j];
+            e79[0][j] = propMul(v71[j], v78[j], e71[0][j], e78[0][j]) + errRounded(v79[j]);
+            e79[1][j] = propMul(v71[j], v78[j], e71[1][j], e78[1][j]) + errRounded(v79[j]);
+        }
         double v80[kBlock], e80[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v80[j] = 0.2;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e80[t][j] = 0.0 + errConst(0.2);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v80[j] = 0.2;
+            e80[0][j] = 0.0 + errConst(0.2);
+            e80[1][j] = 0.0 + errConst(0.2);
+        }
         double v81[kBlock], e81[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v81[j] = v80[j] + v79[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e81[t][j] = propSum(e80[t][j], e79[t][j]) + errRounded(v81[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v81[j] = v80[j] + v79[j];
+            e81[0][j] = propSum(e80[0][j], e79[0][j]) + errRounded(v81[j]);
+            e81[1][j] = propSum(e80[1][j], e79[1][j]) + errRounded(v81[j]);
+        }
         double v82[kBlock], e82[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v82[j] = v71[j] * v81[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e82[t][j] = propMul(v71[j], v81[j], e71[t][j], e81[t][j]) + errRounded(v82[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v82[j] = v71[j] * v81[j];
+            e82[0][j] = propMul(v71[j], v81[j], e71[0][j], e81[0][j]) + errRounded(v82[j]);
+            e82[1][j] = propMul(v71[j], v81[j], e71[1][j], e81[1][j]) + errRounded(v82[j]);
+        }
         double v83[kBlock], e83[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v83[j] = 0.3333333333333333;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e83[t][j] = 0.0 + errConst(0.3333333333333333);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v83[j] = 0.3333333333333333;
+            e83[0][j] = 0.0 + errConst(0.3333333333333333);
+            e83[1][j] = 0.0 + errConst(0.3333333333333333);
+        }
         double v84[kBlock], e84[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v84[j] = v83[j] + v82[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e84[t][j] = propSum(e83[t][j], e82[t][j]) + errRounded(v84[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v84[j] = v83[j] + v82[j];
+            e84[0][j] = propSum(e83[0][j], e82[0][j]) + errRounded(v84[j]);
+            e84[1][j] = propSum(e83[1][j], e82[1][j]) + errRounded(v84[j]);
+        }
         double v85[kBlock], e85[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v85[j] = v71[j] * v84[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e85[t][j] = propMul(v71[j], v84[j], e71[t][j], e84[t][j]) + errRounded(v85[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v85[j] = v71[j] * v84[j];
+            e85[0][j] = propMul(v71[j], v84[j], e71[0][j], e84[0][j]) + errRounded(v85[j]);
+            e85[1][j] = propMul(v71[j], v84[j], e71[1][j], e84[1][j]) + errRounded(v85[j]);
+        }
         double v86[kBlock], e86[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v86[j] = v29[j] + v85[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e86[t][j] = propSum(e29[t][j], e85[t][j]) + errRounded(v86[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v86[j] = v29[j] + v85[j];
+            e86[0][j] = propSum(e29[0][j], e85[0][j]) + errRounded(v86[j]);
+            e86[1][j] = propSum(e29[1][j], e85[1][j]) + errRounded(v86[j]);
+        }
         double v87[kBlock], e87[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v87[j] = v28[j] * v70[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e87[t][j] = propMul(v28[j], v70[j], e28[t][j], e70[t][j]) + errRounded(v87[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v87[j] = v28[j] * v70[j];
+            e87[0][j] = propMul(v28[j], v70[j], e28[0][j], e70[0][j]) + errRounded(v87[j]);
+            e87[1][j] = propMul(v28[j], v70[j], e28[1][j], e70[1][j]) + errRounded(v87[j]);
+        }
         double v88[kBlock], e88[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v88[j] = v87[j] * v86[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e88[t][j] = propMul(v87[j], v86[j], e87[t][j], e86[t][j]) + errRounded(v88[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v88[j] = v87[j] * v86[j];
+            e88[0][j] = propMul(v87[j], v86[j], e87[0][j], e86[0][j]) + errRounded(v88[j]);
+            e88[1][j] = propMul(v87[j], v86[j], e87[1][j], e86[1][j]) + errRounded(v88[j]);
+        }
         double v89[kBlock], e89[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v89[j] = 0.5;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e89[t][j] = 0.0 + errConst(0.5);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v89[j] = 0.5;
+            e89[0][j] = 0.0 + errConst(0.5);
+            e89[1][j] = 0.0 + errConst(0.5);
+        }
         double v90[kBlock], e90[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v90[j] = v0[j] * v89[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e90[t][j] = propMul(v0[j], v89[j], e0[t][j], e89[t][j]) + errRounded(v90[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v90[j] = v0[j] * v89[j];
+            e90[0][j] = propMul(v0[j], v89[j], e0[0][j], e89[0][j]) + errRounded(v90[j]);
+            e90[1][j] = propMul(v0[j], v89[j], e0[1][j], e89[1][j]) + errRounded(v90[j]);
+        }
         double v91[kBlock], e91[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v91[j] = v90[j] * v88[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e91[t][j] = propMul(v90[j], v88[j], e90[t][j], e88[t][j]) + errRounded(v91[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v91[j] = v90[j] * v88[j];
+            e91[0][j] = propMul(v90[j], v88[j], e90[0][j], e88[0][j]) + errRounded(v91[j]);
+            e91[1][j] = propMul(v90[j], v88[j], e90[1][j], e88[1][j]) + errRounded(v91[j]);
+        }
         double v92[kBlock], e92[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v92[j] = std::exp(v91[j]);
-        double p92[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            p92[j] = spread1(expD, v91[j], e91[0][j], v92[j]);
-            e92[0][j] = p92[j] + errLib(v92[j], T[0].exp, 0.0, true, T[0].ftz);
+            v92[j] = std::exp(v91[j]);
+            const double p = spread1(expD, v91[j], e91[0][j], v92[j]);
+            e92[0][j] = p + errLib(v92[j], T[0].exp, 0.0, true, T[0].ftz);
+            e92[1][j] = (e91[1][j] == e91[0][j] ? p : spread1(expD, v91[j], e91[1][j], v92[j])) + errLib(v92[j], T[1].exp, 0.0, true, T[1].ftz);
         }
-        if (nt > 1)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e92[1][j] = (e91[1][j] == e91[0][j] ? p92[j] : spread1(expD, v91[j], e91[1][j], v92[j])) + errLib(v92[j], T[1].exp, 0.0, true, T[1].ftz);
-            }
         double v93[kBlock], e93[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v93[j] = powCall(v51[j], v0[j]);
-        double p93[kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            p93[j] = propPow(v51[j], v0[j], e51[0][j], e0[0][j], v93[j]);
-            e93[0][j] = p93[j] + errLib(v93[j], T[0].pow, powExtra(v93[j], v0[j], T[0].log2_abs), true, T[0].ftz);
+            v93[j] = powCall(v51[j], v0[j]);
+            const double p = propPow(v51[j], v0[j], e51[0][j], e0[0][j], v93[j]);
+            e93[0][j] = p + errLib(v93[j], T[0].pow, powExtra(v93[j], v0[j], T[0].log2_abs), true, T[0].ftz);
+            e93[1][j] = (e51[1][j] == e51[0][j] && e0[1][j] == e0[0][j] ? p : propPow(v51[j], v0[j], e51[1][j], e0[1][j], v93[j])) + errLib(v93[j], T[1].pow, powExtra(v93[j], v0[j], T[1].log2_abs), true, T[1].ftz);
         }
-        if (nt > 1)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e93[1][j] = (e51[1][j] == e51[0][j] && e0[1][j] == e0[0][j] ? p93[j] : propPow(v51[j], v0[j], e51[1][j], e0[1][j], v93[j])) + errLib(v93[j], T[1].pow, powExtra(v93[j], v0[j], T[1].log2_abs), true, T[1].ftz);
-            }
         double v94[kBlock], e94[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v94[j] = 0.0625;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e94[t][j] = 0.0 + errConst(0.0625);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v94[j] = 0.0625;
+            e94[0][j] = 0.0 + errConst(0.0625);
+            e94[1][j] = 0.0 + errConst(0.0625);
+        }
         double v95[kBlock], e95[kTables][kBlock];
         bool u95[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v95[j] = (v68[j] < v94[j]) ? 1.0 : 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u95[t][j] = unstableCompare(v68[j], v94[j], e68[t][j], e94[t][j]);
-                e95[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v95[j] = (v68[j] < v94[j]) ? 1.0 : 0.0;
+            u95[0][j] = unstableCompare(v68[j], v94[j], e68[0][j], e94[0][j]);
+            e95[0][j] = 0.0 + 0.0;
+            u95[1][j] = unstableCompare(v68[j], v94[j], e68[1][j], e94[1][j]);
+            e95[1][j] = 0.0 + 0.0;
+        }
         double v96[kBlock], e96[kTables][kBlock];
         bool u96[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v96[j] = v95[j] != 0 ? v92[j] : v93[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u96[t][j] = unstableSelect(v95[j], u95[t][j], false, false);
-                e96[t][j] = propSelect(v95[j], v92[j], v93[j], e92[t][j], e93[t][j], u95[t][j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v96[j] = v95[j] != 0 ? v92[j] : v93[j];
+            u96[0][j] = unstableSelect(v95[j], u95[0][j], false, false);
+            e96[0][j] = propSelect(v95[j], v92[j], v93[j], e92[0][j], e93[0][j], u95[0][j]) + 0.0;
+            u96[1][j] = unstableSelect(v95[j], u95[1][j], false, false);
+            e96[1][j] = propSelect(v95[j], v92[j], v93[j], e92[1][j], e93[1][j], u95[1][j]) + 0.0;
+        }
         double v97[kBlock], e97[kTables][kBlock];
         bool u97[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v97[j] = (v50[j] > v24[j]) ? 1.0 : 0.0;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u97[t][j] = unstableCompare(v50[j], v24[j], e50[t][j], e24[t][j]);
-                e97[t][j] = 0.0 + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v97[j] = (v50[j] > v24[j]) ? 1.0 : 0.0;
+            u97[0][j] = unstableCompare(v50[j], v24[j], e50[0][j], e24[0][j]);
+            e97[0][j] = 0.0 + 0.0;
+            u97[1][j] = unstableCompare(v50[j], v24[j], e50[1][j], e24[1][j]);
+            e97[1][j] = 0.0 + 0.0;
+        }
         double v98[kBlock], e98[kTables][kBlock];
         bool u98[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v98[j] = v97[j] != 0 ? v96[j] : v93[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                u98[t][j] = unstableSelect(v97[j], u97[t][j], u96[t][j], false);
-                e98[t][j] = propSelect(v97[j], v96[j], v93[j], e96[t][j], e93[t][j], u97[t][j]) + 0.0;
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v98[j] = v97[j] != 0 ? v96[j] : v93[j];
+            u98[0][j] = unstableSelect(v97[j], u97[0][j], u96[0][j], false);
+            e98[0][j] = propSelect(v97[j], v96[j], v93[j], e96[0][j], e93[0][j], u97[0][j]) + 0.0;
+            u98[1][j] = unstableSelect(v97[j], u97[1][j], u96[1][j], false);
+            e98[1][j] = propSelect(v97[j], v96[j], v93[j], e96[1][j], e93[1][j], u97[1][j]) + 0.0;
+        }
         double v99[kBlock], e99[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v99[j] = v54[j] * v98[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e99[t][j] = propMul(v54[j], v98[j], e54[t][j], e98[t][j]) + errRounded(v99[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v99[j] = v54[j] * v98[j];
+            e99[0][j] = propMul(v54[j], v98[j], e54[0][j], e98[0][j]) + errRounded(v99[j]);
+            e99[1][j] = propMul(v54[j], v98[j], e54[1][j], e98[1][j]) + errRounded(v99[j]);
+        }
         double v100[kBlock], e100[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v100[j] = 0.25;
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e100[t][j] = 0.0 + errConst(0.25);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v100[j] = 0.25;
+            e100[0][j] = 0.0 + errConst(0.25);
+            e100[1][j] = 0.0 + errConst(0.25);
+        }
         double v101[kBlock], e101[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v101[j] = v100[j] * v99[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e101[t][j] = propMul(v100[j], v99[j], e100[t][j], e99[t][j]) + errRounded(v101[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v101[j] = v100[j] * v99[j];
+            e101[0][j] = propMul(v100[j], v99[j], e100[0][j], e99[0][j]) + errRounded(v101[j]);
+            e101[1][j] = propMul(v100[j], v99[j], e100[1][j], e99[1][j]) + errRounded(v101[j]);
+        }
         double v102[kBlock], e102[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v102[j] = v31[j] * v101[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e102[t][j] = propMul(v31[j], v101[j], e31[t][j], e101[t][j]) + errRounded(v102[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v102[j] = v31[j] * v101[j];
+            e102[0][j] = propMul(v31[j], v101[j], e31[0][j], e101[0][j]) + errRounded(v102[j]);
+            e102[1][j] = propMul(v31[j], v101[j], e31[1][j], e101[1][j]) + errRounded(v102[j]);
+        }
         double v103[kBlock], e103[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v103[j] = v32[j] * v101[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e103[t][j] = propMul(v32[j], v101[j], e32[t][j], e101[t][j]) + errRounded(v103[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v103[j] = v32[j] * v101[j];
+            e103[0][j] = propMul(v32[j], v101[j], e32[0][j], e101[0][j]) + errRounded(v103[j]);
+            e103[1][j] = propMul(v32[j], v101[j], e32[1][j], e101[1][j]) + errRounded(v103[j]);
+        }
         double v104[kBlock], e104[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v104[j] = v33[j] * v101[j];
-        for (unsigned t = 0; t < nt; ++t)
-            for (std::size_t j = 0; j < kBlock; ++j) {
-                e104[t][j] = propMul(v33[j], v101[j], e33[t][j], e101[t][j]) + errRounded(v104[j]);
-            }
+        for (std::size_t j = 0; j < kBlock; ++j) {
+            v104[j] = v33[j] * v101[j];
+            e104[0][j] = propMul(v33[j], v101[j], e33[0][j], e101[0][j]) + errRounded(v104[j]);
+            e104[1][j] = propMul(v33[j], v101[j], e33[1][j], e101[1][j]) + errRounded(v104[j]);
+        }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
             const bool lit = v27[j] != 0;
