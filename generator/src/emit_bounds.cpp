@@ -214,18 +214,7 @@ std::string flagExpr(const Function& fn, uint32_t k, const std::string& t) {
 /// sqrt): for a second table it is taken from the first where its operands' bounds are the
 /// same there (upstream of any transcendental they are), the same call on the same arguments.
 bool costlyProp(Op op) {
-    switch (op) {
-        case Op::Sqrt:
-        case Op::Exp:
-        case Op::Exp2:
-        case Op::Log:
-        case Op::Log2:
-        case Op::Erf:
-        case Op::Pow:
-            return true;
-        default:
-            return false;
-    }
+    return op == Op::Sqrt || opIsTranscendental(op);
 }
 
 /// Indents every line of `code` by `by` spaces more.
