@@ -7,6 +7,11 @@
 //   total         wall clock including the upload into and the download out of the mapped
 //                 buffers (facet: VulkanContext::run from the sample records, 17 floats in, 3
 //                 out; hand: memcpy of its own 64-byte records in, 16-byte results out)
+// BM_VulkanSweep measures a sweep of `standard` (4M samples of the sweep stream, facet/sweep.h)
+// both ways, same run, same samples and results: the buffer path (the stream generated on the
+// CPU's cores, VulkanContext::run, the results reduced on the CPU by reduceSweep) against the
+// device sweep (VulkanContext::sweep: samples generated and results reduced in the shader),
+// with a reference column to compare against and without one (counts and maxima only).
 // A second hand shader (standard_columns.comp) reads one binding per column, to compare the
 // record layouts (vec4 records vs columns). Counters are medians over the iterations, M/s.
 #include <benchmark/benchmark.h>
@@ -25,6 +30,7 @@
 #include "facet/emit.h"
 #include "facet/runtime/check.h"
 #include "facet/runtime/spirv.h"
+#include "facet/runtime/sweep.h"
 #include "facet/runtime/vulkan.h"
 
 namespace {
@@ -385,5 +391,78 @@ void BM_VulkanStandard(benchmark::State& state) {
     state.counters["facet_vs_hand_total"] = rate(ft) / rate(ht);
 }
 BENCHMARK(BM_VulkanStandard)->Iterations(7)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// Per iteration, on the same 4M sweep samples: the buffer path and the device sweep, with the
+// reference column (facet's own float results, computed once beforehand) and without.
+void BM_VulkanSweep(benchmark::State& state) {
+    const size_t n = facet::bench::sized(size_t{1} << 22);
+    StandardSetup setup(16);
+    const std::vector<facet::rt::ParamSpec> params = facet::rt::paramSpecs(*setup.fn);
+    std::string error;
+    auto vk = facet::rt::VulkanContext::create({}, &error);
+    if (!vk) return state.SkipWithError(error.c_str());
+    auto kernelOf = [&](const std::string& glsl) -> std::unique_ptr<facet::rt::Kernel> {
+        facet::rt::SpirvModule mod;
+        if (!facet::rt::compileGlsl(glsl, "standard.comp", true, &mod, &error)) return nullptr;
+        return vk->createKernel(mod.words, &error);
+    };
+    auto plain = kernelOf(facet::emitGlslCompute(*setup.fn));
+    auto sweep = plain ? kernelOf(facet::emitGlslSweep(*setup.fn)) : nullptr;
+    if (!sweep) return state.SkipWithError(error.c_str());
+    const uint64_t seed = 11;
+    facet::rt::SampleSet s;
+    std::vector<float> ref(n * 3), out(n * 3);
+    facet::rt::generateSweepRange(params, seed, 0, n, &s);
+    if (!vk->run(*plain, s.data.data(), s.stride, ref.data(), 3, n, nullptr, &error))
+        return state.SkipWithError(error.c_str());
+
+    std::vector<double> buf_ref, dev_ref, buf_alone, dev_alone, dev_gpu, plain_gpu, dev_up,
+        dev_gpu_alone;
+    for (auto _ : state) {
+        for (const bool with_ref : {true, false}) {
+            const float* r = with_ref ? ref.data() : nullptr;
+            facet::rt::RunStats stats;
+            Clock::time_point t = Clock::now();
+            facet::rt::generateSweepRange(params, seed, 0, n, &s);
+            if (!vk->run(*plain, s.data.data(), s.stride, out.data(), 3, n, &stats, &error))
+                return state.SkipWithError(error.c_str());
+            const facet::rt::SweepStats host = facet::rt::reduceSweep(out.data(), r, 0, n, 1e-6f);
+            (with_ref ? buf_ref : buf_alone).push_back(secondsSince(t));
+            if (with_ref) plain_gpu.push_back(stats.gpu_ns * 1e-9);
+
+            facet::rt::SweepRequest req;
+            req.seed = seed;
+            req.count = n;
+            req.reference = r;
+            req.floor = 1e-6f;
+            facet::rt::SweepStats dev;
+            t = Clock::now();
+            if (!vk->sweep(*sweep, req, &dev, &stats, &error))
+                return state.SkipWithError(error.c_str());
+            (with_ref ? dev_ref : dev_alone).push_back(secondsSince(t));
+            if (with_ref) dev_gpu.push_back(stats.gpu_ns * 1e-9);
+            if (with_ref)
+                dev_up.push_back(stats.upload_ns * 1e-9);
+            else
+                dev_gpu_alone.push_back(stats.gpu_ns * 1e-9);
+            if (dev.count != host.count || dev.worst_index != host.worst_index ||
+                dev.max_error != host.max_error || dev.nan != host.nan)
+                return state.SkipWithError("the device sweep and the buffer path disagree");
+        }
+    }
+    auto rate = [&](const std::vector<double>& v) { return n / median(v) * 1e-6; };
+    state.counters["buffer_path_Msps"] = rate(buf_ref);
+    state.counters["sweep_Msps"] = rate(dev_ref);
+    state.counters["buffer_path_alone_Msps"] = rate(buf_alone);
+    state.counters["sweep_alone_Msps"] = rate(dev_alone);
+    state.counters["sweep_vs_buffer_path"] = rate(dev_ref) / rate(buf_ref);
+    state.counters["sweep_vs_buffer_path_alone"] = rate(dev_alone) / rate(buf_alone);
+    // The shader's own cost of generating and reducing: its dispatch against the plain one's.
+    state.counters["sweep_vs_plain_dispatch"] = rate(dev_gpu) / rate(plain_gpu);
+    state.counters["sweep_upload_ms"] = median(dev_up) * 1e3;
+    state.counters["sweep_dispatch_ms"] = median(dev_gpu) * 1e3;
+    state.counters["sweep_alone_dispatch_ms"] = median(dev_gpu_alone) * 1e3;
+}
+BENCHMARK(BM_VulkanSweep)->Iterations(5)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 }  // namespace

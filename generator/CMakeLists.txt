@@ -23,7 +23,7 @@ add_library(facet_generator STATIC
   src/source.cpp src/lexer.cpp src/parser.cpp src/program.cpp src/builtins.cpp src/typecheck.cpp src/traits.cpp
   src/ir.cpp src/semantics.cpp src/lower.cpp src/passes.cpp src/rewrite_accuracy.cpp src/emit_common.cpp
   src/emit_glsl.cpp src/emit_cpp.cpp src/emit_bounds.cpp src/targets.cpp src/driver.cpp src/templates.cpp
-  src/layout.cpp src/verify.cpp
+  src/layout.cpp src/verify.cpp src/sweep.cpp
   src/files.cpp
   src/list.cpp
   src/suggest.cpp

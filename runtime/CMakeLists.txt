@@ -29,10 +29,10 @@ add_library(facet::vulkan ALIAS facet_vulkan)
 target_include_directories(facet_vulkan PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(facet_vulkan PRIVATE facet::generator Vulkan::Headers ${CMAKE_DL_LIBS})
+target_link_libraries(facet_vulkan PRIVATE facet::generator facet::samples Vulkan::Headers ${CMAKE_DL_LIBS})
 
 # Sample sets: deterministic generation and CSV files.
-add_library(facet_samples STATIC src/samples/generate.cpp src/samples/csv.cpp
+add_library(facet_samples STATIC src/samples/generate.cpp src/samples/csv.cpp src/samples/sweep.cpp
   src/samples/memory.cpp)
 add_library(facet::samples ALIAS facet_samples)
 target_include_directories(facet_samples PUBLIC

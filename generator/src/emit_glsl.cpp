@@ -6,6 +6,7 @@
 #include "emit_common.h"
 #include "facet/emit.h"
 #include "facet/layout.h"
+#include "facet/sweep.h"
 
 namespace facet {
 
@@ -261,6 +262,71 @@ std::string emitGlslCompute(const Function& fn) {
                                      {"LOAD_PARAMS", loadParams(fn, false)},
                                      {"CALL", callOf(fn)}});
     // The banner goes after #version, which must come first.
+    size_t nl = text.find('\n');
+    return text.substr(0, nl + 1) + generatedBanner("//", fn.name) + text.substr(nl + 1);
+}
+
+namespace {
+
+// The sweep harness's record: its vec4s from the generated floats.
+std::string loadSweepRecord(const Function& fn) {
+    const uint32_t vec4s = RecordLayout::deviceFloats(RecordLayout::of(fn).floats) / 4;
+    std::string out;
+    for (uint32_t v = 0; v < vec4s; ++v) {
+        out += "        vec4 facet_r" + std::to_string(v) + " = vec4(";
+        for (uint32_t k = 0; k < 4; ++k)
+            out += (k ? ", " : "") + std::string("facet_rec[") + std::to_string(4 * v + k) + "]";
+        out += ");\n";
+    }
+    return out;
+}
+
+// The parameter lanes of the sweep stream, draw 4 + j for lane j (facet/sweep.h).
+std::string sweepParams(const Function& fn) {
+    const RecordLayout layout = RecordLayout::of(fn);
+    auto f = [](float v) { return floatLiteral(v, Precision::F32, ""); };
+    std::string out;
+    uint32_t draw = 4;
+    for (size_t i = 0; i < fn.params.size(); ++i) {
+        const IrParam& p = fn.params[i];
+        for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++draw) {
+            const SweepLane s = sweepLane(p, static_cast<int>(lane));
+            const std::string k = std::to_string(draw) + "u";
+            out += "    facet_rec[" + std::to_string(layout.offset[i] + lane) + "] = ";
+            switch (s.kind) {
+                case SweepLane::Kind::Bool:
+                    out += "facet_sweep_bool(key, " + k + ");\n";
+                    break;
+                case SweepLane::Kind::LogUniform:
+                    out += "facet_sweep_log(key, " + k + ", " + f(s.a) + ", " + f(s.b) + ", " +
+                           f(s.hi) + ");\n";
+                    break;
+                case SweepLane::Kind::Uniform:
+                    out += "facet_sweep_uniform(key, " + k + ", " + f(s.a) + ", " + f(s.b) + ", " +
+                           f(s.hi) + ");\n";
+                    break;
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+std::string emitGlslSweep(const Function& fn, bool records) {
+    const uint32_t floats = RecordLayout::deviceFloats(RecordLayout::of(fn).floats);
+    std::string text = fillTemplate(templateText("glsl/sweep.glsl"),
+                                    {{"NAME", fn.name},
+                                     {"MODE", records ? "#define FACET_SWEEP_RECORDS 1\n" : ""},
+                                     {"PRELUDE", templateText("glsl/prelude.glsl")},
+                                     {"STREAM", sweepGlslStream()},
+                                     {"FUNCTION", glslFunction(fn)},
+                                     {"RECORD_FLOATS", std::to_string(floats)},
+                                     {"SWEEP_PARAMS", sweepParams(fn)},
+                                     {"LOAD_RECORD", loadSweepRecord(fn)},
+                                     {"LOAD_GEOMETRY", loadGeometry()},
+                                     {"LOAD_PARAMS", loadParams(fn, false)},
+                                     {"CALL", callOf(fn)}});
     size_t nl = text.find('\n');
     return text.substr(0, nl + 1) + generatedBanner("//", fn.name) + text.substr(nl + 1);
 }

@@ -15,6 +15,10 @@ namespace facet {
 std::string emitGlslLibrary(const std::string& unit, const std::vector<Function>& fns);
 /// A complete compute shader evaluating `model` over a buffer of sample records.
 std::string emitGlslCompute(const Function& model);
+/// A compute shader that sweeps `model` over samples it generates itself (the sweep stream,
+/// facet/sweep.h) and reduces the results per workgroup (templates/glsl/sweep.glsl); with
+/// `records`, one that writes the generated records instead.
+std::string emitGlslSweep(const Function& model, bool records = false);
 /// A complete fragment shader shading a lit sphere with `model`.
 std::string emitGlslFragment(const Function& model);
 /// The name of a function in GLSL (facet_<name>, facet_term_<name>, facet_material_<name>).

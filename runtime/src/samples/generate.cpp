@@ -6,6 +6,7 @@
 #include "facet/runtime/detmath.h"
 #include "facet/runtime/parts.h"
 #include "facet/runtime/samples.h"
+#include "facet/sweep.h"
 
 namespace facet::rt {
 namespace {
@@ -137,27 +138,14 @@ struct Permutation {
     }
 };
 
-// Parameter values.
-bool logUniform(const ParamSpec& p) {
-    return p.has_range && std::isfinite(p.lo) && std::isfinite(p.hi) && p.lo > 0 &&
-           p.hi / p.lo > 100;
-}
-double lowEnd(const ParamSpec& p, int lane) {
-    if (p.type == Type::Bool) return 0;
-    if (p.has_range) return p.lo;
-    return p.default_value[lane] == 0 ? 0 : 0.5 * p.default_value[lane];
-}
-double highEnd(const ParamSpec& p, int lane) {
-    if (p.type == Type::Bool) return 1;
-    if (p.has_range) return p.hi;
-    return p.default_value[lane] == 0 ? 1 : 1.5 * p.default_value[lane];
-}
+// Parameter values: the endpoints and the log-uniform rule are facet/sweep.h's, shared with
+// the sweep stream.
 /// One parameter lane's sampling, its constants computed once.
 struct LaneSampler {
     double lo = 0, hi = 0, log2_ratio = 0;
     bool log_uniform = false;
     LaneSampler(const ParamSpec& p, int lane)
-        : lo(lowEnd(p, lane)), hi(highEnd(p, lane)), log_uniform(logUniform(p)) {
+        : lo(paramLow(p, lane)), hi(paramHigh(p, lane)), log_uniform(paramLogUniform(p)) {
         if (log_uniform) log2_ratio = detail::log2Det(hi / lo);
     }
     double operator()(double u) const {
@@ -552,7 +540,7 @@ class Generator {
             const bool set = variant == 0 || static_cast<size_t>(variant - 1) == q;
             for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++out) {
                 const int ln = static_cast<int>(lane);
-                if (set) *out = static_cast<float>(high ? highEnd(p, ln) : lowEnd(p, ln));
+                if (set) *out = static_cast<float>(high ? paramHigh(p, ln) : paramLow(p, ln));
             }
         }
     }

@@ -5,7 +5,8 @@
 namespace facet::rt {
 namespace {
 
-constexpr uint32_t kPushConstantBytes = 3 * sizeof(uint32_t);  // count, in_stride, out_stride
+// count, in_stride, out_stride for a run; a sweep's eight words (templates/glsl/sweep.glsl).
+constexpr uint32_t kPushConstantBytes = 8 * sizeof(uint32_t);
 
 bool createLayouts(VulkanContext::Impl* c, std::string* error) {
     VkDescriptorSetLayoutBinding bindings[2]{};

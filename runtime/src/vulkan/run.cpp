@@ -8,6 +8,7 @@
 #include "context_impl.h"
 #include "errors.h"
 #include "facet/layout.h"
+#include "facet/runtime/sweep.h"
 
 namespace facet::rt {
 namespace {
@@ -125,12 +126,18 @@ class MappedBuffer {
 
 // Samples per chunk so that each bound range and the dispatch fit the device; 0 if even one
 // sample does not fit.
-size_t chunkSamples(const VulkanContext::Impl& c, size_t in_bytes, size_t out_bytes, size_t count) {
+// The most bytes one chunk binds per buffer.
+uint64_t bufferRange(const VulkanContext::Impl& c) {
     uint64_t range =
         std::min(c.limits.max_storage_buffer_range, c.limits.max_memory_allocation_size
                                                         ? c.limits.max_memory_allocation_size
                                                         : c.limits.max_storage_buffer_range);
     if (c.options.max_chunk_bytes) range = std::min<uint64_t>(range, c.options.max_chunk_bytes);
+    return range;
+}
+
+size_t chunkSamples(const VulkanContext::Impl& c, size_t in_bytes, size_t out_bytes, size_t count) {
+    const uint64_t range = bufferRange(c);
     uint64_t samples = uint64_t{c.limits.max_compute_work_group_count_x} * kWorkgroupSize;
     samples = std::min<uint64_t>(samples, std::numeric_limits<uint32_t>::max() / 2);
     if (in_bytes) samples = std::min<uint64_t>(samples, range / in_bytes);
@@ -152,7 +159,9 @@ void writeDescriptors(const VulkanContext::Impl& c, const MappedBuffer& in,
     c.fn.vkUpdateDescriptorSets(c.device, 1, &write, 0, nullptr);
 }
 
-bool record(const VulkanContext::Impl& c, VkPipeline pipeline, const uint32_t push[3]) {
+// Records one dispatch of `groups` workgroups with `words` push constant words.
+bool record(const VulkanContext::Impl& c, VkPipeline pipeline, const uint32_t* push, uint32_t words,
+            uint32_t groups) {
     const vk::Functions& fn = c.fn;
     VkCommandBuffer cmd = c.command_buffer;
     VkCommandBufferBeginInfo begin{};
@@ -165,10 +174,10 @@ bool record(const VulkanContext::Impl& c, VkPipeline pipeline, const uint32_t pu
     fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, c.pipeline_layout, 0, 1,
                                &c.descriptor_set, 0, nullptr);
     fn.vkCmdPushConstants(cmd, c.pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0,
-                          3 * sizeof(uint32_t), push);
+                          words * sizeof(uint32_t), push);
     if (c.query_pool)
         fn.vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, c.query_pool, 0);
-    fn.vkCmdDispatch(cmd, (push[0] + kWorkgroupSize - 1) / kWorkgroupSize, 1, 1);
+    fn.vkCmdDispatch(cmd, groups, 1, 1);
     if (c.query_pool)
         fn.vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, c.query_pool, 1);
     VkMemoryBarrier barrier{};
@@ -217,6 +226,24 @@ struct RunBuffers {
 };
 
 namespace {
+
+// Makes the context's buffers at least `in` and `out` bytes (and 16), keeping larger ones.
+bool ensureBuffers(VulkanContext::Impl& c, VkDeviceSize in, VkDeviceSize out, std::string* error) {
+    const VkDeviceSize min_size = 16;
+    const VkDeviceSize want_in = std::max(in, min_size), want_out = std::max(out, min_size);
+    if (c.buffers && c.buffers->in.size() >= want_in && c.buffers->out.size() >= want_out)
+        return true;
+    const VkDeviceSize have_in = c.buffers ? c.buffers->in.size() : 0;
+    const VkDeviceSize have_out = c.buffers ? c.buffers->out.size() : 0;
+    c.buffers.reset();  // the old pair goes first: the two never coexist
+    auto fresh = std::make_shared<RunBuffers>(c);
+    if (!fresh->in.create(std::max(want_in, have_in), false, error) ||
+        !fresh->out.create(std::max(want_out, have_out), true, error))
+        return false;
+    c.buffers = std::move(fresh);
+    writeDescriptors(c, c.buffers->in, c.buffers->out);
+    return true;
+}
 
 // Floats per record on the device: the host's record rounded up to whole vec4s
 // (RecordLayout::deviceFloats), so that a kernel may read and write it as vec4s.
@@ -280,20 +307,7 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
 
     // Every chunk's data is copied in and out of the same two buffers, so every bound range is
     // at offset 0 and within the limits; the buffers outlive the run (RunBuffers).
-    const VkDeviceSize min_size = 16;
-    const VkDeviceSize want_in = std::max<VkDeviceSize>(per_chunk * in_bytes, min_size);
-    const VkDeviceSize want_out = std::max<VkDeviceSize>(per_chunk * out_bytes, min_size);
-    if (!c.buffers || c.buffers->in.size() < want_in || c.buffers->out.size() < want_out) {
-        const VkDeviceSize have_in = c.buffers ? c.buffers->in.size() : 0;
-        const VkDeviceSize have_out = c.buffers ? c.buffers->out.size() : 0;
-        c.buffers.reset();  // the old pair goes first: the two never coexist
-        auto fresh = std::make_shared<RunBuffers>(c);
-        if (!fresh->in.create(std::max(want_in, have_in), false, error) ||
-            !fresh->out.create(std::max(want_out, have_out), true, error))
-            return false;
-        c.buffers = std::move(fresh);
-        writeDescriptors(c, c.buffers->in, c.buffers->out);
-    }
+    if (!ensureBuffers(c, per_chunk * in_bytes, per_chunk * out_bytes, error)) return false;
     const MappedBuffer& in_buffer = c.buffers->in;
     const MappedBuffer& out_buffer = c.buffers->out;
 
@@ -309,7 +323,8 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
         start = Clock::now();
         const uint32_t push[3] = {static_cast<uint32_t>(n), static_cast<uint32_t>(dev_in),
                                   static_cast<uint32_t>(dev_out)};
-        if (!record(c, kernel.impl().pipeline, push)) {
+        if (!record(c, kernel.impl().pipeline, push, 3,
+                    static_cast<uint32_t>((n + kWorkgroupSize - 1) / kWorkgroupSize))) {
             setError(error, "run: recording the command buffer failed");
             return false;
         }
@@ -328,6 +343,154 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
             for (size_t i = 0; i < n; ++i)
                 std::memcpy(dst + i * out_stride, dev + i * dev_out, out_stride * sizeof(float));
         }
+        local.download_ns += nanosSince(start);
+        ++local.chunks;
+    }
+    if (stats) *stats = local;
+    return true;
+}
+
+namespace {
+
+// Samples per invocation of a sweep kernel: a workgroup covers 64 times as many and writes 32
+// bytes. lavapipe pays per workgroup (its reduction, its start): `standard` at 4M samples with
+// a reference column ran at 1, 16, 64, 256 and 1024 per invocation 13, 64, 78, 85 and 79 M/s
+// (bench/vulkan_bench.cpp, BM_VulkanSweep).
+constexpr uint32_t kSweepPerInvocation = 256;
+constexpr size_t kSweepGroupBytes = 32;  // two uvec4 per workgroup (templates/glsl/sweep.glsl)
+
+// The push constants of a sweep kernel (FacetPush of templates/glsl/sweep.glsl).
+struct SweepPush {
+    uint32_t words[8];
+    SweepPush(const SweepRequest& r, size_t first, size_t n, bool reference, uint32_t out_stride) {
+        uint32_t floor_bits;
+        std::memcpy(&floor_bits, &r.floor, sizeof floor_bits);
+        const uint32_t w[8] = {static_cast<uint32_t>(n),
+                               static_cast<uint32_t>(first),
+                               static_cast<uint32_t>(r.seed),
+                               static_cast<uint32_t>(r.seed >> 32),
+                               kSweepPerInvocation,
+                               reference ? 1u : 0u,
+                               floor_bits,
+                               out_stride};
+        std::memcpy(words, w, sizeof words);
+    }
+};
+
+bool checkSweep(const VulkanContext::Impl& c, const Kernel& kernel, const SweepRequest& r,
+                std::string* error) {
+    if (kernel.impl().context.get() != &c) {
+        setError(error, "sweep: the kernel belongs to another VulkanContext");
+        return false;
+    }
+    if (r.first > (size_t{1} << 32) || r.count > (size_t{1} << 32) - r.first) {
+        setError(error, "sweep: the stream has 2^32 samples (first + count > 2^32)");
+        return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+bool VulkanContext::sweep(const Kernel& kernel, const SweepRequest& request, SweepStats* result,
+                          RunStats* stats, std::string* error) {
+    Impl& c = *impl_;
+    RunStats local;
+    local.gpu_ns = c.query_pool ? 0.0 : -1.0;
+    if (stats) *stats = local;
+    *result = SweepStats{};
+    if (!checkSweep(c, kernel, request, error)) return false;
+    if (request.count == 0) return true;
+    const bool has_ref = request.reference != nullptr;
+    const size_t per_group = size_t{kWorkgroupSize} * kSweepPerInvocation;
+    const uint64_t range = bufferRange(c);
+    uint64_t per_chunk = uint64_t{c.limits.max_compute_work_group_count_x} * per_group;
+    per_chunk = std::min<uint64_t>(per_chunk, range / kSweepGroupBytes * per_group);
+    if (has_ref) per_chunk = std::min<uint64_t>(per_chunk, range / (3 * sizeof(float)));
+    per_chunk = std::min<uint64_t>(per_chunk, request.count);
+    if (per_chunk == 0) {
+        setError(error, "sweep: one sample exceeds the device's buffer range");
+        return false;
+    }
+    const size_t groups_max = (per_chunk + per_group - 1) / per_group;
+    if (!ensureBuffers(c, has_ref ? per_chunk * 3 * sizeof(float) : 0,
+                       groups_max * kSweepGroupBytes, error))
+        return false;
+    const MappedBuffer& in_buffer = c.buffers->in;
+    const MappedBuffer& out_buffer = c.buffers->out;
+    for (size_t done = 0; done < request.count; done += per_chunk) {
+        const size_t n = std::min<size_t>(per_chunk, request.count - done);
+        const uint32_t groups = static_cast<uint32_t>((n + per_group - 1) / per_group);
+        Clock::time_point start = Clock::now();
+        if (has_ref) {
+            std::memcpy(in_buffer.data(), request.reference + done * 3, n * 3 * sizeof(float));
+            in_buffer.flush();
+        }
+        local.upload_ns += nanosSince(start);
+
+        start = Clock::now();
+        const SweepPush push(request, request.first + done, n, has_ref, 0);
+        if (!record(c, kernel.impl().pipeline, push.words, 8, groups)) {
+            setError(error, "sweep: recording the command buffer failed");
+            return false;
+        }
+        if (!submitAndWait(c, &local.gpu_ns, error)) return false;
+        local.dispatch_ns += nanosSince(start);
+
+        start = Clock::now();
+        out_buffer.invalidate();
+        const uint32_t* w = static_cast<const uint32_t*>(out_buffer.data());
+        for (uint32_t g = 0; g < groups; ++g, w += 8) {
+            SweepStats part;
+            std::memcpy(&part.max_error, &w[0], sizeof(float));
+            part.worst_index = w[1] == 0xffffffffu ? UINT64_MAX : w[1];
+            part.nan = w[2], part.inf = w[3], part.negative = w[4];
+            std::memcpy(&part.max_value, &w[5], sizeof(float));
+            part.count = w[6];
+            mergeSweep(result, part);
+        }
+        local.download_ns += nanosSince(start);
+        ++local.chunks;
+    }
+    if (stats) *stats = local;
+    return true;
+}
+
+bool VulkanContext::sweepRecords(const Kernel& kernel, const SweepRequest& request, size_t stride,
+                                 float* records, RunStats* stats, std::string* error) {
+    Impl& c = *impl_;
+    RunStats local;
+    local.gpu_ns = c.query_pool ? 0.0 : -1.0;
+    if (stats) *stats = local;
+    if (!checkSweep(c, kernel, request, error)) return false;
+    if (request.count == 0) return true;
+    if (stride == 0 || stride > UINT32_MAX / 2 || !records) {
+        setError(error, "sweepRecords: a positive stride below 2^31 and a buffer are needed");
+        return false;
+    }
+    const size_t dev = deviceStride(stride);
+    const size_t per_chunk = chunkSamples(c, 0, dev * sizeof(float), request.count);
+    if (per_chunk == 0 || !ensureBuffers(c, 0, per_chunk * dev * sizeof(float), error)) {
+        if (per_chunk == 0) setError(error, "sweepRecords: one record exceeds the buffer range");
+        return false;
+    }
+    const MappedBuffer& out_buffer = c.buffers->out;
+    for (size_t done = 0; done < request.count; done += per_chunk) {
+        const size_t n = std::min(per_chunk, request.count - done);
+        Clock::time_point start = Clock::now();
+        const SweepPush push(request, request.first + done, n, false, static_cast<uint32_t>(dev));
+        if (!record(c, kernel.impl().pipeline, push.words, 8,
+                    static_cast<uint32_t>((n + kWorkgroupSize - 1) / kWorkgroupSize))) {
+            setError(error, "sweepRecords: recording the command buffer failed");
+            return false;
+        }
+        if (!submitAndWait(c, &local.gpu_ns, error)) return false;
+        local.dispatch_ns += nanosSince(start);
+        start = Clock::now();
+        out_buffer.invalidate();
+        const float* src = static_cast<const float*>(out_buffer.data());
+        for (size_t i = 0; i < n; ++i)
+            std::memcpy(records + (done + i) * stride, src + i * dev, stride * sizeof(float));
         local.download_ns += nanosSince(start);
         ++local.chunks;
     }

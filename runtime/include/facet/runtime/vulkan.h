@@ -73,6 +73,19 @@ struct RunStats {
 };
 
 class Kernel;
+struct SweepStats;  // facet/runtime/sweep.h
+
+// A sweep on the device (a kernel of emitGlslSweep): samples [first, first + count) of the sweep
+// stream of `seed` (facet/sweep.h), generated in the shader; first + count <= 2^32.
+struct SweepRequest {
+    uint64_t seed = 1;
+    size_t first = 0;
+    size_t count = 0;
+    // count * 3 floats (rgb per sample), the column the results are compared with; null: none
+    // (only the counts and the largest value are reduced).
+    const float* reference = nullptr;
+    float floor = 0;  // the relative error's absolute floor
+};
 
 class VulkanContext {
   public:
@@ -102,6 +115,17 @@ class VulkanContext {
     // stats (may be null) receives the timings. False with *error on failure.
     bool run(const Kernel& kernel, const float* in, size_t in_stride, float* out, size_t out_stride,
              size_t count, RunStats* stats, std::string* error);
+
+    // Runs a sweep kernel (emitGlslSweep(model)) over the request: the device generates the
+    // samples, evaluates and reduces them; only the reference column (when given) is uploaded
+    // and a few bytes per workgroup come back. *result gets the figures, the same as
+    // reduceSweep (sweep.h) over the CPU's stream and the same results. False with *error.
+    bool sweep(const Kernel& kernel, const SweepRequest& request, SweepStats* result,
+               RunStats* stats, std::string* error);
+    // Runs a records kernel (emitGlslSweep(model, true)): the generated records, `stride`
+    // floats each (the host's record, unpadded), count * stride floats into `records`.
+    bool sweepRecords(const Kernel& kernel, const SweepRequest& request, size_t stride,
+                      float* records, RunStats* stats, std::string* error);
 
     struct Impl;
 
