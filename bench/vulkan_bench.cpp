@@ -357,7 +357,7 @@ void BM_VulkanStandard(benchmark::State& state) {
     if (!facet::rt::compileGlsl(facet::emitGlslCompute(*setup.fn), "standard.comp", true, &mod,
                                 &error))
         return state.SkipWithError(error.c_str());
-    auto kernel = vk->createKernel(mod.words, &error);
+    auto kernel = vk->createKernel(mod.words, &error, facet::rt::deviceRecordOf(*setup.fn));
     if (!kernel) return state.SkipWithError(error.c_str());
     std::vector<float> out(n * 3);
 
@@ -404,7 +404,7 @@ void BM_VulkanSweep(benchmark::State& state) {
     auto kernelOf = [&](const std::string& glsl) -> std::unique_ptr<facet::rt::Kernel> {
         facet::rt::SpirvModule mod;
         if (!facet::rt::compileGlsl(glsl, "standard.comp", true, &mod, &error)) return nullptr;
-        return vk->createKernel(mod.words, &error);
+        return vk->createKernel(mod.words, &error, facet::rt::deviceRecordOf(*setup.fn));
     };
     auto plain = kernelOf(facet::emitGlslCompute(*setup.fn));
     auto sweep = plain ? kernelOf(facet::emitGlslSweep(*setup.fn)) : nullptr;

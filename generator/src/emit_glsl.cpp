@@ -202,15 +202,17 @@ std::string emitGlslLibrary(const std::string& unit, const std::vector<Function>
 
 namespace {
 
-// Lane k of the record in the compute harness, which loads it as whole vec4s facet_r0, ...
-std::string recordLane(uint32_t k) {
+// Host float k of the record in the compute harness, which loads the device record
+// (RecordLayout::deviceLane) as whole vec4s facet_r0, ...
+std::string recordLane(const RecordLayout& layout, uint32_t k) {
     static const char* c[] = {"x", "y", "z", "w"};
-    return "facet_r" + std::to_string(k / 4) + "." + c[k % 4];
+    const uint32_t d = layout.deviceLane(k);
+    return "facet_r" + std::to_string(d / 4) + "." + c[d % 4];
 }
 
 // The compute harness's loads: the record's vec4s, then the geometry from them.
 std::string loadRecord(const Function& fn) {
-    const uint32_t vec4s = RecordLayout::deviceFloats(RecordLayout::of(fn).floats) / 4;
+    const uint32_t vec4s = RecordLayout::of(fn).deviceRecordFloats() / 4;
     std::string out;
     for (uint32_t v = 0; v < vec4s; ++v)
         out += "    vec4 facet_r" + std::to_string(v) + " = facet_in[b + " + std::to_string(v) +
@@ -218,12 +220,16 @@ std::string loadRecord(const Function& fn) {
     return out;
 }
 
-std::string loadGeometry() {
+std::string loadGeometry(const RecordLayout& layout) {
     std::string out;
     const char* names[] = {"N", "L", "V", "T"};
     for (uint32_t v = 0; v < 4; ++v) {
         out += std::string("    g.") + names[v] + " = vec3(";
-        for (uint32_t k = 0; k < 3; ++k) out += (k ? ", " : "") + recordLane(v * 3 + k);
+        if (v == 3 && !layout.reads_tangent) {
+            out += "0.0);  // not read: the device record has no T\n";
+            continue;
+        }
+        for (uint32_t k = 0; k < 3; ++k) out += (k ? ", " : "") + recordLane(layout, v * 3 + k);
         out += ");\n";
     }
     return out;
@@ -239,7 +245,7 @@ static std::string loadParams(const Function& fn, bool fragment) {
         const IrParam& p = fn.params[i];
         const uint32_t off = layout.offset[i];
         std::string at = fragment ? "facet_scene.params[" + std::to_string(i) + "]" : "";
-        auto in = [&](uint32_t k) { return recordLane(off + k); };
+        auto in = [&](uint32_t k) { return recordLane(layout, off + k); };
         out += std::string("    ") + glslType(p.type) + " " + pnames[i] + " = ";
         if (p.type == Type::Rgb)
             out += fragment ? at + ".xyz" : "vec3(" + in(0) + ", " + in(1) + ", " + in(2) + ")";
@@ -258,7 +264,7 @@ std::string emitGlslCompute(const Function& fn) {
                                      {"PRELUDE", templateText("glsl/prelude.glsl")},
                                      {"FUNCTION", glslFunction(fn)},
                                      {"LOAD_RECORD", loadRecord(fn)},
-                                     {"LOAD_GEOMETRY", loadGeometry()},
+                                     {"LOAD_GEOMETRY", loadGeometry(RecordLayout::of(fn))},
                                      {"LOAD_PARAMS", loadParams(fn, false)},
                                      {"CALL", callOf(fn)}});
     // The banner goes after #version, which must come first.
@@ -270,12 +276,16 @@ namespace {
 
 // The sweep harness's record: its vec4s from the generated floats.
 std::string loadSweepRecord(const Function& fn) {
-    const uint32_t vec4s = RecordLayout::deviceFloats(RecordLayout::of(fn).floats) / 4;
+    const RecordLayout layout = RecordLayout::of(fn);
+    const uint32_t vec4s = layout.deviceRecordFloats() / 4;
     std::string out;
     for (uint32_t v = 0; v < vec4s; ++v) {
         out += "        vec4 facet_r" + std::to_string(v) + " = vec4(";
-        for (uint32_t k = 0; k < 4; ++k)
-            out += (k ? ", " : "") + std::string("facet_rec[") + std::to_string(4 * v + k) + "]";
+        for (uint32_t k = 0; k < 4; ++k) {
+            const uint32_t h = layout.hostLane(4 * v + k);
+            out += (k ? ", " : "") +
+                   (h < layout.floats ? "facet_rec[" + std::to_string(h) + "]" : "0.0");
+        }
         out += ");\n";
     }
     return out;
@@ -324,7 +334,7 @@ std::string emitGlslSweep(const Function& fn, bool records) {
                                      {"RECORD_FLOATS", std::to_string(floats)},
                                      {"SWEEP_PARAMS", sweepParams(fn)},
                                      {"LOAD_RECORD", loadSweepRecord(fn)},
-                                     {"LOAD_GEOMETRY", loadGeometry()},
+                                     {"LOAD_GEOMETRY", loadGeometry(RecordLayout::of(fn))},
                                      {"LOAD_PARAMS", loadParams(fn, false)},
                                      {"CALL", callOf(fn)}});
     size_t nl = text.find('\n');

@@ -1,7 +1,8 @@
 #version 450
 // facet compute harness for {{NAME}}: evaluates one sample record per invocation.
-// Record layout (floats): N.xyz L.xyz V.xyz T.xyz, then each parameter's lanes in order,
-// padded to whole vec4s (in_stride, in floats, a multiple of 4: RecordLayout::deviceFloats);
+// Record layout (floats): N.xyz L.xyz V.xyz, T.xyz where the model reads T, then each
+// parameter's lanes in order, padded to whole vec4s (in_stride, in floats, a multiple of 4:
+// RecordLayout::deviceRecordFloats; the runner leaves T out on upload, KernelRecord);
 // the result is one vec4 (rgb, then 0) every out_stride floats (a multiple of 4). Whole-vec4
 // loads and stores are what lavapipe reads and writes fastest (bench/vulkan_bench.cpp).
 layout(local_size_x = 64) in;

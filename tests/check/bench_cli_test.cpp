@@ -56,6 +56,15 @@ TEST(BenchCli, JsonHasEveryModelOnEveryBackendAskedAndNoNaN) {
         seen[row["name"]].insert(row["backend"].get<std::string>());
         for (const char* k : {"median_s", "min_s", "max_s", "meval_per_s", "ns_per_eval"})
             expectFinite(row, k);
+        // The device sweep: measured for lavapipe's rows alone, against the row's own run.
+        if (row["backend"] == "vulkan") {
+            ASSERT_TRUE(row["device_sweep"].is_object()) << row.dump();
+            expectFinite(row["device_sweep"], "meval_per_s");
+            expectFinite(row["device_sweep"], "ratio");
+            EXPECT_EQ(row["device_sweep"]["stream_version"], 1) << row.dump();
+        } else {
+            EXPECT_TRUE(row["device_sweep"].is_null()) << row.dump();
+        }
         if (row["name"] == "standard" && row["backend"] != "vulkan") {
             ASSERT_TRUE(row["baseline"].is_object()) << row.dump();
             expectFinite(row["baseline"], "ratio");

@@ -82,6 +82,11 @@ TEST(ChartCli, CoversEveryTermAndModelOnEveryBackendWithFiniteFigures) {
                 }
                 EXPECT_LE(c["error_p99"].get<double>(), c["error_max"].get<double>());
             }
+            // lavapipe's device sweep of the function (the evaluation alone, no transfers).
+            const auto& v = p["backends"]["vulkan"];
+            ASSERT_TRUE(v["sweep_ns_per_eval"].is_number()) << p.dump();
+            EXPECT_GT(v["sweep_ns_per_eval"].get<double>(), 0) << p.dump();
+            EXPECT_TRUE(std::isfinite(v["sweep_ns_per_eval"].get<double>())) << p.dump();
             // The reference: the end of the term's @approximates / @unrewritten chain.
             auto it = terms.find(p["function"]);
             if (it == terms.end()) continue;

@@ -39,7 +39,7 @@ std::unique_ptr<Kernel> kernelOf(VulkanContext& vk, const Function& fn) {
     SpirvModule m;
     std::string err;
     EXPECT_TRUE(compileGlsl(emitGlslCompute(fn), fn.name + ".comp", true, &m, &err)) << err;
-    auto k = vk.createKernel(m.words, &err);
+    auto k = vk.createKernel(m.words, &err, deviceRecordOf(fn));
     EXPECT_TRUE(k) << err;
     return k;
 }

@@ -31,6 +31,17 @@ struct RecordLayout {
     /// the last lane. The host's records (samples, CPU, judge) are `floats` long, unpadded.
     static constexpr uint32_t deviceFloats(uint32_t floats) { return (floats + 3) / 4 * 4; }
 
+    /// The device's record of this layout (the compute harness, the Vulkan runner): the host's
+    /// without T where the function does not read it, padded (deviceFloats). lavapipe's
+    /// dispatch is bound by the bytes it reads: `standard`'s record is 14 floats in 16 on the
+    /// device, where 17 in 20 read 25 % more (bench/vulkan_bench.cpp).
+    uint32_t deviceGapFloats() const { return reads_tangent ? 0 : 3; }  // at kT
+    uint32_t deviceRecordFloats() const { return deviceFloats(floats - deviceGapFloats()); }
+    /// Host float k's index in the device record (k not one of T's left-out floats).
+    uint32_t deviceLane(uint32_t k) const { return k < kT ? k : k - deviceGapFloats(); }
+    /// The host float at device index d, or `floats` or more for the padding.
+    uint32_t hostLane(uint32_t d) const { return d < kT ? d : d + deviceGapFloats(); }
+
     /// The record index of a Param node's `index` (parameter * 3 + lane).
     uint32_t paramLane(uint32_t node_index) const {
         return offset[node_index / 3] + node_index % 3;

@@ -10,6 +10,7 @@
 #include "facet/program.h"
 #include "facet/runtime/check.h"
 #include "facet/runtime/spirv.h"
+#include "facet/runtime/sweep.h"
 #include "facet/runtime/vulkan.h"
 #include "hand/standard_soa.h"
 #include "timing.h"
@@ -127,7 +128,7 @@ bool benchFunctions(const BenchOptions& o, const UnitCode& code, const std::vect
                        " " + fn.name);
         const SampleSet s = generateSamples(paramSpecs(fn), o.count, o.seed);
         const CpuModel* cpu = code.cpu->find(fn.name);
-        std::unique_ptr<Kernel> kernel;
+        std::unique_ptr<Kernel> kernel, sweep;
         for (Backend b : backends) {
             BenchRow row;
             row.name = fn.name;
@@ -143,8 +144,22 @@ bool benchFunctions(const BenchOptions& o, const UnitCode& code, const std::vect
                     SpirvModule mod;
                     if (!compileGlsl(emitGlslCompute(fn), fn.name + ".comp", true, &mod, error))
                         return false;
-                    if (!(kernel = vk->createKernel(mod.words, error))) return false;
+                    if (!(kernel = vk->createKernel(mod.words, error, deviceRecordOf(fn))) ||
+                        !compileGlsl(emitGlslSweep(fn), fn.name + ".sweep.comp", true, &mod,
+                                     error) ||
+                        !(sweep = vk->createKernel(mod.words, error)))
+                        return false;
                 }
+                SweepRequest req;
+                req.seed = o.seed;
+                req.count = std::min<size_t>(s.count(), size_t{1} << 32);
+                SweepStats st;
+                Timing ts;
+                if (!timeRuns(
+                        reps, [&] { return vk->sweep(*sweep, req, &st, nullptr, error); }, &ts))
+                    return false;
+                row.sweep_median_s = ts.median;
+                row.sweep_meval_per_s = ts.median > 0 ? req.count / ts.median * 1e-6 : 0;
                 std::vector<float> out(s.count() * 3);
                 ok = timeRuns(
                     reps,
@@ -173,6 +188,8 @@ bool benchFunctions(const BenchOptions& o, const UnitCode& code, const std::vect
             const double n = static_cast<double>(s.count());
             row.meval_per_s = t.median > 0 ? n / t.median * 1e-6 : 0;
             row.ns_per_eval = t.median / n * 1e9;
+            if (row.sweep_meval_per_s > 0 && row.meval_per_s > 0)
+                row.sweep_ratio = row.sweep_meval_per_s / row.meval_per_s;
             if (hasBaseline(fn, stdlib, b)) {
                 Timing h;
                 const bool hok = b == Backend::Cpu
@@ -197,12 +214,16 @@ bool benchFunctions(const BenchOptions& o, const UnitCode& code, const std::vect
 std::string formatBenchTable(const BenchReport& r) {
     std::string out =
         "function                                      backend    M eval/s    ns/eval"
-        "   vs hand-written baseline\n";
+        "   vs hand-written baseline   device sweep M eval/s\n";
     for (const BenchRow& row : r.rows) {
-        char line[256];
-        std::snprintf(line, sizeof line, "%-45s %-9s %9.2f %10.2f   %s\n", row.name.c_str(),
+        char line[320];
+        const std::string sweep =
+            row.sweep_meval_per_s > 0
+                ? fmt("%.2f", row.sweep_meval_per_s) + " (" + fmt("%.2fx", row.sweep_ratio) + ")"
+                : "-";
+        std::snprintf(line, sizeof line, "%-45s %-9s %9.2f %10.2f   %-26s %s\n", row.name.c_str(),
                       backendName(row.backend), row.meval_per_s, row.ns_per_eval,
-                      row.baseline.empty() ? "-" : fmt("%.3fx", row.ratio).c_str());
+                      row.baseline.empty() ? "-" : fmt("%.3fx", row.ratio).c_str(), sweep.c_str());
         out += line;
     }
     out += "(" + std::to_string(r.count) + " samples, median of " + std::to_string(r.repetitions) +
@@ -240,6 +261,13 @@ std::string benchJson(const BenchReport& r) {
                              {"median_s", num(row.baseline_median_s)},
                              {"ratio", num(row.ratio)}};
         }
+        if (row.sweep_meval_per_s > 0)
+            x["device_sweep"] = {{"median_s", num(row.sweep_median_s)},
+                                 {"meval_per_s", num(row.sweep_meval_per_s)},
+                                 {"ratio", num(row.sweep_ratio)},
+                                 {"stream_version", kSweepVersion}};
+        else
+            x["device_sweep"] = nullptr;
         j["rows"].push_back(x);
     }
     return j.dump(2) + "\n";

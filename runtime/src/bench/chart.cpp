@@ -14,6 +14,7 @@
 #include "facet/runtime/exact.h"
 #include "facet/runtime/samples.h"
 #include "facet/runtime/spirv.h"
+#include "facet/runtime/sweep.h"
 #include "facet/runtime/vulkan.h"
 #include "timing.h"
 
@@ -295,7 +296,25 @@ bool runChart(const ChartOptions& o, ChartReport* r, std::string* error) {
             if (!compileGlsl(emitGlslCompute(fn), fn.name + ".comp", true, &mod, error))
                 return false;
             std::unique_ptr<Kernel> kernel;
-            if (vk && !(kernel = vk->createKernel(mod.words, error))) return false;
+            if (vk && !(kernel = vk->createKernel(mod.words, error, deviceRecordOf(fn))))
+                return false;
+            double sweep_ns = 0;  // the device sweep's ns per evaluation, once per function
+            if (kernel) {
+                SpirvModule sm;
+                std::unique_ptr<Kernel> sk;
+                if (!compileGlsl(emitGlslSweep(fn), fn.name + ".sweep.comp", true, &sm, error) ||
+                    !(sk = vk->createKernel(sm.words, error)))
+                    return false;
+                SweepRequest req;
+                req.seed = o.seed;
+                req.count = std::min<size_t>(o.count, size_t{1} << 32);
+                SweepStats st;
+                Timing ts;
+                if (!timeRuns(
+                        reps, [&] { return vk->sweep(*sk, req, &st, nullptr, error); }, &ts))
+                    return false;
+                sweep_ns = req.count ? ts.median / static_cast<double>(req.count) * 1e9 : 0;
+            }
             const CpuModel* cpu = code.cpu->find(fn.name);
             if (!cpu) return *error = "no compiled CPU code for '" + fn.name + "'", false;
             const auto& [rs, exact] = referenceData(ref);
@@ -331,6 +350,7 @@ bool runChart(const ChartOptions& o, ChartReport* r, std::string* error) {
                                 &t))
                             return false;
                         c.error = errorsOf(out, exact, lanes, s);
+                        c.sweep_ns_per_eval = sweep_ns;
                     } else if (b.id == Backend::Cpu) {
                         std::vector<float> out;
                         timeRuns(
@@ -415,6 +435,9 @@ std::string chartJson(const ChartReport& r) {
                                                      {"edge_error_p99", num(c.error.edge_p99)},
                                                      {"nonfinite", c.error.nonfinite},
                                                      {"pareto", c.pareto}};
+                if (b.id == Backend::Vulkan)
+                    pj["backends"][backendName(b.id)]["sweep_ns_per_eval"] =
+                        num(c.sweep_ns_per_eval);
             }
             fj["points"].push_back(pj);
         }

@@ -73,6 +73,10 @@ std::vector<CheckPair> checkPairs(const std::vector<Backend>& ran) {
     return out;
 }
 
+KernelRecord deviceRecordOf(const Function& fn) {
+    return {RecordLayout::kT, RecordLayout::of(fn).deviceGapFloats()};
+}
+
 std::vector<ParamSpec> paramSpecs(const Function& fn) {
     return fn.params;
 }
@@ -208,7 +212,7 @@ bool Checker::prepare(Backend b, const UnitCode& code, size_t index, Prepared* p
             if (!compileGlsl(emitGlslCompute(fn), fn.name + ".comp", true, &mod, error))
                 return false;
             double tk = now();
-            p->kernel = vk_->createKernel(mod.words, error);
+            p->kernel = vk_->createKernel(mod.words, error, deviceRecordOf(fn));
             if (!p->kernel) return false;
             if (info) {
                 info->spirv_unoptimized = mod.instructions_unoptimized;

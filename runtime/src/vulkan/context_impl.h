@@ -54,6 +54,7 @@ struct Kernel::Impl {
     std::shared_ptr<VulkanContext::Impl> context;
     VkShaderModule module = VK_NULL_HANDLE;
     VkPipeline pipeline = VK_NULL_HANDLE;
+    KernelRecord record;  // the host floats its device record leaves out
 };
 
 // Creates the objects shared by kernels and runs (layouts, pools, fence, query pool).

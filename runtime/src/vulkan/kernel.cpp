@@ -95,9 +95,10 @@ bool createSharedObjects(VulkanContext::Impl* context, std::string* error) {
 }
 
 std::unique_ptr<Kernel> VulkanContext::createKernel(const std::vector<uint32_t>& spirv,
-                                                    std::string* error) {
+                                                    std::string* error, KernelRecord record) {
     auto kernel = std::make_unique<Kernel::Impl>();
     kernel->context = impl_;
+    kernel->record = record;
     const vk::Functions& fn = impl_->fn;
     if (spirv.empty()) {
         setError(error, "createKernel: empty SPIR-V module");

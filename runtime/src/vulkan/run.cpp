@@ -263,15 +263,46 @@ bool copyDispatch(float* dst, size_t to, const float* src, size_t from, size_t n
     return ((from == Sizes + 1 && (copyFixed<Sizes + 1>(dst, to, src, n), true)) || ...);
 }
 
-// Copies n records of `from` floats each to records of `to` floats (to >= from; the padding is
-// left as it is).
-void copyRecords(float* dst, size_t to, const float* src, size_t from, size_t n) {
-    if (to == from) {
-        std::memcpy(dst, src, n * from * sizeof(float));
+// The same for records that leave out T (floats 9-11: RecordLayout's device record of a model
+// that does not read it), the record size a constant.
+constexpr size_t kGapAt = 9, kGap = 3;
+template <size_t From>
+void copyGapFixed(float* dst, size_t to, const float* src, size_t n) {
+    for (size_t i = 0; i < n; ++i) {
+        std::memcpy(dst + i * to, src + i * From, kGapAt * sizeof(float));
+        std::memcpy(dst + i * to + kGapAt, src + i * From + kGapAt + kGap,
+                    (From - kGapAt - kGap) * sizeof(float));
+    }
+}
+
+template <size_t... Sizes>
+bool copyGapDispatch(float* dst, size_t to, const float* src, size_t from, size_t n,
+                     std::index_sequence<Sizes...>) {
+    return ((from == Sizes + 12 && (copyGapFixed<Sizes + 12>(dst, to, src, n), true)) || ...);
+}
+
+// Copies n records of `from` floats each to records of `to` floats, leaving out the floats
+// `gap` says (to >= from - gap_floats; the padding is left as it is).
+void copyRecords(float* dst, size_t to, const float* src, size_t from, size_t n,
+                 const KernelRecord& gap) {
+    if (gap.gap_floats == 0) {
+        if (to == from) {
+            std::memcpy(dst, src, n * from * sizeof(float));
+            return;
+        }
+        if (copyDispatch(dst, to, src, from, n, std::make_index_sequence<48>{})) return;
+        for (size_t i = 0; i < n; ++i)
+            std::memcpy(dst + i * to, src + i * from, from * sizeof(float));
         return;
     }
-    if (copyDispatch(dst, to, src, from, n, std::make_index_sequence<48>{})) return;
-    for (size_t i = 0; i < n; ++i) std::memcpy(dst + i * to, src + i * from, from * sizeof(float));
+    if (gap.gap_at == kGapAt && gap.gap_floats == kGap &&
+        copyGapDispatch(dst, to, src, from, n, std::make_index_sequence<36>{}))
+        return;
+    const size_t at = gap.gap_at, rest = from - at - gap.gap_floats;
+    for (size_t i = 0; i < n; ++i) {
+        std::memcpy(dst + i * to, src + i * from, at * sizeof(float));
+        std::memcpy(dst + i * to + at, src + i * from + at + gap.gap_floats, rest * sizeof(float));
+    }
 }
 
 }  // namespace
@@ -295,7 +326,13 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
         setError(error, "run: null sample buffer");
         return false;
     }
-    const size_t dev_in = deviceStride(in_stride), dev_out = deviceStride(out_stride);
+    const KernelRecord& gap = kernel.impl().record;
+    if (gap.gap_floats && (in_stride < gap.gap_at || in_stride - gap.gap_at < gap.gap_floats)) {
+        setError(error, "run: the kernel's record gap lies outside in_stride");
+        return false;
+    }
+    const size_t dev_in = deviceStride(in_stride - gap.gap_floats);
+    const size_t dev_out = deviceStride(out_stride);
     const size_t in_bytes = dev_in * sizeof(float);
     const size_t out_bytes = dev_out * sizeof(float);
     const size_t per_chunk = chunkSamples(c, in_bytes, out_bytes, count);
@@ -316,15 +353,15 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
         Clock::time_point start = Clock::now();
         if (in_stride)
             copyRecords(static_cast<float*>(in_buffer.data()), dev_in, in + first * in_stride,
-                        in_stride, n);
+                        in_stride, n, gap);
         in_buffer.flush();
         local.upload_ns += nanosSince(start);
 
         start = Clock::now();
         const uint32_t push[3] = {static_cast<uint32_t>(n), static_cast<uint32_t>(dev_in),
                                   static_cast<uint32_t>(dev_out)};
-        if (!record(c, kernel.impl().pipeline, push, 3,
-                    static_cast<uint32_t>((n + kWorkgroupSize - 1) / kWorkgroupSize))) {
+        const uint32_t groups = static_cast<uint32_t>((n + kWorkgroupSize - 1) / kWorkgroupSize);
+        if (!record(c, kernel.impl().pipeline, push, 3, groups)) {
             setError(error, "run: recording the command buffer failed");
             return false;
         }

@@ -37,6 +37,11 @@ struct BenchRow {
     std::string baseline;                       // the hand-written baseline's name, or ""
     double baseline_median_s = 0;
     double ratio = 0;  // facet's throughput over the baseline's (> 1: facet is faster)
+    // Vulkan only: the device sweep (VulkanContext::sweep: `count` samples of the sweep stream
+    // generated, evaluated and reduced in the shader, nothing uploaded), its median run and
+    // throughput, and that over the row's (the buffer path from generated records); 0 if not
+    // measured.
+    double sweep_median_s = 0, sweep_meval_per_s = 0, sweep_ratio = 0;
 };
 
 struct BenchReport {

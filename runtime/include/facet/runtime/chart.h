@@ -52,6 +52,9 @@ struct ChartError {
 struct ChartCost {
     bool measured = false;  // false: the backend was not available
     double ns_per_eval = 0;
+    // Vulkan only: ns per evaluation in a device sweep of as many samples (the sweep stream
+    // generated and reduced in the shader: the evaluation's own cost, no transfers); 0 else.
+    double sweep_ns_per_eval = 0;
     ChartError error;
     bool pareto = false;  // on the family's front for this backend (cost, error.max)
 };

@@ -109,6 +109,9 @@ bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, Unit
 
 /// A function's parameters (its IrParams), for the sample generator and CSV reader.
 std::vector<ParamSpec> paramSpecs(const Function& fn);
+/// The record of fn's compute harness (emitGlslCompute) on the device, for createKernel: it
+/// leaves out T where fn does not read it (RecordLayout::deviceGapFloats).
+KernelRecord deviceRecordOf(const Function& fn);
 /// True if the function reads T (an anisotropic model).
 bool needsTangent(const Function& fn);
 

@@ -6,8 +6,9 @@
 //   layout(std430, set = 0, binding = 0) readonly buffer  In  { vec4 data[]; };  (or float[])
 //   layout(std430, set = 0, binding = 1) writeonly buffer Out { vec4 data[]; };
 //   layout(push_constant) uniform Params { uint count; uint in_stride; uint out_stride; };
-// On the device every record is padded to whole vec4s (RecordLayout::deviceFloats): the
-// pushed strides are the padded ones, in floats, multiples of 4. Invocation i < count reads
+// On the device every record is padded to whole vec4s (RecordLayout::deviceFloats), after
+// leaving out the kernel's gap (KernelRecord: a model's T where it does not read it): the
+// pushed strides are the device's, in floats, multiples of 4. Invocation i < count reads
 // floats [i * in_stride, i * in_stride + the caller's in_stride) and writes the caller's
 // out_stride floats at i * out_stride; run() pads on upload and drops the padding on download.
 // A large run is split into chunks, each a dispatch of its own over its own slice of the
@@ -75,6 +76,14 @@ struct RunStats {
 class Kernel;
 struct SweepStats;  // facet/runtime/sweep.h
 
+// How a kernel's device record differs from the host's: it leaves out host floats
+// [gap_at, gap_at + gap_floats) (RecordLayout's device record leaves out T, floats 9-11, of a
+// model that does not read it: deviceRecordOf(fn) in check.h). run() drops them on upload.
+struct KernelRecord {
+    uint32_t gap_at = 0;
+    uint32_t gap_floats = 0;
+};
+
 // A sweep on the device (a kernel of emitGlslSweep): samples [first, first + count) of the sweep
 // stream of `seed` (facet/sweep.h), generated in the shader; first + count <= 2^32.
 struct SweepRequest {
@@ -108,7 +117,8 @@ class VulkanContext {
     void clearValidationMessages();
 
     // A compute pipeline following the interface above. Null with *error on failure.
-    std::unique_ptr<Kernel> createKernel(const std::vector<uint32_t>& spirv, std::string* error);
+    std::unique_ptr<Kernel> createKernel(const std::vector<uint32_t>& spirv, std::string* error,
+                                         KernelRecord record = {});
 
     // Evaluates `count` samples: in has count * in_stride floats, out count * out_stride.
     // Splits the work into chunks that fit the device's buffer range and work group limits;
