@@ -361,7 +361,7 @@ void BM_VulkanStandard(benchmark::State& state) {
     if (!kernel) return state.SkipWithError(error.c_str());
     std::vector<float> out(n * 3);
 
-    std::vector<double> hd, ht, hc, fd, ft;
+    std::vector<double> hd, ht, hc, fd, ft, fu, fl;
     for (auto _ : state) {
         Clock::time_point t = Clock::now();
         std::memcpy(hand.mapped(0), records.data(), n * 64);
@@ -377,6 +377,8 @@ void BM_VulkanStandard(benchmark::State& state) {
             return state.SkipWithError(error.c_str());
         ft.push_back(secondsSince(t));
         fd.push_back(stats.gpu_ns * 1e-9);
+        fu.push_back(stats.upload_ns * 1e-9);
+        fl.push_back(stats.download_ns * 1e-9);
         benchmark::DoNotOptimize(out.data());
         benchmark::DoNotOptimize(hand_out.data());
     }
@@ -389,6 +391,8 @@ void BM_VulkanStandard(benchmark::State& state) {
     state.counters["columns_vs_vec4_dispatch"] = rate(hc) / rate(hd);
     state.counters["facet_vs_hand_dispatch"] = rate(fd) / rate(hd);
     state.counters["facet_vs_hand_total"] = rate(ft) / rate(ht);
+    state.counters["facet_upload_ms"] = median(fu) * 1e3;
+    state.counters["facet_download_ms"] = median(fl) * 1e3;
 }
 BENCHMARK(BM_VulkanStandard)->Iterations(7)->UseRealTime()->Unit(benchmark::kMillisecond);
 

@@ -8,6 +8,7 @@
 #include "context_impl.h"
 #include "errors.h"
 #include "facet/layout.h"
+#include "facet/runtime/parts.h"
 #include "facet/runtime/sweep.h"
 
 namespace facet::rt {
@@ -351,9 +352,16 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
     for (size_t first = 0; first < count; first += per_chunk) {
         const size_t n = std::min(per_chunk, count - first);
         Clock::time_point start = Clock::now();
-        if (in_stride)
-            copyRecords(static_cast<float*>(in_buffer.data()), dev_in, in + first * in_stride,
-                        in_stride, n, gap);
+        if (in_stride) {
+            // On every core: a single thread's copy took 35 ms of a 4M-sample run whose
+            // dispatch took 46 (bench/vulkan_bench.cpp, facet_upload_ms).
+            float* dst = static_cast<float*>(in_buffer.data());
+            const float* src = in + first * in_stride;
+            forEachPart(n, partsFor(n, 16384), [&](size_t, size_t lo, size_t hi) {
+                copyRecords(dst + lo * dev_in, dev_in, src + lo * in_stride, in_stride, hi - lo,
+                            gap);
+            });
+        }
         in_buffer.flush();
         local.upload_ns += nanosSince(start);
 
@@ -460,7 +468,11 @@ bool VulkanContext::sweep(const Kernel& kernel, const SweepRequest& request, Swe
         const uint32_t groups = static_cast<uint32_t>((n + per_group - 1) / per_group);
         Clock::time_point start = Clock::now();
         if (has_ref) {
-            std::memcpy(in_buffer.data(), request.reference + done * 3, n * 3 * sizeof(float));
+            float* dst = static_cast<float*>(in_buffer.data());
+            const float* src = request.reference + done * 3;
+            forEachPart(n, partsFor(n, 16384), [&](size_t, size_t lo, size_t hi) {
+                std::memcpy(dst + 3 * lo, src + 3 * lo, (hi - lo) * 3 * sizeof(float));
+            });
             in_buffer.flush();
         }
         local.upload_ns += nanosSince(start);
