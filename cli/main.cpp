@@ -92,11 +92,12 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
      "                                     chart.json, one SVG and PNG per family, the Pareto\n"
      "                                     front marked (docs/CHART.md)\n"},
     {"lab",
-     "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N] [--quiet]\n"
-     "      [--overlay A,B,... ...]\n"
+     "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N]\n"
+     "      [--sweep-count N] [--quiet] [--overlay A,B,... ...]\n"
      "                                     where each method fails: the stability matrix and heat\n"
      "                                     maps, energy, reciprocity, approximation errors; lobe\n"
-     "                                     plots (polar, theta_h/theta_d slices, overlays)\n"},
+     "                                     plots (polar, theta_h/theta_d slices, overlays);\n"
+     "                                     device sweeps on lavapipe (--sweep-count, 2^20)\n"},
     {"render",
      "  render [FILE] [--model M | --material M ...] -o DIR [--size PX] [--camera-distance D]\n"
      "         [--light X,Y,Z ...] [--intensity E] [--exposure EV] [--no-vulkan] [--device D]\n"

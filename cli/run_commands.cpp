@@ -59,7 +59,8 @@ int fail(const std::string& msg) {
 
 struct Args {
     std::vector<std::string> files;
-    std::string model, samples, backend, out, json, device, seed, count, chart, per_region;
+    std::string model, samples, backend, out, json, device, seed, count, chart, per_region,
+        sweep_count;
     std::string cpu_arch, threads, term, repetitions, family, scene, scene_shaders;
     std::string size, camera_distance, light, intensity, exposure, material, render;
     std::vector<std::string> names;   // every --model and --material, in order (render)
@@ -88,6 +89,7 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
                   {"--count", &a->count},
                   {"--chart", &a->chart},
                   {"--samples-per-region", &a->per_region},
+                  {"--sweep-count", &a->sweep_count},
                   {"--cpu-arch", &a->cpu_arch},
                   {"--threads", &a->threads},
                   {"--term", &a->term},
@@ -115,8 +117,8 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
           "--threads", "--interpreted-bounds", "--no-accuracy", "--quiet", "--scene",
           "--scene-shaders"}},
         {"lab",
-         {"--model", "-o", "--output", "--no-vulkan", "--samples-per-region", "--quiet",
-          "--overlay"}},
+         {"--model", "-o", "--output", "--no-vulkan", "--samples-per-region", "--sweep-count",
+          "--quiet", "--overlay"}},
         {"bench",
          {"--model", "--term", "--backend", "--count", "--repetitions", "--threads", "--cpu-arch",
           "--seed", "--device", "--json", "--chart", "--quiet", "--scene", "--scene-shaders"}},
@@ -463,6 +465,10 @@ int cmdLab(const std::vector<std::string>& args) {
     facet::lab::LabOptions o;
     if (!a.per_region.empty() && !parseCount(a.per_region, &o.samples_per_region))
         return usage("--samples-per-region needs a positive integer, found '" + a.per_region + "'");
+    if (!a.sweep_count.empty() &&
+        (!parseCount(a.sweep_count, &o.sweep_count) || o.sweep_count > (size_t{1} << 32)))
+        return usage("--sweep-count needs an integer from 1 to 2^32, found '" + a.sweep_count +
+                     "'");
     o.files = a.files;
     o.model = a.model;
     o.out_dir = a.out;

@@ -10,6 +10,7 @@
 #include "facet/lab/energy.h"
 #include "facet/lab/lobes.h"
 #include "facet/lab/stability.h"
+#include "facet/lab/sweep.h"
 #include "facet/program.h"
 #include "facet/runtime/check.h"
 #include "facet/runtime/transcendentals.h"
@@ -162,6 +163,43 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
         line << "accuracy: " << table.size() << " functions against the exact reference, "
              << report->accuracy_failing << " with avoidable error above the limit (" << now() - ta
              << " s) -> " << dir;
+        say(line.str());
+    }
+
+    // 2b. Device sweeps: every function over many samples made and reduced on lavapipe
+    // (lab/sweep.h), against the CPU's results on the same samples.
+    if (o.use_vulkan && o.sweep_count > 0) {
+        rt::VulkanOptions vo;
+        vo.device = o.device;
+        auto vk = rt::VulkanContext::create(vo, error);
+        if (!vk) return false;
+        std::vector<SweepRow> rows;
+        double ts = now();
+        for (const Unit& u : unitsOf(*prog, stdlib)) {
+            rt::UnitCode code;
+            if (!rt::prepareUnit(u, stdlib, "", &code, error, /*with_terms=*/true)) return false;
+            if (!runDeviceSweeps(*vk, code, o.model, o.sweep_count, copts.seed, &rows, error))
+                return false;
+        }
+        report->swept = rows.size();
+        for (const SweepRow& r : rows) {
+            if (!r.unstable() || r.unguarded) continue;
+            ++report->sweep_unstable;
+            say("  unstable in the sweep: " + r.function + ": " + std::to_string(r.device.nan) +
+                " NaN, " + std::to_string(r.device.inf) + " Inf, " +
+                std::to_string(r.device.negative) + " negative on lavapipe");
+        }
+        const std::string dir = o.out_dir + "/sweep";
+        if (!writeFileAtomic(dir + "/sweep.md", sweepMarkdown(rows, o.sweep_count, copts.seed),
+                             error) ||
+            !writeFileAtomic(dir + "/sweep.json", sweepJson(rows, o.sweep_count, copts.seed),
+                             error))
+            return false;
+        std::ostringstream line;
+        line << "sweep: " << rows.size() << " functions x " << o.sweep_count
+             << " samples on the device, " << report->sweep_unstable
+             << " guarded ones with NaN, Inf or negative values (" << now() - ts << " s) -> "
+             << dir;
         say(line.str());
     }
 

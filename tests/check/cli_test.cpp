@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "../support/test_util.h"
@@ -178,14 +179,33 @@ TEST(Cli, AFileAndItsImportsAreOneLibraryAndModelCompilesOnlyThatModel) {
 TEST(Cli, LabWritesTheStabilityMatrixHeatMapsAndEnergy) {
     std::string dir = test::makeTempDir("facet_cli"), out;
     int rc = test::runCommand(
-        std::string(FACET_BINARY) + " lab --model ggx --samples-per-region 32 -o " + dir, &out);
+        std::string(FACET_BINARY) +
+            " lab --model ggx --samples-per-region 32 --sweep-count 50000 -o " + dir,
+        &out);
     EXPECT_EQ(rc, 0) << out;
     EXPECT_NE(out.find("0 of them in guarded functions"), std::string::npos) << out;
     for (const char* f :
          {"/stability/stability.md", "/stability/stability.json", "/stability/heatmaps/ggx.png",
-          "/energy/energy.md", "/energy/energy.json"})
+          "/energy/energy.md", "/energy/energy.json", "/sweep/sweep.md", "/sweep/sweep.json"})
         EXPECT_EQ(access((dir + f).c_str(), F_OK), 0) << f << "\n" << out;
     EXPECT_NE(test::readText(dir + "/stability/stability.md").find("ggx"), std::string::npos);
+    // The device sweep of ggx: + - * / and sqrt only, so lavapipe's values are the CPU's bits
+    // (a relative difference of exactly 0), and the GGX D is finite and positive inside the
+    // hemisphere at every alpha of its range.
+    const auto sweep = nlohmann::json::parse(test::readText(dir + "/sweep/sweep.json"));
+    EXPECT_EQ(sweep["count"], 50000);
+    ASSERT_EQ(sweep["functions"].size(), 1u) << sweep.dump();
+    const auto& g = sweep["functions"][0];
+    EXPECT_EQ(g["function"], "ggx");
+    EXPECT_EQ(g["vulkan"]["count"], 50000);
+    EXPECT_EQ(g["vulkan"]["nan"], 0);
+    EXPECT_EQ(g["vulkan"]["inf"], 0);
+    EXPECT_EQ(g["vulkan"]["negative"], 0);
+    EXPECT_EQ(g["max_rel_vs_cpu"], 0.0) << g.dump();
+    EXPECT_GT(g["vulkan"]["max_value"].get<double>(), 1.0 / 3.14159265);
+    EXPECT_EQ(test::runCommand(std::string(FACET_BINARY) + " lab --sweep-count 0 -o " + dir, &out),
+              2)
+        << out;
     EXPECT_EQ(test::runCommand(std::string(FACET_BINARY) + " lab --model ggx", &out), 2)
         << "no -o: a usage error";
 }

@@ -20,6 +20,8 @@ struct LabOptions {
     /// Samples per function of the accuracy table's agreement pass (its exact-reference subset
     /// is AccuracyOptions' fixed size on top).
     size_t accuracy_count = 4096;
+    /// Samples per function of the device sweeps on lavapipe (DIR/sweep, lab/sweep.h); 0: none.
+    size_t sweep_count = size_t{1} << 20;
     /// Lobe plots (DIR/lobes, lobes.h): these overlays besides every model's own plots.
     std::vector<std::vector<std::string>> overlays;
     /// Called with each line of progress and findings as the lab goes (may be empty).
@@ -33,9 +35,12 @@ struct LabReport {
     /// the exact reference (runtime accuracy.h), @unrewritten and @unguarded forms excepted.
     size_t accuracy_failing = 0;
     size_t energy_cases = 0, approximations = 0;
+    /// Functions swept on the device, and the guarded ones among them with NaN, Inf or
+    /// negative values in the sweep (they count as failing too).
+    size_t swept = 0, sweep_unstable = 0;
     size_t lobe_plots = 0;  // SVG files under DIR/lobes
     double seconds = 0;
-    bool pass() const { return failing == 0 && accuracy_failing == 0; }
+    bool pass() const { return failing == 0 && accuracy_failing == 0 && sweep_unstable == 0; }
 };
 
 /// Loads the files (throws CompileError on an error in them), runs the lab and writes its
