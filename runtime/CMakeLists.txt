@@ -74,7 +74,10 @@ target_link_libraries(facet_check PUBLIC facet::judge facet::cpu facet::vulkan f
                       facet::generator PRIVATE nlohmann_json::nlohmann_json)
 
 # facet bench: the backends timed, beside the hand-written baselines of bench/hand/.
-add_library(facet_bench STATIC src/bench/bench.cpp src/bench/chart.cpp)
+add_library(facet_bench STATIC src/bench/bench.cpp src/bench/chart.cpp src/bench/hand_standard.cpp)
+# The hand-written baseline compiled as the CPU backend's code is (FACET_BUILTIN_CPU_FLAGS).
+set_source_files_properties(src/bench/hand_standard.cpp PROPERTIES COMPILE_OPTIONS
+  "-O3;${FACET_CPU_ARCH_FLAGS};-fno-trapping-math")
 add_library(facet::bench ALIAS facet_bench)
 target_include_directories(facet_bench PUBLIC include PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(facet_bench PUBLIC facet::check PRIVATE nlohmann_json::nlohmann_json

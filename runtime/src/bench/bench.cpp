@@ -12,14 +12,13 @@
 #include "facet/runtime/spirv.h"
 #include "facet/runtime/sweep.h"
 #include "facet/runtime/vulkan.h"
-#include "hand/standard_soa.h"
+#include "hand_standard.h"
 #include "timing.h"
 
 namespace facet::rt {
 
 namespace {
 
-using timing::split;
 using timing::timeRuns;
 using timing::Timing;
 
@@ -29,27 +28,6 @@ using timing::Timing;
 bool hasBaseline(const Function& fn, bool stdlib, Backend b) {
     return stdlib && fn.kind == Function::Kind::Model && fn.name == "standard" &&
            RecordLayout::of(fn).floats == 17 && b != Backend::Vulkan;
-}
-
-template <typename T>
-bool timeHandStandard(const SampleSet& s, unsigned reps, unsigned threads, Timing* t) {
-    const size_t n = s.count();
-    std::vector<std::vector<T>> c(s.stride, std::vector<T>(n));
-    for (size_t i = 0; i < n; ++i)
-        for (size_t k = 0; k < s.stride; ++k) c[k][i] = static_cast<T>(s.record(i)[k]);
-    std::vector<T> r(n), g(n), b(n);
-    return timeRuns(
-        reps,
-        [&] {
-            split(n, threads, [&](size_t lo, size_t len) {
-                auto p = [&](int k) { return c[k].data() + lo; };
-                hand::standardSoa<T>(len, p(0), p(1), p(2), p(3), p(4), p(5), p(6), p(7), p(8),
-                                     p(12), p(13), p(14), p(15), p(16), r.data() + lo,
-                                     g.data() + lo, b.data() + lo);
-            });
-            return true;
-        },
-        t);
 }
 
 std::string fmt(const char* f, double v) {
@@ -192,9 +170,8 @@ bool benchFunctions(const BenchOptions& o, const UnitCode& code, const std::vect
                 row.sweep_ratio = row.sweep_meval_per_s / row.meval_per_s;
             if (hasBaseline(fn, stdlib, b)) {
                 Timing h;
-                const bool hok = b == Backend::Cpu
-                                     ? timeHandStandard<float>(s, reps, r->threads, &h)
-                                     : timeHandStandard<double>(s, reps, r->threads, &h);
+                const bool hok = b == Backend::Cpu ? timeHandStandardF32(s, reps, r->threads, &h)
+                                                   : timeHandStandardF64(s, reps, r->threads, &h);
                 if (hok && t.median > 0) {
                     row.baseline = b == Backend::Cpu
                                        ? "hand SoA loop, float (bench/hand/standard_soa.h)"
