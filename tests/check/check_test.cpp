@@ -20,6 +20,67 @@ CheckOptions smallRun(size_t count) {
     return o;
 }
 
+// A checker reuses a chunk of the generated stream for the next model with the same parameter
+// types, ranges and defaults. Expected: each model's report as a fresh checker gives it alone
+// (same figures, same worst samples with the same input records), and its own column names.
+// The library, then a file whose models differ only in a range, a default or the name.
+void expectReportsAsAlone(const UnitCode& code, size_t* compared) {
+    std::string err;
+    CheckOptions o;
+    o.count = 3000;
+    o.use_vulkan = false;
+    o.accuracy.enabled = false;
+    auto shared = Checker::create(o, &err);
+    ASSERT_TRUE(shared) << err;
+    for (size_t i = 0; i < code.f32.size(); ++i) {
+        ModelCheck after, alone;
+        ASSERT_TRUE(shared->check(code, i, &after, &err)) << err;
+        auto fresh = Checker::create(o, &err);
+        ASSERT_TRUE(fresh && fresh->check(code, i, &alone, &err)) << err;
+        EXPECT_EQ(after.columns, sampleColumns(paramSpecs(code.f32[i]))) << after.name;
+        ASSERT_EQ(after.pairs.size(), alone.pairs.size()) << after.name;
+        for (size_t p = 0; p < after.pairs.size(); ++p) {
+            const PairReport &x = after.pairs[p], &y = alone.pairs[p];
+            EXPECT_EQ(x.max_ulp, y.max_ulp) << after.name;
+            EXPECT_EQ(x.p99_ulp, y.p99_ulp) << after.name;
+            EXPECT_EQ(x.max_rel, y.max_rel) << after.name;
+            EXPECT_EQ(x.over_tolerance, y.over_tolerance) << after.name;
+            ASSERT_EQ(x.worst.size(), y.worst.size()) << after.name;
+            for (size_t w = 0; w < x.worst.size(); ++w) {
+                EXPECT_EQ(x.worst[w].sample, y.worst[w].sample) << after.name;
+                EXPECT_EQ(x.worst[w].inputs, y.worst[w].inputs) << after.name;
+                ++*compared;
+            }
+        }
+    }
+}
+
+TEST(Check, AModelReportsAsAloneAfterModelsSharingItsStream) {
+    std::string err;
+    size_t compared = 0;
+    auto prog = loadProgram({});
+    UnitCode code;
+    ASSERT_TRUE(prepareUnit(unitsOf(*prog, true)[0], true, "", &code, &err)) << err;
+    expectReportsAsAlone(code, &compared);
+    EXPECT_GT(compared, 50u);
+
+    const std::string dir = test::makeTempDir("facet_stream_reuse"), path = dir + "/k.facet";
+    std::string text;
+    for (const char* m :
+         {"a: float in [0.1, 1] = 0.5", "b: float in [0.1, 2] = 0.5", "c: float in [0.1, 1] = 0.5",
+          "d: float in [0.2, 1] = 0.5", "e: float = 0.5", "f: float = 0.25", "g: bool = true"})
+        text += "model m_" + std::string(1, m[0]) + " {\n    param k" + (m + 1) +
+                "\n    brdf = lambert((1, 1, 1)) + " + (m[0] == 'g' ? "(k ? 1 : 2)" : "k") +
+                " * phong(20)\n}\n";
+    ASSERT_TRUE(test::writeText(path, text));
+    auto user = loadProgram({path});
+    UnitCode ucode;
+    ASSERT_TRUE(prepareUnit(unitsOf(*user, false)[0], false, dir + "/cache", &ucode, &err)) << err;
+    compared = 0;
+    expectReportsAsAlone(ucode, &compared);
+    EXPECT_GT(compared, 20u);
+}
+
 TEST(Check, EveryStandardModelAgreesOnEveryBackend) {
     auto prog = loadProgram({});
     std::string err;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "facet/emit.h"
@@ -178,8 +179,32 @@ std::unique_ptr<Checker> Checker::create(const CheckOptions& options, std::strin
 
 /// The buffers of one chunk, reused by the next chunk and the next model: a fresh buffer of
 /// a million samples costs more in page faults than the stage that fills it.
+// Whether two parameter lists give the same generated stream: generateSampleRange reads a
+// parameter's type, range and default, never its name, doc or role.
+bool sameStream(const std::vector<ParamSpec>& a, const std::vector<ParamSpec>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i) {
+        const ParamSpec &x = a[i], &y = b[i];
+        if (x.type != y.type || x.has_range != y.has_range ||
+            std::memcmp(&x.lo, &y.lo, sizeof x.lo) != 0 ||
+            std::memcmp(&x.hi, &y.hi, sizeof x.hi) != 0 ||
+            std::memcmp(x.default_value, y.default_value, sizeof x.default_value) != 0)
+            return false;
+    }
+    return true;
+}
+
 struct Checker::Scratch {
     SampleSet samples;
+    // What `samples` holds when it is a range of the generated stream (valid), so that the next
+    // model with the same parameters reuses it: the library's 32 models and materials have 13
+    // distinct parameter lists (the materials none at all).
+    struct {
+        bool valid = false;
+        std::vector<ParamSpec> specs;
+        size_t total = 0, first = 0, n = 0;
+        uint64_t seed = 0;
+    } stream;
     std::vector<double> values[kBackendCount];
     std::vector<float> floats;
     BoundsBatch bounds;
@@ -348,10 +373,19 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     auto chunkAt = [&](size_t first, SampleSet* s) {
         double ts = now();
         const size_t n = std::min(chunk, total - first);
-        if (from_csv)
+        auto& held = scratch_->stream;
+        if (from_csv) {
             *s = first == 0 && n == total ? std::move(user) : slice(user, first, n);
-        else
+            held.valid = false;
+        } else if (held.valid && held.total == total && held.seed == opts_.seed &&
+                   held.first == first && held.n == n && sameStream(held.specs, specs)) {
+            s->columns = sampleColumns(specs);  // the same records; this model's names
+        } else {
             generateSampleRange(specs, total, opts_.seed, first, n, s);
+            held.valid = true;
+            held.specs = specs;
+            held.total = total, held.first = first, held.n = n, held.seed = opts_.seed;
+        }
         out->times.samples += now() - ts;
     };
     // A single chunk can take the user's set itself (moved).
