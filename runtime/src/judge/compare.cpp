@@ -2,6 +2,7 @@
 // for the p99, the worst values with their inputs.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "facet/runtime/judge.h"
 #include "facet/runtime/parts.h"
@@ -123,6 +124,17 @@ void PairAccumulator::addSerial(size_t first_sample, size_t n, const double* a, 
                                 const float* records, uint32_t stride, const uint8_t* regions) {
     r_.values += n;
     for (size_t i = 0; i < n; ++i) {
+        // The same finite value on both sides (lavapipe and the CPU agree bit for bit on every
+        // model of + - * / sqrt): what the general case below records for it, without its
+        // work: distance 0, no relative error, within any tolerance, nothing to keep.
+        if (std::memcmp(&a[i], &b[i], sizeof(double)) == 0 && std::isfinite(a[i]) &&
+            allowed_abs[i] >= 0) {
+            largest_b_ = std::max(largest_b_, std::fabs(b[i]));
+            if (unstable && unstable[i]) ++r_.unstable;
+            if (allowed_abs[i] > 0) r_.bounded = true;
+            ++exact_[0];
+            continue;
+        }
         const float fa = static_cast<float>(a[i]), fb = static_cast<float>(b[i]);
         const bool finite_a = std::isfinite(a[i]), finite_b = std::isfinite(b[i]);
         const uint64_t u = ulpDistance(fa, fb);
