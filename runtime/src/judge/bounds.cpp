@@ -42,18 +42,6 @@ double ulpOf(float v) {
     return errb::ulpOf(v);
 }
 
-uint64_t ulpDistance(float a, float b) {
-    bool na = a != a, nb = b != b;
-    if (na || nb) return na && nb ? 0 : UINT64_MAX;
-    auto key = [](float f) {
-        int32_t i;
-        std::memcpy(&i, &f, sizeof i);
-        return i < 0 ? -static_cast<int64_t>(i & 0x7fffffff) : static_cast<int64_t>(i);
-    };
-    int64_t d = key(a) - key(b);
-    return static_cast<uint64_t>(d < 0 ? -d : d);
-}
-
 namespace {
 
 /// The error of one float operation producing `v` (operands x, y), under table `t`: the rules

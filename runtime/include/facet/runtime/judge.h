@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -105,7 +106,18 @@ void interpretBoundsBatch(const Function& fn, const float* records, uint32_t str
                           const RecordLayout* layout = nullptr);
 
 /// Distance in ulps between two floats (0 for two NaNs; UINT64_MAX when exactly one is NaN).
-uint64_t ulpDistance(float a, float b);
+/// Inline: the comparison calls it for every value.
+inline uint64_t ulpDistance(float a, float b) {
+    const bool na = a != a, nb = b != b;
+    if (na || nb) return na && nb ? 0 : UINT64_MAX;
+    auto key = [](float f) {
+        int32_t i;
+        std::memcpy(&i, &f, sizeof i);
+        return i < 0 ? -static_cast<int64_t>(i & 0x7fffffff) : static_cast<int64_t>(i);
+    };
+    const int64_t d = key(a) - key(b);
+    return static_cast<uint64_t>(d < 0 ? -d : d);
+}
 /// One ulp of `v` (the gap to the next float away from zero; 2^-149 at zero).
 double ulpOf(float v);
 
