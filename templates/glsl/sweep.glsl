@@ -1,14 +1,15 @@
 #version 450
 // facet sweep harness for {{NAME}}: generates its own samples (the sweep stream,
 // generator/include/facet/sweep.h) from the seed and each sample's index, evaluates the model
-// and reduces the results on the device (VulkanContext::sweep, runtime/src/vulkan/sweep.cpp).
+// and reduces the results on the device (VulkanContext::sweep, runtime/src/vulkan/run.cpp).
 // Workgroup w covers samples [w * 64 * per_invocation, (w + 1) * 64 * per_invocation) of the
 // chunk, invocation l the samples w * 64 * per_invocation + j * 64 + l; it writes two uvec4:
 //   (max relative error bits, its sample index, NaN count, Inf count)
 //   (negative count, largest finite |f| bits, samples evaluated, 0)
 // A lane's relative error is |f - r| / max(|r|, floor) against the reference column r (three
-// floats per sample, packed: a plain copy of the caller's column), for finite f and r; the largest wins, ties to the lower index; -1 with
-// index 0xffffffff when nothing was compared. Counts are of samples (a NaN in any lane, ...).
+// floats per sample, packed: a plain copy of the caller's column), for finite f and r; the
+// largest wins, ties to the lower index; -1 with index 0xffffffff when nothing was compared.
+// Counts are of samples (a NaN in any lane, ...).
 // With FACET_SWEEP_RECORDS the harness writes the generated records instead (the tests'
 // comparison with the CPU's stream): out_stride floats (a multiple of 4) per sample.
 {{MODE}}layout(local_size_x = 64) in;
