@@ -306,14 +306,62 @@ void copyRecords(float* dst, size_t to, const float* src, size_t from, size_t n,
     }
 }
 
+// copyRecords on every core: a single thread's copy took 35 ms of a 4M-sample run whose
+// dispatch took 46 (bench/vulkan_bench.cpp, facet_upload_ms).
+void copyRecordsOnEveryCore(float* dst, size_t to, const float* src, size_t from, size_t n,
+                            const KernelRecord& gap) {
+    forEachPart(n, partsFor(n, 16384), [&](size_t, size_t lo, size_t hi) {
+        copyRecords(dst + lo * to, to, src + lo * from, from, hi - lo, gap);
+    });
+}
+
+// Copies n device records of `from` floats to records of `to` floats (to <= from: the padding
+// is dropped).
+void copyFromDevice(float* dst, size_t to, const float* src, size_t from, size_t n) {
+    if (to == from) {
+        std::memcpy(dst, src, n * from * sizeof(float));
+    } else if (to == 3 && from == 4) {  // the models' rgb: the common case
+        for (size_t i = 0; i < n; ++i) std::memcpy(dst + i * 3, src + i * 4, 3 * sizeof(float));
+    } else {
+        for (size_t i = 0; i < n; ++i)
+            std::memcpy(dst + i * to, src + i * from, to * sizeof(float));
+    }
+}
+
+// Workgroups for n samples, per_group to a workgroup (the last one partial).
+uint32_t groupsFor(size_t n, size_t per_group) {
+    return static_cast<uint32_t>((n + per_group - 1) / per_group);
+}
+
+// The stats of a run that has not begun (gpu_ns -1 without timestamps), also into *stats.
+RunStats beginStats(const VulkanContext::Impl& c, RunStats* stats) {
+    RunStats local;
+    local.gpu_ns = c.query_pool ? 0.0 : -1.0;
+    if (stats) *stats = local;
+    return local;
+}
+
+// Records one dispatch of `groups` workgroups, submits it and waits; its wall time goes to
+// local->dispatch_ns and its timestamps to local->gpu_ns. `what` names the caller in errors.
+bool dispatchOnce(const VulkanContext::Impl& c, const Kernel& kernel, const uint32_t* push,
+                  uint32_t words, uint32_t groups, const char* what, RunStats* local,
+                  std::string* error) {
+    const Clock::time_point start = Clock::now();
+    if (!record(c, kernel.impl().pipeline, push, words, groups)) {
+        setError(error, std::string(what) + ": recording the command buffer failed");
+        return false;
+    }
+    if (!submitAndWait(c, &local->gpu_ns, error)) return false;
+    local->dispatch_ns += nanosSince(start);
+    return true;
+}
+
 }  // namespace
 
 bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride, float* out,
                         size_t out_stride, size_t count, RunStats* stats, std::string* error) {
     Impl& c = *impl_;
-    RunStats local;
-    local.gpu_ns = c.query_pool ? 0.0 : -1.0;
-    if (stats) *stats = local;
+    RunStats local = beginStats(c, stats);
     if (kernel.impl().context.get() != impl_.get()) {
         setError(error, "run: the kernel belongs to another VulkanContext");
         return false;
@@ -352,42 +400,22 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
     for (size_t first = 0; first < count; first += per_chunk) {
         const size_t n = std::min(per_chunk, count - first);
         Clock::time_point start = Clock::now();
-        if (in_stride) {
-            // On every core: a single thread's copy took 35 ms of a 4M-sample run whose
-            // dispatch took 46 (bench/vulkan_bench.cpp, facet_upload_ms).
-            float* dst = static_cast<float*>(in_buffer.data());
-            const float* src = in + first * in_stride;
-            forEachPart(n, partsFor(n, 16384), [&](size_t, size_t lo, size_t hi) {
-                copyRecords(dst + lo * dev_in, dev_in, src + lo * in_stride, in_stride, hi - lo,
-                            gap);
-            });
-        }
+        const float* src = in + first * in_stride;
+        if (in_stride)
+            copyRecordsOnEveryCore(static_cast<float*>(in_buffer.data()), dev_in, src, in_stride, n,
+                                   gap);
         in_buffer.flush();
         local.upload_ns += nanosSince(start);
 
-        start = Clock::now();
         const uint32_t push[3] = {static_cast<uint32_t>(n), static_cast<uint32_t>(dev_in),
                                   static_cast<uint32_t>(dev_out)};
-        const uint32_t groups = static_cast<uint32_t>((n + kWorkgroupSize - 1) / kWorkgroupSize);
-        if (!record(c, kernel.impl().pipeline, push, 3, groups)) {
-            setError(error, "run: recording the command buffer failed");
-            return false;
-        }
-        if (!submitAndWait(c, &local.gpu_ns, error)) return false;
-        local.dispatch_ns += nanosSince(start);
+        const uint32_t groups = groupsFor(n, kWorkgroupSize);
+        if (!dispatchOnce(c, kernel, push, 3, groups, "run", &local, error)) return false;
 
         start = Clock::now();
         out_buffer.invalidate();
-        const float* dev = static_cast<const float*>(out_buffer.data());
-        float* dst = out + first * out_stride;
-        if (dev_out == out_stride) {
-            std::memcpy(dst, dev, n * out_bytes);
-        } else if (out_stride == 3 && dev_out == 4) {  // the models' rgb: the common case
-            for (size_t i = 0; i < n; ++i) std::memcpy(dst + i * 3, dev + i * 4, 3 * sizeof(float));
-        } else {
-            for (size_t i = 0; i < n; ++i)
-                std::memcpy(dst + i * out_stride, dev + i * dev_out, out_stride * sizeof(float));
-        }
+        copyFromDevice(out + first * out_stride, out_stride,
+                       static_cast<const float*>(out_buffer.data()), dev_out, n);
         local.download_ns += nanosSince(start);
         ++local.chunks;
     }
@@ -440,9 +468,7 @@ bool checkSweep(const VulkanContext::Impl& c, const Kernel& kernel, const SweepR
 bool VulkanContext::sweep(const Kernel& kernel, const SweepRequest& request, SweepStats* result,
                           RunStats* stats, std::string* error) {
     Impl& c = *impl_;
-    RunStats local;
-    local.gpu_ns = c.query_pool ? 0.0 : -1.0;
-    if (stats) *stats = local;
+    RunStats local = beginStats(c, stats);
     *result = SweepStats{};
     if (!checkSweep(c, kernel, request, error)) return false;
     if (request.count == 0) return true;
@@ -457,7 +483,7 @@ bool VulkanContext::sweep(const Kernel& kernel, const SweepRequest& request, Swe
         setError(error, "sweep: one sample exceeds the device's buffer range");
         return false;
     }
-    const size_t groups_max = (per_chunk + per_group - 1) / per_group;
+    const size_t groups_max = groupsFor(per_chunk, per_group);
     if (!ensureBuffers(c, has_ref ? per_chunk * 3 * sizeof(float) : 0,
                        groups_max * kSweepGroupBytes, error))
         return false;
@@ -465,26 +491,17 @@ bool VulkanContext::sweep(const Kernel& kernel, const SweepRequest& request, Swe
     const MappedBuffer& out_buffer = c.buffers->out;
     for (size_t done = 0; done < request.count; done += per_chunk) {
         const size_t n = std::min<size_t>(per_chunk, request.count - done);
-        const uint32_t groups = static_cast<uint32_t>((n + per_group - 1) / per_group);
+        const uint32_t groups = groupsFor(n, per_group);
         Clock::time_point start = Clock::now();
         if (has_ref) {
-            float* dst = static_cast<float*>(in_buffer.data());
-            const float* src = request.reference + done * 3;
-            forEachPart(n, partsFor(n, 16384), [&](size_t, size_t lo, size_t hi) {
-                std::memcpy(dst + 3 * lo, src + 3 * lo, (hi - lo) * 3 * sizeof(float));
-            });
+            copyRecordsOnEveryCore(static_cast<float*>(in_buffer.data()), 3,
+                                   request.reference + done * 3, 3, n, KernelRecord{});
             in_buffer.flush();
         }
         local.upload_ns += nanosSince(start);
 
-        start = Clock::now();
         const SweepPush push(request, request.first + done, n, has_ref, 0);
-        if (!record(c, kernel.impl().pipeline, push.words, 8, groups)) {
-            setError(error, "sweep: recording the command buffer failed");
-            return false;
-        }
-        if (!submitAndWait(c, &local.gpu_ns, error)) return false;
-        local.dispatch_ns += nanosSince(start);
+        if (!dispatchOnce(c, kernel, push.words, 8, groups, "sweep", &local, error)) return false;
 
         start = Clock::now();
         out_buffer.invalidate();
@@ -508,9 +525,7 @@ bool VulkanContext::sweep(const Kernel& kernel, const SweepRequest& request, Swe
 bool VulkanContext::sweepRecords(const Kernel& kernel, const SweepRequest& request, size_t stride,
                                  float* records, RunStats* stats, std::string* error) {
     Impl& c = *impl_;
-    RunStats local;
-    local.gpu_ns = c.query_pool ? 0.0 : -1.0;
-    if (stats) *stats = local;
+    RunStats local = beginStats(c, stats);
     if (!checkSweep(c, kernel, request, error)) return false;
     if (request.count == 0) return true;
     if (stride == 0 || stride > UINT32_MAX / 2 || !records) {
@@ -526,20 +541,14 @@ bool VulkanContext::sweepRecords(const Kernel& kernel, const SweepRequest& reque
     const MappedBuffer& out_buffer = c.buffers->out;
     for (size_t done = 0; done < request.count; done += per_chunk) {
         const size_t n = std::min(per_chunk, request.count - done);
-        Clock::time_point start = Clock::now();
         const SweepPush push(request, request.first + done, n, false, static_cast<uint32_t>(dev));
-        if (!record(c, kernel.impl().pipeline, push.words, 8,
-                    static_cast<uint32_t>((n + kWorkgroupSize - 1) / kWorkgroupSize))) {
-            setError(error, "sweepRecords: recording the command buffer failed");
+        const uint32_t groups = groupsFor(n, kWorkgroupSize);
+        if (!dispatchOnce(c, kernel, push.words, 8, groups, "sweepRecords", &local, error))
             return false;
-        }
-        if (!submitAndWait(c, &local.gpu_ns, error)) return false;
-        local.dispatch_ns += nanosSince(start);
-        start = Clock::now();
+        const Clock::time_point start = Clock::now();
         out_buffer.invalidate();
-        const float* src = static_cast<const float*>(out_buffer.data());
-        for (size_t i = 0; i < n; ++i)
-            std::memcpy(records + (done + i) * stride, src + i * dev, stride * sizeof(float));
+        copyFromDevice(records + done * stride, stride,
+                       static_cast<const float*>(out_buffer.data()), dev, n);
         local.download_ns += nanosSince(start);
         ++local.chunks;
     }
