@@ -220,6 +220,12 @@ std::string loadRecord(const Function& fn) {
     return out;
 }
 
+// A shader's text with the generated banner after its `#version` line, which must come first.
+std::string withBanner(const std::string& text, const std::string& unit) {
+    const size_t nl = text.find('\n');
+    return text.substr(0, nl + 1) + generatedBanner("//", unit) + text.substr(nl + 1);
+}
+
 std::string loadGeometry(const RecordLayout& layout) {
     std::string out;
     const char* names[] = {"N", "L", "V", "T"};
@@ -267,9 +273,7 @@ std::string emitGlslCompute(const Function& fn) {
                                      {"LOAD_GEOMETRY", loadGeometry(RecordLayout::of(fn))},
                                      {"LOAD_PARAMS", loadParams(fn, false)},
                                      {"CALL", callOf(fn)}});
-    // The banner goes after #version, which must come first.
-    size_t nl = text.find('\n');
-    return text.substr(0, nl + 1) + generatedBanner("//", fn.name) + text.substr(nl + 1);
+    return withBanner(text, fn.name);
 }
 
 namespace {
@@ -337,8 +341,7 @@ std::string emitGlslSweep(const Function& fn, bool records) {
                                      {"LOAD_GEOMETRY", loadGeometry(RecordLayout::of(fn))},
                                      {"LOAD_PARAMS", loadParams(fn, false)},
                                      {"CALL", callOf(fn)}});
-    size_t nl = text.find('\n');
-    return text.substr(0, nl + 1) + generatedBanner("//", fn.name) + text.substr(nl + 1);
+    return withBanner(text, fn.name);
 }
 
 std::string emitGlslFragment(const Function& fn) {
@@ -350,8 +353,7 @@ std::string emitGlslFragment(const Function& fn) {
                       {"FUNCTION", glslFunction(fn)},
                       {"LOAD_PARAMS", loadParams(fn, true)},
                       {"CALL", callOf(fn)}});
-    size_t nl = text.find('\n');
-    return text.substr(0, nl + 1) + generatedBanner("//", fn.name) + text.substr(nl + 1);
+    return withBanner(text, fn.name);
 }
 
 }  // namespace facet
