@@ -1,5 +1,6 @@
 // Pieces the lab's hand-written SVG charts share (svg_chart.cpp's line charts, lobes.cpp's polar
-// plots): number formatting, tick steps, the colour cycle and a legend entry.
+// plots) and its reports use: number formatting, tick steps, the colour cycle and a legend
+// entry.
 #pragma once
 
 #include <cmath>
@@ -14,6 +15,13 @@ namespace facet::svg {
 inline std::string num(double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.2f", v);
+    return b;
+}
+
+/// `v` with `digits` significant digits (%g).
+inline std::string sig(double v, int digits) {
+    char b[48];
+    std::snprintf(b, sizeof b, "%.*g", digits, v);
     return b;
 }
 

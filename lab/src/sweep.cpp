@@ -5,25 +5,13 @@
 #include <cfloat>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "facet/emit.h"
 #include "facet/lab/stability.h"
-#include "facet/runtime/spirv.h"
 #include "facet/runtime/vulkan.h"
+#include "svg_util.h"
 
 namespace facet::lab {
-namespace {
-
-std::string g(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", v);
-    return b;
-}
-
-}  // namespace
-
 bool runDeviceSweeps(rt::VulkanContext& vk, const rt::UnitCode& code, const std::string& only,
                      size_t count, uint64_t seed, std::vector<SweepRow>* rows, std::string* error) {
     count = std::min<size_t>(count, size_t{1} << 32);
@@ -34,11 +22,8 @@ bool runDeviceSweeps(rt::VulkanContext& vk, const rt::UnitCode& code, const std:
         if (!only.empty() && fn.name != only) continue;
         const rt::CpuModel* cpu = code.cpu->find(fn.name);
         if (!cpu) return *error = "no compiled CPU code for '" + fn.name + "'", false;
-        rt::SpirvModule mod;
-        std::unique_ptr<rt::Kernel> kernel;
-        if (!rt::compileGlsl(emitGlslSweep(fn), fn.name + ".sweep.comp", true, &mod, error) ||
-            !(kernel = vk.createKernel(mod.words, error)))
-            return false;
+        std::unique_ptr<rt::Kernel> kernel = rt::createSweepKernel(vk, fn, error);
+        if (!kernel) return false;
         SweepRow row;
         row.function = fn.name;
         row.kind = rt::stabilityKind(code, fn);
@@ -80,10 +65,11 @@ std::string sweepMarkdown(const std::vector<SweepRow>& rows, size_t count, uint6
         };
         md += "| `" + r.function + "`" + (r.unguarded ? " (unguarded)" : "") + " | " + r.kind +
               " | " + pair(r.device.nan, r.cpu.nan) + " | " + pair(r.device.inf, r.cpu.inf) +
-              " | " + pair(r.device.negative, r.cpu.negative) + " | " + g(r.device.max_value) +
-              " | " + (r.device.max_error < 0 ? "-" : g(r.device.max_error)) + " | " +
+              " | " + pair(r.device.negative, r.cpu.negative) + " | " +
+              svg::sig(r.device.max_value, 3) + " | " +
+              (r.device.max_error < 0 ? "-" : svg::sig(r.device.max_error, 3)) + " | " +
               (r.device.max_error > 0 ? std::to_string(r.device.worst_index) : "-") + " | " +
-              g(r.seconds) + " |\n";
+              svg::sig(r.seconds, 3) + " |\n";
     }
     return md;
 }

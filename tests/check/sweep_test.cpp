@@ -12,10 +12,8 @@
 #include <cstring>
 
 #include "../support/test_util.h"
-#include "facet/emit.h"
 #include "facet/layout.h"
 #include "facet/runtime/check.h"
-#include "facet/runtime/spirv.h"
 
 namespace facet::rt {
 namespace {
@@ -63,10 +61,8 @@ const Lib& signs() {
 }
 
 std::unique_ptr<Kernel> kernelOf(VulkanContext& vk, const Function& fn, bool records) {
-    SpirvModule m;
     std::string err;
-    EXPECT_TRUE(compileGlsl(emitGlslSweep(fn, records), fn.name + ".comp", true, &m, &err)) << err;
-    auto k = vk.createKernel(m.words, &err);
+    auto k = createSweepKernel(vk, fn, &err, records);
     EXPECT_TRUE(k) << err;
     return k;
 }

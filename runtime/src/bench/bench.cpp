@@ -123,21 +123,14 @@ bool benchFunctions(const BenchOptions& o, const UnitCode& code, const std::vect
                     if (!compileGlsl(emitGlslCompute(fn), fn.name + ".comp", true, &mod, error))
                         return false;
                     if (!(kernel = vk->createKernel(mod.words, error, deviceRecordOf(fn))) ||
-                        !compileGlsl(emitGlslSweep(fn), fn.name + ".sweep.comp", true, &mod,
-                                     error) ||
-                        !(sweep = vk->createKernel(mod.words, error)))
+                        !(sweep = createSweepKernel(*vk, fn, error)))
                         return false;
                 }
-                SweepRequest req;
-                req.seed = o.seed;
-                req.count = std::min<size_t>(s.count(), size_t{1} << 32);
-                SweepStats st;
                 Timing ts;
-                if (!timeRuns(
-                        reps, [&] { return vk->sweep(*sweep, req, &st, nullptr, error); }, &ts))
+                if (!timing::timeSweep(*vk, *sweep, o.seed, s.count(), reps, &ts, error))
                     return false;
                 row.sweep_median_s = ts.median;
-                row.sweep_meval_per_s = ts.median > 0 ? req.count / ts.median * 1e-6 : 0;
+                row.sweep_meval_per_s = ts.median > 0 ? s.count() / ts.median * 1e-6 : 0;
                 std::vector<float> out(s.count() * 3);
                 ok = timeRuns(
                     reps,

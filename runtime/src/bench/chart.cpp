@@ -14,7 +14,6 @@
 #include "facet/runtime/exact.h"
 #include "facet/runtime/samples.h"
 #include "facet/runtime/spirv.h"
-#include "facet/runtime/sweep.h"
 #include "facet/runtime/vulkan.h"
 #include "timing.h"
 
@@ -300,20 +299,11 @@ bool runChart(const ChartOptions& o, ChartReport* r, std::string* error) {
                 return false;
             double sweep_ns = 0;  // the device sweep's ns per evaluation, once per function
             if (kernel) {
-                SpirvModule sm;
-                std::unique_ptr<Kernel> sk;
-                if (!compileGlsl(emitGlslSweep(fn), fn.name + ".sweep.comp", true, &sm, error) ||
-                    !(sk = vk->createKernel(sm.words, error)))
-                    return false;
-                SweepRequest req;
-                req.seed = o.seed;
-                req.count = std::min<size_t>(o.count, size_t{1} << 32);
-                SweepStats st;
+                std::unique_ptr<Kernel> sk = createSweepKernel(*vk, fn, error);
                 Timing ts;
-                if (!timeRuns(
-                        reps, [&] { return vk->sweep(*sk, req, &st, nullptr, error); }, &ts))
+                if (!sk || !timing::timeSweep(*vk, *sk, o.seed, o.count, reps, &ts, error))
                     return false;
-                sweep_ns = req.count ? ts.median / static_cast<double>(req.count) * 1e9 : 0;
+                sweep_ns = o.count ? ts.median / static_cast<double>(o.count) * 1e9 : 0;
             }
             const CpuModel* cpu = code.cpu->find(fn.name);
             if (!cpu) return *error = "no compiled CPU code for '" + fn.name + "'", false;

@@ -4,8 +4,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <string>
 #include <thread>
 #include <vector>
+
+#include "facet/runtime/sweep.h"
+#include "facet/runtime/vulkan.h"
 
 namespace facet::rt::timing {
 
@@ -47,6 +51,18 @@ void split(size_t n, unsigned threads, Fn fn) {
     }
     fn(0, std::min(per, n));
     for (auto& th : pool) th.join();
+}
+
+// A device sweep by `kernel` (createSweepKernel) of `count` samples of the stream of `seed`,
+// timed as timeRuns times.
+inline bool timeSweep(VulkanContext& vk, const Kernel& kernel, uint64_t seed, size_t count,
+                      unsigned reps, Timing* t, std::string* error) {
+    SweepRequest req;
+    req.seed = seed;
+    req.count = std::min<size_t>(count, size_t{1} << 32);
+    SweepStats stats;
+    return timeRuns(
+        reps, [&] { return vk.sweep(kernel, req, &stats, nullptr, error); }, t);
 }
 
 }  // namespace facet::rt::timing

@@ -78,6 +78,14 @@ KernelRecord deviceRecordOf(const Function& fn) {
     return {RecordLayout::kT, RecordLayout::of(fn).deviceGapFloats()};
 }
 
+std::unique_ptr<Kernel> createSweepKernel(VulkanContext& vk, const Function& fn, std::string* error,
+                                          bool records) {
+    SpirvModule mod;
+    if (!compileGlsl(emitGlslSweep(fn, records), fn.name + ".sweep.comp", true, &mod, error))
+        return nullptr;
+    return vk.createKernel(mod.words, error);
+}
+
 std::vector<ParamSpec> paramSpecs(const Function& fn) {
     return fn.params;
 }

@@ -112,6 +112,10 @@ std::vector<ParamSpec> paramSpecs(const Function& fn);
 /// The record of fn's compute harness (emitGlslCompute) on the device, for createKernel: it
 /// leaves out T where fn does not read it (RecordLayout::deviceGapFloats).
 KernelRecord deviceRecordOf(const Function& fn);
+/// fn's sweep kernel (emitGlslSweep, for VulkanContext::sweep; with `records`, the kernel that
+/// writes the stream's records instead), compiled and created on `vk`. Null with *error.
+std::unique_ptr<Kernel> createSweepKernel(VulkanContext& vk, const Function& fn, std::string* error,
+                                          bool records = false);
 /// True if the function reads T (an anisotropic model).
 bool needsTangent(const Function& fn);
 
