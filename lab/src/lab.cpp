@@ -168,11 +168,7 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
 
     // 2b. Device sweeps: every function over many samples made and reduced on lavapipe
     // (lab/sweep.h), against the CPU's results on the same samples.
-    if (o.use_vulkan && o.sweep_count > 0) {
-        rt::VulkanOptions vo;
-        vo.device = o.device;
-        auto vk = rt::VulkanContext::create(vo, error);
-        if (!vk) return false;
+    if (rt::VulkanContext* vk = o.sweep_count > 0 ? checker->vulkan() : nullptr) {
         std::vector<SweepRow> rows;
         double ts = now();
         for (const Unit& u : unitsOf(*prog, stdlib)) {
