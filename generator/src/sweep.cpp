@@ -65,7 +65,7 @@ vec3 facet_sweep_direction(uint key, uint k) {
     uint d0 = facet_sweep_draw(key, k);
     uint d1 = facet_sweep_draw(key, k + 1u);
     precise float c = 1.0 - facet_sweep_unit(d0) * )" +
-           f(1.0 - std::ldexp(1.0, -17)) + R"(;
+           f(kSweepCosScale) + R"(;
     precise float s = sqrt(max(1.0 - c * c, 0.0));
     precise float t = 2.0 * facet_sweep_unit(d1) - 1.0;
     precise float t2 = t * t;

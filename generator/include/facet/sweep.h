@@ -63,6 +63,9 @@ constexpr uint32_t sweepDraw(uint32_t key, uint32_t k) {
     return sweepHash(key + k * 0x9E3779B9u);
 }
 
+/// cos theta = 1 - u · kSweepCosScale: u in [0, 1) gives (2^-17, 1] (1 - 2^-17 is a float).
+inline constexpr float kSweepCosScale = 1.0f - 0x1p-17f;
+
 /// 2^f for f in [0, 1): Taylor's polynomial of exp(f ln 2) to degree 7 by Horner's rule (error
 /// below 1.4e-6 relative: only the spread of the log-uniform lanes depends on it), the
 /// coefficients (ln 2)^k / k! rounded to float. The emitter writes the same coefficients.

@@ -19,7 +19,7 @@ float unitOf(uint32_t d) {
 
 void direction(uint32_t key, uint32_t k, float* out) {
     const uint32_t d0 = sweepDraw(key, k), d1 = sweepDraw(key, k + 1);
-    const float c = 1.0f - unitOf(d0) * static_cast<float>(1.0 - std::ldexp(1.0, -17));
+    const float c = 1.0f - unitOf(d0) * kSweepCosScale;
     const float s = std::sqrt(std::max(1.0f - c * c, 0.0f));
     const float t = 2.0f * unitOf(d1) - 1.0f;
     const float t2 = t * t;
