@@ -100,6 +100,9 @@ TEST(Check, EveryStandardModelAgreesOnEveryBackend) {
         }
         EXPECT_EQ(vk_cpu->nonfinite_mismatch, 0u) << c.name;
         EXPECT_LT(c.spirv_optimized, c.spirv_unoptimized) << c.name;
+        // The reference's own code agrees with the error analysis's values on its subset, so
+        // the check compared the analysis's values (Checker::crossCheckReference).
+        EXPECT_TRUE(c.reference_from_analysis) << c.name;
     }
     EXPECT_EQ(checker->vulkan()->validationMessageCount(), 0u);
     for (const std::string& m : checker->vulkan()->validationMessages()) ADD_FAILURE() << m;
@@ -178,6 +181,13 @@ TEST(Check, SwappedTermInTheCppVariantIsCaught) {
     ASSERT_TRUE(checker->check(good.code, 0, &c, &err)) << err;
     EXPECT_FALSE(c.pair(Backend::Vulkan, Backend::Cpu)->pass());
     EXPECT_FALSE(formatWorstSamples(c).empty());
+    // The reference's code (the swapped C++ too) disagrees with the analysis of the model's IR:
+    // its own values are compared: as close to the CPU's as float rounding leaves them (the
+    // same swapped function: p99 8 ulp), far from lavapipe's (Fresnel's 0.04 at normal
+    // incidence against one(): p99 above 2^20 ulp, as the CPU's).
+    EXPECT_FALSE(c.reference_from_analysis);
+    EXPECT_LE(c.pair(Backend::Cpu, Backend::Reference)->p99_ulp, 64u) << formatCheckTable({c});
+    EXPECT_GT(c.pair(Backend::Vulkan, Backend::Reference)->p99_ulp, 1u << 20);
 }
 
 TEST(Check, CompiledUserFilesAreCachedByContent) {

@@ -216,6 +216,8 @@ struct Checker::Scratch {
     std::vector<double> values[kBackendCount];
     std::vector<float> floats;
     BoundsBatch bounds;
+    SampleSet reference_subset;  // the reference backend's cross-check (crossCheckReference)
+    std::vector<double> reference_values;
     std::vector<std::vector<double>> allowed;
     std::vector<std::vector<uint8_t>> unstable;
 };
@@ -290,6 +292,27 @@ bool Checker::run(Backend b, const Prepared& p, const SampleSet& s, std::vector<
             break;
     }
     if (info) info->times.run[static_cast<size_t>(b)] += now() - t0;
+    return true;
+}
+
+bool Checker::crossCheckReference(const Prepared& p, const SampleSet& s,
+                                  const std::vector<double>& analysis, bool* agrees,
+                                  ModelCheck* info, std::string* error) {
+    // Every kReferenceCrossCheckStride-th sample of the chunk (of every region alike: a region
+    // is a run of many samples).
+    SampleSet& sub = scratch_->reference_subset;
+    sub.stride = s.stride;
+    sub.data.clear();
+    for (size_t i = 0; i < s.count(); i += kReferenceCrossCheckStride)
+        sub.data.insert(sub.data.end(), s.record(i), s.record(i) + s.stride);
+    std::vector<double>& got = scratch_->reference_values;
+    if (!run(Backend::Reference, p, sub, &got, info, error)) return false;
+    *agrees = true;
+    for (size_t j = 0; j < sub.count() && *agrees; ++j)
+        for (size_t c = 0; c < 3; ++c) {
+            const double x = got[j * 3 + c], y = analysis[j * kReferenceCrossCheckStride * 3 + c];
+            if (std::memcmp(&x, &y, sizeof x) != 0 && !(x != x && y != y)) *agrees = false;
+        }
     return true;
 }
 
@@ -435,6 +458,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
         chunkAt(first, &s);
         const size_t n = s.count();
         for (Backend b : out->backends) {
+            if (b == Backend::Reference) continue;  // from the error analysis, below
             if (needed(b) && !run(b, prepared[static_cast<size_t>(b)], s,
                                   &values[static_cast<size_t>(b)], out, error))
                 return false;
@@ -472,8 +496,25 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
                                : -1,
                            out->transcendental, allowed[k].data(), unstable[k].data());
         }
+        out->times.bounds += now() - tb;
+        // The reference's values are the analysis's: the same double operations on the same
+        // IR (code.f64) in the same order, so the emitted reference C++ need not run over the
+        // whole chunk again; it runs over a subset and must give the same doubles.
+        const size_t ref = static_cast<size_t>(Backend::Reference);
+        if (available(Backend::Reference) && needed(Backend::Reference)) {
+            values[ref].swap(bb.value);
+            bool agrees = false;
+            if (!crossCheckReference(prepared[ref], s, values[ref], &agrees, out, error))
+                return false;
+            // Code that does not agree (a user's stale or hand-edited library): its own values,
+            // and the pairs judge them.
+            if (!agrees && !run(Backend::Reference, prepared[ref], s, &values[ref], out, error))
+                return false;
+            out->reference_from_analysis = agrees && (first == 0 || out->reference_from_analysis);
+            if (opts_.test_perturb)
+                opts_.test_perturb(backendName(Backend::Reference), &values[ref]);
+        }
         double tc = now();
-        out->times.bounds += tc - tb;
         for (size_t k = 0; k < pairs.size(); ++k) {
             const CheckPair& p = pairs[k];
             const bool exact_pair = backendInfo(p.b).is_float && !out->transcendental;

@@ -61,6 +61,9 @@ struct ModelCheck {
     std::vector<std::string> columns;  // the sample record's column names (worst samples' inputs)
     AccuracyReport accuracy;           // against the exact reference (ran: false if disabled)
     CheckTimes times;
+    /// The reference's values were the error analysis's (Checker::crossCheckReference agreed on
+    /// every chunk); false where its own code ran over every sample.
+    bool reference_from_analysis = false;
     bool ran(Backend b) const;
     /// The comparison of a with b; null if it did not run.
     const PairReport* pair(Backend a, Backend b) const;
@@ -132,6 +135,9 @@ const UlpTable& backendUlps(Backend b);
 
 class Checker {
   public:
+    /// check() runs the reference backend's own code on one sample in this many
+    /// (crossCheckReference); its values are the error analysis's.
+    static constexpr size_t kReferenceCrossCheckStride = 16;
     /// Opens Vulkan unless options.use_vulkan is false. Null with *error when it cannot.
     static std::unique_ptr<Checker> create(const CheckOptions& options, std::string* error);
     ~Checker();
@@ -161,6 +167,15 @@ class Checker {
                  std::string* error);
     bool run(Backend b, const Prepared& p, const SampleSet& s, std::vector<double>* out,
              ModelCheck* info, std::string* error);
+    /// check() takes the reference backend's values from the running error analysis, which
+    /// evaluates the same double IR with the same operations in the same order (its value
+    /// column, `analysis`); the emitted reference code runs on every
+    /// kReferenceCrossCheckStride-th sample of the chunk `s`, and *agrees says whether it gave
+    /// the same doubles bit for bit (any NaN as any NaN). Where not, check() runs it over the
+    /// whole chunk and compares its own values, as without this shortcut.
+    bool crossCheckReference(const Prepared& p, const SampleSet& s,
+                             const std::vector<double>& analysis, bool* agrees, ModelCheck* info,
+                             std::string* error);
     CheckOptions opts_;
     std::unique_ptr<VulkanContext> vk_;
     double vk_start_s_ = 0;
