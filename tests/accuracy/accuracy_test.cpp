@@ -149,7 +149,8 @@ TEST(Exact, EveryOpMatchesEvalOpInDouble) {
 // kappa. Values are rounded to double from about 106 bits and from 128: equal but where the
 // exact value lies within 2^-106 of a rounding boundary (relative 1e-15 allows 4 ulps). Kappa
 // is a quotient of differences at the scale 8 · 2^-24 (relative 1e-9 allows a loss of 2^-74 in
-// them); where f is 0 both say +Inf.
+// them); where f is 0 both say +Inf. Kappa in each arithmetic throughout (setKappaInDouble
+// off): in double, the two take the same differences (KappaInDoubleAgrees… below).
 TEST(Exact, DoubleDoubleAgreesWithMpfrOnEveryStandardModel) {
     size_t models = 0, compared = 0, identical = 0;
     for (const Unit& u : unitsOf(stdlib(), true))
@@ -159,6 +160,8 @@ TEST(Exact, DoubleDoubleAgreesWithMpfrOnEveryStandardModel) {
             const SampleSet mirror = nearMirrorSamples(f64.params, 100, 3);
             s.data.insert(s.data.end(), mirror.data.begin(), mirror.data.end());
             ExactEvaluator mp(f64), dd(f64, kExactBits, ExactArithmetic::DoubleDouble);
+            mp.setKappaInDouble(false);
+            dd.setKappaInDouble(false);
             ++models;
             for (size_t i = 0; i < s.count(); ++i) {
                 const ExactSample a = mp.sample(s.record(i)), b = dd.sample(s.record(i));
@@ -182,6 +185,114 @@ TEST(Exact, DoubleDoubleAgreesWithMpfrOnEveryStandardModel) {
     EXPECT_GE(models, 15u);
     std::printf("%zu values of %zu models: %zu identical in value and kappa\n", compared, models,
                 identical);
+}
+
+// Kappa's perturbed values in double (the default) against the same in double-double (the
+// oracle), on every standard function the checks judge over the stream's first samples and
+// near-mirror samples. A difference at the scale h = 2^-21 keeps about 32 of double's 53 bits,
+// fewer where the evaluation cancels (a sample whose double value is more than 2^-46 off
+// falls back to the exact arithmetic). Models and materials (`facet check`): kappa · u within
+// 1e-7 relative or 1e-14 absolute. Terms (`facet lab` judges them too; some cancel at points
+// near the sample but not at it: Heidrich–Seidel's sqrt(1 − LoT²) at 0.4 % of kappa): what the
+// judgement reads, max(kappa, 1) (accuracy.cpp: avoidable
+// above k · max(kappa, 1) · u), within 1 %, or kappa · u at least 1 in both (no float accuracy
+// is possible there, whatever kappa). +Inf exactly where the oracle says +Inf.
+TEST(Exact, KappaInDoubleAgreesWithKappaInTheExactArithmetic) {
+    size_t compared = 0, identical = 0;
+    double worst_rel = 0;
+    for (const Unit& u : unitsOf(stdlib(), true))
+        for (const Function& f64 : functionsOf(u, Precision::F64)) {
+            if (f64.kind == Function::Kind::TermVis) continue;  // judged as its G term
+            // The unguarded and unrewritten forms, there to show a failure, the lab exempts:
+            // their cancellations (sqrt of a rounded −0 in one arithmetic, +0 in the other)
+            // make kappa +Inf in one and finite in the other.
+            if (!f64.traits.unguarded_of.empty() || !f64.traits.unrewritten_of.empty()) continue;
+            const bool term = f64.kind == Function::Kind::Term;
+            SampleSet s = generateSamples(f64.params, 2000, 1);
+            const SampleSet mirror = nearMirrorSamples(f64.params, 100, 1);
+            s.data.insert(s.data.end(), mirror.data.begin(), mirror.data.end());
+            ExactEvaluator fast(f64, kExactBits, ExactArithmetic::DoubleDouble);
+            ExactEvaluator oracle(f64, kExactBits, ExactArithmetic::DoubleDouble);
+            oracle.setKappaInDouble(false);
+            for (size_t i = 0; i < s.count(); ++i) {
+                const ExactSample a = fast.sample(s.record(i)), b = oracle.sample(s.record(i));
+                for (int c = 0; c < 3; ++c) {
+                    ++compared;
+                    identical += a.kappa[c] == b.kappa[c];
+                    if (std::isnan(b.value[c])) {  // kappa is then not a number either
+                        EXPECT_TRUE(std::isnan(a.value[c])) << f64.name << " " << i;
+                        continue;
+                    }
+                    EXPECT_EQ(a.value[c], b.value[c]) << f64.name << " " << i;
+                    if (std::isinf(b.kappa[c]) || std::isinf(a.kappa[c])) {
+                        EXPECT_EQ(a.kappa[c], b.kappa[c]) << f64.name << " sample " << i;
+                        continue;
+                    }
+                    const double ka = a.kappa[c] * kFloatUnitRoundoff,
+                                 kb = b.kappa[c] * kFloatUnitRoundoff;
+                    if (!term) {
+                        if (kb > 1e-7) worst_rel = std::max(worst_rel, std::fabs(ka - kb) / kb);
+                        EXPECT_LE(std::fabs(ka - kb), 1e-7 * kb + 1e-14)
+                            << f64.name << " sample " << i << " channel " << c << ": kappa·u " << ka
+                            << " in double, " << kb << " in double-double";
+                        continue;
+                    }
+                    const double ma = std::max(a.kappa[c], 1.0), mb = std::max(b.kappa[c], 1.0);
+                    EXPECT_TRUE(std::fabs(ma - mb) <= 0.01 * mb || (ka >= 1 && kb >= 1))
+                        << f64.name << " sample " << i << " channel " << c << ": kappa·u " << ka
+                        << " in double, " << kb << " in double-double";
+                }
+            }
+        }
+    std::printf(
+        "%zu kappas: %zu identical; models and materials: largest relative difference "
+        "%.3g\n",
+        compared, identical, worst_rel);
+}
+
+// The same on the records where kappa in double, without its fall-back on cancellation (a
+// double value more than 2^-46 off), moved most: found by `facet check --count 1000000`
+// (seed 1) over the library with that fall-back disabled, 3.4e-5, 3.6e-6, 1.3e-7 and 1.1e-7
+// relative; with it they are taken in double-double and agree.
+TEST(Exact, KappaInDoubleFallsBackWhereTheEvaluationCancels) {
+    struct Case {
+        const char* model;
+        std::vector<float> record;
+    };
+    const std::vector<Case> cases = {
+        {"brushed_metal",
+         {0x1.ad9818p-1f, 0x1.12009ep-1f, -0x1.913e42p-4f, 0x1.fb345p-3f, -0x1.127156p-1f,
+          -0x1.9d370ep-1f, 0x1.569a0cp-2f, 0x1.ac14c6p-1f, -0x1.bd2e5ep-2f, 0x1.fb345p-3f,
+          -0x1.127156p-1f, -0x1.9d370ep-1f}},
+        {"metal",
+         {0, 0, -1, -0x1.c45de6p-1f, -0x1.d2f754p-2f, -0x1.b5bc44p-4f, -0x1.18f82p-2f,
+          0x1.b024aep-1f, -0x1.d7d938p-2f, 0, -1, 0, 0x1.fffbaap-1f, 0x1.162696p-2f, 0x1.8c7036p-2f,
+          0, 0, 0, 0x1.3c8292p-3f}},
+        {"brushed_metal",
+         {-0x1.c61a9cp-5f, 0x1.feda4ep-1f, -0x1.32ea6p-5f, 0x1.f3fb12p-1f, 0x1.fbe52ep-5f,
+          0x1.a67afp-3f, -0x1.27b90ap-2f, 0x1.284a12p-2f, 0x1.d3432ep-1f, -0x1.f3fb12p-1f,
+          -0x1.fbe52ep-5f, -0x1.a67afp-3f}},
+        {"blinn_phong_schlick",
+         {0, -1, 0, -0x1.3594ecp-1f, -0x1.45cbb4p-1f, -0x1.ea8d5p-2f, -0x1.333ce4p-1f,
+          -0x1.3fb8bcp-1f, -0x1.fff6fap-2f, 0, 0, -1, 0, 0, 0, 0, 0, 0, 1}},
+    };
+    size_t found = 0;
+    for (const Case& k : cases)
+        for (const Unit& u : unitsOf(stdlib(), true))
+            for (const Function& f64 : functionsOf(u, Precision::F64)) {
+                if (f64.name != k.model) continue;
+                ++found;
+                ASSERT_EQ(RecordLayout::of(f64).floats, k.record.size()) << k.model;
+                ExactEvaluator fast(f64, kExactBits, ExactArithmetic::DoubleDouble);
+                ExactEvaluator oracle(f64, kExactBits, ExactArithmetic::DoubleDouble);
+                oracle.setKappaInDouble(false);
+                const ExactSample a = fast.sample(k.record.data()),
+                                  b = oracle.sample(k.record.data());
+                for (int c = 0; c < 3; ++c)
+                    EXPECT_LE(std::fabs(a.kappa[c] - b.kappa[c]), 1e-7 * b.kappa[c])
+                        << k.model << " channel " << c << ": " << a.kappa[c] << " " << b.kappa[c];
+            }
+    EXPECT_EQ(found, cases.size());
 }
 
 // GGX D at NoH = 1 is alpha² / (pi alpha⁴) = 1 / (pi alpha²) (Walter et al. 2007, eq. 33 with
@@ -244,15 +355,17 @@ TEST(Exact, IntendedRenormalizesTheDirections) {
 // kappa of f(x) = alpha² (a term reading alpha only) is 2 (x f'(x) / f = 2), and of 1 / alpha
 // it is 1; by the derivative, independently of the evaluator. The evaluator's difference at
 // step h = 8 u (the larger side of ±h) adds h: ((1 + h)² − 1) / h = 2 + h, (1 / (1 − h) − 1) / h
-// = 1 + h + O(h²).
+// = 1 + h + O(h²). The differences are taken in double (exact.cpp, kappaInDouble): each value
+// rounded to 53 bits, a difference at the scale h = 2^-21 keeps about 32, so kappa is within a
+// few 2^-32 (1e-9 allows four), which still resolves the + h (4.8e-7) 480 times over.
 TEST(Exact, ConditionNumberOfPowers) {
     Function sq = testTerm("return alpha * alpha", Precision::F64, nullptr);
     Function inv = testTerm("return 1 / alpha", Precision::F64, nullptr);
     const double n[3] = {0, 0, 1};
     Rec r = rec(n, n, n, 0.3);
     const double h = 8 * kFloatUnitRoundoff;
-    EXPECT_NEAR(ExactEvaluator(sq).sample(r.r).kappa[0], 2.0 + h, 1e-12);
-    EXPECT_NEAR(ExactEvaluator(inv).sample(r.r).kappa[0], 1.0 + h, 1e-12);
+    EXPECT_NEAR(ExactEvaluator(sq).sample(r.r).kappa[0], 2.0 + h, 1e-9);
+    EXPECT_NEAR(ExactEvaluator(inv).sample(r.r).kappa[0], 1.0 + h, 1e-9);
 }
 
 // ---- the rewrites against their identities --------------------------------------------------

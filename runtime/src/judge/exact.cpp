@@ -241,6 +241,8 @@ struct Eval {
     int bits;
     std::vector<T> values, record, work;
     std::vector<bool> perturbable;  // record floats that kappa perturbs
+    std::vector<double> kappa_record, kappa_work, kappa_values;  // kappa's evaluations in double
+    bool kappa_in_double = true;
 
     Eval(const Function& f, int b) : fn(f), layout(RecordLayout::of(f)), bits(b) {
         perturbable.assign(layout.floats, true);
@@ -260,6 +262,17 @@ struct Eval {
             if (len == T(0.0) || len.isNan()) continue;  // a zero vector stays as it is
             for (int c = 0; c < 3; ++c) (*r)[g + c] = (*r)[g + c] / len;
         }
+    }
+    /// f on `r` in double, the directions renormalized (Intended): kappa's perturbed values.
+    void runDouble(const std::vector<double>& r, double out[3]) {
+        kappa_work = r;
+        for (uint32_t g = 0; g < kGeomFloats; g += 3) {
+            double* v = kappa_work.data() + g;
+            const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            if (len == 0 || std::isnan(len)) continue;  // a zero vector stays as it is
+            for (int c = 0; c < 3; ++c) v[c] = v[c] / len;
+        }
+        interpret<double>(fn, layout, kappa_work.data(), &kappa_values, out);
     }
     void run(const std::vector<T>& r, ExactMode mode, T out[3]) {
         if (mode == ExactMode::Intended) {
@@ -282,18 +295,89 @@ struct Eval {
         Mp::bits() = saved;
     }
 
+    static bool isNaN(const T& x) { return x.isNan(); }
+    static bool isNaN(double x) { return std::isnan(x); }
+
+    /// kappa[c] += the sum over the perturbable record floats of the larger side's
+    /// |f(x_i (1 ± h)) − f(x)| / (|f| h), f evaluated over U by `eval` (false: give up) from
+    /// `center`, the unperturbed value over U; |f| and whether it is 0 from `f`, in T.
+    template <typename U, typename EvalFn>
+    bool kappaBy(const std::vector<U>& rec, const U center[3], const T f[3], EvalFn eval,
+                 double kappa[3]) {
+        const U h(8 * kFloatUnitRoundoff);
+        std::vector<U> pert = rec;
+        for (uint32_t i = 0; i < layout.floats; ++i) {
+            if (!perturbable[i] || rec[i] == U(0.0)) continue;  // exact in float
+            if (i >= RecordLayout::kT && i < RecordLayout::kT + 3 && !layout.reads_tangent)
+                continue;
+            double worst[3] = {0, 0, 0};
+            for (int sign : {1, -1}) {
+                pert[i] = sign > 0 ? rec[i] + rec[i] * h : rec[i] - rec[i] * h;
+                U fp[3];
+                if (!eval(pert, fp)) return false;
+                for (int c = 0; c < 3; ++c) {
+                    const U d = fabs(fp[c] - center[c]);
+                    if (d == U(0.0)) continue;
+                    // The quotient in T: an MPFR f may lie below double's range.
+                    worst[c] = f[c] == T(0.0) || isNaN(d)
+                                   ? std::numeric_limits<double>::infinity()
+                                   : std::max(worst[c], (T(d) / (fabs(f[c]) * T(h))).toDouble());
+                }
+            }
+            pert[i] = rec[i];
+            for (int c = 0; c < 3; ++c) kappa[c] += worst[c];
+        }
+        return true;
+    }
+
+    /// kappaBy in double, if double can (see sampleOf): false where the double value of the
+    /// sample is not within 2^-46 of T's `f` relatively (cancellation), where f is 0, or f or
+    /// a perturbed value is below 2^-900 and not 0, or not finite (MPFR's exponent range is
+    /// wider than double's). Measured over the library at 1M samples against kappa in T
+    /// throughout: kappa · u moved by at most 1.8e-15 absolute and 1.5e-8 relative.
+    bool kappaInDouble(const T f[3], double kappa[3]) {
+        auto in_range = [](double v) { return v == 0 || std::fabs(v) >= 0x1p-900; };
+        std::vector<double>& rec = kappa_record;
+        rec.resize(layout.floats);
+        for (uint32_t i = 0; i < layout.floats; ++i) rec[i] = record[i].toDouble();
+        double fd[3];
+        runDouble(rec, fd);
+        for (int c = 0; c < 3; ++c) {
+            const double t = f[c].toDouble();
+            // f = 0: kappa is 0 or +Inf by whether a perturbed value is 0, which a double
+            // that underflows cannot tell.
+            if (f[c] == T(0.0) || !(std::fabs(t) >= 0x1p-900) || !std::isfinite(t) ||
+                !(std::fabs(fd[c] - t) <= 0x1p-46 * std::fabs(t)))
+                return false;
+        }
+        return kappaBy<double>(
+            rec, fd, f,
+            [&](const std::vector<double>& r, double out[3]) {
+                runDouble(r, out);
+                return in_range(out[0]) && in_range(out[1]) && in_range(out[2]);
+            },
+            kappa);
+    }
+
+    /// Value, AsGiven value and kappa; with `give_up`, nothing more once the values are known
+    /// and give_up(s) says so (false returned): the double-double evaluator's samples that
+    /// MPFR must evaluate instead.
     template <typename R>
-    ExactSample sampleOf(const R* rec) {
+    bool sampleOf(const R* rec, ExactSample* out, bool (*give_up)(const ExactSample&)) {
         const int saved = Mp::bits();
         Mp::bits() = bits;
         load(rec);
-        ExactSample s;
+        ExactSample& s = *out;
         T f[3], g[3];
         run(record, ExactMode::AsGiven, g);
         run(record, ExactMode::Intended, f);
         for (int c = 0; c < 3; ++c) {
             s.as_given[c] = g[c].toDouble();
             s.value[c] = f[c].toDouble();
+        }
+        if (give_up && give_up(s)) {
+            Mp::bits() = saved;
+            return false;
         }
         // kappa from perturbations of the size of float's own rounding: x_i -> x_i (1 ± h),
         // h = 8 u, u = 2^-24, one record float at a time; kappa_i = max |f' - f| / (|f| u). At that
@@ -304,33 +388,34 @@ struct Eval {
         // L + V (and so H) together, up to several single roundings at once, and a flip of a
         // branch (H's sign against V at L ≈ −V) must show at the size the inputs' rounding
         // reaches, not only at one component's.
-        const T h(8 * kFloatUnitRoundoff);
+        // The perturbed values, and the unperturbed one they are taken from, are evaluated in
+        // double where double can: kappa is a quotient of differences at the scale h = 2^-21,
+        // and double's 53 bits leave it about 32 where the evaluation loses no more than a few
+        // bits to cancellation, while the value itself, the denominator, stays in T. The perturbed
+        // records are exact in double (a float times 1 ± 2^-21 takes 45 bits), and a function that
+        // does not read a float gives d = 0 exactly, as in T. Double-double or MPFR for each of the
+        // ~30 perturbed values per sample was nine tenths of the exact reference's time. In T where
+        // double cannot (kappaInDouble: a centre off T's by more than 2^-46, or a value near
+        // underflow).
         double kappa[3] = {0, 0, 0};
-        bool f_zero[3];
-        for (int c = 0; c < 3; ++c) f_zero[c] = f[c] == T(0.0);
-        std::vector<T> pert = record;
-        for (uint32_t i = 0; i < layout.floats; ++i) {
-            if (!perturbable[i] || record[i] == T(0.0)) continue;  // exact in float
-            if (i >= RecordLayout::kT && i < RecordLayout::kT + 3 && !layout.reads_tangent)
-                continue;
-            double worst[3] = {0, 0, 0};
-            for (int sign : {1, -1}) {
-                pert[i] = sign > 0 ? record[i] + record[i] * h : record[i] - record[i] * h;
-                T fp[3];
-                run(pert, ExactMode::Intended, fp);
-                for (int c = 0; c < 3; ++c) {
-                    T d = fabs(fp[c] - f[c]);
-                    if (d == T(0.0)) continue;
-                    worst[c] = f_zero[c] || d.isNan()
-                                   ? std::numeric_limits<double>::infinity()
-                                   : std::max(worst[c], (d / (fabs(f[c]) * h)).toDouble());
-                }
-            }
-            pert[i] = record[i];
-            for (int c = 0; c < 3; ++c) kappa[c] += worst[c];
+        if (!kappa_in_double || !kappaInDouble(f, kappa)) {
+            for (int c = 0; c < 3; ++c) kappa[c] = 0;
+            kappaBy<T>(
+                record, f, f,
+                [&](const std::vector<T>& r, T out[3]) {
+                    run(r, ExactMode::Intended, out);
+                    return true;
+                },
+                kappa);
         }
         for (int c = 0; c < 3; ++c) s.kappa[c] = kappa[c];
         Mp::bits() = saved;
+        return true;
+    }
+    template <typename R>
+    ExactSample sampleOf(const R* rec) {
+        ExactSample s;
+        sampleOf(rec, &s, nullptr);
         return s;
     }
 };
@@ -346,7 +431,10 @@ struct ExactEvaluator::Impl {
     }
     const RecordLayout& layout() const { return dd ? dd->layout : mp->layout; }
     Eval<Mp>& oracle() {
-        if (!mp) mp = std::make_unique<Eval<Mp>>(fn, bits);
+        if (!mp) {
+            mp = std::make_unique<Eval<Mp>>(fn, bits);
+            mp->kappa_in_double = kappa_in_double;
+        }
         return *mp;
     }
     /// A double-double result the oracle must give instead: a value that is 0, not finite or
@@ -360,8 +448,11 @@ struct ExactEvaluator::Impl {
     template <typename R>
     ExactSample sample(const R* record) {
         if (!dd) return mp->sampleOf(record);
-        const ExactSample s = dd->sampleOf(record);
-        return outOfRange(s.value) || outOfRange(s.as_given) ? oracle().sampleOf(record) : s;
+        ExactSample s;
+        auto give_up = [](const ExactSample& x) {
+            return outOfRange(x.value) || outOfRange(x.as_given);
+        };
+        return dd->sampleOf(record, &s, give_up) ? s : oracle().sampleOf(record);
     }
     template <typename R>
     void value(const R* record, ExactMode mode, double out[3]) {
@@ -371,6 +462,7 @@ struct ExactEvaluator::Impl {
     }
     const Function& fn;
     int bits;
+    bool kappa_in_double = true;
     std::unique_ptr<Eval<Mp>> mp;
     std::unique_ptr<Eval<dd::Dd>> dd;
 };
@@ -394,6 +486,11 @@ ExactSample ExactEvaluator::sample(const float* record) {
 }
 ExactSample ExactEvaluator::sample(const double* record) {
     return impl_->sample(record);
+}
+void ExactEvaluator::setKappaInDouble(bool on) {
+    impl_->kappa_in_double = on;
+    if (impl_->dd) impl_->dd->kappa_in_double = on;
+    if (impl_->mp) impl_->mp->kappa_in_double = on;
 }
 
 void evaluateF32(const Function& fn, const float* record, float out[3]) {

@@ -35,7 +35,9 @@ inline constexpr int kExactBits = 128;
 /// of the size of float's own rounding (several components' roundings at once), so kappa · u is
 /// the relative error that rounding the intended inputs to float forces on any evaluation (the
 /// derivative's kappa where f is smooth; ~1 / (8 u) where a branch flips within the rounding).
-/// +Inf where f is 0 but a perturbed f is not.
+/// +Inf where f is 0 but a perturbed f is not. The perturbed values are evaluated in double
+/// where double can (a sample whose double value is within 2^-46 of the exact one, nothing
+/// near underflow), else in the evaluator's arithmetic: ExactEvaluator::setKappaInDouble.
 struct ExactSample {
     double value[3] = {0, 0, 0};
     double as_given[3] = {0, 0, 0};  // the AsGiven value
@@ -69,6 +71,10 @@ class ExactEvaluator {
     /// Value, AsGiven value and kappa.
     ExactSample sample(const float* record);
     ExactSample sample(const double* record);
+    /// Whether kappa's perturbed values are taken in double where double can (the default;
+    /// about six times faster) or always in the evaluator's own arithmetic (the oracle of the
+    /// first: Exact.KappaInDoubleAgreesWithKappaInTheExactArithmetic).
+    void setKappaInDouble(bool on);
 
   private:
     struct Impl;
