@@ -233,6 +233,13 @@ void interpret(const Function& fn, const RecordLayout& layout, const T* record,
     }
 }
 
+/// A value that is 0, not finite or below 2^-900: where a pair of doubles may have lost its low
+/// half or underflowed (MPFR's exponent range does not end at double's: exp(-1000) is 0 in a
+/// pair, not in MPFR), and where double cannot stand in for the exact value.
+bool outsidePairRange(double v) {
+    return !(std::fabs(v) >= 0x1p-900) || std::isinf(v);
+}
+
 /// The evaluator over number type T: Mp (MPFR at `bits`) or dd::Dd (double-double).
 template <typename T>
 struct Eval {
@@ -242,7 +249,6 @@ struct Eval {
     std::vector<T> values, record, work;
     std::vector<bool> perturbable;  // record floats that kappa perturbs
     std::vector<double> kappa_record, kappa_work, kappa_values;  // kappa's evaluations in double
-    bool kappa_in_double = true;
 
     Eval(const Function& f, int b) : fn(f), layout(RecordLayout::of(f)), bits(b) {
         perturbable.assign(layout.floats, true);
@@ -256,22 +262,23 @@ struct Eval {
         record.resize(layout.floats);
         for (uint32_t i = 0; i < layout.floats; ++i) record[i] = T(static_cast<double>(rec[i]));
     }
-    void normalize(std::vector<T>* r) {
+    static bool isNaN(const T& x) { return x.isNan(); }
+    static bool isNaN(double x) { return std::isnan(x); }
+
+    /// Renormalizes the record's directions (Intended), in T or in double.
+    template <typename U>
+    static void normalize(std::vector<U>* r) {
+        using std::sqrt;
         for (uint32_t g = 0; g < kGeomFloats; g += 3) {
-            T len = sqrt((*r)[g] * (*r)[g] + (*r)[g + 1] * (*r)[g + 1] + (*r)[g + 2] * (*r)[g + 2]);
-            if (len == T(0.0) || len.isNan()) continue;  // a zero vector stays as it is
+            U len = sqrt((*r)[g] * (*r)[g] + (*r)[g + 1] * (*r)[g + 1] + (*r)[g + 2] * (*r)[g + 2]);
+            if (len == U(0.0) || isNaN(len)) continue;  // a zero vector stays as it is
             for (int c = 0; c < 3; ++c) (*r)[g + c] = (*r)[g + c] / len;
         }
     }
     /// f on `r` in double, the directions renormalized (Intended): kappa's perturbed values.
     void runDouble(const std::vector<double>& r, double out[3]) {
         kappa_work = r;
-        for (uint32_t g = 0; g < kGeomFloats; g += 3) {
-            double* v = kappa_work.data() + g;
-            const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-            if (len == 0 || std::isnan(len)) continue;  // a zero vector stays as it is
-            for (int c = 0; c < 3; ++c) v[c] = v[c] / len;
-        }
+        normalize(&kappa_work);
         interpret<double>(fn, layout, kappa_work.data(), &kappa_values, out);
     }
     void run(const std::vector<T>& r, ExactMode mode, T out[3]) {
@@ -294,9 +301,6 @@ struct Eval {
         for (int c = 0; c < 3; ++c) out[c] = r[c].toDouble();
         Mp::bits() = saved;
     }
-
-    static bool isNaN(const T& x) { return x.isNan(); }
-    static bool isNaN(double x) { return std::isnan(x); }
 
     /// kappa[c] += the sum over the perturbable record floats of the larger side's
     /// |f(x_i (1 ± h)) − f(x)| / (|f| h), f evaluated over U by `eval` (false: give up) from
@@ -343,11 +347,10 @@ struct Eval {
         double fd[3];
         runDouble(rec, fd);
         for (int c = 0; c < 3; ++c) {
+            // outsidePairRange takes f = 0 too: kappa is then 0 or +Inf by whether a perturbed
+            // value is 0, which a double that underflows cannot tell.
             const double t = f[c].toDouble();
-            // f = 0: kappa is 0 or +Inf by whether a perturbed value is 0, which a double
-            // that underflows cannot tell.
-            if (f[c] == T(0.0) || !(std::fabs(t) >= 0x1p-900) || !std::isfinite(t) ||
-                !(std::fabs(fd[c] - t) <= 0x1p-46 * std::fabs(t)))
+            if (outsidePairRange(t) || !(std::fabs(fd[c] - t) <= 0x1p-46 * std::fabs(t)))
                 return false;
         }
         return kappaBy<double>(
@@ -359,11 +362,13 @@ struct Eval {
             kappa);
     }
 
-    /// Value, AsGiven value and kappa; with `give_up`, nothing more once the values are known
-    /// and give_up(s) says so (false returned): the double-double evaluator's samples that
-    /// MPFR must evaluate instead.
+    /// Value, AsGiven value and kappa (its perturbed values in double where double can, if
+    /// `kappa_in_double`); with `give_up`, nothing more once the values are known and
+    /// give_up(s) says so (false returned): the double-double evaluator's samples that MPFR must
+    /// evaluate instead.
     template <typename R>
-    bool sampleOf(const R* rec, ExactSample* out, bool (*give_up)(const ExactSample&)) {
+    bool sampleOf(const R* rec, bool kappa_in_double, ExactSample* out,
+                  bool (*give_up)(const ExactSample&) = nullptr) {
         const int saved = Mp::bits();
         Mp::bits() = bits;
         load(rec);
@@ -412,12 +417,6 @@ struct Eval {
         Mp::bits() = saved;
         return true;
     }
-    template <typename R>
-    ExactSample sampleOf(const R* rec) {
-        ExactSample s;
-        sampleOf(rec, &s, nullptr);
-        return s;
-    }
 };
 
 }  // namespace
@@ -431,28 +430,24 @@ struct ExactEvaluator::Impl {
     }
     const RecordLayout& layout() const { return dd ? dd->layout : mp->layout; }
     Eval<Mp>& oracle() {
-        if (!mp) {
-            mp = std::make_unique<Eval<Mp>>(fn, bits);
-            mp->kappa_in_double = kappa_in_double;
-        }
+        if (!mp) mp = std::make_unique<Eval<Mp>>(fn, bits);
         return *mp;
     }
-    /// A double-double result the oracle must give instead: a value that is 0, not finite or
-    /// below 2^-900, where a pair of doubles may have lost its low half or underflowed (MPFR's
-    /// exponent range does not end at double's: exp(-1000) is 0 in a pair, not in MPFR).
+    /// A double-double result the oracle must give instead (outsidePairRange).
     static bool outOfRange(const double v[3]) {
         for (int c = 0; c < 3; ++c)
-            if (!(std::fabs(v[c]) >= 0x1p-900) || std::isinf(v[c])) return true;
+            if (outsidePairRange(v[c])) return true;
         return false;
     }
     template <typename R>
     ExactSample sample(const R* record) {
-        if (!dd) return mp->sampleOf(record);
         ExactSample s;
         auto give_up = [](const ExactSample& x) {
             return outOfRange(x.value) || outOfRange(x.as_given);
         };
-        return dd->sampleOf(record, &s, give_up) ? s : oracle().sampleOf(record);
+        if (dd && dd->sampleOf(record, kappa_in_double, &s, give_up)) return s;
+        oracle().sampleOf(record, kappa_in_double, &s);
+        return s;
     }
     template <typename R>
     void value(const R* record, ExactMode mode, double out[3]) {
@@ -489,8 +484,6 @@ ExactSample ExactEvaluator::sample(const double* record) {
 }
 void ExactEvaluator::setKappaInDouble(bool on) {
     impl_->kappa_in_double = on;
-    if (impl_->dd) impl_->dd->kappa_in_double = on;
-    if (impl_->mp) impl_->mp->kappa_in_double = on;
 }
 
 void evaluateF32(const Function& fn, const float* record, float out[3]) {
