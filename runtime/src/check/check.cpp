@@ -185,8 +185,6 @@ std::unique_ptr<Checker> Checker::create(const CheckOptions& options, std::strin
     return c;
 }
 
-/// The buffers of one chunk, reused by the next chunk and the next model: a fresh buffer of
-/// a million samples costs more in page faults than the stage that fills it.
 // Whether two parameter lists give the same generated stream: generateSampleRange reads a
 // parameter's type, range and default, never its name, doc or role.
 bool sameStream(const std::vector<ParamSpec>& a, const std::vector<ParamSpec>& b) {
@@ -202,6 +200,8 @@ bool sameStream(const std::vector<ParamSpec>& a, const std::vector<ParamSpec>& b
     return true;
 }
 
+/// The buffers of one chunk, reused by the next chunk and the next model: a fresh buffer of
+/// a million samples costs more in page faults than the stage that fills it.
 struct Checker::Scratch {
     SampleSet samples;
     // What `samples` holds when it is a range of the generated stream (valid), so that the next
@@ -501,7 +501,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
         // IR (code.f64) in the same order, so the emitted reference C++ need not run over the
         // whole chunk again; it runs over a subset and must give the same doubles.
         const size_t ref = static_cast<size_t>(Backend::Reference);
-        if (available(Backend::Reference) && needed(Backend::Reference)) {
+        if (needed(Backend::Reference)) {  // a pair with it: it ran, so it was prepared
             values[ref].swap(bb.value);
             bool agrees = false;
             if (!crossCheckReference(prepared[ref], s, values[ref], &agrees, out, error))
