@@ -46,12 +46,18 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
         return false;
     }
     if (!checker->vulkan()) sopts.backends = {"cpu", "reference"};
+    // Every unit lowered, with its terms, and its CPU code found or built once for the stages.
+    const std::vector<Unit> units = unitsOf(*prog, stdlib);
+    std::vector<rt::UnitCode> codes(units.size());
+    for (size_t k = 0; k < units.size(); ++k)
+        if (!rt::prepareUnit(units[k], stdlib, "", &codes[k], error, /*with_terms=*/true))
+            return false;
 
     // 1. The stability matrix and the heat maps of the terms.
     *report = LabReport{};
-    for (const Unit& u : unitsOf(*prog, stdlib)) {
-        rt::UnitCode code;
-        if (!rt::prepareUnit(u, stdlib, "", &code, error, /*with_terms=*/true)) return false;
+    for (size_t k = 0; k < units.size(); ++k) {
+        const Unit& u = units[k];
+        const rt::UnitCode& code = codes[k];
         rt::StabilityMatrix m;
         if (!rt::runStability(*checker, code, sopts, &m, error)) return false;
         std::vector<rt::HeatMap> maps;
@@ -94,9 +100,7 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
         std::vector<std::pair<std::string, rt::AccuracyReport>> table;
         std::vector<rt::TranscendentalEffect> effects;
         double ta = now();
-        for (const Unit& u : unitsOf(*prog, stdlib)) {
-            rt::UnitCode code;
-            if (!rt::prepareUnit(u, stdlib, "", &code, error, /*with_terms=*/true)) return false;
+        for (const rt::UnitCode& code : codes) {
             for (size_t i = 0; i < code.f32.size(); ++i) {
                 const Function& fn = code.f32[i];
                 if (fn.kind == Function::Kind::TermVis) continue;  // its G term is judged
@@ -171,12 +175,9 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
     if (rt::VulkanContext* vk = o.sweep_count > 0 ? checker->vulkan() : nullptr) {
         std::vector<SweepRow> rows;
         double ts = now();
-        for (const Unit& u : unitsOf(*prog, stdlib)) {
-            rt::UnitCode code;
-            if (!rt::prepareUnit(u, stdlib, "", &code, error, /*with_terms=*/true)) return false;
+        for (const rt::UnitCode& code : codes)
             if (!runDeviceSweeps(*vk, code, o.model, o.sweep_count, copts.seed, &rows, error))
                 return false;
-        }
         report->swept = rows.size();
         for (const SweepRow& r : rows) {
             if (!r.unstable() || r.unguarded) continue;
