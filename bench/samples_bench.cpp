@@ -18,7 +18,8 @@ void BM_Samples(benchmark::State& state) {
         for (const facet::ModelDecl* m : u.models)
             if (m->name == "standard") params = facet::lowerModel(*m, facet::Precision::F32).params;
     const size_t n = facet::bench::sized(1 << 20);
-    facet::rt::SampleSet s;  // reused, as facet check reuses its chunk's set
+    facet::rt::SampleSet s;  // reused, as facet check reuses its chunk's set: first touched
+    facet::rt::generateSampleRange(params, n, 1, 0, n, &s);  // here, outside the timing
     for (auto _ : state) {
         facet::rt::generateSampleRange(params, n, 1, 0, n, &s);
         benchmark::DoNotOptimize(s.data.data());

@@ -68,25 +68,6 @@ Frame axisFrame(Rng& rng) {
     return f;
 }
 
-Frame randomFrame(Rng& rng) {
-    Frame f;
-    const double z = 2 * rng.open01() - 1;
-    const double r = std::sqrt(std::max(0.0, 1 - z * z));
-    double s = 0, c = 0;
-    detail::sinCos2Pi(rng.open01(), &s, &c);
-    f.n = normalize({r * c, r * s, z});
-    // A helper axis far from n, made perpendicular, then turned by a random angle about n.
-    const double ax = std::fabs(f.n.x), ay = std::fabs(f.n.y), az = std::fabs(f.n.z);
-    const V3 a = ax <= ay && ax <= az ? V3{1, 0, 0} : ay <= az ? V3{0, 1, 0} : V3{0, 0, 1};
-    const V3 t0 = normalize(a + (-dot(a, f.n)) * f.n);
-    const V3 b0 = cross(f.n, t0);
-    detail::sinCos2Pi(rng.open01(), &s, &c);
-    f.t = normalize(c * t0 + s * b0);
-    f.t = normalize(f.t + (-dot(f.t, f.n)) * f.n);
-    f.b = cross(f.n, f.t);
-    return f;
-}
-
 // Local direction (t, b, n components) with the given cos theta and azimuth 2 pi u_phi.
 V3 local(double cos_theta, double u_phi) {
     const double s = std::sqrt(std::max(0.0, 1 - cos_theta * cos_theta));
@@ -96,10 +77,6 @@ V3 local(double cos_theta, double u_phi) {
 }
 double stratCos(double u) {
     return kMinCos + (1 - kMinCos) * u;
-}
-V3 randomUpper(Rng& rng) {
-    const double c = stratCos(rng.open01());
-    return local(c, rng.open01());
 }
 
 // A bijection of [0, n) chosen by a key (cycle walking over a hashed power-of-two domain), so
@@ -206,8 +183,9 @@ inline void sinCos2PiSelect(double u, double* s, double* c) {
 
 /// The stratified samples' directions for a block of samples, in columns: every step is a loop
 /// over the block that the compiler vectorizes (target_clones picks AVX2 or AVX-512 where the
-/// host has them). The operations and their order are randomFrame's, local's and store's, so
-/// the floats are the scalar generator's (tests/samples/samples_fast_test.cpp). The random
+/// host has them). The operations and their order are those of the scalar generator's
+/// randomFrame, local and store (tests/samples/generate_reference.cpp), so the floats are its
+/// floats (tests/samples/samples_fast_test.cpp). The random
 /// draws that feed it are made per sample before (the generator's state is a chain).
 struct DirectionBlock {
     static constexpr size_t kB = 64;
@@ -218,6 +196,7 @@ struct DirectionBlock {
     bool axis[kB];                  // an axis frame, given in axis_t, axis_b, axis_n
     double uz[kB], ua[kB], ub[kB];  // randomFrame's three draws (ignored for an axis frame)
     double cl[kB], pl[kB], cv[kB], pv[kB];  // L's and V's cos theta and azimuth uniforms
+    double sv[kB];  // 1, or -1 where V's local x and y are negated (an opposite edge case)
     double axis_t[3][kB], axis_b[3][kB], axis_n[3][kB];
     double t[3][kB], b[3][kB], n[3][kB];  // the frame
     float out[12][kB];                    // N, L, V, T as stored (record order)
@@ -279,17 +258,20 @@ FACET_SAMPLES_CLONES __attribute__((noinline)) void directionsOf(DirectionBlock*
         d.out[9][j] = static_cast<float>(t.x), d.out[10][j] = static_cast<float>(t.y);
         d.out[11][j] = static_cast<float>(t.z);
     }
-    // store(f.world(local(cos theta, u phi))) for L (record floats 3-5) and V (6-8).
+    // store(f.world(local(cos theta, u phi))) for L (record floats 3-5) and V (6-8); cl and cv
+    // hold cos theta itself.
     for (int which = 0; which < 2; ++which) {
         const double* uc = which == 0 ? d.cl : d.cv;
         const double* up = which == 0 ? d.pl : d.pv;
         float* const o[3] = {d.out[3 + 3 * which], d.out[4 + 3 * which], d.out[5 + 3 * which]};
         for (size_t j = 0; j < m; ++j) {
-            const double ct = stratCos(uc[j]);
+            const double ct = uc[j];
             const double st = std::sqrt(std::max(0.0, 1 - ct * ct));
             double sp = 0, cp = 0;
             sinCos2PiSelect(up[j], &sp, &cp);
-            const V3 l = normalize({st * cp, st * sp, ct});
+            const V3 a = normalize({st * cp, st * sp, ct});
+            const double sign = which == 0 ? 1.0 : d.sv[j];  // exact: a product with +-1
+            const V3 l{a.x * sign, a.y * sign, a.z};
             const V3 w =
                 normalize(l.x * column(d.t, j) + l.y * column(d.b, j) + l.z * column(d.n, j));
             o[0][j] = static_cast<float>(w.x), o[1][j] = static_cast<float>(w.y);
@@ -298,14 +280,30 @@ FACET_SAMPLES_CLONES __attribute__((noinline)) void directionsOf(DirectionBlock*
     }
 }
 
+/// How an edge sample's L or V is made: Local from cos theta and an azimuth in the block's
+/// columns; the others lane by lane (Generator::direction).
+enum class Dir : uint8_t { Local, CopyN, CopyL, NegL, PlusT, MinusT, Arc, TurnedNegL, Zero };
+
+/// A block of edge samples: DirectionBlock's columns (k[j] the sample's number among the edge
+/// samples), each sample's case, how its L and V are made, and the uniforms of those made lane
+/// by lane.
+struct EdgeBlock {
+    static constexpr size_t kB = DirectionBlock::kB;
+    DirectionBlock d;
+    uint64_t cycle = 1;  // the number of edge cases: an edge sample's frame alternates per cycle
+    EdgeCase c[kB];
+    Dir dl[kB], dv[kB];
+    double x0[kB], x1[kB];
+};
+
 constexpr uint64_t kGolden = 0x9E3779B97F4A7C15ull;  // SplitMix64's increment (detmath.h)
 
-/// Rng(seed, 1, index[j])'s state, per lane.
-FACET_SAMPLES_CLONES void streamStates(size_t m, uint64_t seed, const uint64_t* index,
-                                       uint64_t* state) {
+/// Rng(seed, stream, index[j])'s state, per lane.
+FACET_SAMPLES_CLONES void streamStates(size_t m, uint64_t seed, uint64_t stream,
+                                       const uint64_t* index, uint64_t* state) {
     for (size_t j = 0; j < m; ++j)
         state[j] = detail::mix64(
-            seed ^ detail::mix64(1 * 0xD1B54A32D192ED03ull ^ detail::mix64(index[j] + 1)));
+            seed ^ detail::mix64(stream * 0xD1B54A32D192ED03ull ^ detail::mix64(index[j] + 1)));
 }
 
 /// Rng::open01 of each lane's draw number c = draw[j] + after (1-based): next() called c times
@@ -376,6 +374,13 @@ FACET_SAMPLES_CLONES void logUniformValues(size_t m, double lo, double log2_rati
     }
 }
 
+/// LaneSampler's uniform values lo + u · (hi - lo), clamped to the range, per lane.
+FACET_SAMPLES_CLONES void linearValues(size_t m, const LaneSampler& ls, const double* u,
+                                       double* out) {
+    const LaneSampler s = ls;  // a local: the stores could otherwise alias it
+    for (size_t j = 0; j < m; ++j) out[j] = s.clamp(s.lo + u[j] * (s.hi - s.lo));
+}
+
 class Generator {
   public:
     // `strata`: the number of stratified samples (the Latin hypercube's size).
@@ -399,24 +404,13 @@ class Generator {
     void stratifiedBlock(DirectionBlock* blk) const {
         DirectionBlock& d = *blk;
         const size_t m = d.m;
-        streamStates(m, seed_, d.index, d.state);
+        streamStates(m, seed_, 1, d.index, d.state);
         for (size_t j = 0; j < m; ++j) {
             d.axis[j] = d.k[j] % 8 == 0;
             d.draw[j] = d.axis[j] ? 1 : 3;  // the frame's draws
         }
-        for (size_t j = 0; j < m; ++j) {
-            if (!d.axis[j]) continue;
-            Rng rng(seed_, 1, d.index[j]);
-            const Frame f = axisFrame(rng);
-            d.axis_t[0][j] = f.t.x, d.axis_t[1][j] = f.t.y, d.axis_t[2][j] = f.t.z;
-            d.axis_b[0][j] = f.b.x, d.axis_b[1][j] = f.b.y, d.axis_b[2][j] = f.b.z;
-            d.axis_n[0][j] = f.n.x, d.axis_n[1][j] = f.n.y, d.axis_n[2][j] = f.n.z;
-        }
-        // randomFrame's three draws (on an axis frame's lane: a frame that is not kept).
-        static constexpr uint64_t kNone[DirectionBlock::kB] = {};
-        uniforms(m, d.state, kNone, 1, nullptr, 1, d.uz);
-        uniforms(m, d.state, kNone, 2, nullptr, 1, d.ua);
-        uniforms(m, d.state, kNone, 3, nullptr, 1, d.ub);
+        axisFrames(&d, 1);
+        frameDraws(&d);
         // One stratified value per dimension: (its stratum + a draw) / n.
         const double n = static_cast<double>(perm_.n);
         size_t dim = 0;
@@ -430,14 +424,17 @@ class Generator {
             ++dim;
         };
         column(d.cl), column(d.pl), column(d.cv), column(d.pv);
+        for (size_t j = 0; j < m; ++j) {
+            d.cl[j] = stratCos(d.cl[j]), d.cv[j] = stratCos(d.cv[j]);
+            d.sv[j] = 1;
+        }
         directionsOf(&d);
         for (size_t j = 0; j < m; ++j)
             for (int f = 0; f < 12; ++f) d.rec[j][f] = d.out[f][j];
         // The parameters, lane by lane in record order.
         int bools = 0;
         size_t lane_index = 0, at = kParams;
-        double u[DirectionBlock::kB], v[DirectionBlock::kB];
-        bool slow[DirectionBlock::kB];
+        double u[DirectionBlock::kB];
         for (const ParamSpec& p : params_) {
             for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index, ++at) {
                 if (p.type == Type::Bool) {
@@ -446,89 +443,230 @@ class Generator {
                         d.rec[j][at] = static_cast<float>((d.k[j] >> bit) & 1);
                     continue;
                 }
-                const LaneSampler& ls = lanes_[lane_index];
                 column(u);
-                if (ls.log_uniform) {
-                    logUniformValues(m, ls.lo, ls.log2_ratio, u, v, slow);
-                    for (size_t j = 0; j < m; ++j) v[j] = slow[j] ? ls(u[j]) : ls.clamp(v[j]);
-                } else {
-                    for (size_t j = 0; j < m; ++j) v[j] = ls(u[j]);
-                }
-                for (size_t j = 0; j < m; ++j) d.rec[j][at] = static_cast<float>(v[j]);
+                laneValues(lanes_[lane_index], m, u, d.rec, at);
             }
         }
     }
 
-    void edge(size_t i, uint64_t j, const EdgeCase& c, uint64_t cycle, float* rec) const {
-        Rng rng(seed_, 2, i);
-        const Frame f = (j / cycle) % 2 == 0 ? axisFrame(rng) : randomFrame(rng);
-        writeFrame(f, rec);
-        randomParams(rng, rec);
-        const int v = c.variant;
-        float* l = rec + kL;
-        float* vv = rec + kV;
-        switch (c.region) {
-            case Region::GrazingL:
-                store(l, f.world(local(kGrazing[v], rng.open01())));
-                store(vv, f.world(randomUpper(rng)));
-                break;
-            case Region::GrazingV:
-                store(l, f.world(randomUpper(rng)));
-                store(vv, f.world(local(kGrazing[v], rng.open01())));
-                break;
-            case Region::GrazingBoth:
-                store(l, f.world(local(kGrazing[v], rng.open01())));
-                store(vv, f.world(local(kGrazing[v], rng.open01())));
-                break;
-            case Region::MirrorLV:
-                if (v == 0) {
-                    copy3(l, rec + kN, 1);
-                } else {
-                    const double cos_theta = v == 1 ? stratCos(rng.open01()) : v == 2 ? 1e-4 : 0;
-                    store(l, f.world(local(cos_theta, rng.open01())));
+    /// Edge samples: blk->d.index[j] the sample, blk->d.k[j] its number among the edge samples,
+    /// blk->c[j] its case, blk->d.rec[j] its record. A sample's generator is Rng(seed, 2, index)
+    /// and its draws are, in order: the frame's (one for an axis frame, three for a random one),
+    /// one per parameter lane, then the region's. The frames, parameters and every direction of
+    /// the form store(f.world(local(cos theta, u phi))) are computed in columns; the directions
+    /// made otherwise (copies, the opposite turned off -L, the tangent-plane arc) and the
+    /// endpoints lane by lane after them.
+    void edgeBlock(EdgeBlock* blk) const {
+        EdgeBlock& e = *blk;
+        DirectionBlock& d = e.d;
+        const size_t m = d.m;
+        streamStates(m, seed_, 2, d.index, d.state);
+        for (size_t j = 0; j < m; ++j) {
+            d.axis[j] = (d.k[j] / e.cycle) % 2 == 0;
+            d.draw[j] = d.axis[j] ? 1 : 3;
+        }
+        axisFrames(&d, 2);
+        frameDraws(&d);
+        for (size_t j = 0; j < m; ++j) regionDraws(&e, j);
+        directionsOf(&d);
+        for (size_t j = 0; j < m; ++j) {
+            float* rec = d.rec[j];
+            for (int f : {0, 1, 2, 9, 10, 11}) rec[f] = d.out[f][j];
+            if (e.dl[j] == Dir::Local)
+                for (int f = 3; f < 6; ++f) rec[f] = d.out[f][j];
+            if (e.dv[j] == Dir::Local)
+                for (int f = 6; f < 9; ++f) rec[f] = d.out[f][j];
+        }
+        // The parameters: one draw per lane, a bool's the draw's top bit.
+        size_t lane_index = 0, at = kParams;
+        double u[DirectionBlock::kB];
+        for (const ParamSpec& p : params_) {
+            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index, ++at) {
+                if (p.type == Type::Bool) {
+                    for (size_t j = 0; j < m; ++j)
+                        d.rec[j][at] = static_cast<float>(
+                            detail::mix64(d.state[j] + (d.draw[j] + 1 + lane_index) * kGolden) >>
+                            63);
+                    continue;
                 }
-                copy3(vv, l, 1);
-                break;
-            case Region::Opposite:
-                opposite(f, v, rng, l, vv);
-                break;
-            case Region::TangentParallelL:
-                tangentPlane(f, v, rng, rec, l);
-                store(vv, f.world(randomUpper(rng)));
-                break;
-            case Region::TangentParallelV:
-                store(l, f.world(randomUpper(rng)));
-                tangentPlane(f, v, rng, rec, vv);
-                break;
-            case Region::ParamLow:
-            case Region::ParamHigh:
-                store(l, f.world(randomUpper(rng)));
-                store(vv, f.world(randomUpper(rng)));
-                endpoints(c.region == Region::ParamHigh, v, rec);
-                break;
-            default:  // not a region of edgeCases()
-                std::fill(l, l + 3, 0.0f), std::fill(vv, vv + 3, 0.0f);
-                break;
+                uniforms(m, d.state, d.draw, 1 + lane_index, nullptr, 1, u);
+                laneValues(lanes_[lane_index], m, u, d.rec, at);
+            }
+        }
+        for (size_t j = 0; j < m; ++j) {
+            const Frame f{{d.t[0][j], d.t[1][j], d.t[2][j]},
+                          {d.b[0][j], d.b[1][j], d.b[2][j]},
+                          {d.n[0][j], d.n[1][j], d.n[2][j]}};
+            float* rec = d.rec[j];
+            direction(e.dl[j], f, e.x0[j], e.x1[j], rec, rec + kL);
+            direction(e.dv[j], f, e.x0[j], e.x1[j], rec, rec + kV);
+            const Region r = e.c[j].region;
+            if (r == Region::ParamLow || r == Region::ParamHigh)
+                endpoints(r == Region::ParamHigh, e.c[j].variant, rec);
         }
     }
 
   private:
-    static void writeFrame(const Frame& f, float* rec) {
-        store(rec + kN, f.n);
-        store(rec + kT, f.t);
+    // The axis frames of a block's lanes that have one, drawn as Rng(seed, stream, index) draws
+    // them.
+    void axisFrames(DirectionBlock* blk, uint64_t stream) const {
+        DirectionBlock& d = *blk;
+        for (size_t j = 0; j < d.m; ++j) {
+            if (!d.axis[j]) continue;
+            Rng rng(seed_, stream, d.index[j]);
+            const Frame f = axisFrame(rng);
+            d.axis_t[0][j] = f.t.x, d.axis_t[1][j] = f.t.y, d.axis_t[2][j] = f.t.z;
+            d.axis_b[0][j] = f.b.x, d.axis_b[1][j] = f.b.y, d.axis_b[2][j] = f.b.z;
+            d.axis_n[0][j] = f.n.x, d.axis_n[1][j] = f.n.y, d.axis_n[2][j] = f.n.z;
+        }
+    }
+    // randomFrame's three draws (on an axis frame's lane: a frame that is not kept).
+    static void frameDraws(DirectionBlock* blk) {
+        DirectionBlock& d = *blk;
+        static constexpr uint64_t kNone[DirectionBlock::kB] = {};
+        uniforms(d.m, d.state, kNone, 1, nullptr, 1, d.uz);
+        uniforms(d.m, d.state, kNone, 2, nullptr, 1, d.ua);
+        uniforms(d.m, d.state, kNone, 3, nullptr, 1, d.ub);
     }
 
-    void randomParams(Rng& rng, float* rec) const {
-        float* out = rec + kParams;
-        size_t lane_index = 0;
-        for (const ParamSpec& p : params_) {
-            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index) {
-                if (p.type == Type::Bool) {
-                    *out++ = static_cast<float>(rng.next() >> 63);
+    // A parameter lane's values from its uniforms, as LaneSampler computes them, into the
+    // records' float `at`.
+    static void laneValues(const LaneSampler& ls, size_t m, const double* u, float* const* rec,
+                           size_t at) {
+        double v[DirectionBlock::kB];
+        if (ls.log_uniform) {
+            bool slow[DirectionBlock::kB];
+            logUniformValues(m, ls.lo, ls.log2_ratio, u, v, slow);
+            for (size_t j = 0; j < m; ++j) v[j] = slow[j] ? ls(u[j]) : ls.clamp(v[j]);
+        } else {
+            linearValues(m, ls, u, v);
+        }
+        for (size_t j = 0; j < m; ++j) rec[j][at] = static_cast<float>(v[j]);
+    }
+
+    // The region's draws of edge lane j (after the frame's and the parameters'), and how its L
+    // and V are made: cos theta and the azimuth uniform in d.cl, d.pl (L) and d.cv, d.pv (V) for
+    // Dir::Local, the uniforms of the others in x0, x1.
+    void regionDraws(EdgeBlock* blk, size_t j) const {
+        EdgeBlock& e = *blk;
+        DirectionBlock& d = e.d;
+        Rng rng(seed_, 2, d.index[j]);
+        for (uint64_t k = 0; k < d.draw[j] + lanes_.size(); ++k) rng.next();
+        const int v = e.c[j].variant;
+        Dir& dl = e.dl[j];
+        Dir& dv = e.dv[j];
+        dl = dv = Dir::Local;
+        d.sv[j] = 1;
+        auto at = [&](double cos_theta, double* ct, double* up) {
+            *ct = cos_theta;
+            *up = rng.open01();
+        };
+        auto upper = [&](double* ct, double* up) { at(stratCos(rng.open01()), ct, up); };
+        // 0: the direction is T; 1: -T; 2: at a random angle in (-90, 90) degrees from N
+        // towards T.
+        auto tangent = [&](Dir* dir) {
+            *dir = v == 0 ? Dir::PlusT : v == 1 ? Dir::MinusT : Dir::Arc;
+            if (v >= 2) e.x0[j] = rng.open01();
+        };
+        switch (e.c[j].region) {
+            case Region::GrazingL:
+                at(kGrazing[v], &d.cl[j], &d.pl[j]);
+                upper(&d.cv[j], &d.pv[j]);
+                break;
+            case Region::GrazingV:
+                upper(&d.cl[j], &d.pl[j]);
+                at(kGrazing[v], &d.cv[j], &d.pv[j]);
+                break;
+            case Region::GrazingBoth:
+                at(kGrazing[v], &d.cl[j], &d.pl[j]);
+                at(kGrazing[v], &d.cv[j], &d.pv[j]);
+                break;
+            case Region::MirrorLV:
+                // 0: L = N; else L at a random or fixed angle; V = L.
+                if (v == 0) {
+                    dl = Dir::CopyN;
                 } else {
-                    *out++ = static_cast<float>(lanes_[lane_index](rng.open01()));
+                    const double cos_theta = v == 1 ? stratCos(rng.open01()) : v == 2 ? 1e-4 : 0;
+                    at(cos_theta, &d.cl[j], &d.pl[j]);
                 }
+                dv = Dir::CopyL;
+                break;
+            case Region::Opposite:
+                // 0: V = -L exactly; 1: the same on the horizon; 2: V = -L turned by 1e-4 rad;
+                // 3: NoL = NoV = 1e-4 with opposite azimuths (L + V along N).
+                if (v == 0 || v == 1) {
+                    if (v == 0)
+                        upper(&d.cl[j], &d.pl[j]);
+                    else
+                        at(0, &d.cl[j], &d.pl[j]);
+                    dv = Dir::NegL;
+                } else if (v == 2) {
+                    upper(&d.cl[j], &d.pl[j]);
+                    e.x0[j] = rng.open01(), e.x1[j] = rng.open01();
+                    dv = Dir::TurnedNegL;
+                } else {
+                    at(1e-4, &d.cl[j], &d.pl[j]);
+                    d.cv[j] = d.cl[j], d.pv[j] = d.pl[j], d.sv[j] = -1;
+                }
+                break;
+            case Region::TangentParallelL:
+                tangent(&dl);
+                upper(&d.cv[j], &d.pv[j]);
+                break;
+            case Region::TangentParallelV:
+                upper(&d.cl[j], &d.pl[j]);
+                tangent(&dv);
+                break;
+            case Region::ParamLow:
+            case Region::ParamHigh:
+                upper(&d.cl[j], &d.pl[j]);
+                upper(&d.cv[j], &d.pv[j]);
+                break;
+            default:  // not a region of edgeCases()
+                dl = dv = Dir::Zero;
+                break;
+        }
+        if (dl != Dir::Local) d.cl[j] = d.pl[j] = 0;  // computed, not kept
+        if (dv != Dir::Local) d.cv[j] = d.pv[j] = 0;
+    }
+
+    // A direction made otherwise than from local coordinates, into `out` (L or V of `rec`; L is
+    // made first).
+    static void direction(Dir dir, const Frame& f, double x0, double x1, float* rec, float* out) {
+        float* l = rec + kL;
+        switch (dir) {
+            case Dir::Local:
+                break;
+            case Dir::CopyN:
+                copy3(out, rec + kN, 1);
+                break;
+            case Dir::CopyL:
+                copy3(out, l, 1);
+                break;
+            case Dir::NegL:
+                copy3(out, l, -1);
+                break;
+            case Dir::PlusT:
+            case Dir::MinusT:
+                copy3(out, rec + kT, dir == Dir::PlusT ? 1.0f : -1.0f);
+                break;
+            case Dir::Arc: {
+                double s = 0, c = 0;
+                detail::sinCos2Pi((x0 - 0.5) / 2, &s, &c);
+                store(out, f.world({s, 0, c}));
+                break;
             }
+            case Dir::TurnedNegL: {
+                const V3 lf = reload(l);
+                // A random unit vector perpendicular to L.
+                V3 p = f.world(local(2 * x0 - 1, x1));
+                p = normalize(p + (-dot(p, lf) / dot(lf, lf)) * lf);
+                store(out, (-1.0) * lf + 1e-4 * p);
+                break;
+            }
+            case Dir::Zero:
+                std::fill(out, out + 3, 0.0f);
+                break;
         }
     }
 
@@ -544,41 +682,6 @@ class Generator {
             }
         }
     }
-
-    // 0: L = -V exactly; 1: the same on the horizon; 2: V = -L turned by 1e-4 rad;
-    // 3: NoL = NoV = 1e-4 with opposite azimuths (L + V along N).
-    static void opposite(const Frame& f, int v, Rng& rng, float* l, float* vv) {
-        if (v == 0 || v == 1) {
-            store(l, f.world(v == 0 ? randomUpper(rng) : local(0, rng.open01())));
-            copy3(vv, l, -1);
-        } else if (v == 2) {
-            store(l, f.world(randomUpper(rng)));
-            const V3 lf = reload(l);
-            // A random unit vector perpendicular to L.
-            const double z = 2 * rng.open01() - 1;   // separate statements: argument order
-            V3 p = f.world(local(z, rng.open01()));  // is unspecified
-            p = normalize(p + (-dot(p, lf) / dot(lf, lf)) * lf);
-            store(vv, (-1.0) * lf + 1e-4 * p);
-        } else {
-            const double u = rng.open01();
-            const V3 a = local(1e-4, u);
-            store(l, f.world(a));
-            store(vv, f.world({-a.x, -a.y, a.z}));
-        }
-    }
-
-    // The direction `d` in the plane of N and T: 0: d = T; 1: d = -T; 2: at a random angle
-    // in (-90, 90) degrees from N towards T.
-    static void tangentPlane(const Frame& f, int v, Rng& rng, const float* rec, float* d) {
-        if (v < 2) {
-            copy3(d, rec + kT, v == 0 ? 1.0f : -1.0f);
-            return;
-        }
-        double s = 0, c = 0;
-        detail::sinCos2Pi((rng.open01() - 0.5) / 2, &s, &c);
-        store(d, f.world({s, 0, c}));
-    }
-
     const std::vector<ParamSpec>& params_;
     uint64_t seed_;
     Permutation perm_;
@@ -654,12 +757,20 @@ void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uin
         size_t acc = count == 0 ? 0 : static_cast<size_t>(done % count);
         size_t j = count == 0 ? 0 : static_cast<size_t>(done / count);
         size_t k = lo - j;
-        // Stratified samples gather into a block whose directions are computed together.
+        // Stratified and edge samples gather into blocks whose directions are computed
+        // together.
         DirectionBlock blk;
+        EdgeBlock edge;
+        edge.cycle = cases.size();
         auto flush = [&]() {
             if (blk.m == 0) return;
             gen.stratifiedBlock(&blk);
             blk.m = 0;
+        };
+        auto flushEdges = [&]() {
+            if (edge.d.m == 0) return;
+            gen.edgeBlock(&edge);
+            edge.d.m = 0;
         };
         for (size_t i = lo; i < hi; ++i) {
             float* rec = set.data.data() + (i - first) * set.stride;
@@ -667,7 +778,9 @@ void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uin
             if (acc >= count) {
                 acc -= count;
                 const EdgeCase& c = cases[j % cases.size()];
-                gen.edge(i, j, c, cases.size(), rec);
+                DirectionBlock& d = edge.d;
+                d.index[d.m] = i, d.k[d.m] = j, d.rec[d.m] = rec, edge.c[d.m] = c;
+                if (++d.m == DirectionBlock::kB) flushEdges();
                 set.region[i - first] = static_cast<uint8_t>(c.region);
                 ++j;
             } else {
@@ -676,6 +789,7 @@ void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uin
             }
         }
         flush();
+        flushEdges();
     };
     forEachPart(n, partsFor(n, 8192),
                 [&](size_t, size_t lo, size_t hi) { fill(first + lo, first + hi); });
