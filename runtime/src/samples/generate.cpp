@@ -551,7 +551,7 @@ class Generator {
         EdgeBlock& e = *blk;
         DirectionBlock& d = e.d;
         Rng rng(seed_, 2, d.index[j]);
-        for (uint64_t k = 0; k < d.draw[j] + lanes_.size(); ++k) rng.next();
+        rng.skip(d.draw[j] + lanes_.size());  // the frame's and the parameters' draws
         const int v = e.c[j].variant;
         Dir& dl = e.dl[j];
         Dir& dv = e.dv[j];

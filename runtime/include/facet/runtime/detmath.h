@@ -24,6 +24,8 @@ class Rng {
         state_ += 0x9E3779B97F4A7C15ull;
         return mix64(state_);
     }
+    // As n calls of next() whose results are not used.
+    void skip(uint64_t n) { state_ += n * 0x9E3779B97F4A7C15ull; }
     // Uniform in (0, 1): an odd multiple of 2^-54, exact.
     double open01() { return (static_cast<double>(next() >> 11) + 0.5) * 0x1p-53; }
     // Uniform in [0, n) (n > 0); the modulo bias is below 2^-32 for n < 2^32.
