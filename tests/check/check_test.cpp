@@ -103,9 +103,78 @@ TEST(Check, EveryStandardModelAgreesOnEveryBackend) {
         // The reference's own code agrees with the error analysis's values on its subset, so
         // the check compared the analysis's values (Checker::crossCheckReference).
         EXPECT_TRUE(c.reference_from_analysis) << c.name;
+        // lavapipe's doubles and bounds are the CPU's: cpu-reference took vulkan-reference's
+        // figures (CheckOptions::share_equal_pairs).
+        if (!c.transcendental) {
+            EXPECT_EQ(c.shared_pairs, 1u) << c.name;
+        }
     }
     EXPECT_EQ(checker->vulkan()->validationMessageCount(), 0u);
     for (const std::string& m : checker->vulkan()->validationMessages()) ADD_FAILURE() << m;
+}
+
+void expectSamePairs(const ModelCheck& x, const ModelCheck& y) {
+    ASSERT_EQ(x.pairs.size(), y.pairs.size());
+    for (size_t p = 0; p < x.pairs.size(); ++p) {
+        const PairReport &a = x.pairs[p], &b = y.pairs[p];
+        const std::string key = a.key();
+        EXPECT_EQ(key, b.key());
+        EXPECT_EQ(a.tolerance, b.tolerance) << key;
+        EXPECT_EQ(a.values, b.values) << key;
+        EXPECT_EQ(a.nonfinite_mismatch, b.nonfinite_mismatch) << key;
+        EXPECT_EQ(a.over_tolerance, b.over_tolerance) << key;
+        EXPECT_EQ(a.unstable, b.unstable) << key;
+        EXPECT_EQ(a.max_ulp, b.max_ulp) << key;
+        EXPECT_EQ(a.p99_ulp, b.p99_ulp) << key;
+        EXPECT_EQ(a.max_rel, b.max_rel) << key;
+        EXPECT_EQ(a.max_over_bound, b.max_over_bound) << key;
+        ASSERT_EQ(a.worst.size(), b.worst.size()) << key;
+        for (size_t w = 0; w < a.worst.size(); ++w) {
+            EXPECT_EQ(a.worst[w].sample, b.worst[w].sample) << key;
+            EXPECT_EQ(a.worst[w].channel, b.worst[w].channel) << key;
+            EXPECT_EQ(a.worst[w].a, b.worst[w].a) << key;
+            EXPECT_EQ(a.worst[w].inputs, b.worst[w].inputs) << key;
+        }
+    }
+}
+
+// cpu-reference takes vulkan-reference's figures while the CPU's doubles are lavapipe's; where
+// they first differ (here the CPU's values of the third of five chunks are moved by 1e-4
+// relative, 100 of them) it takes the figures of the chunks before and is compared from there
+// on. Expected, with and without a difference: every pair's report as with every pair compared
+// on its own (share_equal_pairs false, the oracle).
+TEST(Check, APairTakesTheFiguresOfAnEqualPairUntilItsDoublesDiffer) {
+    auto prog = loadProgram({});
+    std::string err;
+    UnitCode code;
+    ASSERT_TRUE(prepareUnit(unitsOf(*prog, true)[0], true, "", &code, &err)) << err;
+    size_t model = 0;
+    while (model < code.f32.size() && usesTranscendentals(code.f32[model])) ++model;
+    ASSERT_LT(model, code.f32.size());
+    for (bool differ : {false, true}) {
+        ModelCheck with[2];
+        for (bool share : {true, false}) {
+            CheckOptions o = smallRun(5000);
+            o.chunk = 1000;
+            o.accuracy.enabled = false;
+            o.share_equal_pairs = share;
+            int cpu_chunk = 0;
+            o.test_perturb = [&](const std::string& backend, std::vector<double>* v) {
+                if (backend != "cpu" || ++cpu_chunk != 3 || !differ) return;
+                for (size_t i = 0; i < 300; i += 3) (*v)[i] *= 1 + 1e-4;
+            };
+            auto checker = Checker::create(o, &err);
+            ASSERT_TRUE(checker) << err;
+            ASSERT_TRUE(checker->check(code, model, &with[share], &err)) << err;
+        }
+        EXPECT_EQ(with[true].shared_pairs, differ ? 0u : 1u) << code.f32[model].name;
+        EXPECT_EQ(with[false].shared_pairs, 0u);
+        expectSamePairs(with[true], with[false]);
+        const PairReport* cpu_ref = with[true].pair(Backend::Cpu, Backend::Reference);
+        ASSERT_TRUE(cpu_ref);
+        EXPECT_EQ(cpu_ref->values, 15000u);
+        EXPECT_EQ(cpu_ref->max_ulp > 500, differ);  // the moved values (~840 ulp) are seen
+    }
 }
 
 /// The unit of a text file, its CPU code compiled from (possibly different) C++ text.

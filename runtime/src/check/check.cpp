@@ -454,6 +454,28 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     BoundsBatch& bb = scratch_->bounds;
     // The compiled analysis where there is one for this lowering (else the interpreter).
     const FacetBoundsFn compiled = opts_.interpreted_bounds ? nullptr : code.bounds.find(ref);
+    // A float-vs-reference pair follows the first pair against the same reference while its
+    // float backend's doubles and bounds are that pair's, bit for bit (lavapipe's and the CPU's,
+    // on a model without transcendentals): its figures are that pair's, so it is not compared.
+    // In the first chunk where they differ it takes the figures so far and is compared from
+    // there on.
+    std::vector<int> follows(pairs.size(), -1);
+    for (size_t k = 0; k < pairs.size() && opts_.share_equal_pairs; ++k)
+        for (size_t q = 0; q < k && !backendInfo(pairs[k].b).is_float; ++q)
+            if (pairs[q].b == pairs[k].b && follows[q] < 0) {
+                follows[k] = static_cast<int>(q);
+                break;
+            }
+    auto sameAs = [&](size_t k, size_t q, size_t n) {
+        const size_t ta = table_of[static_cast<size_t>(pairs[k].a)];
+        const size_t tq = table_of[static_cast<size_t>(pairs[q].a)];
+        auto same = [](const auto& x, const auto& y, size_t count) {
+            return std::memcmp(x.data(), y.data(), count * sizeof x[0]) == 0;
+        };
+        return same(values[static_cast<size_t>(pairs[k].a)],
+                    values[static_cast<size_t>(pairs[q].a)], n * 3) &&
+               same(bb.bound[ta], bb.bound[tq], n * 3) && same(bb.unstable[ta], bb.unstable[tq], n);
+    };
     for (size_t first = 0; first < total || (first == 0 && total == 0); first += chunk) {
         chunkAt(first, &s);
         const size_t n = s.count();
@@ -490,6 +512,11 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
             interpretBoundsBatch(ref, s.data.data(), s.stride, n, tables, &bb, &ref_layout);
         for (size_t k = 0; k < pairs.size(); ++k) {
             const CheckPair& p = pairs[k];
+            if (follows[k] >= 0 && !sameAs(k, static_cast<size_t>(follows[k]), n)) {
+                acc[k].takeFiguresOf(acc[static_cast<size_t>(follows[k])]);  // before this chunk
+                follows[k] = -1;
+            }
+            if (follows[k] >= 0) continue;  // not compared: no tolerances
             pairTolerances(bb, n, table_of[static_cast<size_t>(p.a)],
                            backendInfo(p.b).is_float
                                ? static_cast<int>(table_of[static_cast<size_t>(p.b)])
@@ -516,6 +543,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
         }
         double tc = now();
         for (size_t k = 0; k < pairs.size(); ++k) {
+            if (follows[k] >= 0) continue;
             const CheckPair& p = pairs[k];
             const bool exact_pair = backendInfo(p.b).is_float && !out->transcendental;
             acc[k].add(first, n * 3, values[static_cast<size_t>(p.a)].data(),
@@ -526,7 +554,13 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
         out->times.compare += now() - tc;
         if (total == 0) break;
     }
-    for (const PairAccumulator& a : acc) out->pairs.push_back(a.finish());
+    for (size_t k = 0; k < acc.size(); ++k) {
+        if (follows[k] >= 0) {
+            acc[k].takeFiguresOf(acc[static_cast<size_t>(follows[k])]);
+            ++out->shared_pairs;
+        }
+        out->pairs.push_back(acc[k].finish());
+    }
     if (!opts_.accuracy.enabled) return true;
 
     // Accuracy against the exact reference, on a bounded subset (accuracy.h): the stream's first

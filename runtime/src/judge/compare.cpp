@@ -182,6 +182,13 @@ void PairAccumulator::addSerial(size_t first_sample, size_t n, const double* a, 
     }
 }
 
+void PairAccumulator::takeFiguresOf(const PairAccumulator& other) {
+    const Backend a = r_.a, b = r_.b;
+    std::string words = std::move(r_.tolerance);
+    *this = other;
+    r_.a = a, r_.b = b, r_.tolerance = std::move(words);
+}
+
 PairReport PairAccumulator::finish() const {
     PairReport r = r_;
     const double floor = std::max(1e-6 * largest_b_, 1e-30);

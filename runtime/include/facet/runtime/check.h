@@ -38,6 +38,11 @@ struct CheckOptions {
     // The bounds by the IR interpreter (the oracle, record by record) instead of their compiled
     // form: the same values, far slower (`facet check --interpreted-bounds`).
     bool interpreted_bounds = false;
+    /// A float-vs-reference pair whose float backend gave, in every chunk so far, the same
+    /// doubles with the same bounds as the first such pair's takes that pair's figures instead
+    /// of comparing them again (ModelCheck::shared_pairs); false compares every pair (the
+    /// oracle). The report is the same either way.
+    bool share_equal_pairs = true;
     /// Each float backend against the exact reference on a bounded subset (accuracy.h); a
     /// model fails on an avoidable error above accuracy.fail_above.
     AccuracyOptions accuracy;
@@ -64,6 +69,10 @@ struct ModelCheck {
     /// The reference's values were the error analysis's (Checker::crossCheckReference agreed on
     /// every chunk); false where its own code ran over every sample.
     bool reference_from_analysis = false;
+    /// The pairs whose figures were another pair's over the whole stream
+    /// (CheckOptions::share_equal_pairs): lavapipe's and the CPU's doubles and bounds were the
+    /// same bits, so vulkan-reference is cpu-reference under its own names.
+    size_t shared_pairs = 0;
     bool ran(Backend b) const;
     /// The comparison of a with b; null if it did not run.
     const PairReport* pair(Backend a, Backend b) const;

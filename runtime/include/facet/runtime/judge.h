@@ -176,6 +176,9 @@ class PairAccumulator {
              const double* allowed_abs, const uint8_t* unstable, const float* records,
              uint32_t stride, const uint8_t* regions, unsigned threads = 0);
     PairReport finish() const;
+    /// Takes `other`'s figures, its backends and tolerance words kept: what it would hold had
+    /// every value `other` saw been given to it.
+    void takeFiguresOf(const PairAccumulator& other);
 
   private:
     void addSerial(size_t first_sample, size_t n, const double* a, const double* b,
