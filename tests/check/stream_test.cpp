@@ -157,6 +157,44 @@ TEST(Stream, ErrorAgainstBoundIsTheLargestQuotientOverTheBoundedValues) {
     EXPECT_EQ(e.max_over_bound, 0);
 }
 
+TEST(Stream, RunsOfEqualValuesReportWhatEachValueWouldReport) {
+    // 3000 values, a = b bit for bit, allowance 0, but: b = 1e10 at 500 (the stream's largest
+    // finite |b|: the floor is 1e-6 x 1e10), a = b = +Inf at 800 (not finite: not in the floor),
+    // allowances of the least subnormal at 1200 (bounded), -0 at 1500 (a tolerance >= 0), -1 at
+    // 1700 and NaN at 1900 (no tolerance: each value over it), a = b + 1 with b = 1 at 2500
+    // (allowance 1e300: max_rel 1 / 1e4, 2^23 ulp), and values 10, 20, 30 unstable. Expected
+    // from the definitions (PairReport): what the comparison value by value gives, whether or
+    // not a run of equal values is taken at once.
+    const size_t n = 3000;
+    std::vector<double> b(n), allowed(n, 0.0);
+    for (size_t i = 0; i < n; ++i) b[i] = 1 + static_cast<double>(i) * 1e-3;
+    b[500] = 1e10, b[800] = INFINITY, b[2500] = 1;
+    std::vector<double> a = b;
+    a[2500] = 2, allowed[2500] = 1e300;
+    allowed[1200] = 5e-324, allowed[1500] = -0.0, allowed[1700] = -1, allowed[1900] = NAN;
+    std::vector<uint8_t> unstable(n, 0);
+    unstable[10] = unstable[20] = unstable[30] = 1;
+    PairAccumulator acc(Backend::Cpu, Backend::Reference, "");
+    acc.add(0, n, a.data(), b.data(), allowed.data(), unstable.data(), nullptr, 0, nullptr);
+    const PairReport r = acc.finish();
+    EXPECT_EQ(r.values, n);
+    EXPECT_EQ(r.nonfinite_mismatch, 0u);
+    EXPECT_EQ(r.over_tolerance, 2u);
+    EXPECT_EQ(r.unstable, 3u);
+    EXPECT_TRUE(r.bounded);
+    EXPECT_EQ(r.max_ulp, uint64_t{1} << 23);
+    EXPECT_DOUBLE_EQ(r.max_rel, 1 / (1e-6 * 1e10));
+    // b against itself, every allowance 0 but the least subnormal's at 1200: bounded with it,
+    // not without it.
+    for (double tiny : {5e-324, 0.0}) {
+        std::vector<double> zero(n, 0.0);
+        zero[1200] = tiny;
+        PairAccumulator e(Backend::Vulkan, Backend::Cpu, "");
+        e.add(0, n, b.data(), b.data(), zero.data(), nullptr, nullptr, 0, nullptr);
+        EXPECT_EQ(e.finish().bounded, tiny > 0) << tiny;
+    }
+}
+
 TEST(Stream, NonFiniteValuesMatchOnlyTheSameNonFiniteValue) {
     // Inf and -Inf, Inf and NaN, a number and NaN: each a mismatch; Inf and Inf, -Inf and -Inf,
     // NaN and NaN (any sign): a match; three samples of three lanes. Allowances are huge, so only
