@@ -379,6 +379,7 @@ int cmdCheck(const std::vector<std::string>& args) {
     const double compile_s = code.compile.seconds;
     const bool builtin = code.cpu == &facet::rt::CpuLibrary::builtin();
     const bool cache_hit = builtin || code.compile.cache_hit;
+    checker->compileShaders(code);  // every shader at once, on every core
     facet::cli::Progress progress(a.quiet);
     for (size_t i = 0; i < code.f32.size(); ++i) {
         progress.show("check: " + std::to_string(i + 1) + "/" + std::to_string(code.f32.size()) +

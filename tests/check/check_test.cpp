@@ -259,6 +259,35 @@ TEST(Check, SwappedTermInTheCppVariantIsCaught) {
     EXPECT_GT(c.pair(Backend::Vulkan, Backend::Reference)->p99_ulp, 1u << 20);
 }
 
+// Checker::compileShaders compiles a unit's shaders at once; check() takes a function's module
+// from there only if its GLSL is the same. Expected: the same SPIR-V sizes and the same
+// agreement as a checker that compiles each alone, for library models and for a user's model
+// checked after the library's shaders were compiled (index 0 of another unit: its own GLSL).
+TEST(Check, ShadersCompiledTogetherAreTheShadersCompiledAlone) {
+    auto prog = loadProgram({});
+    std::string err, cache = test::makeTempDir("facet_check");
+    UnitCode code;
+    ASSERT_TRUE(prepareUnit(unitsOf(*prog, true)[0], true, "", &code, &err)) << err;
+    Tampered user;
+    prepareFrom(kPlastic, cache, &user, &err);
+    CheckOptions o = smallRun(2000);
+    o.accuracy.enabled = false;
+    auto together = Checker::create(o, &err), alone = Checker::create(o, &err);
+    ASSERT_TRUE(together && alone) << err;
+    together->compileShaders(code);
+    auto expectSame = [&](const UnitCode& u, size_t i) {
+        ModelCheck x, y;
+        ASSERT_TRUE(together->check(u, i, &x, &err)) << err;
+        ASSERT_TRUE(alone->check(u, i, &y, &err)) << err;
+        EXPECT_EQ(x.spirv_unoptimized, y.spirv_unoptimized) << x.name;
+        EXPECT_EQ(x.spirv_optimized, y.spirv_optimized) << x.name;
+        EXPECT_TRUE(x.pass()) << x.name << "\n" << formatWorstSamples(x);
+        expectSamePairs(x, y);
+    };
+    for (size_t i : {size_t{0}, code.f32.size() / 2, code.f32.size() - 1}) expectSame(code, i);
+    expectSame(user.code, 0);
+}
+
 TEST(Check, CompiledUserFilesAreCachedByContent) {
     std::string err, cache = test::makeTempDir("facet_check");
     Tampered a, b;

@@ -220,6 +220,7 @@ struct Checker::Scratch {
     std::vector<double> reference_values;
     std::vector<std::vector<double>> allowed;
     std::vector<std::vector<uint8_t>> unstable;
+    std::vector<GlslJob> shaders;  // compileShaders's, by function index
 };
 
 Checker::Checker() : scratch_(new Scratch()) {}
@@ -244,9 +245,18 @@ bool Checker::prepare(Backend b, const UnitCode& code, size_t index, Prepared* p
             if (!vk_) return *error = "Vulkan is not open", false;
             double t0 = now();
             SpirvModule mod;
-            if (!compileGlsl(emitGlslCompute(fn), fn.name + ".comp", true, &mod, error))
+            const std::string glsl = emitGlslCompute(fn), name = fn.name + ".comp";
+            const std::vector<GlslJob>& pre = scratch_->shaders;
+            double compiled_s = 0;
+            if (index < pre.size() && pre[index].error.empty() && pre[index].name == name &&
+                pre[index].source == glsl) {
+                mod = pre[index].module;  // compiled by compileShaders, with its share of time
+                compiled_s = pre[index].seconds;
+            } else if (!compileGlsl(glsl, name, true, &mod, error)) {
                 return false;
+            }
             double tk = now();
+            t0 -= compiled_s;
             p->kernel = vk_->createKernel(mod.words, error, deviceRecordOf(fn));
             if (!p->kernel) return false;
             if (info) {
@@ -264,6 +274,24 @@ bool Checker::prepare(Backend b, const UnitCode& code, size_t index, Prepared* p
             return p->cpu != nullptr;
     }
     return *error = "unknown backend", false;
+}
+
+void Checker::compileShaders(const UnitCode& code) {
+    std::vector<GlslJob>& jobs = scratch_->shaders;
+    jobs.clear();
+    if (!vk_) return;
+    for (const Function& fn : code.f32) {
+        jobs.emplace_back();
+        jobs.back().source = emitGlslCompute(fn);
+        jobs.back().name = fn.name + ".comp";
+    }
+    const double t0 = now();
+    compileGlslAll(&jobs, spirvCompileThreads());
+    // Each function's share of the wall time, by its own compile time.
+    const double wall = now() - t0;
+    double own = 0;
+    for (const GlslJob& j : jobs) own += j.seconds;
+    for (GlslJob& j : jobs) j.seconds = own > 0 ? wall * j.seconds / own : 0;
 }
 
 bool Checker::run(Backend b, const Prepared& p, const SampleSet& s, std::vector<double>* out,

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <chrono>
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
@@ -28,37 +29,10 @@ std::string identifier(const std::string& s) {
 struct Job {
     const Function* fn = nullptr;
     const char* stage = nullptr;  // "comp" or "frag"
-    SpirvModule module;
-    std::string error;  // empty on success
 };
 
 std::mutex g_settings_mutex;
 SpirvEmitSettings g_settings;
-
-void compileJob(Job* job, SpirvEnv env) {
-    const std::string base = job->fn->name + "." + job->stage;
-    const std::string glsl =
-        job->stage[0] == 'c' ? emitGlslCompute(*job->fn) : emitGlslFragment(*job->fn);
-    std::string error;
-    if (!compileGlsl(glsl, base, true, &job->module, &error, env))
-        job->error = "SPIR-V of " + base + ": " + error;
-}
-
-// Compiles every job, on up to `threads` threads. Each job is independent (glslang is
-// thread-safe after its process-wide initialization, which compileGlsl does once under
-// std::call_once; a SPIRV-Tools optimizer and validator are per call), and each result lands in
-// its own job: the output is assembled in job order, whatever the thread count.
-void compileAll(std::vector<Job>* jobs, unsigned threads, SpirvEnv env) {
-    threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(jobs->size())));
-    std::atomic<size_t> next{0};
-    auto work = [&] {
-        for (size_t i = next++; i < jobs->size(); i = next++) compileJob(&(*jobs)[i], env);
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
-}
 
 std::atomic<unsigned> g_threads{0};
 
@@ -73,22 +47,26 @@ void emitSpirv(UnitFunctions& u, const std::vector<std::string>&, std::vector<Ou
                          ").\n"
                          "#pragma once\n#include <cstdint>\n\n";
     std::vector<Job> jobs;
+    std::vector<GlslJob> glsl;
     for (const Function& fn : u.of(Precision::F32)) {
         if (fn.kind != Function::Kind::Model && fn.kind != Function::Kind::Material) continue;
         for (const char* stage : {"comp", "frag"}) {
-            jobs.emplace_back();
-            jobs.back().fn = &fn;
-            jobs.back().stage = stage;
+            jobs.push_back({&fn, stage});
+            glsl.emplace_back();
+            glsl.back().name = fn.name + "." + stage;
+            glsl.back().source = stage[0] == 'c' ? emitGlslCompute(fn) : emitGlslFragment(fn);
         }
     }
     if (jobs.empty()) return;
     const SpirvEmitSettings settings = spirvEmitSettings();
-    compileAll(&jobs, spirvCompileThreads(), settings.env);
+    compileGlslAll(&glsl, spirvCompileThreads(), settings.env);
     size_t before = 0, after = 0;
-    for (const Job& job : jobs) {
-        if (!job.error.empty()) throw std::runtime_error(job.error);  // the first, in job order
+    for (size_t k = 0; k < jobs.size(); ++k) {
+        const Job& job = jobs[k];
         const std::string base = job.fn->name + "." + job.stage;
-        const SpirvModule& m = job.module;
+        if (!glsl[k].error.empty())  // the first, in job order
+            throw std::runtime_error("SPIR-V of " + base + ": " + glsl[k].error);
+        const SpirvModule& m = glsl[k].module;
         out->push_back(
             {"spirv/" + base + ".spv",
              std::string(reinterpret_cast<const char*>(m.words.data()), m.words.size() * 4)});
@@ -106,6 +84,29 @@ void emitSpirv(UnitFunctions& u, const std::vector<std::string>&, std::vector<Ou
 }
 
 }  // namespace
+
+// Each job is independent (glslang is thread-safe after its process-wide initialization, which
+// compileGlsl does once under std::call_once; a SPIRV-Tools optimizer and validator are per
+// call), and each result lands in its own job.
+void compileGlslAll(std::vector<GlslJob>* jobs, unsigned threads, SpirvEnv env) {
+    threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(jobs->size())));
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+        for (size_t i = next++; i < jobs->size(); i = next++) {
+            GlslJob& job = (*jobs)[i];
+            const auto t0 = std::chrono::steady_clock::now();
+            if (!compileGlsl(job.source, job.name, true, &job.module, &job.error, env) &&
+                job.error.empty())
+                job.error = "compile failed";
+            job.seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+}
 
 void setSpirvEmitSettings(const SpirvEmitSettings& settings) {
     std::lock_guard<std::mutex> lock(g_settings_mutex);

@@ -155,6 +155,13 @@ class Checker {
     /// available, chunk by chunk.
     bool check(const UnitCode& code, size_t index, ModelCheck* out, std::string* error);
 
+    /// Compiles the compute shader of every function of `code` to SPIR-V (validated and
+    /// optimized) on every core at once (spirvCompileThreads), for check() to take instead of
+    /// compiling its function's alone: what `facet check` does before it checks a unit's
+    /// functions one by one. check() compiles what is not there or whose GLSL differs, and
+    /// reports a failure to compile as it does without this; the modules are the same.
+    void compileShaders(const UnitCode& code);
+
     /// Evaluates one function on `samples` with one backend.
     bool eval(const UnitCode& code, size_t index, const SampleSet& samples, Backend backend,
               std::vector<double>* out, std::string* error);

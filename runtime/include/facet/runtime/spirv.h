@@ -38,6 +38,17 @@ struct SpirvModule {
 bool compileGlsl(const std::string& source, const std::string& name, bool optimize,
                  SpirvModule* out, std::string* error, SpirvEnv env = kDefaultSpirvEnv);
 
+// One shader for compileGlslAll: compileGlsl's source and name, and what came of it.
+struct GlslJob {
+    std::string source, name;
+    SpirvModule module;
+    std::string error;   // empty on success
+    double seconds = 0;  // its own compile time
+};
+// compileGlsl (optimized, for `env`) of every job, on up to `threads` threads. Each job is
+// compiled alone and its result lands in it: the same modules for any thread count.
+void compileGlslAll(std::vector<GlslJob>* jobs, unsigned threads, SpirvEnv env = kDefaultSpirvEnv);
+
 // Number of instructions in a module (0 for anything shorter than the 5-word header).
 size_t countInstructions(const std::vector<uint32_t>& words);
 
