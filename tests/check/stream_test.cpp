@@ -157,14 +157,14 @@ TEST(Stream, ErrorAgainstBoundIsTheLargestQuotientOverTheBoundedValues) {
     EXPECT_EQ(e.max_over_bound, 0);
 }
 
-TEST(Stream, RunsOfEqualValuesReportWhatEachValueWouldReport) {
+TEST(Stream, ValuesEqualOnBothSidesAreRecordedAsTheGeneralCaseWould) {
     // 3000 values, a = b bit for bit, allowance 0, but: b = 1e10 at 500 (the stream's largest
     // finite |b|: the floor is 1e-6 x 1e10), a = b = +Inf at 800 (not finite: not in the floor),
     // allowances of the least subnormal at 1200 (bounded), -0 at 1500 (a tolerance >= 0), -1 at
     // 1700 and NaN at 1900 (no tolerance: each value over it), a = b + 1 with b = 1 at 2500
     // (allowance 1e300: max_rel 1 / 1e4, 2^23 ulp), and values 10, 20, 30 unstable. Expected
-    // from the definitions (PairReport): what the comparison value by value gives, whether or
-    // not a run of equal values is taken at once.
+    // from the definitions (PairReport), which the shortcut for a value both sides give bit for
+    // bit (addSerial) must keep: its conditions are what these values probe.
     const size_t n = 3000;
     std::vector<double> b(n), allowed(n, 0.0);
     for (size_t i = 0; i < n; ++i) b[i] = 1 + static_cast<double>(i) * 1e-3;

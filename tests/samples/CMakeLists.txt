@@ -21,7 +21,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_
       ${PROJECT_SOURCE_DIR}/runtime/src/samples/generate.cpp)
     target_link_libraries(${target} PRIVATE facet::generator GTest::gtest_main)
     target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include)
-    target_compile_definitions(${target} PRIVATE FACET_NO_CLONES)
+    target_compile_definitions(${target} PRIVATE FACET_SAMPLES_NO_CLONES)
     target_compile_options(${target} PRIVATE -O3 -march=${isa} -ffp-contract=off
       -fno-trapping-math)
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 30 TEST_PREFIX "${isa}.")

@@ -29,42 +29,6 @@ int log2Floor(uint64_t u) {
     return 63 - __builtin_clzll(u);
 }
 
-/// What addSerial's per-value shortcut (the same finite double on both sides, a tolerance >= 0)
-/// records for a run of values, if every value of it takes the shortcut (`all`).
-struct EqualRun {
-    bool all = true, bounded = false;
-    double largest_b = 0;
-    size_t unstable = 0;
-};
-/// The run [0, m) in one loop of integer operations on the doubles' bits, for the vector unit
-/// (lavapipe and the CPU agree bit for bit on most models, and this is then the whole
-/// comparison): equal bits, a finite a (its exponent not all ones), a tolerance >= 0 (bits at
-/// most +Inf's, or -0) and > 0 (bits from the least subnormal's to +Inf's), the largest |b| as
-/// the largest bits of |b| (finite non-negative doubles order as their bits).
-FACET_VECTOR_CLONES EqualRun equalRun(const double* a, const double* b, const double* allowed,
-                                      const uint8_t* unstable, size_t m) {
-    constexpr uint64_t kSign = uint64_t{1} << 63, kInf = 0x7ff0000000000000ull;
-    uint64_t differ = 0, bad = 0, bounded = 0, largest = 0;
-    for (size_t i = 0; i < m; ++i) {
-        uint64_t x = 0, y = 0, z = 0;
-        std::memcpy(&x, &a[i], sizeof x);
-        std::memcpy(&y, &b[i], sizeof y);
-        std::memcpy(&z, &allowed[i], sizeof z);
-        differ |= x ^ y;
-        bad |= ((x & kInf) == kInf) | (z > kInf && z != kSign);
-        bounded |= z - 1 < kInf;
-        const uint64_t mag = y & ~kSign;
-        largest = largest < mag ? mag : largest;
-    }
-    size_t unstables = 0;
-    if (unstable)
-        for (size_t i = 0; i < m; ++i) unstables += unstable[i] != 0 ? 1 : 0;
-    EqualRun r;
-    r.all = differ == 0 && bad == 0, r.bounded = bounded != 0, r.unstable = unstables;
-    std::memcpy(&r.largest_b, &largest, sizeof largest);
-    return r;
-}
-
 }  // namespace
 
 PairAccumulator::PairAccumulator(Backend a, Backend b, std::string tolerance_words)
@@ -159,28 +123,7 @@ void PairAccumulator::addSerial(size_t first_sample, size_t n, const double* a, 
                                 const double* allowed_abs, const uint8_t* unstable,
                                 const float* records, uint32_t stride, const uint8_t* regions) {
     r_.values += n;
-    // Runs of values that all take the shortcut below, recorded at once; a run with one that
-    // does not, value by value.
-    constexpr size_t kRun = 192;
-    for (size_t lo = 0; lo < n; lo += kRun) {
-        const size_t hi = std::min(n, lo + kRun);
-        const EqualRun run =
-            equalRun(a + lo, b + lo, allowed_abs + lo, unstable ? unstable + lo : nullptr, hi - lo);
-        if (run.all) {
-            largest_b_ = std::max(largest_b_, run.largest_b);
-            r_.unstable += run.unstable;
-            r_.bounded = r_.bounded || run.bounded;
-            exact_[0] += hi - lo;
-        } else {
-            addValues(first_sample, lo, hi, a, b, allowed_abs, unstable, records, stride, regions);
-        }
-    }
-}
-
-void PairAccumulator::addValues(size_t first_sample, size_t lo, size_t hi, const double* a,
-                                const double* b, const double* allowed_abs, const uint8_t* unstable,
-                                const float* records, uint32_t stride, const uint8_t* regions) {
-    for (size_t i = lo; i < hi; ++i) {
+    for (size_t i = 0; i < n; ++i) {
         // The same finite value on both sides (lavapipe and the CPU agree bit for bit on every
         // model of + - * / sqrt): what the general case below records for it, without its
         // work: distance 0, no relative error, within any tolerance, nothing to keep.

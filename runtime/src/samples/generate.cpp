@@ -202,9 +202,17 @@ struct DirectionBlock {
     float out[12][kB];                    // N, L, V, T as stored (record order)
 };
 
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    !defined(FACET_SAMPLES_NO_CLONES) && !defined(__SANITIZE_ADDRESS__)
+#define FACET_SAMPLES_CLONES \
+    __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+#else
+#define FACET_SAMPLES_CLONES
+#endif
+
 // The loops below use detmath.h's V3 helpers, as randomFrame, local and store do; GCC keeps a
 // V3 in registers and vectorizes each loop over the block.
-FACET_VECTOR_CLONES __attribute__((noinline)) void directionsOf(DirectionBlock* blk) {
+FACET_SAMPLES_CLONES __attribute__((noinline)) void directionsOf(DirectionBlock* blk) {
     DirectionBlock& d = *blk;
     const size_t m = d.m;
     auto column = [&](double(*c)[DirectionBlock::kB], size_t j) {
@@ -291,8 +299,8 @@ struct EdgeBlock {
 constexpr uint64_t kGolden = 0x9E3779B97F4A7C15ull;  // SplitMix64's increment (detmath.h)
 
 /// Rng(seed, stream, index[j])'s state, per lane.
-FACET_VECTOR_CLONES void streamStates(size_t m, uint64_t seed, uint64_t stream,
-                                      const uint64_t* index, uint64_t* state) {
+FACET_SAMPLES_CLONES void streamStates(size_t m, uint64_t seed, uint64_t stream,
+                                       const uint64_t* index, uint64_t* state) {
     for (size_t j = 0; j < m; ++j)
         state[j] = detail::mix64(
             seed ^ detail::mix64(stream * 0xD1B54A32D192ED03ull ^ detail::mix64(index[j] + 1)));
@@ -301,8 +309,8 @@ FACET_VECTOR_CLONES void streamStates(size_t m, uint64_t seed, uint64_t stream,
 /// Rng::open01 of each lane's draw number c = draw[j] + after (1-based): next() called c times
 /// from a state returns mix64(state + c · kGolden), the additions wrapping as they do there.
 /// With `stratum`: (stratum[j] + that draw) / n, a stratified value.
-FACET_VECTOR_CLONES void uniforms(size_t m, const uint64_t* state, const uint64_t* draw,
-                                  uint64_t after, const uint64_t* stratum, double n, double* out) {
+FACET_SAMPLES_CLONES void uniforms(size_t m, const uint64_t* state, const uint64_t* draw,
+                                   uint64_t after, const uint64_t* stratum, double n, double* out) {
     for (size_t j = 0; j < m; ++j) {
         const uint64_t x = detail::mix64(state[j] + (draw[j] + after) * kGolden);
         // x >> 11 < 2^53 and a stratum < 2^53: exact conversions, through int64 as through
@@ -315,8 +323,8 @@ FACET_VECTOR_CLONES void uniforms(size_t m, const uint64_t* state, const uint64_
 /// The permutation of each lane's k[j] (< n, m <= DirectionBlock::kB): a pass of rounds on
 /// every lane, then passes over the lanes still outside [0, n), gathered into a short list (a
 /// walk lane by lane would wait on each multiplication in turn).
-FACET_VECTOR_CLONES void permuted(size_t m, const Permutation& p, const Permutation::Keys& keys,
-                                  const uint64_t* k, uint64_t* out) {
+FACET_SAMPLES_CLONES void permuted(size_t m, const Permutation& p, const Permutation::Keys& keys,
+                                   const uint64_t* k, uint64_t* out) {
     // Locals: the loops' stores could otherwise alias them.
     const uint64_t mask = p.mask, n = p.n;
     const int shift = p.shift;
@@ -348,8 +356,8 @@ FACET_VECTOR_CLONES void permuted(size_t m, const Permutation& p, const Permutat
 /// ldexp(p, e) as p · 2^e (the same correctly rounded result where 2^e is a normal double);
 /// `slow[j]` marks a lane whose e is outside that range, for the caller to compute as
 /// LaneSampler does.
-FACET_VECTOR_CLONES void logUniformValues(size_t m, double lo, double log2_ratio, const double* u,
-                                          double* out, bool* slow) {
+FACET_SAMPLES_CLONES void logUniformValues(size_t m, double lo, double log2_ratio, const double* u,
+                                           double* out, bool* slow) {
     for (size_t j = 0; j < m; ++j) {
         const double y = u[j] * log2_ratio;
         const double e = std::floor(y + 0.5);
@@ -367,8 +375,8 @@ FACET_VECTOR_CLONES void logUniformValues(size_t m, double lo, double log2_ratio
 }
 
 /// LaneSampler's uniform values lo + u · (hi - lo), clamped to the range, per lane.
-FACET_VECTOR_CLONES void linearValues(size_t m, const LaneSampler& ls, const double* u,
-                                      double* out) {
+FACET_SAMPLES_CLONES void linearValues(size_t m, const LaneSampler& ls, const double* u,
+                                       double* out) {
     const LaneSampler s = ls;  // a local: the stores could otherwise alias it
     for (size_t j = 0; j < m; ++j) out[j] = s.clamp(s.lo + u[j] * (s.hi - s.lo));
 }

@@ -184,10 +184,6 @@ class PairAccumulator {
     void addSerial(size_t first_sample, size_t n, const double* a, const double* b,
                    const double* allowed_abs, const uint8_t* unstable, const float* records,
                    uint32_t stride, const uint8_t* regions);
-    /// Values [lo, hi) of addSerial's, one by one.
-    void addValues(size_t first_sample, size_t lo, size_t hi, const double* a, const double* b,
-                   const double* allowed_abs, const uint8_t* unstable, const float* records,
-                   uint32_t stride, const uint8_t* regions);
     /// Takes in the values `later` saw, all of them after this one's in the stream.
     void merge(const PairAccumulator& later);
     void keep(std::vector<PairReport::Worst>* list, bool failure, PairReport::Worst w,

@@ -8,18 +8,6 @@
 #include <thread>
 #include <vector>
 
-/// A function compiled for x86-64, x86-64-v3 (AVX2) and x86-64-v4 (AVX-512), the host's chosen
-/// when the program loads (GCC's target_clones): for loops the vectorizer turns into the host's
-/// vector instructions. Elsewhere (clang, other hosts, sanitizers, FACET_NO_CLONES) compiled
-/// once.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
-    !defined(FACET_NO_CLONES) && !defined(__SANITIZE_ADDRESS__)
-#define FACET_VECTOR_CLONES \
-    __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-#else
-#define FACET_VECTOR_CLONES
-#endif
-
 namespace facet::rt {
 
 /// How many parts `n` items make with at least `min_part` each, on `threads` threads (0: every
