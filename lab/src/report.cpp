@@ -100,6 +100,7 @@ bool runReport(const ReportOptions& o, ReportSummary* summary, std::string* erro
         if (!rt::prepareUnits(unitsOf(*prog, stdlib), stdlib, "", &code, error, false, o.model))
             return false;
         std::vector<rt::ModelCheck> checks;
+        checker->compileShaders(code);  // every shader at once, on every core
         for (size_t i = 0; i < code.f32.size(); ++i) {
             rt::ModelCheck c;
             if (!checker->check(code, i, &c, error)) return *error = c.name + ": " + *error, false;
