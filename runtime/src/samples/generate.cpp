@@ -181,21 +181,21 @@ inline void sinCos2PiSelect(double u, double* s, double* c) {
     *c = quadrant == 0 ? cx : quadrant == 1 ? -sx : quadrant == 2 ? -cx : sx;
 }
 
-/// The stratified samples' directions for a block of samples, in columns: every step is a loop
-/// over the block that the compiler vectorizes (target_clones picks AVX2 or AVX-512 where the
-/// host has them). The operations and their order are those of the scalar generator's
-/// randomFrame, local and store (tests/samples/generate_reference.cpp), so the floats are its
-/// floats (tests/samples/samples_fast_test.cpp). The random
-/// draws that feed it are made per sample before (the generator's state is a chain).
+/// The directions of a block of samples (stratified, or edge samples: EdgeBlock), in columns:
+/// every step is a loop over the block that the compiler vectorizes (target_clones picks AVX2
+/// or AVX-512 where the host has them). The operations and their order are those of the scalar
+/// generator's randomFrame, local and store (tests/samples/generate_reference.cpp), so the
+/// floats are its floats (tests/samples/samples_fast_test.cpp). The random draws that feed it
+/// are made before it, each lane's by its number (uniforms).
 struct DirectionBlock {
     static constexpr size_t kB = 64;
     size_t m = 0;                   // samples in the block
-    uint64_t index[kB], k[kB];      // each sample's index in the set and rank among the stratified
+    uint64_t index[kB], k[kB];      // each sample's index in the set and rank among its kind
     float* rec[kB];                 // its record
     uint64_t state[kB], draw[kB];   // its generator's initial state; the frame's draws
     bool axis[kB];                  // an axis frame, given in axis_t, axis_b, axis_n
     double uz[kB], ua[kB], ub[kB];  // randomFrame's three draws (ignored for an axis frame)
-    double cl[kB], pl[kB], cv[kB], pv[kB];  // L's and V's cos theta and azimuth uniforms
+    double cl[kB], pl[kB], cv[kB], pv[kB];  // L's and V's cos theta, and azimuth uniforms
     double sv[kB];  // 1, or -1 where V's local x and y are negated (an opposite edge case)
     double axis_t[3][kB], axis_b[3][kB], axis_n[3][kB];
     double t[3][kB], b[3][kB], n[3][kB];  // the frame
@@ -298,6 +298,12 @@ struct EdgeBlock {
 
 constexpr uint64_t kGolden = 0x9E3779B97F4A7C15ull;  // SplitMix64's increment (detmath.h)
 
+/// Draw number c (1-based) of a generator whose state is `state`: next() called c times returns
+/// mix64(state + c · kGolden), the additions wrapping as they do there.
+inline uint64_t drawOf(uint64_t state, uint64_t c) {
+    return detail::mix64(state + c * kGolden);
+}
+
 /// Rng(seed, stream, index[j])'s state, per lane.
 FACET_SAMPLES_CLONES void streamStates(size_t m, uint64_t seed, uint64_t stream,
                                        const uint64_t* index, uint64_t* state) {
@@ -306,13 +312,12 @@ FACET_SAMPLES_CLONES void streamStates(size_t m, uint64_t seed, uint64_t stream,
             seed ^ detail::mix64(stream * 0xD1B54A32D192ED03ull ^ detail::mix64(index[j] + 1)));
 }
 
-/// Rng::open01 of each lane's draw number c = draw[j] + after (1-based): next() called c times
-/// from a state returns mix64(state + c · kGolden), the additions wrapping as they do there.
-/// With `stratum`: (stratum[j] + that draw) / n, a stratified value.
+/// Rng::open01 of each lane's draw number draw[j] + after (drawOf). With `stratum`: (stratum[j] +
+/// that draw) / n, a stratified value.
 FACET_SAMPLES_CLONES void uniforms(size_t m, const uint64_t* state, const uint64_t* draw,
                                    uint64_t after, const uint64_t* stratum, double n, double* out) {
     for (size_t j = 0; j < m; ++j) {
-        const uint64_t x = detail::mix64(state[j] + (draw[j] + after) * kGolden);
+        const uint64_t x = drawOf(state[j], draw[j] + after);
         // x >> 11 < 2^53 and a stratum < 2^53: exact conversions, through int64 as through
         // uint64 (which has no vector instruction before AVX-512).
         const double u = (static_cast<double>(static_cast<int64_t>(x >> 11)) + 0.5) * 0x1p-53;
@@ -485,8 +490,7 @@ class Generator {
                 if (p.type == Type::Bool) {
                     for (size_t j = 0; j < m; ++j)
                         d.rec[j][at] = static_cast<float>(
-                            detail::mix64(d.state[j] + (d.draw[j] + 1 + lane_index) * kGolden) >>
-                            63);
+                            drawOf(d.state[j], d.draw[j] + 1 + lane_index) >> 63);
                     continue;
                 }
                 uniforms(m, d.state, d.draw, 1 + lane_index, nullptr, 1, u);
