@@ -25,12 +25,6 @@ std::string identifier(const std::string& s) {
     return out;
 }
 
-// One shader to compile: its function and stage, and what came of it.
-struct Job {
-    const Function* fn = nullptr;
-    const char* stage = nullptr;  // "comp" or "frag"
-};
-
 std::mutex g_settings_mutex;
 SpirvEmitSettings g_settings;
 
@@ -46,27 +40,25 @@ void emitSpirv(UnitFunctions& u, const std::vector<std::string>&, std::vector<Ou
                               : std::string(" for ") + spirvEnvName(spirvEmitSettings().env)) +
                          ").\n"
                          "#pragma once\n#include <cstdint>\n\n";
-    std::vector<Job> jobs;
-    std::vector<GlslJob> glsl;
+    // One job per shader, named <function>.<stage> (the output's base name).
+    std::vector<GlslJob> jobs;
     for (const Function& fn : u.of(Precision::F32)) {
         if (fn.kind != Function::Kind::Model && fn.kind != Function::Kind::Material) continue;
         for (const char* stage : {"comp", "frag"}) {
-            jobs.push_back({&fn, stage});
-            glsl.emplace_back();
-            glsl.back().name = fn.name + "." + stage;
-            glsl.back().source = stage[0] == 'c' ? emitGlslCompute(fn) : emitGlslFragment(fn);
+            jobs.emplace_back();
+            jobs.back().name = fn.name + "." + stage;
+            jobs.back().source = stage[0] == 'c' ? emitGlslCompute(fn) : emitGlslFragment(fn);
         }
     }
     if (jobs.empty()) return;
     const SpirvEmitSettings settings = spirvEmitSettings();
-    compileGlslAll(&glsl, spirvCompileThreads(), settings.env);
+    compileGlslAll(&jobs, spirvCompileThreads(), settings.env);
     size_t before = 0, after = 0;
-    for (size_t k = 0; k < jobs.size(); ++k) {
-        const Job& job = jobs[k];
-        const std::string base = job.fn->name + "." + job.stage;
-        if (!glsl[k].error.empty())  // the first, in job order
-            throw std::runtime_error("SPIR-V of " + base + ": " + glsl[k].error);
-        const SpirvModule& m = glsl[k].module;
+    for (const GlslJob& job : jobs) {
+        const std::string& base = job.name;
+        if (!job.error.empty())  // the first, in job order
+            throw std::runtime_error("SPIR-V of " + base + ": " + job.error);
+        const SpirvModule& m = job.module;
         out->push_back(
             {"spirv/" + base + ".spv",
              std::string(reinterpret_cast<const char*>(m.words.data()), m.words.size() * 4)});
