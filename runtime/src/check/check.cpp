@@ -231,6 +231,18 @@ bool Checker::available(Backend b) const {
     return b != Backend::Vulkan || vk_ != nullptr;
 }
 
+namespace {
+
+/// The compile job of fn's compute shader, as check() runs it.
+GlslJob computeShader(const Function& fn) {
+    GlslJob job;
+    job.source = emitGlslCompute(fn);
+    job.name = fn.name + ".comp";
+    return job;
+}
+
+}  // namespace
+
 /// One function made ready to run on one backend.
 struct Checker::Prepared {
     const CpuModel* cpu = nullptr;
@@ -245,14 +257,14 @@ bool Checker::prepare(Backend b, const UnitCode& code, size_t index, Prepared* p
             if (!vk_) return *error = "Vulkan is not open", false;
             double t0 = now();
             SpirvModule mod;
-            const std::string glsl = emitGlslCompute(fn), name = fn.name + ".comp";
+            const GlslJob want = computeShader(fn);
             const std::vector<GlslJob>& pre = scratch_->shaders;
             double compiled_s = 0;
-            if (index < pre.size() && pre[index].error.empty() && pre[index].name == name &&
-                pre[index].source == glsl) {
+            if (index < pre.size() && pre[index].error.empty() && pre[index].name == want.name &&
+                pre[index].source == want.source) {
                 mod = pre[index].module;  // compiled by compileShaders, with its share of time
                 compiled_s = pre[index].seconds;
-            } else if (!compileGlsl(glsl, name, true, &mod, error)) {
+            } else if (!compileGlsl(want.source, want.name, true, &mod, error)) {
                 return false;
             }
             double tk = now();
@@ -280,11 +292,7 @@ void Checker::compileShaders(const UnitCode& code) {
     std::vector<GlslJob>& jobs = scratch_->shaders;
     jobs.clear();
     if (!vk_) return;
-    for (const Function& fn : code.f32) {
-        jobs.emplace_back();
-        jobs.back().source = emitGlslCompute(fn);
-        jobs.back().name = fn.name + ".comp";
-    }
+    for (const Function& fn : code.f32) jobs.push_back(computeShader(fn));
     const double t0 = now();
     compileGlslAll(&jobs, spirvCompileThreads());
     // Each function's share of the wall time, by its own compile time.
