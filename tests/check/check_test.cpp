@@ -9,6 +9,7 @@
 
 #include "../support/test_util.h"
 #include "facet/emit.h"
+#include "pair_reports.h"
 
 namespace facet::rt {
 namespace {
@@ -111,31 +112,6 @@ TEST(Check, EveryStandardModelAgreesOnEveryBackend) {
     }
     EXPECT_EQ(checker->vulkan()->validationMessageCount(), 0u);
     for (const std::string& m : checker->vulkan()->validationMessages()) ADD_FAILURE() << m;
-}
-
-void expectSamePairs(const ModelCheck& x, const ModelCheck& y) {
-    ASSERT_EQ(x.pairs.size(), y.pairs.size());
-    for (size_t p = 0; p < x.pairs.size(); ++p) {
-        const PairReport &a = x.pairs[p], &b = y.pairs[p];
-        const std::string key = a.key();
-        EXPECT_EQ(key, b.key());
-        EXPECT_EQ(a.tolerance, b.tolerance) << key;
-        EXPECT_EQ(a.values, b.values) << key;
-        EXPECT_EQ(a.nonfinite_mismatch, b.nonfinite_mismatch) << key;
-        EXPECT_EQ(a.over_tolerance, b.over_tolerance) << key;
-        EXPECT_EQ(a.unstable, b.unstable) << key;
-        EXPECT_EQ(a.max_ulp, b.max_ulp) << key;
-        EXPECT_EQ(a.p99_ulp, b.p99_ulp) << key;
-        EXPECT_EQ(a.max_rel, b.max_rel) << key;
-        EXPECT_EQ(a.max_over_bound, b.max_over_bound) << key;
-        ASSERT_EQ(a.worst.size(), b.worst.size()) << key;
-        for (size_t w = 0; w < a.worst.size(); ++w) {
-            EXPECT_EQ(a.worst[w].sample, b.worst[w].sample) << key;
-            EXPECT_EQ(a.worst[w].channel, b.worst[w].channel) << key;
-            EXPECT_EQ(a.worst[w].a, b.worst[w].a) << key;
-            EXPECT_EQ(a.worst[w].inputs, b.worst[w].inputs) << key;
-        }
-    }
 }
 
 // cpu-reference takes vulkan-reference's figures while the CPU's doubles are lavapipe's; where

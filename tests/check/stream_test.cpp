@@ -10,6 +10,7 @@
 
 #include "../support/test_util.h"
 #include "facet/runtime/check.h"
+#include "pair_reports.h"
 
 namespace facet::rt {
 namespace {
@@ -255,27 +256,6 @@ TEST(Stream, WorstValuesKeepTheirSamplesInputs) {
     EXPECT_EQ(r.worst[1].inputs, (std::vector<float>{5, 6}));
     EXPECT_EQ(r.worst[2].sample, 0u);
     EXPECT_EQ(r.worst[2].ulp, 3u);
-}
-
-void expectSameReport(const PairReport& x, const PairReport& y, const std::string& what) {
-    EXPECT_EQ(x.values, y.values) << what;
-    EXPECT_EQ(x.nonfinite_mismatch, y.nonfinite_mismatch) << what;
-    EXPECT_EQ(x.over_tolerance, y.over_tolerance) << what;
-    EXPECT_EQ(x.unstable, y.unstable) << what;
-    EXPECT_EQ(x.max_ulp, y.max_ulp) << what;
-    EXPECT_EQ(x.p99_ulp, y.p99_ulp) << what;
-    EXPECT_EQ(x.p99_exact, y.p99_exact) << what;
-    EXPECT_EQ(x.max_rel, y.max_rel) << what;
-    EXPECT_EQ(x.bounded, y.bounded) << what;
-    EXPECT_EQ(x.max_over_bound, y.max_over_bound) << what;
-    ASSERT_EQ(x.worst.size(), y.worst.size()) << what;
-    for (size_t i = 0; i < x.worst.size(); ++i) {
-        EXPECT_EQ(x.worst[i].sample, y.worst[i].sample) << what << " worst " << i;
-        EXPECT_EQ(x.worst[i].channel, y.worst[i].channel) << what << " worst " << i;
-        EXPECT_EQ(x.worst[i].ulp, y.worst[i].ulp) << what << " worst " << i;
-        EXPECT_EQ(x.worst[i].inputs, y.worst[i].inputs) << what << " worst " << i;
-        EXPECT_EQ(x.worst[i].region, y.worst[i].region) << what << " worst " << i;
-    }
 }
 
 TEST(Stream, AnySplitOverThreadsReportsWhatOneThreadReports) {
