@@ -414,7 +414,7 @@ class Generator {
             d.axis[j] = d.k[j] % 8 == 0;
             d.draw[j] = d.axis[j] ? 1 : 3;  // the frame's draws
         }
-        axisFrames(&d, 1);
+        axisFrames(&d);
         frameDraws(&d);
         // One stratified value per dimension: (its stratum + a draw) / n.
         const double n = static_cast<double>(perm_.n);
@@ -470,7 +470,7 @@ class Generator {
             d.axis[j] = (d.k[j] / e.cycle) % 2 == 0;
             d.draw[j] = d.axis[j] ? 1 : 3;
         }
-        axisFrames(&d, 2);
+        axisFrames(&d);
         frameDraws(&d);
         for (size_t j = 0; j < m; ++j) regionDraws(&e, j);
         directionsOf(&d);
@@ -511,13 +511,13 @@ class Generator {
     }
 
   private:
-    // The axis frames of a block's lanes that have one, drawn as Rng(seed, stream, index) draws
-    // them.
-    void axisFrames(DirectionBlock* blk, uint64_t stream) const {
+    // The axis frames of a block's lanes that have one, drawn from each lane's generator (its
+    // state in d.state, streamStates's).
+    static void axisFrames(DirectionBlock* blk) {
         DirectionBlock& d = *blk;
         for (size_t j = 0; j < d.m; ++j) {
             if (!d.axis[j]) continue;
-            Rng rng(seed_, stream, d.index[j]);
+            Rng rng(d.state[j]);
             const Frame f = axisFrame(rng);
             d.axis_t[0][j] = f.t.x, d.axis_t[1][j] = f.t.y, d.axis_t[2][j] = f.t.z;
             d.axis_b[0][j] = f.b.x, d.axis_b[1][j] = f.b.y, d.axis_b[2][j] = f.b.z;
@@ -554,7 +554,7 @@ class Generator {
     void regionDraws(EdgeBlock* blk, size_t j) const {
         EdgeBlock& e = *blk;
         DirectionBlock& d = e.d;
-        Rng rng(seed_, 2, d.index[j]);
+        Rng rng(d.state[j]);                  // Rng(seed, 2, index)'s state (streamStates)
         rng.skip(d.draw[j] + lanes_.size());  // the frame's and the parameters' draws
         const int v = e.c[j].variant;
         Dir& dl = e.dl[j];
