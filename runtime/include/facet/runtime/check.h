@@ -71,7 +71,7 @@ struct ModelCheck {
     bool reference_from_analysis = false;
     /// The pairs whose figures were another pair's over the whole stream
     /// (CheckOptions::share_equal_pairs): lavapipe's and the CPU's doubles and bounds were the
-    /// same bits, so vulkan-reference is cpu-reference under its own names.
+    /// same bits, so cpu-reference holds vulkan-reference's figures under its own names.
     size_t shared_pairs = 0;
     bool ran(Backend b) const;
     /// The comparison of a with b; null if it did not run.
