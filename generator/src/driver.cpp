@@ -89,7 +89,8 @@ std::string listProgram(const Program& p, ListScope scope) {
                 out << (mp.value[0] != 0 ? "true" : "false");
             else
                 out << num(mp.value[0]);
-            if (mp.role != Role::None) out << "  @role(" << roleName(mp.role) << ")";
+            if (mp.role != Role::None)
+                out << "  @role(" << roleText(mp.role, mp.reflectance_at) << ")";
             out << "\n";
             if (!mp.doc.empty()) out << "            " << firstLine(mp.doc) << "\n";
         }

@@ -256,7 +256,8 @@ std::string paramDocComment(const IrParam& p, const std::string& indent) {
         extra = buf;
     }
     if (p.role != Role::None)
-        extra += std::string(extra.empty() ? "" : "; ") + "@role(" + roleName(p.role) + ")";
+        extra += std::string(extra.empty() ? "" : "; ") + "@role(" +
+                 roleText(p.role, p.reflectance_at) + ")";
     if (!extra.empty()) extra += ".";
     std::string doc = p.doc;
     if (!extra.empty()) doc += (doc.empty() ? "" : "\n") + extra;

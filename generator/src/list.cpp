@@ -107,6 +107,8 @@ std::string listProgramJson(const Program& p, ListScope scope) {
             ordered_json q = {{"name", tp.name}, {"type", typeName(tp.type)}};
             if (tp.has_range) q["range"] = {tp.lo, tp.hi};
             if (tp.role != Role::None) q["role"] = roleName(tp.role);
+            if (tp.role == Role::Reflectance && tp.reflectance_at != 1)
+                q["reflectance_at"] = tp.reflectance_at;
             params.push_back(q);
         }
         ordered_json tj;
@@ -129,6 +131,8 @@ std::string listProgramJson(const Program& p, ListScope scope) {
             q["range"] = mp.has_range ? ordered_json({mp.lo, mp.hi}) : ordered_json();
             q["default"] = valueOf(mp.type, mp.value);
             q["role"] = mp.role != Role::None ? roleName(mp.role) : "";
+            if (mp.role == Role::Reflectance && mp.reflectance_at != 1)
+                q["reflectance_at"] = mp.reflectance_at;
             q["doc"] = mp.doc;
             params.push_back(q);
         }
@@ -193,7 +197,8 @@ std::string termReferenceMarkdown(const Program& p) {
             const TermParam& tp = t->params[i];
             out << (i ? ", " : "") << tp.name << ": " << typeName(tp.type);
             if (tp.has_range) out << " in [" << tp.lo << ", " << tp.hi << "]";
-            if (tp.role != Role::None) out << " @role(" << roleName(tp.role) << ")";
+            if (tp.role != Role::None)
+                out << " @role(" << roleText(tp.role, tp.reflectance_at) << ")";
         }
         out << ") -> " << typeName(t->type) << "`" << (t->vis ? " (a visibility form)" : "")
             << "\n";

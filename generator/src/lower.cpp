@@ -418,6 +418,7 @@ IrParam toIr(const ModelParam& p) {
     ip.lo = p.lo;
     ip.hi = p.hi;
     ip.role = p.role;
+    ip.reflectance_at = p.reflectance_at;
     for (int c = 0; c < 3; ++c) ip.default_value[c] = p.value[c];
     return ip;
 }
@@ -536,6 +537,7 @@ Function termShell(const TermDecl& term, Precision p, bool vis) {
         ip.lo = tp.lo;
         ip.hi = tp.hi;
         ip.role = tp.role;
+        ip.reflectance_at = tp.reflectance_at;
         // A default for probing the term alone: the middle of its range (or 0.5).
         for (double& d : ip.default_value) d = tp.has_range ? 0.5 * (tp.lo + tp.hi) : 0.5;
         fn.params.push_back(ip);

@@ -1,6 +1,7 @@
 // Traits of terms and models (docs/LANGUAGE.md, "Traits"): the annotations `@role`, `@pairs`,
 // `@approximates`, `@unguarded`, `@claims`, `@lobe` and `@furnace`, checked against the
 // declarations they name.
+#include <cstdio>
 #include <set>
 
 #include "facet/export.h"
@@ -24,10 +25,22 @@ const char* roleName(Role r) {
             return "reflectance";
         case Role::Ior:
             return "ior";
+        case Role::Extinction:
+            return "extinction";
         case Role::Albedo:
             return "albedo";
     }
     return "?";
+}
+
+std::string roleText(Role r, double reflectance_at) {
+    std::string s = roleName(r);
+    if (r == Role::Reflectance && reflectance_at != 1) {
+        char buf[48];
+        std::snprintf(buf, sizeof buf, ", at = %.9g", reflectance_at);
+        s += buf;
+    }
+    return s;
 }
 
 namespace {
@@ -35,7 +48,7 @@ namespace {
 const char* kTermTraits =
     "@pairs, @approximates, @unguarded, @unrewritten, @claims, @lobe, @kinks, @albedo";
 const char* kModelTraits = "@claims, @lobe, @furnace, @gltf";
-const char* kRoles = "width, roughness, exponent, angle, reflectance, ior, albedo";
+const char* kRoles = "width, roughness, exponent, angle, reflectance, ior, extinction, albedo";
 
 std::string aKind(TermKind k) {
     return std::string(k == TermKind::F ? "an " : "a ") + termKindName(k);
@@ -49,10 +62,10 @@ class TraitChecker {
         // Roles first: @pairs and @approximates look at the parameters' roles.
         for (const TermDecl* t : p_.term_order)
             for (TermParam& tp : const_cast<TermDecl*>(t)->params)
-                tp.role = role(tp.annotations, tp.type, "term parameter");
+                tp.role = role(tp.annotations, tp.type, "term parameter", &tp.reflectance_at);
         for (const ModelDecl* m : p_.model_order)
             for (ModelParam& mp : const_cast<ModelDecl*>(m)->params)
-                mp.role = role(mp.annotations, mp.type, "model parameter");
+                mp.role = role(mp.annotations, mp.type, "model parameter", &mp.reflectance_at);
         for (const TermDecl* t : p_.term_order) term(const_cast<TermDecl&>(*t));
         for (const ModelDecl* m : p_.model_order) model(const_cast<ModelDecl&>(*m));
     }
@@ -85,23 +98,37 @@ class TraitChecker {
         return g.kind == TraitArg::Kind::Number && !g.text.empty();
     }
 
-    Role role(const std::vector<Annotation>& as, Type type, const char* where) {
+    /// A parameter's @role; `*at` the cosine of `@role(reflectance, at = c)` (1 without one).
+    Role role(const std::vector<Annotation>& as, Type type, const char* where, double* at) {
         Role r = Role::None;
         for (const Annotation& a : as) {
             once(as, a);
             if (a.name != "role")
                 throw CompileError(a.loc, "unknown trait '@" + a.name + "' on a " + where +
                                               " (a parameter takes @role)");
-            argCount(a, 1, 1, "one role");
+            argCount(a, 1, 2, "a role and, for a reflectance, optionally at = LoH");
             const TraitArg& g = nameArg(a, 0, "a role name");
-            static const Role all[] = {Role::Width, Role::Roughness,   Role::Exponent,
-                                       Role::Angle, Role::Reflectance, Role::Ior,
-                                       Role::Albedo};
+            static const Role all[] = {Role::Width,      Role::Roughness,   Role::Exponent,
+                                       Role::Angle,      Role::Reflectance, Role::Ior,
+                                       Role::Extinction, Role::Albedo};
             for (Role x : all)
                 if (g.text == roleName(x)) r = x;
             if (r == Role::None)
                 throw CompileError(g.loc, "unknown role '" + g.text + "' (roles: " + kRoles + ")");
-            const bool colour = r == Role::Reflectance || r == Role::Albedo || r == Role::Ior;
+            if (a.args.size() == 2) {
+                const TraitArg& c = a.args[1];
+                if (r != Role::Reflectance || !isNamedNumber(c) || c.text != "at" ||
+                    !(c.number >= 0 && c.number <= 1))
+                    throw CompileError(c.loc,
+                                       r != Role::Reflectance
+                                           ? "only a reflectance takes a second argument "
+                                             "(at = LoH)"
+                                           : "'@role(reflectance, ...)': expected 'at = c' "
+                                             "with c in [0, 1], the LoH the reflectance is at");
+                *at = c.number;
+            }
+            const bool colour = r == Role::Reflectance || r == Role::Albedo || r == Role::Ior ||
+                                r == Role::Extinction;
             if (type == Type::Bool || (type == Type::Rgb && !colour))
                 throw CompileError(g.loc, std::string("a ") + typeName(type) +
                                               " parameter cannot have the role '" + g.text +
@@ -123,9 +150,14 @@ class TraitChecker {
         return n;
     }
 
-    static bool rolesMatch(Role a, Role b) {
-        auto fresnel = [](Role r) { return r == Role::Reflectance || r == Role::Ior; };
-        return a == b || (fresnel(a) && fresnel(b));
+    /// The same role (a reflectance at the same LoH), or a reflectance at normal incidence and an
+    /// index of refraction: variants convert between the two (lower.cpp, swappedArg).
+    static bool rolesMatch(const TermParam& a, const TermParam& b) {
+        auto f0OrIor = [](const TermParam& p) {
+            return p.role == Role::Ior || (p.role == Role::Reflectance && p.reflectance_at == 1);
+        };
+        return (a.role == b.role && a.reflectance_at == b.reflectance_at) ||
+               (f0OrIor(a) && f0OrIor(b));
     }
 
     ClaimTrait claim(const Annotation& a, std::string* why) {
@@ -219,8 +251,10 @@ class TraitChecker {
                                                   "' takes " + std::to_string(t.params.size()));
                 for (size_t i = 0; i < n; ++i) {
                     const TermParam &mine = t.params[i], &theirs = r.params[i];
-                    const bool ok = unguarded ? mine.type == theirs.type && mine.role == theirs.role
-                                              : rolesMatch(mine.role, theirs.role);
+                    const bool ok = unguarded
+                                        ? mine.type == theirs.type && mine.role == theirs.role &&
+                                              mine.reflectance_at == theirs.reflectance_at
+                                        : rolesMatch(mine, theirs);
                     if (!ok)
                         throw CompileError(
                             g.loc, "'@" + a.name + "': parameter " + std::to_string(i + 1) +

@@ -144,6 +144,42 @@ bool approximation(const Function& fn, const char* kind) {
            !fn.traits.approximates.empty() && fn.traits.unguarded_of.empty();
 }
 
+/// An F term (not an @unguarded form) of one or more parameters, each an rgb reflectance: it
+/// can be fitted to any conductor by its values at the parameters' LoH.
+bool reflectancesOnly(const Function& fn) {
+    if (fn.kind != Function::Kind::Term || fn.term_kind != "F" || !fn.traits.unguarded_of.empty() ||
+        fn.params.empty())
+        return false;
+    for (const IrParam& q : fn.params)
+        if (q.role != Role::Reflectance || q.type != Type::Rgb) return false;
+    return true;
+}
+
+/// An F term (not an @unguarded form) of a complex index: an rgb @role(ior) n and an rgb
+/// @role(extinction) k, in that order (the exact conductor).
+bool complexIndex(const Function& fn) {
+    return fn.kind == Function::Kind::Term && fn.term_kind == "F" &&
+           fn.traits.unguarded_of.empty() && fn.params.size() == 2 &&
+           fn.params[0].role == Role::Ior && fn.params[0].type == Type::Rgb &&
+           fn.params[1].role == Role::Extinction && fn.params[1].type == Type::Rgb;
+}
+
+/// An F term of one float @role(ior) that approximates nothing (not an @unguarded form): an
+/// exact dielectric.
+bool realIndex(const Function& fn) {
+    return fn.kind == Function::Kind::Term && fn.term_kind == "F" &&
+           fn.traits.unguarded_of.empty() && fn.traits.approximates.empty() &&
+           fn.params.size() == 1 && fn.params[0].role == Role::Ior &&
+           fn.params[0].type == Type::Float;
+}
+
+/// "f82(f0, f82)": a term's name and its parameters' names.
+std::string signature(const Function& fn) {
+    std::string s = fn.name + "(";
+    for (size_t i = 0; i < fn.params.size(); ++i) s += (i ? ", " : "") + fn.params[i].name;
+    return s + ")";
+}
+
 }  // namespace
 
 const std::vector<Metal>& metals() {
@@ -196,16 +232,13 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
     std::vector<ApproximationError> out;
     std::vector<double> cs;
     const std::vector<Point> fp = fresnelPoints(&cs);
-    auto have = [&](std::initializer_list<const char*> names) {
-        for (const char* n : names)
-            if (!lib.find(n)) return false;
-        return true;
-    };
-
-    // The references themselves against independent formulas (complex Snell's law).
-    if (have({"dielectric", "conductor"})) {
+    // The exact terms themselves against independent formulas: every F of one index of
+    // refraction that approximates nothing (Snell's law), every F of a complex index (complex
+    // Snell's law).
+    for (const Function& fn : lib.functions()) {
+        if (!realIndex(fn)) continue;
         Accum d;
-        d.e = {"dielectric(ior) (library)",
+        d.e = {signature(fn) + " (library)",
                "Fresnel equations (independent, Snell's law)",
                "ior in {1.33, 1.5, 2.4}, LoH in (0, 1]",
                "abs F",
@@ -216,14 +249,17 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
                "",
                -1};
         for (double ior : {1.33, 1.5, 2.4}) {
-            std::vector<double> v = eval(lib, "dielectric", {ior}, fp, 0);
+            std::vector<double> v = eval(lib, fn.name, {ior}, fp, 0);
             for (size_t i = 0; i < fp.size(); ++i)
                 d.add(v[i], fresnelDielectricExact(cs[i], ior),
                       fmt("ior %.2f, LoH %.4f", ior, cs[i]));
         }
         out.push_back(d.done());
+    }
+    for (const Function& fn : lib.functions()) {
+        if (!complexIndex(fn)) continue;
         Accum c;
-        c.e = {"conductor(n, k) (library)",
+        c.e = {signature(fn) + " (library)",
                "Fresnel equations (independent, complex Snell's law)",
                "Au, Ag, Cu, Al (R, G, B), LoH in (0, 1]",
                "abs F",
@@ -236,7 +272,7 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
         for (const Metal& m : metals()) {
             std::vector<double> p = {m.n[0], m.n[1], m.n[2], m.k[0], m.k[1], m.k[2]};
             for (int ch = 0; ch < 3; ++ch) {
-                std::vector<double> v = eval(lib, "conductor", p, fp, ch);
+                std::vector<double> v = eval(lib, fn.name, p, fp, ch);
                 for (size_t i = 0; i < fp.size(); ++i)
                     c.add(v[i], fresnelConductorExact(cs[i], m.n[ch], m.k[ch]),
                           std::string(m.name) + fmt(" ch %.0f, LoH %.4f", ch, cs[i]));
@@ -298,41 +334,49 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
         out.push_back(all.done());
     }
 
-    // Schlick, Schlick-SG and F82 against the exact conductor, per metal (worst channel):
-    // f0 = the exact F at LoH = 1, f82 = the exact F at LoH = 1/7.
-    for (const char* approx : {"schlick", "schlick_sg", "f82"}) {
-        if (!have({approx, "conductor"})) continue;
-        for (const Metal& m : metals()) {
-            std::vector<double> p = {m.n[0], m.n[1], m.n[2], m.k[0], m.k[1], m.k[2]};
-            double f0[3], f82[3];
-            for (int ch = 0; ch < 3; ++ch) {
-                f0[ch] = fresnelConductorExact(1.0, m.n[ch], m.k[ch]);
-                f82[ch] = fresnelConductorExact(1.0 / 7, m.n[ch], m.k[ch]);
+    // Every F whose parameters are all reflectances (@role(reflectance[, at = c])), such as
+    // Schlick, Schlick-SG and F82, against every F of a complex index (@role(ior) n,
+    // @role(extinction) k, the exact conductor), per metal (worst channel): each parameter is
+    // the exact F at its LoH (f0 at 1, F82's f82 at 1/7).
+    for (const Function& af : lib.functions()) {
+        if (!reflectancesOnly(af)) continue;
+        for (const Function& rf : lib.functions()) {
+            if (!complexIndex(rf)) continue;
+            const std::string approx = af.name;
+            for (const Metal& m : metals()) {
+                std::vector<double> p = {m.n[0], m.n[1], m.n[2], m.k[0], m.k[1], m.k[2]};
+                double f0[3];
+                std::vector<double> ap;
+                for (const IrParam& q : af.params)
+                    for (int ch = 0; ch < 3; ++ch) {
+                        const double f = fresnelConductorExact(q.reflectance_at, m.n[ch], m.k[ch]);
+                        if (q.reflectance_at == 1) f0[ch] = f;
+                        ap.push_back(f);
+                    }
+                Accum acc;
+                acc.e = {signature(af),
+                         signature(rf),
+                         std::string(m.name) +
+                             fmt(": f0 = (%.3f, %.3f, %.3f)", f0[0], f0[1], f0[2]) +
+                             ", LoH in (0, 1]",
+                         "abs F",
+                         0,
+                         0,
+                         0,
+                         0,
+                         "",
+                         -1};
+                double rounding = 0;
+                for (int ch = 0; ch < 3; ++ch) {
+                    std::vector<double> a = eval(lib, approx, ap, fp, ch);
+                    std::vector<double> r = eval(lib, rf.name, p, fp, ch);
+                    for (size_t i = 0; i < fp.size(); ++i)
+                        acc.add(a[i], r[i], fmt("channel %.0f, LoH %.4f", ch, cs[i]));
+                    rounding = std::max(rounding, roundingError(approx, ap, fp, ch));
+                }
+                acc.e.rounding_max_abs = rounding;
+                out.push_back(acc.done());
             }
-            std::vector<double> ap = {f0[0], f0[1], f0[2]};
-            if (std::string(approx) == "f82") ap.insert(ap.end(), {f82[0], f82[1], f82[2]});
-            Accum acc;
-            acc.e = {std::string(approx) == "f82" ? "f82(f0, f82)" : std::string(approx) + "(f0)",
-                     "conductor(n, k)",
-                     std::string(m.name) + fmt(": f0 = (%.3f, %.3f, %.3f)", f0[0], f0[1], f0[2]) +
-                         ", LoH in (0, 1]",
-                     "abs F",
-                     0,
-                     0,
-                     0,
-                     0,
-                     "",
-                     -1};
-            double rounding = 0;
-            for (int ch = 0; ch < 3; ++ch) {
-                std::vector<double> a = eval(lib, approx, ap, fp, ch);
-                std::vector<double> r = eval(lib, "conductor", p, fp, ch);
-                for (size_t i = 0; i < fp.size(); ++i)
-                    acc.add(a[i], r[i], fmt("channel %.0f, LoH %.4f", ch, cs[i]));
-                rounding = std::max(rounding, roundingError(approx, ap, fp, ch));
-            }
-            acc.e.rounding_max_abs = rounding;
-            out.push_back(acc.done());
         }
     }
 

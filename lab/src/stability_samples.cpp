@@ -222,9 +222,10 @@ SampleSet stabilitySamples(const Function& fn, const std::string& region, size_t
                 rec[lay.offset[rough]] =
                     static_cast<float>(lab::valueForAlpha(Role::Roughness, alpha));
         };
+        // Every parameter of the role (a reflectance only at normal incidence: f0).
         auto setRole = [&](Role role, double value) {
             for (size_t p = 0; p < fn.params.size(); ++p)
-                if (fn.params[p].role == role)
+                if (fn.params[p].role == role && fn.params[p].reflectance_at == 1)
                     for (uint32_t c = 0; c < fn.params[p].lanes(); ++c)
                         rec[lay.offset[p] + c] = static_cast<float>(value);
         };

@@ -14,6 +14,8 @@
 #include <set>
 #include <sstream>
 
+#include "facet/program.h"
+
 using namespace facet::energy;
 
 namespace {
@@ -430,6 +432,65 @@ TEST(EnergyLab, ApproximationErrorsMatchIndependentChecks) {
         EXPECT_GT(e.samples, 0u) << e.approximation;
         EXPECT_LE(e.rms_abs, e.max_abs + 1e-300) << e.approximation;
     }
+}
+
+// A user's Fresnel terms get the references a library term gets, from their roles alone: an
+// exact conductor of their own (@role(ior) n, @role(extinction) k: pbrt's closed form, written
+// here) is checked against complex Snell's law, and an F of two reflectances, one taken at
+// LoH = 1/2 (@role(reflectance, at = 0.5)), is fitted to it per metal with fh = the exact F at
+// 1/2. The expected error is recomputed here over the report's grid (midpoints of 256 cells of
+// LoH and 1) from the independent fresnelConductorExact: the term returns fh, so its error is
+// |F(1/2) - F(LoH)|. Fitting fh at normal incidence instead would be off by F(1) - F(1/2).
+TEST(EnergyLab, AUsersFresnelTermsAreComparedByTheirRoles) {
+    auto prog = facet::loadProgramFromText("mine.facet", R"(
+/// A user's exact conductor (pbrt-v3, FrConductor).
+term F my_conductor(@role(ior) n: rgb in [0.1, 3], @role(extinction) k: rgb in [0, 5]) {
+    let c = LoH
+    let c2 = c * c
+    let s2 = 1 - c2
+    let t0 = n * n - k * k - s2
+    let a2b2 = sqrt(t0 * t0 + 4 * n * n * k * k)
+    let a = sqrt(0.5 * (a2b2 + t0))
+    let rs = (a2b2 + c2 - 2 * a * c) / (a2b2 + c2 + 2 * a * c)
+    let t3 = c2 * a2b2 + s2 * s2
+    let rp = rs * (t3 - 2 * a * c * s2) / (t3 + 2 * a * c * s2)
+    return 0.5 * (rp + rs)
+}
+
+/// The reflectance at LoH = 1/2, everywhere.
+term F my_half(@role(reflectance) f0: rgb in [0, 1], @role(reflectance, at = 0.5) fh: rgb in [0, 1]) {
+    return fh + 0 * f0
+}
+)");
+    const auto user = Library::fromProgram(std::move(prog), false);
+    const auto errs = approximationErrors(*user);
+    auto rows = [&](const std::string& a, const std::string& r) {
+        std::vector<const ApproximationError*> out;
+        for (const ApproximationError& e : errs)
+            if (e.approximation == a && e.reference == r) out.push_back(&e);
+        return out;
+    };
+    const auto exact = rows("my_conductor(n, k) (library)",
+                            "Fresnel equations (independent, complex Snell's law)");
+    ASSERT_EQ(exact.size(), 1u);
+    EXPECT_LT(exact[0]->max_abs, 1e-12);  // the textbook form cancels a little for silver
+    const auto fits = rows("my_half(f0, fh)", "my_conductor(n, k)");
+    ASSERT_EQ(fits.size(), metals().size());
+    for (size_t i = 0; i < metals().size(); ++i) {
+        const Metal& m = metals()[i];
+        EXPECT_EQ(fits[i]->domain.rfind(m.name, 0), 0u) << fits[i]->domain;
+        double worst = 0;
+        for (int ch = 0; ch < 3; ++ch) {
+            const double fh = fresnelConductorExact(0.5, m.n[ch], m.k[ch]);
+            for (int j = 0; j <= 256; ++j) {
+                const double c = j < 256 ? (j + 0.5) / 256 : 1.0;
+                worst = std::max(worst, std::fabs(fh - fresnelConductorExact(c, m.n[ch], m.k[ch])));
+            }
+        }
+        EXPECT_NEAR(fits[i]->max_abs, worst, 1e-12) << m.name;
+    }
+    // Nothing else: neither term approximates a dielectric.
+    EXPECT_EQ(errs.size(), 1 + metals().size());
 }
 
 // The compiled double batch and the IR interpreter agree (the same IR, the same operations).

@@ -53,10 +53,14 @@ enum class Role : uint8_t {
     Exponent,     // a cosine-power exponent n; width 1 / sqrt(n), Walter's alpha sqrt(2 / (n + 2))
     Angle,        // a slope angle in radians (Oren-Nayar sigma)
     Reflectance,  // a reflectance at normal incidence (f0)
-    Ior,          // a relative index of refraction
+    Ior,          // a relative index of refraction (of a conductor: its real part n)
+    Extinction,   // the extinction coefficient k of a complex index of refraction n + ik
     Albedo,       // a colour or albedo in [0, 1] scaling the result
 };
 const char* roleName(Role r);
+/// The role as written in `@role(...)`: "reflectance, at = 0.142857" for a reflectance not at
+/// normal incidence.
+std::string roleText(Role r, double reflectance_at);
 
 /// An annotation as written: `@name` or `@name(arg, ...)` (each arg a name, a number or a
 /// string), kept for positioned errors.
@@ -139,6 +143,7 @@ struct TermParam {
     bool has_range = false;  // the domain the term is defined on (sampling, the lab)
     double lo = 0, hi = 0;
     Role role = Role::None;
+    double reflectance_at = 1;  // @role(reflectance, at = c): the LoH it is taken at
     std::vector<Annotation> annotations;
 };
 
@@ -167,6 +172,7 @@ struct ModelParam {
     ExprPtr default_value;
     double value[3] = {0, 0, 0};  // the default, evaluated by the checker (bool: 0 or 1)
     Role role = Role::None;
+    double reflectance_at = 1;  // @role(reflectance, at = c): the LoH it is taken at
     std::vector<Annotation> annotations;
 };
 

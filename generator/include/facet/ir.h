@@ -83,6 +83,9 @@ struct IrParam {
     double lo = 0, hi = 0;
     double default_value[3] = {0, 0, 0};
     Role role = Role::None;  // its declared @role (docs/LANGUAGE.md, "Traits")
+    /// A reflectance's cosine: the value is F at LoH = reflectance_at (1: normal incidence,
+    /// f0; `@role(reflectance, at = c)`).
+    double reflectance_at = 1;
     uint32_t lanes() const { return type == Type::Rgb ? 3 : 1; }
 };
 

@@ -71,12 +71,13 @@ std::vector<Source> mapParams(const Function& a, const Function& r,
                               const std::pair<std::string, double>* setting, std::string* words) {
     const RecordLayout rl = RecordLayout::of(r);
     std::vector<Source> out;
-    std::map<Role, int> seen;  // per role, how many of a's parameters took one already
+    // Per role (a reflectance per LoH), how many of a's parameters took one already.
+    std::map<std::pair<Role, double>, int> seen;
     for (const IrParam& p : a.params) {
         Source s;
         std::copy(p.default_value, p.default_value + 3, s.value);
         std::string how = p.name + " = default";
-        const int ordinal = seen[p.role]++;
+        const int ordinal = seen[{p.role, p.reflectance_at}]++;
         if (setting && setting->first == p.name) {
             s.value[0] = s.value[1] = s.value[2] = setting->second;
             how = p.name + " = " + [&] {
@@ -88,8 +89,9 @@ std::vector<Source> mapParams(const Function& a, const Function& r,
             int k = 0, found = -1, ior = -1;
             for (size_t j = 0; j < r.params.size(); ++j) {
                 const IrParam& q = r.params[j];
-                const bool same = p.role == Role::None ? q.role == Role::None && q.name == p.name
-                                                       : q.role == p.role;
+                const bool same = p.role == Role::None
+                                      ? q.role == Role::None && q.name == p.name
+                                      : q.role == p.role && q.reflectance_at == p.reflectance_at;
                 if (same && (p.role == Role::None || k++ == ordinal) && found < 0 &&
                     (q.type == p.type || q.type == Type::Float))
                     found = static_cast<int>(j);
@@ -100,7 +102,7 @@ std::vector<Source> mapParams(const Function& a, const Function& r,
                 s.from = rl.offset[found];
                 s.broadcast = r.params[found].type == Type::Float && p.type == Type::Rgb;
                 how = p.name + " = " + r.params[found].name;
-            } else if (p.role == Role::Reflectance && ior >= 0) {
+            } else if (p.role == Role::Reflectance && p.reflectance_at == 1 && ior >= 0) {
                 s.kind = Source::F0FromIor;
                 s.from = rl.offset[ior];
                 how = p.name + " = ((" + r.params[ior].name + " - 1) / (" + r.params[ior].name +
