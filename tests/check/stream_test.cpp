@@ -104,6 +104,19 @@ TEST(Stream, MaxRelUsesTheFloorOfTheWholeStream) {
     EXPECT_NEAR(acc.finish().max_rel, 1e-10 / 1e-6, 1e-12);
 }
 
+TEST(Stream, MaxRelKeepsALaterLargerDifferenceOfASmallerRatio) {
+    // A: |a - b| = 1e-6 at b = 1e-5 (ratio 0.1), then B: 1e-4 at b = 1e-2 (ratio 0.01), then
+    // b = 1e3, equal, which sets the floor to 1e-6 x 1e3 = 1e-3. By the definition, A gives
+    // 1e-6 / max(1e-5, 1e-3) = 1e-3 and B 1e-4 / max(1e-2, 1e-3) = 1e-2: B's, though its ratio
+    // was the smaller when it came (a point is dropped only where one with at least its
+    // difference and its ratio was seen).
+    std::vector<double> b = {1e-5, 1e-2, 1e3}, a = {1e-5 + 1e-6, 1e-2 + 1e-4, 1e3};
+    std::vector<double> allowed(3, 1.0);
+    PairAccumulator acc(Backend::Cpu, Backend::Reference, "");
+    acc.add(0, 3, a.data(), b.data(), allowed.data(), nullptr, nullptr, 0, nullptr);
+    EXPECT_NEAR(acc.finish().max_rel, 1e-2, 1e-12);
+}
+
 TEST(Stream, MaxRelIsTheWholeStreamsInOnePassWhateverTheOrder) {
     // |b| over 30 decades, differences over 20, with the stream's largest |b| placed first,
     // last or nowhere special: the streamed max_rel (one pass, the floor known only at the end)

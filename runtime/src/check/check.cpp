@@ -496,6 +496,11 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     // In the first chunk where they differ it takes the figures so far and is compared from
     // there on.
     std::vector<int> follows(pairs.size(), -1);
+    // Two float backends on a model without transcendentals: identical floats, no unstable
+    // branch between them (pairTolerances' third case), so no allowances are written.
+    auto exactPair = [&](const CheckPair& p) {
+        return backendInfo(p.b).is_float && !out->transcendental;
+    };
     for (size_t k = 0; k < pairs.size() && opts_.share_equal_pairs; ++k)
         for (size_t q = 0; q < k && !backendInfo(pairs[k].b).is_float; ++q)
             if (pairs[q].b == pairs[k].b && follows[q] < 0) {
@@ -538,6 +543,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
         // Per-value tolerances from first-order error bounds (judge.h).
         double tb = now();
         for (size_t k = 0; k < pairs.size(); ++k) {  // every entry is written below
+            if (exactPair(pairs[k])) continue;
             allowed[k].resize(n * 3);
             unstable[k].resize(n * 3);
         }
@@ -553,6 +559,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
                 follows[k] = -1;
             }
             if (follows[k] >= 0) continue;  // not compared: no tolerances
+            if (exactPair(p)) continue;     // every allowance 0: none stored
             pairTolerances(bb, n, table_of[static_cast<size_t>(p.a)],
                            backendInfo(p.b).is_float
                                ? static_cast<int>(table_of[static_cast<size_t>(p.b)])
@@ -581,9 +588,10 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
         for (size_t k = 0; k < pairs.size(); ++k) {
             if (follows[k] >= 0) continue;
             const CheckPair& p = pairs[k];
-            const bool exact_pair = backendInfo(p.b).is_float && !out->transcendental;
+            const bool exact_pair = exactPair(p);
             acc[k].add(first, n * 3, values[static_cast<size_t>(p.a)].data(),
-                       values[static_cast<size_t>(p.b)].data(), allowed[k].data(),
+                       values[static_cast<size_t>(p.b)].data(),
+                       exact_pair ? nullptr : allowed[k].data(),
                        exact_pair ? nullptr : unstable[k].data(), s.data.data(), s.stride,
                        s.region.empty() ? nullptr : s.region.data());
         }

@@ -66,6 +66,9 @@ void PairAccumulator::noteRelative(double diff, double abs_b) {
         return;
     }
     const RelPoint p{diff, abs_b, diff / abs_b};
+    // Dominated by the front's last point (its largest difference, its smallest ratio): most
+    // values are, and the search below would find the same.
+    if (!rel_front_.empty() && rel_front_.back().diff >= diff && rel_front_.back().r >= p.r) return;
     auto at = std::lower_bound(rel_front_.begin(), rel_front_.end(), diff,
                                [](const RelPoint& x, double d) { return x.diff < d; });
     if (at != rel_front_.end() && at->r >= p.r) return;  // dominated
@@ -89,10 +92,10 @@ void PairAccumulator::add(size_t first_sample, size_t n, const double* a, const 
     std::vector<PairAccumulator> later(parts - 1, PairAccumulator(r_.a, r_.b, ""));
     forEachPart(samples, parts, [&](size_t p, size_t lo, size_t hi) {
         PairAccumulator& into = p == 0 ? *this : later[p - 1];
-        into.addSerial(first_sample + lo, (hi - lo) * 3, a + lo * 3, b + lo * 3,
-                       allowed_abs + lo * 3, unstable ? unstable + lo * 3 : nullptr,
-                       records ? records + lo * stride : nullptr, stride,
-                       regions ? regions + lo : nullptr);
+        into.addSerial(
+            first_sample + lo, (hi - lo) * 3, a + lo * 3, b + lo * 3,
+            allowed_abs ? allowed_abs + lo * 3 : nullptr, unstable ? unstable + lo * 3 : nullptr,
+            records ? records + lo * stride : nullptr, stride, regions ? regions + lo : nullptr);
     });
     for (const PairAccumulator& part : later) merge(part);
 }
@@ -124,14 +127,14 @@ void PairAccumulator::addSerial(size_t first_sample, size_t n, const double* a, 
                                 const float* records, uint32_t stride, const uint8_t* regions) {
     r_.values += n;
     for (size_t i = 0; i < n; ++i) {
+        const double allowed = allowed_abs ? allowed_abs[i] : 0.0;
         // The same finite value on both sides (lavapipe and the CPU agree bit for bit on every
         // model of + - * / sqrt): what the general case below records for it, without its
         // work: distance 0, no relative error, within any tolerance, nothing to keep.
-        if (std::memcmp(&a[i], &b[i], sizeof(double)) == 0 && std::isfinite(a[i]) &&
-            allowed_abs[i] >= 0) {
+        if (std::memcmp(&a[i], &b[i], sizeof(double)) == 0 && std::isfinite(a[i]) && allowed >= 0) {
             largest_b_ = std::max(largest_b_, std::fabs(b[i]));
             if (unstable && unstable[i]) ++r_.unstable;
-            if (allowed_abs[i] > 0) r_.bounded = true;
+            if (allowed > 0) r_.bounded = true;
             ++exact_[0];
             continue;
         }
@@ -155,11 +158,10 @@ void PairAccumulator::addSerial(size_t first_sample, size_t n, const double* a, 
                 r_.max_ulp = std::max(r_.max_ulp, dist);
                 noteRelative(diff, std::fabs(b[i]));
             }
-            const bool ok =
-                allowed_abs[i] == 0 ? fa == fb || (fa == 0 && fb == 0) : diff <= allowed_abs[i];
-            if (allowed_abs[i] > 0) {
+            const bool ok = allowed == 0 ? fa == fb || (fa == 0 && fb == 0) : diff <= allowed;
+            if (allowed > 0) {
                 r_.bounded = true;
-                r_.max_over_bound = std::max(r_.max_over_bound, diff / allowed_abs[i]);
+                r_.max_over_bound = std::max(r_.max_over_bound, diff / allowed);
             }
             if (!ok) {
                 ++r_.over_tolerance;
@@ -174,11 +176,11 @@ void PairAccumulator::addSerial(size_t first_sample, size_t n, const double* a, 
         const size_t sample = first_sample + chunk_sample;
         const int channel = static_cast<int>(i % 3);
         if (failed)
-            keep(&fails_, true, {sample, channel, a[i], b[i], allowed_abs[i], u, 0, {}}, records,
-                 stride, chunk_sample, regions);
+            keep(&fails_, true, {sample, channel, a[i], b[i], allowed, u, 0, {}}, records, stride,
+                 chunk_sample, regions);
         if (dist != 0 && (largest_.size() < kWorst || dist > largest_.back().ulp))
-            keep(&largest_, false, {sample, channel, a[i], b[i], allowed_abs[i], dist, 0, {}},
-                 records, stride, chunk_sample, regions);
+            keep(&largest_, false, {sample, channel, a[i], b[i], allowed, dist, 0, {}}, records,
+                 stride, chunk_sample, regions);
     }
 }
 

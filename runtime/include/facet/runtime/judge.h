@@ -167,11 +167,12 @@ class PairAccumulator {
     PairAccumulator(Backend a, Backend b, std::string tolerance_words);
     /// The next `n` values of the stream (3 per sample: r, g, b), starting at sample
     /// `first_sample`. `allowed_abs[i]` is the absolute tolerance of value i (0 = the two must be
-    /// identical floats). Values whose `unstable` flag is set (may be null) are checked but not
-    /// counted in the ulp and relative-error statistics. `records` (may be null) holds the
-    /// chunk's samples, `stride` floats each, `regions` (may be null) their regions. A long run
-    /// is split over `threads` threads (0: every core) at sample boundaries, each part into an
-    /// accumulator of its own, merged in stream order: the report is the same for any split.
+    /// identical floats; a null `allowed_abs`: 0 for every value). Values whose `unstable` flag is
+    /// set (may be null) are checked but not counted in the ulp and relative-error statistics.
+    /// `records` (may be null) holds the chunk's samples, `stride` floats each, `regions` (may be
+    /// null) their regions. A long run is split over `threads` threads (0: every core) at sample
+    /// boundaries, each part into an accumulator of its own, merged in stream order: the report is
+    /// the same for any split.
     void add(size_t first_sample, size_t n, const double* a, const double* b,
              const double* allowed_abs, const uint8_t* unstable, const float* records,
              uint32_t stride, const uint8_t* regions, unsigned threads = 0);
