@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "facet/emit.h"
+#include "facet/format.h"
 #include "facet/lower.h"
 #include "facet/passes.h"
 
@@ -51,13 +52,6 @@ static std::string firstLine(const std::string& s) {
     return s.substr(0, s.find('\n'));
 }
 
-static std::string num(double v) {
-    std::ostringstream s;
-    s.precision(6);
-    s << v;
-    return s.str();
-}
-
 std::string listProgram(const Program& p, ListScope scope) {
     std::ostringstream out;
     auto keep = [&](const SourceFile* f) { return inListScope(p, f, scope); };
@@ -68,7 +62,8 @@ std::string listProgram(const Program& p, ListScope scope) {
         for (size_t i = 0; i < t->params.size(); ++i) {
             const TermParam& tp = t->params[i];
             out << (i ? ", " : "") << tp.name << ": " << typeName(tp.type);
-            if (tp.has_range) out << " in [" << num(tp.lo) << ", " << num(tp.hi) << "]";
+            if (tp.has_range)
+                out << " in [" << sigDigits(tp.lo, 6) << ", " << sigDigits(tp.hi, 6) << "]";
         }
         out << ") -> " << typeName(t->type) << (t->vis ? "  [vis]" : "") << "\n";
         if (!t->doc.empty()) out << "        " << firstLine(t->doc) << "\n";
@@ -80,15 +75,16 @@ std::string listProgram(const Program& p, ListScope scope) {
         if (!m->doc.empty()) out << "        " << firstLine(m->doc) << "\n";
         for (const ModelParam& mp : m->params) {
             out << "        param " << mp.name << ": " << typeName(mp.type);
-            if (mp.has_range) out << " in [" << num(mp.lo) << ", " << num(mp.hi) << "]";
+            if (mp.has_range)
+                out << " in [" << sigDigits(mp.lo, 6) << ", " << sigDigits(mp.hi, 6) << "]";
             out << " = ";
             if (mp.type == Type::Rgb)
-                out << "(" << num(mp.value[0]) << ", " << num(mp.value[1]) << ", "
-                    << num(mp.value[2]) << ")";
+                out << "(" << sigDigits(mp.value[0], 6) << ", " << sigDigits(mp.value[1], 6) << ", "
+                    << sigDigits(mp.value[2], 6) << ")";
             else if (mp.type == Type::Bool)
                 out << (mp.value[0] != 0 ? "true" : "false");
             else
-                out << num(mp.value[0]);
+                out << sigDigits(mp.value[0], 6);
             if (mp.role != Role::None)
                 out << "  @role(" << roleText(mp.role, mp.reflectance_at) << ")";
             out << "\n";
@@ -114,7 +110,7 @@ std::string listProgram(const Program& p, ListScope scope) {
         if (!any) out << "Scenes:\n";
         any = true;
         out << "  " << s->name << ": " << s->materials.size() << " materials";
-        if (s->has_tolerance) out << ", tolerance " << num(s->tolerance);
+        if (s->has_tolerance) out << ", tolerance " << sigDigits(s->tolerance, 6);
         out << "\n";
     }
     return out.str();

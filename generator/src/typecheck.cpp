@@ -5,19 +5,13 @@
 #include <sstream>
 
 #include "facet/builtins.h"
+#include "facet/format.h"
 #include "facet/program.h"
 #include "facet/suggest.h"
 
 namespace facet {
 
 namespace {
-
-std::string fmtNum(double v) {
-    std::ostringstream s;
-    s.precision(9);
-    s << v;
-    return s.str();
-}
 
 /// Names visible in one body: parameters, then lets in order.
 template <typename Map>
@@ -170,9 +164,9 @@ class TypeChecker {
         for (int c = 0; c < n; ++c)
             if (!(v[c] >= p.lo && v[c] <= p.hi))
                 throw CompileError(e.kind == Expr::Kind::Tuple ? e.args[c]->loc : e.loc,
-                                   std::string(what) + " of '" + p.name + "' is " + fmtNum(v[c]) +
-                                       ", outside its range [" + fmtNum(p.lo) + ", " +
-                                       fmtNum(p.hi) + "]");
+                                   std::string(what) + " of '" + p.name + "' is " +
+                                       sigDigits(v[c], 9) + ", outside its range [" +
+                                       sigDigits(p.lo, 9) + ", " + sigDigits(p.hi, 9) + "]");
     }
 
     void coerce(const Expr& e, Type have, Type want, const std::string& what) {
@@ -248,8 +242,8 @@ class TypeChecker {
                     if (mp.has_range && (r.lo < mp.lo || r.hi > mp.hi))
                         throw CompileError(r.loc, "the domain's range of '" + r.name +
                                                       "' must lie inside model '" + m->name +
-                                                      "''s range [" + fmtNum(mp.lo) + ", " +
-                                                      fmtNum(mp.hi) + "]");
+                                                      "''s range [" + sigDigits(mp.lo, 9) + ", " +
+                                                      sigDigits(mp.hi, 9) + "]");
                 }
             if (!found)
                 throw CompileError(r.loc, "no model listed in scene '" + s.name +

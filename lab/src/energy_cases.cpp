@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "facet/format.h"
 #include "facet/lab/energy.h"
 #include "facet/layout.h"
 #include "facet/lower.h"
@@ -145,12 +146,6 @@ std::function<std::vector<double>(double, double)> modelKinks(const Library& lib
     return {};
 }
 
-std::string g4(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", v);
-    return b;
-}
-
 bool derivedTerm(const Function& fn, const char* kind) {
     return fn.kind == Function::Kind::Term && fn.term_kind == kind &&
            fn.traits.unguarded_of.empty();
@@ -258,8 +253,9 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
             for (const auto& [k, v] : tr.approximation_settings) {
                 auto set = base;
                 set.push_back({k, v});
-                add(fn.name + " " + k + "=" + g4(v), group, fn, sweep, Claim::Approximation,
-                    "approximates " + tr.approximates + " (" + k + " = " + g4(v) + ")",
+                add(fn.name + " " + k + "=" + sigDigits(v, 6), group, fn, sweep,
+                    Claim::Approximation,
+                    "approximates " + tr.approximates + " (" + k + " = " + sigDigits(v, 6) + ")",
                     singleAt(fn.name, set, sname), centreOf(ref->traits.lobe), tr.lobe_width);
             }
         }

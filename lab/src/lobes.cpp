@@ -67,7 +67,7 @@ std::string polarSvg(const std::string& title, const std::string& note,
         o << "<path d=\"M " << num(cx - s) << ' ' << num(cy) << " A " << num(s) << ' ' << num(s)
           << " 0 0 1 " << num(cx + s) << ' ' << num(cy) << "\" fill=\"none\" stroke=\"#ddd\"/>\n";
         o << "<text x=\"" << num(cx + s) << "\" y=\"" << num(cy + 14)
-          << "\" text-anchor=\"middle\" font-size=\"10\">" << svg::sig(r, 3) << "</text>\n";
+          << "\" text-anchor=\"middle\" font-size=\"10\">" << sigDigits(r, 3) << "</text>\n";
     }
     for (int a = -90; a <= 90; a += 15) {
         o << ray(a, "stroke=\"#eee\"");

@@ -6,19 +6,13 @@
 #include <sstream>
 
 #include "facet/files.h"
+#include "facet/format.h"
 #include "facet/lab/stability.h"
 #include "facet/source.h"
 
 namespace facet::rt {
 
 namespace {
-
-std::string num(double v) {
-    if (v == 0) return "0";
-    char b[32];
-    std::snprintf(b, sizeof b, "%.2g", v);
-    return b;
-}
 
 std::string counts(const StabilityCell& c) {
     if (c.clean()) return "ok";
@@ -57,7 +51,7 @@ std::string stabilityMarkdown(const StabilityMatrix& m) {
     o << m.samples_per_region << " samples per region, seed " << m.seed << "; backends:";
     for (const std::string& b : m.backends)
         o << " " << b << (b == "vulkan" && !m.device.empty() ? " (" + m.device + ")" : "");
-    o << "; " << num(m.seconds) << " s.\n\n";
+    o << "; " << sigDigits(m.seconds, 2) << " s.\n\n";
     o << "Errors: " << kErrorWords << ".\n\n";
     o << "## Regions\n\n| region | samples |\n|---|---|\n";
     for (const std::string& r : stabilityRegionNames())
@@ -103,7 +97,7 @@ std::string stabilityMarkdown(const StabilityMatrix& m) {
         for (size_t b = 0; b < m.backends.size() && i + b < m.cells.size(); ++b) {
             const StabilityCell& c = m.cells[i + b];
             o << " " << counts(c) << (c.outside_domain && !c.clean() ? " (outside domain)" : "")
-              << " | " << (c.backend == "reference" ? "-" : num(c.max_rel)) << " |";
+              << " | " << (c.backend == "reference" ? "-" : sigDigits(c.max_rel, 2)) << " |";
         }
         o << "\n";
     }
@@ -174,7 +168,7 @@ bool writeStabilityReport(const std::string& dir, const StabilityMatrix& m,
             md += "| [`" + h.function + "`](heatmaps/" + h.function + ".svg) | " + h.kind + " | " +
                   h.x_axis + " | " + h.y_axis + " | " + std::to_string(h.nan) + " | " +
                   std::to_string(h.inf) + " | " + std::to_string(h.negative) + " | " +
-                  num(h.max_rel) + " |\n";
+                  sigDigits(h.max_rel, 2) + " |\n";
             hm.push_back({{"function", h.function},
                           {"kind", h.kind},
                           {"file", "heatmaps/" + h.function + ".png"},

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "facet/escape.h"
+#include "facet/format.h"
 
 namespace facet::svg {
 
@@ -15,13 +16,6 @@ namespace facet::svg {
 inline std::string num(double v) {
     char b[32];
     std::snprintf(b, sizeof b, "%.2f", v);
-    return b;
-}
-
-/// `v` with `digits` significant digits (%g).
-inline std::string sig(double v, int digits) {
-    char b[48];
-    std::snprintf(b, sizeof b, "%.*g", digits, v);
     return b;
 }
 

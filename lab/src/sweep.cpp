@@ -66,10 +66,10 @@ std::string sweepMarkdown(const std::vector<SweepRow>& rows, size_t count, uint6
         md += "| `" + r.function + "`" + (r.unguarded ? " (unguarded)" : "") + " | " + r.kind +
               " | " + pair(r.device.nan, r.cpu.nan) + " | " + pair(r.device.inf, r.cpu.inf) +
               " | " + pair(r.device.negative, r.cpu.negative) + " | " +
-              svg::sig(r.device.max_value, 3) + " | " +
-              (r.device.max_error < 0 ? "-" : svg::sig(r.device.max_error, 3)) + " | " +
+              sigDigits(r.device.max_value, 3) + " | " +
+              (r.device.max_error < 0 ? "-" : sigDigits(r.device.max_error, 3)) + " | " +
               (r.device.max_error > 0 ? std::to_string(r.device.worst_index) : "-") + " | " +
-              svg::sig(r.seconds, 3) + " |\n";
+              sigDigits(r.seconds, 3) + " |\n";
     }
     return md;
 }

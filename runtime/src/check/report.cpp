@@ -4,23 +4,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "facet/format.h"
 #include "facet/runtime/check.h"
 
 namespace facet::rt {
 
 namespace {
-
-std::string g9(double v) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    return buf;
-}
-
-std::string g3(double v) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.3g", v);
-    return buf;
-}
 
 std::string ulpText(const PairReport& p) {
     return std::to_string(p.max_ulp) + " / " + (p.p99_exact ? "" : "<=") +
@@ -81,7 +70,8 @@ std::string formatCheckTable(const std::vector<ModelCheck>& checks) {
             std::snprintf(cell, sizeof cell, " %15s", p ? ulpText(*p).c_str() : "-");
             line += cell;
             if (!backendInfo(q.b).is_float) {
-                std::snprintf(cell, sizeof cell, " %11s", p ? g3(p->max_rel).c_str() : "-");
+                std::snprintf(cell, sizeof cell, " %11s",
+                              p ? sigDigits(p->max_rel, 3).c_str() : "-");
                 line += cell;
             }
         }
@@ -93,7 +83,7 @@ std::string formatCheckTable(const std::vector<ModelCheck>& checks) {
 
 static std::string recordRow(const std::vector<float>& r) {
     std::string row;
-    for (size_t c = 0; c < r.size(); ++c) row += (c ? "," : "") + g9(r[c]);
+    for (size_t c = 0; c < r.size(); ++c) row += (c ? "," : "") + sigDigits(r[c], 9);
     return row;
 }
 
@@ -111,11 +101,12 @@ std::string formatWorstSamples(const ModelCheck& c) {
         static const char* ch = "rgb";
         for (const auto& w : p.worst) {
             out << "    sample " << w.sample << " [" << regionName(static_cast<Region>(w.region))
-                << "] f." << ch[w.channel] << ": " << a << " " << g9(w.a) << ", " << b << " "
-                << g9(w.b) << " ("
+                << "] f." << ch[w.channel] << ": " << a << " " << sigDigits(w.a, 9) << ", " << b
+                << " " << sigDigits(w.b, 9) << " ("
                 << (w.ulp == UINT64_MAX ? std::string("NaN vs number")
                                         : std::to_string(w.ulp) + " ulp")
-                << ", allowed " << g9(w.allowed) << ")\n      " << recordRow(w.inputs) << "\n";
+                << ", allowed " << sigDigits(w.allowed, 9) << ")\n      " << recordRow(w.inputs)
+                << "\n";
         }
     }
     return out.str();
@@ -158,15 +149,16 @@ std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker
         o["worst"] = nlohmann::ordered_json::array();
         for (const auto& w : p.worst) {
             std::vector<double> rec(w.inputs.begin(), w.inputs.end());
-            o["worst"].push_back({{"sample", w.sample},
-                                  {"channel", w.channel},
-                                  {"region", regionName(static_cast<Region>(w.region))},
-                                  {"a", std::isfinite(w.a) ? nlohmann::ordered_json(w.a)
-                                                           : nlohmann::ordered_json(g9(w.a))},
-                                  {"b", std::isfinite(w.b) ? nlohmann::ordered_json(w.b)
-                                                           : nlohmann::ordered_json(g9(w.b))},
-                                  {"ulp", w.ulp == UINT64_MAX ? -1 : static_cast<int64_t>(w.ulp)},
-                                  {"inputs", rec}});
+            o["worst"].push_back(
+                {{"sample", w.sample},
+                 {"channel", w.channel},
+                 {"region", regionName(static_cast<Region>(w.region))},
+                 {"a", std::isfinite(w.a) ? nlohmann::ordered_json(w.a)
+                                          : nlohmann::ordered_json(sigDigits(w.a, 9))},
+                 {"b", std::isfinite(w.b) ? nlohmann::ordered_json(w.b)
+                                          : nlohmann::ordered_json(sigDigits(w.b, 9))},
+                 {"ulp", w.ulp == UINT64_MAX ? -1 : static_cast<int64_t>(w.ulp)},
+                 {"inputs", rec}});
         }
         return o;
     };

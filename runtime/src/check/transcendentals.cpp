@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "facet/format.h"
 #include "facet/runtime/spirv.h"
 #include "facet/runtime/vulkan.h"
 #include "facet_bounds.h"
@@ -124,15 +125,7 @@ TranscendentalErrors measureTranscendentals(Backend backend, const std::string& 
     return r;
 }
 
-namespace {
-
-std::string fmt(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", v);
-    return b;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string transcendentalMarkdown(const std::vector<TranscendentalErrors>& backends,
                                    const std::vector<TranscendentalEffect>& effects) {
@@ -149,10 +142,12 @@ std::string transcendentalMarkdown(const std::vector<TranscendentalErrors>& back
     for (const TranscendentalErrors& e : backends) {
         const double t[5] = {e.table.exp, e.table.exp2, e.table.log, e.table.log2, e.table.pow};
         md << "| " << backendName(e.backend) << " | " << e.device;
-        for (int f = 0; f < 5; ++f) md << " | " << e.max_ulp[f] << " (" << fmt(t[f]) << ")";
-        md << " | " << fmt(e.log_abs) << " (" << fmt(e.table.log_abs) << ") | " << fmt(e.log2_abs)
-           << " (" << fmt(e.table.log2_abs) << ") | " << e.pow_over << " | " << e.flushed << " | "
-           << (e.withinTable() ? "yes" : "**no**") << " |\n";
+        for (int f = 0; f < 5; ++f)
+            md << " | " << e.max_ulp[f] << " (" << sigDigits(t[f], 3) << ")";
+        md << " | " << sigDigits(e.log_abs, 3) << " (" << sigDigits(e.table.log_abs, 3) << ") | "
+           << sigDigits(e.log2_abs, 3) << " (" << sigDigits(e.table.log2_abs, 3) << ") | "
+           << e.pow_over << " | " << e.flushed << " | " << (e.withinTable() ? "yes" : "**no**")
+           << " |\n";
     }
     md << "\n(In brackets: the table's value.)\n\n## Their effect on the models that call them\n\n";
     if (effects.empty()) return md.str() + "No model calls exp, log or pow.\n";
@@ -164,9 +159,10 @@ std::string transcendentalMarkdown(const std::vector<TranscendentalErrors>& back
           "1e-6) | cpu max rel | ratio | vulkan p99 rel | cpu p99 rel |\n"
           "|---|---|---|---|---|---|\n";
     for (const TranscendentalEffect& m : effects)
-        md << "| " << m.model << " | " << fmt(m.vulkan_max_rel) << " | " << fmt(m.cpu_max_rel)
-           << " | " << (m.cpu_max_rel > 0 ? fmt(m.vulkan_max_rel / m.cpu_max_rel) : "–") << " | "
-           << fmt(m.vulkan_p99_rel) << " | " << fmt(m.cpu_p99_rel) << " |\n";
+        md << "| " << m.model << " | " << sigDigits(m.vulkan_max_rel, 3) << " | "
+           << sigDigits(m.cpu_max_rel, 3) << " | "
+           << (m.cpu_max_rel > 0 ? sigDigits(m.vulkan_max_rel / m.cpu_max_rel, 3) : "–") << " | "
+           << sigDigits(m.vulkan_p99_rel, 3) << " | " << sigDigits(m.cpu_p99_rel, 3) << " |\n";
     return md.str();
 }
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 
+#include "facet/format.h"
 #include "facet/layout.h"
 #include "facet/runtime/exact.h"
 #include "facet/runtime/parts.h"
@@ -210,11 +211,6 @@ AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
 
 namespace {
 
-std::string num(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", v);
-    return b;
-}
 std::string jnum(double v) {
     if (!std::isfinite(v)) return v != v ? "\"nan\"" : v > 0 ? "\"inf\"" : "\"-inf\"";
     char b[32];
@@ -241,11 +237,11 @@ std::string accuracyMarkdown(const std::vector<std::pair<std::string, AccuracyRe
     for (const auto& [name, rep] : reports)
         for (const AccuracyCell& c : rep.cells)
             s += "| " + name + " | " + backendName(c.backend) + " | " + c.region + " | " +
-                 std::to_string(c.values) + " | " + num(c.max_rel) + " | " + num(c.p99_rel) +
-                 " | " + num(c.max_kappa_u) + " | " +
+                 std::to_string(c.values) + " | " + sigDigits(c.max_rel, 3) + " | " +
+                 sigDigits(c.p99_rel, 3) + " | " + sigDigits(c.max_kappa_u, 3) + " | " +
                  (c.avoidable ? "**yes** (" + std::to_string(c.avoidable) + ")" : "no") + " | " +
-                 num(c.worst.got) + " / " + num(c.worst.exact) + ", " + num(c.worst.kappa_u) +
-                 " | `" + record(c.worst.inputs) + "` |\n";
+                 sigDigits(c.worst.got, 3) + " / " + sigDigits(c.worst.exact, 3) + ", " +
+                 sigDigits(c.worst.kappa_u, 3) + " | `" + record(c.worst.inputs) + "` |\n";
     return s;
 }
 

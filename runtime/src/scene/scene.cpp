@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "facet/emit.h"
+#include "facet/format.h"
 #include "facet/passes.h"
 #include "facet/runtime/exact.h"
 #include "facet/runtime/judge.h"
@@ -20,12 +21,6 @@
 namespace facet::rt {
 
 namespace {
-
-std::string g(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.6g", v);
-    return b;
-}
 
 // A term call of the model: where it is (which top-level lobe; SIZE_MAX for a `let`).
 struct Site {
@@ -80,7 +75,7 @@ std::vector<Alternative> alternatives(const Program& p, const Expr& call, const 
             out.push_back({a, mapped, {}, a->name});
         } else if (extras == 1) {
             for (const auto& [k, v] : a->traits.approximation_settings)
-                out.push_back({a, mapped, {v}, a->name + "(" + k + " = " + g(v) + ")"});
+                out.push_back({a, mapped, {v}, a->name + "(" + k + " = " + sigDigits(v, 6) + ")"});
         }
     }
     return out;
@@ -239,8 +234,9 @@ std::string cosines(const float* r) {
     double h[3] = {double(r[3]) + r[6], double(r[4]) + r[7], double(r[5]) + r[8]};
     const double len = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
     for (double& x : h) x /= len;
-    return "NoL " + g(dot(RecordLayout::kL, n)) + ", NoV " + g(dot(RecordLayout::kV, n)) +
-           ", NoH " + g(dot(RecordLayout::kN, h));
+    return "NoL " + sigDigits(dot(RecordLayout::kL, n), 6) + ", NoV " +
+           sigDigits(dot(RecordLayout::kV, n), 6) + ", NoH " +
+           sigDigits(dot(RecordLayout::kN, h), 6);
 }
 
 struct Measure {
@@ -423,16 +419,17 @@ bool planScene(const Program& p, const std::string& name, const SceneOptions& op
             if (!any) {
                 e.chosen = 0;
                 e.why = "no candidate inside the budget (the model as written: error " +
-                        g(w.error) + " > " + g(plan->tolerance) +
+                        sigDigits(w.error, 6) + " > " + sigDigits(plan->tolerance, 6) +
                         "): the model as written, over budget";
             } else if (e.chosen == 0) {
                 e.why = "the model as written is the cheapest inside the budget (" +
-                        std::to_string(c.spirv) + " SPIR-V instructions, error " + g(c.error) +
-                        " <= " + g(plan->tolerance) + ")";
+                        std::to_string(c.spirv) + " SPIR-V instructions, error " +
+                        sigDigits(c.error, 6) + " <= " + sigDigits(plan->tolerance, 6) + ")";
             } else {
                 e.why = "the cheapest inside the budget: " + std::to_string(c.spirv) +
                         " SPIR-V instructions against " + std::to_string(w.spirv) +
-                        " as written, error " + g(c.error) + " <= " + g(plan->tolerance);
+                        " as written, error " + sigDigits(c.error, 6) +
+                        " <= " + sigDigits(plan->tolerance, 6);
             }
         }
         // One shader for every entry of the model: the cheapest candidate (model-level cost)
@@ -565,14 +562,15 @@ std::string sceneMarkdown(const ScenePlan& plan, SceneShaders shaders) {
     std::ostringstream o;
     const SceneDecl& s = *plan.scene;
     o << "# Scene `" << s.name << "`\n\n";
-    o << "Budget: relative error " << g(plan.tolerance) << " with an absolute floor "
-      << g(plan.floor) << ": the error of a variant v is the largest (|v - f| + B(v)) / max(|f|, "
-      << g(plan.floor)
+    o << "Budget: relative error " << sigDigits(plan.tolerance, 6) << " with an absolute floor "
+      << sigDigits(plan.floor, 6)
+      << ": the error of a variant v is the largest (|v - f| + B(v)) / max(|f|, "
+      << sigDigits(plan.floor, 6)
       << ") over the samples and rgb channels, f the full model in double and B(v) the "
          "variant's float error bound (docs/SCENES.md).\n\n";
-    o << "Domain: NoV >= " << g(s.min_nov) << ", NoL >= " << g(s.min_nol);
+    o << "Domain: NoV >= " << sigDigits(s.min_nov, 6) << ", NoL >= " << sigDigits(s.min_nol, 6);
     for (const SceneRange& r : s.ranges)
-        o << ", " << r.name << " in [" << g(r.lo) << ", " << g(r.hi) << "]";
+        o << ", " << r.name << " in [" << sigDigits(r.lo, 6) << ", " << sigDigits(r.hi, 6) << "]";
     o << "; " << plan.options.samples << " samples per material (seed " << plan.options.seed
       << "), the generator's strata, directions below the least cosines moved onto the "
          "domain's edge.\n\n";
@@ -595,9 +593,10 @@ std::string sceneMarkdown(const ScenePlan& plan, SceneShaders shaders) {
         o << "|---|---|---|---|---|---|---|\n";
         for (size_t k = 0; k < e.candidates.size(); ++k) {
             const SceneCandidate& c = e.candidates[k];
-            o << "| " << (k == e.chosen ? "**" + c.name + "**" : c.name) << " | " << g(c.error)
-              << " | " << g(c.approx_error) << " | " << g(c.float_bound) << " | " << c.spirv
-              << " | " << c.ops << " | " << (c.within ? "yes" : "no") << " |\n";
+            o << "| " << (k == e.chosen ? "**" + c.name + "**" : c.name) << " | "
+              << sigDigits(c.error, 6) << " | " << sigDigits(c.approx_error, 6) << " | "
+              << sigDigits(c.float_bound, 6) << " | " << c.spirv << " | " << c.ops << " | "
+              << (c.within ? "yes" : "no") << " |\n";
         }
         o << "\n";
     }
