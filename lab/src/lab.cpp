@@ -92,11 +92,8 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
     // 2. Accuracy: every term and model on each float backend against the exact reference
     // (runtime accuracy.h), per region; the table in Markdown and JSON.
     {
-        rt::CheckOptions aopts = copts;
-        aopts.count = o.accuracy_count;
-        aopts.chunk = o.accuracy_count;
-        auto achecker = rt::Checker::create(aopts, error);
-        if (!achecker) return false;
+        // The same checker (one Vulkan device for the whole lab), with the stage's counts.
+        checker->setCount(o.accuracy_count, o.accuracy_count);
         std::vector<std::pair<std::string, rt::AccuracyReport>> table;
         std::vector<rt::TranscendentalEffect> effects;
         double ta = now();
@@ -106,7 +103,7 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
                 if (fn.kind == Function::Kind::TermVis) continue;  // its G term is judged
                 if (!o.model.empty() && fn.name != o.model) continue;
                 rt::ModelCheck mc;
-                if (!achecker->check(code, i, &mc, error)) return false;
+                if (!checker->check(code, i, &mc, error)) return false;
                 const bool exempt =
                     !fn.traits.unguarded_of.empty() || !fn.traits.unrewritten_of.empty();
                 if (mc.accuracy.fails() && !exempt) {
@@ -126,7 +123,7 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
         std::vector<rt::TranscendentalErrors> measured;
         const std::vector<float> ab = rt::transcendentalInputs(1 << 20, 12345);
         std::vector<float> got;
-        if (rt::VulkanContext* vk = achecker->vulkan()) {
+        if (rt::VulkanContext* vk = checker->vulkan()) {
             if (!rt::runTranscendentalsOnVulkan(*vk, ab, &got, error)) return false;
             measured.push_back(rt::measureTranscendentals(rt::Backend::Vulkan, vk->device().name,
                                                           rt::lavapipeUlps(), ab, got));

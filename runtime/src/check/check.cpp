@@ -172,6 +172,11 @@ bool prepareUnit(const Unit& u, bool builtin, const std::string& cache_dir, Unit
     return prepareUnits({u}, builtin, cache_dir, out, error, with_terms);
 }
 
+void Checker::setCount(size_t count, size_t chunk) {
+    opts_.count = count;
+    opts_.chunk = chunk == 0 ? 1 : chunk;
+}
+
 std::unique_ptr<Checker> Checker::create(const CheckOptions& options, std::string* error) {
     std::unique_ptr<Checker> c(new Checker());
     c->opts_ = options;

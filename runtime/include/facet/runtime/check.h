@@ -162,6 +162,11 @@ class Checker {
     /// reports a failure to compile as it does without this; the modules are the same.
     void compileShaders(const UnitCode& code);
 
+    /// The samples check() generates from here on: `count`, in chunks of `chunk` (0: 1), as
+    /// CheckOptions::count and ::chunk say at create(). For a second study with other counts on
+    /// the same Vulkan device (`facet lab`'s accuracy stage) without opening it again.
+    void setCount(size_t count, size_t chunk);
+
     /// Evaluates one function on `samples` with one backend.
     bool eval(const UnitCode& code, size_t index, const SampleSet& samples, Backend backend,
               std::vector<double>* out, std::string* error);
