@@ -264,6 +264,34 @@ TEST(Check, ShadersCompiledTogetherAreTheShadersCompiledAlone) {
     expectSame(user.code, 0);
 }
 
+// One checker for two studies (facet lab's stability and accuracy stages): after setCount it
+// checks what a checker created with those counts checks, pair for pair, accuracy included; a
+// checker that kept its first count would report 3000 other samples. (The chunk changes no
+// figure by design: Stream.*.)
+TEST(Check, ACheckerWithANewCountChecksWhatANewCheckerWould) {
+    auto prog = loadProgram({});
+    std::string err;
+    UnitCode code;
+    ASSERT_TRUE(prepareUnit(unitsOf(*prog, true)[0], true, "", &code, &err)) << err;
+    CheckOptions first = smallRun(3000), second = smallRun(5000);
+    first.chunk = 1000;
+    second.chunk = 5000;
+    auto reused = Checker::create(first, &err), fresh = Checker::create(second, &err);
+    ASSERT_TRUE(reused && fresh) << err;
+    const size_t i = code.f32.size() / 2;
+    ModelCheck before, x, y;
+    ASSERT_TRUE(reused->check(code, i, &before, &err)) << err;
+    EXPECT_EQ(before.samples, 3000u);
+    reused->setCount(5000, 5000);
+    ASSERT_TRUE(reused->check(code, i, &x, &err)) << err;
+    ASSERT_TRUE(fresh->check(code, i, &y, &err)) << err;
+    EXPECT_EQ(x.samples, 5000u);
+    expectSamePairs(x, y);
+    ASSERT_EQ(x.accuracy.cells.size(), y.accuracy.cells.size());
+    for (size_t c = 0; c < x.accuracy.cells.size(); ++c)
+        EXPECT_EQ(x.accuracy.cells[c].max_rel, y.accuracy.cells[c].max_rel) << c;
+}
+
 TEST(Check, CompiledUserFilesAreCachedByContent) {
     std::string err, cache = test::makeTempDir("facet_check");
     Tampered a, b;
