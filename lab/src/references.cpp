@@ -345,14 +345,12 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
             const std::string approx = af.name;
             for (const Metal& m : metals()) {
                 std::vector<double> p = {m.n[0], m.n[1], m.n[2], m.k[0], m.k[1], m.k[2]};
-                double f0[3];
+                double f0[3];  // the metal's, for the words (whatever the term takes)
+                for (int ch = 0; ch < 3; ++ch) f0[ch] = fresnelConductorExact(1, m.n[ch], m.k[ch]);
                 std::vector<double> ap;
                 for (const IrParam& q : af.params)
-                    for (int ch = 0; ch < 3; ++ch) {
-                        const double f = fresnelConductorExact(q.reflectance_at, m.n[ch], m.k[ch]);
-                        if (q.reflectance_at == 1) f0[ch] = f;
-                        ap.push_back(f);
-                    }
+                    for (int ch = 0; ch < 3; ++ch)
+                        ap.push_back(fresnelConductorExact(q.reflectance_at, m.n[ch], m.k[ch]));
                 Accum acc;
                 acc.e = {signature(af),
                          signature(rf),
