@@ -259,8 +259,9 @@ class TraitChecker {
                         throw CompileError(
                             g.loc, "'@" + a.name + "': parameter " + std::to_string(i + 1) +
                                        " of '" + g.text + "' ('" + theirs.name + "', role " +
-                                       roleName(theirs.role) + ") does not match '" + mine.name +
-                                       "' (role " + roleName(mine.role) + ")");
+                                       roleText(theirs.role, theirs.reflectance_at) +
+                                       ") does not match '" + mine.name + "' (role " +
+                                       roleText(mine.role, mine.reflectance_at) + ")");
                 }
                 std::set<std::string> set;
                 for (size_t i = 1; i < a.args.size(); ++i) {
