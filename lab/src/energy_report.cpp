@@ -84,7 +84,7 @@ EnergyReport runEnergyLab(const Library& lib, const EnergyLabOptions& opts) {
     rep.normalization = normalizationChecks(lib, opts.exponents, opts.quadrature, opts.theta_deg);
     rep.d_normalization = dNormalizationChecks(lib, opts.quadrature);
     rep.properties = functionProperties(lib);
-    rep.approximations = approximationErrors(lib);
+    rep.approximations = approximationErrors(lib, opts.references);
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return rep;
 }

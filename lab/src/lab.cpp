@@ -203,6 +203,10 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
     auto lib = energy::Library::fromProgram(std::move(prog), stdlib);
     energy::EnergyLabOptions eopts;
     eopts.only = o.model;
+    // A user's file: its approximations against the library's exact terms too.
+    const std::unique_ptr<energy::Library> references =
+        stdlib ? nullptr : energy::Library::standard();
+    eopts.references = references.get();
     energy::EnergyReport er = energy::runEnergyLab(*lib, eopts);
     if (!energy::writeEnergyReport(er, o.out_dir + "/energy", error)) return false;
     report->energy_cases = er.energy.size();

@@ -32,12 +32,38 @@ struct Point {
     Vec3 L, V;
 };
 
+// The functions the approximations are studied in, and the references they may name: a
+// user's file's own, then (for a user's file) the standard library's.
+struct Libs {
+    const Library& lib;
+    const Library* refs;
+    const Library* owner(const std::string& name) const {
+        if (lib.find(name)) return &lib;
+        return refs && refs->find(name) ? refs : nullptr;
+    }
+    const Function* find(const std::string& name) const {
+        const Library* l = owner(name);
+        return l ? l->find(name) : nullptr;
+    }
+    /// Every function of both, a name once (the file's own first).
+    std::vector<const Function*> all() const {
+        std::vector<const Function*> out;
+        for (const Function& f : lib.functions()) out.push_back(&f);
+        if (refs)
+            for (const Function& f : refs->functions())
+                if (!lib.find(f.name)) out.push_back(&f);
+        return out;
+    }
+};
+
 // Evaluates `name` with `params` at every point (lane `lane`).
-std::vector<double> eval(const Library& lib, const std::string& name,
+std::vector<double> eval(const Libs& libs, const std::string& name,
                          const std::vector<double>& params, const std::vector<Point>& pts,
                          int lane) {
+    const Library* owner = libs.owner(name);
+    if (!owner) throw std::runtime_error("references: no function '" + name + "'");
+    const Library& lib = *owner;
     const Function* fn = lib.find(name);
-    if (!fn) throw std::runtime_error("references: no function '" + name + "'");
     Brdf b;
     b.name = name;
     b.factors = {Factor{fn, params}};
@@ -228,7 +254,8 @@ double fresnelConductorExact(double ci, double n, double k) {
     return 0.5 * (std::norm(rs) + std::norm(rp));
 }
 
-std::vector<ApproximationError> approximationErrors(const Library& lib) {
+std::vector<ApproximationError> approximationErrors(const Library& lib, const Library* refs) {
+    const Libs libs{lib, refs};
     std::vector<ApproximationError> out;
     std::vector<double> cs;
     const std::vector<Point> fp = fresnelPoints(&cs);
@@ -249,7 +276,7 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
                "",
                -1};
         for (double ior : {1.33, 1.5, 2.4}) {
-            std::vector<double> v = eval(lib, fn.name, {ior}, fp, 0);
+            std::vector<double> v = eval(libs, fn.name, {ior}, fp, 0);
             for (size_t i = 0; i < fp.size(); ++i)
                 d.add(v[i], fresnelDielectricExact(cs[i], ior),
                       fmt("ior %.2f, LoH %.4f", ior, cs[i]));
@@ -272,7 +299,7 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
         for (const Metal& m : metals()) {
             std::vector<double> p = {m.n[0], m.n[1], m.n[2], m.k[0], m.k[1], m.k[2]};
             for (int ch = 0; ch < 3; ++ch) {
-                std::vector<double> v = eval(lib, fn.name, p, fp, ch);
+                std::vector<double> v = eval(libs, fn.name, p, fp, ch);
                 for (size_t i = 0; i < fp.size(); ++i)
                     c.add(v[i], fresnelConductorExact(cs[i], m.n[ch], m.k[ch]),
                           std::string(m.name) + fmt(" ch %.0f, LoH %.4f", ch, cs[i]));
@@ -286,7 +313,7 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
     // 1))^2.
     for (const Function& af : lib.functions()) {
         if (!approximation(af, "F")) continue;
-        const Function* rf = lib.find(af.traits.approximates);
+        const Function* rf = libs.find(af.traits.approximates);
         if (!rf || af.params.size() != 1 || rf->params.size() != 1 ||
             af.params[0].role != Role::Reflectance || rf->params[0].role != Role::Ior)
             continue;
@@ -307,8 +334,8 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
         for (int g = 0; g <= 40; ++g) iors.push_back(1 + 0.05 * g);
         for (size_t k = 0; k < iors.size(); ++k) {
             const double ior = iors[k], f0 = std::pow((ior - 1) / (ior + 1), 2);
-            std::vector<double> a = eval(lib, approx, {f0, f0, f0}, fp, 0);
-            std::vector<double> r = eval(lib, ref, {ior}, fp, 0);
+            std::vector<double> a = eval(libs, approx, {f0, f0, f0}, fp, 0);
+            std::vector<double> r = eval(libs, ref, {ior}, fp, 0);
             if (k < 5) {
                 Accum one;
                 one.e = {std::string(approx) + "(f0)",
@@ -340,7 +367,8 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
     // the exact F at its LoH (f0 at 1, F82's f82 at 1/7).
     for (const Function& af : lib.functions()) {
         if (!reflectancesOnly(af)) continue;
-        for (const Function& rf : lib.functions()) {
+        for (const Function* rfp : libs.all()) {
+            const Function& rf = *rfp;
             if (!complexIndex(rf)) continue;
             const std::string approx = af.name;
             for (const Metal& m : metals()) {
@@ -366,8 +394,8 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
                          -1};
                 double rounding = 0;
                 for (int ch = 0; ch < 3; ++ch) {
-                    std::vector<double> a = eval(lib, approx, ap, fp, ch);
-                    std::vector<double> r = eval(lib, rf.name, p, fp, ch);
+                    std::vector<double> a = eval(libs, approx, ap, fp, ch);
+                    std::vector<double> r = eval(libs, rf.name, p, fp, ch);
                     for (size_t i = 0; i < fp.size(); ++i)
                         acc.add(a[i], r[i], fmt("channel %.0f, LoH %.4f", ch, cs[i]));
                     rounding = std::max(rounding, roundingError(approx, ap, fp, ch));
@@ -388,7 +416,7 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
     };
     std::vector<Pair> pairs;  // every G declaring @approximates
     for (const Function& fn : lib.functions())
-        if (approximation(fn, "G") && lib.find(fn.traits.approximates))
+        if (approximation(fn, "G") && libs.find(fn.traits.approximates))
             pairs.push_back({fn.name, fn.traits.approximates, !fn.params.empty()});
     for (const Pair& pr : pairs) {
         std::vector<std::pair<double, double>> mu;
@@ -415,8 +443,8 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
             const double alpha = (ia + 0.5) / na;
             std::vector<double> prm;
             if (pr.alpha) prm = {alpha};
-            std::vector<double> a = eval(lib, pr.approx, prm, gp, 0);
-            std::vector<double> r = eval(lib, pr.ref, prm, gp, 0);
+            std::vector<double> a = eval(libs, pr.approx, prm, gp, 0);
+            std::vector<double> r = eval(libs, pr.ref, prm, gp, 0);
             for (size_t i = 0; i < gp.size(); ++i)
                 acc.add(a[i], r[i],
                         pr.alpha ? fmt("alpha %.3f, NoL %.4f, NoV %.4f", alpha, mu[i].first,
@@ -434,7 +462,7 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
     // points), evaluated at the peak (L = V = N, NoH = 1) where f is the factor itself.
     for (const Function& af : lib.functions()) {
         if (!approximation(af, "specular") || af.traits.approximation_settings.empty()) continue;
-        const Function* rf = lib.find(af.traits.approximates);
+        const Function* rf = libs.find(af.traits.approximates);
         if (!rf || rf->params.size() != 1 || rf->params[0].role != Role::Exponent) continue;
         const std::string approx = af.name, ref = rf->name;
         const std::vector<Point> peak = {{{0, 0, 1}, {0, 0, 1}}};
@@ -457,8 +485,8 @@ std::vector<ApproximationError> approximationErrors(const Library& lib) {
                 std::vector<double> ap = defaultsOf(af);
                 setParam(af, ap, af.params[0].name, n);
                 setParam(af, ap, kname, k);
-                const double a = eval(lib, approx, ap, peak, 0)[0];
-                const double r = eval(lib, ref, {n}, peak, 0)[0];
+                const double a = eval(libs, approx, ap, peak, 0)[0];
+                const double r = eval(libs, ref, {n}, peak, 0)[0];
                 const double rel = a / r - 1;
                 acc.add(a / r, 1.0, fmt("n %.4g (%+.4f)", n, rel));
                 if (std::fabs(rel) > std::fabs(signed_worst)) signed_worst = rel;

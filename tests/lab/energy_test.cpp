@@ -441,6 +441,38 @@ TEST(EnergyLab, ApproximationErrorsMatchIndependentChecks) {
 // 1/2. The expected error is recomputed here over the report's grid (midpoints of 256 cells of
 // LoH and 1) from the independent fresnelConductorExact: the term returns fh, so its error is
 // |F(1/2) - F(LoH)|. Fitting fh at normal incidence instead would be off by F(1) - F(1/2).
+// A user's file names the library's exact terms as its references: its Schlick, written as
+// the library's, is compared with the library's exact dielectric (@approximates) and fitted to
+// its exact conductor (roles), row for row the figures the library's own Schlick gets.
+TEST(EnergyLab, AUsersApproximationIsComparedWithTheLibrarysReferences) {
+    auto prog = facet::loadProgramFromText("mine.facet", R"(
+/// A user's Schlick.
+@approximates(dielectric)
+term F my_schlick(@role(reflectance) f0: rgb in [0, 1]) {
+    return f0 + (1 - f0) * pow(1 - clamp(LoH, 0, 1), 5)
+}
+)");
+    const auto user = Library::fromProgram(std::move(prog), false);
+    const auto mine = approximationErrors(*user, &lib());
+    const auto theirs = approximationErrors(lib());
+    size_t matched = 0;
+    for (const ApproximationError& e : mine) {
+        EXPECT_EQ(e.approximation, "my_schlick(f0)");
+        for (const ApproximationError& t : theirs)
+            if (t.approximation == "schlick(f0)" && t.reference == e.reference &&
+                t.domain == e.domain) {
+                EXPECT_EQ(e.max_abs, t.max_abs) << e.domain;
+                EXPECT_EQ(e.samples, t.samples) << e.domain;
+                ++matched;
+            }
+    }
+    // Five single iors and the ior sweep against dielectric(ior), four metals against
+    // conductor(n, k).
+    EXPECT_EQ(mine.size(), 6 + metals().size());
+    EXPECT_EQ(matched, mine.size());
+    EXPECT_TRUE(approximationErrors(*user).empty());  // without the library: nothing to name
+}
+
 TEST(EnergyLab, AUsersFresnelTermsAreComparedByTheirRoles) {
     auto prog = facet::loadProgramFromText("mine.facet", R"(
 /// A user's exact conductor (pbrt-v3, FrConductor).

@@ -260,7 +260,11 @@ const std::vector<Metal>& metals();
 double fresnelDielectricExact(double cos_i, double ior);
 double fresnelConductorExact(double cos_i, double n, double k);
 
-std::vector<ApproximationError> approximationErrors(const Library& lib);
+/// The approximations of `lib` against their references: `lib`'s own and, for a user's file,
+/// those of `refs` (the standard library), so that a user's Schlick is compared with the
+/// library's exact dielectric and conductor as the library's Schlick is.
+std::vector<ApproximationError> approximationErrors(const Library& lib,
+                                                    const Library* refs = nullptr);
 
 // ---------------------------------------------------------------------------------------------
 // The whole lab and its report
@@ -271,6 +275,9 @@ struct EnergyLabOptions {
     std::vector<double> exponents = {1, 2, 5, 10, 20, 50, 100, 1000, 10000};
     /// Only the energy cases whose name starts with this ("" = all), e.g. `facet lab --model`.
     std::string only;
+    /// For a user's file: the standard library, whose exact terms its approximations are
+    /// compared with (approximationErrors).
+    const Library* references = nullptr;
 };
 struct EnergyReport {
     std::vector<EnergyResult> energy;
