@@ -1,10 +1,10 @@
 // Traits of terms and models (docs/LANGUAGE.md, "Traits"): the annotations `@role`, `@pairs`,
 // `@approximates`, `@unguarded`, `@claims`, `@lobe` and `@furnace`, checked against the
 // declarations they name.
-#include <cstdio>
 #include <set>
 
 #include "facet/export.h"
+#include "facet/format.h"
 #include "facet/program.h"
 
 namespace facet {
@@ -35,11 +35,8 @@ const char* roleName(Role r) {
 
 std::string roleText(Role r, double reflectance_at) {
     std::string s = roleName(r);
-    if (r == Role::Reflectance && reflectance_at != 1) {
-        char buf[48];
-        std::snprintf(buf, sizeof buf, ", at = %.9g", reflectance_at);
-        s += buf;
-    }
+    if (r == Role::Reflectance && reflectance_at != 1)
+        s += ", at = " + sigDigits(reflectance_at, 9);
     return s;
 }
 

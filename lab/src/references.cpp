@@ -164,18 +164,21 @@ std::vector<Point> smithPoints(int n, const std::vector<double>& phis,
     return p;
 }
 
+/// A term of `kind`, not an @unguarded form.
+bool guardedTerm(const Function& fn, const char* kind) {
+    return fn.kind == Function::Kind::Term && fn.term_kind == kind &&
+           fn.traits.unguarded_of.empty();
+}
+
 /// A term of `kind` declaring @approximates (not an @unguarded form).
 bool approximation(const Function& fn, const char* kind) {
-    return fn.kind == Function::Kind::Term && fn.term_kind == kind &&
-           !fn.traits.approximates.empty() && fn.traits.unguarded_of.empty();
+    return guardedTerm(fn, kind) && !fn.traits.approximates.empty();
 }
 
 /// An F term (not an @unguarded form) of one or more parameters, each an rgb reflectance: it
 /// can be fitted to any conductor by its values at the parameters' LoH.
 bool reflectancesOnly(const Function& fn) {
-    if (fn.kind != Function::Kind::Term || fn.term_kind != "F" || !fn.traits.unguarded_of.empty() ||
-        fn.params.empty())
-        return false;
+    if (!guardedTerm(fn, "F") || fn.params.empty()) return false;
     for (const IrParam& q : fn.params)
         if (q.role != Role::Reflectance || q.type != Type::Rgb) return false;
     return true;
@@ -184,19 +187,16 @@ bool reflectancesOnly(const Function& fn) {
 /// An F term (not an @unguarded form) of a complex index: an rgb @role(ior) n and an rgb
 /// @role(extinction) k, in that order (the exact conductor).
 bool complexIndex(const Function& fn) {
-    return fn.kind == Function::Kind::Term && fn.term_kind == "F" &&
-           fn.traits.unguarded_of.empty() && fn.params.size() == 2 &&
-           fn.params[0].role == Role::Ior && fn.params[0].type == Type::Rgb &&
-           fn.params[1].role == Role::Extinction && fn.params[1].type == Type::Rgb;
+    return guardedTerm(fn, "F") && fn.params.size() == 2 && fn.params[0].role == Role::Ior &&
+           fn.params[0].type == Type::Rgb && fn.params[1].role == Role::Extinction &&
+           fn.params[1].type == Type::Rgb;
 }
 
 /// An F term of one float @role(ior) that approximates nothing (not an @unguarded form): an
 /// exact dielectric.
 bool realIndex(const Function& fn) {
-    return fn.kind == Function::Kind::Term && fn.term_kind == "F" &&
-           fn.traits.unguarded_of.empty() && fn.traits.approximates.empty() &&
-           fn.params.size() == 1 && fn.params[0].role == Role::Ior &&
-           fn.params[0].type == Type::Float;
+    return guardedTerm(fn, "F") && fn.traits.approximates.empty() && fn.params.size() == 1 &&
+           fn.params[0].role == Role::Ior && fn.params[0].type == Type::Float;
 }
 
 /// "f82(f0, f82)": a term's name and its parameters' names.

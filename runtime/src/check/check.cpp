@@ -180,7 +180,7 @@ void Checker::setCount(size_t count, size_t chunk) {
 std::unique_ptr<Checker> Checker::create(const CheckOptions& options, std::string* error) {
     std::unique_ptr<Checker> c(new Checker());
     c->opts_ = options;
-    if (c->opts_.chunk == 0) c->opts_.chunk = 1;
+    c->setCount(options.count, options.chunk);
     if (options.use_vulkan) {
         double t0 = now();
         c->vk_ = VulkanContext::create(options.vulkan, error);
