@@ -101,18 +101,6 @@ struct Permutation {
             r.k[round] = k = detail::mix64(k + 0x9E3779B97F4A7C15ull);
         return r;
     }
-    /// One pass of the four rounds over [0, mask]; cycle walking repeats it until the value is
-    /// back in [0, n). It ends from inside [0, n) (the cycle through i returns there); from
-    /// outside it might never (a cycle wholly in [n, mask]), and no caller starts there.
-    static uint64_t rounds(uint64_t i, const Keys& keys, uint64_t mask, int shift) {
-        for (int round = 0; round < 4; ++round) {
-            const uint64_t k = keys.k[round];
-            i = (i ^ k) & mask;
-            i = (i * (k | 1)) & mask;
-            i ^= i >> shift;
-        }
-        return i;
-    }
 };
 
 // Parameter values: the endpoints and the log-uniform rule are facet/sweep.h's, shared with
@@ -325,36 +313,61 @@ FACET_SAMPLES_CLONES void uniforms(size_t m, const uint64_t* state, const uint64
     }
 }
 
+/// One pass of Permutation's four rounds over [0, mask], in lanes of U; cycle walking repeats it
+/// until the value is back in [0, n). It ends from inside [0, n) (the cycle through i returns
+/// there); from outside it might never (a cycle wholly in [n, mask]), and no caller starts there.
+/// With a domain of at most 32 bits (mask < 2^32) every
+/// value and every masked product fits in 32 bits, and the low 32 bits of a product depend only
+/// on the low 32 bits of its factors, so uint32_t lanes give the uint64_t bits (twice the lanes
+/// per vector, and a 32-bit multiply where the 64-bit one has no vector instruction before
+/// AVX-512).
+template <typename U>
+inline U roundsIn(U i, const U (&key)[4], U mask, int shift) {
+    for (int round = 0; round < 4; ++round) {
+        const U k = key[round];
+        i = (i ^ k) & mask;
+        i = static_cast<U>(i * (k | 1)) & mask;
+        i ^= i >> shift;
+    }
+    return i;
+}
+
 /// The permutation of each lane's k[j] (< n, m <= DirectionBlock::kB): a pass of rounds on
-/// every lane, then passes over the lanes still outside [0, n), gathered into a short list (a
-/// walk lane by lane would wait on each multiplication in turn).
+/// every lane, then, while any lane is outside [0, n), a pass on every lane that keeps the
+/// new value only where the old one was outside (each lane walks its own cycle exactly as
+/// Permutation does; a whole-block pass has no per-lane branch and no list to build, and
+/// ~log(m) / log(1 / (1 - n / (mask + 1))) passes finish a block).
+template <typename U>
+inline void permutedIn(size_t m, const Permutation& p, const Permutation::Keys& keys,
+                       const uint64_t* k, uint64_t* out) {
+    // Locals: the loops' stores could otherwise alias them.
+    const U mask = static_cast<U>(p.mask), n = static_cast<U>(p.n);
+    const int shift = p.shift;
+    U key[4];
+    for (int r = 0; r < 4; ++r) key[r] = static_cast<U>(keys.k[r]);
+    U v[DirectionBlock::kB];
+    U outside = 0;
+    for (size_t j = 0; j < m; ++j) {
+        v[j] = roundsIn<U>(static_cast<U>(k[j]), key, mask, shift);
+        outside |= v[j] >= n ? 1 : 0;
+    }
+    while (outside) {
+        outside = 0;
+        for (size_t j = 0; j < m; ++j) {
+            const U w = roundsIn<U>(v[j], key, mask, shift);
+            v[j] = v[j] >= n ? w : v[j];
+            outside |= v[j] >= n ? 1 : 0;
+        }
+    }
+    for (size_t j = 0; j < m; ++j) out[j] = v[j];
+}
+
 FACET_SAMPLES_CLONES void permuted(size_t m, const Permutation& p, const Permutation::Keys& keys,
                                    const uint64_t* k, uint64_t* out) {
-    // Locals: the loops' stores could otherwise alias them.
-    const uint64_t mask = p.mask, n = p.n;
-    const int shift = p.shift;
-    const Permutation::Keys key = keys;
-    for (size_t j = 0; j < m; ++j) out[j] = Permutation::rounds(k[j], key, mask, shift);
-    size_t lane[DirectionBlock::kB], pending = 0;
-    uint64_t walk[DirectionBlock::kB];
-    // The lists are built without a branch (each entry written, the count advanced only for a
-    // lane out of range: a branch on it would be mispredicted often); a lane's value is stored
-    // at every pass, the last store being the one in range.
-    for (size_t j = 0; j < m; ++j) {
-        lane[pending] = j, walk[pending] = out[j];
-        pending += out[j] >= n ? 1 : 0;
-    }
-    while (pending > 0) {
-        for (size_t q = 0; q < pending; ++q)
-            walk[q] = Permutation::rounds(walk[q], key, mask, shift);
-        size_t still = 0;
-        for (size_t q = 0; q < pending; ++q) {
-            out[lane[q]] = walk[q];
-            lane[still] = lane[q], walk[still] = walk[q];
-            still += walk[q] >= n ? 1 : 0;
-        }
-        pending = still;
-    }
+    if (p.mask <= 0xFFFFFFFFull)
+        permutedIn<uint32_t>(m, p, keys, k, out);
+    else
+        permutedIn<uint64_t>(m, p, keys, k, out);
 }
 
 /// LaneSampler's log-uniform values lo · exp2Det(u · log2_ratio) per lane, exp2Det's
