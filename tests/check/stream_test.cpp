@@ -171,6 +171,29 @@ TEST(Stream, ErrorAgainstBoundIsTheLargestQuotientOverTheBoundedValues) {
     EXPECT_EQ(e.max_over_bound, 0);
 }
 
+TEST(Stream, QuotientsARoundingApartAreToldApart) {
+    // The comparison skips a division where a product shows the quotient cannot exceed the
+    // maximum so far; quotients a rounding or two above it must still count. Error against the
+    // bound: differences d_k = 0.5 + k ulp(0.5) (b = 0, so |a - b| = d_k exactly) against an
+    // allowance of 3: the figure is fl(d_max / 3), the last one's, computed here directly.
+    std::vector<double> a, b, allowed;
+    double d = 0.5;
+    for (int k = 0; k < 30; ++k, d = std::nextafter(d, 1.0)) {
+        a.push_back(d), b.push_back(0), allowed.push_back(3);
+    }
+    EXPECT_EQ(comparePair(Backend::Cpu, Backend::Reference, a, b, allowed, "").max_over_bound,
+              a.back() / 3);
+    // The relative error: first |a - b| = 2^-20 at b = 1 (ratio 2^-20), then a smaller
+    // difference 2^-21 + 2^-52 at b = 0.5, whose ratio 2^-20 + 2^-51 is larger by 2^-31
+    // relative (the floor, 1e-6 x 1, is below both |b|): max_rel is that ratio, exactly.
+    const std::vector<double> rb = {1, 0.5, 0.5}, ra = {1 + 0x1p-20, 0.5 + 0x1p-21 + 0x1p-52, 0.5};
+    const double want = (0x1p-21 + 0x1p-52) / 0.5;
+    ASSERT_GT(want, 0x1p-20);
+    EXPECT_EQ(comparePair(Backend::Cpu, Backend::Reference, ra, rb, std::vector<double>(3, 1.0), "")
+                  .max_rel,
+              want);
+}
+
 TEST(Stream, ValuesEqualOnBothSidesAreRecordedAsTheGeneralCaseWould) {
     // 3000 values, a = b bit for bit, allowance 0, but: b = 1e10 at 500 (the stream's largest
     // finite |b|: the floor is 1e-6 x 1e10), a = b = +Inf at 800 (not finite: not in the floor),
