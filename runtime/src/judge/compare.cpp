@@ -25,19 +25,6 @@ bool fartherApart(const Worst& x, const Worst& y) {
     return x.ulp > y.ulp;
 }
 
-// 1 - 2^-40: a product scaled by it and rounded lies below the exact product of the factors
-// whenever the rounded product is a normal number (two roundings move it by under 2^-52
-// relative), so comparisons against it decide without the quotient they stand for.
-constexpr double kBelow = 1 - 0x1p-40;
-constexpr double kNormalEnough = 0x1p-1000;
-
-/// Whether fl(diff / by) <= m for sure, without dividing (m >= 0, by > 0, diff >= 0): then
-/// max(m, diff / by) is m. False when unsure (the caller divides).
-inline bool quotientAtMost(double diff, double by, double m) {
-    const double t = m * by;
-    return t >= kNormalEnough && diff <= t * kBelow;
-}
-
 int log2Floor(uint64_t u) {
     return 63 - __builtin_clzll(u);
 }
@@ -72,16 +59,6 @@ void PairAccumulator::keep(std::vector<Worst>* list, bool failure, Worst w, cons
 // value dominates that way, a front sorted by diff ascending and so r descending, give the
 // maximum exactly; a value with |b_i| at or below the floor so far (which only grows) counts as
 // diff_i / F, and of those only the largest diff is kept.
-bool PairAccumulator::dominatedByLast(double diff, double abs_b, double largest_b) const {
-    // noteRelative's first returns, decided without its division where they can be: nothing
-    // to note, a value below the floor (noted there, so not this way), or the front's last
-    // point at least as large in difference and, by quotientAtMost, in ratio.
-    if (!(diff > 0)) return true;
-    if (abs_b <= 1e-6 * largest_b || rel_front_.empty()) return false;
-    const RelPoint& last = rel_front_.back();
-    return last.diff >= diff && quotientAtMost(diff, abs_b, last.r);
-}
-
 void PairAccumulator::noteRelative(double diff, double abs_b) {
     if (!(diff > 0)) return;
     if (abs_b <= 1e-6 * largest_b_) {
@@ -148,66 +125,51 @@ void PairAccumulator::merge(const PairAccumulator& later) {
 void PairAccumulator::addSerial(size_t first_sample, size_t n, const double* a, const double* b,
                                 const double* allowed_abs, const uint8_t* unstable,
                                 const float* records, uint32_t stride, const uint8_t* regions) {
-    // The running figures in locals, stored back at the end: keep() and noteRelative() are
-    // calls, around which the members would each be loaded and stored for every value.
-    // noteRelative reads largest_b_, so it is stored before each call.
-    PairReport& r = r_;
-    double largest_b = largest_b_, max_over = r.max_over_bound;
-    uint64_t max_ulp = r.max_ulp, exact_zero = 0;
-    size_t unstable_count = 0, nonfinite = 0, over = 0;
-    bool bounded = r.bounded;
-    uint64_t* const exact = exact_.data();
-    r.values += n;
+    r_.values += n;
     for (size_t i = 0; i < n; ++i) {
         const double allowed = allowed_abs ? allowed_abs[i] : 0.0;
-        const bool is_unstable = unstable && unstable[i];
         // The same finite value on both sides (lavapipe and the CPU agree bit for bit on every
         // model of + - * / sqrt): what the general case below records for it, without its
         // work: distance 0, no relative error, within any tolerance, nothing to keep.
         if (std::memcmp(&a[i], &b[i], sizeof(double)) == 0 && std::isfinite(a[i]) && allowed >= 0) {
-            largest_b = std::max(largest_b, std::fabs(b[i]));
-            unstable_count += is_unstable ? 1 : 0;
-            bounded = bounded || allowed > 0;
-            ++exact_zero;
+            largest_b_ = std::max(largest_b_, std::fabs(b[i]));
+            if (unstable && unstable[i]) ++r_.unstable;
+            if (allowed > 0) r_.bounded = true;
+            ++exact_[0];
             continue;
         }
         const float fa = static_cast<float>(a[i]), fb = static_cast<float>(b[i]);
         const bool finite_a = std::isfinite(a[i]), finite_b = std::isfinite(b[i]);
         const uint64_t u = ulpDistance(fa, fb);
-        if (finite_b) largest_b = std::max(largest_b, std::fabs(b[i]));
+        if (finite_b) largest_b_ = std::max(largest_b_, std::fabs(b[i]));
         // The distance that enters the p99 and the largest distances: 0 for NaN against a
         // number and at unstable branches.
         uint64_t dist = u == UINT64_MAX ? 0 : u;
         bool failed = false;
         if (finite_a != finite_b || (!finite_a && !(fa == fb || (fa != fa && fb != fb)))) {
-            ++nonfinite;
+            ++r_.nonfinite_mismatch;
             failed = true;
         } else if (finite_a) {
             const double diff = std::fabs(a[i] - b[i]);
-            if (is_unstable) {
-                ++unstable_count;
+            if (unstable && unstable[i]) {
+                ++r_.unstable;
                 dist = 0;
             } else {
-                max_ulp = std::max(max_ulp, dist);
-                const double abs_b = std::fabs(b[i]);
-                if (!dominatedByLast(diff, abs_b, largest_b)) {
-                    largest_b_ = largest_b;
-                    noteRelative(diff, abs_b);
-                }
+                r_.max_ulp = std::max(r_.max_ulp, dist);
+                noteRelative(diff, std::fabs(b[i]));
             }
             const bool ok = allowed == 0 ? fa == fb || (fa == 0 && fb == 0) : diff <= allowed;
             if (allowed > 0) {
-                bounded = true;
-                if (!quotientAtMost(diff, allowed, max_over))
-                    max_over = std::max(max_over, diff / allowed);
+                r_.bounded = true;
+                r_.max_over_bound = std::max(r_.max_over_bound, diff / allowed);
             }
             if (!ok) {
-                ++over;
+                ++r_.over_tolerance;
                 failed = true;
             }
         }
         if (dist < kExactUlps)
-            ++exact[dist];
+            ++exact_[dist];
         else
             ++log2_[log2Floor(dist)];
         const size_t chunk_sample = i / 3;
@@ -220,14 +182,6 @@ void PairAccumulator::addSerial(size_t first_sample, size_t n, const double* a, 
             keep(&largest_, false, {sample, channel, a[i], b[i], allowed, dist, 0, {}}, records,
                  stride, chunk_sample, regions);
     }
-    largest_b_ = largest_b;
-    r.max_over_bound = max_over;
-    r.max_ulp = max_ulp;
-    r.unstable += unstable_count;
-    r.nonfinite_mismatch += nonfinite;
-    r.over_tolerance += over;
-    r.bounded = bounded;
-    exact[0] += exact_zero;
 }
 
 void PairAccumulator::takeFiguresOf(const PairAccumulator& other) {

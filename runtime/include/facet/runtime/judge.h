@@ -190,10 +190,6 @@ class PairAccumulator {
     void keep(std::vector<PairReport::Worst>* list, bool failure, PairReport::Worst w,
               const float* records, uint32_t stride, size_t chunk_sample, const uint8_t* regions);
     void noteRelative(double diff, double abs_b);
-    /// True where noteRelative(diff, abs_b) would return at once, the front's last point
-    /// dominating the value (decided without a division; false when unsure), or diff not > 0.
-    /// largest_b: the largest |b| so far (largest_b_ is stored only before noteRelative).
-    bool dominatedByLast(double diff, double abs_b, double largest_b) const;
     struct RelPoint {
         double diff, abs_b, r;
     };
