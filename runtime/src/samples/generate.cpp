@@ -791,6 +791,11 @@ void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uin
         };
         for (size_t i = lo; i < hi; ++i) {
             float* rec = set.data.data() + (i - first) * set.stride;
+            // The record's lines fetched for writing now: its block writes it after computing
+            // the block's directions, by which time the lines are in cache (without this, the
+            // record stores miss and stall on a full store buffer).
+            __builtin_prefetch(rec, 1);
+            __builtin_prefetch(rec + set.stride - 1, 1);
             acc += edges;
             if (acc >= count) {
                 acc -= count;
