@@ -19,9 +19,17 @@ namespace {
 std::string V(uint32_t k) {
     return "v" + std::to_string(k) + "[j]";
 }
+/// Whether node k's bound is 0 under every table: a record's input or parameter (exact: the
+/// float the backends read). Such a node gets no bound array; its bound is the literal 0.0,
+/// the value the array would hold (0.0 + 0.0), so every rule computes the same bits, and the
+/// compiler folds the rules over it (a product of two inputs: its rounding error alone).
+bool exactInput(const Function& fn, uint32_t k) {
+    return fn.nodes[k].op == Op::Input || fn.nodes[k].op == Op::Param;
+}
+
 /// Node k's bound for table t (an index expression: "t", "0", "1").
-std::string E(uint32_t k, const std::string& t) {
-    return k == kNone ? "0.0" : "e" + std::to_string(k) + "[" + t + "][j]";
+std::string E(const Function& fn, uint32_t k, const std::string& t) {
+    return k == kNone || exactInput(fn, k) ? "0.0" : "e" + std::to_string(k) + "[" + t + "][j]";
 }
 
 /// Whether node k has an instability flag of its own (otherwise it is never unstable).
@@ -122,7 +130,7 @@ std::string flagOf(const Function& fn, uint32_t i, const std::string& t) {
 std::string propExpr(const Function& fn, uint32_t k, const std::string& t) {
     const Node& n = fn.nodes[k];
     const std::string x = n.a != kNone ? V(n.a) : "0.0", y = n.b != kNone ? V(n.b) : "0.0",
-                      ea = E(n.a, t), eb = E(n.b, t), r = V(k);
+                      ea = E(fn, n.a, t), eb = E(fn, n.b, t), r = V(k);
     switch (n.op) {
         case Op::Add:
         case Op::Sub:
@@ -152,7 +160,7 @@ std::string propExpr(const Function& fn, uint32_t k, const std::string& t) {
         case Op::Max:
             return "propMinMax(" + x + ", " + y + ", " + ea + ", " + eb + ", " + r + ")";
         case Op::Select:
-            return "propSelect(" + x + ", " + y + ", " + V(n.c) + ", " + eb + ", " + E(n.c, t) +
+            return "propSelect(" + x + ", " + y + ", " + V(n.c) + ", " + eb + ", " + E(fn, n.c, t) +
                    ", " + flagOf(fn, n.a, t) + ")";
         default:
             return "0.0";
@@ -205,8 +213,8 @@ std::string flagExpr(const Function& fn, uint32_t k, const std::string& t) {
         case Op::Select:
             return "unstableSelect(" + V(n.a) + ", " + u(n.a) + ", " + u(n.b) + ", " + u(n.c) + ")";
         default:  // comparisons
-            return "unstableCompare(" + V(n.a) + ", " + V(n.b) + ", " + E(n.a, t) + ", " +
-                   E(n.b, t) + ")";
+            return "unstableCompare(" + V(n.a) + ", " + V(n.b) + ", " + E(fn, n.a, t) + ", " +
+                   E(fn, n.b, t) + ")";
     }
 }
 
@@ -262,6 +270,12 @@ std::string boundsFunction(const Function& fn) {
     for (uint32_t k = 0; k < fn.nodes.size(); ++k) {
         const Node& n = fn.nodes[k];
         const std::string id = std::to_string(k);
+        if (exactInput(fn, k)) {  // a value, no bound (E gives 0.0)
+            out += "        double v" + id + "[kBlock];\n";
+            out += "        for (std::size_t j = 0; j < kBlock; ++j) v" + id +
+                   "[j] = " + valueExpr(fn, layout, k) + ";\n";
+            continue;
+        }
         out += "        double v" + id + "[kBlock], e" + id + "[" + tables + "][kBlock];\n";
         if (hasFlag(n)) out += "        bool u" + id + "[" + tables + "][kBlock];\n";
         // Table t's flag and bound from its inherited part `prop`; a select's bound reads its
@@ -280,8 +294,8 @@ std::string boundsFunction(const Function& fn) {
             body += boundOf("0", propExpr(fn, k, "0")) + boundOf("1", propExpr(fn, k, "1"));
         } else {
             // The library calls of the inherited bound once where the operands' bounds agree.
-            std::string same = n.a != kNone ? E(n.a, "1") + " == " + E(n.a, "0") : "true";
-            if (n.b != kNone) same += " && " + E(n.b, "1") + " == " + E(n.b, "0");
+            std::string same = n.a != kNone ? E(fn, n.a, "1") + " == " + E(fn, n.a, "0") : "true";
+            if (n.b != kNone) same += " && " + E(fn, n.b, "1") + " == " + E(fn, n.b, "0");
             body += "const double p = " + propExpr(fn, k, "0") + ";\n" + boundOf("0", "p") +
                     boundOf("1", "(" + same + " ? p : " + propExpr(fn, k, "1") + ")");
         }
@@ -301,7 +315,7 @@ std::string boundsFunction(const Function& fn) {
             continue;
         }
         const uint32_t o = fn.outputs[lane];
-        lanes += "bound[t]" + at + " = laneBound(" + V(o) + ", " + E(o, t) + ", lit, flip);\n";
+        lanes += "bound[t]" + at + " = laneBound(" + V(o) + ", " + E(fn, o, t) + ", lit, flip);\n";
         lanes += "any = any || flip" +
                  (hasFlag(fn.nodes[o]) ? " || " + flagOf(fn, o, t) : std::string()) + ";\n";
     }

@@ -320,77 +320,37 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
             std::copy(r, r + m * stride, tail.begin());
             r = tail.data();
         }
-        double v0[kBlock], e0[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v0[j] = static_cast<double>(r[j * stride + 12]);
-            e0[0][j] = 0.0 + 0.0;
-            e0[1][j] = 0.0 + 0.0;
-        }
-        double v1[kBlock], e1[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v1[j] = static_cast<double>(r[j * stride + 13]);
-            e1[0][j] = 0.0 + 0.0;
-            e1[1][j] = 0.0 + 0.0;
-        }
-        double v2[kBlock], e2[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v2[j] = static_cast<double>(r[j * stride + 14]);
-            e2[0][j] = 0.0 + 0.0;
-            e2[1][j] = 0.0 + 0.0;
-        }
-        double v3[kBlock], e3[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v3[j] = static_cast<double>(r[j * stride + 15]);
-            e3[0][j] = 0.0 + 0.0;
-            e3[1][j] = 0.0 + 0.0;
-        }
-        double v4[kBlock], e4[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v4[j] = static_cast<double>(r[j * stride + 3]);
-            e4[0][j] = 0.0 + 0.0;
-            e4[1][j] = 0.0 + 0.0;
-        }
-        double v5[kBlock], e5[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v5[j] = static_cast<double>(r[j * stride + 4]);
-            e5[0][j] = 0.0 + 0.0;
-            e5[1][j] = 0.0 + 0.0;
-        }
-        double v6[kBlock], e6[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v6[j] = static_cast<double>(r[j * stride + 5]);
-            e6[0][j] = 0.0 + 0.0;
-            e6[1][j] = 0.0 + 0.0;
-        }
-        double v7[kBlock], e7[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v7[j] = static_cast<double>(r[j * stride + 0]);
-            e7[0][j] = 0.0 + 0.0;
-            e7[1][j] = 0.0 + 0.0;
-        }
-        double v8[kBlock], e8[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v8[j] = static_cast<double>(r[j * stride + 1]);
-            e8[0][j] = 0.0 + 0.0;
-            e8[1][j] = 0.0 + 0.0;
-        }
-        double v9[kBlock], e9[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v9[j] = static_cast<double>(r[j * stride + 2]);
-            e9[0][j] = 0.0 + 0.0;
-            e9[1][j] = 0.0 + 0.0;
-        }
+        double v0[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v0[j] = static_cast<double>(r[j * stride + 12]);
+        double v1[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v1[j] = static_cast<double>(r[j * stride + 13]);
+        double v2[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v2[j] = static_cast<double>(r[j * stride + 14]);
+        double v3[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v3[j] = static_cast<double>(r[j * stride + 15]);
+        double v4[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v4[j] = static_cast<double>(r[j * stride + 3]);
+        double v5[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v5[j] = static_cast<double>(r[j * stride + 4]);
+        double v6[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v6[j] = static_cast<double>(r[j * stride + 5]);
+        double v7[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v7[j] = static_cast<double>(r[j * stride + 0]);
+        double v8[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v8[j] = static_cast<double>(r[j * stride + 1]);
+        double v9[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v9[j] = static_cast<double>(r[j * stride + 2]);
         double v10[kBlock], e10[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v10[j] = v8[j] * v5[j];
-            e10[0][j] = propMul(v8[j], v5[j], e8[0][j], e5[0][j]) + errRounded(v10[j]);
-            e10[1][j] = propMul(v8[j], v5[j], e8[1][j], e5[1][j]) + errRounded(v10[j]);
+            e10[0][j] = propMul(v8[j], v5[j], 0.0, 0.0) + errRounded(v10[j]);
+            e10[1][j] = propMul(v8[j], v5[j], 0.0, 0.0) + errRounded(v10[j]);
         }
         double v11[kBlock], e11[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v11[j] = v7[j] * v4[j];
-            e11[0][j] = propMul(v7[j], v4[j], e7[0][j], e4[0][j]) + errRounded(v11[j]);
-            e11[1][j] = propMul(v7[j], v4[j], e7[1][j], e4[1][j]) + errRounded(v11[j]);
+            e11[0][j] = propMul(v7[j], v4[j], 0.0, 0.0) + errRounded(v11[j]);
+            e11[1][j] = propMul(v7[j], v4[j], 0.0, 0.0) + errRounded(v11[j]);
         }
         double v12[kBlock], e12[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -401,8 +361,8 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         double v13[kBlock], e13[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v13[j] = v9[j] * v6[j];
-            e13[0][j] = propMul(v9[j], v6[j], e9[0][j], e6[0][j]) + errRounded(v13[j]);
-            e13[1][j] = propMul(v9[j], v6[j], e9[1][j], e6[1][j]) + errRounded(v13[j]);
+            e13[0][j] = propMul(v9[j], v6[j], 0.0, 0.0) + errRounded(v13[j]);
+            e13[1][j] = propMul(v9[j], v6[j], 0.0, 0.0) + errRounded(v13[j]);
         }
         double v14[kBlock], e14[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -410,35 +370,23 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
             e14[0][j] = propSum(e12[0][j], e13[0][j]) + errRounded(v14[j]);
             e14[1][j] = propSum(e12[1][j], e13[1][j]) + errRounded(v14[j]);
         }
-        double v15[kBlock], e15[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v15[j] = static_cast<double>(r[j * stride + 6]);
-            e15[0][j] = 0.0 + 0.0;
-            e15[1][j] = 0.0 + 0.0;
-        }
-        double v16[kBlock], e16[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v16[j] = static_cast<double>(r[j * stride + 7]);
-            e16[0][j] = 0.0 + 0.0;
-            e16[1][j] = 0.0 + 0.0;
-        }
-        double v17[kBlock], e17[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v17[j] = static_cast<double>(r[j * stride + 8]);
-            e17[0][j] = 0.0 + 0.0;
-            e17[1][j] = 0.0 + 0.0;
-        }
+        double v15[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v15[j] = static_cast<double>(r[j * stride + 6]);
+        double v16[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v16[j] = static_cast<double>(r[j * stride + 7]);
+        double v17[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v17[j] = static_cast<double>(r[j * stride + 8]);
         double v18[kBlock], e18[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v18[j] = v8[j] * v16[j];
-            e18[0][j] = propMul(v8[j], v16[j], e8[0][j], e16[0][j]) + errRounded(v18[j]);
-            e18[1][j] = propMul(v8[j], v16[j], e8[1][j], e16[1][j]) + errRounded(v18[j]);
+            e18[0][j] = propMul(v8[j], v16[j], 0.0, 0.0) + errRounded(v18[j]);
+            e18[1][j] = propMul(v8[j], v16[j], 0.0, 0.0) + errRounded(v18[j]);
         }
         double v19[kBlock], e19[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v19[j] = v7[j] * v15[j];
-            e19[0][j] = propMul(v7[j], v15[j], e7[0][j], e15[0][j]) + errRounded(v19[j]);
-            e19[1][j] = propMul(v7[j], v15[j], e7[1][j], e15[1][j]) + errRounded(v19[j]);
+            e19[0][j] = propMul(v7[j], v15[j], 0.0, 0.0) + errRounded(v19[j]);
+            e19[1][j] = propMul(v7[j], v15[j], 0.0, 0.0) + errRounded(v19[j]);
         }
         double v20[kBlock], e20[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -449,8 +397,8 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         double v21[kBlock], e21[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v21[j] = v9[j] * v17[j];
-            e21[0][j] = propMul(v9[j], v17[j], e9[0][j], e17[0][j]) + errRounded(v21[j]);
-            e21[1][j] = propMul(v9[j], v17[j], e9[1][j], e17[1][j]) + errRounded(v21[j]);
+            e21[0][j] = propMul(v9[j], v17[j], 0.0, 0.0) + errRounded(v21[j]);
+            e21[1][j] = propMul(v9[j], v17[j], 0.0, 0.0) + errRounded(v21[j]);
         }
         double v22[kBlock], e22[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -500,38 +448,38 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         double v28[kBlock], e28[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v28[j] = v27[j] - v0[j];
-            e28[0][j] = propSum(e27[0][j], e0[0][j]) + errRounded(v28[j]);
-            e28[1][j] = propSum(e27[1][j], e0[1][j]) + errRounded(v28[j]);
+            e28[0][j] = propSum(e27[0][j], 0.0) + errRounded(v28[j]);
+            e28[1][j] = propSum(e27[1][j], 0.0) + errRounded(v28[j]);
         }
         double v29[kBlock], e29[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v29[j] = v27[j] - v1[j];
-            e29[0][j] = propSum(e27[0][j], e1[0][j]) + errRounded(v29[j]);
-            e29[1][j] = propSum(e27[1][j], e1[1][j]) + errRounded(v29[j]);
+            e29[0][j] = propSum(e27[0][j], 0.0) + errRounded(v29[j]);
+            e29[1][j] = propSum(e27[1][j], 0.0) + errRounded(v29[j]);
         }
         double v30[kBlock], e30[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v30[j] = v27[j] - v2[j];
-            e30[0][j] = propSum(e27[0][j], e2[0][j]) + errRounded(v30[j]);
-            e30[1][j] = propSum(e27[1][j], e2[1][j]) + errRounded(v30[j]);
+            e30[0][j] = propSum(e27[0][j], 0.0) + errRounded(v30[j]);
+            e30[1][j] = propSum(e27[1][j], 0.0) + errRounded(v30[j]);
         }
         double v31[kBlock], e31[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v31[j] = v6[j] + v17[j];
-            e31[0][j] = propSum(e6[0][j], e17[0][j]) + errRounded(v31[j]);
-            e31[1][j] = propSum(e6[1][j], e17[1][j]) + errRounded(v31[j]);
+            e31[0][j] = propSum(0.0, 0.0) + errRounded(v31[j]);
+            e31[1][j] = propSum(0.0, 0.0) + errRounded(v31[j]);
         }
         double v32[kBlock], e32[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v32[j] = v5[j] + v16[j];
-            e32[0][j] = propSum(e5[0][j], e16[0][j]) + errRounded(v32[j]);
-            e32[1][j] = propSum(e5[1][j], e16[1][j]) + errRounded(v32[j]);
+            e32[0][j] = propSum(0.0, 0.0) + errRounded(v32[j]);
+            e32[1][j] = propSum(0.0, 0.0) + errRounded(v32[j]);
         }
         double v33[kBlock], e33[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v33[j] = v4[j] + v15[j];
-            e33[0][j] = propSum(e4[0][j], e15[0][j]) + errRounded(v33[j]);
-            e33[1][j] = propSum(e4[1][j], e15[1][j]) + errRounded(v33[j]);
+            e33[0][j] = propSum(0.0, 0.0) + errRounded(v33[j]);
+            e33[1][j] = propSum(0.0, 0.0) + errRounded(v33[j]);
         }
         double v34[kBlock], e34[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -657,50 +605,38 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         double v54[kBlock], e54[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v54[j] = v0[j] + v51[j];
-            e54[0][j] = propSum(e0[0][j], e51[0][j]) + errRounded(v54[j]);
-            e54[1][j] = propSum(e0[1][j], e51[1][j]) + errRounded(v54[j]);
+            e54[0][j] = propSum(0.0, e51[0][j]) + errRounded(v54[j]);
+            e54[1][j] = propSum(0.0, e51[1][j]) + errRounded(v54[j]);
         }
         double v55[kBlock], e55[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v55[j] = v1[j] + v52[j];
-            e55[0][j] = propSum(e1[0][j], e52[0][j]) + errRounded(v55[j]);
-            e55[1][j] = propSum(e1[1][j], e52[1][j]) + errRounded(v55[j]);
+            e55[0][j] = propSum(0.0, e52[0][j]) + errRounded(v55[j]);
+            e55[1][j] = propSum(0.0, e52[1][j]) + errRounded(v55[j]);
         }
         double v56[kBlock], e56[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v56[j] = v2[j] + v53[j];
-            e56[0][j] = propSum(e2[0][j], e53[0][j]) + errRounded(v56[j]);
-            e56[1][j] = propSum(e2[1][j], e53[1][j]) + errRounded(v56[j]);
+            e56[0][j] = propSum(0.0, e53[0][j]) + errRounded(v56[j]);
+            e56[1][j] = propSum(0.0, e53[1][j]) + errRounded(v56[j]);
         }
-        double v57[kBlock], e57[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v57[j] = static_cast<double>(r[j * stride + 9]);
-            e57[0][j] = 0.0 + 0.0;
-            e57[1][j] = 0.0 + 0.0;
-        }
-        double v58[kBlock], e58[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v58[j] = static_cast<double>(r[j * stride + 10]);
-            e58[0][j] = 0.0 + 0.0;
-            e58[1][j] = 0.0 + 0.0;
-        }
-        double v59[kBlock], e59[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v59[j] = static_cast<double>(r[j * stride + 11]);
-            e59[0][j] = 0.0 + 0.0;
-            e59[1][j] = 0.0 + 0.0;
-        }
+        double v57[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v57[j] = static_cast<double>(r[j * stride + 9]);
+        double v58[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v58[j] = static_cast<double>(r[j * stride + 10]);
+        double v59[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v59[j] = static_cast<double>(r[j * stride + 11]);
         double v60[kBlock], e60[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v60[j] = v5[j] * v58[j];
-            e60[0][j] = propMul(v5[j], v58[j], e5[0][j], e58[0][j]) + errRounded(v60[j]);
-            e60[1][j] = propMul(v5[j], v58[j], e5[1][j], e58[1][j]) + errRounded(v60[j]);
+            e60[0][j] = propMul(v5[j], v58[j], 0.0, 0.0) + errRounded(v60[j]);
+            e60[1][j] = propMul(v5[j], v58[j], 0.0, 0.0) + errRounded(v60[j]);
         }
         double v61[kBlock], e61[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v61[j] = v4[j] * v57[j];
-            e61[0][j] = propMul(v4[j], v57[j], e4[0][j], e57[0][j]) + errRounded(v61[j]);
-            e61[1][j] = propMul(v4[j], v57[j], e4[1][j], e57[1][j]) + errRounded(v61[j]);
+            e61[0][j] = propMul(v4[j], v57[j], 0.0, 0.0) + errRounded(v61[j]);
+            e61[1][j] = propMul(v4[j], v57[j], 0.0, 0.0) + errRounded(v61[j]);
         }
         double v62[kBlock], e62[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -711,8 +647,8 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         double v63[kBlock], e63[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v63[j] = v6[j] * v59[j];
-            e63[0][j] = propMul(v6[j], v59[j], e6[0][j], e59[0][j]) + errRounded(v63[j]);
-            e63[1][j] = propMul(v6[j], v59[j], e6[1][j], e59[1][j]) + errRounded(v63[j]);
+            e63[0][j] = propMul(v6[j], v59[j], 0.0, 0.0) + errRounded(v63[j]);
+            e63[1][j] = propMul(v6[j], v59[j], 0.0, 0.0) + errRounded(v63[j]);
         }
         double v64[kBlock], e64[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -741,14 +677,14 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         double v68[kBlock], e68[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v68[j] = v16[j] * v58[j];
-            e68[0][j] = propMul(v16[j], v58[j], e16[0][j], e58[0][j]) + errRounded(v68[j]);
-            e68[1][j] = propMul(v16[j], v58[j], e16[1][j], e58[1][j]) + errRounded(v68[j]);
+            e68[0][j] = propMul(v16[j], v58[j], 0.0, 0.0) + errRounded(v68[j]);
+            e68[1][j] = propMul(v16[j], v58[j], 0.0, 0.0) + errRounded(v68[j]);
         }
         double v69[kBlock], e69[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v69[j] = v15[j] * v57[j];
-            e69[0][j] = propMul(v15[j], v57[j], e15[0][j], e57[0][j]) + errRounded(v69[j]);
-            e69[1][j] = propMul(v15[j], v57[j], e15[1][j], e57[1][j]) + errRounded(v69[j]);
+            e69[0][j] = propMul(v15[j], v57[j], 0.0, 0.0) + errRounded(v69[j]);
+            e69[1][j] = propMul(v15[j], v57[j], 0.0, 0.0) + errRounded(v69[j]);
         }
         double v70[kBlock], e70[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -759,8 +695,8 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         double v71[kBlock], e71[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v71[j] = v17[j] * v59[j];
-            e71[0][j] = propMul(v17[j], v59[j], e17[0][j], e59[0][j]) + errRounded(v71[j]);
-            e71[1][j] = propMul(v17[j], v59[j], e17[1][j], e59[1][j]) + errRounded(v71[j]);
+            e71[0][j] = propMul(v17[j], v59[j], 0.0, 0.0) + errRounded(v71[j]);
+            e71[1][j] = propMul(v17[j], v59[j], 0.0, 0.0) + errRounded(v71[j]);
         }
         double v72[kBlock], e72[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1013,8 +949,8 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         double v113[kBlock], e113[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v113[j] = v3[j] * v112[j];
-            e113[0][j] = propMul(v3[j], v112[j], e3[0][j], e112[0][j]) + errRounded(v113[j]);
-            e113[1][j] = propMul(v3[j], v112[j], e3[1][j], e112[1][j]) + errRounded(v113[j]);
+            e113[0][j] = propMul(v3[j], v112[j], 0.0, e112[0][j]) + errRounded(v113[j]);
+            e113[1][j] = propMul(v3[j], v112[j], 0.0, e112[1][j]) + errRounded(v113[j]);
         }
         double v114[kBlock], e114[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1026,9 +962,9 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
         double v115[kBlock], e115[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v115[j] = powCall(v91[j], v3[j]);
-            const double p = propPow(v91[j], v3[j], e91[0][j], e3[0][j], v115[j]);
+            const double p = propPow(v91[j], v3[j], e91[0][j], 0.0, v115[j]);
             e115[0][j] = p + errLib(v115[j], T[0].pow, powExtra(v115[j], v3[j], T[0].log2_abs), true, T[0].ftz);
-            e115[1][j] = (e91[1][j] == e91[0][j] && e3[1][j] == e3[0][j] ? p : propPow(v91[j], v3[j], e91[1][j], e3[1][j], v115[j])) + errLib(v115[j], T[1].pow, powExtra(v115[j], v3[j], T[1].log2_abs), true, T[1].ftz);
+            e115[1][j] = (e91[1][j] == e91[0][j] && 0.0 == 0.0 ? p : propPow(v91[j], v3[j], e91[1][j], 0.0, v115[j])) + errLib(v115[j], T[1].pow, powExtra(v115[j], v3[j], T[1].log2_abs), true, T[1].ftz);
         }
         double v116[kBlock], e116[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1140,45 +1076,27 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
             v1[j] = 0.92;
             e1[0][j] = 0.0 + errConst(0.92);
         }
-        double v2[kBlock], e2[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v2[j] = static_cast<double>(r[j * stride + 3]);
-            e2[0][j] = 0.0 + 0.0;
-        }
-        double v3[kBlock], e3[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v3[j] = static_cast<double>(r[j * stride + 4]);
-            e3[0][j] = 0.0 + 0.0;
-        }
-        double v4[kBlock], e4[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v4[j] = static_cast<double>(r[j * stride + 5]);
-            e4[0][j] = 0.0 + 0.0;
-        }
-        double v5[kBlock], e5[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v5[j] = static_cast<double>(r[j * stride + 0]);
-            e5[0][j] = 0.0 + 0.0;
-        }
-        double v6[kBlock], e6[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v6[j] = static_cast<double>(r[j * stride + 1]);
-            e6[0][j] = 0.0 + 0.0;
-        }
-        double v7[kBlock], e7[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v7[j] = static_cast<double>(r[j * stride + 2]);
-            e7[0][j] = 0.0 + 0.0;
-        }
+        double v2[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v2[j] = static_cast<double>(r[j * stride + 3]);
+        double v3[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v3[j] = static_cast<double>(r[j * stride + 4]);
+        double v4[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v4[j] = static_cast<double>(r[j * stride + 5]);
+        double v5[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v5[j] = static_cast<double>(r[j * stride + 0]);
+        double v6[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v6[j] = static_cast<double>(r[j * stride + 1]);
+        double v7[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v7[j] = static_cast<double>(r[j * stride + 2]);
         double v8[kBlock], e8[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v8[j] = v6[j] * v3[j];
-            e8[0][j] = propMul(v6[j], v3[j], e6[0][j], e3[0][j]) + errRounded(v8[j]);
+            e8[0][j] = propMul(v6[j], v3[j], 0.0, 0.0) + errRounded(v8[j]);
         }
         double v9[kBlock], e9[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v9[j] = v5[j] * v2[j];
-            e9[0][j] = propMul(v5[j], v2[j], e5[0][j], e2[0][j]) + errRounded(v9[j]);
+            e9[0][j] = propMul(v5[j], v2[j], 0.0, 0.0) + errRounded(v9[j]);
         }
         double v10[kBlock], e10[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1188,37 +1106,28 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
         double v11[kBlock], e11[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v11[j] = v7[j] * v4[j];
-            e11[0][j] = propMul(v7[j], v4[j], e7[0][j], e4[0][j]) + errRounded(v11[j]);
+            e11[0][j] = propMul(v7[j], v4[j], 0.0, 0.0) + errRounded(v11[j]);
         }
         double v12[kBlock], e12[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v12[j] = v10[j] + v11[j];
             e12[0][j] = propSum(e10[0][j], e11[0][j]) + errRounded(v12[j]);
         }
-        double v13[kBlock], e13[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v13[j] = static_cast<double>(r[j * stride + 6]);
-            e13[0][j] = 0.0 + 0.0;
-        }
-        double v14[kBlock], e14[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v14[j] = static_cast<double>(r[j * stride + 7]);
-            e14[0][j] = 0.0 + 0.0;
-        }
-        double v15[kBlock], e15[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v15[j] = static_cast<double>(r[j * stride + 8]);
-            e15[0][j] = 0.0 + 0.0;
-        }
+        double v13[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v13[j] = static_cast<double>(r[j * stride + 6]);
+        double v14[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v14[j] = static_cast<double>(r[j * stride + 7]);
+        double v15[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v15[j] = static_cast<double>(r[j * stride + 8]);
         double v16[kBlock], e16[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v16[j] = v6[j] * v14[j];
-            e16[0][j] = propMul(v6[j], v14[j], e6[0][j], e14[0][j]) + errRounded(v16[j]);
+            e16[0][j] = propMul(v6[j], v14[j], 0.0, 0.0) + errRounded(v16[j]);
         }
         double v17[kBlock], e17[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v17[j] = v5[j] * v13[j];
-            e17[0][j] = propMul(v5[j], v13[j], e5[0][j], e13[0][j]) + errRounded(v17[j]);
+            e17[0][j] = propMul(v5[j], v13[j], 0.0, 0.0) + errRounded(v17[j]);
         }
         double v18[kBlock], e18[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1228,7 +1137,7 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
         double v19[kBlock], e19[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v19[j] = v7[j] * v15[j];
-            e19[0][j] = propMul(v7[j], v15[j], e7[0][j], e15[0][j]) + errRounded(v19[j]);
+            e19[0][j] = propMul(v7[j], v15[j], 0.0, 0.0) + errRounded(v19[j]);
         }
         double v20[kBlock], e20[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1279,17 +1188,17 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
         double v28[kBlock], e28[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v28[j] = v4[j] + v15[j];
-            e28[0][j] = propSum(e4[0][j], e15[0][j]) + errRounded(v28[j]);
+            e28[0][j] = propSum(0.0, 0.0) + errRounded(v28[j]);
         }
         double v29[kBlock], e29[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v29[j] = v3[j] + v14[j];
-            e29[0][j] = propSum(e3[0][j], e14[0][j]) + errRounded(v29[j]);
+            e29[0][j] = propSum(0.0, 0.0) + errRounded(v29[j]);
         }
         double v30[kBlock], e30[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v30[j] = v2[j] + v13[j];
-            e30[0][j] = propSum(e2[0][j], e13[0][j]) + errRounded(v30[j]);
+            e30[0][j] = propSum(0.0, 0.0) + errRounded(v30[j]);
         }
         double v31[kBlock], e31[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1396,30 +1305,21 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
             v51[j] = v1[j] + v49[j];
             e51[0][j] = propSum(e1[0][j], e49[0][j]) + errRounded(v51[j]);
         }
-        double v52[kBlock], e52[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v52[j] = static_cast<double>(r[j * stride + 9]);
-            e52[0][j] = 0.0 + 0.0;
-        }
-        double v53[kBlock], e53[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v53[j] = static_cast<double>(r[j * stride + 10]);
-            e53[0][j] = 0.0 + 0.0;
-        }
-        double v54[kBlock], e54[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v54[j] = static_cast<double>(r[j * stride + 11]);
-            e54[0][j] = 0.0 + 0.0;
-        }
+        double v52[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v52[j] = static_cast<double>(r[j * stride + 9]);
+        double v53[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v53[j] = static_cast<double>(r[j * stride + 10]);
+        double v54[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v54[j] = static_cast<double>(r[j * stride + 11]);
         double v55[kBlock], e55[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v55[j] = v3[j] * v53[j];
-            e55[0][j] = propMul(v3[j], v53[j], e3[0][j], e53[0][j]) + errRounded(v55[j]);
+            e55[0][j] = propMul(v3[j], v53[j], 0.0, 0.0) + errRounded(v55[j]);
         }
         double v56[kBlock], e56[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v56[j] = v2[j] * v52[j];
-            e56[0][j] = propMul(v2[j], v52[j], e2[0][j], e52[0][j]) + errRounded(v56[j]);
+            e56[0][j] = propMul(v2[j], v52[j], 0.0, 0.0) + errRounded(v56[j]);
         }
         double v57[kBlock], e57[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1429,7 +1329,7 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
         double v58[kBlock], e58[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v58[j] = v4[j] * v54[j];
-            e58[0][j] = propMul(v4[j], v54[j], e4[0][j], e54[0][j]) + errRounded(v58[j]);
+            e58[0][j] = propMul(v4[j], v54[j], 0.0, 0.0) + errRounded(v58[j]);
         }
         double v59[kBlock], e59[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1454,12 +1354,12 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
         double v63[kBlock], e63[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v63[j] = v14[j] * v53[j];
-            e63[0][j] = propMul(v14[j], v53[j], e14[0][j], e53[0][j]) + errRounded(v63[j]);
+            e63[0][j] = propMul(v14[j], v53[j], 0.0, 0.0) + errRounded(v63[j]);
         }
         double v64[kBlock], e64[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v64[j] = v13[j] * v52[j];
-            e64[0][j] = propMul(v13[j], v52[j], e13[0][j], e52[0][j]) + errRounded(v64[j]);
+            e64[0][j] = propMul(v13[j], v52[j], 0.0, 0.0) + errRounded(v64[j]);
         }
         double v65[kBlock], e65[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1469,7 +1369,7 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
         double v66[kBlock], e66[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v66[j] = v15[j] * v54[j];
-            e66[0][j] = propMul(v15[j], v54[j], e15[0][j], e54[0][j]) + errRounded(v66[j]);
+            e66[0][j] = propMul(v15[j], v54[j], 0.0, 0.0) + errRounded(v66[j]);
         }
         double v67[kBlock], e67[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {

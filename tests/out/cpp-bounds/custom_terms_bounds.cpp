@@ -320,83 +320,39 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
             std::copy(r, r + m * stride, tail.begin());
             r = tail.data();
         }
-        double v0[kBlock], e0[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v0[j] = static_cast<double>(r[j * stride + 12]);
-            e0[0][j] = 0.0 + 0.0;
-            e0[1][j] = 0.0 + 0.0;
-        }
-        double v1[kBlock], e1[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v1[j] = (static_cast<double>(r[j * stride + 13]) != 0) ? 1.0 : 0.0;
-            e1[0][j] = 0.0 + 0.0;
-            e1[1][j] = 0.0 + 0.0;
-        }
-        double v2[kBlock], e2[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v2[j] = static_cast<double>(r[j * stride + 14]);
-            e2[0][j] = 0.0 + 0.0;
-            e2[1][j] = 0.0 + 0.0;
-        }
-        double v3[kBlock], e3[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v3[j] = static_cast<double>(r[j * stride + 15]);
-            e3[0][j] = 0.0 + 0.0;
-            e3[1][j] = 0.0 + 0.0;
-        }
-        double v4[kBlock], e4[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v4[j] = static_cast<double>(r[j * stride + 16]);
-            e4[0][j] = 0.0 + 0.0;
-            e4[1][j] = 0.0 + 0.0;
-        }
-        double v5[kBlock], e5[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v5[j] = static_cast<double>(r[j * stride + 3]);
-            e5[0][j] = 0.0 + 0.0;
-            e5[1][j] = 0.0 + 0.0;
-        }
-        double v6[kBlock], e6[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v6[j] = static_cast<double>(r[j * stride + 4]);
-            e6[0][j] = 0.0 + 0.0;
-            e6[1][j] = 0.0 + 0.0;
-        }
-        double v7[kBlock], e7[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v7[j] = static_cast<double>(r[j * stride + 5]);
-            e7[0][j] = 0.0 + 0.0;
-            e7[1][j] = 0.0 + 0.0;
-        }
-        double v8[kBlock], e8[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v8[j] = static_cast<double>(r[j * stride + 0]);
-            e8[0][j] = 0.0 + 0.0;
-            e8[1][j] = 0.0 + 0.0;
-        }
-        double v9[kBlock], e9[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v9[j] = static_cast<double>(r[j * stride + 1]);
-            e9[0][j] = 0.0 + 0.0;
-            e9[1][j] = 0.0 + 0.0;
-        }
-        double v10[kBlock], e10[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v10[j] = static_cast<double>(r[j * stride + 2]);
-            e10[0][j] = 0.0 + 0.0;
-            e10[1][j] = 0.0 + 0.0;
-        }
+        double v0[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v0[j] = static_cast<double>(r[j * stride + 12]);
+        double v1[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v1[j] = (static_cast<double>(r[j * stride + 13]) != 0) ? 1.0 : 0.0;
+        double v2[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v2[j] = static_cast<double>(r[j * stride + 14]);
+        double v3[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v3[j] = static_cast<double>(r[j * stride + 15]);
+        double v4[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v4[j] = static_cast<double>(r[j * stride + 16]);
+        double v5[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v5[j] = static_cast<double>(r[j * stride + 3]);
+        double v6[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v6[j] = static_cast<double>(r[j * stride + 4]);
+        double v7[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v7[j] = static_cast<double>(r[j * stride + 5]);
+        double v8[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v8[j] = static_cast<double>(r[j * stride + 0]);
+        double v9[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v9[j] = static_cast<double>(r[j * stride + 1]);
+        double v10[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v10[j] = static_cast<double>(r[j * stride + 2]);
         double v11[kBlock], e11[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v11[j] = v9[j] * v6[j];
-            e11[0][j] = propMul(v9[j], v6[j], e9[0][j], e6[0][j]) + errRounded(v11[j]);
-            e11[1][j] = propMul(v9[j], v6[j], e9[1][j], e6[1][j]) + errRounded(v11[j]);
+            e11[0][j] = propMul(v9[j], v6[j], 0.0, 0.0) + errRounded(v11[j]);
+            e11[1][j] = propMul(v9[j], v6[j], 0.0, 0.0) + errRounded(v11[j]);
         }
         double v12[kBlock], e12[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v12[j] = v8[j] * v5[j];
-            e12[0][j] = propMul(v8[j], v5[j], e8[0][j], e5[0][j]) + errRounded(v12[j]);
-            e12[1][j] = propMul(v8[j], v5[j], e8[1][j], e5[1][j]) + errRounded(v12[j]);
+            e12[0][j] = propMul(v8[j], v5[j], 0.0, 0.0) + errRounded(v12[j]);
+            e12[1][j] = propMul(v8[j], v5[j], 0.0, 0.0) + errRounded(v12[j]);
         }
         double v13[kBlock], e13[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -407,8 +363,8 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v14[kBlock], e14[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v14[j] = v10[j] * v7[j];
-            e14[0][j] = propMul(v10[j], v7[j], e10[0][j], e7[0][j]) + errRounded(v14[j]);
-            e14[1][j] = propMul(v10[j], v7[j], e10[1][j], e7[1][j]) + errRounded(v14[j]);
+            e14[0][j] = propMul(v10[j], v7[j], 0.0, 0.0) + errRounded(v14[j]);
+            e14[1][j] = propMul(v10[j], v7[j], 0.0, 0.0) + errRounded(v14[j]);
         }
         double v15[kBlock], e15[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -416,35 +372,23 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
             e15[0][j] = propSum(e13[0][j], e14[0][j]) + errRounded(v15[j]);
             e15[1][j] = propSum(e13[1][j], e14[1][j]) + errRounded(v15[j]);
         }
-        double v16[kBlock], e16[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v16[j] = static_cast<double>(r[j * stride + 6]);
-            e16[0][j] = 0.0 + 0.0;
-            e16[1][j] = 0.0 + 0.0;
-        }
-        double v17[kBlock], e17[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v17[j] = static_cast<double>(r[j * stride + 7]);
-            e17[0][j] = 0.0 + 0.0;
-            e17[1][j] = 0.0 + 0.0;
-        }
-        double v18[kBlock], e18[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v18[j] = static_cast<double>(r[j * stride + 8]);
-            e18[0][j] = 0.0 + 0.0;
-            e18[1][j] = 0.0 + 0.0;
-        }
+        double v16[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v16[j] = static_cast<double>(r[j * stride + 6]);
+        double v17[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v17[j] = static_cast<double>(r[j * stride + 7]);
+        double v18[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v18[j] = static_cast<double>(r[j * stride + 8]);
         double v19[kBlock], e19[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v19[j] = v9[j] * v17[j];
-            e19[0][j] = propMul(v9[j], v17[j], e9[0][j], e17[0][j]) + errRounded(v19[j]);
-            e19[1][j] = propMul(v9[j], v17[j], e9[1][j], e17[1][j]) + errRounded(v19[j]);
+            e19[0][j] = propMul(v9[j], v17[j], 0.0, 0.0) + errRounded(v19[j]);
+            e19[1][j] = propMul(v9[j], v17[j], 0.0, 0.0) + errRounded(v19[j]);
         }
         double v20[kBlock], e20[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v20[j] = v8[j] * v16[j];
-            e20[0][j] = propMul(v8[j], v16[j], e8[0][j], e16[0][j]) + errRounded(v20[j]);
-            e20[1][j] = propMul(v8[j], v16[j], e8[1][j], e16[1][j]) + errRounded(v20[j]);
+            e20[0][j] = propMul(v8[j], v16[j], 0.0, 0.0) + errRounded(v20[j]);
+            e20[1][j] = propMul(v8[j], v16[j], 0.0, 0.0) + errRounded(v20[j]);
         }
         double v21[kBlock], e21[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -455,8 +399,8 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v22[kBlock], e22[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v22[j] = v10[j] * v18[j];
-            e22[0][j] = propMul(v10[j], v18[j], e10[0][j], e18[0][j]) + errRounded(v22[j]);
-            e22[1][j] = propMul(v10[j], v18[j], e10[1][j], e18[1][j]) + errRounded(v22[j]);
+            e22[0][j] = propMul(v10[j], v18[j], 0.0, 0.0) + errRounded(v22[j]);
+            e22[1][j] = propMul(v10[j], v18[j], 0.0, 0.0) + errRounded(v22[j]);
         }
         double v23[kBlock], e23[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -521,38 +465,38 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v31[kBlock], e31[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v31[j] = v2[j] * v30[j];
-            e31[0][j] = propMul(v2[j], v30[j], e2[0][j], e30[0][j]) + errRounded(v31[j]);
-            e31[1][j] = propMul(v2[j], v30[j], e2[1][j], e30[1][j]) + errRounded(v31[j]);
+            e31[0][j] = propMul(v2[j], v30[j], 0.0, e30[0][j]) + errRounded(v31[j]);
+            e31[1][j] = propMul(v2[j], v30[j], 0.0, e30[1][j]) + errRounded(v31[j]);
         }
         double v32[kBlock], e32[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v32[j] = v3[j] * v30[j];
-            e32[0][j] = propMul(v3[j], v30[j], e3[0][j], e30[0][j]) + errRounded(v32[j]);
-            e32[1][j] = propMul(v3[j], v30[j], e3[1][j], e30[1][j]) + errRounded(v32[j]);
+            e32[0][j] = propMul(v3[j], v30[j], 0.0, e30[0][j]) + errRounded(v32[j]);
+            e32[1][j] = propMul(v3[j], v30[j], 0.0, e30[1][j]) + errRounded(v32[j]);
         }
         double v33[kBlock], e33[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v33[j] = v4[j] * v30[j];
-            e33[0][j] = propMul(v4[j], v30[j], e4[0][j], e30[0][j]) + errRounded(v33[j]);
-            e33[1][j] = propMul(v4[j], v30[j], e4[1][j], e30[1][j]) + errRounded(v33[j]);
+            e33[0][j] = propMul(v4[j], v30[j], 0.0, e30[0][j]) + errRounded(v33[j]);
+            e33[1][j] = propMul(v4[j], v30[j], 0.0, e30[1][j]) + errRounded(v33[j]);
         }
         double v34[kBlock], e34[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v34[j] = v7[j] + v18[j];
-            e34[0][j] = propSum(e7[0][j], e18[0][j]) + errRounded(v34[j]);
-            e34[1][j] = propSum(e7[1][j], e18[1][j]) + errRounded(v34[j]);
+            e34[0][j] = propSum(0.0, 0.0) + errRounded(v34[j]);
+            e34[1][j] = propSum(0.0, 0.0) + errRounded(v34[j]);
         }
         double v35[kBlock], e35[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v35[j] = v6[j] + v17[j];
-            e35[0][j] = propSum(e6[0][j], e17[0][j]) + errRounded(v35[j]);
-            e35[1][j] = propSum(e6[1][j], e17[1][j]) + errRounded(v35[j]);
+            e35[0][j] = propSum(0.0, 0.0) + errRounded(v35[j]);
+            e35[1][j] = propSum(0.0, 0.0) + errRounded(v35[j]);
         }
         double v36[kBlock], e36[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v36[j] = v5[j] + v16[j];
-            e36[0][j] = propSum(e5[0][j], e16[0][j]) + errRounded(v36[j]);
-            e36[1][j] = propSum(e5[1][j], e16[1][j]) + errRounded(v36[j]);
+            e36[0][j] = propSum(0.0, 0.0) + errRounded(v36[j]);
+            e36[1][j] = propSum(0.0, 0.0) + errRounded(v36[j]);
         }
         double v37[kBlock], e37[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -612,14 +556,14 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v46[kBlock], e46[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v46[j] = v9[j] * v44[j];
-            e46[0][j] = propMul(v9[j], v44[j], e9[0][j], e44[0][j]) + errRounded(v46[j]);
-            e46[1][j] = propMul(v9[j], v44[j], e9[1][j], e44[1][j]) + errRounded(v46[j]);
+            e46[0][j] = propMul(v9[j], v44[j], 0.0, e44[0][j]) + errRounded(v46[j]);
+            e46[1][j] = propMul(v9[j], v44[j], 0.0, e44[1][j]) + errRounded(v46[j]);
         }
         double v47[kBlock], e47[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v47[j] = v8[j] * v43[j];
-            e47[0][j] = propMul(v8[j], v43[j], e8[0][j], e43[0][j]) + errRounded(v47[j]);
-            e47[1][j] = propMul(v8[j], v43[j], e8[1][j], e43[1][j]) + errRounded(v47[j]);
+            e47[0][j] = propMul(v8[j], v43[j], 0.0, e43[0][j]) + errRounded(v47[j]);
+            e47[1][j] = propMul(v8[j], v43[j], 0.0, e43[1][j]) + errRounded(v47[j]);
         }
         double v48[kBlock], e48[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -630,8 +574,8 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v49[kBlock], e49[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v49[j] = v10[j] * v45[j];
-            e49[0][j] = propMul(v10[j], v45[j], e10[0][j], e45[0][j]) + errRounded(v49[j]);
-            e49[1][j] = propMul(v10[j], v45[j], e10[1][j], e45[1][j]) + errRounded(v49[j]);
+            e49[0][j] = propMul(v10[j], v45[j], 0.0, e45[0][j]) + errRounded(v49[j]);
+            e49[1][j] = propMul(v10[j], v45[j], 0.0, e45[1][j]) + errRounded(v49[j]);
         }
         double v50[kBlock], e50[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -648,8 +592,8 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v52[kBlock], e52[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v52[j] = v0[j] + v28[j];
-            e52[0][j] = propSum(e0[0][j], e28[0][j]) + errRounded(v52[j]);
-            e52[1][j] = propSum(e0[1][j], e28[1][j]) + errRounded(v52[j]);
+            e52[0][j] = propSum(0.0, e28[0][j]) + errRounded(v52[j]);
+            e52[1][j] = propSum(0.0, e28[1][j]) + errRounded(v52[j]);
         }
         double v53[kBlock], e53[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -666,14 +610,14 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v55[kBlock], e55[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v55[j] = v10[j] * v44[j];
-            e55[0][j] = propMul(v10[j], v44[j], e10[0][j], e44[0][j]) + errRounded(v55[j]);
-            e55[1][j] = propMul(v10[j], v44[j], e10[1][j], e44[1][j]) + errRounded(v55[j]);
+            e55[0][j] = propMul(v10[j], v44[j], 0.0, e44[0][j]) + errRounded(v55[j]);
+            e55[1][j] = propMul(v10[j], v44[j], 0.0, e44[1][j]) + errRounded(v55[j]);
         }
         double v56[kBlock], e56[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v56[j] = v9[j] * v45[j];
-            e56[0][j] = propMul(v9[j], v45[j], e9[0][j], e45[0][j]) + errRounded(v56[j]);
-            e56[1][j] = propMul(v9[j], v45[j], e9[1][j], e45[1][j]) + errRounded(v56[j]);
+            e56[0][j] = propMul(v9[j], v45[j], 0.0, e45[0][j]) + errRounded(v56[j]);
+            e56[1][j] = propMul(v9[j], v45[j], 0.0, e45[1][j]) + errRounded(v56[j]);
         }
         double v57[kBlock], e57[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -684,14 +628,14 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v58[kBlock], e58[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v58[j] = v8[j] * v45[j];
-            e58[0][j] = propMul(v8[j], v45[j], e8[0][j], e45[0][j]) + errRounded(v58[j]);
-            e58[1][j] = propMul(v8[j], v45[j], e8[1][j], e45[1][j]) + errRounded(v58[j]);
+            e58[0][j] = propMul(v8[j], v45[j], 0.0, e45[0][j]) + errRounded(v58[j]);
+            e58[1][j] = propMul(v8[j], v45[j], 0.0, e45[1][j]) + errRounded(v58[j]);
         }
         double v59[kBlock], e59[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v59[j] = v10[j] * v43[j];
-            e59[0][j] = propMul(v10[j], v43[j], e10[0][j], e43[0][j]) + errRounded(v59[j]);
-            e59[1][j] = propMul(v10[j], v43[j], e10[1][j], e43[1][j]) + errRounded(v59[j]);
+            e59[0][j] = propMul(v10[j], v43[j], 0.0, e43[0][j]) + errRounded(v59[j]);
+            e59[1][j] = propMul(v10[j], v43[j], 0.0, e43[1][j]) + errRounded(v59[j]);
         }
         double v60[kBlock], e60[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -702,14 +646,14 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v61[kBlock], e61[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v61[j] = v9[j] * v43[j];
-            e61[0][j] = propMul(v9[j], v43[j], e9[0][j], e43[0][j]) + errRounded(v61[j]);
-            e61[1][j] = propMul(v9[j], v43[j], e9[1][j], e43[1][j]) + errRounded(v61[j]);
+            e61[0][j] = propMul(v9[j], v43[j], 0.0, e43[0][j]) + errRounded(v61[j]);
+            e61[1][j] = propMul(v9[j], v43[j], 0.0, e43[1][j]) + errRounded(v61[j]);
         }
         double v62[kBlock], e62[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v62[j] = v8[j] * v44[j];
-            e62[0][j] = propMul(v8[j], v44[j], e8[0][j], e44[0][j]) + errRounded(v62[j]);
-            e62[1][j] = propMul(v8[j], v44[j], e8[1][j], e44[1][j]) + errRounded(v62[j]);
+            e62[0][j] = propMul(v8[j], v44[j], 0.0, e44[0][j]) + errRounded(v62[j]);
+            e62[1][j] = propMul(v8[j], v44[j], 0.0, e44[1][j]) + errRounded(v62[j]);
         }
         double v63[kBlock], e63[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -876,8 +820,8 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v90[kBlock], e90[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v90[j] = v0[j] * v89[j];
-            e90[0][j] = propMul(v0[j], v89[j], e0[0][j], e89[0][j]) + errRounded(v90[j]);
-            e90[1][j] = propMul(v0[j], v89[j], e0[1][j], e89[1][j]) + errRounded(v90[j]);
+            e90[0][j] = propMul(v0[j], v89[j], 0.0, e89[0][j]) + errRounded(v90[j]);
+            e90[1][j] = propMul(v0[j], v89[j], 0.0, e89[1][j]) + errRounded(v90[j]);
         }
         double v91[kBlock], e91[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -895,9 +839,9 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v93[kBlock], e93[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v93[j] = powCall(v51[j], v0[j]);
-            const double p = propPow(v51[j], v0[j], e51[0][j], e0[0][j], v93[j]);
+            const double p = propPow(v51[j], v0[j], e51[0][j], 0.0, v93[j]);
             e93[0][j] = p + errLib(v93[j], T[0].pow, powExtra(v93[j], v0[j], T[0].log2_abs), true, T[0].ftz);
-            e93[1][j] = (e51[1][j] == e51[0][j] && e0[1][j] == e0[0][j] ? p : propPow(v51[j], v0[j], e51[1][j], e0[1][j], v93[j])) + errLib(v93[j], T[1].pow, powExtra(v93[j], v0[j], T[1].log2_abs), true, T[1].ftz);
+            e93[1][j] = (e51[1][j] == e51[0][j] && 0.0 == 0.0 ? p : propPow(v51[j], v0[j], e51[1][j], 0.0, v93[j])) + errLib(v93[j], T[1].pow, powExtra(v93[j], v0[j], T[1].log2_abs), true, T[1].ftz);
         }
         double v94[kBlock], e94[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {

@@ -319,65 +319,35 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
             std::copy(r, r + m * stride, tail.begin());
             r = tail.data();
         }
-        double v0[kBlock], e0[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v0[j] = static_cast<double>(r[j * stride + 12]);
-            e0[0][j] = 0.0 + 0.0;
-        }
-        double v1[kBlock], e1[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v1[j] = static_cast<double>(r[j * stride + 13]);
-            e1[0][j] = 0.0 + 0.0;
-        }
-        double v2[kBlock], e2[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v2[j] = static_cast<double>(r[j * stride + 14]);
-            e2[0][j] = 0.0 + 0.0;
-        }
-        double v3[kBlock], e3[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v3[j] = static_cast<double>(r[j * stride + 15]);
-            e3[0][j] = 0.0 + 0.0;
-        }
-        double v4[kBlock], e4[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v4[j] = static_cast<double>(r[j * stride + 3]);
-            e4[0][j] = 0.0 + 0.0;
-        }
-        double v5[kBlock], e5[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v5[j] = static_cast<double>(r[j * stride + 4]);
-            e5[0][j] = 0.0 + 0.0;
-        }
-        double v6[kBlock], e6[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v6[j] = static_cast<double>(r[j * stride + 5]);
-            e6[0][j] = 0.0 + 0.0;
-        }
-        double v7[kBlock], e7[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v7[j] = static_cast<double>(r[j * stride + 0]);
-            e7[0][j] = 0.0 + 0.0;
-        }
-        double v8[kBlock], e8[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v8[j] = static_cast<double>(r[j * stride + 1]);
-            e8[0][j] = 0.0 + 0.0;
-        }
-        double v9[kBlock], e9[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v9[j] = static_cast<double>(r[j * stride + 2]);
-            e9[0][j] = 0.0 + 0.0;
-        }
+        double v0[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v0[j] = static_cast<double>(r[j * stride + 12]);
+        double v1[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v1[j] = static_cast<double>(r[j * stride + 13]);
+        double v2[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v2[j] = static_cast<double>(r[j * stride + 14]);
+        double v3[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v3[j] = static_cast<double>(r[j * stride + 15]);
+        double v4[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v4[j] = static_cast<double>(r[j * stride + 3]);
+        double v5[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v5[j] = static_cast<double>(r[j * stride + 4]);
+        double v6[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v6[j] = static_cast<double>(r[j * stride + 5]);
+        double v7[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v7[j] = static_cast<double>(r[j * stride + 0]);
+        double v8[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v8[j] = static_cast<double>(r[j * stride + 1]);
+        double v9[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v9[j] = static_cast<double>(r[j * stride + 2]);
         double v10[kBlock], e10[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v10[j] = v8[j] * v5[j];
-            e10[0][j] = propMul(v8[j], v5[j], e8[0][j], e5[0][j]) + errRounded(v10[j]);
+            e10[0][j] = propMul(v8[j], v5[j], 0.0, 0.0) + errRounded(v10[j]);
         }
         double v11[kBlock], e11[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v11[j] = v7[j] * v4[j];
-            e11[0][j] = propMul(v7[j], v4[j], e7[0][j], e4[0][j]) + errRounded(v11[j]);
+            e11[0][j] = propMul(v7[j], v4[j], 0.0, 0.0) + errRounded(v11[j]);
         }
         double v12[kBlock], e12[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -387,37 +357,28 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
         double v13[kBlock], e13[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v13[j] = v9[j] * v6[j];
-            e13[0][j] = propMul(v9[j], v6[j], e9[0][j], e6[0][j]) + errRounded(v13[j]);
+            e13[0][j] = propMul(v9[j], v6[j], 0.0, 0.0) + errRounded(v13[j]);
         }
         double v14[kBlock], e14[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v14[j] = v12[j] + v13[j];
             e14[0][j] = propSum(e12[0][j], e13[0][j]) + errRounded(v14[j]);
         }
-        double v15[kBlock], e15[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v15[j] = static_cast<double>(r[j * stride + 6]);
-            e15[0][j] = 0.0 + 0.0;
-        }
-        double v16[kBlock], e16[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v16[j] = static_cast<double>(r[j * stride + 7]);
-            e16[0][j] = 0.0 + 0.0;
-        }
-        double v17[kBlock], e17[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v17[j] = static_cast<double>(r[j * stride + 8]);
-            e17[0][j] = 0.0 + 0.0;
-        }
+        double v15[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v15[j] = static_cast<double>(r[j * stride + 6]);
+        double v16[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v16[j] = static_cast<double>(r[j * stride + 7]);
+        double v17[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v17[j] = static_cast<double>(r[j * stride + 8]);
         double v18[kBlock], e18[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v18[j] = v8[j] * v16[j];
-            e18[0][j] = propMul(v8[j], v16[j], e8[0][j], e16[0][j]) + errRounded(v18[j]);
+            e18[0][j] = propMul(v8[j], v16[j], 0.0, 0.0) + errRounded(v18[j]);
         }
         double v19[kBlock], e19[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v19[j] = v7[j] * v15[j];
-            e19[0][j] = propMul(v7[j], v15[j], e7[0][j], e15[0][j]) + errRounded(v19[j]);
+            e19[0][j] = propMul(v7[j], v15[j], 0.0, 0.0) + errRounded(v19[j]);
         }
         double v20[kBlock], e20[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -427,7 +388,7 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
         double v21[kBlock], e21[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v21[j] = v9[j] * v17[j];
-            e21[0][j] = propMul(v9[j], v17[j], e9[0][j], e17[0][j]) + errRounded(v21[j]);
+            e21[0][j] = propMul(v9[j], v17[j], 0.0, 0.0) + errRounded(v21[j]);
         }
         double v22[kBlock], e22[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -463,7 +424,7 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
         double v27[kBlock], e27[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v27[j] = v3[j] * v3[j];
-            e27[0][j] = propMul(v3[j], v3[j], e3[0][j], e3[0][j]) + errRounded(v27[j]);
+            e27[0][j] = propMul(v3[j], v3[j], 0.0, 0.0) + errRounded(v27[j]);
         }
         double v28[kBlock], e28[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -473,17 +434,17 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
         double v29[kBlock], e29[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v29[j] = v0[j] / v28[j];
-            e29[0][j] = propDiv(v0[j], v28[j], e0[0][j], e28[0][j]) + errRounded(v29[j]);
+            e29[0][j] = propDiv(v0[j], v28[j], 0.0, e28[0][j]) + errRounded(v29[j]);
         }
         double v30[kBlock], e30[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v30[j] = v1[j] / v28[j];
-            e30[0][j] = propDiv(v1[j], v28[j], e1[0][j], e28[0][j]) + errRounded(v30[j]);
+            e30[0][j] = propDiv(v1[j], v28[j], 0.0, e28[0][j]) + errRounded(v30[j]);
         }
         double v31[kBlock], e31[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v31[j] = v2[j] / v28[j];
-            e31[0][j] = propDiv(v2[j], v28[j], e2[0][j], e28[0][j]) + errRounded(v31[j]);
+            e31[0][j] = propDiv(v2[j], v28[j], 0.0, e28[0][j]) + errRounded(v31[j]);
         }
         double v32[kBlock], e32[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -503,17 +464,17 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
         double v35[kBlock], e35[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v35[j] = v6[j] + v17[j];
-            e35[0][j] = propSum(e6[0][j], e17[0][j]) + errRounded(v35[j]);
+            e35[0][j] = propSum(0.0, 0.0) + errRounded(v35[j]);
         }
         double v36[kBlock], e36[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v36[j] = v5[j] + v16[j];
-            e36[0][j] = propSum(e5[0][j], e16[0][j]) + errRounded(v36[j]);
+            e36[0][j] = propSum(0.0, 0.0) + errRounded(v36[j]);
         }
         double v37[kBlock], e37[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v37[j] = v4[j] + v15[j];
-            e37[0][j] = propSum(e4[0][j], e15[0][j]) + errRounded(v37[j]);
+            e37[0][j] = propSum(0.0, 0.0) + errRounded(v37[j]);
         }
         double v38[kBlock], e38[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -563,12 +524,12 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
         double v47[kBlock], e47[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v47[j] = v8[j] * v45[j];
-            e47[0][j] = propMul(v8[j], v45[j], e8[0][j], e45[0][j]) + errRounded(v47[j]);
+            e47[0][j] = propMul(v8[j], v45[j], 0.0, e45[0][j]) + errRounded(v47[j]);
         }
         double v48[kBlock], e48[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v48[j] = v7[j] * v44[j];
-            e48[0][j] = propMul(v7[j], v44[j], e7[0][j], e44[0][j]) + errRounded(v48[j]);
+            e48[0][j] = propMul(v7[j], v44[j], 0.0, e44[0][j]) + errRounded(v48[j]);
         }
         double v49[kBlock], e49[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -578,7 +539,7 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
         double v50[kBlock], e50[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v50[j] = v9[j] * v46[j];
-            e50[0][j] = propMul(v9[j], v46[j], e9[0][j], e46[0][j]) + errRounded(v50[j]);
+            e50[0][j] = propMul(v9[j], v46[j], 0.0, e46[0][j]) + errRounded(v50[j]);
         }
         double v51[kBlock], e51[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -608,12 +569,12 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
         double v56[kBlock], e56[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v56[j] = v9[j] * v45[j];
-            e56[0][j] = propMul(v9[j], v45[j], e9[0][j], e45[0][j]) + errRounded(v56[j]);
+            e56[0][j] = propMul(v9[j], v45[j], 0.0, e45[0][j]) + errRounded(v56[j]);
         }
         double v57[kBlock], e57[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v57[j] = v8[j] * v46[j];
-            e57[0][j] = propMul(v8[j], v46[j], e8[0][j], e46[0][j]) + errRounded(v57[j]);
+            e57[0][j] = propMul(v8[j], v46[j], 0.0, e46[0][j]) + errRounded(v57[j]);
         }
         double v58[kBlock], e58[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -623,12 +584,12 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
         double v59[kBlock], e59[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v59[j] = v7[j] * v46[j];
-            e59[0][j] = propMul(v7[j], v46[j], e7[0][j], e46[0][j]) + errRounded(v59[j]);
+            e59[0][j] = propMul(v7[j], v46[j], 0.0, e46[0][j]) + errRounded(v59[j]);
         }
         double v60[kBlock], e60[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v60[j] = v9[j] * v44[j];
-            e60[0][j] = propMul(v9[j], v44[j], e9[0][j], e44[0][j]) + errRounded(v60[j]);
+            e60[0][j] = propMul(v9[j], v44[j], 0.0, e44[0][j]) + errRounded(v60[j]);
         }
         double v61[kBlock], e61[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -638,12 +599,12 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
         double v62[kBlock], e62[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v62[j] = v8[j] * v44[j];
-            e62[0][j] = propMul(v8[j], v44[j], e8[0][j], e44[0][j]) + errRounded(v62[j]);
+            e62[0][j] = propMul(v8[j], v44[j], 0.0, e44[0][j]) + errRounded(v62[j]);
         }
         double v63[kBlock], e63[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v63[j] = v7[j] * v45[j];
-            e63[0][j] = propMul(v7[j], v45[j], e7[0][j], e45[0][j]) + errRounded(v63[j]);
+            e63[0][j] = propMul(v7[j], v45[j], 0.0, e45[0][j]) + errRounded(v63[j]);
         }
         double v64[kBlock], e64[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -918,45 +879,27 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
             std::copy(r, r + m * stride, tail.begin());
             r = tail.data();
         }
-        double v0[kBlock], e0[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v0[j] = static_cast<double>(r[j * stride + 3]);
-            e0[0][j] = 0.0 + 0.0;
-        }
-        double v1[kBlock], e1[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v1[j] = static_cast<double>(r[j * stride + 4]);
-            e1[0][j] = 0.0 + 0.0;
-        }
-        double v2[kBlock], e2[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v2[j] = static_cast<double>(r[j * stride + 5]);
-            e2[0][j] = 0.0 + 0.0;
-        }
-        double v3[kBlock], e3[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v3[j] = static_cast<double>(r[j * stride + 0]);
-            e3[0][j] = 0.0 + 0.0;
-        }
-        double v4[kBlock], e4[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v4[j] = static_cast<double>(r[j * stride + 1]);
-            e4[0][j] = 0.0 + 0.0;
-        }
-        double v5[kBlock], e5[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v5[j] = static_cast<double>(r[j * stride + 2]);
-            e5[0][j] = 0.0 + 0.0;
-        }
+        double v0[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v0[j] = static_cast<double>(r[j * stride + 3]);
+        double v1[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v1[j] = static_cast<double>(r[j * stride + 4]);
+        double v2[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v2[j] = static_cast<double>(r[j * stride + 5]);
+        double v3[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v3[j] = static_cast<double>(r[j * stride + 0]);
+        double v4[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v4[j] = static_cast<double>(r[j * stride + 1]);
+        double v5[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v5[j] = static_cast<double>(r[j * stride + 2]);
         double v6[kBlock], e6[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v6[j] = v4[j] * v1[j];
-            e6[0][j] = propMul(v4[j], v1[j], e4[0][j], e1[0][j]) + errRounded(v6[j]);
+            e6[0][j] = propMul(v4[j], v1[j], 0.0, 0.0) + errRounded(v6[j]);
         }
         double v7[kBlock], e7[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v7[j] = v3[j] * v0[j];
-            e7[0][j] = propMul(v3[j], v0[j], e3[0][j], e0[0][j]) + errRounded(v7[j]);
+            e7[0][j] = propMul(v3[j], v0[j], 0.0, 0.0) + errRounded(v7[j]);
         }
         double v8[kBlock], e8[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -966,37 +909,28 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
         double v9[kBlock], e9[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v9[j] = v5[j] * v2[j];
-            e9[0][j] = propMul(v5[j], v2[j], e5[0][j], e2[0][j]) + errRounded(v9[j]);
+            e9[0][j] = propMul(v5[j], v2[j], 0.0, 0.0) + errRounded(v9[j]);
         }
         double v10[kBlock], e10[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v10[j] = v8[j] + v9[j];
             e10[0][j] = propSum(e8[0][j], e9[0][j]) + errRounded(v10[j]);
         }
-        double v11[kBlock], e11[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v11[j] = static_cast<double>(r[j * stride + 6]);
-            e11[0][j] = 0.0 + 0.0;
-        }
-        double v12[kBlock], e12[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v12[j] = static_cast<double>(r[j * stride + 7]);
-            e12[0][j] = 0.0 + 0.0;
-        }
-        double v13[kBlock], e13[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v13[j] = static_cast<double>(r[j * stride + 8]);
-            e13[0][j] = 0.0 + 0.0;
-        }
+        double v11[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v11[j] = static_cast<double>(r[j * stride + 6]);
+        double v12[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v12[j] = static_cast<double>(r[j * stride + 7]);
+        double v13[kBlock];
+        for (std::size_t j = 0; j < kBlock; ++j) v13[j] = static_cast<double>(r[j * stride + 8]);
         double v14[kBlock], e14[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v14[j] = v4[j] * v12[j];
-            e14[0][j] = propMul(v4[j], v12[j], e4[0][j], e12[0][j]) + errRounded(v14[j]);
+            e14[0][j] = propMul(v4[j], v12[j], 0.0, 0.0) + errRounded(v14[j]);
         }
         double v15[kBlock], e15[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v15[j] = v3[j] * v11[j];
-            e15[0][j] = propMul(v3[j], v11[j], e3[0][j], e11[0][j]) + errRounded(v15[j]);
+            e15[0][j] = propMul(v3[j], v11[j], 0.0, 0.0) + errRounded(v15[j]);
         }
         double v16[kBlock], e16[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1006,7 +940,7 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
         double v17[kBlock], e17[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v17[j] = v5[j] * v13[j];
-            e17[0][j] = propMul(v5[j], v13[j], e5[0][j], e13[0][j]) + errRounded(v17[j]);
+            e17[0][j] = propMul(v5[j], v13[j], 0.0, 0.0) + errRounded(v17[j]);
         }
         double v18[kBlock], e18[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1062,17 +996,17 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
         double v27[kBlock], e27[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v27[j] = v2[j] + v13[j];
-            e27[0][j] = propSum(e2[0][j], e13[0][j]) + errRounded(v27[j]);
+            e27[0][j] = propSum(0.0, 0.0) + errRounded(v27[j]);
         }
         double v28[kBlock], e28[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v28[j] = v1[j] + v12[j];
-            e28[0][j] = propSum(e1[0][j], e12[0][j]) + errRounded(v28[j]);
+            e28[0][j] = propSum(0.0, 0.0) + errRounded(v28[j]);
         }
         double v29[kBlock], e29[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v29[j] = v0[j] + v11[j];
-            e29[0][j] = propSum(e0[0][j], e11[0][j]) + errRounded(v29[j]);
+            e29[0][j] = propSum(0.0, 0.0) + errRounded(v29[j]);
         }
         double v30[kBlock], e30[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1122,12 +1056,12 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
         double v39[kBlock], e39[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v39[j] = v4[j] * v37[j];
-            e39[0][j] = propMul(v4[j], v37[j], e4[0][j], e37[0][j]) + errRounded(v39[j]);
+            e39[0][j] = propMul(v4[j], v37[j], 0.0, e37[0][j]) + errRounded(v39[j]);
         }
         double v40[kBlock], e40[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v40[j] = v3[j] * v36[j];
-            e40[0][j] = propMul(v3[j], v36[j], e3[0][j], e36[0][j]) + errRounded(v40[j]);
+            e40[0][j] = propMul(v3[j], v36[j], 0.0, e36[0][j]) + errRounded(v40[j]);
         }
         double v41[kBlock], e41[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1137,7 +1071,7 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
         double v42[kBlock], e42[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v42[j] = v5[j] * v38[j];
-            e42[0][j] = propMul(v5[j], v38[j], e5[0][j], e38[0][j]) + errRounded(v42[j]);
+            e42[0][j] = propMul(v5[j], v38[j], 0.0, e38[0][j]) + errRounded(v42[j]);
         }
         double v43[kBlock], e43[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1167,12 +1101,12 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
         double v48[kBlock], e48[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v48[j] = v5[j] * v37[j];
-            e48[0][j] = propMul(v5[j], v37[j], e5[0][j], e37[0][j]) + errRounded(v48[j]);
+            e48[0][j] = propMul(v5[j], v37[j], 0.0, e37[0][j]) + errRounded(v48[j]);
         }
         double v49[kBlock], e49[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v49[j] = v4[j] * v38[j];
-            e49[0][j] = propMul(v4[j], v38[j], e4[0][j], e38[0][j]) + errRounded(v49[j]);
+            e49[0][j] = propMul(v4[j], v38[j], 0.0, e38[0][j]) + errRounded(v49[j]);
         }
         double v50[kBlock], e50[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1182,12 +1116,12 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
         double v51[kBlock], e51[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v51[j] = v3[j] * v38[j];
-            e51[0][j] = propMul(v3[j], v38[j], e3[0][j], e38[0][j]) + errRounded(v51[j]);
+            e51[0][j] = propMul(v3[j], v38[j], 0.0, e38[0][j]) + errRounded(v51[j]);
         }
         double v52[kBlock], e52[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v52[j] = v5[j] * v36[j];
-            e52[0][j] = propMul(v5[j], v36[j], e5[0][j], e36[0][j]) + errRounded(v52[j]);
+            e52[0][j] = propMul(v5[j], v36[j], 0.0, e36[0][j]) + errRounded(v52[j]);
         }
         double v53[kBlock], e53[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
@@ -1197,12 +1131,12 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
         double v54[kBlock], e54[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v54[j] = v4[j] * v36[j];
-            e54[0][j] = propMul(v4[j], v36[j], e4[0][j], e36[0][j]) + errRounded(v54[j]);
+            e54[0][j] = propMul(v4[j], v36[j], 0.0, e36[0][j]) + errRounded(v54[j]);
         }
         double v55[kBlock], e55[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v55[j] = v3[j] * v37[j];
-            e55[0][j] = propMul(v3[j], v37[j], e3[0][j], e37[0][j]) + errRounded(v55[j]);
+            e55[0][j] = propMul(v3[j], v37[j], 0.0, e37[0][j]) + errRounded(v55[j]);
         }
         double v56[kBlock], e56[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
