@@ -1,7 +1,8 @@
 // The cpp-bounds target: the running error analysis of runtime/src/judge/bounds.cpp (the IR
 // interpreter behind `facet check`'s tolerances) emitted as C++, one batched function per model
 // and material over their double (F64) lowering. Each node becomes a value v<k>, for the chosen
-// error table a bound e<k> on a float evaluation's distance from it, and (for comparisons,
+// error table a bound e<k> on a float evaluation's distance from it (none for a record's input
+// or parameter: its bound is 0, spelled as the literal), and (for comparisons,
 // logic and selects) a flag u<k> that its branch may go either way. Every rule is a call into
 // templates/cpp/facet_bounds.h, the interpreter's own, so the two agree bit for bit
 // (tests/check/compiled_bounds_test.cpp compares them on every standard model).
