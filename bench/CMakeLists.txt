@@ -1,5 +1,5 @@
 # The Google Benchmark suite: every facet figure beside a hand-written baseline measured in the
-# same run (docs/BENCH.md). Each bench/*.cpp is one family of benchmarks; they link into one
+# same run (README.md, Speed). Each bench/*.cpp is one family of benchmarks; they link into one
 # executable, `facet_benchmarks`. CI runs it only as a smoke test (Bench.Smoke): no timings are
 # asserted anywhere.
 if(NOT TARGET benchmark::benchmark)
