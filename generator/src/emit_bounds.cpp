@@ -271,10 +271,10 @@ std::string boundsFunction(const Function& fn) {
     for (uint32_t k = 0; k < fn.nodes.size(); ++k) {
         const Node& n = fn.nodes[k];
         const std::string id = std::to_string(k);
+        const std::string value = "v" + id + "[j] = " + valueExpr(fn, layout, k) + ";\n";
         if (exactInput(fn, k)) {  // a value, no bound (E gives 0.0)
             out += "        double v" + id + "[kBlock];\n";
-            out += "        for (std::size_t j = 0; j < kBlock; ++j) v" + id +
-                   "[j] = " + valueExpr(fn, layout, k) + ";\n";
+            out += "        for (std::size_t j = 0; j < kBlock; ++j) " + value;
             continue;
         }
         out += "        double v" + id + "[kBlock], e" + id + "[" + tables + "][kBlock];\n";
@@ -287,7 +287,6 @@ std::string boundsFunction(const Function& fn) {
             body += "e" + id + "[" + t + "][j] = " + prop + " + " + errExpr(n, k, t) + ";\n";
             return body;
         };
-        const std::string value = "v" + id + "[j] = " + valueExpr(fn, layout, k) + ";\n";
         std::string body = value;
         if (!reads) {
             body += boundOf("0", propExpr(fn, k, "0"));

@@ -316,11 +316,10 @@ FACET_SAMPLES_CLONES void uniforms(size_t m, const uint64_t* state, const uint64
 /// One pass of Permutation's four rounds over [0, mask], in lanes of U; cycle walking repeats it
 /// until the value is back in [0, n). It ends from inside [0, n) (the cycle through i returns
 /// there); from outside it might never (a cycle wholly in [n, mask]), and no caller starts there.
-/// With a domain of at most 32 bits (mask < 2^32) every
-/// value and every masked product fits in 32 bits, and the low 32 bits of a product depend only
-/// on the low 32 bits of its factors, so uint32_t lanes give the uint64_t bits (twice the lanes
-/// per vector, and a 32-bit multiply where the 64-bit one has no vector instruction before
-/// AVX-512).
+/// With a domain of at most 32 bits (mask < 2^32) every value and every masked product fits in
+/// 32 bits, and the low 32 bits of a product depend only on the low 32 bits of its factors, so
+/// uint32_t lanes give the uint64_t bits (twice the lanes per vector, and a 32-bit multiply
+/// where the 64-bit one has no vector instruction before AVX-512).
 template <typename U>
 inline U roundsIn(U i, const U (&key)[4], U mask, int shift) {
     for (int round = 0; round < 4; ++round) {
