@@ -68,7 +68,7 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
     {"check",
      "  check [FILE] [--model NAME] [--count N] [--samples IN.csv] [--json REPORT] [--chart SVG]\n"
      "        [--device NAME|INDEX] [--no-vulkan] [--validation] [--seed S]\n"
-     "        [--allow-nonfinite] [--renormalize] [--interpreted-bounds]\n"
+     "        [--sample-stream v1|v2] [--allow-nonfinite] [--renormalize] [--interpreted-bounds]\n"
      "        [--cpu-arch native|portable] [--threads N] [--no-accuracy] [--quiet]\n"
      "        [--scene NAME [--scene-shaders per-material|per-model]]\n"
      "                                     run every backend and compare; exit 1 if they disagree\n"

@@ -66,7 +66,7 @@ struct Args {
     std::vector<std::string> names;   // every --model and --material, in order (render)
     std::vector<std::string> lights;  // every --light (render)
     std::vector<std::vector<std::string>> overlays;  // every --overlay A,B,... (lab, report)
-    std::string overlay, speed_accuracy;
+    std::string overlay, speed_accuracy, sample_stream;
     bool no_vulkan = false, validation = false, interpreted_bounds = false, no_accuracy = false;
     bool quiet = false;  // no progress on stderr (there is none either when it is not a terminal)
     facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
@@ -105,7 +105,8 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
                   {"--scene", &a->scene},
                   {"--scene-shaders", &a->scene_shaders},
                   {"--overlay", &a->overlay},
-                  {"--speed-accuracy", &a->speed_accuracy}};
+                  {"--speed-accuracy", &a->speed_accuracy},
+                  {"--sample-stream", &a->sample_stream}};
     // Which options each command takes: any other is a usage error, never silently ignored.
     static const std::map<std::string, std::set<std::string>> kApplies = {
         {"eval",
@@ -115,7 +116,7 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
          {"--model", "--samples", "--json", "--device", "--seed", "--count", "--chart",
           "--no-vulkan", "--allow-nonfinite", "--renormalize", "--validation", "--cpu-arch",
           "--threads", "--interpreted-bounds", "--no-accuracy", "--quiet", "--scene",
-          "--scene-shaders"}},
+          "--scene-shaders", "--sample-stream"}},
         {"lab",
          {"--model", "-o", "--output", "--no-vulkan", "--samples-per-region", "--sweep-count",
           "--quiet", "--overlay"}},
@@ -352,6 +353,11 @@ int cmdCheck(const std::vector<std::string>& args) {
     if (!parseCount(a.seed.empty() ? "1" : a.seed, &seed))
         return usage("--seed needs a positive integer");
     opts.seed = seed;
+    if (!a.sample_stream.empty() &&
+        !facet::rt::parseSampleStream(a.sample_stream, &opts.sample_stream))
+        return usage("--sample-stream takes v1 or v2, found '" + a.sample_stream + "'");
+    if (!a.sample_stream.empty() && !a.samples.empty())
+        return usage("--sample-stream and --samples exclude each other");
     opts.samples_csv = a.samples;
     opts.csv = a.csv;
     opts.use_vulkan = !a.no_vulkan;
@@ -444,6 +450,7 @@ int cmdCheck(const std::vector<std::string>& args) {
         std::cout << (cache_hit ? " (cached)"
                                 : " (compiled in " + std::to_string(compile_s) + " s)");
     std::cout << "; " << facet::rt::cpuThreads(opts.cpu_threads) << " threads\n";
+    std::cout << "samples: " << facet::rt::sampleSourceText(opts) << "\n";
     if (!a.json.empty()) {
         std::string json = facet::rt::checkReportJson(checks, *checker, code.compile.command);
         if (!facet::writeFileAtomic(a.json, json, &err)) return fail(err);

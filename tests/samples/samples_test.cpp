@@ -47,25 +47,34 @@ Region regionOf(const SampleSet& s, size_t i) {
     return static_cast<Region>(s.region[i]);
 }
 
-const SampleSet& big() {
-    static const SampleSet set = generateSamples(testParams(), 10000, 42);
-    return set;
-}
+// Every property holds for both versions of the stream (samples.h); the tests run once per
+// version.
+class Samples : public ::testing::TestWithParam<SampleStream> {
+  protected:
+    SampleSet generate(const std::vector<ParamSpec>& params, size_t count, uint64_t seed) const {
+        return generateSamples(params, count, seed, GetParam());
+    }
+    const SampleSet& big() const {
+        static const SampleSet v1 = generateSamples(testParams(), 10000, 42, SampleStream::V1);
+        static const SampleSet v2 = generateSamples(testParams(), 10000, 42, SampleStream::V2);
+        return GetParam() == SampleStream::V1 ? v1 : v2;
+    }
+};
 
-TEST(Samples, DeterministicForTheSameSeed) {
-    const SampleSet a = generateSamples(testParams(), 3000, 7);
-    const SampleSet b = generateSamples(testParams(), 3000, 7);
+TEST_P(Samples, DeterministicForTheSameSeed) {
+    const SampleSet a = generate(testParams(), 3000, 7);
+    const SampleSet b = generate(testParams(), 3000, 7);
     ASSERT_EQ(a.data.size(), b.data.size());
     EXPECT_EQ(0, std::memcmp(a.data.data(), b.data.data(), a.data.size() * sizeof(float)));
     EXPECT_EQ(a.region, b.region);
     EXPECT_EQ(a.columns, b.columns);
-    const SampleSet c = generateSamples(testParams(), 3000, 8);
+    const SampleSet c = generate(testParams(), 3000, 8);
     EXPECT_NE(0, std::memcmp(a.data.data(), c.data.data(), a.data.size() * sizeof(float)));
 }
 
-TEST(Samples, ExactCountsAndColumns) {
+TEST_P(Samples, ExactCountsAndColumns) {
     for (size_t n : {0, 1, 2, 6, 7, 99, 100, 101, 1001, 12345}) {
-        const SampleSet s = generateSamples(testParams(), n, 1);
+        const SampleSet s = generate(testParams(), n, 1);
         EXPECT_EQ(s.count(), n);
         EXPECT_EQ(s.data.size(), n * 20);
         EXPECT_EQ(s.region.size(), n);
@@ -73,7 +82,7 @@ TEST(Samples, ExactCountsAndColumns) {
         for (uint8_t r : s.region) edges += r != uint8_t(Region::Stratified);
         EXPECT_EQ(edges, n * 15 / 100) << n;
     }
-    const SampleSet s = generateSamples(testParams(), 1, 1);
+    const SampleSet s = generate(testParams(), 1, 1);
     EXPECT_EQ(s.stride, 20u);
     const std::vector<std::string> expected = {
         "n.x",      "n.y",      "n.z",      "l.x",   "l.y", "l.z",   "v.x",
@@ -83,8 +92,8 @@ TEST(Samples, ExactCountsAndColumns) {
     EXPECT_EQ(s.record(0), s.data.data());
 }
 
-TEST(Samples, NoParametersNoParameterRegions) {
-    const SampleSet s = generateSamples({}, 2000, 3);
+TEST_P(Samples, NoParametersNoParameterRegions) {
+    const SampleSet s = generate({}, 2000, 3);
     EXPECT_EQ(s.stride, 12u);
     EXPECT_EQ(s.count(), 2000u);
     for (uint8_t r : s.region) {
@@ -93,10 +102,14 @@ TEST(Samples, NoParametersNoParameterRegions) {
     }
 }
 
-TEST(Samples, EveryDirectionIsUnitToFloatRounding) {
-    // Rounding each component to float moves a unit vector by at most 2^-24 of its length.
+TEST_P(Samples, EveryDirectionIsUnitToFloatRounding) {
+    // v1: rounding each component of a unit vector to float moves its length by at most u =
+    // 2^-24. v2 normalizes in float, x r with r = 1 / sqrt(x . x): the dot product is within
+    // 3u (relative; three terms), its square root halves that and adds u, the reciprocal adds u,
+    // each product x_i r adds u to its component: |length - 1| <= 4.5 u to first order.
     const SampleSet& s = big();
-    const double tolerance = std::ldexp(1.0, -24) + 1e-15;
+    const double u = std::ldexp(1.0, -24);
+    const double tolerance = (GetParam() == SampleStream::V1 ? 1.0 : 4.5) * u + 1e-12;
     for (size_t i = 0; i < s.count(); ++i) {
         for (int d : {kN, kL, kV, kT}) {
             const float* v = s.record(i) + d;
@@ -106,7 +119,7 @@ TEST(Samples, EveryDirectionIsUnitToFloatRounding) {
     }
 }
 
-TEST(Samples, TangentPerpendicularToNormal) {
+TEST_P(Samples, TangentPerpendicularToNormal) {
     const SampleSet& s = big();
     for (size_t i = 0; i < s.count(); ++i) {
         const float* r = s.record(i);
@@ -114,7 +127,7 @@ TEST(Samples, TangentPerpendicularToNormal) {
     }
 }
 
-TEST(Samples, StratifiedDirectionsAreAboveTheHorizon) {
+TEST_P(Samples, StratifiedDirectionsAreAboveTheHorizon) {
     const SampleSet& s = big();
     size_t stratified = 0, off_z = 0;
     std::set<std::vector<float>> normals;
@@ -147,7 +160,7 @@ void expectUniform(const std::vector<double>& values, double lo, double hi, cons
     }
 }
 
-TEST(Samples, StratifiedCosinesAzimuthsAndParametersAreUniform) {
+TEST_P(Samples, StratifiedCosinesAzimuthsAndParametersAreUniform) {
     const SampleSet& s = big();
     std::vector<double> nol, nov, azimuth, alpha, red, k, z0;
     for (size_t i = 0; i < s.count(); ++i) {
@@ -175,7 +188,7 @@ TEST(Samples, StratifiedCosinesAzimuthsAndParametersAreUniform) {
     expectUniform(z0, 0, 1, "z0 (default 0, no range)");
 }
 
-TEST(Samples, LogUniformExponentCoversTheDecadesEvenly) {
+TEST_P(Samples, LogUniformExponentCoversTheDecadesEvenly) {
     const SampleSet& s = big();
     int decades[4] = {};
     int total = 0;
@@ -193,7 +206,7 @@ TEST(Samples, LogUniformExponentCoversTheDecadesEvenly) {
     }
 }
 
-TEST(Samples, BoolsAlternate) {
+TEST_P(Samples, BoolsAlternate) {
     const SampleSet& s = big();
     int ones = 0, total = 0;
     for (size_t i = 0; i < s.count(); ++i) {
@@ -206,7 +219,7 @@ TEST(Samples, BoolsAlternate) {
     EXPECT_NEAR(ones, total / 2, 1);
 }
 
-TEST(Samples, EveryEdgeRegionIsPresent) {
+TEST_P(Samples, EveryEdgeRegionIsPresent) {
     const SampleSet& s = big();
     int counts[kRegionCount] = {};
     for (uint8_t r : s.region) counts[r]++;
@@ -218,12 +231,12 @@ TEST(Samples, EveryEdgeRegionIsPresent) {
         }
     }
     // A short prefix already has most kinds of edge sample.
-    const SampleSet small = generateSamples(testParams(), 100, 42);
+    const SampleSet small = generate(testParams(), 100, 42);
     std::set<uint8_t> kinds(small.region.begin(), small.region.end());
     EXPECT_GE(kinds.size(), 9u);
 }
 
-TEST(Samples, GrazingCosinesArePresentExactly) {
+TEST_P(Samples, GrazingCosinesArePresentExactly) {
     const SampleSet& s = big();
     const double values[] = {0, 1e-7, 1e-4, 1e-2, -1e-7, -1e-4};
     for (Region region : {Region::GrazingL, Region::GrazingV, Region::GrazingBoth}) {
@@ -246,7 +259,7 @@ TEST(Samples, GrazingCosinesArePresentExactly) {
     }
 }
 
-TEST(Samples, MirrorSamplesHaveLEqualToV) {
+TEST_P(Samples, MirrorSamplesHaveLEqualToV) {
     const SampleSet& s = big();
     int n = 0, at_normal = 0, grazing = 0;
     for (size_t i = 0; i < s.count(); ++i) {
@@ -262,7 +275,7 @@ TEST(Samples, MirrorSamplesHaveLEqualToV) {
     EXPECT_GE(grazing, 5);
 }
 
-TEST(Samples, OppositeSamples) {
+TEST_P(Samples, OppositeSamples) {
     const SampleSet& s = big();
     int exact = 0, perturbed = 0, both_up = 0, other = 0;
     for (size_t i = 0; i < s.count(); ++i) {
@@ -288,7 +301,7 @@ TEST(Samples, OppositeSamples) {
     EXPECT_EQ(other, 0);
 }
 
-TEST(Samples, TangentParallelSamplesLieInThePlaneOfNAndT) {
+TEST_P(Samples, TangentParallelSamplesLieInThePlaneOfNAndT) {
     const SampleSet& s = big();
     for (Region region : {Region::TangentParallelL, Region::TangentParallelV}) {
         const int d = region == Region::TangentParallelL ? kL : kV;
@@ -313,7 +326,7 @@ TEST(Samples, TangentParallelSamplesLieInThePlaneOfNAndT) {
     }
 }
 
-TEST(Samples, ParameterEndpointsArePresentExactly) {
+TEST_P(Samples, ParameterEndpointsArePresentExactly) {
     const SampleSet& s = big();
     const float low[8] = {0, 1, 0, 0, 0, 0, 2, 0};
     const float high[8] = {1, 10000, 1, 1, 1, 1, 6, 1};
@@ -344,7 +357,7 @@ TEST(Samples, ParameterEndpointsArePresentExactly) {
     }
 }
 
-TEST(Samples, ParametersStayInTheirRanges) {
+TEST_P(Samples, ParametersStayInTheirRanges) {
     const SampleSet& s = big();
     for (size_t i = 0; i < s.count(); ++i) {
         const float* p = s.record(i) + 12;
@@ -356,7 +369,7 @@ TEST(Samples, ParametersStayInTheirRanges) {
     }
 }
 
-TEST(Samples, RegionNames) {
+TEST_P(Samples, RegionNames) {
     EXPECT_STREQ(regionName(Region::Stratified), "stratified");
     EXPECT_STREQ(regionName(Region::GrazingBoth), "grazing_both");
     EXPECT_STREQ(regionName(Region::Opposite), "opposite");
@@ -367,6 +380,11 @@ TEST(Samples, RegionNames) {
     for (int r = 0; r < kRegionCount; ++r) names.insert(regionName(Region(r)));
     EXPECT_EQ(names.size(), size_t(kRegionCount));
 }
+
+INSTANTIATE_TEST_SUITE_P(Streams, Samples, ::testing::Values(SampleStream::V1, SampleStream::V2),
+                         [](const ::testing::TestParamInfo<SampleStream>& info) {
+                             return std::string(sampleStreamName(info.param));
+                         });
 
 }  // namespace
 }  // namespace facet::rt

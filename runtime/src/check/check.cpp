@@ -453,7 +453,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
                    held.first == first && held.n == n && sameStream(held.specs, specs)) {
             s->columns = sampleColumns(specs);  // the same records; this model's names
         } else {
-            generateSampleRange(specs, total, opts_.seed, first, n, s);
+            generateSampleRange(specs, total, opts_.seed, first, n, s, opts_.sample_stream);
             held.valid = true;
             held.specs = specs;
             held.total = total, held.first = first, held.n = n, held.seed = opts_.seed;
@@ -616,9 +616,10 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     // samples, the float-vs-reference pairs' worst samples, and the near-mirror samples.
     const double ta = now();
     const SampleSet& whole = one_chunk ? s : user;  // a user's set: moved into s if one chunk
-    SampleSet sub = from_csv ? slice(whole, 0, std::min(opts_.accuracy.subset, whole.count()))
-                             : generateSampleRange(specs, total, opts_.seed, 0,
-                                                   std::min(opts_.accuracy.subset, total));
+    SampleSet sub =
+        from_csv ? slice(whole, 0, std::min(opts_.accuracy.subset, whole.count()))
+                 : generateSampleRange(specs, total, opts_.seed, 0,
+                                       std::min(opts_.accuracy.subset, total), opts_.sample_stream);
     std::vector<std::string> regions;
     for (size_t i = 0; i < sub.count(); ++i)
         regions.push_back(sub.region.empty() ? "user"

@@ -112,11 +112,24 @@ std::string formatWorstSamples(const ModelCheck& c) {
     return out.str();
 }
 
+std::string sampleSourceText(const CheckOptions& o) {
+    if (!o.samples_csv.empty()) return "from " + o.samples_csv;
+    return std::string("generated, stream ") + sampleStreamName(o.sample_stream) + ", seed " +
+           std::to_string(o.seed);
+}
+
 std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker& checker,
                             const std::string& cpu_command) {
     nlohmann::ordered_json j;
     j["tool"] = "facet " FACET_VERSION;
     j["cpu_compile"] = cpu_command;
+    const CheckOptions& o = checker.options();
+    if (o.samples_csv.empty())
+        j["samples"] = {{"source", "generated"},
+                        {"stream", sampleStreamName(o.sample_stream)},
+                        {"seed", o.seed}};
+    else
+        j["samples"] = {{"source", o.samples_csv}};
     if (const VulkanContext* vk = checker.vulkan()) {
         j["vulkan"] = {{"device", vk->device().name},
                        {"driver", vk->device().driver},

@@ -188,6 +188,10 @@ struct DirectionBlock {
     double axis_t[3][kB], axis_b[3][kB], axis_n[3][kB];
     double t[3][kB], b[3][kB], n[3][kB];  // the frame
     float out[12][kB];                    // N, L, V, T as stored (record order)
+    // The parameters' fields of the records, a column of kB floats each (the caller's storage),
+    // and every field's column in record order (out's, then these): toRecords writes them.
+    float* params = nullptr;
+    std::vector<const float*> fields;
 };
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
@@ -266,6 +270,57 @@ FACET_SAMPLES_CLONES __attribute__((noinline)) void directionsOf(DirectionBlock*
             o[2][j] = static_cast<float>(w.z);
         }
     }
+}
+
+#if defined(__clang__)
+typedef float V8f __attribute__((ext_vector_type(8)));
+#define FACET_SHUFFLE8(a, b, i0, i1, i2, i3, i4, i5, i6, i7) \
+    __builtin_shufflevector(a, b, i0, i1, i2, i3, i4, i5, i6, i7)
+#elif defined(__GNUC__)
+typedef float V8f __attribute__((vector_size(32)));
+typedef int V8i __attribute__((vector_size(32)));
+#define FACET_SHUFFLE8(a, b, i0, i1, i2, i3, i4, i5, i6, i7) \
+    __builtin_shuffle(a, b, V8i{i0, i1, i2, i3, i4, i5, i6, i7})
+#endif
+
+/// Columns into records: rec[j][f] = col[f][j] for f < fields, j < m. Eight lanes by eight
+/// fields at a time by vector shuffles (an 8 x 8 transposition, as the CPU runner's
+/// transpose8 in templates/cpp/facet_abi_kernels.h, the other way), each lane's eight floats
+/// one vector store; the remaining fields and lanes one float at a time. Only copies: the same
+/// bits as storing float by float, in a fraction of the stores (one float at a time, the
+/// stores were what the generator waited on).
+FACET_SAMPLES_CLONES void toRecords(size_t m, const float* const* col, size_t fields,
+                                    float* const* rec) {
+    size_t j = 0;
+#ifdef FACET_SHUFFLE8
+    for (; j + 8 <= m; j += 8) {
+        size_t t = 0;
+        for (; t + 8 <= fields; t += 8) {
+            V8f v[8], a[8], b[8];
+            for (int k = 0; k < 8; ++k) std::memcpy(&v[k], col[t + k] + j, sizeof(V8f));
+            for (int k = 0; k < 8; k += 2) {
+                a[k] = FACET_SHUFFLE8(v[k], v[k + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+                a[k + 1] = FACET_SHUFFLE8(v[k], v[k + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+            }
+            for (int k = 0; k < 8; k += 4)
+                for (int h = 0; h < 2; ++h) {
+                    b[k + 2 * h] = FACET_SHUFFLE8(a[k + h], a[k + h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+                    b[k + 2 * h + 1] =
+                        FACET_SHUFFLE8(a[k + h], a[k + h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+                }
+            for (int k = 0; k < 4; ++k) {
+                const V8f lo = FACET_SHUFFLE8(b[k], b[k + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+                const V8f hi = FACET_SHUFFLE8(b[k], b[k + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+                std::memcpy(rec[j + k] + t, &lo, sizeof(V8f));
+                std::memcpy(rec[j + k + 4] + t, &hi, sizeof(V8f));
+            }
+        }
+        for (; t < fields; ++t)
+            for (size_t k = 0; k < 8; ++k) rec[j + k][t] = col[t][j + k];
+    }
+#endif
+    for (; j < m; ++j)
+        for (size_t t = 0; t < fields; ++t) rec[j][t] = col[t][j];
 }
 
 /// How an edge sample's L or V is made: Local from cos theta and an azimuth in the block's
@@ -398,11 +453,247 @@ FACET_SAMPLES_CLONES void linearValues(size_t m, const LaneSampler& ls, const do
     for (size_t j = 0; j < m; ++j) out[j] = s.clamp(s.lo + u[j] * (s.hi - s.lo));
 }
 
+// ---- Stream version 2: the stratified samples in float from a lattice (samples.h).
+
+/// A 32-bit integer hash (the "lowbias32" of C. Wellons' hash prospector: two multiplies,
+/// three xor-shifts; full avalanche), for v2's per-sample draws.
+inline uint32_t hash32(uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7FEB352Du;
+    x ^= x >> 15;
+    x *= 0x846CA68Bu;
+    x ^= x >> 16;
+    return x;
+}
+/// The top 23 bits of a hash as a float in (0, 1): (2m + 1) 2^-24, exact.
+inline float unitF(uint32_t h) {
+    return static_cast<float>(static_cast<int32_t>((h >> 9) * 2 + 1)) * 0x1p-24f;
+}
+/// A lattice coordinate (a 0.64 fixed-point fraction) as a float in (0, 1): its top 23 bits,
+/// (2m + 1) 2^-24, exact; as a double: its top 52 bits, (2m + 1) 2^-53, exact.
+inline float latticeF(uint64_t x) {
+    return static_cast<float>(static_cast<int32_t>((x >> 41) * 2 + 1)) * 0x1p-24f;
+}
+inline double latticeD(uint64_t x) {
+    return static_cast<double>(static_cast<int64_t>((x >> 12) * 2 + 1)) * 0x1p-53;
+}
+
+/// sin and cos of 2 pi u in float, from + - * / and floor only (the same bits everywhere): u
+/// reduced to the nearest quarter turn q and r = u - q / 4 in [-1/8, 1/8] (exact), x = 2 pi r,
+/// Taylor polynomials to x^7 and x^8 (truncation below 4e-7 and 3e-8 on |x| <= pi / 4), the
+/// quadrant by selects. These make directions, which are normalized after: an azimuth off by
+/// 4e-7 radians is still a uniform azimuth.
+inline void sinCos2PiF(float u, float* s, float* c) {
+    const float q = std::floor(u * 4.0f + 0.5f);
+    const float x = (u - q * 0.25f) * 6.28318530717958648f;
+    const float x2 = x * x;
+    const float sx = x * (1.0f + x2 * (-1.0f / 6 + x2 * (1.0f / 120 + x2 * (-1.0f / 5040))));
+    const float cx =
+        1.0f + x2 * (-0.5f + x2 * (1.0f / 24 + x2 * (-1.0f / 720 + x2 * (1.0f / 40320))));
+    const float quadrant = q - 4.0f * std::floor(q * 0.25f);
+    *s = quadrant == 0 ? sx : quadrant == 1 ? cx : quadrant == 2 ? -sx : -cx;
+    *c = quadrant == 0 ? cx : quadrant == 1 ? -sx : quadrant == 2 ? -cx : sx;
+}
+
+/// A float vector for v2's directions.
+struct V3f {
+    float x = 0, y = 0, z = 0;
+};
+inline V3f operator+(V3f a, V3f b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline V3f operator*(float k, V3f a) {
+    return {k * a.x, k * a.y, k * a.z};
+}
+inline float dotF(V3f a, V3f b) {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+inline V3f crossF(V3f a, V3f b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+/// v times one correctly rounded reciprocal of its length (v1 divides three times in double).
+inline V3f normalizeF(V3f a) {
+    const float r = 1.0f / std::sqrt(dotF(a, a));
+    return {a.x * r, a.y * r, a.z * r};
+}
+
+constexpr float kMinCosF = static_cast<float>(kMinCos);
+
+/// A block of v2 stratified samples in columns: the frame's draws and the four lattice
+/// coordinates of L's and V's cos theta and azimuth.
+struct StratifiedV2 {
+    static constexpr size_t kB = DirectionBlock::kB;
+    float uz[kB], ua[kB], ub[kB];          // the random frame's draws
+    float cl[kB], pl[kB], cv[kB], pv[kB];  // cos theta's and the azimuths' coordinates
+    uint32_t axis_code[kB];                // an axis frame's draw; used where axis[j]
+    int32_t axis[kB];                      // 1: an axis frame (32 bits, as the floats: vectorizes)
+    uint32_t key[kB];                      // the lane's hash key (HashDraws)
+    float sv[kB];  // 1, or -1 where V's local x and y are negated (an opposite edge case)
+    // cos theta = offset + scale * cl (cv): the stratified range [1e-5, 1], or as given (edges).
+    float cos_offset = kMinCosF, cos_scale = 1.0f - kMinCosF;
+};
+
+/// v2's frame as directionsV2 made it, for the edge directions made lane by lane.
+struct FrameV2 {
+    static constexpr size_t kB = DirectionBlock::kB;
+    float n[3][kB], t[3][kB], b[3][kB];
+};
+
+/// Draws c = 1, 2, ... of a v2 lane: hashes of its key, uniform in (0, 1) as doubles (exact).
+struct HashDraws {
+    uint32_t key = 0, c = 0;
+    double open01() {
+        return (static_cast<double>(hash32(key + ++c * 0x9E3779B9u)) + 0.5) * 0x1p-32;
+    }
+};
+
+/// v2's directions of a block, into d->out (record order N, L, V, T), every step a loop over
+/// the block in float (sixteen lanes to a vector with AVX-512): the frame N from (z, azimuth)
+/// and T from the helper axis turned by its own azimuth, as v1 but in float with one reciprocal
+/// per normalization; one in eight frames (axis[j]) one of the 48 signed axis permutations
+/// (exact); L and V from cos theta and azimuth in that frame, normalized.
+FACET_SAMPLES_CLONES __attribute__((noinline)) void directionsV2(const StratifiedV2* in,
+                                                                 DirectionBlock* blk,
+                                                                 FrameV2* frame) {
+    const StratifiedV2& v = *in;
+    DirectionBlock& d = *blk;
+    const size_t m = d.m;
+    constexpr size_t kB = DirectionBlock::kB;
+    float n[3][kB], t[3][kB], b[3][kB], nf[3][kB], tf[3][kB], bf[3][kB];
+    for (size_t j = 0; j < m; ++j) {
+        const float z = 2.0f * v.uz[j] - 1.0f;
+        const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+        float s = 0, c = 0;
+        sinCos2PiF(v.ua[j], &s, &c);
+        const V3f nn = normalizeF({r * c, r * s, z});
+        const float ax = std::fabs(nn.x), ay = std::fabs(nn.y), az = std::fabs(nn.z);
+        const float hx = ax <= ay ? (ax <= az ? 1.0f : 0.0f) : 0.0f;
+        const float hy = hx == 0 ? (ay <= az ? 1.0f : 0.0f) : 0.0f;
+        const V3f a{hx, hy, 1.0f - hx - hy};
+        // The helper axis less its component along N, and N x that: perpendicular, of the
+        // same length; turned by the azimuth and normalized once.
+        const V3f t0 = a + (-dotF(a, nn)) * nn;
+        const V3f b0 = crossF(nn, t0);
+        sinCos2PiF(v.ub[j], &s, &c);
+        const V3f tt = normalizeF(c * t0 + s * b0);
+        const V3f bb = crossF(nn, tt);
+        n[0][j] = nn.x, n[1][j] = nn.y, n[2][j] = nn.z;
+        t[0][j] = tt.x, t[1][j] = tt.y, t[2][j] = tt.z;
+        b[0][j] = bb.x, b[1][j] = bb.y, b[2][j] = bb.z;
+    }
+    // The axis frames: N along one axis and T along another, one of the six ordered pairs
+    // (code % 6: (z, x), (z, y), (x, y), (x, z), (y, z), (y, x)), signs from bits 8 and 9; by
+    // selects in loops of their own, so that every loop vectorizes.
+    float an[3][kB], at[3][kB];
+    for (size_t j = 0; j < m; ++j) {
+        const uint32_t code = v.axis_code[j], pair = code % 6;
+        const float sn = (code >> 8) & 1 ? -1.0f : 1.0f, st = (code >> 9) & 1 ? -1.0f : 1.0f;
+        an[0][j] = pair - 2 < 2 ? sn : 0.0f, an[1][j] = pair >= 4 ? sn : 0.0f;
+        an[2][j] = pair < 2 ? sn : 0.0f;
+        at[0][j] = pair == 0 ? st : pair == 5 ? st : 0.0f, at[1][j] = pair - 1 < 2 ? st : 0.0f;
+        at[2][j] = pair - 3 < 2 ? st : 0.0f;
+    }
+    // Blended by 1 and 0 (exact: the frames are finite): selects into the arrays read would be
+    // masked stores, which do not vectorize here. Locals throughout: the loops' stores into
+    // *blk could alias what they read, and the vector loops would not run.
+    for (size_t j = 0; j < m; ++j) {
+        const V3f na{an[0][j], an[1][j], an[2][j]}, ta{at[0][j], at[1][j], at[2][j]};
+        const V3f ba = crossF(na, ta);
+        const float w = static_cast<float>(v.axis[j]), o = 1.0f - w;
+        nf[0][j] = w * na.x + o * n[0][j], nf[1][j] = w * na.y + o * n[1][j];
+        nf[2][j] = w * na.z + o * n[2][j];
+        tf[0][j] = w * ta.x + o * t[0][j], tf[1][j] = w * ta.y + o * t[1][j];
+        tf[2][j] = w * ta.z + o * t[2][j];
+        bf[0][j] = w * ba.x + o * b[0][j], bf[1][j] = w * ba.y + o * b[1][j];
+        bf[2][j] = w * ba.z + o * b[2][j];
+    }
+    for (size_t j = 0; j < m; ++j)
+        for (int k = 0; k < 3; ++k) d.out[k][j] = nf[k][j], d.out[9 + k][j] = tf[k][j];
+    if (frame)
+        for (int k = 0; k < 3; ++k)
+            for (size_t j = 0; j < m; ++j)
+                frame->n[k][j] = nf[k][j], frame->t[k][j] = tf[k][j], frame->b[k][j] = bf[k][j];
+    const float offset = v.cos_offset, scale = v.cos_scale;
+    for (int which = 0; which < 2; ++which) {
+        const float* uc = which == 0 ? v.cl : v.cv;
+        const float* up = which == 0 ? v.pl : v.pv;
+        float* const o[3] = {d.out[3 + 3 * which], d.out[4 + 3 * which], d.out[5 + 3 * which]};
+        for (size_t j = 0; j < m; ++j) {
+            const float ct = offset + scale * uc[j];
+            const float st = std::sqrt(std::max(0.0f, 1.0f - ct * ct));
+            float sp = 0, cp = 0;
+            sinCos2PiF(up[j], &sp, &cp);
+            const float sign = which == 0 ? 1.0f : v.sv[j];  // exact: a product with +-1
+            const V3f w = normalizeF((st * cp * sign) * V3f{tf[0][j], tf[1][j], tf[2][j]} +
+                                     (st * sp * sign) * V3f{bf[0][j], bf[1][j], bf[2][j]} +
+                                     ct * V3f{nf[0][j], nf[1][j], nf[2][j]});
+            o[0][j] = w.x, o[1][j] = w.y, o[2][j] = w.z;
+        }
+    }
+}
+
+/// v2's lattice coordinates of a block's lanes in one dimension: frac(shift + k alpha) in 0.64
+/// fixed point (the products and sums wrap modulo 2^64) for the consecutive ranks k = k0 + j:
+/// `start` is shift + k0 alpha, steps[j] = j alpha. As floats (latticeF) or, with `wide`, as
+/// doubles (latticeD).
+FACET_SAMPLES_CLONES void latticeColumn(size_t m, uint64_t start, const uint64_t* steps, float* out,
+                                        double* wide) {
+    if (wide)
+        for (size_t j = 0; j < m; ++j) wide[j] = latticeD(start + steps[j]);
+    else
+        for (size_t j = 0; j < m; ++j) out[j] = latticeF(start + steps[j]);
+}
+
+/// v2's frame draws of a block's lanes: 32-bit hashes of each lane's index and the seed.
+FACET_SAMPLES_CLONES void frameDrawsV2(size_t m, const uint64_t* index, const uint64_t* k,
+                                       uint32_t seed32, StratifiedV2* out) {
+    StratifiedV2& v = *out;
+    for (size_t j = 0; j < m; ++j) {
+        const uint64_t i = index[j];
+        const uint32_t key =
+            hash32(static_cast<uint32_t>(i) ^ hash32(static_cast<uint32_t>(i >> 32) ^ seed32));
+        v.uz[j] = unitF(hash32(key + 0x9E3779B9u));
+        v.ua[j] = unitF(hash32(key + 0x3C6EF372u));
+        v.ub[j] = unitF(hash32(key + 0xDAA66D2Bu));
+        v.axis_code[j] = hash32(key + 0x78DDE6E4u);
+        v.key[j] = key;
+        v.sv[j] = 1.0f;
+        v.axis[j] = k[j] % 8 == 0;
+    }
+}
+
+/// Draw `c` of each lane's HashDraws (the c-th open01), into out.
+FACET_SAMPLES_CLONES void hashUniforms(size_t m, const uint32_t* key, uint32_t c, double* out) {
+    for (size_t j = 0; j < m; ++j)
+        out[j] = (static_cast<double>(hash32(key[j] + c * 0x9E3779B9u)) + 0.5) * 0x1p-32;
+}
+
+/// The increments of v2's lattice: Roberts' R-sequence in `dims` dimensions (M. Roberts, "The
+/// unreasonable effectiveness of quasirandom sequences", 2018): phi the positive root of
+/// x^(dims + 1) = x + 1, alpha_d = phi^-(d + 1), as 0.64 fixed-point fractions. Newton's method in
+/// double from + - * / only: the same increments everywhere.
+std::vector<uint64_t> latticeIncrements(size_t dims) {
+    double phi = 2;
+    for (int it = 0; it < 60; ++it) {
+        double p = 1;  // phi^dims
+        for (size_t e = 0; e < dims; ++e) p *= phi;
+        phi -= (p * phi - phi - 1) / ((static_cast<double>(dims) + 1) * p - 1);
+    }
+    std::vector<uint64_t> alpha;
+    double a = 1;
+    for (size_t d = 0; d < dims; ++d) {
+        a /= phi;  // in (0, 1): a times 2^64 is below 2^64 and exact
+        alpha.push_back(static_cast<uint64_t>(a * 0x1p64));
+    }
+    return alpha;
+}
+
 class Generator {
   public:
     // `strata`: the number of stratified samples (the Latin hypercube's size).
-    Generator(const std::vector<ParamSpec>& params, uint64_t seed, uint64_t strata)
-        : params_(params), seed_(seed), perm_(strata) {
+    Generator(const std::vector<ParamSpec>& params, uint64_t seed, uint64_t strata,
+              SampleStream stream)
+        : params_(params), seed_(seed), perm_(strata), stream_(stream) {
         for (const ParamSpec& p : params)
             for (uint32_t lane = 0; lane < p.lanes(); ++lane)
                 lanes_.emplace_back(p, static_cast<int>(lane));
@@ -412,6 +703,13 @@ class Generator {
             if (p.type != Type::Bool) dims += p.lanes();
         for (uint64_t d = 0; d < dims; ++d)
             keys_.push_back(Permutation::roundKeys(seed_ ^ detail::mix64(d + 101)));
+        if (stream_ == SampleStream::V2) {
+            alpha_ = latticeIncrements(dims);
+            for (uint64_t d = 0; d < dims; ++d) {
+                shift_.push_back(detail::mix64(seed_ ^ detail::mix64(d + 201)));
+                for (uint64_t j = 0; j < DirectionBlock::kB; ++j) steps_.push_back(j * alpha_[d]);
+            }
+        }
     }
 
     /// Stratified samples: blk->index[j] the sample, blk->k[j] its rank among the stratified
@@ -419,6 +717,7 @@ class Generator {
     /// each lane's draws are numbered as one generator per sample makes them (the frame's one or
     /// three, then one per dimension), so the values are those of a sample drawn alone.
     void stratifiedBlock(DirectionBlock* blk) const {
+        if (stream_ == SampleStream::V2) return stratifiedBlockV2(blk);
         DirectionBlock& d = *blk;
         const size_t m = d.m;
         streamStates(m, seed_, 1, d.index, d.state);
@@ -446,24 +745,23 @@ class Generator {
             d.sv[j] = 1;
         }
         directionsOf(&d);
-        for (size_t j = 0; j < m; ++j)
-            for (int f = 0; f < 12; ++f) d.rec[j][f] = d.out[f][j];
         // The parameters, lane by lane in record order.
         int bools = 0;
-        size_t lane_index = 0, at = kParams;
+        size_t lane_index = 0;
         double u[DirectionBlock::kB];
         for (const ParamSpec& p : params_) {
-            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index, ++at) {
+            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index) {
+                float* col = d.params + lane_index * DirectionBlock::kB;
                 if (p.type == Type::Bool) {
                     const int bit = bools++ % 32;
-                    for (size_t j = 0; j < m; ++j)
-                        d.rec[j][at] = static_cast<float>((d.k[j] >> bit) & 1);
+                    for (size_t j = 0; j < m; ++j) col[j] = static_cast<float>((d.k[j] >> bit) & 1);
                     continue;
                 }
                 column(u);
-                laneValues(lanes_[lane_index], m, u, d.rec, at);
+                laneValues(lanes_[lane_index], m, u, col);
             }
         }
+        toRecords(m, d.fields.data(), d.fields.size(), d.rec);
     }
 
     /// Edge samples: blk->d.index[j] the sample, blk->d.k[j] its number among the edge samples,
@@ -474,6 +772,7 @@ class Generator {
     /// made otherwise (copies, the opposite turned off -L, the tangent-plane arc) and the
     /// endpoints lane by lane after them.
     void edgeBlock(EdgeBlock* blk) const {
+        if (stream_ == SampleStream::V2) return edgeBlockV2(blk);
         EdgeBlock& e = *blk;
         DirectionBlock& d = e.d;
         const size_t m = d.m;
@@ -486,29 +785,25 @@ class Generator {
         frameDraws(&d);
         for (size_t j = 0; j < m; ++j) regionDraws(&e, j);
         directionsOf(&d);
-        for (size_t j = 0; j < m; ++j) {
-            float* rec = d.rec[j];
-            for (int f : {0, 1, 2, 9, 10, 11}) rec[f] = d.out[f][j];
-            if (e.dl[j] == Dir::Local)
-                for (int f = 3; f < 6; ++f) rec[f] = d.out[f][j];
-            if (e.dv[j] == Dir::Local)
-                for (int f = 6; f < 9; ++f) rec[f] = d.out[f][j];
-        }
         // The parameters: one draw per lane, a bool's the draw's top bit.
-        size_t lane_index = 0, at = kParams;
+        size_t lane_index = 0;
         double u[DirectionBlock::kB];
         for (const ParamSpec& p : params_) {
-            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index, ++at) {
+            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index) {
+                float* col = d.params + lane_index * DirectionBlock::kB;
                 if (p.type == Type::Bool) {
                     for (size_t j = 0; j < m; ++j)
-                        d.rec[j][at] = static_cast<float>(
+                        col[j] = static_cast<float>(
                             drawOf(d.state[j], d.draw[j] + 1 + lane_index) >> 63);
                     continue;
                 }
                 uniforms(m, d.state, d.draw, 1 + lane_index, nullptr, 1, u);
-                laneValues(lanes_[lane_index], m, u, d.rec, at);
+                laneValues(lanes_[lane_index], m, u, col);
             }
         }
+        // Every field from the columns; an L or V not made from local coordinates (its column
+        // holds a direction computed and not kept) is overwritten below.
+        toRecords(m, d.fields.data(), d.fields.size(), d.rec);
         for (size_t j = 0; j < m; ++j) {
             const Frame f{{d.t[0][j], d.t[1][j], d.t[2][j]},
                           {d.b[0][j], d.b[1][j], d.b[2][j]},
@@ -523,6 +818,94 @@ class Generator {
     }
 
   private:
+    /// Stream v2's edge samples: v1's cases, frames (axis-aligned in alternate cycles) and
+    /// directions made the same ways, from a lane's HashDraws (a 32-bit key from its index and
+    /// the seed): draws 1-3 the frame's, 4 an axis frame's, then one per parameter lane, then
+    /// the region's (regionDrawsFrom); directions from cos theta and azimuth in float
+    /// (directionsV2), the others lane by lane as v1 makes them, in double from v2's frame.
+    void edgeBlockV2(EdgeBlock* blk) const {
+        EdgeBlock& e = *blk;
+        DirectionBlock& d = e.d;
+        const size_t m = d.m;
+        StratifiedV2 v;
+        frameDrawsV2(m, d.index, d.k, static_cast<uint32_t>(detail::mix64(seed_ ^ 0xED6E5)), &v);
+        for (size_t j = 0; j < m; ++j) {
+            v.axis[j] = (d.k[j] / e.cycle) % 2 == 0;
+            HashDraws draws{v.key[j], static_cast<uint32_t>(4 + lanes_.size())};
+            regionDrawsFrom(&e, j, draws);
+            v.cl[j] = static_cast<float>(d.cl[j]), v.pl[j] = static_cast<float>(d.pl[j]);
+            v.cv[j] = static_cast<float>(d.cv[j]), v.pv[j] = static_cast<float>(d.pv[j]);
+            v.sv[j] = static_cast<float>(d.sv[j]);
+        }
+        v.cos_offset = 0.0f, v.cos_scale = 1.0f;  // cos theta as given
+        FrameV2 frame;
+        directionsV2(&v, &d, &frame);
+        size_t lane_index = 0;
+        double u[DirectionBlock::kB];
+        for (const ParamSpec& p : params_) {
+            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index) {
+                float* col = d.params + lane_index * DirectionBlock::kB;
+                hashUniforms(m, v.key, static_cast<uint32_t>(5 + lane_index), u);
+                if (p.type == Type::Bool) {
+                    for (size_t j = 0; j < m; ++j) col[j] = u[j] < 0.5 ? 0.0f : 1.0f;
+                    continue;
+                }
+                laneValues(lanes_[lane_index], m, u, col);
+            }
+        }
+        toRecords(m, d.fields.data(), d.fields.size(), d.rec);
+        for (size_t j = 0; j < m; ++j) {
+            auto column = [&](const float(*c)[DirectionBlock::kB]) {
+                return V3{c[0][j], c[1][j], c[2][j]};
+            };
+            const Frame f{column(frame.t), column(frame.b), column(frame.n)};
+            float* rec = d.rec[j];
+            direction(e.dl[j], f, e.x0[j], e.x1[j], rec, rec + kL);
+            direction(e.dv[j], f, e.x0[j], e.x1[j], rec, rec + kV);
+            const Region r = e.c[j].region;
+            if (r == Region::ParamLow || r == Region::ParamHigh)
+                endpoints(r == Region::ParamHigh, e.c[j].variant, rec);
+        }
+    }
+
+    /// Stream v2's stratified samples: sample k's (its rank among the stratified ones) every
+    /// stratified dimension is the lattice point frac(shift_d + k alpha_d) (alpha_ the
+    /// R-sequence's increments, shift_ a function of the seed), in place of v1's Latin
+    /// hypercube stratum and draw; its frame's draws are 32-bit hashes of its index and the
+    /// seed; directions in float (directionsV2); parameters by LaneSampler from the lattice
+    /// coordinate in double, bools as v1.
+    void stratifiedBlockV2(DirectionBlock* blk) const {
+        DirectionBlock& d = *blk;
+        const size_t m = d.m;
+        StratifiedV2 v;
+        frameDrawsV2(m, d.index, d.k, static_cast<uint32_t>(detail::mix64(seed_ ^ 0x5EED)), &v);
+        // A block's stratified samples have consecutive ranks (generateSampleRange).
+        size_t dim = 0;
+        auto coordinates = [&](float* out, double* wide) {
+            latticeColumn(m, shift_[dim] + d.k[0] * alpha_[dim],
+                          steps_.data() + dim * DirectionBlock::kB, out, wide);
+            ++dim;
+        };
+        for (float* col : {v.cl, v.pl, v.cv, v.pv}) coordinates(col, nullptr);
+        directionsV2(&v, &d, nullptr);
+        int bools = 0;
+        size_t lane_index = 0;
+        double u[DirectionBlock::kB];
+        for (const ParamSpec& p : params_) {
+            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index) {
+                float* col = d.params + lane_index * DirectionBlock::kB;
+                if (p.type == Type::Bool) {
+                    const int bit = bools++ % 32;
+                    for (size_t j = 0; j < m; ++j) col[j] = static_cast<float>((d.k[j] >> bit) & 1);
+                    continue;
+                }
+                coordinates(nullptr, u);
+                laneValues(lanes_[lane_index], m, u, col);
+            }
+        }
+        toRecords(m, d.fields.data(), d.fields.size(), d.rec);
+    }
+
     // The axis frames of a block's lanes that have one, drawn from each lane's generator (its
     // state in d.state, streamStates's).
     static void axisFrames(DirectionBlock* blk) {
@@ -545,10 +928,9 @@ class Generator {
         uniforms(d.m, d.state, kNone, 3, nullptr, 1, d.ub);
     }
 
-    // A parameter lane's values from its uniforms, as LaneSampler computes them, into the
-    // records' float `at`.
-    static void laneValues(const LaneSampler& ls, size_t m, const double* u, float* const* rec,
-                           size_t at) {
+    // A parameter lane's values from its uniforms, as LaneSampler computes them, into its
+    // column.
+    static void laneValues(const LaneSampler& ls, size_t m, const double* u, float* col) {
         double v[DirectionBlock::kB];
         if (ls.log_uniform) {
             bool slow[DirectionBlock::kB];
@@ -557,17 +939,22 @@ class Generator {
         } else {
             linearValues(m, ls, u, v);
         }
-        for (size_t j = 0; j < m; ++j) rec[j][at] = static_cast<float>(v[j]);
+        for (size_t j = 0; j < m; ++j) col[j] = static_cast<float>(v[j]);
     }
 
     // The region's draws of edge lane j (after the frame's and the parameters'), and how its L
     // and V are made: cos theta and the azimuth uniform in d.cl, d.pl (L) and d.cv, d.pv (V) for
     // Dir::Local, the uniforms of the others in x0, x1.
     void regionDraws(EdgeBlock* blk, size_t j) const {
+        Rng rng(blk->d.state[j]);                  // Rng(seed, 2, index)'s state (streamStates)
+        rng.skip(blk->d.draw[j] + lanes_.size());  // the frame's and the parameters' draws
+        regionDrawsFrom(blk, j, rng);
+    }
+    // The same from the draws of `rng` (v1's Rng, or v2's HashDraws).
+    template <typename Draws>
+    void regionDrawsFrom(EdgeBlock* blk, size_t j, Draws& rng) const {
         EdgeBlock& e = *blk;
         DirectionBlock& d = e.d;
-        Rng rng(d.state[j]);                  // Rng(seed, 2, index)'s state (streamStates)
-        rng.skip(d.draw[j] + lanes_.size());  // the frame's and the parameters' draws
         const int v = e.c[j].variant;
         Dir& dl = e.dl[j];
         Dir& dv = e.dv[j];
@@ -703,9 +1090,23 @@ class Generator {
     Permutation perm_;
     std::vector<LaneSampler> lanes_;       // every parameter lane, in record order
     std::vector<Permutation::Keys> keys_;  // per stratified dimension
+    SampleStream stream_;
+    // v2, per stratified dimension: the lattice's increment and shift, and j times the
+    // increment for j < DirectionBlock::kB.
+    std::vector<uint64_t> alpha_, shift_, steps_;
 };
 
 }  // namespace
+
+const char* sampleStreamName(SampleStream s) {
+    return s == SampleStream::V2 ? "v2" : "v1";
+}
+
+bool parseSampleStream(const std::string& text, SampleStream* out) {
+    if (text == "1" || text == "v1") return *out = SampleStream::V1, true;
+    if (text == "2" || text == "v2") return *out = SampleStream::V2, true;
+    return false;
+}
 
 const char* regionName(Region r) {
     switch (r) {
@@ -735,19 +1136,20 @@ const char* regionName(Region r) {
     return "?";
 }
 
-SampleSet generateSamples(const std::vector<ParamSpec>& params, size_t count, uint64_t seed) {
-    return generateSampleRange(params, count, seed, 0, count);
+SampleSet generateSamples(const std::vector<ParamSpec>& params, size_t count, uint64_t seed,
+                          SampleStream stream) {
+    return generateSampleRange(params, count, seed, 0, count, stream);
 }
 
 SampleSet generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uint64_t seed,
-                              size_t first, size_t n) {
+                              size_t first, size_t n, SampleStream stream) {
     SampleSet set;
-    generateSampleRange(params, count, seed, first, n, &set);
+    generateSampleRange(params, count, seed, first, n, &set, stream);
     return set;
 }
 
 void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uint64_t seed,
-                         size_t first, size_t n, SampleSet* out) {
+                         size_t first, size_t n, SampleSet* out, SampleStream stream) {
     SampleSet& set = *out;
     set.columns = sampleColumns(params);
     set.stride = static_cast<uint32_t>(set.columns.size());
@@ -761,7 +1163,7 @@ void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uin
     const size_t edges = count / 100 * 15 + count % 100 * 15 / 100;
     const size_t strata = count - edges;
     const std::vector<EdgeCase> cases = edgeCases(params.size());
-    const Generator gen(params, seed, strata);
+    const Generator gen(params, seed, strata, stream);
     // Samples [lo, hi) of the set into the records from `first` on. Edge samples are spread
     // evenly through the set (Bresenham), so a prefix has some. After samples [0, lo) the
     // accumulator is lo * edges mod count (edges < count, so it never needs more than one
@@ -773,41 +1175,74 @@ void generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uin
         size_t acc = count == 0 ? 0 : static_cast<size_t>(done % count);
         size_t j = count == 0 ? 0 : static_cast<size_t>(done / count);
         size_t k = lo - j;
+        size_t jc = j % cases.size();  // edge sample j's case (cases is never empty)
         // Stratified and edge samples gather into blocks whose directions are computed
-        // together.
+        // together. The loop over the samples only sorts their indices into the two blocks; a
+        // block's samples have consecutive ranks, so at its flush their ranks, records and (for
+        // edge samples) cases and regions are filled in.
         DirectionBlock blk;
         EdgeBlock edge;
         edge.cycle = cases.size();
+        std::vector<float> param_columns(2 * (set.stride - kParams) * DirectionBlock::kB);
+        for (DirectionBlock* d : {&blk, &edge.d}) {
+            d->params = param_columns.data() +
+                        (d == &blk ? 0 : (set.stride - kParams) * DirectionBlock::kB);
+            for (int f = 0; f < kParams; ++f) d->fields.push_back(d->out[f]);
+            for (size_t f = kParams; f < set.stride; ++f)
+                d->fields.push_back(d->params + (f - kParams) * DirectionBlock::kB);
+        }
+        float* const base = set.data.data();
+        const size_t stride = set.stride;
         auto flush = [&]() {
             if (blk.m == 0) return;
+            for (size_t q = 0; q < blk.m; ++q) {
+                blk.k[q] = k + q;
+                blk.rec[q] = base + (blk.index[q] - first) * stride;
+            }
             gen.stratifiedBlock(&blk);
+            k += blk.m;
             blk.m = 0;
         };
         auto flushEdges = [&]() {
-            if (edge.d.m == 0) return;
-            gen.edgeBlock(&edge);
-            edge.d.m = 0;
-        };
-        for (size_t i = lo; i < hi; ++i) {
-            float* rec = set.data.data() + (i - first) * set.stride;
-            // The record's lines fetched for writing now: its block writes it after computing
-            // the block's directions, by which time the lines are in cache (without this, the
-            // record stores miss and stall on a full store buffer).
-            __builtin_prefetch(rec, 1);
-            __builtin_prefetch(rec + set.stride - 1, 1);
-            acc += edges;
-            if (acc >= count) {
-                acc -= count;
-                const EdgeCase& c = cases[j % cases.size()];
-                DirectionBlock& d = edge.d;
-                d.index[d.m] = i, d.k[d.m] = j, d.rec[d.m] = rec, edge.c[d.m] = c;
-                if (++d.m == DirectionBlock::kB) flushEdges();
-                set.region[i - first] = static_cast<uint8_t>(c.region);
-                ++j;
-            } else {
-                blk.index[blk.m] = i, blk.k[blk.m] = k++, blk.rec[blk.m] = rec;
-                if (++blk.m == DirectionBlock::kB) flush();
+            DirectionBlock& d = edge.d;
+            if (d.m == 0) return;
+            for (size_t q = 0; q < d.m; ++q) {
+                d.k[q] = j + q;
+                d.rec[q] = base + (d.index[q] - first) * stride;
+                edge.c[q] = cases[jc];
+                set.region[d.index[q] - first] = static_cast<uint8_t>(cases[jc].region);
+                jc = jc + 1 == cases.size() ? 0 : jc + 1;
             }
+            gen.edgeBlock(&edge);
+            j += d.m;
+            d.m = 0;
+        };
+        // The record's lines fetched for writing when its sample is sorted: its block writes
+        // it after computing the block's directions, by which time the lines are in cache
+        // (without this, the record stores miss and stall on a full store buffer). The records
+        // are contiguous, so the line of each one's last float covers all but the first's.
+        float* last = base + (lo - first) * stride;
+        __builtin_prefetch(last, 1);
+        last += stride - 1;
+        const size_t step = edges, period = count;  // locals: the stores could alias them
+        size_t a = acc;
+        for (size_t i = lo; i < hi;) {
+            // Until a block is full: a loop without calls, so that its state stays in
+            // registers. Without a branch on the kind (the Bresenham pattern mispredicts): the
+            // index goes into both blocks' next slot, and the block it joins counts it.
+            size_t em = edge.d.m, bm = blk.m;
+            for (; i < hi && em < DirectionBlock::kB && bm < DirectionBlock::kB;
+                 ++i, last += stride) {
+                __builtin_prefetch(last, 1);
+                a += step;
+                const bool is_edge = a >= period;
+                a -= is_edge ? period : 0;
+                edge.d.index[em] = i, blk.index[bm] = i;
+                em += is_edge, bm += !is_edge;
+            }
+            edge.d.m = em, blk.m = bm;
+            if (em == DirectionBlock::kB) flushEdges();
+            if (bm == DirectionBlock::kB) flush();
         }
         flush();
         flushEdges();

@@ -21,8 +21,9 @@ namespace facet::rt {
 struct CheckOptions {
     size_t count = 1 << 20;  // generated samples per model
     uint64_t seed = 1;
-    std::string samples_csv;  // instead of generated samples
-    CsvOptions csv;           // how strictly samples_csv is checked
+    SampleStream sample_stream = kDefaultSampleStream;  // of the generated samples (samples.h)
+    std::string samples_csv;                            // instead of generated samples
+    CsvOptions csv;                                     // how strictly samples_csv is checked
     VulkanOptions vulkan;
     bool use_vulkan = true;
     std::string cache_dir;  // for compiled user files ("" = defaultCacheDir())
@@ -177,6 +178,7 @@ class Checker {
     /// True if the backend can run here (Vulkan: only when it was opened).
     bool available(Backend b) const;
     const VulkanContext* vulkan() const { return vk_.get(); }
+    const CheckOptions& options() const { return opts_; }
     VulkanContext* vulkan() { return vk_.get(); }
     double vulkanStartSeconds() const { return vk_start_s_; }
 
@@ -212,6 +214,8 @@ std::string formatWorstSamples(const ModelCheck& c);
 /// An SVG chart: per model, the float backends' error against the reference, and the
 /// lavapipe–CPU distance.
 std::string checkChartSvg(const std::vector<ModelCheck>& checks);
+/// Where the samples came from: "generated, stream v2, seed 1" or "from FILE".
+std::string sampleSourceText(const CheckOptions& options);
 /// The JSON report.
 std::string checkReportJson(const std::vector<ModelCheck>& checks, const Checker& checker,
                             const std::string& cpu_command);
