@@ -179,6 +179,26 @@ TEST_P(Samples, StratifiedCosinesAzimuthsAndParametersAreUniform) {
         k.push_back(r[18]);
         z0.push_back(r[19]);
     }
+    // Jointly too: each pair of dimensions fills a 5 x 5 grid evenly (8500 samples, 340 a cell;
+    // a Latin hypercube pairs its strata at random, about 18 either way; a lattice whose two
+    // dimensions shared an increment would lie on a few lines and leave most cells empty).
+    const std::pair<const std::vector<double>*, const std::vector<double>*> pairs[] = {
+        {&nol, &nov}, {&nov, &alpha}, {&alpha, &red}, {&red, &k}};
+    const double ranges[][2] = {{0, 1}, {0, 1}, {0, 1}, {0, 1}, {2, 6}};
+    for (int q = 0; q < 4; ++q) {
+        const std::vector<double>& x = *pairs[q].first;
+        const std::vector<double>& y = *pairs[q].second;
+        int cells[5][5] = {};
+        auto bin = [](double v, const double* range) {
+            return std::min(4, std::max(0, int((v - range[0]) / (range[1] - range[0]) * 5)));
+        };
+        for (size_t i = 0; i < x.size(); ++i)
+            cells[bin(x[i], ranges[q])][bin(y[i], ranges[q + 1])]++;
+        const double mean = double(x.size()) / 25;
+        for (int a = 0; a < 5; ++a)
+            for (int b = 0; b < 5; ++b)
+                EXPECT_NEAR(cells[a][b], mean, 0.25 * mean) << "pair " << q << " cell " << a << b;
+    }
     expectUniform(nol, 0, 1, "NoL");
     expectUniform(nov, 0, 1, "NoV");
     expectUniform(azimuth, -M_PI, M_PI, "azimuth of L");

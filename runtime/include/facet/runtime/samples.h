@@ -70,18 +70,19 @@ const char* regionName(Region r);
 // ParamHigh set all parameters to an endpoint, or one parameter with the others random.
 // Every direction is normalized in double, then rounded to float.
 //
-// Two versions of the stream (SampleStream). v1 (the default) is the above, in double. v2 has
-// the same regions in the same places and v1's edge samples bit for bit; its stratified samples
-// are made in float, about three times as fast: each stratified dimension (L's and V's cos theta
-// and azimuth, each non-bool parameter lane) is a randomly shifted Kronecker lattice, the
-// R-sequence (Roberts 2018: alpha_d = phi^-(d+1), phi the root of x^(D+1) = x + 1, D the
-// dimensions), in place of the Latin hypercube: every one-dimensional projection is
-// equidistributed with at most three gap lengths (the three-distance theorem) and the joint
-// distribution is low-discrepancy, where the Latin hypercube pairs its strata at random; the
-// frame's draws are 32-bit hashes of the index and seed; each direction is normalized by one
-// reciprocal in float. Parameters use the same rules (sampleParamLane) from the lattice
-// coordinate. Directions resolve 2^23 steps per dimension (float), so beyond about 8M samples
-// v2 stratifies no finer. Like v1 it is the same on every machine and compiler.
+// Two versions of the stream (SampleStream). v1 is the above, in double. v2 (the default) has
+// the same regions in the same places, its edge cases made the same ways; it is made in float,
+// about three times as fast: each stratified dimension (L's and V's cos theta and azimuth, each
+// non-bool parameter lane) is a randomly shifted Kronecker lattice, the R-sequence (Roberts
+// 2018: alpha_d = phi^-(d+1), phi the root of x^(D+1) = x + 1, D the dimensions), in place of
+// the Latin hypercube: every one-dimensional projection is equidistributed with at most three
+// gap lengths (the three-distance theorem) and the joint distribution is low-discrepancy, where
+// the Latin hypercube pairs its strata at random; every random draw is a 32-bit hash of the
+// index and seed; each direction is normalized by one reciprocal in float (unit to 4.5 float
+// ulps where v1's are to one). Parameters use the same rules (sampleParamLane) from the lattice
+// coordinate or draw. Directions resolve 2^23 steps per dimension (float), so beyond about 8M
+// samples v2 stratifies directions no finer. Like v1 it is the same on every machine and
+// compiler, and it never changes: another stream would be another version.
 enum class SampleStream : uint8_t { V1 = 1, V2 = 2 };
 // The stream `facet check` and the library's callers generate unless told otherwise (`facet
 // check --sample-stream v1` reproduces reports made before v2).
@@ -95,7 +96,8 @@ SampleSet generateSamples(const std::vector<ParamSpec>& params, size_t count, ui
                           SampleStream stream = kDefaultSampleStream);
 // Samples [first, first + n) of generateSamples(params, count, seed), the same records and
 // regions, generated without the others (clipped to count): a stream of chunks in constant
-// memory. The Latin hypercube strata are a permutation over the whole count, computed per index.
+// memory. v1's Latin hypercube strata are a permutation over the whole count, computed per
+// index; v2's lattice points are a function of the index.
 SampleSet generateSampleRange(const std::vector<ParamSpec>& params, size_t count, uint64_t seed,
                               size_t first, size_t n, SampleStream stream = kDefaultSampleStream);
 // The same into *out, reusing its storage (a stream of chunks touches no new memory). On every
