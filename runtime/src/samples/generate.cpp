@@ -287,8 +287,7 @@ typedef int V8i __attribute__((vector_size(32)));
 /// fields at a time by vector shuffles (an 8 x 8 transposition, as the CPU runner's
 /// transpose8 in templates/cpp/facet_abi_kernels.h, the other way), each lane's eight floats
 /// one vector store; the remaining fields and lanes one float at a time. Only copies: the same
-/// bits as storing float by float, in a fraction of the stores (one float at a time, the
-/// stores were what the generator waited on).
+/// bits as storing float by float, in an eighth of the store instructions.
 FACET_SAMPLES_CLONES void toRecords(size_t m, const float* const* col, size_t fields,
                                     float* const* rec) {
     size_t j = 0;
@@ -453,7 +452,7 @@ FACET_SAMPLES_CLONES void linearValues(size_t m, const LaneSampler& ls, const do
     for (size_t j = 0; j < m; ++j) out[j] = s.clamp(s.lo + u[j] * (s.hi - s.lo));
 }
 
-// ---- Stream version 2: the stratified samples in float from a lattice (samples.h).
+// ---- Stream version 2: samples in float, the stratified ones from a lattice (samples.h).
 
 /// A 32-bit integer hash (the "lowbias32" of C. Wellons' hash prospector: two multiplies,
 /// three xor-shifts; full avalanche), for v2's per-sample draws.
@@ -519,8 +518,9 @@ inline V3f normalizeF(V3f a) {
 
 constexpr float kMinCosF = static_cast<float>(kMinCos);
 
-/// A block of v2 stratified samples in columns: the frame's draws and the four lattice
-/// coordinates of L's and V's cos theta and azimuth.
+/// A block of v2 samples in columns (stratified, or edge samples: Generator::edgeBlockV2): the
+/// frame's draws and L's and V's cos theta and azimuth (lattice coordinates, or the edge
+/// cases' values).
 struct StratifiedV2 {
     static constexpr size_t kB = DirectionBlock::kB;
     float uz[kB], ua[kB], ub[kB];          // the random frame's draws
