@@ -26,11 +26,11 @@ void samples(benchmark::State& state, facet::rt::SampleStream stream) {
     }
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * n));
 }
-// The default stream (v2: samples.h).
+// Stream v2 (samples.h; `facet check --sample-stream v2`).
 void BM_Samples(benchmark::State& state) {
-    samples(state, facet::rt::kDefaultSampleStream);
+    samples(state, facet::rt::SampleStream::V2);
 }
-// Stream v1, the generator `facet check --sample-stream v1` runs: the baseline of the same run.
+// Stream v1, the default stream: the baseline of the same run.
 void BM_SamplesV1(benchmark::State& state) {
     samples(state, facet::rt::SampleStream::V1);
 }
