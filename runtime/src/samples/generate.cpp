@@ -454,16 +454,8 @@ FACET_SAMPLES_CLONES void linearValues(size_t m, const LaneSampler& ls, const do
 
 // ---- Stream version 2: samples in float, the stratified ones from a lattice (samples.h).
 
-/// A 32-bit integer hash (the "lowbias32" of C. Wellons' hash prospector: two multiplies,
-/// three xor-shifts; full avalanche), for v2's per-sample draws.
-inline uint32_t hash32(uint32_t x) {
-    x ^= x >> 16;
-    x *= 0x7FEB352Du;
-    x ^= x >> 15;
-    x *= 0x846CA68Bu;
-    x ^= x >> 16;
-    return x;
-}
+// v2's draws are the sweep stream's (facet/sweep.h): sweepHash, the lowbias32 mixer, and draw
+// c of a key, sweepDraw(key, c) = sweepHash(key + c * 0x9E3779B9).
 /// The top 23 bits of a hash as a float in (0, 1): (2m + 1) 2^-24, exact.
 inline float unitF(uint32_t h) {
     return static_cast<float>(static_cast<int32_t>((h >> 9) * 2 + 1)) * 0x1p-24f;
@@ -539,12 +531,14 @@ struct FrameV2 {
     float n[3][kB], t[3][kB], b[3][kB];
 };
 
-/// Draws c = 1, 2, ... of a v2 lane: hashes of its key, uniform in (0, 1) as doubles (exact).
+/// Draw c of a v2 key (sweepDraw) as a double uniform in (0, 1), exact.
+inline double drawUnit(uint32_t key, uint32_t c) {
+    return (static_cast<double>(sweepDraw(key, c)) + 0.5) * 0x1p-32;
+}
+/// Draws c = 1, 2, ... of a v2 lane (drawUnit), in order.
 struct HashDraws {
     uint32_t key = 0, c = 0;
-    double open01() {
-        return (static_cast<double>(hash32(key + ++c * 0x9E3779B9u)) + 0.5) * 0x1p-32;
-    }
+    double open01() { return drawUnit(key, ++c); }
 };
 
 /// v2's directions of a block, into d->out (record order N, L, V, T), every step a loop over
@@ -650,22 +644,21 @@ FACET_SAMPLES_CLONES void frameDrawsV2(size_t m, const uint64_t* index, const ui
     StratifiedV2& v = *out;
     for (size_t j = 0; j < m; ++j) {
         const uint64_t i = index[j];
-        const uint32_t key =
-            hash32(static_cast<uint32_t>(i) ^ hash32(static_cast<uint32_t>(i >> 32) ^ seed32));
-        v.uz[j] = unitF(hash32(key + 0x9E3779B9u));
-        v.ua[j] = unitF(hash32(key + 0x3C6EF372u));
-        v.ub[j] = unitF(hash32(key + 0xDAA66D2Bu));
-        v.axis_code[j] = hash32(key + 0x78DDE6E4u);
+        const uint32_t key = sweepHash(static_cast<uint32_t>(i) ^
+                                       sweepHash(static_cast<uint32_t>(i >> 32) ^ seed32));
+        v.uz[j] = unitF(sweepDraw(key, 1));
+        v.ua[j] = unitF(sweepDraw(key, 2));
+        v.ub[j] = unitF(sweepDraw(key, 3));
+        v.axis_code[j] = sweepDraw(key, 4);
         v.key[j] = key;
         v.sv[j] = 1.0f;
         v.axis[j] = k[j] % 8 == 0;
     }
 }
 
-/// Draw `c` of each lane's HashDraws (the c-th open01), into out.
+/// Draw `c` of each lane's key (drawUnit), into out.
 FACET_SAMPLES_CLONES void hashUniforms(size_t m, const uint32_t* key, uint32_t c, double* out) {
-    for (size_t j = 0; j < m; ++j)
-        out[j] = (static_cast<double>(hash32(key[j] + c * 0x9E3779B9u)) + 0.5) * 0x1p-32;
+    for (size_t j = 0; j < m; ++j) out[j] = drawUnit(key[j], c);
 }
 
 /// The increments of v2's lattice: Roberts' R-sequence in `dims` dimensions (M. Roberts, "The
@@ -745,22 +738,9 @@ class Generator {
             d.sv[j] = 1;
         }
         directionsOf(&d);
-        // The parameters, lane by lane in record order.
-        int bools = 0;
-        size_t lane_index = 0;
-        double u[DirectionBlock::kB];
-        for (const ParamSpec& p : params_) {
-            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index) {
-                float* col = d.params + lane_index * DirectionBlock::kB;
-                if (p.type == Type::Bool) {
-                    const int bit = bools++ % 32;
-                    for (size_t j = 0; j < m; ++j) col[j] = static_cast<float>((d.k[j] >> bit) & 1);
-                    continue;
-                }
-                column(u);
-                laneValues(lanes_[lane_index], m, u, col);
-            }
-        }
+        parameterColumns(
+            &d, [&](int bool_number, size_t, float* col) { alternatingBools(d, bool_number, col); },
+            [&](size_t, double* u) { column(u); });
         toRecords(m, d.fields.data(), d.fields.size(), d.rec);
     }
 
@@ -786,35 +766,24 @@ class Generator {
         for (size_t j = 0; j < m; ++j) regionDraws(&e, j);
         directionsOf(&d);
         // The parameters: one draw per lane, a bool's the draw's top bit.
-        size_t lane_index = 0;
-        double u[DirectionBlock::kB];
-        for (const ParamSpec& p : params_) {
-            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index) {
-                float* col = d.params + lane_index * DirectionBlock::kB;
-                if (p.type == Type::Bool) {
-                    for (size_t j = 0; j < m; ++j)
-                        col[j] = static_cast<float>(
-                            drawOf(d.state[j], d.draw[j] + 1 + lane_index) >> 63);
-                    continue;
-                }
+        parameterColumns(
+            &d,
+            [&](int, size_t lane_index, float* col) {
+                for (size_t j = 0; j < m; ++j)
+                    col[j] =
+                        static_cast<float>(drawOf(d.state[j], d.draw[j] + 1 + lane_index) >> 63);
+            },
+            [&](size_t lane_index, double* u) {
                 uniforms(m, d.state, d.draw, 1 + lane_index, nullptr, 1, u);
-                laneValues(lanes_[lane_index], m, u, col);
-            }
-        }
+            });
         // Every field from the columns; an L or V not made from local coordinates (its column
         // holds a direction computed and not kept) is overwritten below.
         toRecords(m, d.fields.data(), d.fields.size(), d.rec);
-        for (size_t j = 0; j < m; ++j) {
-            const Frame f{{d.t[0][j], d.t[1][j], d.t[2][j]},
-                          {d.b[0][j], d.b[1][j], d.b[2][j]},
-                          {d.n[0][j], d.n[1][j], d.n[2][j]}};
-            float* rec = d.rec[j];
-            direction(e.dl[j], f, e.x0[j], e.x1[j], rec, rec + kL);
-            direction(e.dv[j], f, e.x0[j], e.x1[j], rec, rec + kV);
-            const Region r = e.c[j].region;
-            if (r == Region::ParamLow || r == Region::ParamHigh)
-                endpoints(r == Region::ParamHigh, e.c[j].variant, rec);
-        }
+        for (size_t j = 0; j < m; ++j)
+            finishEdge(e, j,
+                       {{d.t[0][j], d.t[1][j], d.t[2][j]},
+                        {d.b[0][j], d.b[1][j], d.b[2][j]},
+                        {d.n[0][j], d.n[1][j], d.n[2][j]}});
     }
 
   private:
@@ -840,32 +809,36 @@ class Generator {
         v.cos_offset = 0.0f, v.cos_scale = 1.0f;  // cos theta as given
         FrameV2 frame;
         directionsV2(&v, &d, &frame);
-        size_t lane_index = 0;
-        double u[DirectionBlock::kB];
-        for (const ParamSpec& p : params_) {
-            for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index) {
-                float* col = d.params + lane_index * DirectionBlock::kB;
-                hashUniforms(m, v.key, static_cast<uint32_t>(5 + lane_index), u);
-                if (p.type == Type::Bool) {
-                    for (size_t j = 0; j < m; ++j) col[j] = u[j] < 0.5 ? 0.0f : 1.0f;
-                    continue;
-                }
-                laneValues(lanes_[lane_index], m, u, col);
-            }
-        }
+        // The parameters: draw 5 + lane of each lane's key, a bool's its top bit.
+        auto draws = [&](size_t lane_index, double* u) {
+            hashUniforms(m, v.key, static_cast<uint32_t>(5 + lane_index), u);
+        };
+        parameterColumns(
+            &d,
+            [&](int, size_t lane_index, float* col) {
+                double u[DirectionBlock::kB];
+                draws(lane_index, u);
+                for (size_t j = 0; j < m; ++j) col[j] = u[j] < 0.5 ? 0.0f : 1.0f;
+            },
+            draws);
         toRecords(m, d.fields.data(), d.fields.size(), d.rec);
         for (size_t j = 0; j < m; ++j) {
             auto column = [&](const float(*c)[DirectionBlock::kB]) {
                 return V3{c[0][j], c[1][j], c[2][j]};
             };
-            const Frame f{column(frame.t), column(frame.b), column(frame.n)};
-            float* rec = d.rec[j];
-            direction(e.dl[j], f, e.x0[j], e.x1[j], rec, rec + kL);
-            direction(e.dv[j], f, e.x0[j], e.x1[j], rec, rec + kV);
-            const Region r = e.c[j].region;
-            if (r == Region::ParamLow || r == Region::ParamHigh)
-                endpoints(r == Region::ParamHigh, e.c[j].variant, rec);
+            finishEdge(e, j, {column(frame.t), column(frame.b), column(frame.n)});
         }
+    }
+
+    // Edge lane j's record after its columns are written: its L and V made otherwise than from
+    // local coordinates (in frame f), and its parameter endpoints.
+    void finishEdge(const EdgeBlock& e, size_t j, const Frame& f) const {
+        float* rec = e.d.rec[j];
+        direction(e.dl[j], f, e.x0[j], e.x1[j], rec, rec + kL);
+        direction(e.dv[j], f, e.x0[j], e.x1[j], rec, rec + kV);
+        const Region r = e.c[j].region;
+        if (r == Region::ParamLow || r == Region::ParamHigh)
+            endpoints(r == Region::ParamHigh, e.c[j].variant, rec);
     }
 
     /// Stream v2's stratified samples: sample k's (its rank among the stratified ones) every
@@ -888,6 +861,19 @@ class Generator {
         };
         for (float* col : {v.cl, v.pl, v.cv, v.pv}) coordinates(col, nullptr);
         directionsV2(&v, &d, nullptr);
+        parameterColumns(
+            &d, [&](int bool_number, size_t, float* col) { alternatingBools(d, bool_number, col); },
+            [&](size_t, double* u) { coordinates(nullptr, u); });
+        toRecords(m, d.fields.data(), d.fields.size(), d.rec);
+    }
+
+    // A block's parameter columns, lane by lane in record order: a bool lane by
+    // boolColumn(its number among the bools, lane index, column), any other from its uniforms,
+    // uniformsOf(lane index, u), as LaneSampler computes them. The uniforms are asked for in
+    // lane order (a stratified dimension each, in the order the dimensions are numbered).
+    template <typename Bools, typename Uniforms>
+    void parameterColumns(DirectionBlock* blk, Bools boolColumn, Uniforms uniformsOf) const {
+        DirectionBlock& d = *blk;
         int bools = 0;
         size_t lane_index = 0;
         double u[DirectionBlock::kB];
@@ -895,15 +881,19 @@ class Generator {
             for (uint32_t lane = 0; lane < p.lanes(); ++lane, ++lane_index) {
                 float* col = d.params + lane_index * DirectionBlock::kB;
                 if (p.type == Type::Bool) {
-                    const int bit = bools++ % 32;
-                    for (size_t j = 0; j < m; ++j) col[j] = static_cast<float>((d.k[j] >> bit) & 1);
+                    boolColumn(bools++, lane_index, col);
                     continue;
                 }
-                coordinates(nullptr, u);
-                laneValues(lanes_[lane_index], m, u, col);
+                uniformsOf(lane_index, u);
+                laneValues(lanes_[lane_index], d.m, u, col);
             }
         }
-        toRecords(m, d.fields.data(), d.fields.size(), d.rec);
+    }
+    // A stratified block's bool number b: bit b mod 32 of each lane's rank (samples.h: bools
+    // alternate).
+    static void alternatingBools(const DirectionBlock& d, int b, float* col) {
+        const int bit = b % 32;
+        for (size_t j = 0; j < d.m; ++j) col[j] = static_cast<float>((d.k[j] >> bit) & 1);
     }
 
     // The axis frames of a block's lanes that have one, drawn from each lane's generator (its
