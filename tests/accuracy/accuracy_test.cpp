@@ -869,21 +869,67 @@ TEST(TermRewrite, F82NearItsPeakInFloat) {
     EXPECT_LE(maxFloatErrorAny(term("f82", Precision::F32), f64, all), 1e-5);
 }
 
+/// The exact conductor as Lagarde's memo and pbrt write it (the library's term before its two
+/// rewrites below), a term of its own; c = LoH > 0 in these tests, where the library's guard
+/// changes nothing.
+const char* kConductorAsWritten =
+    "term F conductor_as_written(n: rgb in [0.1, 3], k: rgb in [0, 5]) {\n"
+    "    let c = LoH\n"
+    "    let c2 = c * c\n"
+    "    let s2 = 1 - c2\n"
+    "    let t0 = n * n - k * k - s2\n"
+    "    let a2b2 = sqrt(t0 * t0 + 4 * n * n * k * k)\n"
+    "    let t1 = a2b2 + c2\n"
+    "    let a = sqrt(0.5 * (a2b2 + t0))\n"
+    "    let t2 = 2 * c * a\n"
+    "    let rs = (t1 - t2) / (t1 + t2)\n"
+    "    let t3 = c2 * a2b2 + s2 * s2\n"
+    "    let t4 = t2 * s2\n"
+    "    let rp = rs * (t3 - t4) / (t3 + t4)\n"
+    "    return 0.5 * (rp + rs)\n}\n";
+
+/// The library's conductor in float and the formula as written in float, each against the
+/// formula as written evaluated exactly (so the rewrites' identity is checked too).
+std::pair<double, double> conductorErrors(const std::vector<AnyRec>& recs) {
+    const Function f64 = ownTerm(kConductorAsWritten, "conductor_as_written", Precision::F64);
+    return {maxFloatErrorAny(term("conductor", Precision::F32), f64, recs),
+            maxFloatErrorAny(ownTerm(kConductorAsWritten, "conductor_as_written", Precision::F32),
+                             f64, recs)};
+}
+
 // conductor where t0 = n^2 - k^2 - s^2 < 0 (n below s, a small k): a^2 + b^2 + t0 cancels as
-// written (the unguarded term); the term writes it as a sum of non-negative parts.
+// written; the term writes it as a sum of non-negative parts.
 TEST(TermRewrite, ConductorWithANegativeT0InFloat) {
     std::uniform_real_distribution<double> u(0, 1);
     const std::vector<AnyRec> recs = halfAngleRecords(
         3000, 14, 6, [&](std::mt19937_64& g) { return 0.2 + 0.75 * u(g); },
         [&](std::mt19937_64& g, size_t k) { return k < 3 ? 0.1 + 0.3 * u(g) : 0.1 * u(g); });
-    // The exact value is the unguarded term's (c = LoH > 0 here: the guard changes nothing).
-    const Function f64 = term("conductor_unguarded", Precision::F64);
-    const double lib = maxFloatErrorAny(term("conductor", Precision::F32), f64, recs);
-    const double as_written =
-        maxFloatErrorAny(term("conductor_unguarded", Precision::F32), f64, recs);
+    const auto [lib, as_written] = conductorErrors(recs);
     std::printf("conductor with t0 < 0, float vs exact: %.3g (as written %.3g)\n", lib, as_written);
     EXPECT_LE(lib, 2e-6);
     EXPECT_GT(as_written, 4e-6);
+}
+
+// conductor near an index-matched metal (n close to 1, k small, c close to 1): F is small, about
+// ((n - c)^2 + k^2) / 4, and Rs's numerator a^2 + b^2 + c^2 - 2 a c, as written, is a
+// difference of two values near 2 (4.0e-4 relative in the lab, stream v2); the term computes it
+// as (a - c)^2 + b^2. k >= 0.03 keeps the samples well conditioned (k^2 above (n - c)^2, kappa
+// a few), so that the exact evaluator's filter keeps them.
+TEST(TermRewrite, ConductorNearlyIndexMatchedInFloat) {
+    std::uniform_real_distribution<double> u(0, 1);
+    const std::vector<AnyRec> recs = halfAngleRecords(
+        3000, 15, 6, [&](std::mt19937_64& g) { return 1 - 0.02 * u(g); },
+        [&](std::mt19937_64& g, size_t k) {
+            return k < 3 ? 0.99 + 0.02 * u(g) : 0.03 + 0.03 * u(g);
+        });
+    const auto [lib, as_written] = conductorErrors(recs);
+    std::printf("conductor near index-matched, float vs exact: %.3g (as written %.3g)\n", lib,
+                as_written);
+    // The samples kept have kappa u <= 1e-6 (kappa <= 17, mostly F's sensitivity to c near
+    // n = c); the few ulps by which the float LoH and a miss theirs move F by up to about
+    // 2 kappa u there: the limit is 4 kappa u at the largest kappa kept.
+    EXPECT_LE(lib, 4e-6);
+    EXPECT_GT(as_written, 2e-5);
 }
 
 }  // namespace
