@@ -85,10 +85,10 @@ const char* regionName(Region r);
 // compiler, and it never changes: another stream would be another version.
 enum class SampleStream : uint8_t { V1 = 1, V2 = 2 };
 // The stream `facet check` and the library's callers generate unless told otherwise (`facet
-// check --sample-stream v2` for v2). Still v1: on v2's samples the lab finds an avoidable error
-// of the exact conductor Fresnel on lavapipe (4e-4 relative, 2 of 2334 samples) that v1's never
-// drew, so the main job (./run.sh) would fail; which of the two is right to draw it is open.
-inline constexpr SampleStream kDefaultSampleStream = SampleStream::V1;
+// check --sample-stream v1` for v1, every report before stop 28). v2 since stop 28: on its
+// samples the lab found an avoidable error of the exact conductor Fresnel (4e-4 relative, a
+// nearly index-matched channel) that v1's never drew; the term was fixed first.
+inline constexpr SampleStream kDefaultSampleStream = SampleStream::V2;
 // "v1", "v2".
 const char* sampleStreamName(SampleStream s);
 // "1" or "v1", "2" or "v2": false otherwise.
