@@ -17,21 +17,48 @@ namespace facet {
 
 namespace {
 
-std::string V(uint32_t k) {
-    return "v" + std::to_string(k) + "[j]";
-}
 /// Whether node k's bound is 0 under every table: a record's input or parameter (exact: the
-/// float the backends read). Such a node gets no bound array; its bound is the literal 0.0,
-/// the value the array would hold (0.0 + 0.0), so every rule computes the same bits, and the
-/// compiler folds the rules over it (a product of two inputs: its rounding error alone).
+/// float the backends read). Such a node gets no bound; its bound is the literal 0.0, the value
+/// a stored one would hold (0.0 + 0.0), so every rule computes the same bits, and the compiler
+/// folds the rules over it (a product of two inputs: its rounding error alone).
 bool exactInput(const Function& fn, uint32_t k) {
     return fn.nodes[k].op == Op::Input || fn.nodes[k].op == Op::Param;
 }
 
-/// Node k's bound for table t (an index expression: "t", "0", "1").
-std::string E(const Function& fn, uint32_t k, const std::string& t) {
-    return k == kNone || exactInput(fn, k) ? "0.0" : "e" + std::to_string(k) + "[" + t + "][j]";
+/// Whether node k calls the C library for its value (exp, exp2, log, log2, pow, erf): a loop
+/// with such a call does not vectorize, so the node is a loop of its own.
+bool callsLibrary(const Node& n) {
+    return opIsTranscendental(n.op);
 }
+
+/// Whether node k, were it in loop `loop` (that of the nodes before it), would keep GCC 12 from
+/// vectorizing the loop: lib::min and lib::max test their second operand for NaN, and where
+/// that operand is itself a select of the same loop (min, max, a select) GCC rewrites the NaN
+/// test of it into a select of two NaN tests, a select of masks it cannot vectorize (seen in
+/// cook_torrance_beckmann: min(x, min(y, z))). Such a node starts a loop of its own, so that
+/// it reads the select from its column.
+bool splitsLoop(const Function& fn, uint32_t k, uint32_t loop,
+                const std::vector<uint32_t>& loop_of) {
+    const Node& n = fn.nodes[k];
+    if ((n.op != Op::Min && n.op != Op::Max) || n.b == kNone || loop_of[n.b] != loop) return false;
+    const Op b = fn.nodes[n.b].op;
+    return b == Op::Min || b == Op::Max || b == Op::Select;
+}
+
+/// How the nodes of one function are spelled: a node read only inside its own loop is a local
+/// (`v7`, `e7_0`, `u7_0`), any other a column over the block (`v7[j]`, `e7[0][j]`, `u7[0][j]`).
+struct Names {
+    const Function& fn;
+    std::vector<bool> column;  // by node
+
+    std::string V(uint32_t k) const { return "v" + std::to_string(k) + (column[k] ? "[j]" : ""); }
+    /// Node k's bound for table t (an index expression: "t", "0", "1"; a local's only "0", "1").
+    std::string E(uint32_t k, const std::string& t) const {
+        if (k == kNone || exactInput(fn, k)) return "0.0";
+        const std::string id = std::to_string(k);
+        return column[k] ? "e" + id + "[" + t + "][j]" : "e" + id + "_" + t;
+    }
+};
 
 /// Whether node k has an instability flag of its own (otherwise it is never unstable).
 bool hasFlag(const Node& n) {
@@ -53,10 +80,10 @@ bool hasFlag(const Node& n) {
 }
 
 /// The value of node k: facet/semantics.h's evalOp in double, spelled in C++.
-std::string valueExpr(const Function& fn, const RecordLayout& layout, uint32_t k) {
-    const Node& n = fn.nodes[k];
-    const std::string x = n.a != kNone ? V(n.a) : "0.0", y = n.b != kNone ? V(n.b) : "0.0",
-                      z = n.c != kNone ? V(n.c) : "0.0";
+std::string valueExpr(const Names& nm, const RecordLayout& layout, uint32_t k) {
+    const Node& n = nm.fn.nodes[k];
+    const std::string x = n.a != kNone ? nm.V(n.a) : "0.0", y = n.b != kNone ? nm.V(n.b) : "0.0",
+                      z = n.c != kNone ? nm.V(n.c) : "0.0";
     auto b = [](const std::string& cond) { return "(" + cond + ") ? 1.0 : 0.0"; };
     switch (n.op) {
         case Op::Const:
@@ -122,16 +149,18 @@ std::string valueExpr(const Function& fn, const RecordLayout& layout, uint32_t k
     throw std::logic_error("cpp-bounds: unknown op");
 }
 
-/// Node i's instability flag for table t.
-std::string flagOf(const Function& fn, uint32_t i, const std::string& t) {
-    return hasFlag(fn.nodes[i]) ? "u" + std::to_string(i) + "[" + t + "][j]" : std::string("false");
+/// Node i's instability flag for table t, as a bool expression.
+std::string flagOf(const Names& nm, uint32_t i, const std::string& t) {
+    if (!hasFlag(nm.fn.nodes[i])) return "false";
+    const std::string id = std::to_string(i);
+    return nm.column[i] ? "(u" + id + "[" + t + "][j] != 0.0)" : "u" + id + "_" + t;
 }
 
 /// The bound inherited from the operands (the interpreter's `prop`), for table t.
-std::string propExpr(const Function& fn, uint32_t k, const std::string& t) {
-    const Node& n = fn.nodes[k];
-    const std::string x = n.a != kNone ? V(n.a) : "0.0", y = n.b != kNone ? V(n.b) : "0.0",
-                      ea = E(fn, n.a, t), eb = E(fn, n.b, t), r = V(k);
+std::string propExpr(const Names& nm, uint32_t k, const std::string& t) {
+    const Node& n = nm.fn.nodes[k];
+    const std::string x = n.a != kNone ? nm.V(n.a) : "0.0", y = n.b != kNone ? nm.V(n.b) : "0.0",
+                      ea = nm.E(n.a, t), eb = nm.E(n.b, t), r = nm.V(k);
     switch (n.op) {
         case Op::Add:
         case Op::Sub:
@@ -161,17 +190,18 @@ std::string propExpr(const Function& fn, uint32_t k, const std::string& t) {
         case Op::Max:
             return "propMinMax(" + x + ", " + y + ", " + ea + ", " + eb + ", " + r + ")";
         case Op::Select:
-            return "propSelect(" + x + ", " + y + ", " + V(n.c) + ", " + eb + ", " + E(fn, n.c, t) +
-                   ", " + flagOf(fn, n.a, t) + ")";
+            return "propSelect(" + x + ", " + y + ", " + nm.V(n.c) + ", " + eb + ", " +
+                   nm.E(n.c, t) + ", " + flagOf(nm, n.a, t) + ")";
         default:
             return "0.0";
     }
 }
 
 /// The operation's own error (the interpreter's opError) under table t.
-std::string errExpr(const Node& n, uint32_t k, const std::string& t) {
+std::string errExpr(const Names& nm, uint32_t k, const std::string& t) {
+    const Node& n = nm.fn.nodes[k];
     if (n.is_bool) return "0.0";
-    const std::string v = V(k), T = "T[" + t + "]";
+    const std::string v = nm.V(k), T = "T[" + t + "]";
     switch (n.op) {
         case Op::Const:  // as the interpreter's opError: a literal's rounding, or its fold error
             return n.fold_err >= 0
@@ -193,7 +223,7 @@ std::string errExpr(const Node& n, uint32_t k, const std::string& t) {
         case Op::Log2:
             return "errLib(" + v + ", " + T + ".log2, " + T + ".log2_abs, false, " + T + ".ftz)";
         case Op::Pow:
-            return "errLib(" + v + ", " + T + ".pow, powExtra(" + v + ", " + V(n.b) + ", " + T +
+            return "errLib(" + v + ", " + T + ".pow, powExtra(" + v + ", " + nm.V(n.b) + ", " + T +
                    ".log2_abs), true, " + T + ".ftz)";
         case Op::Erf:
             return "errLib(" + v + ", 4 + " + T + ".exp, 0.0, false, " + T + ".ftz)";
@@ -202,9 +232,9 @@ std::string errExpr(const Node& n, uint32_t k, const std::string& t) {
     }
 }
 
-std::string flagExpr(const Function& fn, uint32_t k, const std::string& t) {
-    const Node& n = fn.nodes[k];
-    auto u = [&](uint32_t i) { return flagOf(fn, i, t); };
+std::string flagExpr(const Names& nm, uint32_t k, const std::string& t) {
+    const Node& n = nm.fn.nodes[k];
+    auto u = [&](uint32_t i) { return flagOf(nm, i, t); };
     switch (n.op) {
         case Op::And:
         case Op::Or:
@@ -212,10 +242,11 @@ std::string flagExpr(const Function& fn, uint32_t k, const std::string& t) {
         case Op::Not:
             return u(n.a);
         case Op::Select:
-            return "unstableSelect(" + V(n.a) + ", " + u(n.a) + ", " + u(n.b) + ", " + u(n.c) + ")";
+            return "unstableSelect(" + nm.V(n.a) + ", " + u(n.a) + ", " + u(n.b) + ", " + u(n.c) +
+                   ")";
         default:  // comparisons
-            return "unstableCompare(" + V(n.a) + ", " + V(n.b) + ", " + E(fn, n.a, t) + ", " +
-                   E(fn, n.b, t) + ")";
+            return "unstableCompare(" + nm.V(n.a) + ", " + nm.V(n.b) + ", " + nm.E(n.a, t) + ", " +
+                   nm.E(n.b, t) + ")";
     }
 }
 
@@ -239,19 +270,38 @@ std::string indented(const std::string& code, size_t by) {
 }
 
 std::string boundsFunction(const Function& fn) {
-    // Column by column: the records go in blocks of kBlock, and each node is one loop over its
-    // block, so that a compiler vectorizes each loop on its own (a node that calls the C
-    // library's exp or pow stays a scalar loop without holding up the rest). Every loop runs
-    // the whole block (a partial last block is padded): no epilogues. A function with
+    // The records go in blocks of kBlock, and the nodes in loops over the block: each run of
+    // nodes between two that call the C library (exp, pow, ...) is one loop, which a compiler
+    // vectorizes whole, a node that calls the library a scalar loop of its own that does not
+    // hold up the rest. Inside a loop a node read only there is a local (a register); one read
+    // by a later loop, an output or the guard is a column over the block. Every loop runs the
+    // whole block (a partial last block is padded): no epilogues. A function with
     // transcendentals reads its error tables: both of them in one pass, value, flags and bounds
-    // in the node's one loop (a call for one table runs it as both, and only the cheap part
-    // twice: equal tables share every library call). One without reads none (its bounds are
-    // the same under every table): one table's, copied to the second.
+    // in the node's loop (a call for one table runs it as both, and only the cheap part twice:
+    // equal tables share every library call). One without reads none (its bounds are the same
+    // under every table): one table's, copied to the second. The same operations in the same
+    // order as one loop per node: the same bits (-ffp-contract=off).
     bool reads = false;
     for (const Node& n : fn.nodes) reads = reads || opIsTranscendental(n.op);
     const std::string tables = reads ? "kTables" : "1";
     const RecordLayout layout = RecordLayout::of(fn);
-    std::string out = "// " + fn.name + ": " + std::to_string(fn.nodes.size()) + " nodes" +
+    const uint32_t count = static_cast<uint32_t>(fn.nodes.size());
+    // The loops: loop_of[k] for node k, a new one at and after each library call, and at a
+    // min or max of a select in the same loop (see splitsLoop).
+    std::vector<uint32_t> loop_of(count, 0);
+    for (uint32_t k = 1; k < count; ++k)
+        loop_of[k] = loop_of[k - 1] + (callsLibrary(fn.nodes[k]) || callsLibrary(fn.nodes[k - 1]) ||
+                                               splitsLoop(fn, k, loop_of[k - 1], loop_of)
+                                           ? 1
+                                           : 0);
+    Names nm{fn, std::vector<bool>(count, false)};
+    for (uint32_t k = 0; k < count; ++k)
+        for (uint32_t operand : {fn.nodes[k].a, fn.nodes[k].b, fn.nodes[k].c})
+            if (operand != kNone && loop_of[operand] != loop_of[k]) nm.column[operand] = true;
+    for (uint32_t o : fn.outputs) nm.column[o] = true;
+    if (fn.guard != kNone) nm.column[fn.guard] = true;
+
+    std::string out = "// " + fn.name + ": " + std::to_string(count) + " nodes" +
                       (reads ? "" : ", no error table read") + ".\n";
     out += "FACET_BOUNDS_CLONES static void bounds_" + cppFunctionName(fn) +
            "(std::size_t count, const float* __restrict records, unsigned stride,\n"
@@ -268,45 +318,64 @@ std::string boundsFunction(const Function& fn) {
         "            std::copy(r, r + m * stride, tail.begin());\n"
         "            r = tail.data();\n"
         "        }\n";
-    for (uint32_t k = 0; k < fn.nodes.size(); ++k) {
-        const Node& n = fn.nodes[k];
-        const std::string id = std::to_string(k);
-        const std::string value = "v" + id + "[j] = " + valueExpr(fn, layout, k) + ";\n";
-        if (exactInput(fn, k)) {  // a value, no bound (E gives 0.0)
-            out += "        double v" + id + "[kBlock];\n";
-            out += "        for (std::size_t j = 0; j < kBlock; ++j) " + value;
-            continue;
+    for (uint32_t first = 0; first < count;) {
+        uint32_t end = first;
+        while (end < count && loop_of[end] == loop_of[first]) ++end;
+        std::string columns, body;
+        for (uint32_t k = first; k < end; ++k) {
+            const Node& n = fn.nodes[k];
+            const std::string id = std::to_string(k);
+            const bool col = nm.column[k];
+            // A local is defined where it is computed; a column is declared before the loop.
+            auto define = [&](const std::string& type, const std::string& local,
+                              const std::string& expr) {
+                return (col ? "" : "const " + type + " ") + local + " = " + expr + ";\n";
+            };
+            body += define("double", nm.V(k), valueExpr(nm, layout, k));
+            if (exactInput(fn, k)) {  // a value, no bound (E gives 0.0)
+                if (col) columns += "        double v" + id + "[kBlock];\n";
+                continue;
+            }
+            if (col) {
+                columns +=
+                    "        double v" + id + "[kBlock], e" + id + "[" + tables + "][kBlock];\n";
+                // A flag's column holds 1.0 or 0.0: a select on a bool loaded from memory does not
+                // vectorize (GCC 12: a byte vector is no mask for doubles), one on a comparison
+                // of doubles does.
+                if (hasFlag(n)) columns += "        double u" + id + "[" + tables + "][kBlock];\n";
+            }
+            // Table t's flag and bound from its inherited part `prop`; a select's bound reads its
+            // condition's flag: the flag first.
+            auto boundOf = [&](const std::string& t, const std::string& prop) {
+                std::string b;
+                if (hasFlag(n) && col)
+                    b += "u" + id + "[" + t + "][j] = (" + flagExpr(nm, k, t) + ") ? 1.0 : 0.0;\n";
+                else if (hasFlag(n))
+                    b += define("bool", flagOf(nm, k, t), flagExpr(nm, k, t));
+                return b + define("double", nm.E(k, t), prop + " + " + errExpr(nm, k, t));
+            };
+            if (!reads) {
+                body += boundOf("0", propExpr(nm, k, "0"));
+            } else if (!costlyProp(n.op)) {
+                body += boundOf("0", propExpr(nm, k, "0")) + boundOf("1", propExpr(nm, k, "1"));
+            } else {
+                // The library calls of the inherited bound once where the operands' bounds agree.
+                std::string same = n.a != kNone ? nm.E(n.a, "1") + " == " + nm.E(n.a, "0") : "true";
+                if (n.b != kNone) same += " && " + nm.E(n.b, "1") + " == " + nm.E(n.b, "0");
+                body += "const double p" + id + " = " + propExpr(nm, k, "0") + ";\n" +
+                        boundOf("0", "p" + id) +
+                        boundOf("1", "(" + same + " ? p" + id + " : " + propExpr(nm, k, "1") + ")");
+            }
         }
-        out += "        double v" + id + "[kBlock], e" + id + "[" + tables + "][kBlock];\n";
-        if (hasFlag(n)) out += "        bool u" + id + "[" + tables + "][kBlock];\n";
-        // Table t's flag and bound from its inherited part `prop`; a select's bound reads its
-        // condition's flag: the flag first.
-        auto boundOf = [&](const std::string& t, const std::string& prop) {
-            std::string body;
-            if (hasFlag(n)) body += "u" + id + "[" + t + "][j] = " + flagExpr(fn, k, t) + ";\n";
-            body += "e" + id + "[" + t + "][j] = " + prop + " + " + errExpr(n, k, t) + ";\n";
-            return body;
-        };
-        std::string body = value;
-        if (!reads) {
-            body += boundOf("0", propExpr(fn, k, "0"));
-        } else if (!costlyProp(n.op)) {
-            body += boundOf("0", propExpr(fn, k, "0")) + boundOf("1", propExpr(fn, k, "1"));
-        } else {
-            // The library calls of the inherited bound once where the operands' bounds agree.
-            std::string same = n.a != kNone ? E(fn, n.a, "1") + " == " + E(fn, n.a, "0") : "true";
-            if (n.b != kNone) same += " && " + E(fn, n.b, "1") + " == " + E(fn, n.b, "0");
-            body += "const double p = " + propExpr(fn, k, "0") + ";\n" + boundOf("0", "p") +
-                    boundOf("1", "(" + same + " ? p : " + propExpr(fn, k, "1") + ")");
-        }
-        out += "        for (std::size_t j = 0; j < kBlock; ++j) {\n" + indented(body, 12) +
-               "        }\n";
+        out += columns + "        for (std::size_t j = 0; j < kBlock; ++j) {\n" +
+               indented(body, 12) + "        }\n";
+        first = end;
     }
     const bool guarded = fn.guard != kNone;
     const bool guard_flag = guarded && hasFlag(fn.nodes[fn.guard]);
     const std::string t = reads ? "t" : "0";
     std::string lanes =
-        "const bool flip = " + (guard_flag ? flagOf(fn, fn.guard, t) : std::string("false")) +
+        "const bool flip = " + (guard_flag ? flagOf(nm, fn.guard, t) : std::string("false")) +
         ";\nbool any = false;\n";
     for (uint32_t lane = 0; lane < 3; ++lane) {
         const std::string at = "[i * 3 + " + std::to_string(lane) + "]";
@@ -315,19 +384,19 @@ std::string boundsFunction(const Function& fn) {
             continue;
         }
         const uint32_t o = fn.outputs[lane];
-        lanes += "bound[t]" + at + " = laneBound(" + V(o) + ", " + E(fn, o, t) + ", lit, flip);\n";
+        lanes +=
+            "bound[t]" + at + " = laneBound(" + nm.V(o) + ", " + nm.E(o, t) + ", lit, flip);\n";
         lanes += "any = any || flip" +
-                 (hasFlag(fn.nodes[o]) ? " || " + flagOf(fn, o, t) : std::string()) + ";\n";
+                 (hasFlag(fn.nodes[o]) ? " || " + flagOf(nm, o, t) : std::string()) + ";\n";
     }
     lanes += "unstable[t][i] = any ? 1 : 0;\n";
     out += "        for (std::size_t j = 0; j < m; ++j) {\n";
     out += "            const std::size_t i = i0 + j;\n";
-    out +=
-        "            const bool lit = " + (guarded ? V(fn.guard) + " != 0" : std::string("true")) +
-        ";\n";
+    out += "            const bool lit = " +
+           (guarded ? nm.V(fn.guard) + " != 0" : std::string("true")) + ";\n";
     for (uint32_t lane = 0; lane < 3; ++lane)
         out += "            value[i * 3 + " + std::to_string(lane) + "] = " +
-               (lane < fn.outputs.size() ? "lit ? " + V(fn.outputs[lane]) + " : 0.0"
+               (lane < fn.outputs.size() ? "lit ? " + nm.V(fn.outputs[lane]) + " : 0.0"
                                          : std::string("0.0")) +
                ";\n";
     // Without tables the second one's bounds are the first's (the same computation).

@@ -87,6 +87,68 @@ TEST(CpuSpeed, EmittedBatchesVectorizeForThePortableTarget) {
     expectVectorized(CpuArch::Portable);
 }
 
+// The compiled error analysis (cpp-bounds): every loop over a block that calls no C library
+// function (exp, log, pow, erf: no vector form without -ffast-math) vectorizes, for AVX2 and
+// AVX-512 (the clones the stdlib's bounds carry). The models: standard, and the ones whose loops
+// once did not (cook_torrance_beckmann: GCC 12 cannot vectorize a min of a min in one loop), and
+// the longest (metal).
+void expectBoundsVectorized(const std::string& march) {
+    auto prog = loadProgram({});
+    Unit u = unitsOf(*prog, true)[0];
+    Unit pick{"facet_bvec", {}, {}, {}};
+    for (const ModelDecl* m : u.models)
+        if (m->name == "standard" || m->name == "cook_torrance_beckmann" || m->name == "metal")
+            pick.models.push_back(m);
+    ASSERT_EQ(pick.models.size(), 3u);
+    const std::string dir = test::makeTempDir("facet_bvec");
+    std::string source;
+    for (const OutputFile& f : emitUnits({pick}, EmitOptions{{"cpp-bounds"}}))
+        if (f.path == "cpp-bounds/facet_bvec_bounds.cpp") source = f.contents;
+    ASSERT_FALSE(source.empty());
+    ASSERT_TRUE(test::writeText(dir + "/bounds.cpp", source));
+    // The block loops and whether each calls the library.
+    std::vector<std::pair<int, bool>> loops;
+    std::istringstream in(source);
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+        if (line.find("for (std::size_t j = 0; j < kBlock; ++j)") != std::string::npos)
+            loops.push_back({n, false});
+        for (const char* call :
+             {"std::exp(", "std::exp2(", "std::log(", "std::log2(", "powCall(", "lib::erf("})
+            if (!loops.empty() && line.find(call) != std::string::npos) loops.back().second = true;
+    }
+    ASSERT_GE(loops.size(), 3u);
+    std::string out;
+    const std::string cmd = "cd " + dir + " && c++ -std=c++17 -O3 -march=" + march +
+                            " -ffp-contract=off -fno-math-errno -fno-trapping-math -w"
+                            " -DFACET_BOUNDS_NO_CLONES -fopt-info-vec-optimized -c bounds.cpp"
+                            " -o bounds.o";
+    ASSERT_EQ(test::runCommand(cmd, &out), 0) << out;
+    std::set<int> vectorized;
+    const std::string tag = "bounds.cpp:";
+    for (size_t at = out.find(tag); at != std::string::npos; at = out.find(tag, at + 1)) {
+        const size_t eol = out.find('\n', at);
+        if (out.substr(at, eol - at).find("loop vectorized") != std::string::npos)
+            vectorized.insert(std::atoi(out.c_str() + at + tag.size()));
+    }
+    size_t arithmetic = 0;
+    for (const auto& [at, calls] : loops) {
+        if (calls) continue;
+        ++arithmetic;
+        EXPECT_TRUE(vectorized.count(at))
+            << march << ": the bounds loop at bounds.cpp:" << at << " did not vectorize";
+    }
+    EXPECT_GE(arithmetic, 3u);
+}
+
+TEST(CpuSpeed, CompiledBoundsVectorizeForAvx2) {
+    expectBoundsVectorized("x86-64-v3");
+}
+
+TEST(CpuSpeed, CompiledBoundsVectorizeForAvx512) {
+    expectBoundsVectorized("x86-64-v4");
+}
+
 TEST(CpuSpeed, CompileCommandNamesTheIsaAndTheOptimization) {
     EXPECT_NE(cpuCompileCommand(CpuArch::Native).find(" -O3 -march=native "), std::string::npos);
     EXPECT_EQ(cpuCompileCommand(CpuArch::Portable).find("-march"), std::string::npos);

@@ -320,717 +320,389 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
             std::copy(r, r + m * stride, tail.begin());
             r = tail.data();
         }
-        double v0[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v0[j] = static_cast<double>(r[j * stride + 12]);
-        double v1[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v1[j] = static_cast<double>(r[j * stride + 13]);
-        double v2[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v2[j] = static_cast<double>(r[j * stride + 14]);
         double v3[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v3[j] = static_cast<double>(r[j * stride + 15]);
-        double v4[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v4[j] = static_cast<double>(r[j * stride + 3]);
-        double v5[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v5[j] = static_cast<double>(r[j * stride + 4]);
-        double v6[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v6[j] = static_cast<double>(r[j * stride + 5]);
-        double v7[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v7[j] = static_cast<double>(r[j * stride + 0]);
-        double v8[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v8[j] = static_cast<double>(r[j * stride + 1]);
-        double v9[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v9[j] = static_cast<double>(r[j * stride + 2]);
-        double v10[kBlock], e10[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v10[j] = v8[j] * v5[j];
-            e10[0][j] = propMul(v8[j], v5[j], 0.0, 0.0) + errRounded(v10[j]);
-            e10[1][j] = propMul(v8[j], v5[j], 0.0, 0.0) + errRounded(v10[j]);
-        }
-        double v11[kBlock], e11[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v11[j] = v7[j] * v4[j];
-            e11[0][j] = propMul(v7[j], v4[j], 0.0, 0.0) + errRounded(v11[j]);
-            e11[1][j] = propMul(v7[j], v4[j], 0.0, 0.0) + errRounded(v11[j]);
-        }
-        double v12[kBlock], e12[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v12[j] = v11[j] + v10[j];
-            e12[0][j] = propSum(e11[0][j], e10[0][j]) + errRounded(v12[j]);
-            e12[1][j] = propSum(e11[1][j], e10[1][j]) + errRounded(v12[j]);
-        }
-        double v13[kBlock], e13[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v13[j] = v9[j] * v6[j];
-            e13[0][j] = propMul(v9[j], v6[j], 0.0, 0.0) + errRounded(v13[j]);
-            e13[1][j] = propMul(v9[j], v6[j], 0.0, 0.0) + errRounded(v13[j]);
-        }
-        double v14[kBlock], e14[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v14[j] = v12[j] + v13[j];
-            e14[0][j] = propSum(e12[0][j], e13[0][j]) + errRounded(v14[j]);
-            e14[1][j] = propSum(e12[1][j], e13[1][j]) + errRounded(v14[j]);
-        }
-        double v15[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v15[j] = static_cast<double>(r[j * stride + 6]);
-        double v16[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v16[j] = static_cast<double>(r[j * stride + 7]);
-        double v17[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v17[j] = static_cast<double>(r[j * stride + 8]);
-        double v18[kBlock], e18[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v18[j] = v8[j] * v16[j];
-            e18[0][j] = propMul(v8[j], v16[j], 0.0, 0.0) + errRounded(v18[j]);
-            e18[1][j] = propMul(v8[j], v16[j], 0.0, 0.0) + errRounded(v18[j]);
-        }
-        double v19[kBlock], e19[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v19[j] = v7[j] * v15[j];
-            e19[0][j] = propMul(v7[j], v15[j], 0.0, 0.0) + errRounded(v19[j]);
-            e19[1][j] = propMul(v7[j], v15[j], 0.0, 0.0) + errRounded(v19[j]);
-        }
-        double v20[kBlock], e20[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v20[j] = v19[j] + v18[j];
-            e20[0][j] = propSum(e19[0][j], e18[0][j]) + errRounded(v20[j]);
-            e20[1][j] = propSum(e19[1][j], e18[1][j]) + errRounded(v20[j]);
-        }
-        double v21[kBlock], e21[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v21[j] = v9[j] * v17[j];
-            e21[0][j] = propMul(v9[j], v17[j], 0.0, 0.0) + errRounded(v21[j]);
-            e21[1][j] = propMul(v9[j], v17[j], 0.0, 0.0) + errRounded(v21[j]);
-        }
-        double v22[kBlock], e22[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v22[j] = v20[j] + v21[j];
-            e22[0][j] = propSum(e20[0][j], e21[0][j]) + errRounded(v22[j]);
-            e22[1][j] = propSum(e20[1][j], e21[1][j]) + errRounded(v22[j]);
-        }
-        double v23[kBlock], e23[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v23[j] = 0.0;
-            e23[0][j] = 0.0 + errConst(0.0);
-            e23[1][j] = 0.0 + errConst(0.0);
-        }
-        double v24[kBlock], e24[kTables][kBlock];
-        bool u24[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v24[j] = (v22[j] > v23[j]) ? 1.0 : 0.0;
-            u24[0][j] = unstableCompare(v22[j], v23[j], e22[0][j], e23[0][j]);
-            e24[0][j] = 0.0 + 0.0;
-            u24[1][j] = unstableCompare(v22[j], v23[j], e22[1][j], e23[1][j]);
-            e24[1][j] = 0.0 + 0.0;
-        }
-        double v25[kBlock], e25[kTables][kBlock];
-        bool u25[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v25[j] = (v14[j] > v23[j]) ? 1.0 : 0.0;
-            u25[0][j] = unstableCompare(v14[j], v23[j], e14[0][j], e23[0][j]);
-            e25[0][j] = 0.0 + 0.0;
-            u25[1][j] = unstableCompare(v14[j], v23[j], e14[1][j], e23[1][j]);
-            e25[1][j] = 0.0 + 0.0;
-        }
         double v26[kBlock], e26[kTables][kBlock];
-        bool u26[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v26[j] = ((v25[j] != 0) && (v24[j] != 0)) ? 1.0 : 0.0;
-            u26[0][j] = u25[0][j] || u24[0][j];
-            e26[0][j] = 0.0 + 0.0;
-            u26[1][j] = u25[1][j] || u24[1][j];
-            e26[1][j] = 0.0 + 0.0;
-        }
-        double v27[kBlock], e27[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v27[j] = 1.0;
-            e27[0][j] = 0.0 + errConst(1.0);
-            e27[1][j] = 0.0 + errConst(1.0);
-        }
-        double v28[kBlock], e28[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v28[j] = v27[j] - v0[j];
-            e28[0][j] = propSum(e27[0][j], 0.0) + errRounded(v28[j]);
-            e28[1][j] = propSum(e27[1][j], 0.0) + errRounded(v28[j]);
-        }
-        double v29[kBlock], e29[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v29[j] = v27[j] - v1[j];
-            e29[0][j] = propSum(e27[0][j], 0.0) + errRounded(v29[j]);
-            e29[1][j] = propSum(e27[1][j], 0.0) + errRounded(v29[j]);
-        }
-        double v30[kBlock], e30[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v30[j] = v27[j] - v2[j];
-            e30[0][j] = propSum(e27[0][j], 0.0) + errRounded(v30[j]);
-            e30[1][j] = propSum(e27[1][j], 0.0) + errRounded(v30[j]);
-        }
-        double v31[kBlock], e31[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v31[j] = v6[j] + v17[j];
-            e31[0][j] = propSum(0.0, 0.0) + errRounded(v31[j]);
-            e31[1][j] = propSum(0.0, 0.0) + errRounded(v31[j]);
-        }
-        double v32[kBlock], e32[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v32[j] = v5[j] + v16[j];
-            e32[0][j] = propSum(0.0, 0.0) + errRounded(v32[j]);
-            e32[1][j] = propSum(0.0, 0.0) + errRounded(v32[j]);
-        }
-        double v33[kBlock], e33[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v33[j] = v4[j] + v15[j];
-            e33[0][j] = propSum(0.0, 0.0) + errRounded(v33[j]);
-            e33[1][j] = propSum(0.0, 0.0) + errRounded(v33[j]);
-        }
-        double v34[kBlock], e34[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v34[j] = v32[j] * v32[j];
-            e34[0][j] = propMul(v32[j], v32[j], e32[0][j], e32[0][j]) + errRounded(v34[j]);
-            e34[1][j] = propMul(v32[j], v32[j], e32[1][j], e32[1][j]) + errRounded(v34[j]);
-        }
-        double v35[kBlock], e35[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v35[j] = v33[j] * v33[j];
-            e35[0][j] = propMul(v33[j], v33[j], e33[0][j], e33[0][j]) + errRounded(v35[j]);
-            e35[1][j] = propMul(v33[j], v33[j], e33[1][j], e33[1][j]) + errRounded(v35[j]);
-        }
-        double v36[kBlock], e36[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v36[j] = v35[j] + v34[j];
-            e36[0][j] = propSum(e35[0][j], e34[0][j]) + errRounded(v36[j]);
-            e36[1][j] = propSum(e35[1][j], e34[1][j]) + errRounded(v36[j]);
-        }
-        double v37[kBlock], e37[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v37[j] = v31[j] * v31[j];
-            e37[0][j] = propMul(v31[j], v31[j], e31[0][j], e31[0][j]) + errRounded(v37[j]);
-            e37[1][j] = propMul(v31[j], v31[j], e31[1][j], e31[1][j]) + errRounded(v37[j]);
-        }
-        double v38[kBlock], e38[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v38[j] = v36[j] + v37[j];
-            e38[0][j] = propSum(e36[0][j], e37[0][j]) + errRounded(v38[j]);
-            e38[1][j] = propSum(e36[1][j], e37[1][j]) + errRounded(v38[j]);
-        }
-        double v39[kBlock], e39[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v39[j] = std::sqrt(v38[j]);
-            const double p = spreadSqrt(v38[j], e38[0][j], v39[j]);
-            e39[0][j] = p + errRounded(v39[j]);
-            e39[1][j] = (e38[1][j] == e38[0][j] ? p : spreadSqrt(v38[j], e38[1][j], v39[j])) + errRounded(v39[j]);
-        }
-        double v40[kBlock], e40[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v40[j] = v33[j] / v39[j];
-            e40[0][j] = propDiv(v33[j], v39[j], e33[0][j], e39[0][j]) + errRounded(v40[j]);
-            e40[1][j] = propDiv(v33[j], v39[j], e33[1][j], e39[1][j]) + errRounded(v40[j]);
-        }
-        double v41[kBlock], e41[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v41[j] = v23[j] * v40[j];
-            e41[0][j] = propMul(v23[j], v40[j], e23[0][j], e40[0][j]) + errRounded(v41[j]);
-            e41[1][j] = propMul(v23[j], v40[j], e23[1][j], e40[1][j]) + errRounded(v41[j]);
-        }
-        double v42[kBlock], e42[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v42[j] = 0.5;
-            e42[0][j] = 0.0 + errConst(0.5);
-            e42[1][j] = 0.0 + errConst(0.5);
-        }
-        double v43[kBlock], e43[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v43[j] = v42[j] * v39[j];
-            e43[0][j] = propMul(v42[j], v39[j], e42[0][j], e39[0][j]) + errRounded(v43[j]);
-            e43[1][j] = propMul(v42[j], v39[j], e42[1][j], e39[1][j]) + errRounded(v43[j]);
-        }
-        double v44[kBlock], e44[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v44[j] = v43[j] + v41[j];
-            e44[0][j] = propSum(e43[0][j], e41[0][j]) + errRounded(v44[j]);
-            e44[1][j] = propSum(e43[1][j], e41[1][j]) + errRounded(v44[j]);
-        }
-        double v45[kBlock], e45[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v45[j] = facet::lib::max(v44[j], v23[j]);
-            e45[0][j] = propMinMax(v44[j], v23[j], e44[0][j], e23[0][j], v45[j]) + 0.0;
-            e45[1][j] = propMinMax(v44[j], v23[j], e44[1][j], e23[1][j], v45[j]) + 0.0;
-        }
-        double v46[kBlock], e46[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v46[j] = facet::lib::min(v45[j], v27[j]);
-            e46[0][j] = propMinMax(v45[j], v27[j], e45[0][j], e27[0][j], v46[j]) + 0.0;
-            e46[1][j] = propMinMax(v45[j], v27[j], e45[1][j], e27[1][j], v46[j]) + 0.0;
-        }
-        double v47[kBlock], e47[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v47[j] = v27[j] - v46[j];
-            e47[0][j] = propSum(e27[0][j], e46[0][j]) + errRounded(v47[j]);
-            e47[1][j] = propSum(e27[1][j], e46[1][j]) + errRounded(v47[j]);
-        }
-        double v48[kBlock], e48[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v48[j] = v47[j] * v47[j];
-            e48[0][j] = propMul(v47[j], v47[j], e47[0][j], e47[0][j]) + errRounded(v48[j]);
-            e48[1][j] = propMul(v47[j], v47[j], e47[1][j], e47[1][j]) + errRounded(v48[j]);
-        }
-        double v49[kBlock], e49[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v49[j] = v48[j] * v48[j];
-            e49[0][j] = propMul(v48[j], v48[j], e48[0][j], e48[0][j]) + errRounded(v49[j]);
-            e49[1][j] = propMul(v48[j], v48[j], e48[1][j], e48[1][j]) + errRounded(v49[j]);
-        }
-        double v50[kBlock], e50[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v50[j] = v47[j] * v49[j];
-            e50[0][j] = propMul(v47[j], v49[j], e47[0][j], e49[0][j]) + errRounded(v50[j]);
-            e50[1][j] = propMul(v47[j], v49[j], e47[1][j], e49[1][j]) + errRounded(v50[j]);
-        }
-        double v51[kBlock], e51[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v51[j] = v28[j] * v50[j];
-            e51[0][j] = propMul(v28[j], v50[j], e28[0][j], e50[0][j]) + errRounded(v51[j]);
-            e51[1][j] = propMul(v28[j], v50[j], e28[1][j], e50[1][j]) + errRounded(v51[j]);
-        }
-        double v52[kBlock], e52[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v52[j] = v29[j] * v50[j];
-            e52[0][j] = propMul(v29[j], v50[j], e29[0][j], e50[0][j]) + errRounded(v52[j]);
-            e52[1][j] = propMul(v29[j], v50[j], e29[1][j], e50[1][j]) + errRounded(v52[j]);
-        }
-        double v53[kBlock], e53[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v53[j] = v30[j] * v50[j];
-            e53[0][j] = propMul(v30[j], v50[j], e30[0][j], e50[0][j]) + errRounded(v53[j]);
-            e53[1][j] = propMul(v30[j], v50[j], e30[1][j], e50[1][j]) + errRounded(v53[j]);
-        }
+        double u26[kTables][kBlock];
         double v54[kBlock], e54[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v54[j] = v0[j] + v51[j];
-            e54[0][j] = propSum(0.0, e51[0][j]) + errRounded(v54[j]);
-            e54[1][j] = propSum(0.0, e51[1][j]) + errRounded(v54[j]);
-        }
         double v55[kBlock], e55[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v55[j] = v1[j] + v52[j];
-            e55[0][j] = propSum(0.0, e52[0][j]) + errRounded(v55[j]);
-            e55[1][j] = propSum(0.0, e52[1][j]) + errRounded(v55[j]);
-        }
         double v56[kBlock], e56[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v56[j] = v2[j] + v53[j];
-            e56[0][j] = propSum(0.0, e53[0][j]) + errRounded(v56[j]);
-            e56[1][j] = propSum(0.0, e53[1][j]) + errRounded(v56[j]);
-        }
-        double v57[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v57[j] = static_cast<double>(r[j * stride + 9]);
-        double v58[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v58[j] = static_cast<double>(r[j * stride + 10]);
-        double v59[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v59[j] = static_cast<double>(r[j * stride + 11]);
-        double v60[kBlock], e60[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v60[j] = v5[j] * v58[j];
-            e60[0][j] = propMul(v5[j], v58[j], 0.0, 0.0) + errRounded(v60[j]);
-            e60[1][j] = propMul(v5[j], v58[j], 0.0, 0.0) + errRounded(v60[j]);
-        }
-        double v61[kBlock], e61[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v61[j] = v4[j] * v57[j];
-            e61[0][j] = propMul(v4[j], v57[j], 0.0, 0.0) + errRounded(v61[j]);
-            e61[1][j] = propMul(v4[j], v57[j], 0.0, 0.0) + errRounded(v61[j]);
-        }
-        double v62[kBlock], e62[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v62[j] = v61[j] + v60[j];
-            e62[0][j] = propSum(e61[0][j], e60[0][j]) + errRounded(v62[j]);
-            e62[1][j] = propSum(e61[1][j], e60[1][j]) + errRounded(v62[j]);
-        }
-        double v63[kBlock], e63[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v63[j] = v6[j] * v59[j];
-            e63[0][j] = propMul(v6[j], v59[j], 0.0, 0.0) + errRounded(v63[j]);
-            e63[1][j] = propMul(v6[j], v59[j], 0.0, 0.0) + errRounded(v63[j]);
-        }
-        double v64[kBlock], e64[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v64[j] = v62[j] + v63[j];
-            e64[0][j] = propSum(e62[0][j], e63[0][j]) + errRounded(v64[j]);
-            e64[1][j] = propSum(e62[1][j], e63[1][j]) + errRounded(v64[j]);
-        }
-        double v65[kBlock], e65[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v65[j] = (-1.0);
-            e65[0][j] = 0.0 + std::max(errConst((-1.0)), 0.0);
-            e65[1][j] = 0.0 + std::max(errConst((-1.0)), 0.0);
-        }
-        double v66[kBlock], e66[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v66[j] = facet::lib::max(v64[j], v65[j]);
-            e66[0][j] = propMinMax(v64[j], v65[j], e64[0][j], e65[0][j], v66[j]) + 0.0;
-            e66[1][j] = propMinMax(v64[j], v65[j], e64[1][j], e65[1][j], v66[j]) + 0.0;
-        }
-        double v67[kBlock], e67[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v67[j] = facet::lib::min(v66[j], v27[j]);
-            e67[0][j] = propMinMax(v66[j], v27[j], e66[0][j], e27[0][j], v67[j]) + 0.0;
-            e67[1][j] = propMinMax(v66[j], v27[j], e66[1][j], e27[1][j], v67[j]) + 0.0;
-        }
-        double v68[kBlock], e68[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v68[j] = v16[j] * v58[j];
-            e68[0][j] = propMul(v16[j], v58[j], 0.0, 0.0) + errRounded(v68[j]);
-            e68[1][j] = propMul(v16[j], v58[j], 0.0, 0.0) + errRounded(v68[j]);
-        }
-        double v69[kBlock], e69[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v69[j] = v15[j] * v57[j];
-            e69[0][j] = propMul(v15[j], v57[j], 0.0, 0.0) + errRounded(v69[j]);
-            e69[1][j] = propMul(v15[j], v57[j], 0.0, 0.0) + errRounded(v69[j]);
-        }
-        double v70[kBlock], e70[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v70[j] = v69[j] + v68[j];
-            e70[0][j] = propSum(e69[0][j], e68[0][j]) + errRounded(v70[j]);
-            e70[1][j] = propSum(e69[1][j], e68[1][j]) + errRounded(v70[j]);
-        }
-        double v71[kBlock], e71[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v71[j] = v17[j] * v59[j];
-            e71[0][j] = propMul(v17[j], v59[j], 0.0, 0.0) + errRounded(v71[j]);
-            e71[1][j] = propMul(v17[j], v59[j], 0.0, 0.0) + errRounded(v71[j]);
-        }
-        double v72[kBlock], e72[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v72[j] = v70[j] + v71[j];
-            e72[0][j] = propSum(e70[0][j], e71[0][j]) + errRounded(v72[j]);
-            e72[1][j] = propSum(e70[1][j], e71[1][j]) + errRounded(v72[j]);
-        }
-        double v73[kBlock], e73[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v73[j] = facet::lib::max(v72[j], v65[j]);
-            e73[0][j] = propMinMax(v72[j], v65[j], e72[0][j], e65[0][j], v73[j]) + 0.0;
-            e73[1][j] = propMinMax(v72[j], v65[j], e72[1][j], e65[1][j], v73[j]) + 0.0;
-        }
-        double v74[kBlock], e74[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v74[j] = facet::lib::min(v73[j], v27[j]);
-            e74[0][j] = propMinMax(v73[j], v27[j], e73[0][j], e27[0][j], v74[j]) + 0.0;
-            e74[1][j] = propMinMax(v73[j], v27[j], e73[1][j], e27[1][j], v74[j]) + 0.0;
-        }
-        double v75[kBlock], e75[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v75[j] = v67[j] * v67[j];
-            e75[0][j] = propMul(v67[j], v67[j], e67[0][j], e67[0][j]) + errRounded(v75[j]);
-            e75[1][j] = propMul(v67[j], v67[j], e67[1][j], e67[1][j]) + errRounded(v75[j]);
-        }
-        double v76[kBlock], e76[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v76[j] = v27[j] - v75[j];
-            e76[0][j] = propSum(e27[0][j], e75[0][j]) + errRounded(v76[j]);
-            e76[1][j] = propSum(e27[1][j], e75[1][j]) + errRounded(v76[j]);
-        }
-        double v77[kBlock], e77[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v77[j] = std::sqrt(v76[j]);
-            const double p = spreadSqrt(v76[j], e76[0][j], v77[j]);
-            e77[0][j] = p + errRounded(v77[j]);
-            e77[1][j] = (e76[1][j] == e76[0][j] ? p : spreadSqrt(v76[j], e76[1][j], v77[j])) + errRounded(v77[j]);
-        }
-        double v78[kBlock], e78[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v78[j] = v74[j] * v74[j];
-            e78[0][j] = propMul(v74[j], v74[j], e74[0][j], e74[0][j]) + errRounded(v78[j]);
-            e78[1][j] = propMul(v74[j], v74[j], e74[1][j], e74[1][j]) + errRounded(v78[j]);
-        }
-        double v79[kBlock], e79[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v79[j] = v27[j] - v78[j];
-            e79[0][j] = propSum(e27[0][j], e78[0][j]) + errRounded(v79[j]);
-            e79[1][j] = propSum(e27[1][j], e78[1][j]) + errRounded(v79[j]);
-        }
-        double v80[kBlock], e80[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v80[j] = std::sqrt(v79[j]);
-            const double p = spreadSqrt(v79[j], e79[0][j], v80[j]);
-            e80[0][j] = p + errRounded(v80[j]);
-            e80[1][j] = (e79[1][j] == e79[0][j] ? p : spreadSqrt(v79[j], e79[1][j], v80[j])) + errRounded(v80[j]);
-        }
-        double v81[kBlock], e81[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v81[j] = v67[j] + v74[j];
-            e81[0][j] = propSum(e67[0][j], e74[0][j]) + errRounded(v81[j]);
-            e81[1][j] = propSum(e67[1][j], e74[1][j]) + errRounded(v81[j]);
-        }
-        double v82[kBlock], e82[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v82[j] = v81[j] * v81[j];
-            e82[0][j] = propMul(v81[j], v81[j], e81[0][j], e81[0][j]) + errRounded(v82[j]);
-            e82[1][j] = propMul(v81[j], v81[j], e81[1][j], e81[1][j]) + errRounded(v82[j]);
-        }
-        double v83[kBlock], e83[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v83[j] = v67[j] * v74[j];
-            e83[0][j] = propMul(v67[j], v74[j], e67[0][j], e74[0][j]) + errRounded(v83[j]);
-            e83[1][j] = propMul(v67[j], v74[j], e67[1][j], e74[1][j]) + errRounded(v83[j]);
-        }
-        double v84[kBlock], e84[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v84[j] = v27[j] + v83[j];
-            e84[0][j] = propSum(e27[0][j], e83[0][j]) + errRounded(v84[j]);
-            e84[1][j] = propSum(e27[1][j], e83[1][j]) + errRounded(v84[j]);
-        }
-        double v85[kBlock], e85[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v85[j] = v77[j] * v80[j];
-            e85[0][j] = propMul(v77[j], v80[j], e77[0][j], e80[0][j]) + errRounded(v85[j]);
-            e85[1][j] = propMul(v77[j], v80[j], e77[1][j], e80[1][j]) + errRounded(v85[j]);
-        }
-        double v86[kBlock], e86[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v86[j] = v84[j] + v85[j];
-            e86[0][j] = propSum(e84[0][j], e85[0][j]) + errRounded(v86[j]);
-            e86[1][j] = propSum(e84[1][j], e85[1][j]) + errRounded(v86[j]);
-        }
-        double v87[kBlock], e87[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v87[j] = 1.0e-30;
-            e87[0][j] = 0.0 + errConst(1.0e-30);
-            e87[1][j] = 0.0 + errConst(1.0e-30);
-        }
-        double v88[kBlock], e88[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v88[j] = facet::lib::max(v86[j], v87[j]);
-            e88[0][j] = propMinMax(v86[j], v87[j], e86[0][j], e87[0][j], v88[j]) + 0.0;
-            e88[1][j] = propMinMax(v86[j], v87[j], e86[1][j], e87[1][j], v88[j]) + 0.0;
-        }
         double v89[kBlock], e89[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v89[j] = v82[j] / v88[j];
-            e89[0][j] = propDiv(v82[j], v88[j], e82[0][j], e88[0][j]) + errRounded(v89[j]);
-            e89[1][j] = propDiv(v82[j], v88[j], e82[1][j], e88[1][j]) + errRounded(v89[j]);
-        }
-        double v90[kBlock], e90[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v90[j] = v27[j] - v89[j];
-            e90[0][j] = propSum(e27[0][j], e89[0][j]) + errRounded(v90[j]);
-            e90[1][j] = propSum(e27[1][j], e89[1][j]) + errRounded(v90[j]);
-        }
         double v91[kBlock], e91[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v91[j] = facet::lib::max(v23[j], v90[j]);
-            e91[0][j] = propMinMax(v23[j], v90[j], e23[0][j], e90[0][j], v91[j]) + 0.0;
-            e91[1][j] = propMinMax(v23[j], v90[j], e23[1][j], e90[1][j], v91[j]) + 0.0;
-        }
-        double v92[kBlock], e92[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v92[j] = 2.0;
-            e92[0][j] = 0.0 + errConst(2.0);
-            e92[1][j] = 0.0 + errConst(2.0);
-        }
-        double v93[kBlock], e93[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v93[j] = v89[j] - v92[j];
-            e93[0][j] = propSum(e89[0][j], e92[0][j]) + errRounded(v93[j]);
-            e93[1][j] = propSum(e89[1][j], e92[1][j]) + errRounded(v93[j]);
-        }
-        double v94[kBlock], e94[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v94[j] = v89[j] / v93[j];
-            e94[0][j] = propDiv(v89[j], v93[j], e89[0][j], e93[0][j]) + errRounded(v94[j]);
-            e94[1][j] = propDiv(v89[j], v93[j], e89[1][j], e93[1][j]) + errRounded(v94[j]);
-        }
-        double v95[kBlock], e95[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v95[j] = v94[j] * v94[j];
-            e95[0][j] = propMul(v94[j], v94[j], e94[0][j], e94[0][j]) + errRounded(v95[j]);
-            e95[1][j] = propMul(v94[j], v94[j], e94[1][j], e94[1][j]) + errRounded(v95[j]);
-        }
-        double v96[kBlock], e96[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v96[j] = 0.09090909090909091;
-            e96[0][j] = 0.0 + errConst(0.09090909090909091);
-            e96[1][j] = 0.0 + errConst(0.09090909090909091);
-        }
-        double v97[kBlock], e97[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v97[j] = v95[j] * v96[j];
-            e97[0][j] = propMul(v95[j], v96[j], e95[0][j], e96[0][j]) + errRounded(v97[j]);
-            e97[1][j] = propMul(v95[j], v96[j], e95[1][j], e96[1][j]) + errRounded(v97[j]);
-        }
-        double v98[kBlock], e98[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v98[j] = 0.1111111111111111;
-            e98[0][j] = 0.0 + errConst(0.1111111111111111);
-            e98[1][j] = 0.0 + errConst(0.1111111111111111);
-        }
-        double v99[kBlock], e99[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v99[j] = v98[j] + v97[j];
-            e99[0][j] = propSum(e98[0][j], e97[0][j]) + errRounded(v99[j]);
-            e99[1][j] = propSum(e98[1][j], e97[1][j]) + errRounded(v99[j]);
-        }
-        double v100[kBlock], e100[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v100[j] = v95[j] * v99[j];
-            e100[0][j] = propMul(v95[j], v99[j], e95[0][j], e99[0][j]) + errRounded(v100[j]);
-            e100[1][j] = propMul(v95[j], v99[j], e95[1][j], e99[1][j]) + errRounded(v100[j]);
-        }
-        double v101[kBlock], e101[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v101[j] = 0.14285714285714285;
-            e101[0][j] = 0.0 + errConst(0.14285714285714285);
-            e101[1][j] = 0.0 + errConst(0.14285714285714285);
-        }
-        double v102[kBlock], e102[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v102[j] = v101[j] + v100[j];
-            e102[0][j] = propSum(e101[0][j], e100[0][j]) + errRounded(v102[j]);
-            e102[1][j] = propSum(e101[1][j], e100[1][j]) + errRounded(v102[j]);
-        }
-        double v103[kBlock], e103[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v103[j] = v95[j] * v102[j];
-            e103[0][j] = propMul(v95[j], v102[j], e95[0][j], e102[0][j]) + errRounded(v103[j]);
-            e103[1][j] = propMul(v95[j], v102[j], e95[1][j], e102[1][j]) + errRounded(v103[j]);
-        }
-        double v104[kBlock], e104[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v104[j] = 0.2;
-            e104[0][j] = 0.0 + errConst(0.2);
-            e104[1][j] = 0.0 + errConst(0.2);
-        }
-        double v105[kBlock], e105[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v105[j] = v104[j] + v103[j];
-            e105[0][j] = propSum(e104[0][j], e103[0][j]) + errRounded(v105[j]);
-            e105[1][j] = propSum(e104[1][j], e103[1][j]) + errRounded(v105[j]);
-        }
-        double v106[kBlock], e106[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v106[j] = v95[j] * v105[j];
-            e106[0][j] = propMul(v95[j], v105[j], e95[0][j], e105[0][j]) + errRounded(v106[j]);
-            e106[1][j] = propMul(v95[j], v105[j], e95[1][j], e105[1][j]) + errRounded(v106[j]);
-        }
-        double v107[kBlock], e107[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v107[j] = 0.3333333333333333;
-            e107[0][j] = 0.0 + errConst(0.3333333333333333);
-            e107[1][j] = 0.0 + errConst(0.3333333333333333);
-        }
-        double v108[kBlock], e108[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v108[j] = v107[j] + v106[j];
-            e108[0][j] = propSum(e107[0][j], e106[0][j]) + errRounded(v108[j]);
-            e108[1][j] = propSum(e107[1][j], e106[1][j]) + errRounded(v108[j]);
-        }
-        double v109[kBlock], e109[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v109[j] = v95[j] * v108[j];
-            e109[0][j] = propMul(v95[j], v108[j], e95[0][j], e108[0][j]) + errRounded(v109[j]);
-            e109[1][j] = propMul(v95[j], v108[j], e95[1][j], e108[1][j]) + errRounded(v109[j]);
-        }
-        double v110[kBlock], e110[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v110[j] = v27[j] + v109[j];
-            e110[0][j] = propSum(e27[0][j], e109[0][j]) + errRounded(v110[j]);
-            e110[1][j] = propSum(e27[1][j], e109[1][j]) + errRounded(v110[j]);
-        }
-        double v111[kBlock], e111[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v111[j] = v92[j] * v94[j];
-            e111[0][j] = propMul(v92[j], v94[j], e92[0][j], e94[0][j]) + errRounded(v111[j]);
-            e111[1][j] = propMul(v92[j], v94[j], e92[1][j], e94[1][j]) + errRounded(v111[j]);
-        }
-        double v112[kBlock], e112[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v112[j] = v111[j] * v110[j];
-            e112[0][j] = propMul(v111[j], v110[j], e111[0][j], e110[0][j]) + errRounded(v112[j]);
-            e112[1][j] = propMul(v111[j], v110[j], e111[1][j], e110[1][j]) + errRounded(v112[j]);
-        }
         double v113[kBlock], e113[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v113[j] = v3[j] * v112[j];
-            e113[0][j] = propMul(v3[j], v112[j], 0.0, e112[0][j]) + errRounded(v113[j]);
-            e113[1][j] = propMul(v3[j], v112[j], 0.0, e112[1][j]) + errRounded(v113[j]);
+            const double v0 = static_cast<double>(r[j * stride + 12]);
+            const double v1 = static_cast<double>(r[j * stride + 13]);
+            const double v2 = static_cast<double>(r[j * stride + 14]);
+            v3[j] = static_cast<double>(r[j * stride + 15]);
+            const double v4 = static_cast<double>(r[j * stride + 3]);
+            const double v5 = static_cast<double>(r[j * stride + 4]);
+            const double v6 = static_cast<double>(r[j * stride + 5]);
+            const double v7 = static_cast<double>(r[j * stride + 0]);
+            const double v8 = static_cast<double>(r[j * stride + 1]);
+            const double v9 = static_cast<double>(r[j * stride + 2]);
+            const double v10 = v8 * v5;
+            const double e10_0 = propMul(v8, v5, 0.0, 0.0) + errRounded(v10);
+            const double e10_1 = propMul(v8, v5, 0.0, 0.0) + errRounded(v10);
+            const double v11 = v7 * v4;
+            const double e11_0 = propMul(v7, v4, 0.0, 0.0) + errRounded(v11);
+            const double e11_1 = propMul(v7, v4, 0.0, 0.0) + errRounded(v11);
+            const double v12 = v11 + v10;
+            const double e12_0 = propSum(e11_0, e10_0) + errRounded(v12);
+            const double e12_1 = propSum(e11_1, e10_1) + errRounded(v12);
+            const double v13 = v9 * v6;
+            const double e13_0 = propMul(v9, v6, 0.0, 0.0) + errRounded(v13);
+            const double e13_1 = propMul(v9, v6, 0.0, 0.0) + errRounded(v13);
+            const double v14 = v12 + v13;
+            const double e14_0 = propSum(e12_0, e13_0) + errRounded(v14);
+            const double e14_1 = propSum(e12_1, e13_1) + errRounded(v14);
+            const double v15 = static_cast<double>(r[j * stride + 6]);
+            const double v16 = static_cast<double>(r[j * stride + 7]);
+            const double v17 = static_cast<double>(r[j * stride + 8]);
+            const double v18 = v8 * v16;
+            const double e18_0 = propMul(v8, v16, 0.0, 0.0) + errRounded(v18);
+            const double e18_1 = propMul(v8, v16, 0.0, 0.0) + errRounded(v18);
+            const double v19 = v7 * v15;
+            const double e19_0 = propMul(v7, v15, 0.0, 0.0) + errRounded(v19);
+            const double e19_1 = propMul(v7, v15, 0.0, 0.0) + errRounded(v19);
+            const double v20 = v19 + v18;
+            const double e20_0 = propSum(e19_0, e18_0) + errRounded(v20);
+            const double e20_1 = propSum(e19_1, e18_1) + errRounded(v20);
+            const double v21 = v9 * v17;
+            const double e21_0 = propMul(v9, v17, 0.0, 0.0) + errRounded(v21);
+            const double e21_1 = propMul(v9, v17, 0.0, 0.0) + errRounded(v21);
+            const double v22 = v20 + v21;
+            const double e22_0 = propSum(e20_0, e21_0) + errRounded(v22);
+            const double e22_1 = propSum(e20_1, e21_1) + errRounded(v22);
+            const double v23 = 0.0;
+            const double e23_0 = 0.0 + errConst(0.0);
+            const double e23_1 = 0.0 + errConst(0.0);
+            const double v24 = (v22 > v23) ? 1.0 : 0.0;
+            const bool u24_0 = unstableCompare(v22, v23, e22_0, e23_0);
+            const double e24_0 = 0.0 + 0.0;
+            const bool u24_1 = unstableCompare(v22, v23, e22_1, e23_1);
+            const double e24_1 = 0.0 + 0.0;
+            const double v25 = (v14 > v23) ? 1.0 : 0.0;
+            const bool u25_0 = unstableCompare(v14, v23, e14_0, e23_0);
+            const double e25_0 = 0.0 + 0.0;
+            const bool u25_1 = unstableCompare(v14, v23, e14_1, e23_1);
+            const double e25_1 = 0.0 + 0.0;
+            v26[j] = ((v25 != 0) && (v24 != 0)) ? 1.0 : 0.0;
+            u26[0][j] = (u25_0 || u24_0) ? 1.0 : 0.0;
+            e26[0][j] = 0.0 + 0.0;
+            u26[1][j] = (u25_1 || u24_1) ? 1.0 : 0.0;
+            e26[1][j] = 0.0 + 0.0;
+            const double v27 = 1.0;
+            const double e27_0 = 0.0 + errConst(1.0);
+            const double e27_1 = 0.0 + errConst(1.0);
+            const double v28 = v27 - v0;
+            const double e28_0 = propSum(e27_0, 0.0) + errRounded(v28);
+            const double e28_1 = propSum(e27_1, 0.0) + errRounded(v28);
+            const double v29 = v27 - v1;
+            const double e29_0 = propSum(e27_0, 0.0) + errRounded(v29);
+            const double e29_1 = propSum(e27_1, 0.0) + errRounded(v29);
+            const double v30 = v27 - v2;
+            const double e30_0 = propSum(e27_0, 0.0) + errRounded(v30);
+            const double e30_1 = propSum(e27_1, 0.0) + errRounded(v30);
+            const double v31 = v6 + v17;
+            const double e31_0 = propSum(0.0, 0.0) + errRounded(v31);
+            const double e31_1 = propSum(0.0, 0.0) + errRounded(v31);
+            const double v32 = v5 + v16;
+            const double e32_0 = propSum(0.0, 0.0) + errRounded(v32);
+            const double e32_1 = propSum(0.0, 0.0) + errRounded(v32);
+            const double v33 = v4 + v15;
+            const double e33_0 = propSum(0.0, 0.0) + errRounded(v33);
+            const double e33_1 = propSum(0.0, 0.0) + errRounded(v33);
+            const double v34 = v32 * v32;
+            const double e34_0 = propMul(v32, v32, e32_0, e32_0) + errRounded(v34);
+            const double e34_1 = propMul(v32, v32, e32_1, e32_1) + errRounded(v34);
+            const double v35 = v33 * v33;
+            const double e35_0 = propMul(v33, v33, e33_0, e33_0) + errRounded(v35);
+            const double e35_1 = propMul(v33, v33, e33_1, e33_1) + errRounded(v35);
+            const double v36 = v35 + v34;
+            const double e36_0 = propSum(e35_0, e34_0) + errRounded(v36);
+            const double e36_1 = propSum(e35_1, e34_1) + errRounded(v36);
+            const double v37 = v31 * v31;
+            const double e37_0 = propMul(v31, v31, e31_0, e31_0) + errRounded(v37);
+            const double e37_1 = propMul(v31, v31, e31_1, e31_1) + errRounded(v37);
+            const double v38 = v36 + v37;
+            const double e38_0 = propSum(e36_0, e37_0) + errRounded(v38);
+            const double e38_1 = propSum(e36_1, e37_1) + errRounded(v38);
+            const double v39 = std::sqrt(v38);
+            const double p39 = spreadSqrt(v38, e38_0, v39);
+            const double e39_0 = p39 + errRounded(v39);
+            const double e39_1 = (e38_1 == e38_0 ? p39 : spreadSqrt(v38, e38_1, v39)) + errRounded(v39);
+            const double v40 = v33 / v39;
+            const double e40_0 = propDiv(v33, v39, e33_0, e39_0) + errRounded(v40);
+            const double e40_1 = propDiv(v33, v39, e33_1, e39_1) + errRounded(v40);
+            const double v41 = v23 * v40;
+            const double e41_0 = propMul(v23, v40, e23_0, e40_0) + errRounded(v41);
+            const double e41_1 = propMul(v23, v40, e23_1, e40_1) + errRounded(v41);
+            const double v42 = 0.5;
+            const double e42_0 = 0.0 + errConst(0.5);
+            const double e42_1 = 0.0 + errConst(0.5);
+            const double v43 = v42 * v39;
+            const double e43_0 = propMul(v42, v39, e42_0, e39_0) + errRounded(v43);
+            const double e43_1 = propMul(v42, v39, e42_1, e39_1) + errRounded(v43);
+            const double v44 = v43 + v41;
+            const double e44_0 = propSum(e43_0, e41_0) + errRounded(v44);
+            const double e44_1 = propSum(e43_1, e41_1) + errRounded(v44);
+            const double v45 = facet::lib::max(v44, v23);
+            const double e45_0 = propMinMax(v44, v23, e44_0, e23_0, v45) + 0.0;
+            const double e45_1 = propMinMax(v44, v23, e44_1, e23_1, v45) + 0.0;
+            const double v46 = facet::lib::min(v45, v27);
+            const double e46_0 = propMinMax(v45, v27, e45_0, e27_0, v46) + 0.0;
+            const double e46_1 = propMinMax(v45, v27, e45_1, e27_1, v46) + 0.0;
+            const double v47 = v27 - v46;
+            const double e47_0 = propSum(e27_0, e46_0) + errRounded(v47);
+            const double e47_1 = propSum(e27_1, e46_1) + errRounded(v47);
+            const double v48 = v47 * v47;
+            const double e48_0 = propMul(v47, v47, e47_0, e47_0) + errRounded(v48);
+            const double e48_1 = propMul(v47, v47, e47_1, e47_1) + errRounded(v48);
+            const double v49 = v48 * v48;
+            const double e49_0 = propMul(v48, v48, e48_0, e48_0) + errRounded(v49);
+            const double e49_1 = propMul(v48, v48, e48_1, e48_1) + errRounded(v49);
+            const double v50 = v47 * v49;
+            const double e50_0 = propMul(v47, v49, e47_0, e49_0) + errRounded(v50);
+            const double e50_1 = propMul(v47, v49, e47_1, e49_1) + errRounded(v50);
+            const double v51 = v28 * v50;
+            const double e51_0 = propMul(v28, v50, e28_0, e50_0) + errRounded(v51);
+            const double e51_1 = propMul(v28, v50, e28_1, e50_1) + errRounded(v51);
+            const double v52 = v29 * v50;
+            const double e52_0 = propMul(v29, v50, e29_0, e50_0) + errRounded(v52);
+            const double e52_1 = propMul(v29, v50, e29_1, e50_1) + errRounded(v52);
+            const double v53 = v30 * v50;
+            const double e53_0 = propMul(v30, v50, e30_0, e50_0) + errRounded(v53);
+            const double e53_1 = propMul(v30, v50, e30_1, e50_1) + errRounded(v53);
+            v54[j] = v0 + v51;
+            e54[0][j] = propSum(0.0, e51_0) + errRounded(v54[j]);
+            e54[1][j] = propSum(0.0, e51_1) + errRounded(v54[j]);
+            v55[j] = v1 + v52;
+            e55[0][j] = propSum(0.0, e52_0) + errRounded(v55[j]);
+            e55[1][j] = propSum(0.0, e52_1) + errRounded(v55[j]);
+            v56[j] = v2 + v53;
+            e56[0][j] = propSum(0.0, e53_0) + errRounded(v56[j]);
+            e56[1][j] = propSum(0.0, e53_1) + errRounded(v56[j]);
+            const double v57 = static_cast<double>(r[j * stride + 9]);
+            const double v58 = static_cast<double>(r[j * stride + 10]);
+            const double v59 = static_cast<double>(r[j * stride + 11]);
+            const double v60 = v5 * v58;
+            const double e60_0 = propMul(v5, v58, 0.0, 0.0) + errRounded(v60);
+            const double e60_1 = propMul(v5, v58, 0.0, 0.0) + errRounded(v60);
+            const double v61 = v4 * v57;
+            const double e61_0 = propMul(v4, v57, 0.0, 0.0) + errRounded(v61);
+            const double e61_1 = propMul(v4, v57, 0.0, 0.0) + errRounded(v61);
+            const double v62 = v61 + v60;
+            const double e62_0 = propSum(e61_0, e60_0) + errRounded(v62);
+            const double e62_1 = propSum(e61_1, e60_1) + errRounded(v62);
+            const double v63 = v6 * v59;
+            const double e63_0 = propMul(v6, v59, 0.0, 0.0) + errRounded(v63);
+            const double e63_1 = propMul(v6, v59, 0.0, 0.0) + errRounded(v63);
+            const double v64 = v62 + v63;
+            const double e64_0 = propSum(e62_0, e63_0) + errRounded(v64);
+            const double e64_1 = propSum(e62_1, e63_1) + errRounded(v64);
+            const double v65 = (-1.0);
+            const double e65_0 = 0.0 + std::max(errConst((-1.0)), 0.0);
+            const double e65_1 = 0.0 + std::max(errConst((-1.0)), 0.0);
+            const double v66 = facet::lib::max(v64, v65);
+            const double e66_0 = propMinMax(v64, v65, e64_0, e65_0, v66) + 0.0;
+            const double e66_1 = propMinMax(v64, v65, e64_1, e65_1, v66) + 0.0;
+            const double v67 = facet::lib::min(v66, v27);
+            const double e67_0 = propMinMax(v66, v27, e66_0, e27_0, v67) + 0.0;
+            const double e67_1 = propMinMax(v66, v27, e66_1, e27_1, v67) + 0.0;
+            const double v68 = v16 * v58;
+            const double e68_0 = propMul(v16, v58, 0.0, 0.0) + errRounded(v68);
+            const double e68_1 = propMul(v16, v58, 0.0, 0.0) + errRounded(v68);
+            const double v69 = v15 * v57;
+            const double e69_0 = propMul(v15, v57, 0.0, 0.0) + errRounded(v69);
+            const double e69_1 = propMul(v15, v57, 0.0, 0.0) + errRounded(v69);
+            const double v70 = v69 + v68;
+            const double e70_0 = propSum(e69_0, e68_0) + errRounded(v70);
+            const double e70_1 = propSum(e69_1, e68_1) + errRounded(v70);
+            const double v71 = v17 * v59;
+            const double e71_0 = propMul(v17, v59, 0.0, 0.0) + errRounded(v71);
+            const double e71_1 = propMul(v17, v59, 0.0, 0.0) + errRounded(v71);
+            const double v72 = v70 + v71;
+            const double e72_0 = propSum(e70_0, e71_0) + errRounded(v72);
+            const double e72_1 = propSum(e70_1, e71_1) + errRounded(v72);
+            const double v73 = facet::lib::max(v72, v65);
+            const double e73_0 = propMinMax(v72, v65, e72_0, e65_0, v73) + 0.0;
+            const double e73_1 = propMinMax(v72, v65, e72_1, e65_1, v73) + 0.0;
+            const double v74 = facet::lib::min(v73, v27);
+            const double e74_0 = propMinMax(v73, v27, e73_0, e27_0, v74) + 0.0;
+            const double e74_1 = propMinMax(v73, v27, e73_1, e27_1, v74) + 0.0;
+            const double v75 = v67 * v67;
+            const double e75_0 = propMul(v67, v67, e67_0, e67_0) + errRounded(v75);
+            const double e75_1 = propMul(v67, v67, e67_1, e67_1) + errRounded(v75);
+            const double v76 = v27 - v75;
+            const double e76_0 = propSum(e27_0, e75_0) + errRounded(v76);
+            const double e76_1 = propSum(e27_1, e75_1) + errRounded(v76);
+            const double v77 = std::sqrt(v76);
+            const double p77 = spreadSqrt(v76, e76_0, v77);
+            const double e77_0 = p77 + errRounded(v77);
+            const double e77_1 = (e76_1 == e76_0 ? p77 : spreadSqrt(v76, e76_1, v77)) + errRounded(v77);
+            const double v78 = v74 * v74;
+            const double e78_0 = propMul(v74, v74, e74_0, e74_0) + errRounded(v78);
+            const double e78_1 = propMul(v74, v74, e74_1, e74_1) + errRounded(v78);
+            const double v79 = v27 - v78;
+            const double e79_0 = propSum(e27_0, e78_0) + errRounded(v79);
+            const double e79_1 = propSum(e27_1, e78_1) + errRounded(v79);
+            const double v80 = std::sqrt(v79);
+            const double p80 = spreadSqrt(v79, e79_0, v80);
+            const double e80_0 = p80 + errRounded(v80);
+            const double e80_1 = (e79_1 == e79_0 ? p80 : spreadSqrt(v79, e79_1, v80)) + errRounded(v80);
+            const double v81 = v67 + v74;
+            const double e81_0 = propSum(e67_0, e74_0) + errRounded(v81);
+            const double e81_1 = propSum(e67_1, e74_1) + errRounded(v81);
+            const double v82 = v81 * v81;
+            const double e82_0 = propMul(v81, v81, e81_0, e81_0) + errRounded(v82);
+            const double e82_1 = propMul(v81, v81, e81_1, e81_1) + errRounded(v82);
+            const double v83 = v67 * v74;
+            const double e83_0 = propMul(v67, v74, e67_0, e74_0) + errRounded(v83);
+            const double e83_1 = propMul(v67, v74, e67_1, e74_1) + errRounded(v83);
+            const double v84 = v27 + v83;
+            const double e84_0 = propSum(e27_0, e83_0) + errRounded(v84);
+            const double e84_1 = propSum(e27_1, e83_1) + errRounded(v84);
+            const double v85 = v77 * v80;
+            const double e85_0 = propMul(v77, v80, e77_0, e80_0) + errRounded(v85);
+            const double e85_1 = propMul(v77, v80, e77_1, e80_1) + errRounded(v85);
+            const double v86 = v84 + v85;
+            const double e86_0 = propSum(e84_0, e85_0) + errRounded(v86);
+            const double e86_1 = propSum(e84_1, e85_1) + errRounded(v86);
+            const double v87 = 1.0e-30;
+            const double e87_0 = 0.0 + errConst(1.0e-30);
+            const double e87_1 = 0.0 + errConst(1.0e-30);
+            const double v88 = facet::lib::max(v86, v87);
+            const double e88_0 = propMinMax(v86, v87, e86_0, e87_0, v88) + 0.0;
+            const double e88_1 = propMinMax(v86, v87, e86_1, e87_1, v88) + 0.0;
+            v89[j] = v82 / v88;
+            e89[0][j] = propDiv(v82, v88, e82_0, e88_0) + errRounded(v89[j]);
+            e89[1][j] = propDiv(v82, v88, e82_1, e88_1) + errRounded(v89[j]);
+            const double v90 = v27 - v89[j];
+            const double e90_0 = propSum(e27_0, e89[0][j]) + errRounded(v90);
+            const double e90_1 = propSum(e27_1, e89[1][j]) + errRounded(v90);
+            v91[j] = facet::lib::max(v23, v90);
+            e91[0][j] = propMinMax(v23, v90, e23_0, e90_0, v91[j]) + 0.0;
+            e91[1][j] = propMinMax(v23, v90, e23_1, e90_1, v91[j]) + 0.0;
+            const double v92 = 2.0;
+            const double e92_0 = 0.0 + errConst(2.0);
+            const double e92_1 = 0.0 + errConst(2.0);
+            const double v93 = v89[j] - v92;
+            const double e93_0 = propSum(e89[0][j], e92_0) + errRounded(v93);
+            const double e93_1 = propSum(e89[1][j], e92_1) + errRounded(v93);
+            const double v94 = v89[j] / v93;
+            const double e94_0 = propDiv(v89[j], v93, e89[0][j], e93_0) + errRounded(v94);
+            const double e94_1 = propDiv(v89[j], v93, e89[1][j], e93_1) + errRounded(v94);
+            const double v95 = v94 * v94;
+            const double e95_0 = propMul(v94, v94, e94_0, e94_0) + errRounded(v95);
+            const double e95_1 = propMul(v94, v94, e94_1, e94_1) + errRounded(v95);
+            const double v96 = 0.09090909090909091;
+            const double e96_0 = 0.0 + errConst(0.09090909090909091);
+            const double e96_1 = 0.0 + errConst(0.09090909090909091);
+            const double v97 = v95 * v96;
+            const double e97_0 = propMul(v95, v96, e95_0, e96_0) + errRounded(v97);
+            const double e97_1 = propMul(v95, v96, e95_1, e96_1) + errRounded(v97);
+            const double v98 = 0.1111111111111111;
+            const double e98_0 = 0.0 + errConst(0.1111111111111111);
+            const double e98_1 = 0.0 + errConst(0.1111111111111111);
+            const double v99 = v98 + v97;
+            const double e99_0 = propSum(e98_0, e97_0) + errRounded(v99);
+            const double e99_1 = propSum(e98_1, e97_1) + errRounded(v99);
+            const double v100 = v95 * v99;
+            const double e100_0 = propMul(v95, v99, e95_0, e99_0) + errRounded(v100);
+            const double e100_1 = propMul(v95, v99, e95_1, e99_1) + errRounded(v100);
+            const double v101 = 0.14285714285714285;
+            const double e101_0 = 0.0 + errConst(0.14285714285714285);
+            const double e101_1 = 0.0 + errConst(0.14285714285714285);
+            const double v102 = v101 + v100;
+            const double e102_0 = propSum(e101_0, e100_0) + errRounded(v102);
+            const double e102_1 = propSum(e101_1, e100_1) + errRounded(v102);
+            const double v103 = v95 * v102;
+            const double e103_0 = propMul(v95, v102, e95_0, e102_0) + errRounded(v103);
+            const double e103_1 = propMul(v95, v102, e95_1, e102_1) + errRounded(v103);
+            const double v104 = 0.2;
+            const double e104_0 = 0.0 + errConst(0.2);
+            const double e104_1 = 0.0 + errConst(0.2);
+            const double v105 = v104 + v103;
+            const double e105_0 = propSum(e104_0, e103_0) + errRounded(v105);
+            const double e105_1 = propSum(e104_1, e103_1) + errRounded(v105);
+            const double v106 = v95 * v105;
+            const double e106_0 = propMul(v95, v105, e95_0, e105_0) + errRounded(v106);
+            const double e106_1 = propMul(v95, v105, e95_1, e105_1) + errRounded(v106);
+            const double v107 = 0.3333333333333333;
+            const double e107_0 = 0.0 + errConst(0.3333333333333333);
+            const double e107_1 = 0.0 + errConst(0.3333333333333333);
+            const double v108 = v107 + v106;
+            const double e108_0 = propSum(e107_0, e106_0) + errRounded(v108);
+            const double e108_1 = propSum(e107_1, e106_1) + errRounded(v108);
+            const double v109 = v95 * v108;
+            const double e109_0 = propMul(v95, v108, e95_0, e108_0) + errRounded(v109);
+            const double e109_1 = propMul(v95, v108, e95_1, e108_1) + errRounded(v109);
+            const double v110 = v27 + v109;
+            const double e110_0 = propSum(e27_0, e109_0) + errRounded(v110);
+            const double e110_1 = propSum(e27_1, e109_1) + errRounded(v110);
+            const double v111 = v92 * v94;
+            const double e111_0 = propMul(v92, v94, e92_0, e94_0) + errRounded(v111);
+            const double e111_1 = propMul(v92, v94, e92_1, e94_1) + errRounded(v111);
+            const double v112 = v111 * v110;
+            const double e112_0 = propMul(v111, v110, e111_0, e110_0) + errRounded(v112);
+            const double e112_1 = propMul(v111, v110, e111_1, e110_1) + errRounded(v112);
+            v113[j] = v3[j] * v112;
+            e113[0][j] = propMul(v3[j], v112, 0.0, e112_0) + errRounded(v113[j]);
+            e113[1][j] = propMul(v3[j], v112, 0.0, e112_1) + errRounded(v113[j]);
         }
         double v114[kBlock], e114[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v114[j] = std::exp(v113[j]);
-            const double p = spread1(expD, v113[j], e113[0][j], v114[j]);
-            e114[0][j] = p + errLib(v114[j], T[0].exp, 0.0, true, T[0].ftz);
-            e114[1][j] = (e113[1][j] == e113[0][j] ? p : spread1(expD, v113[j], e113[1][j], v114[j])) + errLib(v114[j], T[1].exp, 0.0, true, T[1].ftz);
+            const double p114 = spread1(expD, v113[j], e113[0][j], v114[j]);
+            e114[0][j] = p114 + errLib(v114[j], T[0].exp, 0.0, true, T[0].ftz);
+            e114[1][j] = (e113[1][j] == e113[0][j] ? p114 : spread1(expD, v113[j], e113[1][j], v114[j])) + errLib(v114[j], T[1].exp, 0.0, true, T[1].ftz);
         }
         double v115[kBlock], e115[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v115[j] = powCall(v91[j], v3[j]);
-            const double p = propPow(v91[j], v3[j], e91[0][j], 0.0, v115[j]);
-            e115[0][j] = p + errLib(v115[j], T[0].pow, powExtra(v115[j], v3[j], T[0].log2_abs), true, T[0].ftz);
-            e115[1][j] = (e91[1][j] == e91[0][j] && 0.0 == 0.0 ? p : propPow(v91[j], v3[j], e91[1][j], 0.0, v115[j])) + errLib(v115[j], T[1].pow, powExtra(v115[j], v3[j], T[1].log2_abs), true, T[1].ftz);
-        }
-        double v116[kBlock], e116[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v116[j] = (-0.0625);
-            e116[0][j] = 0.0 + errConst((-0.0625));
-            e116[1][j] = 0.0 + errConst((-0.0625));
-        }
-        double v117[kBlock], e117[kTables][kBlock];
-        bool u117[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v117[j] = (v89[j] > v116[j]) ? 1.0 : 0.0;
-            u117[0][j] = unstableCompare(v89[j], v116[j], e89[0][j], e116[0][j]);
-            e117[0][j] = 0.0 + 0.0;
-            u117[1][j] = unstableCompare(v89[j], v116[j], e89[1][j], e116[1][j]);
-            e117[1][j] = 0.0 + 0.0;
-        }
-        double v118[kBlock], e118[kTables][kBlock];
-        bool u118[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v118[j] = v117[j] != 0 ? v114[j] : v115[j];
-            u118[0][j] = unstableSelect(v117[j], u117[0][j], false, false);
-            e118[0][j] = propSelect(v117[j], v114[j], v115[j], e114[0][j], e115[0][j], u117[0][j]) + 0.0;
-            u118[1][j] = unstableSelect(v117[j], u117[1][j], false, false);
-            e118[1][j] = propSelect(v117[j], v114[j], v115[j], e114[1][j], e115[1][j], u117[1][j]) + 0.0;
-        }
-        double v119[kBlock], e119[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v119[j] = 0.0625;
-            e119[0][j] = 0.0 + errConst(0.0625);
-            e119[1][j] = 0.0 + errConst(0.0625);
-        }
-        double v120[kBlock], e120[kTables][kBlock];
-        bool u120[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v120[j] = (v89[j] < v119[j]) ? 1.0 : 0.0;
-            u120[0][j] = unstableCompare(v89[j], v119[j], e89[0][j], e119[0][j]);
-            e120[0][j] = 0.0 + 0.0;
-            u120[1][j] = unstableCompare(v89[j], v119[j], e89[1][j], e119[1][j]);
-            e120[1][j] = 0.0 + 0.0;
-        }
-        double v121[kBlock], e121[kTables][kBlock];
-        bool u121[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v121[j] = v120[j] != 0 ? v118[j] : v115[j];
-            u121[0][j] = unstableSelect(v120[j], u120[0][j], u118[0][j], false);
-            e121[0][j] = propSelect(v120[j], v118[j], v115[j], e118[0][j], e115[0][j], u120[0][j]) + 0.0;
-            u121[1][j] = unstableSelect(v120[j], u120[1][j], u118[1][j], false);
-            e121[1][j] = propSelect(v120[j], v118[j], v115[j], e118[1][j], e115[1][j], u120[1][j]) + 0.0;
+            const double p115 = propPow(v91[j], v3[j], e91[0][j], 0.0, v115[j]);
+            e115[0][j] = p115 + errLib(v115[j], T[0].pow, powExtra(v115[j], v3[j], T[0].log2_abs), true, T[0].ftz);
+            e115[1][j] = (e91[1][j] == e91[0][j] && 0.0 == 0.0 ? p115 : propPow(v91[j], v3[j], e91[1][j], 0.0, v115[j])) + errLib(v115[j], T[1].pow, powExtra(v115[j], v3[j], T[1].log2_abs), true, T[1].ftz);
         }
         double v122[kBlock], e122[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v122[j] = v54[j] * v121[j];
-            e122[0][j] = propMul(v54[j], v121[j], e54[0][j], e121[0][j]) + errRounded(v122[j]);
-            e122[1][j] = propMul(v54[j], v121[j], e54[1][j], e121[1][j]) + errRounded(v122[j]);
-        }
         double v123[kBlock], e123[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v123[j] = v55[j] * v121[j];
-            e123[0][j] = propMul(v55[j], v121[j], e55[0][j], e121[0][j]) + errRounded(v123[j]);
-            e123[1][j] = propMul(v55[j], v121[j], e55[1][j], e121[1][j]) + errRounded(v123[j]);
-        }
         double v124[kBlock], e124[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v124[j] = v56[j] * v121[j];
-            e124[0][j] = propMul(v56[j], v121[j], e56[0][j], e121[0][j]) + errRounded(v124[j]);
-            e124[1][j] = propMul(v56[j], v121[j], e56[1][j], e121[1][j]) + errRounded(v124[j]);
+            const double v116 = (-0.0625);
+            const double e116_0 = 0.0 + errConst((-0.0625));
+            const double e116_1 = 0.0 + errConst((-0.0625));
+            const double v117 = (v89[j] > v116) ? 1.0 : 0.0;
+            const bool u117_0 = unstableCompare(v89[j], v116, e89[0][j], e116_0);
+            const double e117_0 = 0.0 + 0.0;
+            const bool u117_1 = unstableCompare(v89[j], v116, e89[1][j], e116_1);
+            const double e117_1 = 0.0 + 0.0;
+            const double v118 = v117 != 0 ? v114[j] : v115[j];
+            const bool u118_0 = unstableSelect(v117, u117_0, false, false);
+            const double e118_0 = propSelect(v117, v114[j], v115[j], e114[0][j], e115[0][j], u117_0) + 0.0;
+            const bool u118_1 = unstableSelect(v117, u117_1, false, false);
+            const double e118_1 = propSelect(v117, v114[j], v115[j], e114[1][j], e115[1][j], u117_1) + 0.0;
+            const double v119 = 0.0625;
+            const double e119_0 = 0.0 + errConst(0.0625);
+            const double e119_1 = 0.0 + errConst(0.0625);
+            const double v120 = (v89[j] < v119) ? 1.0 : 0.0;
+            const bool u120_0 = unstableCompare(v89[j], v119, e89[0][j], e119_0);
+            const double e120_0 = 0.0 + 0.0;
+            const bool u120_1 = unstableCompare(v89[j], v119, e89[1][j], e119_1);
+            const double e120_1 = 0.0 + 0.0;
+            const double v121 = v120 != 0 ? v118 : v115[j];
+            const bool u121_0 = unstableSelect(v120, u120_0, u118_0, false);
+            const double e121_0 = propSelect(v120, v118, v115[j], e118_0, e115[0][j], u120_0) + 0.0;
+            const bool u121_1 = unstableSelect(v120, u120_1, u118_1, false);
+            const double e121_1 = propSelect(v120, v118, v115[j], e118_1, e115[1][j], u120_1) + 0.0;
+            v122[j] = v54[j] * v121;
+            e122[0][j] = propMul(v54[j], v121, e54[0][j], e121_0) + errRounded(v122[j]);
+            e122[1][j] = propMul(v54[j], v121, e54[1][j], e121_1) + errRounded(v122[j]);
+            v123[j] = v55[j] * v121;
+            e123[0][j] = propMul(v55[j], v121, e55[0][j], e121_0) + errRounded(v123[j]);
+            e123[1][j] = propMul(v55[j], v121, e55[1][j], e121_1) + errRounded(v123[j]);
+            v124[j] = v56[j] * v121;
+            e124[0][j] = propMul(v56[j], v121, e56[0][j], e121_0) + errRounded(v124[j]);
+            e124[1][j] = propMul(v56[j], v121, e56[1][j], e121_1) + errRounded(v124[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
@@ -1039,7 +711,7 @@ FACET_BOUNDS_CLONES static void bounds_model_brushed(std::size_t count, const fl
             value[i * 3 + 1] = lit ? v123[j] : 0.0;
             value[i * 3 + 2] = lit ? v124[j] : 0.0;
             for (unsigned t = 0; t < nt; ++t) {
-                const bool flip = u26[t][j];
+                const bool flip = (u26[t][j] != 0.0);
                 bool any = false;
                 bound[t][i * 3 + 0] = laneBound(v122[j], e122[t][j], lit, flip);
                 any = any || flip;
@@ -1066,445 +738,190 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
             std::copy(r, r + m * stride, tail.begin());
             r = tail.data();
         }
-        double v0[kBlock], e0[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v0[j] = 0.91;
-            e0[0][j] = 0.0 + errConst(0.91);
-        }
-        double v1[kBlock], e1[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v1[j] = 0.92;
-            e1[0][j] = 0.0 + errConst(0.92);
-        }
-        double v2[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v2[j] = static_cast<double>(r[j * stride + 3]);
-        double v3[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v3[j] = static_cast<double>(r[j * stride + 4]);
-        double v4[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v4[j] = static_cast<double>(r[j * stride + 5]);
-        double v5[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v5[j] = static_cast<double>(r[j * stride + 0]);
-        double v6[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v6[j] = static_cast<double>(r[j * stride + 1]);
-        double v7[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v7[j] = static_cast<double>(r[j * stride + 2]);
-        double v8[kBlock], e8[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v8[j] = v6[j] * v3[j];
-            e8[0][j] = propMul(v6[j], v3[j], 0.0, 0.0) + errRounded(v8[j]);
-        }
-        double v9[kBlock], e9[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v9[j] = v5[j] * v2[j];
-            e9[0][j] = propMul(v5[j], v2[j], 0.0, 0.0) + errRounded(v9[j]);
-        }
-        double v10[kBlock], e10[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v10[j] = v9[j] + v8[j];
-            e10[0][j] = propSum(e9[0][j], e8[0][j]) + errRounded(v10[j]);
-        }
-        double v11[kBlock], e11[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v11[j] = v7[j] * v4[j];
-            e11[0][j] = propMul(v7[j], v4[j], 0.0, 0.0) + errRounded(v11[j]);
-        }
-        double v12[kBlock], e12[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v12[j] = v10[j] + v11[j];
-            e12[0][j] = propSum(e10[0][j], e11[0][j]) + errRounded(v12[j]);
-        }
-        double v13[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v13[j] = static_cast<double>(r[j * stride + 6]);
-        double v14[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v14[j] = static_cast<double>(r[j * stride + 7]);
-        double v15[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v15[j] = static_cast<double>(r[j * stride + 8]);
-        double v16[kBlock], e16[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v16[j] = v6[j] * v14[j];
-            e16[0][j] = propMul(v6[j], v14[j], 0.0, 0.0) + errRounded(v16[j]);
-        }
-        double v17[kBlock], e17[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v17[j] = v5[j] * v13[j];
-            e17[0][j] = propMul(v5[j], v13[j], 0.0, 0.0) + errRounded(v17[j]);
-        }
-        double v18[kBlock], e18[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v18[j] = v17[j] + v16[j];
-            e18[0][j] = propSum(e17[0][j], e16[0][j]) + errRounded(v18[j]);
-        }
-        double v19[kBlock], e19[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v19[j] = v7[j] * v15[j];
-            e19[0][j] = propMul(v7[j], v15[j], 0.0, 0.0) + errRounded(v19[j]);
-        }
-        double v20[kBlock], e20[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v20[j] = v18[j] + v19[j];
-            e20[0][j] = propSum(e18[0][j], e19[0][j]) + errRounded(v20[j]);
-        }
-        double v21[kBlock], e21[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v21[j] = 0.0;
-            e21[0][j] = 0.0 + errConst(0.0);
-        }
-        double v22[kBlock], e22[1][kBlock];
-        bool u22[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v22[j] = (v20[j] > v21[j]) ? 1.0 : 0.0;
-            u22[0][j] = unstableCompare(v20[j], v21[j], e20[0][j], e21[0][j]);
-            e22[0][j] = 0.0 + 0.0;
-        }
-        double v23[kBlock], e23[1][kBlock];
-        bool u23[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v23[j] = (v12[j] > v21[j]) ? 1.0 : 0.0;
-            u23[0][j] = unstableCompare(v12[j], v21[j], e12[0][j], e21[0][j]);
-            e23[0][j] = 0.0 + 0.0;
-        }
         double v24[kBlock], e24[1][kBlock];
-        bool u24[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v24[j] = ((v23[j] != 0) && (v22[j] != 0)) ? 1.0 : 0.0;
-            u24[0][j] = u23[0][j] || u22[0][j];
-            e24[0][j] = 0.0 + 0.0;
-        }
-        double v25[kBlock], e25[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v25[j] = 1.0;
-            e25[0][j] = 0.0 + errConst(1.0);
-        }
-        double v26[kBlock], e26[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v26[j] = 0.08999999999999997;
-            e26[0][j] = 0.0 + std::max(errConst(0.08999999999999997), 2.9951333968547544e-08);
-        }
-        double v27[kBlock], e27[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v27[j] = 0.07999999999999996;
-            e27[0][j] = 0.0 + std::max(errConst(0.07999999999999996), 2.041459079560326e-08);
-        }
-        double v28[kBlock], e28[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v28[j] = v4[j] + v15[j];
-            e28[0][j] = propSum(0.0, 0.0) + errRounded(v28[j]);
-        }
-        double v29[kBlock], e29[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v29[j] = v3[j] + v14[j];
-            e29[0][j] = propSum(0.0, 0.0) + errRounded(v29[j]);
-        }
-        double v30[kBlock], e30[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v30[j] = v2[j] + v13[j];
-            e30[0][j] = propSum(0.0, 0.0) + errRounded(v30[j]);
-        }
-        double v31[kBlock], e31[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v31[j] = v29[j] * v29[j];
-            e31[0][j] = propMul(v29[j], v29[j], e29[0][j], e29[0][j]) + errRounded(v31[j]);
-        }
-        double v32[kBlock], e32[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v32[j] = v30[j] * v30[j];
-            e32[0][j] = propMul(v30[j], v30[j], e30[0][j], e30[0][j]) + errRounded(v32[j]);
-        }
-        double v33[kBlock], e33[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v33[j] = v32[j] + v31[j];
-            e33[0][j] = propSum(e32[0][j], e31[0][j]) + errRounded(v33[j]);
-        }
-        double v34[kBlock], e34[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v34[j] = v28[j] * v28[j];
-            e34[0][j] = propMul(v28[j], v28[j], e28[0][j], e28[0][j]) + errRounded(v34[j]);
-        }
-        double v35[kBlock], e35[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v35[j] = v33[j] + v34[j];
-            e35[0][j] = propSum(e33[0][j], e34[0][j]) + errRounded(v35[j]);
-        }
-        double v36[kBlock], e36[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v36[j] = std::sqrt(v35[j]);
-            e36[0][j] = spreadSqrt(v35[j], e35[0][j], v36[j]) + errRounded(v36[j]);
-        }
-        double v37[kBlock], e37[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v37[j] = v30[j] / v36[j];
-            e37[0][j] = propDiv(v30[j], v36[j], e30[0][j], e36[0][j]) + errRounded(v37[j]);
-        }
-        double v38[kBlock], e38[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v38[j] = v21[j] * v37[j];
-            e38[0][j] = propMul(v21[j], v37[j], e21[0][j], e37[0][j]) + errRounded(v38[j]);
-        }
-        double v39[kBlock], e39[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v39[j] = 0.5;
-            e39[0][j] = 0.0 + errConst(0.5);
-        }
-        double v40[kBlock], e40[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v40[j] = v39[j] * v36[j];
-            e40[0][j] = propMul(v39[j], v36[j], e39[0][j], e36[0][j]) + errRounded(v40[j]);
-        }
-        double v41[kBlock], e41[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v41[j] = v40[j] + v38[j];
-            e41[0][j] = propSum(e40[0][j], e38[0][j]) + errRounded(v41[j]);
-        }
-        double v42[kBlock], e42[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v42[j] = facet::lib::max(v41[j], v21[j]);
-            e42[0][j] = propMinMax(v41[j], v21[j], e41[0][j], e21[0][j], v42[j]) + 0.0;
-        }
-        double v43[kBlock], e43[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v43[j] = facet::lib::min(v42[j], v25[j]);
-            e43[0][j] = propMinMax(v42[j], v25[j], e42[0][j], e25[0][j], v43[j]) + 0.0;
-        }
-        double v44[kBlock], e44[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v44[j] = v25[j] - v43[j];
-            e44[0][j] = propSum(e25[0][j], e43[0][j]) + errRounded(v44[j]);
-        }
-        double v45[kBlock], e45[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v45[j] = v44[j] * v44[j];
-            e45[0][j] = propMul(v44[j], v44[j], e44[0][j], e44[0][j]) + errRounded(v45[j]);
-        }
-        double v46[kBlock], e46[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v46[j] = v45[j] * v45[j];
-            e46[0][j] = propMul(v45[j], v45[j], e45[0][j], e45[0][j]) + errRounded(v46[j]);
-        }
-        double v47[kBlock], e47[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v47[j] = v44[j] * v46[j];
-            e47[0][j] = propMul(v44[j], v46[j], e44[0][j], e46[0][j]) + errRounded(v47[j]);
-        }
-        double v48[kBlock], e48[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v48[j] = v26[j] * v47[j];
-            e48[0][j] = propMul(v26[j], v47[j], e26[0][j], e47[0][j]) + errRounded(v48[j]);
-        }
-        double v49[kBlock], e49[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v49[j] = v27[j] * v47[j];
-            e49[0][j] = propMul(v27[j], v47[j], e27[0][j], e47[0][j]) + errRounded(v49[j]);
-        }
-        double v50[kBlock], e50[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v50[j] = v0[j] + v48[j];
-            e50[0][j] = propSum(e0[0][j], e48[0][j]) + errRounded(v50[j]);
-        }
-        double v51[kBlock], e51[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v51[j] = v1[j] + v49[j];
-            e51[0][j] = propSum(e1[0][j], e49[0][j]) + errRounded(v51[j]);
-        }
-        double v52[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v52[j] = static_cast<double>(r[j * stride + 9]);
-        double v53[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v53[j] = static_cast<double>(r[j * stride + 10]);
-        double v54[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v54[j] = static_cast<double>(r[j * stride + 11]);
-        double v55[kBlock], e55[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v55[j] = v3[j] * v53[j];
-            e55[0][j] = propMul(v3[j], v53[j], 0.0, 0.0) + errRounded(v55[j]);
-        }
-        double v56[kBlock], e56[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v56[j] = v2[j] * v52[j];
-            e56[0][j] = propMul(v2[j], v52[j], 0.0, 0.0) + errRounded(v56[j]);
-        }
-        double v57[kBlock], e57[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v57[j] = v56[j] + v55[j];
-            e57[0][j] = propSum(e56[0][j], e55[0][j]) + errRounded(v57[j]);
-        }
-        double v58[kBlock], e58[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v58[j] = v4[j] * v54[j];
-            e58[0][j] = propMul(v4[j], v54[j], 0.0, 0.0) + errRounded(v58[j]);
-        }
-        double v59[kBlock], e59[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v59[j] = v57[j] + v58[j];
-            e59[0][j] = propSum(e57[0][j], e58[0][j]) + errRounded(v59[j]);
-        }
-        double v60[kBlock], e60[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v60[j] = (-1.0);
-            e60[0][j] = 0.0 + std::max(errConst((-1.0)), 0.0);
-        }
-        double v61[kBlock], e61[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v61[j] = facet::lib::max(v59[j], v60[j]);
-            e61[0][j] = propMinMax(v59[j], v60[j], e59[0][j], e60[0][j], v61[j]) + 0.0;
-        }
-        double v62[kBlock], e62[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v62[j] = facet::lib::min(v61[j], v25[j]);
-            e62[0][j] = propMinMax(v61[j], v25[j], e61[0][j], e25[0][j], v62[j]) + 0.0;
-        }
-        double v63[kBlock], e63[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v63[j] = v14[j] * v53[j];
-            e63[0][j] = propMul(v14[j], v53[j], 0.0, 0.0) + errRounded(v63[j]);
-        }
-        double v64[kBlock], e64[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v64[j] = v13[j] * v52[j];
-            e64[0][j] = propMul(v13[j], v52[j], 0.0, 0.0) + errRounded(v64[j]);
-        }
-        double v65[kBlock], e65[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v65[j] = v64[j] + v63[j];
-            e65[0][j] = propSum(e64[0][j], e63[0][j]) + errRounded(v65[j]);
-        }
-        double v66[kBlock], e66[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v66[j] = v15[j] * v54[j];
-            e66[0][j] = propMul(v15[j], v54[j], 0.0, 0.0) + errRounded(v66[j]);
-        }
-        double v67[kBlock], e67[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v67[j] = v65[j] + v66[j];
-            e67[0][j] = propSum(e65[0][j], e66[0][j]) + errRounded(v67[j]);
-        }
-        double v68[kBlock], e68[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v68[j] = facet::lib::max(v67[j], v60[j]);
-            e68[0][j] = propMinMax(v67[j], v60[j], e67[0][j], e60[0][j], v68[j]) + 0.0;
-        }
-        double v69[kBlock], e69[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v69[j] = facet::lib::min(v68[j], v25[j]);
-            e69[0][j] = propMinMax(v68[j], v25[j], e68[0][j], e25[0][j], v69[j]) + 0.0;
-        }
-        double v70[kBlock], e70[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v70[j] = v62[j] * v62[j];
-            e70[0][j] = propMul(v62[j], v62[j], e62[0][j], e62[0][j]) + errRounded(v70[j]);
-        }
-        double v71[kBlock], e71[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v71[j] = v25[j] - v70[j];
-            e71[0][j] = propSum(e25[0][j], e70[0][j]) + errRounded(v71[j]);
-        }
-        double v72[kBlock], e72[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v72[j] = std::sqrt(v71[j]);
-            e72[0][j] = spreadSqrt(v71[j], e71[0][j], v72[j]) + errRounded(v72[j]);
-        }
-        double v73[kBlock], e73[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v73[j] = v69[j] * v69[j];
-            e73[0][j] = propMul(v69[j], v69[j], e69[0][j], e69[0][j]) + errRounded(v73[j]);
-        }
-        double v74[kBlock], e74[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v74[j] = v25[j] - v73[j];
-            e74[0][j] = propSum(e25[0][j], e73[0][j]) + errRounded(v74[j]);
-        }
-        double v75[kBlock], e75[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v75[j] = std::sqrt(v74[j]);
-            e75[0][j] = spreadSqrt(v74[j], e74[0][j], v75[j]) + errRounded(v75[j]);
-        }
-        double v76[kBlock], e76[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v76[j] = v62[j] + v69[j];
-            e76[0][j] = propSum(e62[0][j], e69[0][j]) + errRounded(v76[j]);
-        }
-        double v77[kBlock], e77[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v77[j] = v76[j] * v76[j];
-            e77[0][j] = propMul(v76[j], v76[j], e76[0][j], e76[0][j]) + errRounded(v77[j]);
-        }
-        double v78[kBlock], e78[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v78[j] = v62[j] * v69[j];
-            e78[0][j] = propMul(v62[j], v69[j], e62[0][j], e69[0][j]) + errRounded(v78[j]);
-        }
-        double v79[kBlock], e79[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v79[j] = v25[j] + v78[j];
-            e79[0][j] = propSum(e25[0][j], e78[0][j]) + errRounded(v79[j]);
-        }
-        double v80[kBlock], e80[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v80[j] = v72[j] * v75[j];
-            e80[0][j] = propMul(v72[j], v75[j], e72[0][j], e75[0][j]) + errRounded(v80[j]);
-        }
-        double v81[kBlock], e81[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v81[j] = v79[j] + v80[j];
-            e81[0][j] = propSum(e79[0][j], e80[0][j]) + errRounded(v81[j]);
-        }
-        double v82[kBlock], e82[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v82[j] = 1.0e-30;
-            e82[0][j] = 0.0 + errConst(1.0e-30);
-        }
-        double v83[kBlock], e83[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v83[j] = facet::lib::max(v81[j], v82[j]);
-            e83[0][j] = propMinMax(v81[j], v82[j], e81[0][j], e82[0][j], v83[j]) + 0.0;
-        }
-        double v84[kBlock], e84[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v84[j] = v77[j] / v83[j];
-            e84[0][j] = propDiv(v77[j], v83[j], e77[0][j], e83[0][j]) + errRounded(v84[j]);
-        }
-        double v85[kBlock], e85[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v85[j] = v25[j] - v84[j];
-            e85[0][j] = propSum(e25[0][j], e84[0][j]) + errRounded(v85[j]);
-        }
-        double v86[kBlock], e86[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v86[j] = facet::lib::max(v21[j], v85[j]);
-            e86[0][j] = propMinMax(v21[j], v85[j], e21[0][j], e85[0][j], v86[j]) + 0.0;
-        }
-        double v87[kBlock], e87[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v87[j] = v86[j] * v86[j];
-            e87[0][j] = propMul(v86[j], v86[j], e86[0][j], e86[0][j]) + errRounded(v87[j]);
-        }
-        double v88[kBlock], e88[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v88[j] = v87[j] * v87[j];
-            e88[0][j] = propMul(v87[j], v87[j], e87[0][j], e87[0][j]) + errRounded(v88[j]);
-        }
-        double v89[kBlock], e89[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v89[j] = v88[j] * v88[j];
-            e89[0][j] = propMul(v88[j], v88[j], e88[0][j], e88[0][j]) + errRounded(v89[j]);
-        }
-        double v90[kBlock], e90[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v90[j] = v89[j] * v89[j];
-            e90[0][j] = propMul(v89[j], v89[j], e89[0][j], e89[0][j]) + errRounded(v90[j]);
-        }
-        double v91[kBlock], e91[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v91[j] = v90[j] * v90[j];
-            e91[0][j] = propMul(v90[j], v90[j], e90[0][j], e90[0][j]) + errRounded(v91[j]);
-        }
+        double u24[1][kBlock];
         double v92[kBlock], e92[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v92[j] = v50[j] * v91[j];
-            e92[0][j] = propMul(v50[j], v91[j], e50[0][j], e91[0][j]) + errRounded(v92[j]);
-        }
         double v93[kBlock], e93[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v93[j] = v51[j] * v91[j];
-            e93[0][j] = propMul(v51[j], v91[j], e51[0][j], e91[0][j]) + errRounded(v93[j]);
+            const double v0 = 0.91;
+            const double e0_0 = 0.0 + errConst(0.91);
+            const double v1 = 0.92;
+            const double e1_0 = 0.0 + errConst(0.92);
+            const double v2 = static_cast<double>(r[j * stride + 3]);
+            const double v3 = static_cast<double>(r[j * stride + 4]);
+            const double v4 = static_cast<double>(r[j * stride + 5]);
+            const double v5 = static_cast<double>(r[j * stride + 0]);
+            const double v6 = static_cast<double>(r[j * stride + 1]);
+            const double v7 = static_cast<double>(r[j * stride + 2]);
+            const double v8 = v6 * v3;
+            const double e8_0 = propMul(v6, v3, 0.0, 0.0) + errRounded(v8);
+            const double v9 = v5 * v2;
+            const double e9_0 = propMul(v5, v2, 0.0, 0.0) + errRounded(v9);
+            const double v10 = v9 + v8;
+            const double e10_0 = propSum(e9_0, e8_0) + errRounded(v10);
+            const double v11 = v7 * v4;
+            const double e11_0 = propMul(v7, v4, 0.0, 0.0) + errRounded(v11);
+            const double v12 = v10 + v11;
+            const double e12_0 = propSum(e10_0, e11_0) + errRounded(v12);
+            const double v13 = static_cast<double>(r[j * stride + 6]);
+            const double v14 = static_cast<double>(r[j * stride + 7]);
+            const double v15 = static_cast<double>(r[j * stride + 8]);
+            const double v16 = v6 * v14;
+            const double e16_0 = propMul(v6, v14, 0.0, 0.0) + errRounded(v16);
+            const double v17 = v5 * v13;
+            const double e17_0 = propMul(v5, v13, 0.0, 0.0) + errRounded(v17);
+            const double v18 = v17 + v16;
+            const double e18_0 = propSum(e17_0, e16_0) + errRounded(v18);
+            const double v19 = v7 * v15;
+            const double e19_0 = propMul(v7, v15, 0.0, 0.0) + errRounded(v19);
+            const double v20 = v18 + v19;
+            const double e20_0 = propSum(e18_0, e19_0) + errRounded(v20);
+            const double v21 = 0.0;
+            const double e21_0 = 0.0 + errConst(0.0);
+            const double v22 = (v20 > v21) ? 1.0 : 0.0;
+            const bool u22_0 = unstableCompare(v20, v21, e20_0, e21_0);
+            const double e22_0 = 0.0 + 0.0;
+            const double v23 = (v12 > v21) ? 1.0 : 0.0;
+            const bool u23_0 = unstableCompare(v12, v21, e12_0, e21_0);
+            const double e23_0 = 0.0 + 0.0;
+            v24[j] = ((v23 != 0) && (v22 != 0)) ? 1.0 : 0.0;
+            u24[0][j] = (u23_0 || u22_0) ? 1.0 : 0.0;
+            e24[0][j] = 0.0 + 0.0;
+            const double v25 = 1.0;
+            const double e25_0 = 0.0 + errConst(1.0);
+            const double v26 = 0.08999999999999997;
+            const double e26_0 = 0.0 + std::max(errConst(0.08999999999999997), 2.9951333968547544e-08);
+            const double v27 = 0.07999999999999996;
+            const double e27_0 = 0.0 + std::max(errConst(0.07999999999999996), 2.041459079560326e-08);
+            const double v28 = v4 + v15;
+            const double e28_0 = propSum(0.0, 0.0) + errRounded(v28);
+            const double v29 = v3 + v14;
+            const double e29_0 = propSum(0.0, 0.0) + errRounded(v29);
+            const double v30 = v2 + v13;
+            const double e30_0 = propSum(0.0, 0.0) + errRounded(v30);
+            const double v31 = v29 * v29;
+            const double e31_0 = propMul(v29, v29, e29_0, e29_0) + errRounded(v31);
+            const double v32 = v30 * v30;
+            const double e32_0 = propMul(v30, v30, e30_0, e30_0) + errRounded(v32);
+            const double v33 = v32 + v31;
+            const double e33_0 = propSum(e32_0, e31_0) + errRounded(v33);
+            const double v34 = v28 * v28;
+            const double e34_0 = propMul(v28, v28, e28_0, e28_0) + errRounded(v34);
+            const double v35 = v33 + v34;
+            const double e35_0 = propSum(e33_0, e34_0) + errRounded(v35);
+            const double v36 = std::sqrt(v35);
+            const double e36_0 = spreadSqrt(v35, e35_0, v36) + errRounded(v36);
+            const double v37 = v30 / v36;
+            const double e37_0 = propDiv(v30, v36, e30_0, e36_0) + errRounded(v37);
+            const double v38 = v21 * v37;
+            const double e38_0 = propMul(v21, v37, e21_0, e37_0) + errRounded(v38);
+            const double v39 = 0.5;
+            const double e39_0 = 0.0 + errConst(0.5);
+            const double v40 = v39 * v36;
+            const double e40_0 = propMul(v39, v36, e39_0, e36_0) + errRounded(v40);
+            const double v41 = v40 + v38;
+            const double e41_0 = propSum(e40_0, e38_0) + errRounded(v41);
+            const double v42 = facet::lib::max(v41, v21);
+            const double e42_0 = propMinMax(v41, v21, e41_0, e21_0, v42) + 0.0;
+            const double v43 = facet::lib::min(v42, v25);
+            const double e43_0 = propMinMax(v42, v25, e42_0, e25_0, v43) + 0.0;
+            const double v44 = v25 - v43;
+            const double e44_0 = propSum(e25_0, e43_0) + errRounded(v44);
+            const double v45 = v44 * v44;
+            const double e45_0 = propMul(v44, v44, e44_0, e44_0) + errRounded(v45);
+            const double v46 = v45 * v45;
+            const double e46_0 = propMul(v45, v45, e45_0, e45_0) + errRounded(v46);
+            const double v47 = v44 * v46;
+            const double e47_0 = propMul(v44, v46, e44_0, e46_0) + errRounded(v47);
+            const double v48 = v26 * v47;
+            const double e48_0 = propMul(v26, v47, e26_0, e47_0) + errRounded(v48);
+            const double v49 = v27 * v47;
+            const double e49_0 = propMul(v27, v47, e27_0, e47_0) + errRounded(v49);
+            const double v50 = v0 + v48;
+            const double e50_0 = propSum(e0_0, e48_0) + errRounded(v50);
+            const double v51 = v1 + v49;
+            const double e51_0 = propSum(e1_0, e49_0) + errRounded(v51);
+            const double v52 = static_cast<double>(r[j * stride + 9]);
+            const double v53 = static_cast<double>(r[j * stride + 10]);
+            const double v54 = static_cast<double>(r[j * stride + 11]);
+            const double v55 = v3 * v53;
+            const double e55_0 = propMul(v3, v53, 0.0, 0.0) + errRounded(v55);
+            const double v56 = v2 * v52;
+            const double e56_0 = propMul(v2, v52, 0.0, 0.0) + errRounded(v56);
+            const double v57 = v56 + v55;
+            const double e57_0 = propSum(e56_0, e55_0) + errRounded(v57);
+            const double v58 = v4 * v54;
+            const double e58_0 = propMul(v4, v54, 0.0, 0.0) + errRounded(v58);
+            const double v59 = v57 + v58;
+            const double e59_0 = propSum(e57_0, e58_0) + errRounded(v59);
+            const double v60 = (-1.0);
+            const double e60_0 = 0.0 + std::max(errConst((-1.0)), 0.0);
+            const double v61 = facet::lib::max(v59, v60);
+            const double e61_0 = propMinMax(v59, v60, e59_0, e60_0, v61) + 0.0;
+            const double v62 = facet::lib::min(v61, v25);
+            const double e62_0 = propMinMax(v61, v25, e61_0, e25_0, v62) + 0.0;
+            const double v63 = v14 * v53;
+            const double e63_0 = propMul(v14, v53, 0.0, 0.0) + errRounded(v63);
+            const double v64 = v13 * v52;
+            const double e64_0 = propMul(v13, v52, 0.0, 0.0) + errRounded(v64);
+            const double v65 = v64 + v63;
+            const double e65_0 = propSum(e64_0, e63_0) + errRounded(v65);
+            const double v66 = v15 * v54;
+            const double e66_0 = propMul(v15, v54, 0.0, 0.0) + errRounded(v66);
+            const double v67 = v65 + v66;
+            const double e67_0 = propSum(e65_0, e66_0) + errRounded(v67);
+            const double v68 = facet::lib::max(v67, v60);
+            const double e68_0 = propMinMax(v67, v60, e67_0, e60_0, v68) + 0.0;
+            const double v69 = facet::lib::min(v68, v25);
+            const double e69_0 = propMinMax(v68, v25, e68_0, e25_0, v69) + 0.0;
+            const double v70 = v62 * v62;
+            const double e70_0 = propMul(v62, v62, e62_0, e62_0) + errRounded(v70);
+            const double v71 = v25 - v70;
+            const double e71_0 = propSum(e25_0, e70_0) + errRounded(v71);
+            const double v72 = std::sqrt(v71);
+            const double e72_0 = spreadSqrt(v71, e71_0, v72) + errRounded(v72);
+            const double v73 = v69 * v69;
+            const double e73_0 = propMul(v69, v69, e69_0, e69_0) + errRounded(v73);
+            const double v74 = v25 - v73;
+            const double e74_0 = propSum(e25_0, e73_0) + errRounded(v74);
+            const double v75 = std::sqrt(v74);
+            const double e75_0 = spreadSqrt(v74, e74_0, v75) + errRounded(v75);
+            const double v76 = v62 + v69;
+            const double e76_0 = propSum(e62_0, e69_0) + errRounded(v76);
+            const double v77 = v76 * v76;
+            const double e77_0 = propMul(v76, v76, e76_0, e76_0) + errRounded(v77);
+            const double v78 = v62 * v69;
+            const double e78_0 = propMul(v62, v69, e62_0, e69_0) + errRounded(v78);
+            const double v79 = v25 + v78;
+            const double e79_0 = propSum(e25_0, e78_0) + errRounded(v79);
+            const double v80 = v72 * v75;
+            const double e80_0 = propMul(v72, v75, e72_0, e75_0) + errRounded(v80);
+            const double v81 = v79 + v80;
+            const double e81_0 = propSum(e79_0, e80_0) + errRounded(v81);
+            const double v82 = 1.0e-30;
+            const double e82_0 = 0.0 + errConst(1.0e-30);
+            const double v83 = facet::lib::max(v81, v82);
+            const double e83_0 = propMinMax(v81, v82, e81_0, e82_0, v83) + 0.0;
+            const double v84 = v77 / v83;
+            const double e84_0 = propDiv(v77, v83, e77_0, e83_0) + errRounded(v84);
+            const double v85 = v25 - v84;
+            const double e85_0 = propSum(e25_0, e84_0) + errRounded(v85);
+            const double v86 = facet::lib::max(v21, v85);
+            const double e86_0 = propMinMax(v21, v85, e21_0, e85_0, v86) + 0.0;
+            const double v87 = v86 * v86;
+            const double e87_0 = propMul(v86, v86, e86_0, e86_0) + errRounded(v87);
+            const double v88 = v87 * v87;
+            const double e88_0 = propMul(v87, v87, e87_0, e87_0) + errRounded(v88);
+            const double v89 = v88 * v88;
+            const double e89_0 = propMul(v88, v88, e88_0, e88_0) + errRounded(v89);
+            const double v90 = v89 * v89;
+            const double e90_0 = propMul(v89, v89, e89_0, e89_0) + errRounded(v90);
+            const double v91 = v90 * v90;
+            const double e91_0 = propMul(v90, v90, e90_0, e90_0) + errRounded(v91);
+            v92[j] = v50 * v91;
+            e92[0][j] = propMul(v50, v91, e50_0, e91_0) + errRounded(v92[j]);
+            v93[j] = v51 * v91;
+            e93[0][j] = propMul(v51, v91, e51_0, e91_0) + errRounded(v93[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
@@ -1513,7 +930,7 @@ FACET_BOUNDS_CLONES static void bounds_material_brushed_aluminium(std::size_t co
             value[i * 3 + 1] = lit ? v93[j] : 0.0;
             value[i * 3 + 2] = lit ? v93[j] : 0.0;
             for (unsigned t = 0; t < nt; ++t) {
-                const bool flip = u24[0][j];
+                const bool flip = (u24[0][j] != 0.0);
                 bool any = false;
                 bound[t][i * 3 + 0] = laneBound(v92[j], e92[0][j], lit, flip);
                 any = any || flip;

@@ -321,605 +321,335 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
             r = tail.data();
         }
         double v0[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v0[j] = static_cast<double>(r[j * stride + 12]);
-        double v1[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v1[j] = (static_cast<double>(r[j * stride + 13]) != 0) ? 1.0 : 0.0;
-        double v2[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v2[j] = static_cast<double>(r[j * stride + 14]);
-        double v3[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v3[j] = static_cast<double>(r[j * stride + 15]);
-        double v4[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v4[j] = static_cast<double>(r[j * stride + 16]);
-        double v5[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v5[j] = static_cast<double>(r[j * stride + 3]);
-        double v6[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v6[j] = static_cast<double>(r[j * stride + 4]);
-        double v7[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v7[j] = static_cast<double>(r[j * stride + 5]);
-        double v8[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v8[j] = static_cast<double>(r[j * stride + 0]);
-        double v9[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v9[j] = static_cast<double>(r[j * stride + 1]);
-        double v10[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v10[j] = static_cast<double>(r[j * stride + 2]);
-        double v11[kBlock], e11[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v11[j] = v9[j] * v6[j];
-            e11[0][j] = propMul(v9[j], v6[j], 0.0, 0.0) + errRounded(v11[j]);
-            e11[1][j] = propMul(v9[j], v6[j], 0.0, 0.0) + errRounded(v11[j]);
-        }
-        double v12[kBlock], e12[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v12[j] = v8[j] * v5[j];
-            e12[0][j] = propMul(v8[j], v5[j], 0.0, 0.0) + errRounded(v12[j]);
-            e12[1][j] = propMul(v8[j], v5[j], 0.0, 0.0) + errRounded(v12[j]);
-        }
-        double v13[kBlock], e13[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v13[j] = v12[j] + v11[j];
-            e13[0][j] = propSum(e12[0][j], e11[0][j]) + errRounded(v13[j]);
-            e13[1][j] = propSum(e12[1][j], e11[1][j]) + errRounded(v13[j]);
-        }
-        double v14[kBlock], e14[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v14[j] = v10[j] * v7[j];
-            e14[0][j] = propMul(v10[j], v7[j], 0.0, 0.0) + errRounded(v14[j]);
-            e14[1][j] = propMul(v10[j], v7[j], 0.0, 0.0) + errRounded(v14[j]);
-        }
-        double v15[kBlock], e15[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v15[j] = v13[j] + v14[j];
-            e15[0][j] = propSum(e13[0][j], e14[0][j]) + errRounded(v15[j]);
-            e15[1][j] = propSum(e13[1][j], e14[1][j]) + errRounded(v15[j]);
-        }
-        double v16[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v16[j] = static_cast<double>(r[j * stride + 6]);
-        double v17[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v17[j] = static_cast<double>(r[j * stride + 7]);
-        double v18[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v18[j] = static_cast<double>(r[j * stride + 8]);
-        double v19[kBlock], e19[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v19[j] = v9[j] * v17[j];
-            e19[0][j] = propMul(v9[j], v17[j], 0.0, 0.0) + errRounded(v19[j]);
-            e19[1][j] = propMul(v9[j], v17[j], 0.0, 0.0) + errRounded(v19[j]);
-        }
-        double v20[kBlock], e20[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v20[j] = v8[j] * v16[j];
-            e20[0][j] = propMul(v8[j], v16[j], 0.0, 0.0) + errRounded(v20[j]);
-            e20[1][j] = propMul(v8[j], v16[j], 0.0, 0.0) + errRounded(v20[j]);
-        }
-        double v21[kBlock], e21[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v21[j] = v20[j] + v19[j];
-            e21[0][j] = propSum(e20[0][j], e19[0][j]) + errRounded(v21[j]);
-            e21[1][j] = propSum(e20[1][j], e19[1][j]) + errRounded(v21[j]);
-        }
-        double v22[kBlock], e22[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v22[j] = v10[j] * v18[j];
-            e22[0][j] = propMul(v10[j], v18[j], 0.0, 0.0) + errRounded(v22[j]);
-            e22[1][j] = propMul(v10[j], v18[j], 0.0, 0.0) + errRounded(v22[j]);
-        }
-        double v23[kBlock], e23[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v23[j] = v21[j] + v22[j];
-            e23[0][j] = propSum(e21[0][j], e22[0][j]) + errRounded(v23[j]);
-            e23[1][j] = propSum(e21[1][j], e22[1][j]) + errRounded(v23[j]);
-        }
         double v24[kBlock], e24[kTables][kBlock];
+        double v27[kBlock], e27[kTables][kBlock];
+        double u27[kTables][kBlock];
+        double v31[kBlock], e31[kTables][kBlock];
+        double v32[kBlock], e32[kTables][kBlock];
+        double v33[kBlock], e33[kTables][kBlock];
+        double v50[kBlock], e50[kTables][kBlock];
+        double v51[kBlock], e51[kTables][kBlock];
+        double v54[kBlock], e54[kTables][kBlock];
+        double v68[kBlock], e68[kTables][kBlock];
+        double v91[kBlock], e91[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
+            v0[j] = static_cast<double>(r[j * stride + 12]);
+            const double v1 = (static_cast<double>(r[j * stride + 13]) != 0) ? 1.0 : 0.0;
+            const double v2 = static_cast<double>(r[j * stride + 14]);
+            const double v3 = static_cast<double>(r[j * stride + 15]);
+            const double v4 = static_cast<double>(r[j * stride + 16]);
+            const double v5 = static_cast<double>(r[j * stride + 3]);
+            const double v6 = static_cast<double>(r[j * stride + 4]);
+            const double v7 = static_cast<double>(r[j * stride + 5]);
+            const double v8 = static_cast<double>(r[j * stride + 0]);
+            const double v9 = static_cast<double>(r[j * stride + 1]);
+            const double v10 = static_cast<double>(r[j * stride + 2]);
+            const double v11 = v9 * v6;
+            const double e11_0 = propMul(v9, v6, 0.0, 0.0) + errRounded(v11);
+            const double e11_1 = propMul(v9, v6, 0.0, 0.0) + errRounded(v11);
+            const double v12 = v8 * v5;
+            const double e12_0 = propMul(v8, v5, 0.0, 0.0) + errRounded(v12);
+            const double e12_1 = propMul(v8, v5, 0.0, 0.0) + errRounded(v12);
+            const double v13 = v12 + v11;
+            const double e13_0 = propSum(e12_0, e11_0) + errRounded(v13);
+            const double e13_1 = propSum(e12_1, e11_1) + errRounded(v13);
+            const double v14 = v10 * v7;
+            const double e14_0 = propMul(v10, v7, 0.0, 0.0) + errRounded(v14);
+            const double e14_1 = propMul(v10, v7, 0.0, 0.0) + errRounded(v14);
+            const double v15 = v13 + v14;
+            const double e15_0 = propSum(e13_0, e14_0) + errRounded(v15);
+            const double e15_1 = propSum(e13_1, e14_1) + errRounded(v15);
+            const double v16 = static_cast<double>(r[j * stride + 6]);
+            const double v17 = static_cast<double>(r[j * stride + 7]);
+            const double v18 = static_cast<double>(r[j * stride + 8]);
+            const double v19 = v9 * v17;
+            const double e19_0 = propMul(v9, v17, 0.0, 0.0) + errRounded(v19);
+            const double e19_1 = propMul(v9, v17, 0.0, 0.0) + errRounded(v19);
+            const double v20 = v8 * v16;
+            const double e20_0 = propMul(v8, v16, 0.0, 0.0) + errRounded(v20);
+            const double e20_1 = propMul(v8, v16, 0.0, 0.0) + errRounded(v20);
+            const double v21 = v20 + v19;
+            const double e21_0 = propSum(e20_0, e19_0) + errRounded(v21);
+            const double e21_1 = propSum(e20_1, e19_1) + errRounded(v21);
+            const double v22 = v10 * v18;
+            const double e22_0 = propMul(v10, v18, 0.0, 0.0) + errRounded(v22);
+            const double e22_1 = propMul(v10, v18, 0.0, 0.0) + errRounded(v22);
+            const double v23 = v21 + v22;
+            const double e23_0 = propSum(e21_0, e22_0) + errRounded(v23);
+            const double e23_1 = propSum(e21_1, e22_1) + errRounded(v23);
             v24[j] = 0.0;
             e24[0][j] = 0.0 + errConst(0.0);
             e24[1][j] = 0.0 + errConst(0.0);
-        }
-        double v25[kBlock], e25[kTables][kBlock];
-        bool u25[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v25[j] = (v23[j] > v24[j]) ? 1.0 : 0.0;
-            u25[0][j] = unstableCompare(v23[j], v24[j], e23[0][j], e24[0][j]);
-            e25[0][j] = 0.0 + 0.0;
-            u25[1][j] = unstableCompare(v23[j], v24[j], e23[1][j], e24[1][j]);
-            e25[1][j] = 0.0 + 0.0;
-        }
-        double v26[kBlock], e26[kTables][kBlock];
-        bool u26[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v26[j] = (v15[j] > v24[j]) ? 1.0 : 0.0;
-            u26[0][j] = unstableCompare(v15[j], v24[j], e15[0][j], e24[0][j]);
-            e26[0][j] = 0.0 + 0.0;
-            u26[1][j] = unstableCompare(v15[j], v24[j], e15[1][j], e24[1][j]);
-            e26[1][j] = 0.0 + 0.0;
-        }
-        double v27[kBlock], e27[kTables][kBlock];
-        bool u27[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v27[j] = ((v26[j] != 0) && (v25[j] != 0)) ? 1.0 : 0.0;
-            u27[0][j] = u26[0][j] || u25[0][j];
+            const double v25 = (v23 > v24[j]) ? 1.0 : 0.0;
+            const bool u25_0 = unstableCompare(v23, v24[j], e23_0, e24[0][j]);
+            const double e25_0 = 0.0 + 0.0;
+            const bool u25_1 = unstableCompare(v23, v24[j], e23_1, e24[1][j]);
+            const double e25_1 = 0.0 + 0.0;
+            const double v26 = (v15 > v24[j]) ? 1.0 : 0.0;
+            const bool u26_0 = unstableCompare(v15, v24[j], e15_0, e24[0][j]);
+            const double e26_0 = 0.0 + 0.0;
+            const bool u26_1 = unstableCompare(v15, v24[j], e15_1, e24[1][j]);
+            const double e26_1 = 0.0 + 0.0;
+            v27[j] = ((v26 != 0) && (v25 != 0)) ? 1.0 : 0.0;
+            u27[0][j] = (u26_0 || u25_0) ? 1.0 : 0.0;
             e27[0][j] = 0.0 + 0.0;
-            u27[1][j] = u26[1][j] || u25[1][j];
+            u27[1][j] = (u26_1 || u25_1) ? 1.0 : 0.0;
             e27[1][j] = 0.0 + 0.0;
-        }
-        double v28[kBlock], e28[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v28[j] = 2.0;
-            e28[0][j] = 0.0 + errConst(2.0);
-            e28[1][j] = 0.0 + errConst(2.0);
-        }
-        double v29[kBlock], e29[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v29[j] = 1.0;
-            e29[0][j] = 0.0 + errConst(1.0);
-            e29[1][j] = 0.0 + errConst(1.0);
-        }
-        double v30[kBlock], e30[kTables][kBlock];
-        bool u30[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v30[j] = v1[j] != 0 ? v28[j] : v29[j];
-            u30[0][j] = unstableSelect(v1[j], false, false, false);
-            e30[0][j] = propSelect(v1[j], v28[j], v29[j], e28[0][j], e29[0][j], false) + 0.0;
-            u30[1][j] = unstableSelect(v1[j], false, false, false);
-            e30[1][j] = propSelect(v1[j], v28[j], v29[j], e28[1][j], e29[1][j], false) + 0.0;
-        }
-        double v31[kBlock], e31[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v31[j] = v2[j] * v30[j];
-            e31[0][j] = propMul(v2[j], v30[j], 0.0, e30[0][j]) + errRounded(v31[j]);
-            e31[1][j] = propMul(v2[j], v30[j], 0.0, e30[1][j]) + errRounded(v31[j]);
-        }
-        double v32[kBlock], e32[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v32[j] = v3[j] * v30[j];
-            e32[0][j] = propMul(v3[j], v30[j], 0.0, e30[0][j]) + errRounded(v32[j]);
-            e32[1][j] = propMul(v3[j], v30[j], 0.0, e30[1][j]) + errRounded(v32[j]);
-        }
-        double v33[kBlock], e33[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v33[j] = v4[j] * v30[j];
-            e33[0][j] = propMul(v4[j], v30[j], 0.0, e30[0][j]) + errRounded(v33[j]);
-            e33[1][j] = propMul(v4[j], v30[j], 0.0, e30[1][j]) + errRounded(v33[j]);
-        }
-        double v34[kBlock], e34[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v34[j] = v7[j] + v18[j];
-            e34[0][j] = propSum(0.0, 0.0) + errRounded(v34[j]);
-            e34[1][j] = propSum(0.0, 0.0) + errRounded(v34[j]);
-        }
-        double v35[kBlock], e35[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v35[j] = v6[j] + v17[j];
-            e35[0][j] = propSum(0.0, 0.0) + errRounded(v35[j]);
-            e35[1][j] = propSum(0.0, 0.0) + errRounded(v35[j]);
-        }
-        double v36[kBlock], e36[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v36[j] = v5[j] + v16[j];
-            e36[0][j] = propSum(0.0, 0.0) + errRounded(v36[j]);
-            e36[1][j] = propSum(0.0, 0.0) + errRounded(v36[j]);
-        }
-        double v37[kBlock], e37[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v37[j] = v35[j] * v35[j];
-            e37[0][j] = propMul(v35[j], v35[j], e35[0][j], e35[0][j]) + errRounded(v37[j]);
-            e37[1][j] = propMul(v35[j], v35[j], e35[1][j], e35[1][j]) + errRounded(v37[j]);
-        }
-        double v38[kBlock], e38[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v38[j] = v36[j] * v36[j];
-            e38[0][j] = propMul(v36[j], v36[j], e36[0][j], e36[0][j]) + errRounded(v38[j]);
-            e38[1][j] = propMul(v36[j], v36[j], e36[1][j], e36[1][j]) + errRounded(v38[j]);
-        }
-        double v39[kBlock], e39[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v39[j] = v38[j] + v37[j];
-            e39[0][j] = propSum(e38[0][j], e37[0][j]) + errRounded(v39[j]);
-            e39[1][j] = propSum(e38[1][j], e37[1][j]) + errRounded(v39[j]);
-        }
-        double v40[kBlock], e40[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v40[j] = v34[j] * v34[j];
-            e40[0][j] = propMul(v34[j], v34[j], e34[0][j], e34[0][j]) + errRounded(v40[j]);
-            e40[1][j] = propMul(v34[j], v34[j], e34[1][j], e34[1][j]) + errRounded(v40[j]);
-        }
-        double v41[kBlock], e41[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v41[j] = v39[j] + v40[j];
-            e41[0][j] = propSum(e39[0][j], e40[0][j]) + errRounded(v41[j]);
-            e41[1][j] = propSum(e39[1][j], e40[1][j]) + errRounded(v41[j]);
-        }
-        double v42[kBlock], e42[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v42[j] = std::sqrt(v41[j]);
-            const double p = spreadSqrt(v41[j], e41[0][j], v42[j]);
-            e42[0][j] = p + errRounded(v42[j]);
-            e42[1][j] = (e41[1][j] == e41[0][j] ? p : spreadSqrt(v41[j], e41[1][j], v42[j])) + errRounded(v42[j]);
-        }
-        double v43[kBlock], e43[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v43[j] = v36[j] / v42[j];
-            e43[0][j] = propDiv(v36[j], v42[j], e36[0][j], e42[0][j]) + errRounded(v43[j]);
-            e43[1][j] = propDiv(v36[j], v42[j], e36[1][j], e42[1][j]) + errRounded(v43[j]);
-        }
-        double v44[kBlock], e44[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v44[j] = v35[j] / v42[j];
-            e44[0][j] = propDiv(v35[j], v42[j], e35[0][j], e42[0][j]) + errRounded(v44[j]);
-            e44[1][j] = propDiv(v35[j], v42[j], e35[1][j], e42[1][j]) + errRounded(v44[j]);
-        }
-        double v45[kBlock], e45[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v45[j] = v34[j] / v42[j];
-            e45[0][j] = propDiv(v34[j], v42[j], e34[0][j], e42[0][j]) + errRounded(v45[j]);
-            e45[1][j] = propDiv(v34[j], v42[j], e34[1][j], e42[1][j]) + errRounded(v45[j]);
-        }
-        double v46[kBlock], e46[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v46[j] = v9[j] * v44[j];
-            e46[0][j] = propMul(v9[j], v44[j], 0.0, e44[0][j]) + errRounded(v46[j]);
-            e46[1][j] = propMul(v9[j], v44[j], 0.0, e44[1][j]) + errRounded(v46[j]);
-        }
-        double v47[kBlock], e47[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v47[j] = v8[j] * v43[j];
-            e47[0][j] = propMul(v8[j], v43[j], 0.0, e43[0][j]) + errRounded(v47[j]);
-            e47[1][j] = propMul(v8[j], v43[j], 0.0, e43[1][j]) + errRounded(v47[j]);
-        }
-        double v48[kBlock], e48[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v48[j] = v47[j] + v46[j];
-            e48[0][j] = propSum(e47[0][j], e46[0][j]) + errRounded(v48[j]);
-            e48[1][j] = propSum(e47[1][j], e46[1][j]) + errRounded(v48[j]);
-        }
-        double v49[kBlock], e49[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v49[j] = v10[j] * v45[j];
-            e49[0][j] = propMul(v10[j], v45[j], 0.0, e45[0][j]) + errRounded(v49[j]);
-            e49[1][j] = propMul(v10[j], v45[j], 0.0, e45[1][j]) + errRounded(v49[j]);
-        }
-        double v50[kBlock], e50[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v50[j] = v48[j] + v49[j];
-            e50[0][j] = propSum(e48[0][j], e49[0][j]) + errRounded(v50[j]);
-            e50[1][j] = propSum(e48[1][j], e49[1][j]) + errRounded(v50[j]);
-        }
-        double v51[kBlock], e51[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
+            const double v28 = 2.0;
+            const double e28_0 = 0.0 + errConst(2.0);
+            const double e28_1 = 0.0 + errConst(2.0);
+            const double v29 = 1.0;
+            const double e29_0 = 0.0 + errConst(1.0);
+            const double e29_1 = 0.0 + errConst(1.0);
+            const double v30 = v1 != 0 ? v28 : v29;
+            const bool u30_0 = unstableSelect(v1, false, false, false);
+            const double e30_0 = propSelect(v1, v28, v29, e28_0, e29_0, false) + 0.0;
+            const bool u30_1 = unstableSelect(v1, false, false, false);
+            const double e30_1 = propSelect(v1, v28, v29, e28_1, e29_1, false) + 0.0;
+            v31[j] = v2 * v30;
+            e31[0][j] = propMul(v2, v30, 0.0, e30_0) + errRounded(v31[j]);
+            e31[1][j] = propMul(v2, v30, 0.0, e30_1) + errRounded(v31[j]);
+            v32[j] = v3 * v30;
+            e32[0][j] = propMul(v3, v30, 0.0, e30_0) + errRounded(v32[j]);
+            e32[1][j] = propMul(v3, v30, 0.0, e30_1) + errRounded(v32[j]);
+            v33[j] = v4 * v30;
+            e33[0][j] = propMul(v4, v30, 0.0, e30_0) + errRounded(v33[j]);
+            e33[1][j] = propMul(v4, v30, 0.0, e30_1) + errRounded(v33[j]);
+            const double v34 = v7 + v18;
+            const double e34_0 = propSum(0.0, 0.0) + errRounded(v34);
+            const double e34_1 = propSum(0.0, 0.0) + errRounded(v34);
+            const double v35 = v6 + v17;
+            const double e35_0 = propSum(0.0, 0.0) + errRounded(v35);
+            const double e35_1 = propSum(0.0, 0.0) + errRounded(v35);
+            const double v36 = v5 + v16;
+            const double e36_0 = propSum(0.0, 0.0) + errRounded(v36);
+            const double e36_1 = propSum(0.0, 0.0) + errRounded(v36);
+            const double v37 = v35 * v35;
+            const double e37_0 = propMul(v35, v35, e35_0, e35_0) + errRounded(v37);
+            const double e37_1 = propMul(v35, v35, e35_1, e35_1) + errRounded(v37);
+            const double v38 = v36 * v36;
+            const double e38_0 = propMul(v36, v36, e36_0, e36_0) + errRounded(v38);
+            const double e38_1 = propMul(v36, v36, e36_1, e36_1) + errRounded(v38);
+            const double v39 = v38 + v37;
+            const double e39_0 = propSum(e38_0, e37_0) + errRounded(v39);
+            const double e39_1 = propSum(e38_1, e37_1) + errRounded(v39);
+            const double v40 = v34 * v34;
+            const double e40_0 = propMul(v34, v34, e34_0, e34_0) + errRounded(v40);
+            const double e40_1 = propMul(v34, v34, e34_1, e34_1) + errRounded(v40);
+            const double v41 = v39 + v40;
+            const double e41_0 = propSum(e39_0, e40_0) + errRounded(v41);
+            const double e41_1 = propSum(e39_1, e40_1) + errRounded(v41);
+            const double v42 = std::sqrt(v41);
+            const double p42 = spreadSqrt(v41, e41_0, v42);
+            const double e42_0 = p42 + errRounded(v42);
+            const double e42_1 = (e41_1 == e41_0 ? p42 : spreadSqrt(v41, e41_1, v42)) + errRounded(v42);
+            const double v43 = v36 / v42;
+            const double e43_0 = propDiv(v36, v42, e36_0, e42_0) + errRounded(v43);
+            const double e43_1 = propDiv(v36, v42, e36_1, e42_1) + errRounded(v43);
+            const double v44 = v35 / v42;
+            const double e44_0 = propDiv(v35, v42, e35_0, e42_0) + errRounded(v44);
+            const double e44_1 = propDiv(v35, v42, e35_1, e42_1) + errRounded(v44);
+            const double v45 = v34 / v42;
+            const double e45_0 = propDiv(v34, v42, e34_0, e42_0) + errRounded(v45);
+            const double e45_1 = propDiv(v34, v42, e34_1, e42_1) + errRounded(v45);
+            const double v46 = v9 * v44;
+            const double e46_0 = propMul(v9, v44, 0.0, e44_0) + errRounded(v46);
+            const double e46_1 = propMul(v9, v44, 0.0, e44_1) + errRounded(v46);
+            const double v47 = v8 * v43;
+            const double e47_0 = propMul(v8, v43, 0.0, e43_0) + errRounded(v47);
+            const double e47_1 = propMul(v8, v43, 0.0, e43_1) + errRounded(v47);
+            const double v48 = v47 + v46;
+            const double e48_0 = propSum(e47_0, e46_0) + errRounded(v48);
+            const double e48_1 = propSum(e47_1, e46_1) + errRounded(v48);
+            const double v49 = v10 * v45;
+            const double e49_0 = propMul(v10, v45, 0.0, e45_0) + errRounded(v49);
+            const double e49_1 = propMul(v10, v45, 0.0, e45_1) + errRounded(v49);
+            v50[j] = v48 + v49;
+            e50[0][j] = propSum(e48_0, e49_0) + errRounded(v50[j]);
+            e50[1][j] = propSum(e48_1, e49_1) + errRounded(v50[j]);
             v51[j] = facet::lib::max(v24[j], v50[j]);
             e51[0][j] = propMinMax(v24[j], v50[j], e24[0][j], e50[0][j], v51[j]) + 0.0;
             e51[1][j] = propMinMax(v24[j], v50[j], e24[1][j], e50[1][j], v51[j]) + 0.0;
-        }
-        double v52[kBlock], e52[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v52[j] = v0[j] + v28[j];
-            e52[0][j] = propSum(0.0, e28[0][j]) + errRounded(v52[j]);
-            e52[1][j] = propSum(0.0, e28[1][j]) + errRounded(v52[j]);
-        }
-        double v53[kBlock], e53[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v53[j] = 6.283185307179586;
-            e53[0][j] = 0.0 + std::max(errConst(6.283185307179586), 4.1326413935394157e-07);
-            e53[1][j] = 0.0 + std::max(errConst(6.283185307179586), 4.1326413935394157e-07);
-        }
-        double v54[kBlock], e54[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v54[j] = v52[j] / v53[j];
-            e54[0][j] = propDiv(v52[j], v53[j], e52[0][j], e53[0][j]) + errRounded(v54[j]);
-            e54[1][j] = propDiv(v52[j], v53[j], e52[1][j], e53[1][j]) + errRounded(v54[j]);
-        }
-        double v55[kBlock], e55[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v55[j] = v10[j] * v44[j];
-            e55[0][j] = propMul(v10[j], v44[j], 0.0, e44[0][j]) + errRounded(v55[j]);
-            e55[1][j] = propMul(v10[j], v44[j], 0.0, e44[1][j]) + errRounded(v55[j]);
-        }
-        double v56[kBlock], e56[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v56[j] = v9[j] * v45[j];
-            e56[0][j] = propMul(v9[j], v45[j], 0.0, e45[0][j]) + errRounded(v56[j]);
-            e56[1][j] = propMul(v9[j], v45[j], 0.0, e45[1][j]) + errRounded(v56[j]);
-        }
-        double v57[kBlock], e57[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v57[j] = v56[j] - v55[j];
-            e57[0][j] = propSum(e56[0][j], e55[0][j]) + errRounded(v57[j]);
-            e57[1][j] = propSum(e56[1][j], e55[1][j]) + errRounded(v57[j]);
-        }
-        double v58[kBlock], e58[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v58[j] = v8[j] * v45[j];
-            e58[0][j] = propMul(v8[j], v45[j], 0.0, e45[0][j]) + errRounded(v58[j]);
-            e58[1][j] = propMul(v8[j], v45[j], 0.0, e45[1][j]) + errRounded(v58[j]);
-        }
-        double v59[kBlock], e59[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v59[j] = v10[j] * v43[j];
-            e59[0][j] = propMul(v10[j], v43[j], 0.0, e43[0][j]) + errRounded(v59[j]);
-            e59[1][j] = propMul(v10[j], v43[j], 0.0, e43[1][j]) + errRounded(v59[j]);
-        }
-        double v60[kBlock], e60[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v60[j] = v59[j] - v58[j];
-            e60[0][j] = propSum(e59[0][j], e58[0][j]) + errRounded(v60[j]);
-            e60[1][j] = propSum(e59[1][j], e58[1][j]) + errRounded(v60[j]);
-        }
-        double v61[kBlock], e61[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v61[j] = v9[j] * v43[j];
-            e61[0][j] = propMul(v9[j], v43[j], 0.0, e43[0][j]) + errRounded(v61[j]);
-            e61[1][j] = propMul(v9[j], v43[j], 0.0, e43[1][j]) + errRounded(v61[j]);
-        }
-        double v62[kBlock], e62[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v62[j] = v8[j] * v44[j];
-            e62[0][j] = propMul(v8[j], v44[j], 0.0, e44[0][j]) + errRounded(v62[j]);
-            e62[1][j] = propMul(v8[j], v44[j], 0.0, e44[1][j]) + errRounded(v62[j]);
-        }
-        double v63[kBlock], e63[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v63[j] = v62[j] - v61[j];
-            e63[0][j] = propSum(e62[0][j], e61[0][j]) + errRounded(v63[j]);
-            e63[1][j] = propSum(e62[1][j], e61[1][j]) + errRounded(v63[j]);
-        }
-        double v64[kBlock], e64[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v64[j] = v63[j] * v63[j];
-            e64[0][j] = propMul(v63[j], v63[j], e63[0][j], e63[0][j]) + errRounded(v64[j]);
-            e64[1][j] = propMul(v63[j], v63[j], e63[1][j], e63[1][j]) + errRounded(v64[j]);
-        }
-        double v65[kBlock], e65[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v65[j] = v60[j] * v60[j];
-            e65[0][j] = propMul(v60[j], v60[j], e60[0][j], e60[0][j]) + errRounded(v65[j]);
-            e65[1][j] = propMul(v60[j], v60[j], e60[1][j], e60[1][j]) + errRounded(v65[j]);
-        }
-        double v66[kBlock], e66[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v66[j] = v57[j] * v57[j];
-            e66[0][j] = propMul(v57[j], v57[j], e57[0][j], e57[0][j]) + errRounded(v66[j]);
-            e66[1][j] = propMul(v57[j], v57[j], e57[1][j], e57[1][j]) + errRounded(v66[j]);
-        }
-        double v67[kBlock], e67[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v67[j] = v66[j] + v65[j];
-            e67[0][j] = propSum(e66[0][j], e65[0][j]) + errRounded(v67[j]);
-            e67[1][j] = propSum(e66[1][j], e65[1][j]) + errRounded(v67[j]);
-        }
-        double v68[kBlock], e68[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v68[j] = v67[j] + v64[j];
-            e68[0][j] = propSum(e67[0][j], e64[0][j]) + errRounded(v68[j]);
-            e68[1][j] = propSum(e67[1][j], e64[1][j]) + errRounded(v68[j]);
-        }
-        double v69[kBlock], e69[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v69[j] = v68[j] - v28[j];
-            e69[0][j] = propSum(e68[0][j], e28[0][j]) + errRounded(v69[j]);
-            e69[1][j] = propSum(e68[1][j], e28[1][j]) + errRounded(v69[j]);
-        }
-        double v70[kBlock], e70[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v70[j] = v68[j] / v69[j];
-            e70[0][j] = propDiv(v68[j], v69[j], e68[0][j], e69[0][j]) + errRounded(v70[j]);
-            e70[1][j] = propDiv(v68[j], v69[j], e68[1][j], e69[1][j]) + errRounded(v70[j]);
-        }
-        double v71[kBlock], e71[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v71[j] = v70[j] * v70[j];
-            e71[0][j] = propMul(v70[j], v70[j], e70[0][j], e70[0][j]) + errRounded(v71[j]);
-            e71[1][j] = propMul(v70[j], v70[j], e70[1][j], e70[1][j]) + errRounded(v71[j]);
-        }
-        double v72[kBlock], e72[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v72[j] = 0.09090909090909091;
-            e72[0][j] = 0.0 + errConst(0.09090909090909091);
-            e72[1][j] = 0.0 + errConst(0.09090909090909091);
-        }
-        double v73[kBlock], e73[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v73[j] = v71[j] * v72[j];
-            e73[0][j] = propMul(v71[j], v72[j], e71[0][j], e72[0][j]) + errRounded(v73[j]);
-            e73[1][j] = propMul(v71[j], v72[j], e71[1][j], e72[1][j]) + errRounded(v73[j]);
-        }
-        double v74[kBlock], e74[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v74[j] = 0.1111111111111111;
-            e74[0][j] = 0.0 + errConst(0.1111111111111111);
-            e74[1][j] = 0.0 + errConst(0.1111111111111111);
-        }
-        double v75[kBlock], e75[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v75[j] = v74[j] + v73[j];
-            e75[0][j] = propSum(e74[0][j], e73[0][j]) + errRounded(v75[j]);
-            e75[1][j] = propSum(e74[1][j], e73[1][j]) + errRounded(v75[j]);
-        }
-        double v76[kBlock], e76[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v76[j] = v71[j] * v75[j];
-            e76[0][j] = propMul(v71[j], v75[j], e71[0][j], e75[0][j]) + errRounded(v76[j]);
-            e76[1][j] = propMul(v71[j], v75[j], e71[1][j], e75[1][j]) + errRounded(v76[j]);
-        }
-        double v77[kBlock], e77[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v77[j] = 0.14285714285714285;
-            e77[0][j] = 0.0 + errConst(0.14285714285714285);
-            e77[1][j] = 0.0 + errConst(0.14285714285714285);
-        }
-        double v78[kBlock], e78[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v78[j] = v77[j] + v76[j];
-            e78[0][j] = propSum(e77[0][j], e76[0][j]) + errRounded(v78[j]);
-            e78[1][j] = propSum(e77[1][j], e76[1][j]) + errRounded(v78[j]);
-        }
-        double v79[kBlock], e79[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v79[j] = v71[j] * v78[j];
-            e79[0][j] = propMul(v71[j], v78[j], e71[0][j], e78[0][j]) + errRounded(v79[j]);
-            e79[1][j] = propMul(v71[j], v78[j], e71[1][j], e78[1][j]) + errRounded(v79[j]);
-        }
-        double v80[kBlock], e80[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v80[j] = 0.2;
-            e80[0][j] = 0.0 + errConst(0.2);
-            e80[1][j] = 0.0 + errConst(0.2);
-        }
-        double v81[kBlock], e81[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v81[j] = v80[j] + v79[j];
-            e81[0][j] = propSum(e80[0][j], e79[0][j]) + errRounded(v81[j]);
-            e81[1][j] = propSum(e80[1][j], e79[1][j]) + errRounded(v81[j]);
-        }
-        double v82[kBlock], e82[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v82[j] = v71[j] * v81[j];
-            e82[0][j] = propMul(v71[j], v81[j], e71[0][j], e81[0][j]) + errRounded(v82[j]);
-            e82[1][j] = propMul(v71[j], v81[j], e71[1][j], e81[1][j]) + errRounded(v82[j]);
-        }
-        double v83[kBlock], e83[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v83[j] = 0.3333333333333333;
-            e83[0][j] = 0.0 + errConst(0.3333333333333333);
-            e83[1][j] = 0.0 + errConst(0.3333333333333333);
-        }
-        double v84[kBlock], e84[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v84[j] = v83[j] + v82[j];
-            e84[0][j] = propSum(e83[0][j], e82[0][j]) + errRounded(v84[j]);
-            e84[1][j] = propSum(e83[1][j], e82[1][j]) + errRounded(v84[j]);
-        }
-        double v85[kBlock], e85[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v85[j] = v71[j] * v84[j];
-            e85[0][j] = propMul(v71[j], v84[j], e71[0][j], e84[0][j]) + errRounded(v85[j]);
-            e85[1][j] = propMul(v71[j], v84[j], e71[1][j], e84[1][j]) + errRounded(v85[j]);
-        }
-        double v86[kBlock], e86[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v86[j] = v29[j] + v85[j];
-            e86[0][j] = propSum(e29[0][j], e85[0][j]) + errRounded(v86[j]);
-            e86[1][j] = propSum(e29[1][j], e85[1][j]) + errRounded(v86[j]);
-        }
-        double v87[kBlock], e87[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v87[j] = v28[j] * v70[j];
-            e87[0][j] = propMul(v28[j], v70[j], e28[0][j], e70[0][j]) + errRounded(v87[j]);
-            e87[1][j] = propMul(v28[j], v70[j], e28[1][j], e70[1][j]) + errRounded(v87[j]);
-        }
-        double v88[kBlock], e88[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v88[j] = v87[j] * v86[j];
-            e88[0][j] = propMul(v87[j], v86[j], e87[0][j], e86[0][j]) + errRounded(v88[j]);
-            e88[1][j] = propMul(v87[j], v86[j], e87[1][j], e86[1][j]) + errRounded(v88[j]);
-        }
-        double v89[kBlock], e89[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v89[j] = 0.5;
-            e89[0][j] = 0.0 + errConst(0.5);
-            e89[1][j] = 0.0 + errConst(0.5);
-        }
-        double v90[kBlock], e90[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v90[j] = v0[j] * v89[j];
-            e90[0][j] = propMul(v0[j], v89[j], 0.0, e89[0][j]) + errRounded(v90[j]);
-            e90[1][j] = propMul(v0[j], v89[j], 0.0, e89[1][j]) + errRounded(v90[j]);
-        }
-        double v91[kBlock], e91[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v91[j] = v90[j] * v88[j];
-            e91[0][j] = propMul(v90[j], v88[j], e90[0][j], e88[0][j]) + errRounded(v91[j]);
-            e91[1][j] = propMul(v90[j], v88[j], e90[1][j], e88[1][j]) + errRounded(v91[j]);
+            const double v52 = v0[j] + v28;
+            const double e52_0 = propSum(0.0, e28_0) + errRounded(v52);
+            const double e52_1 = propSum(0.0, e28_1) + errRounded(v52);
+            const double v53 = 6.283185307179586;
+            const double e53_0 = 0.0 + std::max(errConst(6.283185307179586), 4.1326413935394157e-07);
+            const double e53_1 = 0.0 + std::max(errConst(6.283185307179586), 4.1326413935394157e-07);
+            v54[j] = v52 / v53;
+            e54[0][j] = propDiv(v52, v53, e52_0, e53_0) + errRounded(v54[j]);
+            e54[1][j] = propDiv(v52, v53, e52_1, e53_1) + errRounded(v54[j]);
+            const double v55 = v10 * v44;
+            const double e55_0 = propMul(v10, v44, 0.0, e44_0) + errRounded(v55);
+            const double e55_1 = propMul(v10, v44, 0.0, e44_1) + errRounded(v55);
+            const double v56 = v9 * v45;
+            const double e56_0 = propMul(v9, v45, 0.0, e45_0) + errRounded(v56);
+            const double e56_1 = propMul(v9, v45, 0.0, e45_1) + errRounded(v56);
+            const double v57 = v56 - v55;
+            const double e57_0 = propSum(e56_0, e55_0) + errRounded(v57);
+            const double e57_1 = propSum(e56_1, e55_1) + errRounded(v57);
+            const double v58 = v8 * v45;
+            const double e58_0 = propMul(v8, v45, 0.0, e45_0) + errRounded(v58);
+            const double e58_1 = propMul(v8, v45, 0.0, e45_1) + errRounded(v58);
+            const double v59 = v10 * v43;
+            const double e59_0 = propMul(v10, v43, 0.0, e43_0) + errRounded(v59);
+            const double e59_1 = propMul(v10, v43, 0.0, e43_1) + errRounded(v59);
+            const double v60 = v59 - v58;
+            const double e60_0 = propSum(e59_0, e58_0) + errRounded(v60);
+            const double e60_1 = propSum(e59_1, e58_1) + errRounded(v60);
+            const double v61 = v9 * v43;
+            const double e61_0 = propMul(v9, v43, 0.0, e43_0) + errRounded(v61);
+            const double e61_1 = propMul(v9, v43, 0.0, e43_1) + errRounded(v61);
+            const double v62 = v8 * v44;
+            const double e62_0 = propMul(v8, v44, 0.0, e44_0) + errRounded(v62);
+            const double e62_1 = propMul(v8, v44, 0.0, e44_1) + errRounded(v62);
+            const double v63 = v62 - v61;
+            const double e63_0 = propSum(e62_0, e61_0) + errRounded(v63);
+            const double e63_1 = propSum(e62_1, e61_1) + errRounded(v63);
+            const double v64 = v63 * v63;
+            const double e64_0 = propMul(v63, v63, e63_0, e63_0) + errRounded(v64);
+            const double e64_1 = propMul(v63, v63, e63_1, e63_1) + errRounded(v64);
+            const double v65 = v60 * v60;
+            const double e65_0 = propMul(v60, v60, e60_0, e60_0) + errRounded(v65);
+            const double e65_1 = propMul(v60, v60, e60_1, e60_1) + errRounded(v65);
+            const double v66 = v57 * v57;
+            const double e66_0 = propMul(v57, v57, e57_0, e57_0) + errRounded(v66);
+            const double e66_1 = propMul(v57, v57, e57_1, e57_1) + errRounded(v66);
+            const double v67 = v66 + v65;
+            const double e67_0 = propSum(e66_0, e65_0) + errRounded(v67);
+            const double e67_1 = propSum(e66_1, e65_1) + errRounded(v67);
+            v68[j] = v67 + v64;
+            e68[0][j] = propSum(e67_0, e64_0) + errRounded(v68[j]);
+            e68[1][j] = propSum(e67_1, e64_1) + errRounded(v68[j]);
+            const double v69 = v68[j] - v28;
+            const double e69_0 = propSum(e68[0][j], e28_0) + errRounded(v69);
+            const double e69_1 = propSum(e68[1][j], e28_1) + errRounded(v69);
+            const double v70 = v68[j] / v69;
+            const double e70_0 = propDiv(v68[j], v69, e68[0][j], e69_0) + errRounded(v70);
+            const double e70_1 = propDiv(v68[j], v69, e68[1][j], e69_1) + errRounded(v70);
+            const double v71 = v70 * v70;
+            const double e71_0 = propMul(v70, v70, e70_0, e70_0) + errRounded(v71);
+            const double e71_1 = propMul(v70, v70, e70_1, e70_1) + errRounded(v71);
+            const double v72 = 0.09090909090909091;
+            const double e72_0 = 0.0 + errConst(0.09090909090909091);
+            const double e72_1 = 0.0 + errConst(0.09090909090909091);
+            const double v73 = v71 * v72;
+            const double e73_0 = propMul(v71, v72, e71_0, e72_0) + errRounded(v73);
+            const double e73_1 = propMul(v71, v72, e71_1, e72_1) + errRounded(v73);
+            const double v74 = 0.1111111111111111;
+            const double e74_0 = 0.0 + errConst(0.1111111111111111);
+            const double e74_1 = 0.0 + errConst(0.1111111111111111);
+            const double v75 = v74 + v73;
+            const double e75_0 = propSum(e74_0, e73_0) + errRounded(v75);
+            const double e75_1 = propSum(e74_1, e73_1) + errRounded(v75);
+            const double v76 = v71 * v75;
+            const double e76_0 = propMul(v71, v75, e71_0, e75_0) + errRounded(v76);
+            const double e76_1 = propMul(v71, v75, e71_1, e75_1) + errRounded(v76);
+            const double v77 = 0.14285714285714285;
+            const double e77_0 = 0.0 + errConst(0.14285714285714285);
+            const double e77_1 = 0.0 + errConst(0.14285714285714285);
+            const double v78 = v77 + v76;
+            const double e78_0 = propSum(e77_0, e76_0) + errRounded(v78);
+            const double e78_1 = propSum(e77_1, e76_1) + errRounded(v78);
+            const double v79 = v71 * v78;
+            const double e79_0 = propMul(v71, v78, e71_0, e78_0) + errRounded(v79);
+            const double e79_1 = propMul(v71, v78, e71_1, e78_1) + errRounded(v79);
+            const double v80 = 0.2;
+            const double e80_0 = 0.0 + errConst(0.2);
+            const double e80_1 = 0.0 + errConst(0.2);
+            const double v81 = v80 + v79;
+            const double e81_0 = propSum(e80_0, e79_0) + errRounded(v81);
+            const double e81_1 = propSum(e80_1, e79_1) + errRounded(v81);
+            const double v82 = v71 * v81;
+            const double e82_0 = propMul(v71, v81, e71_0, e81_0) + errRounded(v82);
+            const double e82_1 = propMul(v71, v81, e71_1, e81_1) + errRounded(v82);
+            const double v83 = 0.3333333333333333;
+            const double e83_0 = 0.0 + errConst(0.3333333333333333);
+            const double e83_1 = 0.0 + errConst(0.3333333333333333);
+            const double v84 = v83 + v82;
+            const double e84_0 = propSum(e83_0, e82_0) + errRounded(v84);
+            const double e84_1 = propSum(e83_1, e82_1) + errRounded(v84);
+            const double v85 = v71 * v84;
+            const double e85_0 = propMul(v71, v84, e71_0, e84_0) + errRounded(v85);
+            const double e85_1 = propMul(v71, v84, e71_1, e84_1) + errRounded(v85);
+            const double v86 = v29 + v85;
+            const double e86_0 = propSum(e29_0, e85_0) + errRounded(v86);
+            const double e86_1 = propSum(e29_1, e85_1) + errRounded(v86);
+            const double v87 = v28 * v70;
+            const double e87_0 = propMul(v28, v70, e28_0, e70_0) + errRounded(v87);
+            const double e87_1 = propMul(v28, v70, e28_1, e70_1) + errRounded(v87);
+            const double v88 = v87 * v86;
+            const double e88_0 = propMul(v87, v86, e87_0, e86_0) + errRounded(v88);
+            const double e88_1 = propMul(v87, v86, e87_1, e86_1) + errRounded(v88);
+            const double v89 = 0.5;
+            const double e89_0 = 0.0 + errConst(0.5);
+            const double e89_1 = 0.0 + errConst(0.5);
+            const double v90 = v0[j] * v89;
+            const double e90_0 = propMul(v0[j], v89, 0.0, e89_0) + errRounded(v90);
+            const double e90_1 = propMul(v0[j], v89, 0.0, e89_1) + errRounded(v90);
+            v91[j] = v90 * v88;
+            e91[0][j] = propMul(v90, v88, e90_0, e88_0) + errRounded(v91[j]);
+            e91[1][j] = propMul(v90, v88, e90_1, e88_1) + errRounded(v91[j]);
         }
         double v92[kBlock], e92[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v92[j] = std::exp(v91[j]);
-            const double p = spread1(expD, v91[j], e91[0][j], v92[j]);
-            e92[0][j] = p + errLib(v92[j], T[0].exp, 0.0, true, T[0].ftz);
-            e92[1][j] = (e91[1][j] == e91[0][j] ? p : spread1(expD, v91[j], e91[1][j], v92[j])) + errLib(v92[j], T[1].exp, 0.0, true, T[1].ftz);
+            const double p92 = spread1(expD, v91[j], e91[0][j], v92[j]);
+            e92[0][j] = p92 + errLib(v92[j], T[0].exp, 0.0, true, T[0].ftz);
+            e92[1][j] = (e91[1][j] == e91[0][j] ? p92 : spread1(expD, v91[j], e91[1][j], v92[j])) + errLib(v92[j], T[1].exp, 0.0, true, T[1].ftz);
         }
         double v93[kBlock], e93[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v93[j] = powCall(v51[j], v0[j]);
-            const double p = propPow(v51[j], v0[j], e51[0][j], 0.0, v93[j]);
-            e93[0][j] = p + errLib(v93[j], T[0].pow, powExtra(v93[j], v0[j], T[0].log2_abs), true, T[0].ftz);
-            e93[1][j] = (e51[1][j] == e51[0][j] && 0.0 == 0.0 ? p : propPow(v51[j], v0[j], e51[1][j], 0.0, v93[j])) + errLib(v93[j], T[1].pow, powExtra(v93[j], v0[j], T[1].log2_abs), true, T[1].ftz);
-        }
-        double v94[kBlock], e94[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v94[j] = 0.0625;
-            e94[0][j] = 0.0 + errConst(0.0625);
-            e94[1][j] = 0.0 + errConst(0.0625);
-        }
-        double v95[kBlock], e95[kTables][kBlock];
-        bool u95[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v95[j] = (v68[j] < v94[j]) ? 1.0 : 0.0;
-            u95[0][j] = unstableCompare(v68[j], v94[j], e68[0][j], e94[0][j]);
-            e95[0][j] = 0.0 + 0.0;
-            u95[1][j] = unstableCompare(v68[j], v94[j], e68[1][j], e94[1][j]);
-            e95[1][j] = 0.0 + 0.0;
-        }
-        double v96[kBlock], e96[kTables][kBlock];
-        bool u96[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v96[j] = v95[j] != 0 ? v92[j] : v93[j];
-            u96[0][j] = unstableSelect(v95[j], u95[0][j], false, false);
-            e96[0][j] = propSelect(v95[j], v92[j], v93[j], e92[0][j], e93[0][j], u95[0][j]) + 0.0;
-            u96[1][j] = unstableSelect(v95[j], u95[1][j], false, false);
-            e96[1][j] = propSelect(v95[j], v92[j], v93[j], e92[1][j], e93[1][j], u95[1][j]) + 0.0;
-        }
-        double v97[kBlock], e97[kTables][kBlock];
-        bool u97[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v97[j] = (v50[j] > v24[j]) ? 1.0 : 0.0;
-            u97[0][j] = unstableCompare(v50[j], v24[j], e50[0][j], e24[0][j]);
-            e97[0][j] = 0.0 + 0.0;
-            u97[1][j] = unstableCompare(v50[j], v24[j], e50[1][j], e24[1][j]);
-            e97[1][j] = 0.0 + 0.0;
-        }
-        double v98[kBlock], e98[kTables][kBlock];
-        bool u98[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v98[j] = v97[j] != 0 ? v96[j] : v93[j];
-            u98[0][j] = unstableSelect(v97[j], u97[0][j], u96[0][j], false);
-            e98[0][j] = propSelect(v97[j], v96[j], v93[j], e96[0][j], e93[0][j], u97[0][j]) + 0.0;
-            u98[1][j] = unstableSelect(v97[j], u97[1][j], u96[1][j], false);
-            e98[1][j] = propSelect(v97[j], v96[j], v93[j], e96[1][j], e93[1][j], u97[1][j]) + 0.0;
-        }
-        double v99[kBlock], e99[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v99[j] = v54[j] * v98[j];
-            e99[0][j] = propMul(v54[j], v98[j], e54[0][j], e98[0][j]) + errRounded(v99[j]);
-            e99[1][j] = propMul(v54[j], v98[j], e54[1][j], e98[1][j]) + errRounded(v99[j]);
-        }
-        double v100[kBlock], e100[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v100[j] = 0.25;
-            e100[0][j] = 0.0 + errConst(0.25);
-            e100[1][j] = 0.0 + errConst(0.25);
-        }
-        double v101[kBlock], e101[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v101[j] = v100[j] * v99[j];
-            e101[0][j] = propMul(v100[j], v99[j], e100[0][j], e99[0][j]) + errRounded(v101[j]);
-            e101[1][j] = propMul(v100[j], v99[j], e100[1][j], e99[1][j]) + errRounded(v101[j]);
+            const double p93 = propPow(v51[j], v0[j], e51[0][j], 0.0, v93[j]);
+            e93[0][j] = p93 + errLib(v93[j], T[0].pow, powExtra(v93[j], v0[j], T[0].log2_abs), true, T[0].ftz);
+            e93[1][j] = (e51[1][j] == e51[0][j] && 0.0 == 0.0 ? p93 : propPow(v51[j], v0[j], e51[1][j], 0.0, v93[j])) + errLib(v93[j], T[1].pow, powExtra(v93[j], v0[j], T[1].log2_abs), true, T[1].ftz);
         }
         double v102[kBlock], e102[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v102[j] = v31[j] * v101[j];
-            e102[0][j] = propMul(v31[j], v101[j], e31[0][j], e101[0][j]) + errRounded(v102[j]);
-            e102[1][j] = propMul(v31[j], v101[j], e31[1][j], e101[1][j]) + errRounded(v102[j]);
-        }
         double v103[kBlock], e103[kTables][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v103[j] = v32[j] * v101[j];
-            e103[0][j] = propMul(v32[j], v101[j], e32[0][j], e101[0][j]) + errRounded(v103[j]);
-            e103[1][j] = propMul(v32[j], v101[j], e32[1][j], e101[1][j]) + errRounded(v103[j]);
-        }
         double v104[kBlock], e104[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v104[j] = v33[j] * v101[j];
-            e104[0][j] = propMul(v33[j], v101[j], e33[0][j], e101[0][j]) + errRounded(v104[j]);
-            e104[1][j] = propMul(v33[j], v101[j], e33[1][j], e101[1][j]) + errRounded(v104[j]);
+            const double v94 = 0.0625;
+            const double e94_0 = 0.0 + errConst(0.0625);
+            const double e94_1 = 0.0 + errConst(0.0625);
+            const double v95 = (v68[j] < v94) ? 1.0 : 0.0;
+            const bool u95_0 = unstableCompare(v68[j], v94, e68[0][j], e94_0);
+            const double e95_0 = 0.0 + 0.0;
+            const bool u95_1 = unstableCompare(v68[j], v94, e68[1][j], e94_1);
+            const double e95_1 = 0.0 + 0.0;
+            const double v96 = v95 != 0 ? v92[j] : v93[j];
+            const bool u96_0 = unstableSelect(v95, u95_0, false, false);
+            const double e96_0 = propSelect(v95, v92[j], v93[j], e92[0][j], e93[0][j], u95_0) + 0.0;
+            const bool u96_1 = unstableSelect(v95, u95_1, false, false);
+            const double e96_1 = propSelect(v95, v92[j], v93[j], e92[1][j], e93[1][j], u95_1) + 0.0;
+            const double v97 = (v50[j] > v24[j]) ? 1.0 : 0.0;
+            const bool u97_0 = unstableCompare(v50[j], v24[j], e50[0][j], e24[0][j]);
+            const double e97_0 = 0.0 + 0.0;
+            const bool u97_1 = unstableCompare(v50[j], v24[j], e50[1][j], e24[1][j]);
+            const double e97_1 = 0.0 + 0.0;
+            const double v98 = v97 != 0 ? v96 : v93[j];
+            const bool u98_0 = unstableSelect(v97, u97_0, u96_0, false);
+            const double e98_0 = propSelect(v97, v96, v93[j], e96_0, e93[0][j], u97_0) + 0.0;
+            const bool u98_1 = unstableSelect(v97, u97_1, u96_1, false);
+            const double e98_1 = propSelect(v97, v96, v93[j], e96_1, e93[1][j], u97_1) + 0.0;
+            const double v99 = v54[j] * v98;
+            const double e99_0 = propMul(v54[j], v98, e54[0][j], e98_0) + errRounded(v99);
+            const double e99_1 = propMul(v54[j], v98, e54[1][j], e98_1) + errRounded(v99);
+            const double v100 = 0.25;
+            const double e100_0 = 0.0 + errConst(0.25);
+            const double e100_1 = 0.0 + errConst(0.25);
+            const double v101 = v100 * v99;
+            const double e101_0 = propMul(v100, v99, e100_0, e99_0) + errRounded(v101);
+            const double e101_1 = propMul(v100, v99, e100_1, e99_1) + errRounded(v101);
+            v102[j] = v31[j] * v101;
+            e102[0][j] = propMul(v31[j], v101, e31[0][j], e101_0) + errRounded(v102[j]);
+            e102[1][j] = propMul(v31[j], v101, e31[1][j], e101_1) + errRounded(v102[j]);
+            v103[j] = v32[j] * v101;
+            e103[0][j] = propMul(v32[j], v101, e32[0][j], e101_0) + errRounded(v103[j]);
+            e103[1][j] = propMul(v32[j], v101, e32[1][j], e101_1) + errRounded(v103[j]);
+            v104[j] = v33[j] * v101;
+            e104[0][j] = propMul(v33[j], v101, e33[0][j], e101_0) + errRounded(v104[j]);
+            e104[1][j] = propMul(v33[j], v101, e33[1][j], e101_1) + errRounded(v104[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
@@ -928,7 +658,7 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
             value[i * 3 + 1] = lit ? v103[j] : 0.0;
             value[i * 3 + 2] = lit ? v104[j] : 0.0;
             for (unsigned t = 0; t < nt; ++t) {
-                const bool flip = u27[t][j];
+                const bool flip = (u27[t][j] != 0.0);
                 bool any = false;
                 bound[t][i * 3 + 0] = laneBound(v102[j], e102[t][j], lit, flip);
                 any = any || flip;

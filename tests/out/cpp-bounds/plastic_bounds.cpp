@@ -319,531 +319,226 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
             std::copy(r, r + m * stride, tail.begin());
             r = tail.data();
         }
-        double v0[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v0[j] = static_cast<double>(r[j * stride + 12]);
-        double v1[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v1[j] = static_cast<double>(r[j * stride + 13]);
-        double v2[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v2[j] = static_cast<double>(r[j * stride + 14]);
-        double v3[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v3[j] = static_cast<double>(r[j * stride + 15]);
-        double v4[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v4[j] = static_cast<double>(r[j * stride + 3]);
-        double v5[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v5[j] = static_cast<double>(r[j * stride + 4]);
-        double v6[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v6[j] = static_cast<double>(r[j * stride + 5]);
-        double v7[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v7[j] = static_cast<double>(r[j * stride + 0]);
-        double v8[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v8[j] = static_cast<double>(r[j * stride + 1]);
-        double v9[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v9[j] = static_cast<double>(r[j * stride + 2]);
-        double v10[kBlock], e10[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v10[j] = v8[j] * v5[j];
-            e10[0][j] = propMul(v8[j], v5[j], 0.0, 0.0) + errRounded(v10[j]);
-        }
-        double v11[kBlock], e11[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v11[j] = v7[j] * v4[j];
-            e11[0][j] = propMul(v7[j], v4[j], 0.0, 0.0) + errRounded(v11[j]);
-        }
-        double v12[kBlock], e12[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v12[j] = v11[j] + v10[j];
-            e12[0][j] = propSum(e11[0][j], e10[0][j]) + errRounded(v12[j]);
-        }
-        double v13[kBlock], e13[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v13[j] = v9[j] * v6[j];
-            e13[0][j] = propMul(v9[j], v6[j], 0.0, 0.0) + errRounded(v13[j]);
-        }
-        double v14[kBlock], e14[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v14[j] = v12[j] + v13[j];
-            e14[0][j] = propSum(e12[0][j], e13[0][j]) + errRounded(v14[j]);
-        }
-        double v15[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v15[j] = static_cast<double>(r[j * stride + 6]);
-        double v16[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v16[j] = static_cast<double>(r[j * stride + 7]);
-        double v17[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v17[j] = static_cast<double>(r[j * stride + 8]);
-        double v18[kBlock], e18[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v18[j] = v8[j] * v16[j];
-            e18[0][j] = propMul(v8[j], v16[j], 0.0, 0.0) + errRounded(v18[j]);
-        }
-        double v19[kBlock], e19[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v19[j] = v7[j] * v15[j];
-            e19[0][j] = propMul(v7[j], v15[j], 0.0, 0.0) + errRounded(v19[j]);
-        }
-        double v20[kBlock], e20[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v20[j] = v19[j] + v18[j];
-            e20[0][j] = propSum(e19[0][j], e18[0][j]) + errRounded(v20[j]);
-        }
-        double v21[kBlock], e21[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v21[j] = v9[j] * v17[j];
-            e21[0][j] = propMul(v9[j], v17[j], 0.0, 0.0) + errRounded(v21[j]);
-        }
-        double v22[kBlock], e22[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v22[j] = v20[j] + v21[j];
-            e22[0][j] = propSum(e20[0][j], e21[0][j]) + errRounded(v22[j]);
-        }
-        double v23[kBlock], e23[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v23[j] = 0.0;
-            e23[0][j] = 0.0 + errConst(0.0);
-        }
-        double v24[kBlock], e24[1][kBlock];
-        bool u24[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v24[j] = (v22[j] > v23[j]) ? 1.0 : 0.0;
-            u24[0][j] = unstableCompare(v22[j], v23[j], e22[0][j], e23[0][j]);
-            e24[0][j] = 0.0 + 0.0;
-        }
-        double v25[kBlock], e25[1][kBlock];
-        bool u25[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v25[j] = (v14[j] > v23[j]) ? 1.0 : 0.0;
-            u25[0][j] = unstableCompare(v14[j], v23[j], e14[0][j], e23[0][j]);
-            e25[0][j] = 0.0 + 0.0;
-        }
         double v26[kBlock], e26[1][kBlock];
-        bool u26[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v26[j] = ((v25[j] != 0) && (v24[j] != 0)) ? 1.0 : 0.0;
-            u26[0][j] = u25[0][j] || u24[0][j];
-            e26[0][j] = 0.0 + 0.0;
-        }
-        double v27[kBlock], e27[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v27[j] = v3[j] * v3[j];
-            e27[0][j] = propMul(v3[j], v3[j], 0.0, 0.0) + errRounded(v27[j]);
-        }
-        double v28[kBlock], e28[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v28[j] = 3.141592653589793;
-            e28[0][j] = 0.0 + errConst(3.141592653589793);
-        }
-        double v29[kBlock], e29[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v29[j] = v0[j] / v28[j];
-            e29[0][j] = propDiv(v0[j], v28[j], 0.0, e28[0][j]) + errRounded(v29[j]);
-        }
-        double v30[kBlock], e30[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v30[j] = v1[j] / v28[j];
-            e30[0][j] = propDiv(v1[j], v28[j], 0.0, e28[0][j]) + errRounded(v30[j]);
-        }
-        double v31[kBlock], e31[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v31[j] = v2[j] / v28[j];
-            e31[0][j] = propDiv(v2[j], v28[j], 0.0, e28[0][j]) + errRounded(v31[j]);
-        }
-        double v32[kBlock], e32[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v32[j] = v27[j] * v27[j];
-            e32[0][j] = propMul(v27[j], v27[j], e27[0][j], e27[0][j]) + errRounded(v32[j]);
-        }
-        double v33[kBlock], e33[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v33[j] = 1.0e-18;
-            e33[0][j] = 0.0 + errConst(1.0e-18);
-        }
-        double v34[kBlock], e34[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v34[j] = facet::lib::max(v32[j], v33[j]);
-            e34[0][j] = propMinMax(v32[j], v33[j], e32[0][j], e33[0][j], v34[j]) + 0.0;
-        }
-        double v35[kBlock], e35[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v35[j] = v6[j] + v17[j];
-            e35[0][j] = propSum(0.0, 0.0) + errRounded(v35[j]);
-        }
-        double v36[kBlock], e36[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v36[j] = v5[j] + v16[j];
-            e36[0][j] = propSum(0.0, 0.0) + errRounded(v36[j]);
-        }
-        double v37[kBlock], e37[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v37[j] = v4[j] + v15[j];
-            e37[0][j] = propSum(0.0, 0.0) + errRounded(v37[j]);
-        }
-        double v38[kBlock], e38[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v38[j] = v36[j] * v36[j];
-            e38[0][j] = propMul(v36[j], v36[j], e36[0][j], e36[0][j]) + errRounded(v38[j]);
-        }
-        double v39[kBlock], e39[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v39[j] = v37[j] * v37[j];
-            e39[0][j] = propMul(v37[j], v37[j], e37[0][j], e37[0][j]) + errRounded(v39[j]);
-        }
-        double v40[kBlock], e40[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v40[j] = v39[j] + v38[j];
-            e40[0][j] = propSum(e39[0][j], e38[0][j]) + errRounded(v40[j]);
-        }
-        double v41[kBlock], e41[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v41[j] = v35[j] * v35[j];
-            e41[0][j] = propMul(v35[j], v35[j], e35[0][j], e35[0][j]) + errRounded(v41[j]);
-        }
-        double v42[kBlock], e42[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v42[j] = v40[j] + v41[j];
-            e42[0][j] = propSum(e40[0][j], e41[0][j]) + errRounded(v42[j]);
-        }
-        double v43[kBlock], e43[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v43[j] = std::sqrt(v42[j]);
-            e43[0][j] = spreadSqrt(v42[j], e42[0][j], v43[j]) + errRounded(v43[j]);
-        }
-        double v44[kBlock], e44[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v44[j] = v37[j] / v43[j];
-            e44[0][j] = propDiv(v37[j], v43[j], e37[0][j], e43[0][j]) + errRounded(v44[j]);
-        }
-        double v45[kBlock], e45[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v45[j] = v36[j] / v43[j];
-            e45[0][j] = propDiv(v36[j], v43[j], e36[0][j], e43[0][j]) + errRounded(v45[j]);
-        }
-        double v46[kBlock], e46[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v46[j] = v35[j] / v43[j];
-            e46[0][j] = propDiv(v35[j], v43[j], e35[0][j], e43[0][j]) + errRounded(v46[j]);
-        }
-        double v47[kBlock], e47[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v47[j] = v8[j] * v45[j];
-            e47[0][j] = propMul(v8[j], v45[j], 0.0, e45[0][j]) + errRounded(v47[j]);
-        }
-        double v48[kBlock], e48[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v48[j] = v7[j] * v44[j];
-            e48[0][j] = propMul(v7[j], v44[j], 0.0, e44[0][j]) + errRounded(v48[j]);
-        }
-        double v49[kBlock], e49[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v49[j] = v48[j] + v47[j];
-            e49[0][j] = propSum(e48[0][j], e47[0][j]) + errRounded(v49[j]);
-        }
-        double v50[kBlock], e50[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v50[j] = v9[j] * v46[j];
-            e50[0][j] = propMul(v9[j], v46[j], 0.0, e46[0][j]) + errRounded(v50[j]);
-        }
-        double v51[kBlock], e51[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v51[j] = v49[j] + v50[j];
-            e51[0][j] = propSum(e49[0][j], e50[0][j]) + errRounded(v51[j]);
-        }
-        double v52[kBlock], e52[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v52[j] = 1.0;
-            e52[0][j] = 0.0 + errConst(1.0);
-        }
-        double v53[kBlock], e53[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v53[j] = facet::lib::max(v51[j], v23[j]);
-            e53[0][j] = propMinMax(v51[j], v23[j], e51[0][j], e23[0][j], v53[j]) + 0.0;
-        }
-        double v54[kBlock], e54[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v54[j] = facet::lib::min(v53[j], v52[j]);
-            e54[0][j] = propMinMax(v53[j], v52[j], e53[0][j], e52[0][j], v54[j]) + 0.0;
-        }
-        double v55[kBlock], e55[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v55[j] = v54[j] * v54[j];
-            e55[0][j] = propMul(v54[j], v54[j], e54[0][j], e54[0][j]) + errRounded(v55[j]);
-        }
-        double v56[kBlock], e56[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v56[j] = v9[j] * v45[j];
-            e56[0][j] = propMul(v9[j], v45[j], 0.0, e45[0][j]) + errRounded(v56[j]);
-        }
-        double v57[kBlock], e57[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v57[j] = v8[j] * v46[j];
-            e57[0][j] = propMul(v8[j], v46[j], 0.0, e46[0][j]) + errRounded(v57[j]);
-        }
-        double v58[kBlock], e58[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v58[j] = v57[j] - v56[j];
-            e58[0][j] = propSum(e57[0][j], e56[0][j]) + errRounded(v58[j]);
-        }
-        double v59[kBlock], e59[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v59[j] = v7[j] * v46[j];
-            e59[0][j] = propMul(v7[j], v46[j], 0.0, e46[0][j]) + errRounded(v59[j]);
-        }
-        double v60[kBlock], e60[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v60[j] = v9[j] * v44[j];
-            e60[0][j] = propMul(v9[j], v44[j], 0.0, e44[0][j]) + errRounded(v60[j]);
-        }
-        double v61[kBlock], e61[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v61[j] = v60[j] - v59[j];
-            e61[0][j] = propSum(e60[0][j], e59[0][j]) + errRounded(v61[j]);
-        }
-        double v62[kBlock], e62[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v62[j] = v8[j] * v44[j];
-            e62[0][j] = propMul(v8[j], v44[j], 0.0, e44[0][j]) + errRounded(v62[j]);
-        }
-        double v63[kBlock], e63[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v63[j] = v7[j] * v45[j];
-            e63[0][j] = propMul(v7[j], v45[j], 0.0, e45[0][j]) + errRounded(v63[j]);
-        }
-        double v64[kBlock], e64[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v64[j] = v63[j] - v62[j];
-            e64[0][j] = propSum(e63[0][j], e62[0][j]) + errRounded(v64[j]);
-        }
-        double v65[kBlock], e65[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v65[j] = v64[j] * v64[j];
-            e65[0][j] = propMul(v64[j], v64[j], e64[0][j], e64[0][j]) + errRounded(v65[j]);
-        }
-        double v66[kBlock], e66[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v66[j] = v61[j] * v61[j];
-            e66[0][j] = propMul(v61[j], v61[j], e61[0][j], e61[0][j]) + errRounded(v66[j]);
-        }
-        double v67[kBlock], e67[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v67[j] = v58[j] * v58[j];
-            e67[0][j] = propMul(v58[j], v58[j], e58[0][j], e58[0][j]) + errRounded(v67[j]);
-        }
-        double v68[kBlock], e68[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v68[j] = v67[j] + v66[j];
-            e68[0][j] = propSum(e67[0][j], e66[0][j]) + errRounded(v68[j]);
-        }
-        double v69[kBlock], e69[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v69[j] = v68[j] + v65[j];
-            e69[0][j] = propSum(e68[0][j], e65[0][j]) + errRounded(v69[j]);
-        }
-        double v70[kBlock], e70[1][kBlock];
-        bool u70[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v70[j] = (v51[j] > v23[j]) ? 1.0 : 0.0;
-            u70[0][j] = unstableCompare(v51[j], v23[j], e51[0][j], e23[0][j]);
-            e70[0][j] = 0.0 + 0.0;
-        }
-        double v71[kBlock], e71[1][kBlock];
-        bool u71[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v71[j] = v70[j] != 0 ? v69[j] : v52[j];
-            u71[0][j] = unstableSelect(v70[j], u70[0][j], false, false);
-            e71[0][j] = propSelect(v70[j], v69[j], v52[j], e69[0][j], e52[0][j], u70[0][j]) + 0.0;
-        }
-        double v72[kBlock], e72[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v72[j] = v55[j] * v34[j];
-            e72[0][j] = propMul(v55[j], v34[j], e55[0][j], e34[0][j]) + errRounded(v72[j]);
-        }
-        double v73[kBlock], e73[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v73[j] = v71[j] + v72[j];
-            e73[0][j] = propSum(e71[0][j], e72[0][j]) + errRounded(v73[j]);
-        }
-        double v74[kBlock], e74[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v74[j] = v28[j] * v73[j];
-            e74[0][j] = propMul(v28[j], v73[j], e28[0][j], e73[0][j]) + errRounded(v74[j]);
-        }
-        double v75[kBlock], e75[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v75[j] = v74[j] * v73[j];
-            e75[0][j] = propMul(v74[j], v73[j], e74[0][j], e73[0][j]) + errRounded(v75[j]);
-        }
-        double v76[kBlock], e76[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v76[j] = v34[j] / v75[j];
-            e76[0][j] = propDiv(v34[j], v75[j], e34[0][j], e75[0][j]) + errRounded(v76[j]);
-        }
-        double v77[kBlock], e77[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v77[j] = 0.04;
-            e77[0][j] = 0.0 + errConst(0.04);
-        }
-        double v78[kBlock], e78[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v78[j] = 0.96;
-            e78[0][j] = 0.0 + std::max(errConst(0.96), 3.069639206015884e-08);
-        }
-        double v79[kBlock], e79[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v79[j] = v23[j] * v44[j];
-            e79[0][j] = propMul(v23[j], v44[j], e23[0][j], e44[0][j]) + errRounded(v79[j]);
-        }
-        double v80[kBlock], e80[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v80[j] = 0.5;
-            e80[0][j] = 0.0 + errConst(0.5);
-        }
-        double v81[kBlock], e81[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v81[j] = v80[j] * v43[j];
-            e81[0][j] = propMul(v80[j], v43[j], e80[0][j], e43[0][j]) + errRounded(v81[j]);
-        }
-        double v82[kBlock], e82[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v82[j] = v81[j] + v79[j];
-            e82[0][j] = propSum(e81[0][j], e79[0][j]) + errRounded(v82[j]);
-        }
-        double v83[kBlock], e83[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v83[j] = facet::lib::max(v82[j], v23[j]);
-            e83[0][j] = propMinMax(v82[j], v23[j], e82[0][j], e23[0][j], v83[j]) + 0.0;
-        }
-        double v84[kBlock], e84[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v84[j] = facet::lib::min(v83[j], v52[j]);
-            e84[0][j] = propMinMax(v83[j], v52[j], e83[0][j], e52[0][j], v84[j]) + 0.0;
-        }
-        double v85[kBlock], e85[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v85[j] = v52[j] - v84[j];
-            e85[0][j] = propSum(e52[0][j], e84[0][j]) + errRounded(v85[j]);
-        }
-        double v86[kBlock], e86[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v86[j] = v85[j] * v85[j];
-            e86[0][j] = propMul(v85[j], v85[j], e85[0][j], e85[0][j]) + errRounded(v86[j]);
-        }
-        double v87[kBlock], e87[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v87[j] = v86[j] * v86[j];
-            e87[0][j] = propMul(v86[j], v86[j], e86[0][j], e86[0][j]) + errRounded(v87[j]);
-        }
-        double v88[kBlock], e88[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v88[j] = v85[j] * v87[j];
-            e88[0][j] = propMul(v85[j], v87[j], e85[0][j], e87[0][j]) + errRounded(v88[j]);
-        }
-        double v89[kBlock], e89[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v89[j] = v78[j] * v88[j];
-            e89[0][j] = propMul(v78[j], v88[j], e78[0][j], e88[0][j]) + errRounded(v89[j]);
-        }
-        double v90[kBlock], e90[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v90[j] = v77[j] + v89[j];
-            e90[0][j] = propSum(e77[0][j], e89[0][j]) + errRounded(v90[j]);
-        }
-        double v91[kBlock], e91[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v91[j] = v14[j] * v14[j];
-            e91[0][j] = propMul(v14[j], v14[j], e14[0][j], e14[0][j]) + errRounded(v91[j]);
-        }
-        double v92[kBlock], e92[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v92[j] = v22[j] * v22[j];
-            e92[0][j] = propMul(v22[j], v22[j], e22[0][j], e22[0][j]) + errRounded(v92[j]);
-        }
-        double v93[kBlock], e93[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v93[j] = v52[j] - v32[j];
-            e93[0][j] = propSum(e52[0][j], e32[0][j]) + errRounded(v93[j]);
-        }
-        double v94[kBlock], e94[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v94[j] = v92[j] * v93[j];
-            e94[0][j] = propMul(v92[j], v93[j], e92[0][j], e93[0][j]) + errRounded(v94[j]);
-        }
-        double v95[kBlock], e95[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v95[j] = v94[j] + v32[j];
-            e95[0][j] = propSum(e94[0][j], e32[0][j]) + errRounded(v95[j]);
-        }
-        double v96[kBlock], e96[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v96[j] = std::sqrt(v95[j]);
-            e96[0][j] = spreadSqrt(v95[j], e95[0][j], v96[j]) + errRounded(v96[j]);
-        }
-        double v97[kBlock], e97[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v97[j] = v14[j] * v96[j];
-            e97[0][j] = propMul(v14[j], v96[j], e14[0][j], e96[0][j]) + errRounded(v97[j]);
-        }
-        double v98[kBlock], e98[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v98[j] = v91[j] * v93[j];
-            e98[0][j] = propMul(v91[j], v93[j], e91[0][j], e93[0][j]) + errRounded(v98[j]);
-        }
-        double v99[kBlock], e99[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v99[j] = v98[j] + v32[j];
-            e99[0][j] = propSum(e98[0][j], e32[0][j]) + errRounded(v99[j]);
-        }
-        double v100[kBlock], e100[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v100[j] = std::sqrt(v99[j]);
-            e100[0][j] = spreadSqrt(v99[j], e99[0][j], v100[j]) + errRounded(v100[j]);
-        }
-        double v101[kBlock], e101[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v101[j] = v22[j] * v100[j];
-            e101[0][j] = propMul(v22[j], v100[j], e22[0][j], e100[0][j]) + errRounded(v101[j]);
-        }
-        double v102[kBlock], e102[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v102[j] = v97[j] + v101[j];
-            e102[0][j] = propSum(e97[0][j], e101[0][j]) + errRounded(v102[j]);
-        }
-        double v103[kBlock], e103[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v103[j] = 1.0e-20;
-            e103[0][j] = 0.0 + errConst(1.0e-20);
-        }
-        double v104[kBlock], e104[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v104[j] = facet::lib::max(v102[j], v103[j]);
-            e104[0][j] = propMinMax(v102[j], v103[j], e102[0][j], e103[0][j], v104[j]) + 0.0;
-        }
-        double v105[kBlock], e105[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v105[j] = v80[j] / v104[j];
-            e105[0][j] = propDiv(v80[j], v104[j], e80[0][j], e104[0][j]) + errRounded(v105[j]);
-        }
-        double v106[kBlock], e106[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v106[j] = v105[j] * v76[j];
-            e106[0][j] = propMul(v105[j], v76[j], e105[0][j], e76[0][j]) + errRounded(v106[j]);
-        }
-        double v107[kBlock], e107[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v107[j] = v90[j] * v106[j];
-            e107[0][j] = propMul(v90[j], v106[j], e90[0][j], e106[0][j]) + errRounded(v107[j]);
-        }
+        double u26[1][kBlock];
         double v108[kBlock], e108[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v108[j] = v29[j] + v107[j];
-            e108[0][j] = propSum(e29[0][j], e107[0][j]) + errRounded(v108[j]);
-        }
         double v109[kBlock], e109[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v109[j] = v30[j] + v107[j];
-            e109[0][j] = propSum(e30[0][j], e107[0][j]) + errRounded(v109[j]);
-        }
         double v110[kBlock], e110[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v110[j] = v31[j] + v107[j];
-            e110[0][j] = propSum(e31[0][j], e107[0][j]) + errRounded(v110[j]);
+            const double v0 = static_cast<double>(r[j * stride + 12]);
+            const double v1 = static_cast<double>(r[j * stride + 13]);
+            const double v2 = static_cast<double>(r[j * stride + 14]);
+            const double v3 = static_cast<double>(r[j * stride + 15]);
+            const double v4 = static_cast<double>(r[j * stride + 3]);
+            const double v5 = static_cast<double>(r[j * stride + 4]);
+            const double v6 = static_cast<double>(r[j * stride + 5]);
+            const double v7 = static_cast<double>(r[j * stride + 0]);
+            const double v8 = static_cast<double>(r[j * stride + 1]);
+            const double v9 = static_cast<double>(r[j * stride + 2]);
+            const double v10 = v8 * v5;
+            const double e10_0 = propMul(v8, v5, 0.0, 0.0) + errRounded(v10);
+            const double v11 = v7 * v4;
+            const double e11_0 = propMul(v7, v4, 0.0, 0.0) + errRounded(v11);
+            const double v12 = v11 + v10;
+            const double e12_0 = propSum(e11_0, e10_0) + errRounded(v12);
+            const double v13 = v9 * v6;
+            const double e13_0 = propMul(v9, v6, 0.0, 0.0) + errRounded(v13);
+            const double v14 = v12 + v13;
+            const double e14_0 = propSum(e12_0, e13_0) + errRounded(v14);
+            const double v15 = static_cast<double>(r[j * stride + 6]);
+            const double v16 = static_cast<double>(r[j * stride + 7]);
+            const double v17 = static_cast<double>(r[j * stride + 8]);
+            const double v18 = v8 * v16;
+            const double e18_0 = propMul(v8, v16, 0.0, 0.0) + errRounded(v18);
+            const double v19 = v7 * v15;
+            const double e19_0 = propMul(v7, v15, 0.0, 0.0) + errRounded(v19);
+            const double v20 = v19 + v18;
+            const double e20_0 = propSum(e19_0, e18_0) + errRounded(v20);
+            const double v21 = v9 * v17;
+            const double e21_0 = propMul(v9, v17, 0.0, 0.0) + errRounded(v21);
+            const double v22 = v20 + v21;
+            const double e22_0 = propSum(e20_0, e21_0) + errRounded(v22);
+            const double v23 = 0.0;
+            const double e23_0 = 0.0 + errConst(0.0);
+            const double v24 = (v22 > v23) ? 1.0 : 0.0;
+            const bool u24_0 = unstableCompare(v22, v23, e22_0, e23_0);
+            const double e24_0 = 0.0 + 0.0;
+            const double v25 = (v14 > v23) ? 1.0 : 0.0;
+            const bool u25_0 = unstableCompare(v14, v23, e14_0, e23_0);
+            const double e25_0 = 0.0 + 0.0;
+            v26[j] = ((v25 != 0) && (v24 != 0)) ? 1.0 : 0.0;
+            u26[0][j] = (u25_0 || u24_0) ? 1.0 : 0.0;
+            e26[0][j] = 0.0 + 0.0;
+            const double v27 = v3 * v3;
+            const double e27_0 = propMul(v3, v3, 0.0, 0.0) + errRounded(v27);
+            const double v28 = 3.141592653589793;
+            const double e28_0 = 0.0 + errConst(3.141592653589793);
+            const double v29 = v0 / v28;
+            const double e29_0 = propDiv(v0, v28, 0.0, e28_0) + errRounded(v29);
+            const double v30 = v1 / v28;
+            const double e30_0 = propDiv(v1, v28, 0.0, e28_0) + errRounded(v30);
+            const double v31 = v2 / v28;
+            const double e31_0 = propDiv(v2, v28, 0.0, e28_0) + errRounded(v31);
+            const double v32 = v27 * v27;
+            const double e32_0 = propMul(v27, v27, e27_0, e27_0) + errRounded(v32);
+            const double v33 = 1.0e-18;
+            const double e33_0 = 0.0 + errConst(1.0e-18);
+            const double v34 = facet::lib::max(v32, v33);
+            const double e34_0 = propMinMax(v32, v33, e32_0, e33_0, v34) + 0.0;
+            const double v35 = v6 + v17;
+            const double e35_0 = propSum(0.0, 0.0) + errRounded(v35);
+            const double v36 = v5 + v16;
+            const double e36_0 = propSum(0.0, 0.0) + errRounded(v36);
+            const double v37 = v4 + v15;
+            const double e37_0 = propSum(0.0, 0.0) + errRounded(v37);
+            const double v38 = v36 * v36;
+            const double e38_0 = propMul(v36, v36, e36_0, e36_0) + errRounded(v38);
+            const double v39 = v37 * v37;
+            const double e39_0 = propMul(v37, v37, e37_0, e37_0) + errRounded(v39);
+            const double v40 = v39 + v38;
+            const double e40_0 = propSum(e39_0, e38_0) + errRounded(v40);
+            const double v41 = v35 * v35;
+            const double e41_0 = propMul(v35, v35, e35_0, e35_0) + errRounded(v41);
+            const double v42 = v40 + v41;
+            const double e42_0 = propSum(e40_0, e41_0) + errRounded(v42);
+            const double v43 = std::sqrt(v42);
+            const double e43_0 = spreadSqrt(v42, e42_0, v43) + errRounded(v43);
+            const double v44 = v37 / v43;
+            const double e44_0 = propDiv(v37, v43, e37_0, e43_0) + errRounded(v44);
+            const double v45 = v36 / v43;
+            const double e45_0 = propDiv(v36, v43, e36_0, e43_0) + errRounded(v45);
+            const double v46 = v35 / v43;
+            const double e46_0 = propDiv(v35, v43, e35_0, e43_0) + errRounded(v46);
+            const double v47 = v8 * v45;
+            const double e47_0 = propMul(v8, v45, 0.0, e45_0) + errRounded(v47);
+            const double v48 = v7 * v44;
+            const double e48_0 = propMul(v7, v44, 0.0, e44_0) + errRounded(v48);
+            const double v49 = v48 + v47;
+            const double e49_0 = propSum(e48_0, e47_0) + errRounded(v49);
+            const double v50 = v9 * v46;
+            const double e50_0 = propMul(v9, v46, 0.0, e46_0) + errRounded(v50);
+            const double v51 = v49 + v50;
+            const double e51_0 = propSum(e49_0, e50_0) + errRounded(v51);
+            const double v52 = 1.0;
+            const double e52_0 = 0.0 + errConst(1.0);
+            const double v53 = facet::lib::max(v51, v23);
+            const double e53_0 = propMinMax(v51, v23, e51_0, e23_0, v53) + 0.0;
+            const double v54 = facet::lib::min(v53, v52);
+            const double e54_0 = propMinMax(v53, v52, e53_0, e52_0, v54) + 0.0;
+            const double v55 = v54 * v54;
+            const double e55_0 = propMul(v54, v54, e54_0, e54_0) + errRounded(v55);
+            const double v56 = v9 * v45;
+            const double e56_0 = propMul(v9, v45, 0.0, e45_0) + errRounded(v56);
+            const double v57 = v8 * v46;
+            const double e57_0 = propMul(v8, v46, 0.0, e46_0) + errRounded(v57);
+            const double v58 = v57 - v56;
+            const double e58_0 = propSum(e57_0, e56_0) + errRounded(v58);
+            const double v59 = v7 * v46;
+            const double e59_0 = propMul(v7, v46, 0.0, e46_0) + errRounded(v59);
+            const double v60 = v9 * v44;
+            const double e60_0 = propMul(v9, v44, 0.0, e44_0) + errRounded(v60);
+            const double v61 = v60 - v59;
+            const double e61_0 = propSum(e60_0, e59_0) + errRounded(v61);
+            const double v62 = v8 * v44;
+            const double e62_0 = propMul(v8, v44, 0.0, e44_0) + errRounded(v62);
+            const double v63 = v7 * v45;
+            const double e63_0 = propMul(v7, v45, 0.0, e45_0) + errRounded(v63);
+            const double v64 = v63 - v62;
+            const double e64_0 = propSum(e63_0, e62_0) + errRounded(v64);
+            const double v65 = v64 * v64;
+            const double e65_0 = propMul(v64, v64, e64_0, e64_0) + errRounded(v65);
+            const double v66 = v61 * v61;
+            const double e66_0 = propMul(v61, v61, e61_0, e61_0) + errRounded(v66);
+            const double v67 = v58 * v58;
+            const double e67_0 = propMul(v58, v58, e58_0, e58_0) + errRounded(v67);
+            const double v68 = v67 + v66;
+            const double e68_0 = propSum(e67_0, e66_0) + errRounded(v68);
+            const double v69 = v68 + v65;
+            const double e69_0 = propSum(e68_0, e65_0) + errRounded(v69);
+            const double v70 = (v51 > v23) ? 1.0 : 0.0;
+            const bool u70_0 = unstableCompare(v51, v23, e51_0, e23_0);
+            const double e70_0 = 0.0 + 0.0;
+            const double v71 = v70 != 0 ? v69 : v52;
+            const bool u71_0 = unstableSelect(v70, u70_0, false, false);
+            const double e71_0 = propSelect(v70, v69, v52, e69_0, e52_0, u70_0) + 0.0;
+            const double v72 = v55 * v34;
+            const double e72_0 = propMul(v55, v34, e55_0, e34_0) + errRounded(v72);
+            const double v73 = v71 + v72;
+            const double e73_0 = propSum(e71_0, e72_0) + errRounded(v73);
+            const double v74 = v28 * v73;
+            const double e74_0 = propMul(v28, v73, e28_0, e73_0) + errRounded(v74);
+            const double v75 = v74 * v73;
+            const double e75_0 = propMul(v74, v73, e74_0, e73_0) + errRounded(v75);
+            const double v76 = v34 / v75;
+            const double e76_0 = propDiv(v34, v75, e34_0, e75_0) + errRounded(v76);
+            const double v77 = 0.04;
+            const double e77_0 = 0.0 + errConst(0.04);
+            const double v78 = 0.96;
+            const double e78_0 = 0.0 + std::max(errConst(0.96), 3.069639206015884e-08);
+            const double v79 = v23 * v44;
+            const double e79_0 = propMul(v23, v44, e23_0, e44_0) + errRounded(v79);
+            const double v80 = 0.5;
+            const double e80_0 = 0.0 + errConst(0.5);
+            const double v81 = v80 * v43;
+            const double e81_0 = propMul(v80, v43, e80_0, e43_0) + errRounded(v81);
+            const double v82 = v81 + v79;
+            const double e82_0 = propSum(e81_0, e79_0) + errRounded(v82);
+            const double v83 = facet::lib::max(v82, v23);
+            const double e83_0 = propMinMax(v82, v23, e82_0, e23_0, v83) + 0.0;
+            const double v84 = facet::lib::min(v83, v52);
+            const double e84_0 = propMinMax(v83, v52, e83_0, e52_0, v84) + 0.0;
+            const double v85 = v52 - v84;
+            const double e85_0 = propSum(e52_0, e84_0) + errRounded(v85);
+            const double v86 = v85 * v85;
+            const double e86_0 = propMul(v85, v85, e85_0, e85_0) + errRounded(v86);
+            const double v87 = v86 * v86;
+            const double e87_0 = propMul(v86, v86, e86_0, e86_0) + errRounded(v87);
+            const double v88 = v85 * v87;
+            const double e88_0 = propMul(v85, v87, e85_0, e87_0) + errRounded(v88);
+            const double v89 = v78 * v88;
+            const double e89_0 = propMul(v78, v88, e78_0, e88_0) + errRounded(v89);
+            const double v90 = v77 + v89;
+            const double e90_0 = propSum(e77_0, e89_0) + errRounded(v90);
+            const double v91 = v14 * v14;
+            const double e91_0 = propMul(v14, v14, e14_0, e14_0) + errRounded(v91);
+            const double v92 = v22 * v22;
+            const double e92_0 = propMul(v22, v22, e22_0, e22_0) + errRounded(v92);
+            const double v93 = v52 - v32;
+            const double e93_0 = propSum(e52_0, e32_0) + errRounded(v93);
+            const double v94 = v92 * v93;
+            const double e94_0 = propMul(v92, v93, e92_0, e93_0) + errRounded(v94);
+            const double v95 = v94 + v32;
+            const double e95_0 = propSum(e94_0, e32_0) + errRounded(v95);
+            const double v96 = std::sqrt(v95);
+            const double e96_0 = spreadSqrt(v95, e95_0, v96) + errRounded(v96);
+            const double v97 = v14 * v96;
+            const double e97_0 = propMul(v14, v96, e14_0, e96_0) + errRounded(v97);
+            const double v98 = v91 * v93;
+            const double e98_0 = propMul(v91, v93, e91_0, e93_0) + errRounded(v98);
+            const double v99 = v98 + v32;
+            const double e99_0 = propSum(e98_0, e32_0) + errRounded(v99);
+            const double v100 = std::sqrt(v99);
+            const double e100_0 = spreadSqrt(v99, e99_0, v100) + errRounded(v100);
+            const double v101 = v22 * v100;
+            const double e101_0 = propMul(v22, v100, e22_0, e100_0) + errRounded(v101);
+            const double v102 = v97 + v101;
+            const double e102_0 = propSum(e97_0, e101_0) + errRounded(v102);
+            const double v103 = 1.0e-20;
+            const double e103_0 = 0.0 + errConst(1.0e-20);
+            const double v104 = facet::lib::max(v102, v103);
+            const double e104_0 = propMinMax(v102, v103, e102_0, e103_0, v104) + 0.0;
+            const double v105 = v80 / v104;
+            const double e105_0 = propDiv(v80, v104, e80_0, e104_0) + errRounded(v105);
+            const double v106 = v105 * v76;
+            const double e106_0 = propMul(v105, v76, e105_0, e76_0) + errRounded(v106);
+            const double v107 = v90 * v106;
+            const double e107_0 = propMul(v90, v106, e90_0, e106_0) + errRounded(v107);
+            v108[j] = v29 + v107;
+            e108[0][j] = propSum(e29_0, e107_0) + errRounded(v108[j]);
+            v109[j] = v30 + v107;
+            e109[0][j] = propSum(e30_0, e107_0) + errRounded(v109[j]);
+            v110[j] = v31 + v107;
+            e110[0][j] = propSum(e31_0, e107_0) + errRounded(v110[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
@@ -852,7 +547,7 @@ FACET_BOUNDS_CLONES static void bounds_model_plastic(std::size_t count, const fl
             value[i * 3 + 1] = lit ? v109[j] : 0.0;
             value[i * 3 + 2] = lit ? v110[j] : 0.0;
             for (unsigned t = 0; t < nt; ++t) {
-                const bool flip = u26[0][j];
+                const bool flip = (u26[0][j] != 0.0);
                 bool any = false;
                 bound[t][i * 3 + 0] = laneBound(v108[j], e108[0][j], lit, flip);
                 any = any || flip;
@@ -879,498 +574,211 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
             std::copy(r, r + m * stride, tail.begin());
             r = tail.data();
         }
-        double v0[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v0[j] = static_cast<double>(r[j * stride + 3]);
-        double v1[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v1[j] = static_cast<double>(r[j * stride + 4]);
-        double v2[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v2[j] = static_cast<double>(r[j * stride + 5]);
-        double v3[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v3[j] = static_cast<double>(r[j * stride + 0]);
-        double v4[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v4[j] = static_cast<double>(r[j * stride + 1]);
-        double v5[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v5[j] = static_cast<double>(r[j * stride + 2]);
-        double v6[kBlock], e6[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v6[j] = v4[j] * v1[j];
-            e6[0][j] = propMul(v4[j], v1[j], 0.0, 0.0) + errRounded(v6[j]);
-        }
-        double v7[kBlock], e7[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v7[j] = v3[j] * v0[j];
-            e7[0][j] = propMul(v3[j], v0[j], 0.0, 0.0) + errRounded(v7[j]);
-        }
-        double v8[kBlock], e8[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v8[j] = v7[j] + v6[j];
-            e8[0][j] = propSum(e7[0][j], e6[0][j]) + errRounded(v8[j]);
-        }
-        double v9[kBlock], e9[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v9[j] = v5[j] * v2[j];
-            e9[0][j] = propMul(v5[j], v2[j], 0.0, 0.0) + errRounded(v9[j]);
-        }
-        double v10[kBlock], e10[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v10[j] = v8[j] + v9[j];
-            e10[0][j] = propSum(e8[0][j], e9[0][j]) + errRounded(v10[j]);
-        }
-        double v11[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v11[j] = static_cast<double>(r[j * stride + 6]);
-        double v12[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v12[j] = static_cast<double>(r[j * stride + 7]);
-        double v13[kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) v13[j] = static_cast<double>(r[j * stride + 8]);
-        double v14[kBlock], e14[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v14[j] = v4[j] * v12[j];
-            e14[0][j] = propMul(v4[j], v12[j], 0.0, 0.0) + errRounded(v14[j]);
-        }
-        double v15[kBlock], e15[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v15[j] = v3[j] * v11[j];
-            e15[0][j] = propMul(v3[j], v11[j], 0.0, 0.0) + errRounded(v15[j]);
-        }
-        double v16[kBlock], e16[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v16[j] = v15[j] + v14[j];
-            e16[0][j] = propSum(e15[0][j], e14[0][j]) + errRounded(v16[j]);
-        }
-        double v17[kBlock], e17[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v17[j] = v5[j] * v13[j];
-            e17[0][j] = propMul(v5[j], v13[j], 0.0, 0.0) + errRounded(v17[j]);
-        }
-        double v18[kBlock], e18[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v18[j] = v16[j] + v17[j];
-            e18[0][j] = propSum(e16[0][j], e17[0][j]) + errRounded(v18[j]);
-        }
-        double v19[kBlock], e19[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v19[j] = 0.0;
-            e19[0][j] = 0.0 + errConst(0.0);
-        }
-        double v20[kBlock], e20[1][kBlock];
-        bool u20[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v20[j] = (v18[j] > v19[j]) ? 1.0 : 0.0;
-            u20[0][j] = unstableCompare(v18[j], v19[j], e18[0][j], e19[0][j]);
-            e20[0][j] = 0.0 + 0.0;
-        }
-        double v21[kBlock], e21[1][kBlock];
-        bool u21[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v21[j] = (v10[j] > v19[j]) ? 1.0 : 0.0;
-            u21[0][j] = unstableCompare(v10[j], v19[j], e10[0][j], e19[0][j]);
-            e21[0][j] = 0.0 + 0.0;
-        }
         double v22[kBlock], e22[1][kBlock];
-        bool u22[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v22[j] = ((v21[j] != 0) && (v20[j] != 0)) ? 1.0 : 0.0;
-            u22[0][j] = u21[0][j] || u20[0][j];
-            e22[0][j] = 0.0 + 0.0;
-        }
-        double v23[kBlock], e23[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v23[j] = 3.141592653589793;
-            e23[0][j] = 0.0 + errConst(3.141592653589793);
-        }
-        double v24[kBlock], e24[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v24[j] = 0.25464790894703254;
-            e24[0][j] = 0.0 + std::max(errConst(0.25464790894703254), 2.5781934669144432e-08);
-        }
-        double v25[kBlock], e25[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v25[j] = 0.03183098861837907;
-            e25[0][j] = 0.0 + std::max(errConst(0.03183098861837907), 3.222741833643054e-09);
-        }
-        double v26[kBlock], e26[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v26[j] = 0.0081;
-            e26[0][j] = 0.0 + std::max(errConst(0.0081), 2.4236740132854738e-09);
-        }
-        double v27[kBlock], e27[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v27[j] = v2[j] + v13[j];
-            e27[0][j] = propSum(0.0, 0.0) + errRounded(v27[j]);
-        }
-        double v28[kBlock], e28[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v28[j] = v1[j] + v12[j];
-            e28[0][j] = propSum(0.0, 0.0) + errRounded(v28[j]);
-        }
-        double v29[kBlock], e29[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v29[j] = v0[j] + v11[j];
-            e29[0][j] = propSum(0.0, 0.0) + errRounded(v29[j]);
-        }
-        double v30[kBlock], e30[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v30[j] = v28[j] * v28[j];
-            e30[0][j] = propMul(v28[j], v28[j], e28[0][j], e28[0][j]) + errRounded(v30[j]);
-        }
-        double v31[kBlock], e31[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v31[j] = v29[j] * v29[j];
-            e31[0][j] = propMul(v29[j], v29[j], e29[0][j], e29[0][j]) + errRounded(v31[j]);
-        }
-        double v32[kBlock], e32[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v32[j] = v31[j] + v30[j];
-            e32[0][j] = propSum(e31[0][j], e30[0][j]) + errRounded(v32[j]);
-        }
-        double v33[kBlock], e33[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v33[j] = v27[j] * v27[j];
-            e33[0][j] = propMul(v27[j], v27[j], e27[0][j], e27[0][j]) + errRounded(v33[j]);
-        }
-        double v34[kBlock], e34[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v34[j] = v32[j] + v33[j];
-            e34[0][j] = propSum(e32[0][j], e33[0][j]) + errRounded(v34[j]);
-        }
-        double v35[kBlock], e35[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v35[j] = std::sqrt(v34[j]);
-            e35[0][j] = spreadSqrt(v34[j], e34[0][j], v35[j]) + errRounded(v35[j]);
-        }
-        double v36[kBlock], e36[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v36[j] = v29[j] / v35[j];
-            e36[0][j] = propDiv(v29[j], v35[j], e29[0][j], e35[0][j]) + errRounded(v36[j]);
-        }
-        double v37[kBlock], e37[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v37[j] = v28[j] / v35[j];
-            e37[0][j] = propDiv(v28[j], v35[j], e28[0][j], e35[0][j]) + errRounded(v37[j]);
-        }
-        double v38[kBlock], e38[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v38[j] = v27[j] / v35[j];
-            e38[0][j] = propDiv(v27[j], v35[j], e27[0][j], e35[0][j]) + errRounded(v38[j]);
-        }
-        double v39[kBlock], e39[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v39[j] = v4[j] * v37[j];
-            e39[0][j] = propMul(v4[j], v37[j], 0.0, e37[0][j]) + errRounded(v39[j]);
-        }
-        double v40[kBlock], e40[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v40[j] = v3[j] * v36[j];
-            e40[0][j] = propMul(v3[j], v36[j], 0.0, e36[0][j]) + errRounded(v40[j]);
-        }
-        double v41[kBlock], e41[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v41[j] = v40[j] + v39[j];
-            e41[0][j] = propSum(e40[0][j], e39[0][j]) + errRounded(v41[j]);
-        }
-        double v42[kBlock], e42[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v42[j] = v5[j] * v38[j];
-            e42[0][j] = propMul(v5[j], v38[j], 0.0, e38[0][j]) + errRounded(v42[j]);
-        }
-        double v43[kBlock], e43[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v43[j] = v41[j] + v42[j];
-            e43[0][j] = propSum(e41[0][j], e42[0][j]) + errRounded(v43[j]);
-        }
-        double v44[kBlock], e44[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v44[j] = 1.0;
-            e44[0][j] = 0.0 + errConst(1.0);
-        }
-        double v45[kBlock], e45[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v45[j] = facet::lib::max(v43[j], v19[j]);
-            e45[0][j] = propMinMax(v43[j], v19[j], e43[0][j], e19[0][j], v45[j]) + 0.0;
-        }
-        double v46[kBlock], e46[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v46[j] = facet::lib::min(v45[j], v44[j]);
-            e46[0][j] = propMinMax(v45[j], v44[j], e45[0][j], e44[0][j], v46[j]) + 0.0;
-        }
-        double v47[kBlock], e47[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v47[j] = v46[j] * v46[j];
-            e47[0][j] = propMul(v46[j], v46[j], e46[0][j], e46[0][j]) + errRounded(v47[j]);
-        }
-        double v48[kBlock], e48[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v48[j] = v5[j] * v37[j];
-            e48[0][j] = propMul(v5[j], v37[j], 0.0, e37[0][j]) + errRounded(v48[j]);
-        }
-        double v49[kBlock], e49[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v49[j] = v4[j] * v38[j];
-            e49[0][j] = propMul(v4[j], v38[j], 0.0, e38[0][j]) + errRounded(v49[j]);
-        }
-        double v50[kBlock], e50[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v50[j] = v49[j] - v48[j];
-            e50[0][j] = propSum(e49[0][j], e48[0][j]) + errRounded(v50[j]);
-        }
-        double v51[kBlock], e51[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v51[j] = v3[j] * v38[j];
-            e51[0][j] = propMul(v3[j], v38[j], 0.0, e38[0][j]) + errRounded(v51[j]);
-        }
-        double v52[kBlock], e52[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v52[j] = v5[j] * v36[j];
-            e52[0][j] = propMul(v5[j], v36[j], 0.0, e36[0][j]) + errRounded(v52[j]);
-        }
-        double v53[kBlock], e53[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v53[j] = v52[j] - v51[j];
-            e53[0][j] = propSum(e52[0][j], e51[0][j]) + errRounded(v53[j]);
-        }
-        double v54[kBlock], e54[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v54[j] = v4[j] * v36[j];
-            e54[0][j] = propMul(v4[j], v36[j], 0.0, e36[0][j]) + errRounded(v54[j]);
-        }
-        double v55[kBlock], e55[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v55[j] = v3[j] * v37[j];
-            e55[0][j] = propMul(v3[j], v37[j], 0.0, e37[0][j]) + errRounded(v55[j]);
-        }
-        double v56[kBlock], e56[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v56[j] = v55[j] - v54[j];
-            e56[0][j] = propSum(e55[0][j], e54[0][j]) + errRounded(v56[j]);
-        }
-        double v57[kBlock], e57[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v57[j] = v56[j] * v56[j];
-            e57[0][j] = propMul(v56[j], v56[j], e56[0][j], e56[0][j]) + errRounded(v57[j]);
-        }
-        double v58[kBlock], e58[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v58[j] = v53[j] * v53[j];
-            e58[0][j] = propMul(v53[j], v53[j], e53[0][j], e53[0][j]) + errRounded(v58[j]);
-        }
-        double v59[kBlock], e59[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v59[j] = v50[j] * v50[j];
-            e59[0][j] = propMul(v50[j], v50[j], e50[0][j], e50[0][j]) + errRounded(v59[j]);
-        }
-        double v60[kBlock], e60[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v60[j] = v59[j] + v58[j];
-            e60[0][j] = propSum(e59[0][j], e58[0][j]) + errRounded(v60[j]);
-        }
-        double v61[kBlock], e61[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v61[j] = v60[j] + v57[j];
-            e61[0][j] = propSum(e60[0][j], e57[0][j]) + errRounded(v61[j]);
-        }
-        double v62[kBlock], e62[1][kBlock];
-        bool u62[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v62[j] = (v43[j] > v19[j]) ? 1.0 : 0.0;
-            u62[0][j] = unstableCompare(v43[j], v19[j], e43[0][j], e19[0][j]);
-            e62[0][j] = 0.0 + 0.0;
-        }
-        double v63[kBlock], e63[1][kBlock];
-        bool u63[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v63[j] = v62[j] != 0 ? v61[j] : v44[j];
-            u63[0][j] = unstableSelect(v62[j], u62[0][j], false, false);
-            e63[0][j] = propSelect(v62[j], v61[j], v44[j], e61[0][j], e44[0][j], u62[0][j]) + 0.0;
-        }
-        double v64[kBlock], e64[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v64[j] = v47[j] * v26[j];
-            e64[0][j] = propMul(v47[j], v26[j], e47[0][j], e26[0][j]) + errRounded(v64[j]);
-        }
-        double v65[kBlock], e65[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v65[j] = v63[j] + v64[j];
-            e65[0][j] = propSum(e63[0][j], e64[0][j]) + errRounded(v65[j]);
-        }
-        double v66[kBlock], e66[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v66[j] = v23[j] * v65[j];
-            e66[0][j] = propMul(v23[j], v65[j], e23[0][j], e65[0][j]) + errRounded(v66[j]);
-        }
-        double v67[kBlock], e67[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v67[j] = v66[j] * v65[j];
-            e67[0][j] = propMul(v66[j], v65[j], e66[0][j], e65[0][j]) + errRounded(v67[j]);
-        }
-        double v68[kBlock], e68[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v68[j] = v26[j] / v67[j];
-            e68[0][j] = propDiv(v26[j], v67[j], e26[0][j], e67[0][j]) + errRounded(v68[j]);
-        }
-        double v69[kBlock], e69[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v69[j] = 0.04;
-            e69[0][j] = 0.0 + errConst(0.04);
-        }
-        double v70[kBlock], e70[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v70[j] = 0.96;
-            e70[0][j] = 0.0 + std::max(errConst(0.96), 3.069639206015884e-08);
-        }
-        double v71[kBlock], e71[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v71[j] = v19[j] * v36[j];
-            e71[0][j] = propMul(v19[j], v36[j], e19[0][j], e36[0][j]) + errRounded(v71[j]);
-        }
-        double v72[kBlock], e72[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v72[j] = 0.5;
-            e72[0][j] = 0.0 + errConst(0.5);
-        }
-        double v73[kBlock], e73[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v73[j] = v72[j] * v35[j];
-            e73[0][j] = propMul(v72[j], v35[j], e72[0][j], e35[0][j]) + errRounded(v73[j]);
-        }
-        double v74[kBlock], e74[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v74[j] = v73[j] + v71[j];
-            e74[0][j] = propSum(e73[0][j], e71[0][j]) + errRounded(v74[j]);
-        }
-        double v75[kBlock], e75[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v75[j] = facet::lib::max(v74[j], v19[j]);
-            e75[0][j] = propMinMax(v74[j], v19[j], e74[0][j], e19[0][j], v75[j]) + 0.0;
-        }
-        double v76[kBlock], e76[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v76[j] = facet::lib::min(v75[j], v44[j]);
-            e76[0][j] = propMinMax(v75[j], v44[j], e75[0][j], e44[0][j], v76[j]) + 0.0;
-        }
-        double v77[kBlock], e77[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v77[j] = v44[j] - v76[j];
-            e77[0][j] = propSum(e44[0][j], e76[0][j]) + errRounded(v77[j]);
-        }
-        double v78[kBlock], e78[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v78[j] = v77[j] * v77[j];
-            e78[0][j] = propMul(v77[j], v77[j], e77[0][j], e77[0][j]) + errRounded(v78[j]);
-        }
-        double v79[kBlock], e79[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v79[j] = v78[j] * v78[j];
-            e79[0][j] = propMul(v78[j], v78[j], e78[0][j], e78[0][j]) + errRounded(v79[j]);
-        }
-        double v80[kBlock], e80[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v80[j] = v77[j] * v79[j];
-            e80[0][j] = propMul(v77[j], v79[j], e77[0][j], e79[0][j]) + errRounded(v80[j]);
-        }
-        double v81[kBlock], e81[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v81[j] = v70[j] * v80[j];
-            e81[0][j] = propMul(v70[j], v80[j], e70[0][j], e80[0][j]) + errRounded(v81[j]);
-        }
-        double v82[kBlock], e82[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v82[j] = v69[j] + v81[j];
-            e82[0][j] = propSum(e69[0][j], e81[0][j]) + errRounded(v82[j]);
-        }
-        double v83[kBlock], e83[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v83[j] = v10[j] * v10[j];
-            e83[0][j] = propMul(v10[j], v10[j], e10[0][j], e10[0][j]) + errRounded(v83[j]);
-        }
-        double v84[kBlock], e84[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v84[j] = v18[j] * v18[j];
-            e84[0][j] = propMul(v18[j], v18[j], e18[0][j], e18[0][j]) + errRounded(v84[j]);
-        }
-        double v85[kBlock], e85[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v85[j] = 0.9919;
-            e85[0][j] = 0.0 + std::max(errConst(0.9919), 3.2225996400980784e-08);
-        }
-        double v86[kBlock], e86[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v86[j] = v84[j] * v85[j];
-            e86[0][j] = propMul(v84[j], v85[j], e84[0][j], e85[0][j]) + errRounded(v86[j]);
-        }
-        double v87[kBlock], e87[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v87[j] = v86[j] + v26[j];
-            e87[0][j] = propSum(e86[0][j], e26[0][j]) + errRounded(v87[j]);
-        }
-        double v88[kBlock], e88[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v88[j] = std::sqrt(v87[j]);
-            e88[0][j] = spreadSqrt(v87[j], e87[0][j], v88[j]) + errRounded(v88[j]);
-        }
-        double v89[kBlock], e89[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v89[j] = v10[j] * v88[j];
-            e89[0][j] = propMul(v10[j], v88[j], e10[0][j], e88[0][j]) + errRounded(v89[j]);
-        }
-        double v90[kBlock], e90[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v90[j] = v83[j] * v85[j];
-            e90[0][j] = propMul(v83[j], v85[j], e83[0][j], e85[0][j]) + errRounded(v90[j]);
-        }
-        double v91[kBlock], e91[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v91[j] = v90[j] + v26[j];
-            e91[0][j] = propSum(e90[0][j], e26[0][j]) + errRounded(v91[j]);
-        }
-        double v92[kBlock], e92[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v92[j] = std::sqrt(v91[j]);
-            e92[0][j] = spreadSqrt(v91[j], e91[0][j], v92[j]) + errRounded(v92[j]);
-        }
-        double v93[kBlock], e93[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v93[j] = v18[j] * v92[j];
-            e93[0][j] = propMul(v18[j], v92[j], e18[0][j], e92[0][j]) + errRounded(v93[j]);
-        }
-        double v94[kBlock], e94[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v94[j] = v89[j] + v93[j];
-            e94[0][j] = propSum(e89[0][j], e93[0][j]) + errRounded(v94[j]);
-        }
-        double v95[kBlock], e95[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v95[j] = 1.0e-20;
-            e95[0][j] = 0.0 + errConst(1.0e-20);
-        }
-        double v96[kBlock], e96[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v96[j] = facet::lib::max(v94[j], v95[j]);
-            e96[0][j] = propMinMax(v94[j], v95[j], e94[0][j], e95[0][j], v96[j]) + 0.0;
-        }
-        double v97[kBlock], e97[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v97[j] = v72[j] / v96[j];
-            e97[0][j] = propDiv(v72[j], v96[j], e72[0][j], e96[0][j]) + errRounded(v97[j]);
-        }
-        double v98[kBlock], e98[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v98[j] = v97[j] * v68[j];
-            e98[0][j] = propMul(v97[j], v68[j], e97[0][j], e68[0][j]) + errRounded(v98[j]);
-        }
-        double v99[kBlock], e99[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v99[j] = v82[j] * v98[j];
-            e99[0][j] = propMul(v82[j], v98[j], e82[0][j], e98[0][j]) + errRounded(v99[j]);
-        }
+        double u22[1][kBlock];
         double v100[kBlock], e100[1][kBlock];
-        for (std::size_t j = 0; j < kBlock; ++j) {
-            v100[j] = v24[j] + v99[j];
-            e100[0][j] = propSum(e24[0][j], e99[0][j]) + errRounded(v100[j]);
-        }
         double v101[kBlock], e101[1][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
-            v101[j] = v25[j] + v99[j];
-            e101[0][j] = propSum(e25[0][j], e99[0][j]) + errRounded(v101[j]);
+            const double v0 = static_cast<double>(r[j * stride + 3]);
+            const double v1 = static_cast<double>(r[j * stride + 4]);
+            const double v2 = static_cast<double>(r[j * stride + 5]);
+            const double v3 = static_cast<double>(r[j * stride + 0]);
+            const double v4 = static_cast<double>(r[j * stride + 1]);
+            const double v5 = static_cast<double>(r[j * stride + 2]);
+            const double v6 = v4 * v1;
+            const double e6_0 = propMul(v4, v1, 0.0, 0.0) + errRounded(v6);
+            const double v7 = v3 * v0;
+            const double e7_0 = propMul(v3, v0, 0.0, 0.0) + errRounded(v7);
+            const double v8 = v7 + v6;
+            const double e8_0 = propSum(e7_0, e6_0) + errRounded(v8);
+            const double v9 = v5 * v2;
+            const double e9_0 = propMul(v5, v2, 0.0, 0.0) + errRounded(v9);
+            const double v10 = v8 + v9;
+            const double e10_0 = propSum(e8_0, e9_0) + errRounded(v10);
+            const double v11 = static_cast<double>(r[j * stride + 6]);
+            const double v12 = static_cast<double>(r[j * stride + 7]);
+            const double v13 = static_cast<double>(r[j * stride + 8]);
+            const double v14 = v4 * v12;
+            const double e14_0 = propMul(v4, v12, 0.0, 0.0) + errRounded(v14);
+            const double v15 = v3 * v11;
+            const double e15_0 = propMul(v3, v11, 0.0, 0.0) + errRounded(v15);
+            const double v16 = v15 + v14;
+            const double e16_0 = propSum(e15_0, e14_0) + errRounded(v16);
+            const double v17 = v5 * v13;
+            const double e17_0 = propMul(v5, v13, 0.0, 0.0) + errRounded(v17);
+            const double v18 = v16 + v17;
+            const double e18_0 = propSum(e16_0, e17_0) + errRounded(v18);
+            const double v19 = 0.0;
+            const double e19_0 = 0.0 + errConst(0.0);
+            const double v20 = (v18 > v19) ? 1.0 : 0.0;
+            const bool u20_0 = unstableCompare(v18, v19, e18_0, e19_0);
+            const double e20_0 = 0.0 + 0.0;
+            const double v21 = (v10 > v19) ? 1.0 : 0.0;
+            const bool u21_0 = unstableCompare(v10, v19, e10_0, e19_0);
+            const double e21_0 = 0.0 + 0.0;
+            v22[j] = ((v21 != 0) && (v20 != 0)) ? 1.0 : 0.0;
+            u22[0][j] = (u21_0 || u20_0) ? 1.0 : 0.0;
+            e22[0][j] = 0.0 + 0.0;
+            const double v23 = 3.141592653589793;
+            const double e23_0 = 0.0 + errConst(3.141592653589793);
+            const double v24 = 0.25464790894703254;
+            const double e24_0 = 0.0 + std::max(errConst(0.25464790894703254), 2.5781934669144432e-08);
+            const double v25 = 0.03183098861837907;
+            const double e25_0 = 0.0 + std::max(errConst(0.03183098861837907), 3.222741833643054e-09);
+            const double v26 = 0.0081;
+            const double e26_0 = 0.0 + std::max(errConst(0.0081), 2.4236740132854738e-09);
+            const double v27 = v2 + v13;
+            const double e27_0 = propSum(0.0, 0.0) + errRounded(v27);
+            const double v28 = v1 + v12;
+            const double e28_0 = propSum(0.0, 0.0) + errRounded(v28);
+            const double v29 = v0 + v11;
+            const double e29_0 = propSum(0.0, 0.0) + errRounded(v29);
+            const double v30 = v28 * v28;
+            const double e30_0 = propMul(v28, v28, e28_0, e28_0) + errRounded(v30);
+            const double v31 = v29 * v29;
+            const double e31_0 = propMul(v29, v29, e29_0, e29_0) + errRounded(v31);
+            const double v32 = v31 + v30;
+            const double e32_0 = propSum(e31_0, e30_0) + errRounded(v32);
+            const double v33 = v27 * v27;
+            const double e33_0 = propMul(v27, v27, e27_0, e27_0) + errRounded(v33);
+            const double v34 = v32 + v33;
+            const double e34_0 = propSum(e32_0, e33_0) + errRounded(v34);
+            const double v35 = std::sqrt(v34);
+            const double e35_0 = spreadSqrt(v34, e34_0, v35) + errRounded(v35);
+            const double v36 = v29 / v35;
+            const double e36_0 = propDiv(v29, v35, e29_0, e35_0) + errRounded(v36);
+            const double v37 = v28 / v35;
+            const double e37_0 = propDiv(v28, v35, e28_0, e35_0) + errRounded(v37);
+            const double v38 = v27 / v35;
+            const double e38_0 = propDiv(v27, v35, e27_0, e35_0) + errRounded(v38);
+            const double v39 = v4 * v37;
+            const double e39_0 = propMul(v4, v37, 0.0, e37_0) + errRounded(v39);
+            const double v40 = v3 * v36;
+            const double e40_0 = propMul(v3, v36, 0.0, e36_0) + errRounded(v40);
+            const double v41 = v40 + v39;
+            const double e41_0 = propSum(e40_0, e39_0) + errRounded(v41);
+            const double v42 = v5 * v38;
+            const double e42_0 = propMul(v5, v38, 0.0, e38_0) + errRounded(v42);
+            const double v43 = v41 + v42;
+            const double e43_0 = propSum(e41_0, e42_0) + errRounded(v43);
+            const double v44 = 1.0;
+            const double e44_0 = 0.0 + errConst(1.0);
+            const double v45 = facet::lib::max(v43, v19);
+            const double e45_0 = propMinMax(v43, v19, e43_0, e19_0, v45) + 0.0;
+            const double v46 = facet::lib::min(v45, v44);
+            const double e46_0 = propMinMax(v45, v44, e45_0, e44_0, v46) + 0.0;
+            const double v47 = v46 * v46;
+            const double e47_0 = propMul(v46, v46, e46_0, e46_0) + errRounded(v47);
+            const double v48 = v5 * v37;
+            const double e48_0 = propMul(v5, v37, 0.0, e37_0) + errRounded(v48);
+            const double v49 = v4 * v38;
+            const double e49_0 = propMul(v4, v38, 0.0, e38_0) + errRounded(v49);
+            const double v50 = v49 - v48;
+            const double e50_0 = propSum(e49_0, e48_0) + errRounded(v50);
+            const double v51 = v3 * v38;
+            const double e51_0 = propMul(v3, v38, 0.0, e38_0) + errRounded(v51);
+            const double v52 = v5 * v36;
+            const double e52_0 = propMul(v5, v36, 0.0, e36_0) + errRounded(v52);
+            const double v53 = v52 - v51;
+            const double e53_0 = propSum(e52_0, e51_0) + errRounded(v53);
+            const double v54 = v4 * v36;
+            const double e54_0 = propMul(v4, v36, 0.0, e36_0) + errRounded(v54);
+            const double v55 = v3 * v37;
+            const double e55_0 = propMul(v3, v37, 0.0, e37_0) + errRounded(v55);
+            const double v56 = v55 - v54;
+            const double e56_0 = propSum(e55_0, e54_0) + errRounded(v56);
+            const double v57 = v56 * v56;
+            const double e57_0 = propMul(v56, v56, e56_0, e56_0) + errRounded(v57);
+            const double v58 = v53 * v53;
+            const double e58_0 = propMul(v53, v53, e53_0, e53_0) + errRounded(v58);
+            const double v59 = v50 * v50;
+            const double e59_0 = propMul(v50, v50, e50_0, e50_0) + errRounded(v59);
+            const double v60 = v59 + v58;
+            const double e60_0 = propSum(e59_0, e58_0) + errRounded(v60);
+            const double v61 = v60 + v57;
+            const double e61_0 = propSum(e60_0, e57_0) + errRounded(v61);
+            const double v62 = (v43 > v19) ? 1.0 : 0.0;
+            const bool u62_0 = unstableCompare(v43, v19, e43_0, e19_0);
+            const double e62_0 = 0.0 + 0.0;
+            const double v63 = v62 != 0 ? v61 : v44;
+            const bool u63_0 = unstableSelect(v62, u62_0, false, false);
+            const double e63_0 = propSelect(v62, v61, v44, e61_0, e44_0, u62_0) + 0.0;
+            const double v64 = v47 * v26;
+            const double e64_0 = propMul(v47, v26, e47_0, e26_0) + errRounded(v64);
+            const double v65 = v63 + v64;
+            const double e65_0 = propSum(e63_0, e64_0) + errRounded(v65);
+            const double v66 = v23 * v65;
+            const double e66_0 = propMul(v23, v65, e23_0, e65_0) + errRounded(v66);
+            const double v67 = v66 * v65;
+            const double e67_0 = propMul(v66, v65, e66_0, e65_0) + errRounded(v67);
+            const double v68 = v26 / v67;
+            const double e68_0 = propDiv(v26, v67, e26_0, e67_0) + errRounded(v68);
+            const double v69 = 0.04;
+            const double e69_0 = 0.0 + errConst(0.04);
+            const double v70 = 0.96;
+            const double e70_0 = 0.0 + std::max(errConst(0.96), 3.069639206015884e-08);
+            const double v71 = v19 * v36;
+            const double e71_0 = propMul(v19, v36, e19_0, e36_0) + errRounded(v71);
+            const double v72 = 0.5;
+            const double e72_0 = 0.0 + errConst(0.5);
+            const double v73 = v72 * v35;
+            const double e73_0 = propMul(v72, v35, e72_0, e35_0) + errRounded(v73);
+            const double v74 = v73 + v71;
+            const double e74_0 = propSum(e73_0, e71_0) + errRounded(v74);
+            const double v75 = facet::lib::max(v74, v19);
+            const double e75_0 = propMinMax(v74, v19, e74_0, e19_0, v75) + 0.0;
+            const double v76 = facet::lib::min(v75, v44);
+            const double e76_0 = propMinMax(v75, v44, e75_0, e44_0, v76) + 0.0;
+            const double v77 = v44 - v76;
+            const double e77_0 = propSum(e44_0, e76_0) + errRounded(v77);
+            const double v78 = v77 * v77;
+            const double e78_0 = propMul(v77, v77, e77_0, e77_0) + errRounded(v78);
+            const double v79 = v78 * v78;
+            const double e79_0 = propMul(v78, v78, e78_0, e78_0) + errRounded(v79);
+            const double v80 = v77 * v79;
+            const double e80_0 = propMul(v77, v79, e77_0, e79_0) + errRounded(v80);
+            const double v81 = v70 * v80;
+            const double e81_0 = propMul(v70, v80, e70_0, e80_0) + errRounded(v81);
+            const double v82 = v69 + v81;
+            const double e82_0 = propSum(e69_0, e81_0) + errRounded(v82);
+            const double v83 = v10 * v10;
+            const double e83_0 = propMul(v10, v10, e10_0, e10_0) + errRounded(v83);
+            const double v84 = v18 * v18;
+            const double e84_0 = propMul(v18, v18, e18_0, e18_0) + errRounded(v84);
+            const double v85 = 0.9919;
+            const double e85_0 = 0.0 + std::max(errConst(0.9919), 3.2225996400980784e-08);
+            const double v86 = v84 * v85;
+            const double e86_0 = propMul(v84, v85, e84_0, e85_0) + errRounded(v86);
+            const double v87 = v86 + v26;
+            const double e87_0 = propSum(e86_0, e26_0) + errRounded(v87);
+            const double v88 = std::sqrt(v87);
+            const double e88_0 = spreadSqrt(v87, e87_0, v88) + errRounded(v88);
+            const double v89 = v10 * v88;
+            const double e89_0 = propMul(v10, v88, e10_0, e88_0) + errRounded(v89);
+            const double v90 = v83 * v85;
+            const double e90_0 = propMul(v83, v85, e83_0, e85_0) + errRounded(v90);
+            const double v91 = v90 + v26;
+            const double e91_0 = propSum(e90_0, e26_0) + errRounded(v91);
+            const double v92 = std::sqrt(v91);
+            const double e92_0 = spreadSqrt(v91, e91_0, v92) + errRounded(v92);
+            const double v93 = v18 * v92;
+            const double e93_0 = propMul(v18, v92, e18_0, e92_0) + errRounded(v93);
+            const double v94 = v89 + v93;
+            const double e94_0 = propSum(e89_0, e93_0) + errRounded(v94);
+            const double v95 = 1.0e-20;
+            const double e95_0 = 0.0 + errConst(1.0e-20);
+            const double v96 = facet::lib::max(v94, v95);
+            const double e96_0 = propMinMax(v94, v95, e94_0, e95_0, v96) + 0.0;
+            const double v97 = v72 / v96;
+            const double e97_0 = propDiv(v72, v96, e72_0, e96_0) + errRounded(v97);
+            const double v98 = v97 * v68;
+            const double e98_0 = propMul(v97, v68, e97_0, e68_0) + errRounded(v98);
+            const double v99 = v82 * v98;
+            const double e99_0 = propMul(v82, v98, e82_0, e98_0) + errRounded(v99);
+            v100[j] = v24 + v99;
+            e100[0][j] = propSum(e24_0, e99_0) + errRounded(v100[j]);
+            v101[j] = v25 + v99;
+            e101[0][j] = propSum(e25_0, e99_0) + errRounded(v101[j]);
         }
         for (std::size_t j = 0; j < m; ++j) {
             const std::size_t i = i0 + j;
@@ -1379,7 +787,7 @@ FACET_BOUNDS_CLONES static void bounds_material_red_plastic(std::size_t count, c
             value[i * 3 + 1] = lit ? v101[j] : 0.0;
             value[i * 3 + 2] = lit ? v101[j] : 0.0;
             for (unsigned t = 0; t < nt; ++t) {
-                const bool flip = u22[0][j];
+                const bool flip = (u22[0][j] != 0.0);
                 bool any = false;
                 bound[t][i * 3 + 0] = laneBound(v100[j], e100[0][j], lit, flip);
                 any = any || flip;
