@@ -25,12 +25,6 @@ bool exactInput(const Function& fn, uint32_t k) {
     return fn.nodes[k].op == Op::Input || fn.nodes[k].op == Op::Param;
 }
 
-/// Whether node k calls the C library for its value (exp, exp2, log, log2, pow, erf): a loop
-/// with such a call does not vectorize, so the node is a loop of its own.
-bool callsLibrary(const Node& n) {
-    return opIsTranscendental(n.op);
-}
-
 /// Whether node k, were it in loop `loop` (that of the nodes before it), would keep GCC 12 from
 /// vectorizing the loop: lib::min and lib::max test their second operand for NaN, and where
 /// that operand is itself a select of the same loop (min, max, a select) GCC rewrites the NaN
@@ -46,7 +40,8 @@ bool splitsLoop(const Function& fn, uint32_t k, uint32_t loop,
 }
 
 /// How the nodes of one function are spelled: a node read only inside its own loop is a local
-/// (`v7`, `e7_0`, `u7_0`), any other a column over the block (`v7[j]`, `e7[0][j]`, `u7[0][j]`).
+/// (`v7`, `e7_0`, `u7_0`), any other a column over the block (`v7[j]`, `e7[0][j]`, and a flag
+/// `u7[0][j]`, a double read as `u7[0][j] != 0.0`).
 struct Names {
     const Function& fn;
     std::vector<bool> column;  // by node
@@ -286,11 +281,13 @@ std::string boundsFunction(const Function& fn) {
     const std::string tables = reads ? "kTables" : "1";
     const RecordLayout layout = RecordLayout::of(fn);
     const uint32_t count = static_cast<uint32_t>(fn.nodes.size());
-    // The loops: loop_of[k] for node k, a new one at and after each library call, and at a
-    // min or max of a select in the same loop (see splitsLoop).
+    // The loops: loop_of[k] for node k. A transcendental's value calls the C library (exp,
+    // pow, ...), and a loop with such a call does not vectorize: a loop of its own. A new loop
+    // also at a min or max of a select in the same loop (see splitsLoop).
     std::vector<uint32_t> loop_of(count, 0);
+    auto callsLibrary = [&](uint32_t k) { return opIsTranscendental(fn.nodes[k].op); };
     for (uint32_t k = 1; k < count; ++k)
-        loop_of[k] = loop_of[k - 1] + (callsLibrary(fn.nodes[k]) || callsLibrary(fn.nodes[k - 1]) ||
+        loop_of[k] = loop_of[k - 1] + (callsLibrary(k) || callsLibrary(k - 1) ||
                                                splitsLoop(fn, k, loop_of[k - 1], loop_of)
                                            ? 1
                                            : 0);

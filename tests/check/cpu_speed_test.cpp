@@ -44,6 +44,18 @@ std::vector<int> batchLoopLines(const std::string& header) {
     return lines;
 }
 
+// The lines of `file` where GCC's -fopt-info-vec output (`out`) says a loop vectorized.
+std::set<int> vectorizedLines(const std::string& out, const std::string& file) {
+    std::set<int> lines;
+    const std::string tag = file + ":";
+    for (size_t at = out.find(tag); at != std::string::npos; at = out.find(tag, at + 1)) {
+        const size_t eol = out.find('\n', at);
+        if (out.substr(at, eol - at).find("loop vectorized") != std::string::npos)
+            lines.insert(std::atoi(out.c_str() + at + tag.size()));
+    }
+    return lines;
+}
+
 void expectVectorized(CpuArch arch) {
     auto prog = loadProgram({});
     const Unit u = arithmeticModels(*prog);
@@ -64,14 +76,7 @@ void expectVectorized(CpuArch arch) {
                             " -fopt-info-vec-optimized -Icpp -Icpp-double -c cpp/facet_vec_abi.cpp"
                             " -o abi.o";
     ASSERT_EQ(test::runCommand(cmd, &out), 0) << out;
-    std::set<int> vectorized;
-    const std::string tag = "cpp/facet_vec.h:";
-    for (size_t at = out.find(tag); at != std::string::npos; at = out.find(tag, at + 1)) {
-        const size_t eol = out.find('\n', at);
-        const std::string msg = out.substr(at, eol - at);
-        if (msg.find("loop vectorized") != std::string::npos)
-            vectorized.insert(std::atoi(msg.c_str() + tag.size()));
-    }
+    const std::set<int> vectorized = vectorizedLines(out, "cpp/facet_vec.h");
     for (size_t k = 0; k < loops.size(); ++k)
         EXPECT_TRUE(vectorized.count(loops[k]))
             << cpuArchName(arch) << ": the batch loop at cpp/facet_vec.h:" << loops[k]
@@ -124,13 +129,7 @@ void expectBoundsVectorized(const std::string& march) {
                             " -DFACET_BOUNDS_NO_CLONES -fopt-info-vec-optimized -c bounds.cpp"
                             " -o bounds.o";
     ASSERT_EQ(test::runCommand(cmd, &out), 0) << out;
-    std::set<int> vectorized;
-    const std::string tag = "bounds.cpp:";
-    for (size_t at = out.find(tag); at != std::string::npos; at = out.find(tag, at + 1)) {
-        const size_t eol = out.find('\n', at);
-        if (out.substr(at, eol - at).find("loop vectorized") != std::string::npos)
-            vectorized.insert(std::atoi(out.c_str() + at + tag.size()));
-    }
+    const std::set<int> vectorized = vectorizedLines(out, "bounds.cpp");
     size_t arithmetic = 0;
     for (const auto& [at, calls] : loops) {
         if (calls) continue;
