@@ -64,6 +64,10 @@ add_library(facet_judge STATIC src/judge/bounds.cpp src/judge/compare.cpp src/ju
 add_library(facet::judge ALIAS facet_judge)
 target_include_directories(facet_judge PUBLIC include ${PROJECT_SOURCE_DIR}/templates/cpp)
 target_link_libraries(facet_judge PUBLIC facet::generator PRIVATE facet::stdlib_bounds facet_mpfr)
+# The comparison's blocks of plain values (compare.cpp, plainBlock) are loops for the vector unit,
+# as the sample generator's are: -O3 vectorizes them, and neither flag changes a value.
+set_source_files_properties(src/judge/compare.cpp PROPERTIES COMPILE_OPTIONS
+  "-O3;-fno-trapping-math")
 
 # facet check / facet eval: the backends run side by side and judged.
 add_library(facet_check STATIC src/check/check.cpp src/check/report.cpp src/check/chart.cpp

@@ -180,25 +180,42 @@ class PairAccumulator {
     /// Takes `other`'s figures, its backends and tolerance words kept: what it would hold had
     /// every value `other` saw been given to it.
     void takeFiguresOf(const PairAccumulator& other);
+    /// For the tests: false records every value by the general case alone, the definition that
+    /// addSerial's blocks of plain values must reproduce field for field (default true).
+    void useBlocks(bool on) { blocks_ = on; }
+    /// For the tests: the ulp histogram behind the p99, kExactUlps exact counts, then 64 counts
+    /// by floor(log2(ulp)) for the distances at or past kExactUlps.
+    std::vector<uint64_t> ulpHistogram() const;
 
   private:
     void addSerial(size_t first_sample, size_t n, const double* a, const double* b,
                    const double* allowed_abs, const uint8_t* unstable, const float* records,
                    uint32_t stride, const uint8_t* regions);
+    /// Value i of a chunk by the general case (every kind of value, in stream order).
+    void addValue(size_t first_sample, size_t i, const double* a, const double* b,
+                  const double* allowed_abs, const uint8_t* unstable, const float* records,
+                  uint32_t stride, const uint8_t* regions);
     /// Takes in the values `later` saw, all of them after this one's in the stream.
     void merge(const PairAccumulator& later);
     void keep(std::vector<PairReport::Worst>* list, bool failure, PairReport::Worst w,
               const float* records, uint32_t stride, size_t chunk_sample, const uint8_t* regions);
     void noteRelative(double diff, double abs_b);
+    /// Makes exact_ hold `dist` (< kExactUlps).
+    void growExact(uint64_t dist);
+    /// exact_'s first size. It grows by doubling to kExactUlps as larger distances come: most
+    /// pairs stay within a few ulps, and an accumulator per part of every comparison does not
+    /// then zero (and fault in) 512 KiB it never reads.
+    static constexpr size_t kFirstExact = 64;
     struct RelPoint {
         double diff, abs_b, r;
     };
     PairReport r_;
     double largest_b_ = 0, small_diff_ = 0;
-    std::vector<RelPoint> rel_front_;                 // diff ascending, r descending
-    std::vector<uint64_t> exact_;                     // [ulp] for ulp < kExactUlps
-    std::array<uint64_t, 64> log2_{};                 // [floor(log2(ulp))] for ulp >= kExactUlps
+    std::vector<RelPoint> rel_front_;  // diff ascending, r descending
+    std::vector<uint64_t> exact_;      // [ulp] for ulp < exact_.size() <= kExactUlps; above: 0
+    std::array<uint64_t, 64> log2_{};  // [floor(log2(ulp))] for ulp >= kExactUlps
     std::vector<PairReport::Worst> fails_, largest_;  // each sorted, at most kWorst
+    bool blocks_ = true;
 };
 
 /// Compares a with b value by value (one chunk of a PairAccumulator): see there.
