@@ -1,7 +1,7 @@
 add_executable(facet_check_tests check_test.cpp transcendental_test.cpp cli_test.cpp trust_test.cpp
   emitted_values_test.cpp grazing_test.cpp stream_test.cpp vulkan_speed_test.cpp
   cpu_speed_test.cpp hand_baseline_test.cpp bench_cli_test.cpp chart_cli_test.cpp
-  compiled_bounds_test.cpp sweep_test.cpp
+  compiled_bounds_test.cpp sweep_test.cpp compare_blocks_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/pin_vulkan_libraries.cpp)
 target_link_libraries(facet_check_tests PRIVATE facet::check facet::stdlib_cpp
                       nlohmann_json::nlohmann_json GTest::gtest_main)
@@ -13,3 +13,23 @@ target_compile_definitions(facet_check_tests PRIVATE FACET_BINARY="$<TARGET_FILE
                            FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(facet_check_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/runtime/lsan.supp")
+
+# The comparison's vector blocks at each instruction set its target_clones dispatch to (the host
+# picks one at run time): compare.cpp built alone with the ISA fixed, x86-64 baseline (SSE2) and
+# x86-64-v3 (AVX2), against the comparison value by value. AVX-512 here is facet_check_tests.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64"
+   AND NOT FACET_SANITIZE)
+  foreach(isa x86-64 x86-64-v3)
+    string(REPLACE "-" "_" suffix ${isa})
+    set(target facet_compare_${suffix}_tests)
+    add_executable(${target} compare_blocks_test.cpp
+      ${PROJECT_SOURCE_DIR}/runtime/src/judge/compare.cpp)
+    target_link_libraries(${target} PRIVATE facet::generator GTest::gtest_main)
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include
+                               ${PROJECT_SOURCE_DIR}/templates/cpp)
+    target_compile_definitions(${target} PRIVATE FACET_COMPARE_NO_CLONES)
+    target_compile_options(${target} PRIVATE -O3 -march=${isa} -ffp-contract=off
+      -fno-trapping-math)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 30 TEST_PREFIX "${isa}.")
+  endforeach()
+endif()

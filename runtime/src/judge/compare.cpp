@@ -128,7 +128,7 @@ void PairAccumulator::merge(const PairAccumulator& later) {
 namespace {
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
-    !defined(__SANITIZE_ADDRESS__)
+    !defined(FACET_COMPARE_NO_CLONES) && !defined(__SANITIZE_ADDRESS__)
 #define FACET_COMPARE_CLONES \
     __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
 #else
