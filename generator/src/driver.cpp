@@ -74,7 +74,12 @@ std::string listProgram(const Program& p, ListScope scope) {
         out << "  " << m->name << "\n";
         if (!m->doc.empty()) out << "        " << firstLine(m->doc) << "\n";
         for (const ModelParam& mp : m->params) {
-            out << "        param " << mp.name << ": " << typeName(mp.type);
+            // An annotation stands before its param, as in a model's source: a line copied from
+            // here is a declaration the language reads.
+            out << "        ";
+            if (mp.role != Role::None)
+                out << "@role(" << roleText(mp.role, mp.reflectance_at) << ") ";
+            out << "param " << mp.name << ": " << typeName(mp.type);
             if (mp.has_range)
                 out << " in [" << sigDigits(mp.lo, 6) << ", " << sigDigits(mp.hi, 6) << "]";
             out << " = ";
@@ -85,8 +90,6 @@ std::string listProgram(const Program& p, ListScope scope) {
                 out << (mp.value[0] != 0 ? "true" : "false");
             else
                 out << sigDigits(mp.value[0], 6);
-            if (mp.role != Role::None)
-                out << "  @role(" << roleText(mp.role, mp.reflectance_at) << ")";
             out << "\n";
             if (!mp.doc.empty()) out << "            " << firstLine(mp.doc) << "\n";
         }

@@ -428,3 +428,50 @@ TEST(CliRender, BadInputWritesNothing) {
 }
 
 }  // namespace
+
+namespace {
+
+// `facet list FILE` prints each model parameter as a declaration: its annotation before it, as
+// the language takes it (docs/LANGUAGE.md). A model rebuilt from the printed lines lists the
+// same, line for line.
+TEST(CliList, ParamLinesAreDeclarationsTheLanguageReads) {
+    const std::string dir = facet::test::makeTempDir("facet_list");
+    auto model = [](const std::string& params) {
+        return "model tinted {\n" + params +
+               "    let alpha = roughness * roughness\n"
+               "    brdf = lambert(albedo) + microfacet(ggx(alpha), smith_ggx_correlated(alpha), "
+               "schlick(f0))\n}\n";
+    };
+    const std::string written = model(
+        "    /// Its colour.\n    @role(albedo)\n    param albedo: rgb in [0, 1] = (0.5, 0.25, "
+        "0.125)\n"
+        "    @role(reflectance)\n    param f0: rgb in [0, 1] = (0.04, 0.04, 0.04)\n"
+        "    @role(roughness)\n    param roughness: float in [0.05, 1] = 0.5\n");
+    auto list = [&](const std::string& text, std::string* out) {
+        const std::string path = dir + "/tinted.facet";
+        facet::test::writeText(path, text);
+        return runCommand(kFacet + " list " + path, out);
+    };
+    std::string first, second;
+    ASSERT_EQ(list(written, &first), 0) << first;
+    std::string lines;  // the printed declarations, each on a line of its own
+    size_t params = 0;
+    for (size_t at = 0, end; at < first.size(); at = end + 1) {
+        end = first.find('\n', at);
+        if (end == std::string::npos) end = first.size();
+        const std::string line = first.substr(at, end - at);
+        if (line.find("param ") == std::string::npos) continue;
+        lines += line + "\n";
+        ++params;
+    }
+    ASSERT_EQ(params, 3u) << first;
+    EXPECT_NE(lines.find("@role(reflectance) param f0"), std::string::npos) << lines;
+    ASSERT_EQ(list(model(lines), &second), 0) << lines << second;
+    // The same list but for the doc comment, which the printed lines do not carry.
+    const std::string doc = "            Its colour.\n";
+    const size_t d = first.find(doc);
+    ASSERT_NE(d, std::string::npos) << first;
+    EXPECT_EQ(second, first.substr(0, d) + first.substr(d + doc.size()));
+}
+
+}  // namespace
