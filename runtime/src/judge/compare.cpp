@@ -182,8 +182,11 @@ struct BlockFigures {
 //   error that noteRelative drops (no difference, or dominated by a point of the front) or puts
 //   in its small list.
 // The state only grows along a block (the largest |b|, the floor of the largest distances), so a
-// value plain against the block's start is plain where it stands. One branch-free loop that GCC
-// vectorizes, of the same IEEE operations as addValue's.
+// value plain against the block's start is plain where it stands, with one difference that no
+// report shows: a dominated value that the floor grown inside the block would put in the small
+// list is left out of it. Its figure there, diff / F (F the floor at finish, at least |b|), is at
+// most diff / |b|, which its dominating point's figure is not below. One branch-free loop that
+// GCC vectorizes, of the same IEEE operations as addValue's.
 FACET_COMPARE_CLONES __attribute__((noinline)) bool plainBlock(
     size_t m, const double* a, const double* b, const double* allowed, const uint8_t* unstable,
     const BlockState& st, BlockFigures* f) {
