@@ -17,19 +17,5 @@ gtest_discover_tests(facet_check_tests DISCOVERY_MODE PRE_TEST
 # The comparison's vector blocks at each instruction set its target_clones dispatch to (the host
 # picks one at run time): compare.cpp built alone with the ISA fixed, x86-64 baseline (SSE2) and
 # x86-64-v3 (AVX2), against the comparison value by value. AVX-512 here is facet_check_tests.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64"
-   AND NOT FACET_SANITIZE)
-  foreach(isa x86-64 x86-64-v3)
-    string(REPLACE "-" "_" suffix ${isa})
-    set(target facet_compare_${suffix}_tests)
-    add_executable(${target} compare_blocks_test.cpp
-      ${PROJECT_SOURCE_DIR}/runtime/src/judge/compare.cpp)
-    target_link_libraries(${target} PRIVATE facet::generator GTest::gtest_main)
-    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include
-                               ${PROJECT_SOURCE_DIR}/templates/cpp)
-    target_compile_definitions(${target} PRIVATE FACET_COMPARE_NO_CLONES)
-    target_compile_options(${target} PRIVATE -O3 -march=${isa} -ffp-contract=off
-      -fno-trapping-math)
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 30 TEST_PREFIX "${isa}.")
-  endforeach()
-endif()
+facet_add_isa_tests(compare FACET_COMPARE_NO_CLONES compare_blocks_test.cpp
+  ${PROJECT_SOURCE_DIR}/runtime/src/judge/compare.cpp)

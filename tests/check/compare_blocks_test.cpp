@@ -28,15 +28,6 @@ TEST(CompareBlocks, ReportWhatValueByValueReports) {
     std::vector<double> a(n), b(n), allowed(n);
     std::vector<uint8_t> unstable(n), regions(samples);
     std::vector<float> records(samples);
-    auto moved = [](double x, int32_t ulps) {
-        const float f = static_cast<float>(x);
-        int32_t bits;
-        std::memcpy(&bits, &f, 4);
-        bits += ulps;
-        float r;
-        std::memcpy(&r, &bits, 4);
-        return static_cast<double>(r);
-    };
     std::mt19937_64 g(29);
     size_t i = 0;
     while (i < n) {
@@ -49,7 +40,7 @@ TEST(CompareBlocks, ReportWhatValueByValueReports) {
                                           -static_cast<int>((r >> 12) % 100));
             b[i] = (r >> 19) % 5 == 0 ? -mag : mag;
             const int32_t ulps = static_cast<int32_t>((r >> 22) % 4);
-            a[i] = kind == 0 ? b[i] : moved(b[i], (r >> 24) % 2 ? ulps : -ulps);
+            a[i] = kind == 0 ? b[i] : floatUlpsFrom(b[i], (r >> 24) % 2 ? ulps : -ulps);
             allowed[i] = kind == 0 && (r >> 26) % 2 ? 0.0 : 8e-7 * std::fabs(b[i]);
             unstable[i] = kind == 2 || (kind == 3 && (r >> 28) % 3 == 0);
             // The exceptions, about one in 400 values, by quarter of the stream: distances that
@@ -64,16 +55,18 @@ TEST(CompareBlocks, ReportWhatValueByValueReports) {
             const double wide = 1e-3 * std::fabs(b[i]);  // an allowance for what follows
             if (rare == 3) a[i] = -0.0, b[i] = 0.0;
             if (rare == 4 && quarter < 2)
-                a[i] = moved(b[i], 4 + static_cast<int32_t>(i / 300)), allowed[i] = wide;
-            if (rare == 5 && quarter >= 2) a[i] = moved(b[i], 70000 + static_cast<int32_t>(i));
+                a[i] = floatUlpsFrom(b[i], 4 + static_cast<int32_t>(i / 300)), allowed[i] = wide;
+            if (rare == 5 && quarter >= 2)
+                a[i] = floatUlpsFrom(b[i], 70000 + static_cast<int32_t>(i));
             if (rare == 7 && (quarter == 1 || quarter == 2))
-                a[i] = moved(b[i], 8 + static_cast<int32_t>(8 * t)), allowed[i] = wide;
+                a[i] = floatUlpsFrom(b[i], 8 + static_cast<int32_t>(8 * t)), allowed[i] = wide;
             if (rare == 9) {  // unstable, far apart, near 0: in no relative error or histogram
                 b[i] = 1e-20, a[i] = static_cast<double>(1e-6f), allowed[i] = 1, unstable[i] = 1;
             }
             if (quarter < 3) continue;
             if (rare == 10)
-                a[i] = moved(b[i], 2000 + static_cast<int32_t>(i % 5000)), allowed[i] = wide;
+                a[i] = floatUlpsFrom(b[i], 2000 + static_cast<int32_t>(i % 5000)),
+                allowed[i] = wide;
             if (rare == 0) a[i] = std::nan("");
             if (rare == 1) b[i] = INFINITY, a[i] = (r >> 44) % 2 ? INFINITY : 1.0;
             if (rare == 2) allowed[i] = std::nan("");
@@ -84,7 +77,7 @@ TEST(CompareBlocks, ReportWhatValueByValueReports) {
     // The relative error that dominates the last quarter's: 100000 ulps of 4 (past the exact
     // histogram, which it leaves as it was).
     const size_t big = n / 4 * 3;
-    b[big] = 4, a[big] = moved(4, 100000), allowed[big] = 1, unstable[big] = 0;
+    b[big] = 4, a[big] = floatUlpsFrom(4, 100000), allowed[big] = 1, unstable[big] = 0;
     for (size_t s = 0; s < samples; ++s) {
         regions[s] = static_cast<uint8_t>(s % 7);
         records[s] = static_cast<float>(s);

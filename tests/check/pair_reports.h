@@ -19,6 +19,18 @@ inline uint64_t bitsOf(double x) {
     return b;
 }
 
+/// The float `ulps` steps from float(x) in its bits (up for positive ulps on a positive x), as a
+/// double: a float backend's value some roundings away from a reference.
+inline double floatUlpsFrom(double x, int32_t ulps) {
+    const float f = static_cast<float>(x);
+    int32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    bits += ulps;
+    float r;
+    std::memcpy(&r, &bits, sizeof r);
+    return static_cast<double>(r);
+}
+
 inline void expectSameReport(const PairReport& x, const PairReport& y, const std::string& what) {
     EXPECT_EQ(x.key(), y.key()) << what;
     EXPECT_EQ(x.tolerance, y.tolerance) << what;

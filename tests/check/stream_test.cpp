@@ -50,21 +50,13 @@ TEST(Stream, SampleRangesAreSlicesOfTheWholeStream) {
     EXPECT_EQ(generateSampleRange(params, 10, 1, 12, 5).count(), 0u);
 }
 
-// Float one ulp steps from 1: a with `d` ulps above b = 1.
-double ulpsAboveOne(uint64_t d) {
-    uint32_t bits = 0x3f800000u + static_cast<uint32_t>(d);
-    float f;
-    std::memcpy(&f, &bits, 4);
-    return f;
-}
-
 TEST(Stream, P99IsExactBelowTheHistogramsLimitAndAnUpperBoundAbove) {
     // 1000 values with distances 0..999 (a permutation, so order does not matter): the 0-based
     // k-th smallest with k = floor(0.99 * 1000) = 990 is 990.
     std::vector<double> a, b, allowed;
     for (uint64_t i = 0; i < 1000; ++i) {
         uint64_t d = (i * 337) % 1000;
-        a.push_back(ulpsAboveOne(d));
+        a.push_back(floatUlpsFrom(1, static_cast<int32_t>(d)));
         b.push_back(1.0);
         allowed.push_back(1.0);
     }
@@ -82,7 +74,8 @@ TEST(Stream, P99IsExactBelowTheHistogramsLimitAndAnUpperBoundAbove) {
     // the p99 (100000 + 198) is reported as the bucket's top edge, 2^17 - 1, and marked.
     PairAccumulator big(Backend::Cpu, Backend::Reference, "");
     std::vector<double> a2, b2(200, 1.0), al2(200, 1.0);
-    for (uint64_t i = 0; i < 200; ++i) a2.push_back(ulpsAboveOne(100000 + i));
+    for (uint64_t i = 0; i < 200; ++i)
+        a2.push_back(floatUlpsFrom(1, static_cast<int32_t>(100000 + i)));
     big.add(0, 200, a2.data(), b2.data(), al2.data(), nullptr, nullptr, 0, nullptr);
     PairReport rb = big.finish();
     EXPECT_FALSE(rb.p99_exact);
@@ -273,9 +266,9 @@ TEST(Stream, WorstValuesKeepTheirSamplesInputs) {
     std::vector<float> records = {1, 2, 3, 4, 5, 6};
     std::vector<uint8_t> regions = {0, 4, 2};
     std::vector<double> b(9, 1.0), a = b, allowed(9, 1e-3);
-    a[4] = 1.5;                 // sample 1, channel g: over tolerance
-    a[8] = ulpsAboveOne(1000);  // sample 2, channel b: within tolerance, 1000 ulps
-    a[0] = ulpsAboveOne(3);     // sample 0, channel r: 3 ulps
+    a[4] = 1.5;                     // sample 1, channel g: over tolerance
+    a[8] = floatUlpsFrom(1, 1000);  // sample 2, channel b: within tolerance, 1000 ulps
+    a[0] = floatUlpsFrom(1, 3);     // sample 0, channel r: 3 ulps
     PairAccumulator acc(Backend::Vulkan, Backend::Cpu, "");
     acc.add(0, 3, a.data(), b.data(), allowed.data(), nullptr, records.data(), 2, regions.data());
     acc.add(1, 6, a.data() + 3, b.data() + 3, allowed.data() + 3, nullptr, records.data() + 2, 2,
@@ -305,26 +298,17 @@ TEST(Stream, AnySplitOverThreadsReportsWhatOneThreadReports) {
     std::vector<double> a(n), b(n), allowed(n);
     std::vector<uint8_t> unstable(n), regions(samples);
     std::vector<float> records(samples * 2);
-    auto above = [](double x, uint32_t ulps) {
-        const float f = static_cast<float>(x);
-        uint32_t bits;
-        std::memcpy(&bits, &f, 4);
-        bits += ulps;
-        float r;
-        std::memcpy(&r, &bits, 4);
-        return static_cast<double>(r);
-    };
     std::mt19937_64 g(17);
     for (size_t i = 0; i < n; ++i) {
         const uint64_t r = g();
         b[i] = std::ldexp(1.0 + static_cast<double>(r % 1000) / 1000, -static_cast<int>(r % 40));
         const uint32_t ulps = (r >> 20) % 7 == 0 ? static_cast<uint32_t>((r >> 24) % 50) : 0;
-        a[i] = above(b[i], ulps);
+        a[i] = floatUlpsFrom(b[i], static_cast<int32_t>(ulps));
         allowed[i] = ulps == 0 && (r >> 30) % 5 == 0 ? 0.0 : 1e-3 * b[i];  // 0: must be equal
         unstable[i] = (r >> 50) % 13 == 0;
     }
     for (size_t s : {104995u, 105002u, 105009u, 105016u}) {
-        b[s * 3 + 1] = 1, a[s * 3 + 1] = above(1, 60), unstable[s * 3 + 1] = 0;
+        b[s * 3 + 1] = 1, a[s * 3 + 1] = floatUlpsFrom(1, 60), unstable[s * 3 + 1] = 0;
         allowed[s * 3 + 1] = 1;
     }
     a[120000 * 3 + 2] = std::nan("");

@@ -12,18 +12,5 @@ gtest_discover_tests(facet_samples_tests DISCOVERY_TIMEOUT 30)
 # clones are not chosen at run time but by the host, so each is also built alone (no clones, the
 # ISA fixed) and checked against the former generator bit for bit. x86-64 baseline (SSE2) and
 # x86-64-v3 (AVX2) here; the host's (AVX-512 on this machine) is facet_samples_tests above.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64"
-   AND NOT FACET_SANITIZE)
-  foreach(isa x86-64 x86-64-v3)
-    string(REPLACE "-" "_" suffix ${isa})
-    set(target facet_samples_${suffix}_tests)
-    add_executable(${target} samples_fast_test.cpp generate_reference.cpp
-      ${PROJECT_SOURCE_DIR}/runtime/src/samples/generate.cpp)
-    target_link_libraries(${target} PRIVATE facet::generator GTest::gtest_main)
-    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include)
-    target_compile_definitions(${target} PRIVATE FACET_SAMPLES_NO_CLONES)
-    target_compile_options(${target} PRIVATE -O3 -march=${isa} -ffp-contract=off
-      -fno-trapping-math)
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 30 TEST_PREFIX "${isa}.")
-  endforeach()
-endif()
+facet_add_isa_tests(samples FACET_SAMPLES_NO_CLONES samples_fast_test.cpp generate_reference.cpp
+  ${PROJECT_SOURCE_DIR}/runtime/src/samples/generate.cpp)
