@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -316,6 +317,23 @@ struct StandardSetup {
     }
 };
 
+// facet's emitted shader with its input read from a storage buffer, as it was before the
+// uniform texel buffer (templates/glsl/compute.glsl, sweep.glsl): the same operations, only
+// the loads differ, so the two runs of the same runner measure what the binding costs.
+std::string withStorageInput(std::string glsl) {
+    const std::pair<const char*, const char*> decls[] = {
+        {"layout(set = 0, binding = 0) uniform samplerBuffer facet_in;",
+         "layout(std430, set = 0, binding = 0) readonly buffer FacetIn { vec4 facet_in[]; };"},
+        {"layout(set = 0, binding = 0) uniform samplerBuffer facet_ref;",
+         "layout(std430, set = 0, binding = 0) readonly buffer FacetRef { vec4 facet_ref[]; };"}};
+    for (const auto& [from, to] : decls) {
+        const size_t at = glsl.find(from);
+        if (at != std::string::npos) glsl.replace(at, std::strlen(from), to);
+    }
+    return std::regex_replace(
+        glsl, std::regex(R"(texelFetch\((facet_in|facet_ref), int\(([^()]*)\)\))"), "$1[$2]");
+}
+
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0 : v[v.size() / 2];
@@ -359,9 +377,16 @@ void BM_VulkanStandard(benchmark::State& state) {
         return state.SkipWithError(error.c_str());
     auto kernel = vk->createKernel(mod.words, &error, facet::rt::deviceRecordOf(*setup.fn));
     if (!kernel) return state.SkipWithError(error.c_str());
-    std::vector<float> out(n * 3);
+    facet::rt::SpirvModule storage_mod;
+    if (!facet::rt::compileGlsl(withStorageInput(facet::emitGlslCompute(*setup.fn)),
+                                "standard_storage.comp", true, &storage_mod, &error))
+        return state.SkipWithError(error.c_str());
+    auto storage =
+        vk->createKernel(storage_mod.words, &error, facet::rt::deviceRecordOf(*setup.fn));
+    if (!storage) return state.SkipWithError(error.c_str());
+    std::vector<float> out(n * 3), storage_out(n * 3);
 
-    std::vector<double> hd, ht, hc, fd, ft, fu, fl;
+    std::vector<double> hd, ht, hc, fd, ft, fu, fl, sd;
     for (auto _ : state) {
         Clock::time_point t = Clock::now();
         std::memcpy(hand.mapped(0), records.data(), n * 64);
@@ -379,6 +404,11 @@ void BM_VulkanStandard(benchmark::State& state) {
         fd.push_back(stats.gpu_ns * 1e-9);
         fu.push_back(stats.upload_ns * 1e-9);
         fl.push_back(stats.download_ns * 1e-9);
+        if (!vk->run(*storage, s.data.data(), s.stride, storage_out.data(), 3, n, &stats, &error))
+            return state.SkipWithError(error.c_str());
+        sd.push_back(stats.gpu_ns * 1e-9);
+        if (storage_out != out)
+            return state.SkipWithError("the texel and storage inputs give different results");
         benchmark::DoNotOptimize(out.data());
         benchmark::DoNotOptimize(hand_out.data());
     }
@@ -391,13 +421,16 @@ void BM_VulkanStandard(benchmark::State& state) {
     state.counters["columns_vs_vec4_dispatch"] = rate(hc) / rate(hd);
     state.counters["facet_vs_hand_dispatch"] = rate(fd) / rate(hd);
     state.counters["facet_vs_hand_total"] = rate(ft) / rate(ht);
+    state.counters["facet_storage_dispatch_Msps"] = rate(sd);
+    state.counters["texel_vs_storage_dispatch"] = rate(fd) / rate(sd);
     state.counters["facet_upload_ms"] = median(fu) * 1e3;
     state.counters["facet_download_ms"] = median(fl) * 1e3;
 }
 BENCHMARK(BM_VulkanStandard)->Iterations(7)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // Per iteration, on the same 4M sweep samples: the buffer path and the device sweep, with the
-// reference column (facet's own float results, computed once beforehand) and without.
+// reference column (facet's own float results, computed once beforehand) and without; and the
+// sweep with its reference read from a storage buffer (withStorageInput), dispatch only.
 void BM_VulkanSweep(benchmark::State& state) {
     const size_t n = facet::bench::sized(size_t{1} << 22);
     StandardSetup setup(16);
@@ -412,7 +445,9 @@ void BM_VulkanSweep(benchmark::State& state) {
     };
     auto plain = kernelOf(facet::emitGlslCompute(*setup.fn));
     auto sweep = plain ? kernelOf(facet::emitGlslSweep(*setup.fn)) : nullptr;
-    if (!sweep) return state.SkipWithError(error.c_str());
+    auto storage_sweep =
+        sweep ? kernelOf(withStorageInput(facet::emitGlslSweep(*setup.fn))) : nullptr;
+    if (!storage_sweep) return state.SkipWithError(error.c_str());
     const uint64_t seed = 11;
     facet::rt::SampleSet s;
     std::vector<float> ref(n * 3), out(n * 3);
@@ -421,7 +456,7 @@ void BM_VulkanSweep(benchmark::State& state) {
         return state.SkipWithError(error.c_str());
 
     std::vector<double> buf_ref, dev_ref, buf_alone, dev_alone, dev_gpu, plain_gpu, dev_up,
-        dev_gpu_alone;
+        dev_gpu_alone, storage_gpu, storage_gpu_alone;
     for (auto _ : state) {
         for (const bool with_ref : {true, false}) {
             const float* r = with_ref ? ref.data() : nullptr;
@@ -449,9 +484,14 @@ void BM_VulkanSweep(benchmark::State& state) {
                 dev_up.push_back(stats.upload_ns * 1e-9);
             else
                 dev_gpu_alone.push_back(stats.gpu_ns * 1e-9);
-            if (dev.count != host.count || dev.worst_index != host.worst_index ||
-                dev.max_error != host.max_error || dev.nan != host.nan)
-                return state.SkipWithError("the device sweep and the buffer path disagree");
+            facet::rt::SweepStats dev_storage;
+            if (!vk->sweep(*storage_sweep, req, &dev_storage, &stats, &error))
+                return state.SkipWithError(error.c_str());
+            (with_ref ? storage_gpu : storage_gpu_alone).push_back(stats.gpu_ns * 1e-9);
+            for (const facet::rt::SweepStats& d : {dev, dev_storage})
+                if (d.count != host.count || d.worst_index != host.worst_index ||
+                    d.max_error != host.max_error || d.nan != host.nan)
+                    return state.SkipWithError("the device sweep and the buffer path disagree");
         }
     }
     auto rate = [&](const std::vector<double>& v) { return n / median(v) * 1e-6; };
@@ -466,6 +506,9 @@ void BM_VulkanSweep(benchmark::State& state) {
     state.counters["sweep_upload_ms"] = median(dev_up) * 1e3;
     state.counters["sweep_dispatch_ms"] = median(dev_gpu) * 1e3;
     state.counters["sweep_alone_dispatch_ms"] = median(dev_gpu_alone) * 1e3;
+    // The same sweep reading its reference column from a storage buffer (withStorageInput).
+    state.counters["sweep_storage_dispatch_ms"] = median(storage_gpu) * 1e3;
+    state.counters["sweep_storage_alone_dispatch_ms"] = median(storage_gpu_alone) * 1e3;
 }
 BENCHMARK(BM_VulkanSweep)->Iterations(5)->UseRealTime()->Unit(benchmark::kMillisecond);
 

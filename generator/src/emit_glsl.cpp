@@ -210,13 +210,13 @@ std::string recordLane(const RecordLayout& layout, uint32_t k) {
     return "facet_r" + std::to_string(d / 4) + "." + c[d % 4];
 }
 
-// The compute harness's loads: the record's vec4s, then the geometry from them.
+// The compute harness's loads: the record's vec4 texels, then the geometry from them.
 std::string loadRecord(const Function& fn) {
     const uint32_t vec4s = RecordLayout::of(fn).deviceRecordFloats() / 4;
     std::string out;
     for (uint32_t v = 0; v < vec4s; ++v)
-        out += "    vec4 facet_r" + std::to_string(v) + " = facet_in[b + " + std::to_string(v) +
-               "u];\n";
+        out += "    vec4 facet_r" + std::to_string(v) + " = texelFetch(facet_in, int(b + " +
+               std::to_string(v) + "u));\n";
     return out;
 }
 

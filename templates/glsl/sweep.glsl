@@ -6,15 +6,16 @@
 // chunk, invocation l the samples w * 64 * per_invocation + j * 64 + l; it writes two uvec4:
 //   (max relative error bits, its sample index, NaN count, Inf count)
 //   (negative count, largest finite |f| bits, samples evaluated, 0)
-// A lane's relative error is |f - r| / max(|r|, floor) against the reference column r (three
-// floats per sample, packed: a plain copy of the caller's column), for finite f and r; the
+// A lane's relative error is |f - r| / max(|r|, floor) against the reference column r (the
+// caller's rgb per sample, padded to one vec4 texel on upload: a uniform texel buffer, the
+// runner's R32G32B32A32_SFLOAT view), for finite f and r; the
 // largest wins, ties to the lower index; -1 with index 0xffffffff when nothing was compared.
 // Counts are of samples (a NaN in any lane, ...).
 // With FACET_SWEEP_RECORDS the harness writes the generated records instead (the tests'
 // comparison with the CPU's stream): out_stride floats (a multiple of 4) per sample.
 {{MODE}}layout(local_size_x = 64) in;
 
-layout(std430, set = 0, binding = 0) readonly buffer FacetRef { float facet_ref[]; };
+layout(set = 0, binding = 0) uniform samplerBuffer facet_ref;
 layout(std430, set = 0, binding = 1) writeonly buffer FacetOut { uvec4 facet_out[]; };
 layout(push_constant) uniform FacetPush {
     uint count;           // samples in this chunk
@@ -91,7 +92,7 @@ void main() {
         bvec3 finite_f = lessThanEqual(abs(f), vec3(facet_sweep_float_max));
         largest = max(largest, max3(mix(vec3(0.0), abs(f), finite_f)));
         if (facet_push.has_reference != 0u) {  // a branch: no load past a 16-byte dummy buffer
-            vec3 r = vec3(facet_ref[3u * s], facet_ref[3u * s + 1u], facet_ref[3u * s + 2u]);
+            vec3 r = texelFetch(facet_ref, int(s)).xyz;
             precise vec3 e = abs(f - r) / max(abs(r), vec3(facet_push.floor));
             // Lanes with a non-finite f or r, or an error of 0 / 0, are left out (as -1).
             vec3 kept = mix(vec3(-1.0), e, greaterThanEqual(e, vec3(0.0)));

@@ -29,10 +29,10 @@ VulkanOptions withValidation() {
 constexpr size_t kInStride = 3;
 constexpr size_t kOutStride = 2;
 
-std::vector<uint32_t> sqrtKernelSpirv() {
+std::vector<uint32_t> sqrtKernelSpirv(const char* source = test::kSqrtKernel) {
     SpirvModule module;
     std::string error;
-    EXPECT_TRUE(compileGlsl(test::kSqrtKernel, "kernel.comp", true, &module, &error)) << error;
+    EXPECT_TRUE(compileGlsl(source, "kernel.comp", true, &module, &error)) << error;
     return module.words;
 }
 
@@ -50,13 +50,15 @@ uint32_t bits(float value) {
     return word;
 }
 
-// Runs kSqrtKernel over `count` samples and checks every output bit for bit. The kernel also
-// writes its invocation index, which is relative to the chunk of `chunk` samples.
-void runAndCompare(const VulkanOptions& options, size_t count, size_t chunk, size_t min_chunks) {
+// Runs kernel `source` (kSqrtKernel or one of its texel forms) over `count` samples and checks
+// every output bit for bit. The kernel also writes its invocation index, which is relative to
+// the chunk of `chunk` samples.
+void runAndCompare(const VulkanOptions& options, size_t count, size_t chunk, size_t min_chunks,
+                   const char* source = test::kSqrtKernel) {
     std::string error;
     auto context = VulkanContext::create(options, &error);
     ASSERT_TRUE(context) << error;
-    auto kernel = context->createKernel(sqrtKernelSpirv(), &error);
+    auto kernel = context->createKernel(sqrtKernelSpirv(source), &error);
     ASSERT_TRUE(kernel) << error;
     const std::vector<float> in = randomInputs(count);
     std::vector<float> out(count * kOutStride, -1.0f);
@@ -140,6 +142,62 @@ TEST(Vulkan, SplitsIntoChunks) {
     // bytes, RecordLayout::deviceFloats), and the chunk is 64 KiB of those.
     options.max_chunk_bytes = 64 * 1024;
     runAndCompare(options, 20000, 64 * 1024 / 16, 5);
+}
+
+// A uniform texel buffer at binding 0 (what facet's kernels read): createKernel reads the
+// binding from the module and the run binds the records' vec4 view; the same bits.
+TEST(Vulkan, TexelBufferInputMatchesCpuBitForBit) {
+    VulkanOptions options = withValidation();
+    runAndCompare(options, 1000, 1000, 1, test::kSqrtTexelKernel);
+    runAndCompare(options, 1000, 1000, 1, test::kSqrtTextureBufferKernel);
+    options.max_chunk_bytes = 64 * 1024;
+    runAndCompare(options, 20000, 64 * 1024 / 16, 5, test::kSqrtTexelKernel);
+}
+
+// Kernels of both bindings, in turns, on one context and its one pair of buffers.
+TEST(Vulkan, StorageAndTexelKernelsShareAContext) {
+    std::string error;
+    auto context = VulkanContext::create(withValidation(), &error);
+    ASSERT_TRUE(context) << error;
+    auto storage = context->createKernel(sqrtKernelSpirv(), &error);
+    auto texels = context->createKernel(sqrtKernelSpirv(test::kSqrtTexelKernel), &error);
+    ASSERT_TRUE(storage && texels) << error;
+    for (size_t count : {300, 5000, 700}) {  // the buffers grow on the second
+        const std::vector<float> in = randomInputs(count);
+        std::vector<float> a(count * kOutStride, -1.0f), b(count * kOutStride, -2.0f);
+        ASSERT_TRUE(context->run(*storage, in.data(), kInStride, a.data(), kOutStride, count,
+                                 nullptr, &error))
+            << error;
+        ASSERT_TRUE(context->run(*texels, in.data(), kInStride, b.data(), kOutStride, count,
+                                 nullptr, &error))
+            << error;
+        for (size_t i = 0; i < count; ++i) {
+            const float* s = &in[i * kInStride];
+            ASSERT_EQ(bits(a[i * kOutStride]), bits(test::sqrtKernelCpu(s[0], s[1], s[2])))
+                << "storage, sample " << i << " of " << count;
+            ASSERT_EQ(bits(b[i * kOutStride]), bits(a[i * kOutStride]))
+                << "texels, sample " << i << " of " << count;
+        }
+    }
+    for (const std::string& message : context->validationMessages()) ADD_FAILURE() << message;
+}
+
+// An image the runner cannot bind at binding 0 (a storage image) is refused with what it
+// accepts, before any pipeline is made.
+TEST(Vulkan, AnImageAtBindingZeroIsRefused) {
+    const char* source = R"(#version 450
+layout(local_size_x = 64) in;
+layout(set = 0, binding = 0, rgba32f) readonly uniform imageBuffer inputs;
+layout(std430, set = 0, binding = 1) writeonly buffer Out { vec4 data[]; } outputs;
+void main() { outputs.data[gl_GlobalInvocationID.x] = imageLoad(inputs, 0); }
+)";
+    std::string error;
+    auto context = VulkanContext::create({}, &error);
+    ASSERT_TRUE(context) << error;
+    EXPECT_FALSE(context->createKernel(sqrtKernelSpirv(source), &error));
+    EXPECT_NE(error.find("binding 0 must be a storage buffer or a uniform samplerBuffer"),
+              std::string::npos)
+        << error;
 }
 
 TEST(Vulkan, LargeRunOnDeviceLimits) {

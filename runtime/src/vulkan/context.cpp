@@ -77,6 +77,7 @@ void readLimits(VulkanContext::Impl* context) {
     out.max_memory_allocation_size = maintenance3.maxMemoryAllocationSize;
     out.max_compute_work_group_count_x = limits.maxComputeWorkGroupCount[0];
     out.max_compute_work_group_size_x = limits.maxComputeWorkGroupSize[0];
+    out.max_texel_buffer_elements = limits.maxTexelBufferElements;
     out.timestamp_period_ns = limits.timestampPeriod;
     out.timestamps = out.timestamp_valid_bits > 0 && limits.timestampPeriod > 0;
     context->fn.vkGetPhysicalDeviceMemoryProperties(context->physical, &context->memory);
@@ -166,8 +167,10 @@ VulkanContext::Impl::~Impl() {
         if (fence) fn.vkDestroyFence(device, fence, nullptr);
         if (command_pool) fn.vkDestroyCommandPool(device, command_pool, nullptr);
         if (descriptor_pool) fn.vkDestroyDescriptorPool(device, descriptor_pool, nullptr);
-        if (pipeline_layout) fn.vkDestroyPipelineLayout(device, pipeline_layout, nullptr);
-        if (set_layout) fn.vkDestroyDescriptorSetLayout(device, set_layout, nullptr);
+        for (size_t k = 0; k < kInputBindings; ++k) {
+            if (pipeline_layout[k]) fn.vkDestroyPipelineLayout(device, pipeline_layout[k], nullptr);
+            if (set_layout[k]) fn.vkDestroyDescriptorSetLayout(device, set_layout[k], nullptr);
+        }
         fn.vkDestroyDevice(device, nullptr);
     }
     if (messenger) fn.vkDestroyDebugUtilsMessengerEXT(instance, messenger, nullptr);

@@ -13,6 +13,15 @@ namespace facet::rt {
 
 struct RunBuffers;  // run.cpp: the runs' mapped buffers, reused
 
+// How a kernel's binding 0 is declared (createKernel reads it from the module): a storage
+// buffer, or a uniform texel buffer (`uniform samplerBuffer`), read through the runner's
+// R32G32B32A32_SFLOAT view of the input buffer. lavapipe reads the texels about twice as fast:
+// it loads a storage buffer lane by lane, a branch per lane, and a texel buffer by a gather
+// (facet's own kernels read texels; bench/vulkan_bench.cpp measures both). Binding 1, the
+// output, is a storage buffer either way.
+enum class InputBinding { StorageBuffer, TexelBuffer };
+inline constexpr size_t kInputBindings = 2;
+
 struct VulkanContext::Impl {
     Impl() = default;
     ~Impl();  // destroys whatever was created, in reverse order; safe on a partial context
@@ -35,10 +44,11 @@ struct VulkanContext::Impl {
     uint32_t queue_family = 0;
 
     // Shared by every kernel and every run (a context runs one thing at a time).
-    VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
-    VkPipelineLayout pipeline_layout = VK_NULL_HANDLE;
+    VkDescriptorSetLayout set_layout[kInputBindings] = {};  // by InputBinding
+    VkPipelineLayout pipeline_layout[kInputBindings] = {};
     VkDescriptorPool descriptor_pool = VK_NULL_HANDLE;
-    VkDescriptorSet descriptor_set = VK_NULL_HANDLE;
+    VkDescriptorSet descriptor_set[kInputBindings] =
+        {};  // by InputBinding, written with the buffers
     VkCommandPool command_pool = VK_NULL_HANDLE;
     VkCommandBuffer command_buffer = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
@@ -55,6 +65,7 @@ struct Kernel::Impl {
     VkShaderModule module = VK_NULL_HANDLE;
     VkPipeline pipeline = VK_NULL_HANDLE;
     KernelRecord record;  // the host floats its device record leaves out
+    InputBinding input = InputBinding::StorageBuffer;
 };
 
 // Creates the objects shared by kernels and runs (layouts, pools, fence, query pool).

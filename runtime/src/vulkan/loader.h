@@ -37,6 +37,8 @@ namespace facet::rt::vk {
     X(vkDeviceWaitIdle)               \
     X(vkCreateBuffer)                 \
     X(vkDestroyBuffer)                \
+    X(vkCreateBufferView)             \
+    X(vkDestroyBufferView)            \
     X(vkGetBufferMemoryRequirements)  \
     X(vkAllocateMemory)               \
     X(vkFreeMemory)                   \

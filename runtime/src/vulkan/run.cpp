@@ -37,7 +37,7 @@ class MappedBuffer {
         VkBufferCreateInfo info{};
         info.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
         info.size = size;
-        info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+        info.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT;
         info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
         if (!check(c_.fn.vkCreateBuffer(c_.device, &info, nullptr, &buffer_), "vkCreateBuffer",
                    error)) {
@@ -137,32 +137,32 @@ uint64_t bufferRange(const VulkanContext::Impl& c) {
     return range;
 }
 
-size_t chunkSamples(const VulkanContext::Impl& c, size_t in_bytes, size_t out_bytes, size_t count) {
+// The bytes of one texel of the runner's view of the input (R32G32B32A32_SFLOAT).
+constexpr size_t kTexelBytes = 4 * sizeof(float);
+
+// The most input bytes one chunk may bind for `kernel`: the buffer range, and for a texel
+// buffer the texels a view may hold.
+uint64_t inputRange(const VulkanContext::Impl& c, const Kernel& kernel) {
+    const uint64_t range = bufferRange(c);
+    if (kernel.impl().input == InputBinding::StorageBuffer) return range;
+    return std::min<uint64_t>(range, c.limits.max_texel_buffer_elements * kTexelBytes);
+}
+
+size_t chunkSamples(const VulkanContext::Impl& c, uint64_t in_range, size_t in_bytes,
+                    size_t out_bytes, size_t count) {
     const uint64_t range = bufferRange(c);
     uint64_t samples = uint64_t{c.limits.max_compute_work_group_count_x} * kWorkgroupSize;
     samples = std::min<uint64_t>(samples, std::numeric_limits<uint32_t>::max() / 2);
-    if (in_bytes) samples = std::min<uint64_t>(samples, range / in_bytes);
+    if (in_bytes) samples = std::min<uint64_t>(samples, in_range / in_bytes);
     samples = std::min<uint64_t>(samples, range / out_bytes);
     return static_cast<size_t>(std::min<uint64_t>(samples, count));
 }
 
-void writeDescriptors(const VulkanContext::Impl& c, const MappedBuffer& in,
-                      const MappedBuffer& out) {
-    VkDescriptorBufferInfo buffers[2] = {{in.buffer(), 0, in.size()},
-                                         {out.buffer(), 0, out.size()}};
-    VkWriteDescriptorSet write{};
-    write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    write.dstSet = c.descriptor_set;
-    write.dstBinding = 0;
-    write.descriptorCount = 2;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    write.pBufferInfo = buffers;
-    c.fn.vkUpdateDescriptorSets(c.device, 1, &write, 0, nullptr);
-}
-
 // Records one dispatch of `groups` workgroups with `words` push constant words.
-bool record(const VulkanContext::Impl& c, VkPipeline pipeline, const uint32_t* push, uint32_t words,
-            uint32_t groups) {
+bool record(const VulkanContext::Impl& c, const Kernel& kernel, const uint32_t* push,
+            uint32_t words, uint32_t groups) {
+    const size_t input = static_cast<size_t>(kernel.impl().input);
+    const VkPipelineLayout layout = c.pipeline_layout[input];
     const vk::Functions& fn = c.fn;
     VkCommandBuffer cmd = c.command_buffer;
     VkCommandBufferBeginInfo begin{};
@@ -171,11 +171,11 @@ bool record(const VulkanContext::Impl& c, VkPipeline pipeline, const uint32_t* p
     if (fn.vkResetCommandBuffer(cmd, 0) != VK_SUCCESS) return false;
     if (fn.vkBeginCommandBuffer(cmd, &begin) != VK_SUCCESS) return false;
     if (c.query_pool) fn.vkCmdResetQueryPool(cmd, c.query_pool, 0, 2);
-    fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
-    fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, c.pipeline_layout, 0, 1,
-                               &c.descriptor_set, 0, nullptr);
-    fn.vkCmdPushConstants(cmd, c.pipeline_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0,
-                          words * sizeof(uint32_t), push);
+    fn.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, kernel.impl().pipeline);
+    fn.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1,
+                               &c.descriptor_set[input], 0, nullptr);
+    fn.vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, words * sizeof(uint32_t),
+                          push);
     if (c.query_pool)
         fn.vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, c.query_pool, 0);
     fn.vkCmdDispatch(cmd, groups, 1, 1);
@@ -222,8 +222,62 @@ bool submitAndWait(const VulkanContext::Impl& c, double* gpu_ns, std::string* er
 // every chunk that fits them (created once, pre-touched): no allocation, mapping or page fault
 // per run.
 struct RunBuffers {
-    explicit RunBuffers(const VulkanContext::Impl& c) : in(c), out(c) {}
+    explicit RunBuffers(const VulkanContext::Impl& c) : c(c), in(c), out(c) {}
+    ~RunBuffers() {
+        if (view) c.fn.vkDestroyBufferView(c.device, view, nullptr);
+    }
+    RunBuffers(const RunBuffers&) = delete;
+    RunBuffers& operator=(const RunBuffers&) = delete;
+
+    // The texel view of `in` (R32G32B32A32_SFLOAT, over as much of it as a view may hold, from
+    // offset 0, where every chunk's input starts), then both descriptor sets.
+    bool createView(std::string* error) {
+        VkBufferViewCreateInfo info{};
+        info.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO;
+        info.buffer = in.buffer();
+        info.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+        info.range =
+            std::min<uint64_t>(in.size(), c.limits.max_texel_buffer_elements * kTexelBytes) /
+            kTexelBytes * kTexelBytes;
+        if (!check(c.fn.vkCreateBufferView(c.device, &info, nullptr, &view), "vkCreateBufferView",
+                   error)) {
+            view = VK_NULL_HANDLE;
+            return false;
+        }
+        writeDescriptors();
+        return true;
+    }
+
+    const VulkanContext::Impl& c;
     MappedBuffer in, out;
+    VkBufferView view = VK_NULL_HANDLE;
+
+  private:
+    // Each InputBinding's set: binding 0 the input (the buffer, or its texel view), binding 1
+    // the output.
+    void writeDescriptors() const {
+        const VkDescriptorBufferInfo input{in.buffer(), 0, in.size()};
+        const VkDescriptorBufferInfo output{out.buffer(), 0, out.size()};
+        VkWriteDescriptorSet writes[2 * kInputBindings]{};
+        for (size_t k = 0; k < kInputBindings; ++k) {
+            VkWriteDescriptorSet* w = &writes[2 * k];
+            for (uint32_t b = 0; b < 2; ++b) {
+                w[b].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+                w[b].dstSet = c.descriptor_set[k];
+                w[b].dstBinding = b;
+                w[b].descriptorCount = 1;
+                w[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            }
+            w[0].pBufferInfo = &input;
+            w[1].pBufferInfo = &output;
+            if (static_cast<InputBinding>(k) == InputBinding::TexelBuffer) {
+                w[0].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+                w[0].pBufferInfo = nullptr;
+                w[0].pTexelBufferView = &view;
+            }
+        }
+        c.fn.vkUpdateDescriptorSets(c.device, 2 * kInputBindings, writes, 0, nullptr);
+    }
 };
 
 namespace {
@@ -239,10 +293,9 @@ bool ensureBuffers(VulkanContext::Impl& c, VkDeviceSize in, VkDeviceSize out, st
     c.buffers.reset();  // the old pair goes first: the two never coexist
     auto fresh = std::make_shared<RunBuffers>(c);
     if (!fresh->in.create(std::max(want_in, have_in), false, error) ||
-        !fresh->out.create(std::max(want_out, have_out), true, error))
+        !fresh->out.create(std::max(want_out, have_out), true, error) || !fresh->createView(error))
         return false;
     c.buffers = std::move(fresh);
-    writeDescriptors(c, c.buffers->in, c.buffers->out);
     return true;
 }
 
@@ -347,7 +400,7 @@ bool dispatchOnce(const VulkanContext::Impl& c, const Kernel& kernel, const uint
                   uint32_t words, uint32_t groups, const char* what, RunStats* local,
                   std::string* error) {
     const Clock::time_point start = Clock::now();
-    if (!record(c, kernel.impl().pipeline, push, words, groups)) {
+    if (!record(c, kernel, push, words, groups)) {
         setError(error, std::string(what) + ": recording the command buffer failed");
         return false;
     }
@@ -384,7 +437,7 @@ bool VulkanContext::run(const Kernel& kernel, const float* in, size_t in_stride,
     const size_t dev_out = deviceStride(out_stride);
     const size_t in_bytes = dev_in * sizeof(float);
     const size_t out_bytes = dev_out * sizeof(float);
-    const size_t per_chunk = chunkSamples(c, in_bytes, out_bytes, count);
+    const size_t per_chunk = chunkSamples(c, inputRange(c, kernel), in_bytes, out_bytes, count);
     if (per_chunk == 0) {
         setError(error, "run: one sample (" + std::to_string(std::max(in_bytes, out_bytes)) +
                             " bytes) exceeds the device's buffer range");
@@ -431,6 +484,10 @@ namespace {
 // (bench/vulkan_bench.cpp, BM_VulkanSweep).
 constexpr uint32_t kSweepPerInvocation = 256;
 constexpr size_t kSweepGroupBytes = 32;  // two uvec4 per workgroup (templates/glsl/sweep.glsl)
+// A sample of the reference column on the device: its rgb as one vec4 texel. As texels, a vec4
+// per sample read in 28 ms of `standard`'s 4M-sample sweep, three packed floats (three texels
+// of a float view) in 71 ms, and from a storage buffer a vec4 in 76 (BM_VulkanSweep).
+constexpr size_t kSweepRefBytes = 4 * sizeof(float);
 
 // The push constants of a sweep kernel (FacetPush of templates/glsl/sweep.glsl).
 struct SweepPush {
@@ -477,15 +534,15 @@ bool VulkanContext::sweep(const Kernel& kernel, const SweepRequest& request, Swe
     const uint64_t range = bufferRange(c);
     uint64_t per_chunk = uint64_t{c.limits.max_compute_work_group_count_x} * per_group;
     per_chunk = std::min<uint64_t>(per_chunk, range / kSweepGroupBytes * per_group);
-    if (has_ref) per_chunk = std::min<uint64_t>(per_chunk, range / (3 * sizeof(float)));
+    if (has_ref) per_chunk = std::min<uint64_t>(per_chunk, inputRange(c, kernel) / kSweepRefBytes);
     per_chunk = std::min<uint64_t>(per_chunk, request.count);
     if (per_chunk == 0) {
         setError(error, "sweep: one sample exceeds the device's buffer range");
         return false;
     }
     const size_t groups_max = groupsFor(per_chunk, per_group);
-    if (!ensureBuffers(c, has_ref ? per_chunk * 3 * sizeof(float) : 0,
-                       groups_max * kSweepGroupBytes, error))
+    if (!ensureBuffers(c, has_ref ? per_chunk * kSweepRefBytes : 0, groups_max * kSweepGroupBytes,
+                       error))
         return false;
     const MappedBuffer& in_buffer = c.buffers->in;
     const MappedBuffer& out_buffer = c.buffers->out;
@@ -494,7 +551,7 @@ bool VulkanContext::sweep(const Kernel& kernel, const SweepRequest& request, Swe
         const uint32_t groups = groupsFor(n, per_group);
         Clock::time_point start = Clock::now();
         if (has_ref) {
-            copyRecordsOnEveryCore(static_cast<float*>(in_buffer.data()), 3,
+            copyRecordsOnEveryCore(static_cast<float*>(in_buffer.data()), kSweepRefBytes / 4,
                                    request.reference + done * 3, 3, n, KernelRecord{});
             in_buffer.flush();
         }
@@ -533,7 +590,7 @@ bool VulkanContext::sweepRecords(const Kernel& kernel, const SweepRequest& reque
         return false;
     }
     const size_t dev = deviceStride(stride);
-    const size_t per_chunk = chunkSamples(c, 0, dev * sizeof(float), request.count);
+    const size_t per_chunk = chunkSamples(c, 0, 0, dev * sizeof(float), request.count);
     if (per_chunk == 0 || !ensureBuffers(c, 0, per_chunk * dev * sizeof(float), error)) {
         if (per_chunk == 0) setError(error, "sweepRecords: one record exceeds the buffer range");
         return false;

@@ -4,11 +4,14 @@
 // Record layout (floats): N.xyz L.xyz V.xyz, T.xyz where the model reads T, then each
 // parameter's lanes in order, padded to whole vec4s (in_stride, in floats, a multiple of 4:
 // RecordLayout::deviceRecordFloats; the runner leaves T out on upload, KernelRecord);
-// the result is one vec4 (rgb, then 0) every out_stride floats (a multiple of 4). Whole-vec4
-// loads and stores are what lavapipe reads and writes fastest (bench/vulkan_bench.cpp).
+// the result is one vec4 (rgb, then 0) every out_stride floats (a multiple of 4). The records
+// are read as vec4 texels of a uniform texel buffer (the runner's R32G32B32A32_SFLOAT view of
+// them: the same bits), which lavapipe reads about twice as fast as a storage buffer: it loads
+// a storage buffer lane by lane, a branch per lane, and a texel buffer by one gather
+// (bench/vulkan_bench.cpp). The results are whole vec4s of a storage buffer.
 layout(local_size_x = 64) in;
 
-layout(std430, set = 0, binding = 0) readonly buffer FacetIn { vec4 facet_in[]; };
+layout(set = 0, binding = 0) uniform samplerBuffer facet_in;
 layout(std430, set = 0, binding = 1) writeonly buffer FacetOut { vec4 facet_out[]; };
 layout(push_constant) uniform FacetPush {
     uint count;
@@ -101,11 +104,11 @@ vec3 facet_plastic(FacetGeometry g, vec3 albedo, float roughness) {
 void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= facet_push.count) return;
-    uint b = i * (facet_push.in_stride / 4u);
-    vec4 facet_r0 = facet_in[b + 0u];
-    vec4 facet_r1 = facet_in[b + 1u];
-    vec4 facet_r2 = facet_in[b + 2u];
-    vec4 facet_r3 = facet_in[b + 3u];
+    uint b = i * (facet_push.in_stride / 4u);  // the record's first texel
+    vec4 facet_r0 = texelFetch(facet_in, int(b + 0u));
+    vec4 facet_r1 = texelFetch(facet_in, int(b + 1u));
+    vec4 facet_r2 = texelFetch(facet_in, int(b + 2u));
+    vec4 facet_r3 = texelFetch(facet_in, int(b + 3u));
     FacetGeometry g;
     g.N = vec3(facet_r0.x, facet_r0.y, facet_r0.z);
     g.L = vec3(facet_r0.w, facet_r1.x, facet_r1.y);

@@ -1,11 +1,17 @@
 // Vulkan compute runner: picks a device (Mesa lavapipe unless told otherwise), builds compute
 // pipelines from SPIR-V and runs them over buffers of float samples.
 //
-// Shader interface (what the generator emits; see tests/runtime for an example):
+// Shader interface (what the generator emits; see tests/runtime for examples):
 //   layout(local_size_x = 64) in;
-//   layout(std430, set = 0, binding = 0) readonly buffer  In  { vec4 data[]; };  (or float[])
+//   layout(set = 0, binding = 0) uniform samplerBuffer in_texels;  (facet's kernels), or
+//   layout(std430, set = 0, binding = 0) readonly buffer In { vec4 data[]; };  (or float[])
 //   layout(std430, set = 0, binding = 1) writeonly buffer Out { vec4 data[]; };
 //   layout(push_constant) uniform Params { uint count; uint in_stride; uint out_stride; };
+// createKernel reads from the module which of the two binding 0 is. A uniform texel buffer
+// (samplerBuffer, or a textureBuffer) is bound through an R32G32B32A32_SFLOAT view of the
+// input: texel t is floats [4t, 4t + 4), the same bits as the buffer's. lavapipe reads it about
+// twice as fast as a storage buffer (bench/vulkan_bench.cpp: texel_vs_storage_dispatch). Any
+// other image at binding 0 is refused.
 // On the device every record is padded to whole vec4s (RecordLayout::deviceFloats), after
 // leaving out the kernel's gap (KernelRecord: a model's T where it does not read it): the
 // pushed strides are the device's, in floats, multiples of 4. Invocation i < count reads
@@ -59,7 +65,8 @@ struct DeviceLimits {
     uint64_t max_memory_allocation_size = 0;
     uint32_t max_compute_work_group_count_x = 0;
     uint32_t max_compute_work_group_size_x = 0;
-    bool timestamps = false;  // the compute queue has timestampValidBits > 0
+    uint64_t max_texel_buffer_elements = 0;  // texels one uniform texel buffer view may hold
+    bool timestamps = false;                 // the compute queue has timestampValidBits > 0
     uint32_t timestamp_valid_bits = 0;
     double timestamp_period_ns = 0;  // nanoseconds per timestamp tick
 };
@@ -116,7 +123,8 @@ class VulkanContext {
     size_t validationMessageCount() const;
     void clearValidationMessages();
 
-    // A compute pipeline following the interface above. Null with *error on failure.
+    // A compute pipeline following the interface above (binding 0 read from the module). Null
+    // with *error on failure.
     std::unique_ptr<Kernel> createKernel(const std::vector<uint32_t>& spirv, std::string* error,
                                          KernelRecord record = {});
 
