@@ -170,13 +170,13 @@ std::string propExpr(const Names& nm, uint32_t k, const std::string& t) {
         case Op::Sqrt:
             return "spreadSqrt(" + x + ", " + ea + ", " + r + ")";
         case Op::Exp:
-            return "spread1(expD, " + x + ", " + ea + ", " + r + ")";
+            return "spreadExp(" + x + ", " + ea + ", " + r + ")";
         case Op::Exp2:
-            return "spread1(exp2D, " + x + ", " + ea + ", " + r + ")";
+            return "spreadExp2(" + x + ", " + ea + ", " + r + ")";
         case Op::Log:
-            return "spread1(logD, " + x + ", " + ea + ", " + r + ")";
+            return "spreadLog(" + x + ", " + ea + ", " + r + ")";
         case Op::Log2:
-            return "spread1(log2D, " + x + ", " + ea + ", " + r + ")";
+            return "spreadLog2(" + x + ", " + ea + ", " + r + ")";
         case Op::Erf:
             return "spread1(erfD, " + x + ", " + ea + ", " + r + ")";
         case Op::Pow:

@@ -195,6 +195,70 @@ TEST(Bounds, QuotientTimesFactorAddsRelativeErrors) {
     }
 }
 
+// The closed-form spreads of exp, exp2, log, log2 and pow with an exact exponent
+// (facet_bounds.h, each derived in its comment) against the exact spread over [x - ea, x + ea]:
+// the larger distance of f at the interval's two ends from f(x) (each f is monotone there),
+// computed here in long double from the C library's expl, exp2l, logl, log2l and powl. They
+// must never be below it (they are bounds), and above it by no more than the second order
+// their derivations drop: with ea (exp, exp2) or ea / x (log, log2), and |y - 1| ea / x (pow),
+// at most 1e-3 here, within 0.25 %. The long double spread itself is good to about 1e-10
+// relative here, far inside both margins. Where a closed form's conditions fail (a wide
+// interval, a value or a bound that underflows) the bound is the corners', bit for bit.
+TEST(Bounds, ClosedFormSpreadsBoundTheExactSpreadToSecondOrder) {
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> unit(0, 1);
+    auto spread = [](long double (*f)(long double), long double x, long double ea) {
+        const long double r = f(x);
+        return std::max(std::fabs(f(x - ea) - r), std::fabs(f(x + ea) - r));
+    };
+    // Below 2^-1000 the closed forms give way to the corners (their bound would be subnormal),
+    // which this test does not judge.
+    auto expect = [](double bound, long double exact, const char* what, double x, double ea) {
+        if (exact < 0x1p-1000L) return;
+        ASSERT_GE(bound, static_cast<double>(exact) * (1 - 1e-9))
+            << what << " x " << x << " ea " << ea;
+        ASSERT_LE(bound, static_cast<double>(exact) * 1.0025) << what << " x " << x << " ea " << ea;
+    };
+    for (int trial = 0; trial < 20000; ++trial) {
+        // exp and exp2 at x in [-60, 60], ea in [1e-7, 1e-3]
+        const double xe = -60 + 120 * unit(rng), ee = std::pow(10.0, -7 + 4 * unit(rng));
+        expect(errb::spreadExp(xe, ee, std::exp(xe)),
+               spread([](long double v) { return expl(v); }, xe, ee), "exp", xe, ee);
+        expect(errb::spreadExp2(xe, ee, std::exp2(xe)),
+               spread([](long double v) { return exp2l(v); }, xe, ee), "exp2", xe, ee);
+        // log and log2 at x in 2^[-30, 30], ea / x in [1e-7, 1e-3]
+        const double xl = std::ldexp(1 + unit(rng), static_cast<int>(60 * unit(rng)) - 30);
+        const double el = xl * std::pow(10.0, -7 + 4 * unit(rng));
+        expect(errb::spreadLog(xl, el, std::log(xl)),
+               spread([](long double v) { return logl(v); }, xl, el), "log", xl, el);
+        expect(errb::spreadLog2(xl, el, std::log2(xl)),
+               spread([](long double v) { return log2l(v); }, xl, el), "log2", xl, el);
+        // pow(x, y) at x in (0, 1] (a cosine to a shininess), y in [-40, 4000], exact; the
+        // interval so that |y - 1| ea / x is in [1e-7, 1e-3]
+        const double xp = 1e-3 + (1 - 1e-3) * unit(rng), y = std::floor(-40 + 4040 * unit(rng));
+        const double ep = xp * std::pow(10.0, -7 + 4 * unit(rng)) / std::max(std::fabs(y - 1), 1.0);
+        const long double lx = xp, le = ep, rp = powl(lx, y);
+        const long double exact_pow =
+            std::max(std::fabs(powl(lx - le, y) - rp), std::fabs(powl(lx + le, y) - rp));
+        if (y == 0) {
+            EXPECT_EQ(errb::propPow(xp, y, ep, 0.0, std::pow(xp, y)), 0.0);
+            continue;
+        }
+        expect(errb::propPow(xp, y, ep, 0.0, std::pow(xp, y)), exact_pow, "pow", xp, ep);
+    }
+    // Outside the conditions: the corners.
+    EXPECT_EQ(errb::spreadExp(-800, 1e-3, std::exp(-800.0)),
+              errb::spread1(errb::expD, -800, 1e-3, std::exp(-800.0)));  // r underflows
+    EXPECT_EQ(errb::spreadExp(3, 0.7, std::exp(3.0)),
+              errb::spread1(errb::expD, 3, 0.7, std::exp(3.0)));
+    EXPECT_EQ(errb::spreadLog(1e-3, 6e-4, std::log(1e-3)),
+              errb::spread1(errb::logD, 1e-3, 6e-4, std::log(1e-3)));  // ea > x / 2
+    const double r = std::pow(0.5, 1000.0);  // |y - 1| ea / (x - ea) = 2 > 1/2
+    EXPECT_EQ(
+        errb::propPow(0.5, 1000, 1e-3, 0.0, r),
+        std::max(std::fabs(std::pow(0.499, 1000.0) - r), std::fabs(std::pow(0.501, 1000.0) - r)));
+}
+
 // ---- (2) the Checker rejects an error just above its allowance ---------------------------
 
 struct StdLib {

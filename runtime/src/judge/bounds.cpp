@@ -150,16 +150,16 @@ void evaluateWithBounds(const Function& fn, const float* record,
                     prop = errb::spreadSqrt(x, ea, r);
                     break;
                 case Op::Exp:
-                    prop = errb::spread1(errb::expD, x, ea, r);
+                    prop = errb::spreadExp(x, ea, r);
                     break;
                 case Op::Exp2:
-                    prop = errb::spread1(errb::exp2D, x, ea, r);
+                    prop = errb::spreadExp2(x, ea, r);
                     break;
                 case Op::Log:
-                    prop = errb::spread1(errb::logD, x, ea, r);
+                    prop = errb::spreadLog(x, ea, r);
                     break;
                 case Op::Log2:
-                    prop = errb::spread1(errb::log2D, x, ea, r);
+                    prop = errb::spreadLog2(x, ea, r);
                     break;
                 case Op::Erf:
                     prop = errb::spread1(errb::erfD, x, ea, r);

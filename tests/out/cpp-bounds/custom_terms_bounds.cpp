@@ -220,6 +220,62 @@ inline double log2D(double a) {
 inline double erfD(double a) {
     return std::erf(a);
 }
+// Closed forms of the spreads of exp, exp2, log, log2 and pow (an exact exponent), in place of
+// their corners: one library call per operation (the value's) instead of three, and no
+// cancellation between two nearly equal library values (the corners' difference of two values
+// each within an ulp loses the bound's low digits where ea is a few float ulps of x). Each is an
+// upper bound of the exact spread, derived in its comment, and is multiplied by kSpreadSlack:
+// its four or five roundings (each at most 2^-53 relative) stay inside it. Outside its
+// conditions (a large ea; an operand, value or bound that is 0, subnormal or not finite, where
+// the roundings are no longer relative) each falls back to the corners.
+constexpr double kSpreadSlack = 1 + 0x1p-40;
+constexpr double kNormal = std::numeric_limits<double>::min();
+constexpr double kLargest = std::numeric_limits<double>::max();
+inline bool normalPositive(double v) {
+    return v >= kNormal && v <= kLargest;
+}
+/// exp over [x - ea, x + ea], r = e^x: the farthest value is e^(x + ea), and
+/// e^(x + ea) - r = r (e^ea - 1) <= r ea / (1 - ea) for ea < 1 (e^t - 1 = sum t^k / k! against
+/// t / (1 - t) = sum t^k); r - e^(x - ea) = r (1 - e^-ea) <= r ea is smaller.
+inline double spreadExp(double x, double ea, double r) {
+    if (ea == 0) return 0.0;
+    const double w = r * ea / (1 - ea) * kSpreadSlack;
+    return ea <= 0.5 && normalPositive(r) && normalPositive(w) ? w : spread1(expD, x, ea, r);
+}
+/// exp2, r = 2^x: 2^(x + ea) - r = r (e^t - 1) with t = ea ln 2, <= r t / (1 - t) (as exp).
+inline double spreadExp2(double x, double ea, double r) {
+    if (ea == 0) return 0.0;
+    const double t = ea * M_LN2;
+    const double w = r * t / (1 - t) * kSpreadSlack;
+    return t <= 0.5 && normalPositive(r) && normalPositive(w) ? w : spread1(exp2D, x, ea, r);
+}
+/// log over [x - ea, x + ea], x > 0, t = ea / x < 1: the farthest value is log(x - ea), and
+/// log x - log(x - ea) = -log(1 - t) = sum t^k / k <= sum t^k = t / (1 - t) = ea / (x - ea);
+/// log(x + ea) - log x = log(1 + t) <= t is smaller.
+inline double spreadLog(double x, double ea, double r) {
+    if (ea == 0) return 0.0;
+    const double w = ea / (x - ea) * kSpreadSlack;
+    return ea <= 0.5 * x && normalPositive(x) && normalPositive(w) ? w : spread1(logD, x, ea, r);
+}
+/// log2: log's spread over ln 2.
+inline double spreadLog2(double x, double ea, double r) {
+    if (ea == 0) return 0.0;
+    const double w = ea / ((x - ea) * M_LN2) * kSpreadSlack;
+    return ea <= 0.5 * x && normalPositive(x) && normalPositive(w) ? w : spread1(log2D, x, ea, r);
+}
+/// pow with an exact exponent y over [x - ea, x + ea], x > 0, r = x^y: by the mean value
+/// theorem |(x ± ea)^y - r| <= |y| ea max ξ^(y - 1) over ξ in the interval. With k = y - 1 and
+/// t = ea / x that maximum is x^k (1 + t)^k <= x^k e^(k t) for k >= 0, or x^k (1 - t)^k =
+/// x^k e^(-|k| log(1 - t)) <= x^k e^(|k| t / (1 - t)) for k < 0; both at most x^k e^s with
+/// s = |k| t / (1 - t) = |y - 1| ea / (x - ea), and e^s <= 1 / (1 - s) for s < 1. So the
+/// spread is at most |y| ea (r / x) / (1 - s), used for s <= 1/2.
+inline double spreadPowExactY(double x, double y, double ea, double r) {
+    if (!(ea <= 0.5 * x && normalPositive(x) && normalPositive(r) && std::fabs(y) <= kLargest))
+        return -1;
+    const double s = std::fabs(y - 1) * ea / (x - ea);
+    const double w = std::fabs(y) * ea * (r / x) / (1 - s) * kSpreadSlack;
+    return s <= 0.5 && normalPositive(w) ? w : -1;
+}
 /// lib::pow, opaque to the optimizer: a compiler that sees a constant exponent may replace
 /// pow(x, 2.0) by x * x, which differs from the library's pow in the last bit for some x.
 // clang-format off
@@ -232,11 +288,16 @@ inline double powCall(double x, double y) {
     // clang-format on
     return lib::pow(x, y);
 }
-/// pow over the corners of [x ± ea] × [y ± eb] (x clamped at 0): four, or two where an operand
-/// is exact (its two corners are then one point: x - 0 and x + 0 differ at most in the sign of
-/// a zero, which lib::pow does not see), so an exact exponent costs two calls, not four.
+/// pow: spreadPowExactY where the exponent is exact and it holds; else over the corners of
+/// [x ± ea] × [y ± eb] (x clamped at 0): four, or two where an operand is exact (its two corners
+/// are then one point: x - 0 and x + 0 differ at most in the sign of a zero, which lib::pow does
+/// not see), so an exact exponent costs two calls, not four.
 inline double propPow(double x, double y, double ea, double eb, double r) {
     if (ea == 0 && eb == 0) return 0.0;
+    if (eb == 0) {  // an exact exponent: the closed form where it holds
+        const double w = spreadPowExactY(x, y, ea, r);
+        if (w >= 0) return w;
+    }
     const double xs[2] = {x - ea, x + ea}, ys[2] = {y - eb, y + eb};
     const int nx = ea == 0 ? 1 : 2, ny = eb == 0 ? 1 : 2;
     double w = 0;
@@ -594,9 +655,9 @@ FACET_BOUNDS_CLONES static void bounds_model_toy(std::size_t count, const float*
         double v92[kBlock], e92[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
             v92[j] = std::exp(v91[j]);
-            const double p92 = spread1(expD, v91[j], e91[0][j], v92[j]);
+            const double p92 = spreadExp(v91[j], e91[0][j], v92[j]);
             e92[0][j] = p92 + errLib(v92[j], T[0].exp, 0.0, true, T[0].ftz);
-            e92[1][j] = (e91[1][j] == e91[0][j] ? p92 : spread1(expD, v91[j], e91[1][j], v92[j])) + errLib(v92[j], T[1].exp, 0.0, true, T[1].ftz);
+            e92[1][j] = (e91[1][j] == e91[0][j] ? p92 : spreadExp(v91[j], e91[1][j], v92[j])) + errLib(v92[j], T[1].exp, 0.0, true, T[1].ftz);
         }
         double v93[kBlock], e93[kTables][kBlock];
         for (std::size_t j = 0; j < kBlock; ++j) {
