@@ -13,8 +13,8 @@ add_executable(facet_benchmarks ${FACET_BENCH_SOURCES}
                                 ${PROJECT_SOURCE_DIR}/tests/support/pin_vulkan_libraries.cpp)
 target_include_directories(facet_benchmarks PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(facet_benchmarks PRIVATE facet::check facet::cpu facet::vulkan facet::spirv
-                      facet::samples facet::judge facet::generator benchmark::benchmark
-                      Threads::Threads)
+                      facet::samples facet::judge facet::generator facet::stdlib_spirv
+                      benchmark::benchmark Threads::Threads)
 # The hand baselines are compiled as a user would compile a hot loop: -O3 for the host.
 target_compile_options(facet_benchmarks PRIVATE -O3 -march=native)
 

@@ -2,7 +2,7 @@
 # lab); it does no library work of its own.
 add_executable(facet main.cpp run_commands.cpp export_command.cpp)
 target_link_libraries(facet PRIVATE facet::generator facet::check facet::bench facet::lab
-                      facet::scene)
+                      facet::scene facet::stdlib_spirv)
 set_target_properties(facet PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 if(FACET_SANITIZE)
   # The tests run this binary under LeakSanitizer: lavapipe and the validation layer stay loaded

@@ -18,6 +18,24 @@ if(FACET_SANITIZE)
   set_source_files_properties(src/spirv/compile.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
 endif()
 
+# The standard library's shaders compiled at build time (runtime/tools/embed_stdlib_spirv.cpp),
+# which compileGlsl returns for the same source (spirv.h, PrebuiltModule). An object library:
+# its table registers itself from a static object, which a static library's linking would drop.
+# The `facet` executable, the benchmarks and the check tests link it.
+add_executable(facet-embed-stdlib-spirv tools/embed_stdlib_spirv.cpp)
+target_link_libraries(facet-embed-stdlib-spirv PRIVATE facet::spirv facet::generator)
+set(FACET_STDLIB_SPIRV ${PROJECT_BINARY_DIR}/stdlib/spirv/facet_stdlib_spirv.cpp)
+add_custom_command(OUTPUT ${FACET_STDLIB_SPIRV}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/stdlib/spirv
+  # glslang's process-wide tables are never freed (compile.cpp): no leak report at build time.
+  COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
+          $<TARGET_FILE:facet-embed-stdlib-spirv> ${FACET_STDLIB_SPIRV}
+  DEPENDS facet-embed-stdlib-spirv
+  COMMENT "Compiling the standard library's shaders to SPIR-V (facet-embed-stdlib-spirv)")
+add_library(facet_stdlib_spirv OBJECT ${FACET_STDLIB_SPIRV})
+add_library(facet::stdlib_spirv ALIAS facet_stdlib_spirv)
+target_link_libraries(facet_stdlib_spirv PRIVATE facet::spirv)
+
 # Vulkan compute runner. The loader is dlopen'ed at run time: only the headers are needed here.
 add_library(facet_vulkan STATIC
   src/vulkan/context.cpp

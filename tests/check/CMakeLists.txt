@@ -1,9 +1,9 @@
 add_executable(facet_check_tests check_test.cpp transcendental_test.cpp cli_test.cpp trust_test.cpp
   emitted_values_test.cpp grazing_test.cpp stream_test.cpp vulkan_speed_test.cpp
   cpu_speed_test.cpp hand_baseline_test.cpp bench_cli_test.cpp chart_cli_test.cpp
-  compiled_bounds_test.cpp sweep_test.cpp compare_blocks_test.cpp
+  compiled_bounds_test.cpp sweep_test.cpp compare_blocks_test.cpp prebuilt_spirv_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/pin_vulkan_libraries.cpp)
-target_link_libraries(facet_check_tests PRIVATE facet::check facet::stdlib_cpp
+target_link_libraries(facet_check_tests PRIVATE facet::check facet::stdlib_cpp facet::stdlib_spirv
                       nlohmann_json::nlohmann_json GTest::gtest_main)
 # The hand-written baselines of bench/ (hand_baseline_test.cpp checks they compute the model).
 target_include_directories(facet_check_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)

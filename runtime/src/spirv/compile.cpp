@@ -3,6 +3,7 @@
 #include <glslang/Public/ShaderLang.h>
 #include <glslang/SPIRV/GlslangToSpv.h>
 
+#include <atomic>
 #include <mutex>
 #include <spirv-tools/optimizer.hpp>
 
@@ -49,8 +50,46 @@ bool optimizeModule(const std::vector<uint32_t>& in, std::vector<uint32_t>* out,
 
 }  // namespace
 
+namespace {
+
+std::vector<const PrebuiltModule*>& registry() {
+    static std::vector<const PrebuiltModule*> entries;
+    return entries;
+}
+std::atomic<bool> g_use_prebuilt{true};
+
+// The registered module of this name, source, optimization and environment, or null.
+const PrebuiltModule* findPrebuilt(const std::string& source, const std::string& name,
+                                   bool optimize, SpirvEnv env) {
+    if (!g_use_prebuilt.load(std::memory_order_relaxed)) return nullptr;
+    for (const PrebuiltModule* m : registry())
+        if (m->optimize == optimize && m->env == env && name == m->name && source == m->source)
+            return m;
+    return nullptr;
+}
+
+}  // namespace
+
+void registerPrebuiltModules(const PrebuiltModule* table, size_t count) {
+    for (size_t i = 0; i < count; ++i) registry().push_back(&table[i]);
+}
+
+const std::vector<const PrebuiltModule*>& prebuiltModules() {
+    return registry();
+}
+
+bool usePrebuiltModules(bool on) {
+    return g_use_prebuilt.exchange(on);
+}
+
 bool compileGlsl(const std::string& source, const std::string& name, bool optimize,
                  SpirvModule* out, std::string* error, SpirvEnv env) {
+    if (const PrebuiltModule* m = findPrebuilt(source, name, optimize, env)) {
+        out->words.assign(m->words, m->words + m->word_count);
+        out->instructions_unoptimized = m->instructions_unoptimized;
+        out->instructions = countInstructions(out->words);
+        return true;
+    }
     initializeGlslangOnce();
     const EShMessages messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
 

@@ -80,7 +80,7 @@ constexpr uint32_t kDecorationBinding = 33, kDecorationDescriptorSet = 34, kDimB
 bool inputBindingOf(const std::vector<uint32_t>& spirv, InputBinding* out, std::string* error) {
     *out = InputBinding::StorageBuffer;
     if (spirv.size() < 5 || spirv[0] != kSpvMagic) return true;  // the driver says what is wrong
-    std::vector<uint32_t> binding0, set_of;  // ids decorated Binding 0; (id, set) pairs
+    std::vector<uint32_t> binding0, set_of;  // ids decorated Binding 0; ids in a set other than 0
     struct Type {
         uint32_t op = 0, a = 0, b = 0;
     };

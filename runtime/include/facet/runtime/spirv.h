@@ -38,6 +38,30 @@ struct SpirvModule {
 bool compileGlsl(const std::string& source, const std::string& name, bool optimize,
                  SpirvModule* out, std::string* error, SpirvEnv env = kDefaultSpirvEnv);
 
+// Modules compiled when facet was built: the standard library's compute and sweep shaders
+// (runtime/tools/embed_stdlib_spirv.cpp writes them into an object library that the `facet`
+// executable links; it registers them before main). compileGlsl returns one of them, without
+// running glslang, for the same name, source, optimization and environment: what glslang and
+// SPIRV-Tools gave for that source at build time, the same libraries as at run time
+// (PrebuiltSpirv.EveryEntryIsWhatGlslangCompiles compiles every entry again). It saves the
+// process glslang's initialization and the library's compiles (0.25-0.5 s of a `facet check`).
+struct PrebuiltModule {
+    const char* name;
+    const char* source;
+    bool optimize;
+    SpirvEnv env;
+    const uint32_t* words;
+    size_t word_count;
+    size_t instructions_unoptimized;
+};
+// Adds `count` entries (kept by pointer: static storage). Not thread-safe: before main.
+void registerPrebuiltModules(const PrebuiltModule* table, size_t count);
+// The registered entries, in registration order.
+const std::vector<const PrebuiltModule*>& prebuiltModules();
+// Whether compileGlsl may return a registered module (default true); returns the former
+// setting. Off, every compile runs glslang (the test that compares the two).
+bool usePrebuiltModules(bool on);
+
 // One shader for compileGlslAll: compileGlsl's source and name, and what came of it.
 struct GlslJob {
     std::string source, name;
