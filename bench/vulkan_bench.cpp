@@ -319,8 +319,10 @@ struct StandardSetup {
 
 // facet's emitted shader with its input read from a storage buffer, as it was before the
 // uniform texel buffer (templates/glsl/compute.glsl, sweep.glsl): the same operations, only
-// the loads differ, so the two runs of the same runner measure what the binding costs.
+// the loads differ, so the two runs of the same runner measure what the binding costs. Throws
+// where the shader declares neither input as the harnesses do (a stale rewrite).
 std::string withStorageInput(std::string glsl) {
+    bool replaced = false;
     const std::pair<const char*, const char*> decls[] = {
         {"layout(set = 0, binding = 0) uniform samplerBuffer facet_in;",
          "layout(std430, set = 0, binding = 0) readonly buffer FacetIn { vec4 facet_in[]; };"},
@@ -328,8 +330,11 @@ std::string withStorageInput(std::string glsl) {
          "layout(std430, set = 0, binding = 0) readonly buffer FacetRef { vec4 facet_ref[]; };"}};
     for (const auto& [from, to] : decls) {
         const size_t at = glsl.find(from);
-        if (at != std::string::npos) glsl.replace(at, std::strlen(from), to);
+        if (at == std::string::npos) continue;
+        glsl.replace(at, std::strlen(from), to);
+        replaced = true;
     }
+    if (!replaced) throw std::runtime_error("withStorageInput: no texel buffer input to rewrite");
     return std::regex_replace(
         glsl, std::regex(R"(texelFetch\((facet_in|facet_ref), int\(([^()]*)\)\))"), "$1[$2]");
 }
