@@ -46,6 +46,12 @@ double libraryOnce(const std::vector<facet::Unit>& units, unsigned threads, size
 
 void BM_SpirvLibrary(benchmark::State& state) {
     facet::rt::registerSpirvTarget();
+    // Every shader compiled by glslang: none taken from the build's prebuilt table (spirv.h),
+    // until the benchmark returns.
+    struct Restore {
+        bool was;
+        ~Restore() { facet::rt::usePrebuiltModules(was); }
+    } restore{facet::rt::usePrebuiltModules(false)};
     auto prog = facet::loadProgram({});
     const std::vector<facet::Unit> units = facet::unitsOf(*prog, true);
     size_t shaders = 0;
