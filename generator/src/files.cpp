@@ -132,6 +132,10 @@ bool writeFileAtomic(const std::string& path, const std::string& contents, std::
     return true;
 }
 
+bool writeFileIfChanged(const std::string& path, const std::string& contents, std::string* error) {
+    return holds(path, contents) || writeFileAtomic(path, contents, error);
+}
+
 bool writeFileSetAtomic(const std::string& dir_in, const std::vector<FileContents>& files,
                         std::string* error) {
     std::string dir = dir_in;

@@ -4,9 +4,7 @@
 // A file whose content is unchanged is not rewritten: the build rule has restat (CMake's Ninja
 // generator sets it for custom commands), so a generator change that leaves the library's text
 // as it was does not recompile the library (its compiled bounds alone take minutes).
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "facet/driver.h"
 #include "facet/files.h"
@@ -19,13 +17,8 @@ int main(int argc, char** argv) {
     try {
         auto prog = facet::loadProgram({});
         for (const auto& f : facet::emitUnits(facet::unitsOf(*prog, true), facet::EmitOptions{})) {
-            const std::string path = std::string(argv[1]) + "/" + f.path;
-            std::ifstream in(path, std::ios::binary);
-            std::ostringstream old;
-            old << in.rdbuf();
-            if (in && old.str() == f.contents) continue;
             std::string err;
-            if (!facet::writeFileAtomic(path, f.contents, &err)) {
+            if (!facet::writeFileIfChanged(std::string(argv[1]) + "/" + f.path, f.contents, &err)) {
                 std::cerr << "facet-emit-stdlib: error: " << err << "\n";
                 return 1;
             }

@@ -2,20 +2,17 @@
 // writes them as a table of PrebuiltModule (facet/runtime/spirv.h) that registers itself before
 // main. The shaders are the ones facet compiles at run time for the built-in library, from the
 // same lowering: each term (and a G term's visibility form), model and material of the library,
-// lowered to float and optimized as prepareUnits lowers them, its compute harness
+// lowered to float by functionsOf, as prepareUnits lowers them, its compute harness
 // (emitGlslCompute, named NAME.comp as Checker names it) and its sweep (emitGlslSweep, named
 // NAME.sweep.comp as createSweepKernel names it), optimized, for Vulkan 1.1. compileGlsl takes an
 // entry only where name and source are equal, so an entry that no caller asks for is unused,
 // never wrong. Like facet-emit-stdlib, it leaves an unchanged file as it is.
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include "facet/driver.h"
 #include "facet/emit.h"
 #include "facet/files.h"
-#include "facet/lower.h"
-#include "facet/passes.h"
 #include "facet/runtime/spirv.h"
 
 namespace {
@@ -35,18 +32,9 @@ int main(int argc, char** argv) {
     try {
         auto prog = facet::loadProgram({});
         std::vector<facet::Function> fns;
-        for (const facet::Unit& u : facet::unitsOf(*prog, true)) {
-            for (const facet::TermDecl* t : u.terms) {
-                fns.push_back(facet::optimize(facet::lowerTerm(*t, facet::Precision::F32, false)));
-                if (t->vis)
-                    fns.push_back(
-                        facet::optimize(facet::lowerTerm(*t, facet::Precision::F32, true)));
-            }
-            for (const facet::ModelDecl* m : u.models)
-                fns.push_back(facet::optimize(facet::lowerModel(*m, facet::Precision::F32)));
-            for (const facet::MaterialDecl* m : u.materials)
-                fns.push_back(facet::optimize(facet::lowerMaterial(*m, facet::Precision::F32)));
-        }
+        for (const facet::Unit& u : facet::unitsOf(*prog, true))
+            for (facet::Function& fn : facet::functionsOf(u, facet::Precision::F32))
+                fns.push_back(std::move(fn));
         std::vector<facet::rt::GlslJob> jobs;
         for (const facet::Function& fn : fns) {
             facet::rt::GlslJob compute, sweep;
@@ -80,13 +68,8 @@ int main(int argc, char** argv) {
         }
         out << "};\n\nconst bool kRegistered = (facet::rt::registerPrebuiltModules(kModules, "
             << jobs.size() << "), true);\n\n}  // namespace\n";
-        const std::string path = argv[1];
-        std::ifstream in(path, std::ios::binary);
-        std::ostringstream old;
-        old << in.rdbuf();
-        if (in && old.str() == out.str()) return 0;
         std::string err;
-        if (!facet::writeFileAtomic(path, out.str(), &err)) {
+        if (!facet::writeFileIfChanged(argv[1], out.str(), &err)) {
             std::cerr << "facet-embed-stdlib-spirv: error: " << err << "\n";
             return 1;
         }

@@ -15,6 +15,10 @@ inline constexpr long kStaleTemporarySeconds = 3600;
 /// Returns false and sets `error` on failure.
 bool writeFileAtomic(const std::string& path, const std::string& contents, std::string* error);
 
+/// writeFileAtomic, unless `path` already holds exactly `contents`: then the file is left as it
+/// is, time stamp included (a build step whose output did not change reruns nothing after it).
+bool writeFileIfChanged(const std::string& path, const std::string& contents, std::string* error);
+
 struct FileContents {
     std::string path;  // relative to the set's folder: "glsl/x.comp", "cpp/x.h", ...
     std::string contents;

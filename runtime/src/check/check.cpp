@@ -7,8 +7,6 @@
 #include <stdexcept>
 
 #include "facet/emit.h"
-#include "facet/lower.h"
-#include "facet/passes.h"
 #include "facet/runtime/spirv.h"
 #include "facet/target.h"
 
@@ -99,28 +97,26 @@ bool prepareUnits(const std::vector<Unit>& units, bool builtin, const std::strin
                   CpuArch arch) {
     out->unit = Unit{units.empty() ? std::string("facet_unit") : units[0].name, {}, {}, {}};
     auto wanted = [&](const std::string& name) { return only.empty() || name == only; };
+    std::vector<Unit> kept;  // each unit with only what is wanted
     for (const Unit& u : units) {
+        Unit k{u.name, {}, {}, {}};
         for (const TermDecl* t : u.terms)
-            if (with_terms && wanted(t->name)) out->unit.terms.push_back(t);
+            if (with_terms && wanted(t->name)) k.terms.push_back(t);
         for (const ModelDecl* m : u.models)
-            if (wanted(m->name)) out->unit.models.push_back(m);
+            if (wanted(m->name)) k.models.push_back(m);
         for (const MaterialDecl* m : u.materials)
-            if (wanted(m->name)) out->unit.materials.push_back(m);
+            if (wanted(m->name)) k.materials.push_back(m);
+        out->unit.terms.insert(out->unit.terms.end(), k.terms.begin(), k.terms.end());
+        out->unit.models.insert(out->unit.models.end(), k.models.begin(), k.models.end());
+        out->unit.materials.insert(out->unit.materials.end(), k.materials.begin(),
+                                   k.materials.end());
+        kept.push_back(std::move(k));
     }
     // Unit by unit, in each terms (and G terms' visibility forms), models, materials.
     for (Precision prec : {Precision::F32, Precision::F64}) {
         std::vector<Function>& fns = prec == Precision::F32 ? out->f32 : out->f64;
-        for (const Unit& u : units) {
-            for (const TermDecl* t : u.terms) {
-                if (!with_terms || !wanted(t->name)) continue;
-                fns.push_back(optimize(lowerTerm(*t, prec, false)));
-                if (t->vis) fns.push_back(optimize(lowerTerm(*t, prec, true)));
-            }
-            for (const ModelDecl* m : u.models)
-                if (wanted(m->name)) fns.push_back(optimize(lowerModel(*m, prec)));
-            for (const MaterialDecl* m : u.materials)
-                if (wanted(m->name)) fns.push_back(optimize(lowerMaterial(*m, prec)));
-        }
+        for (const Unit& u : kept)
+            for (Function& fn : functionsOf(u, prec)) fns.push_back(std::move(fn));
     }
     if (builtin && arch == builtinCpuArch()) {
         out->cpu = &CpuLibrary::builtin();
