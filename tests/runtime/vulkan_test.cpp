@@ -29,7 +29,7 @@ VulkanOptions withValidation() {
 constexpr size_t kInStride = 3;
 constexpr size_t kOutStride = 2;
 
-std::vector<uint32_t> sqrtKernelSpirv(const char* source = test::kSqrtKernel) {
+std::vector<uint32_t> sqrtKernelSpirv(const std::string& source = test::kSqrtKernel) {
     SpirvModule module;
     std::string error;
     EXPECT_TRUE(compileGlsl(source, "kernel.comp", true, &module, &error)) << error;
@@ -54,7 +54,7 @@ uint32_t bits(float value) {
 // every output bit for bit. The kernel also writes its invocation index, which is relative to
 // the chunk of `chunk` samples.
 void runAndCompare(const VulkanOptions& options, size_t count, size_t chunk, size_t min_chunks,
-                   const char* source = test::kSqrtKernel) {
+                   const std::string& source = test::kSqrtKernel) {
     std::string error;
     auto context = VulkanContext::create(options, &error);
     ASSERT_TRUE(context) << error;

@@ -48,10 +48,6 @@ bool optimizeModule(const std::vector<uint32_t>& in, std::vector<uint32_t>* out,
     return true;
 }
 
-}  // namespace
-
-namespace {
-
 std::vector<const PrebuiltModule*>& registry() {
     static std::vector<const PrebuiltModule*> entries;
     return entries;
