@@ -11,6 +11,7 @@
 #include "facet/layout.h"
 #include "facet/lower.h"
 #include "facet/runtime/judge.h"
+#include "facet/runtime/parts.h"
 #include "roles.h"
 
 namespace facet::energy {
@@ -327,40 +328,63 @@ std::vector<EnergyCase> standardEnergyCases(const Library& lib) {
     return cases;
 }
 
+std::vector<EnergyResult> runEnergyCases(const Library& lib, const std::vector<EnergyCase>& cases,
+                                         const std::vector<double>& theta_deg,
+                                         const QuadratureOptions& q) {
+    // Every (case, sweep value) as a BRDF and its lobe, then every view angle of each as an
+    // integral of its own, spread over the cores: a case's integrals vary a hundredfold in cost.
+    struct Curve {
+        Brdf brdf;
+        Lobe lobe;
+    };
+    std::vector<Curve> curves;
+    for (const EnergyCase& c : cases)
+        for (double v : c.sweep_values) curves.push_back({c.make(v), c.lobe(v)});
+    const size_t nt = theta_deg.size();
+    std::vector<double> E(curves.size() * nt), err(curves.size() * nt, 0.0);
+    rt::forEachIndex(curves.size() * nt, [&](size_t k) {
+        const Curve& cv = curves[k / nt];
+        E[k] = directionalAlbedo(lib, cv.brdf, cv.lobe, theta_deg[k % nt] * kDeg, q, &err[k]);
+    });
+    std::vector<EnergyResult> out;
+    size_t at = 0;  // the first integral of the case's next curve
+    for (const EnergyCase& c : cases) {
+        EnergyResult r;
+        r.name = c.name, r.group = c.group, r.sweep = c.sweep, r.why = c.why, r.claim = c.claim;
+        r.theta_deg = theta_deg;
+        bool first = true;
+        for (double v : c.sweep_values) {
+            EnergyCurve curve;
+            curve.sweep_value = v;
+            for (size_t i = 0; i < nt; ++i, ++at) {
+                const double e = E[at], er = err[at];
+                curve.E.push_back(e);
+                curve.error.push_back(er);
+                if (i == 0 || e > curve.max_E) curve.max_E = e;
+                if (i == 0 || e < curve.min_E) curve.min_E = e;
+                curve.max_error = std::max(curve.max_error, std::isnan(er) ? INFINITY : er);
+                if (first || e > r.max_E) {
+                    r.max_E = e;
+                    r.max_E_sweep = v;
+                    r.max_E_theta = theta_deg[i];
+                }
+                if (first || e < r.min_E) r.min_E = e;
+                first = false;
+            }
+            r.max_error = std::max(r.max_error, curve.max_error);
+            r.curves.push_back(std::move(curve));
+        }
+        r.eps = 4 * r.max_error + 1e-12;
+        r.conserves = r.max_E <= 1 + r.eps;
+        r.error_ok = r.max_error <= q.tolerance;
+        out.push_back(std::move(r));
+    }
+    return out;
+}
+
 EnergyResult runEnergyCase(const Library& lib, const EnergyCase& c,
                            const std::vector<double>& theta_deg, const QuadratureOptions& q) {
-    EnergyResult r;
-    r.name = c.name, r.group = c.group, r.sweep = c.sweep, r.why = c.why, r.claim = c.claim;
-    r.theta_deg = theta_deg;
-    bool first = true;
-    for (double v : c.sweep_values) {
-        EnergyCurve curve;
-        curve.sweep_value = v;
-        const Brdf b = c.make(v);
-        const Lobe lobe = c.lobe(v);
-        for (size_t i = 0; i < theta_deg.size(); ++i) {
-            double err = 0;
-            double e = directionalAlbedo(lib, b, lobe, theta_deg[i] * kDeg, q, &err);
-            curve.E.push_back(e);
-            curve.error.push_back(err);
-            if (i == 0 || e > curve.max_E) curve.max_E = e;
-            if (i == 0 || e < curve.min_E) curve.min_E = e;
-            curve.max_error = std::max(curve.max_error, std::isnan(err) ? INFINITY : err);
-            if (first || e > r.max_E) {
-                r.max_E = e;
-                r.max_E_sweep = v;
-                r.max_E_theta = theta_deg[i];
-            }
-            if (first || e < r.min_E) r.min_E = e;
-            first = false;
-        }
-        r.max_error = std::max(r.max_error, curve.max_error);
-        r.curves.push_back(std::move(curve));
-    }
-    r.eps = 4 * r.max_error + 1e-12;
-    r.conserves = r.max_E <= 1 + r.eps;
-    r.error_ok = r.max_error <= q.tolerance;
-    return r;
+    return runEnergyCases(lib, {c}, theta_deg, q)[0];
 }
 
 std::vector<NormalizationCheck> normalizationChecks(const Library& lib,
@@ -371,6 +395,11 @@ std::vector<NormalizationCheck> normalizationChecks(const Library& lib,
     // expression (over the term's parameters) against the quadrature of the lobe at V = N, over
     // the exponent sweep, once per setting of an approximation's extra parameters.
     std::vector<NormalizationCheck> out;
+    struct Integrals {
+        Brdf brdf;
+        Lobe lobe;
+    };
+    std::vector<Integrals> todo;  // out's lobes
     for (const Function& fn : lib.functions()) {
         if (fn.kind != Function::Kind::Term || !fn.traits.albedo) continue;
         const TermDecl* decl = lib.program().terms.at(fn.name);
@@ -398,29 +427,43 @@ std::vector<NormalizationCheck> normalizationChecks(const Library& lib,
                 Brdf b = single(lib, fn.name, set);
                 const double width =
                     sweep >= 0 ? lab::widthOf(Role::Exponent, n) : fn.traits.lobe_width;
-                Lobe lobe{centreOf(centre), width};
-                c.integral = directionalAlbedo(lib, b, lobe, 0, q, &c.error);
                 // E0 in double at these parameters (its record: no geometry, the lanes).
                 std::vector<double> rec(RecordLayout::kGeometry, 0.0);
                 for (double v : b.factors[0].params) rec.push_back(v);
                 double r[3] = {0, 0, 0};
                 rt::evaluateF64(e0, rec.data(), r);
                 c.expected = r[0];
-                c.max_E = c.integral;
-                for (double t : thetas) {
-                    if (t == 0) continue;
-                    c.max_E =
-                        std::max(c.max_E, directionalAlbedo(lib, b, lobe, t * kDeg, q, nullptr));
-                }
                 out.push_back(c);
+                todo.push_back({std::move(b), Lobe{centreOf(centre), width}});
             }
+    }
+    // The integrals, each alone, over the cores: at V = N (with its error) and at every other
+    // view angle (for max_E).
+    std::vector<double> at = {0};
+    for (double t : thetas)
+        if (t != 0) at.push_back(t);
+    const size_t na = at.size();
+    std::vector<double> E(out.size() * na);
+    rt::forEachIndex(E.size(), [&](size_t k) {
+        const Integrals& w = todo[k / na];
+        const size_t j = k % na;
+        E[k] = directionalAlbedo(lib, w.brdf, w.lobe, at[j] * kDeg, q,
+                                 j == 0 ? &out[k / na].error : nullptr);
+    });
+    for (size_t i = 0; i < out.size(); ++i) {
+        NormalizationCheck& c = out[i];
+        c.integral = E[i * na];
+        c.max_E = c.integral;
+        for (size_t j = 1; j < na; ++j) c.max_E = std::max(c.max_E, E[i * na + j]);
     }
     return out;
 }
 
 std::vector<DNormalization> dNormalizationChecks(const Library& lib, const QuadratureOptions& q) {
-    // Every D claiming `normalized` (@claims), over its width parameter's sweep.
+    // Every D claiming `normalized` (@claims), over its width parameter's sweep; the integrals
+    // over the cores.
     std::vector<DNormalization> out;
+    std::vector<std::pair<Factor, double>> todo;  // out's D and lobe width
     for (const Function& d : lib.functions()) {
         if (!derivedTerm(d, "D") || d.traits.claim != ClaimTrait::Normalized) continue;
         const std::vector<int> w = widthParams(d);
@@ -429,10 +472,13 @@ std::vector<DNormalization> dNormalizationChecks(const Library& lib, const Quadr
             DSetting s = dAt(d, v);
             DNormalization r;
             r.d = d.name, r.param = dParamLabel(d), r.value = v;
-            r.integral = integrateD(lib, Factor{&d, s.params}, s.width, q, &r.error);
             out.push_back(r);
+            todo.push_back({Factor{&d, s.params}, s.width});
         }
     }
+    rt::forEachIndex(out.size(), [&](size_t i) {
+        out[i].integral = integrateD(lib, todo[i].first, todo[i].second, q, &out[i].error);
+    });
     return out;
 }
 

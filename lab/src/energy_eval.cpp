@@ -1,5 +1,6 @@
 // The energy lab's evaluation layer: a unit's functions in double (compiled for the standard
 // library, interpreted otherwise) and BRDFs built from them.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -54,28 +55,34 @@ bool Library::compiled(const Function& fn) const {
     return i < fns_.size() && batch_[i] != nullptr;
 }
 
-void Library::evaluate(const Function& fn, size_t count, const double* const* columns,
-                       double* out) const {
-    const size_t rs = recordSize(fn);
+void Library::evaluateColumns(const Function& fn, size_t count, const double* const* columns,
+                              double* const out[3]) const {
     if (compiled(fn)) {
         auto batch = reinterpret_cast<FacetBatchF64>(const_cast<void*>(batch_[&fn - fns_.data()]));
-        // Scratch reused across calls (thread_local: no allocation per batch).
-        thread_local std::vector<double> r, g, b;
-        r.resize(count), g.resize(count), b.resize(count);
-        double* outs[3] = {r.data(), g.data(), b.data()};
-        batch(count, columns, outs);
-        for (size_t i = 0; i < count; ++i) {
-            out[3 * i] = r[i];
-            out[3 * i + 1] = g[i];
-            out[3 * i + 2] = b[i];
-        }
+        batch(count, columns, out);
         return;
     }
-    std::vector<double> rec(rs);
     const RecordLayout layout = RecordLayout::of(fn);
+    std::vector<double> rec(layout.floats);
     for (size_t i = 0; i < count; ++i) {
-        for (size_t c = 0; c < rs; ++c) rec[c] = columns[c][i];
-        rt::evaluateF64(fn, rec.data(), out + 3 * i, &layout);
+        for (size_t c = 0; c < rec.size(); ++c) rec[c] = columns[c][i];
+        double v[3];
+        rt::evaluateF64(fn, rec.data(), v, &layout);
+        for (int c = 0; c < 3; ++c) out[c][i] = v[c];
+    }
+}
+
+void Library::evaluate(const Function& fn, size_t count, const double* const* columns,
+                       double* out) const {
+    // Scratch reused across calls (thread_local: no allocation per batch).
+    thread_local std::vector<double> r, g, b;
+    r.resize(count), g.resize(count), b.resize(count);
+    double* outs[3] = {r.data(), g.data(), b.data()};
+    evaluateColumns(fn, count, columns, outs);
+    for (size_t i = 0; i < count; ++i) {
+        out[3 * i] = r[i];
+        out[3 * i + 1] = g[i];
+        out[3 * i + 2] = b[i];
     }
 }
 
@@ -98,43 +105,71 @@ bool setParam(const Function& fn, std::vector<double>& values, const std::string
     return false;
 }
 
-void evaluateBrdf(const Library& lib, const Brdf& brdf, size_t count, const Vec3* L, const Vec3* V,
-                  double* out) {
-    // Geometry columns shared by every factor: N = (0, 0, 1), T = (1, 0, 0).
-    thread_local std::vector<std::vector<double>> geo(RecordLayout::kGeometry), pcols;
-    thread_local std::vector<double> tmp;
-    thread_local std::vector<const double*> cols;
-    for (auto& c : geo) c.resize(count);
-    for (size_t i = 0; i < count; ++i) {
-        geo[0][i] = 0, geo[1][i] = 0, geo[2][i] = 1;
-        geo[3][i] = L[i].x, geo[4][i] = L[i].y, geo[5][i] = L[i].z;
-        geo[6][i] = V[i].x, geo[7][i] = V[i].y, geo[8][i] = V[i].z;
-        geo[9][i] = 1, geo[10][i] = 0, geo[11][i] = 0;
-    }
-    for (size_t i = 0; i < 3 * count; ++i) out[i] = brdf.scale;
-    tmp.resize(3 * count);
-    for (const Factor& f : brdf.factors) {
-        if (pcols.size() < f.params.size()) pcols.resize(f.params.size());
-        for (size_t k = 0; k < f.params.size(); ++k) pcols[k].assign(count, f.params[k]);
-        cols.clear();
-        for (auto& c : geo) cols.push_back(c.data());
-        for (size_t k = 0; k < f.params.size(); ++k) cols.push_back(pcols[k].data());
-        if (cols.size() != Library::recordSize(*f.fn))
+BrdfColumns::BrdfColumns(const Library& lib, const Brdf& brdf)
+    : lib_(lib), brdf_(brdf), geo_(RecordLayout::kGeometry) {
+    for (const Factor& f : brdf.factors)
+        if (RecordLayout::kGeometry + f.params.size() != Library::recordSize(*f.fn))
             throw std::runtime_error("energy lab: wrong parameter count for " + f.fn->name);
-        lib.evaluate(*f.fn, count, cols.data(), tmp.data());
-        for (size_t i = 0; i < 3 * count; ++i) out[i] *= tmp[i];
-    }
-    for (size_t i = 0; i < count; ++i) {
-        const double nol = L[i].z, nov = V[i].z;
-        const bool lit = nol > 0 && nov > 0;
-        for (int c = 0; c < 3; ++c) {
-            double& o = out[3 * i + c];
-            if (!lit)
-                o = 0;
-            else if (brdf.divide_by_4_nol_nov)
-                o /= 4 * nol * nov;
+    params_.resize(brdf.factors.size());
+    cols_.resize(brdf.factors.size());
+}
+
+void BrdfColumns::resize(size_t n) {
+    n_ = n;
+    // Geometry: N = (0, 0, 1), T = (1, 0, 0); L and V the caller's.
+    for (auto& c : geo_) c.assign(n, 0.0);
+    std::fill(geo_[2].begin(), geo_[2].end(), 1.0);
+    std::fill(geo_[9].begin(), geo_[9].end(), 1.0);
+    for (size_t k = 0; k < brdf_.factors.size(); ++k) {
+        const Factor& f = brdf_.factors[k];
+        params_[k].resize(f.params.size());
+        cols_[k].clear();
+        for (auto& c : geo_) cols_[k].push_back(c.data());
+        for (size_t p = 0; p < f.params.size(); ++p) {
+            params_[k][p].assign(n, f.params[p]);
+            cols_[k].push_back(params_[k][p].data());
         }
     }
+    for (int c = 0; c < 3; ++c) out_[c].resize(n), tmp_[c].resize(n);
+}
+
+void BrdfColumns::evaluate(size_t count) {
+    double* o[3] = {out_[0].data(), out_[1].data(), out_[2].data()};
+    double* t[3] = {tmp_[0].data(), tmp_[1].data(), tmp_[2].data()};
+    for (int c = 0; c < 3; ++c) std::fill(o[c], o[c] + count, brdf_.scale);
+    for (size_t k = 0; k < brdf_.factors.size(); ++k) {
+        lib_.evaluateColumns(*brdf_.factors[k].fn, count, cols_[k].data(), t);
+        for (int c = 0; c < 3; ++c)
+            for (size_t i = 0; i < count; ++i) o[c][i] *= t[c][i];
+    }
+    // The horizon rule, and the microfacet denominator where the G has no visibility form
+    // (as selects: the quotient of an unlit pair is computed and dropped, so the loop vectorizes).
+    const double* nol = l(2);
+    const double* nov = v(2);
+    const bool divide = brdf_.divide_by_4_nol_nov;
+    for (size_t i = 0; i < count; ++i) {
+        const bool lit = nol[i] > 0 && nov[i] > 0;
+        const double d = 4 * nol[i] * nov[i];
+        for (int c = 0; c < 3; ++c) {
+            const double x = o[c][i];
+            o[c][i] = !lit ? 0 : divide ? x / d : x;
+        }
+    }
+}
+
+void evaluateBrdf(const Library& lib, const Brdf& brdf, size_t count, const Vec3* L, const Vec3* V,
+                  double* out) {
+    BrdfColumns fr(lib, brdf);
+    fr.resize(count);
+    double* l[3] = {fr.l(0), fr.l(1), fr.l(2)};
+    double* v[3] = {fr.v(0), fr.v(1), fr.v(2)};
+    for (size_t i = 0; i < count; ++i) {
+        l[0][i] = L[i].x, l[1][i] = L[i].y, l[2][i] = L[i].z;
+        v[0][i] = V[i].x, v[1][i] = V[i].y, v[2][i] = V[i].z;
+    }
+    fr.evaluate(count);
+    for (size_t i = 0; i < count; ++i)
+        for (int c = 0; c < 3; ++c) out[3 * i + c] = fr.out(c)[i];
 }
 
 }  // namespace facet::energy

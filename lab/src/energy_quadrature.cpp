@@ -253,39 +253,37 @@ void nodes(const Frame& f, int m, Sink&& sink) {
     }
 }
 
-// integral over the frame of g(d) dw, with g given for a batch of directions; evaluated in
-// chunks of 1024 directions (small buffers: no page faults from large allocations).
+// The integral over the frame of g(d) dw, g given for a batch of directions as columns
+// (g(n, dx, dy, dz, out)); evaluated in chunks of kChunk directions (small buffers: no page
+// faults from large allocations).
+constexpr size_t kChunk = 1024;
+
 template <class G>
-double integrate(const Frame& f, int m, G g) {
-    constexpr size_t kChunk = 1024;
-    std::vector<Vec3> dirs;
-    std::vector<double> w;
-    dirs.reserve(kChunk);
-    w.reserve(kChunk);
+double integrate(const Frame& f, int m, G&& g) {
+    double dx[kChunk], dy[kChunk], dz[kChunk], w[kChunk], v[kChunk];
+    size_t n = 0;
     double sum = 0, comp = 0;  // Kahan summation: ~1e5 terms
     auto flush = [&] {
-        if (dirs.empty()) return;
-        const std::vector<double> v = g(dirs);
-        for (size_t i = 0; i < w.size(); ++i) {
+        if (n == 0) return;
+        g(n, dx, dy, dz, v);
+        for (size_t i = 0; i < n; ++i) {
             double y = w[i] * v[i] - comp;
             double t = sum + y;
             comp = (t - sum) - y;
             sum = t;
         }
-        dirs.clear();
-        w.clear();
+        n = 0;
     };
     nodes(f, m, [&](const Vec3& d, double wt) {
-        dirs.push_back(d);
-        w.push_back(wt);
-        if (dirs.size() == kChunk) flush();
+        dx[n] = d.x, dy[n] = d.y, dz[n] = d.z, w[n] = wt;
+        if (++n == kChunk) flush();
     });
     flush();
     return sum;
 }
 
 template <class G>
-double integrateWithError(const Frame& f, int m, G g, double* error) {
+double integrateWithError(const Frame& f, int m, G&& g, double* error) {
     double coarse = integrate(f, m, g);
     double fine = integrate(f, 2 * m, g);
     if (error) *error = std::fabs(fine - coarse);
@@ -325,10 +323,6 @@ Frame frameFor(const Lobe& lobe, double theta_v) {
         f.phi_kinks = [k, theta_v](double t) { return k(t, theta_v); };
     }
     return f;
-}
-
-double maxLane(const double* v) {
-    return std::max(v[0], std::max(v[1], v[2]));
 }
 
 }  // namespace
@@ -381,25 +375,30 @@ double directionalAlbedo(const Library& lib, const Brdf& brdf, const Lobe& lobe,
     const Frame f = frameFor(lobe, theta_v);
     const Vec3 V{std::sin(theta_v), 0, std::cos(theta_v)};
     const bool half = lobe.centre == Lobe::Centre::HalfVector;
-    auto g = [&](const std::vector<Vec3>& dirs) {
-        const size_t n = dirs.size();
-        std::vector<Vec3> L(n), Vs(n, V);
-        std::vector<double> jac(n, 1.0);
+    BrdfColumns fr(lib, brdf);
+    fr.resize(kChunk);
+    double* l[3] = {fr.l(0), fr.l(1), fr.l(2)};
+    for (int a = 0; a < 3; ++a)
+        std::fill(fr.v(a), fr.v(a) + kChunk, a == 0 ? V.x : a == 1 ? V.y : V.z);
+    double jac[kChunk];
+    auto g = [&](size_t n, const double* dx, const double* dy, const double* dz, double* v) {
         for (size_t i = 0; i < n; ++i) {
             if (half) {
-                const double voh = dot(V, dirs[i]);
-                L[i] = add(mul(dirs[i], 2 * voh), mul(V, -1));
+                // L = reflect(V) about h = d, dw_l = 4 VoH dw_h.
+                const double voh = V.x * dx[i] + V.y * dy[i] + V.z * dz[i];
+                l[0][i] = dx[i] * (2 * voh) + V.x * -1.0;
+                l[1][i] = dy[i] * (2 * voh) + V.y * -1.0;
+                l[2][i] = dz[i] * (2 * voh) + V.z * -1.0;
                 jac[i] = 4 * voh;
             } else {
-                L[i] = dirs[i];
+                l[0][i] = dx[i], l[1][i] = dy[i], l[2][i] = dz[i];
+                jac[i] = 1.0;
             }
         }
-        std::vector<double> out(3 * n);
-        evaluateBrdf(lib, brdf, n, L.data(), Vs.data(), out.data());
-        std::vector<double> v(n);
+        fr.evaluate(n);
+        const double *r = fr.out(0), *gr = fr.out(1), *b = fr.out(2);
         for (size_t i = 0; i < n; ++i)
-            v[i] = L[i].z > 0 ? maxLane(&out[3 * i]) * L[i].z * jac[i] : 0;
-        return v;
+            v[i] = l[2][i] > 0 ? std::max(r[i], std::max(gr[i], b[i])) * l[2][i] * jac[i] : 0;
     };
     return integrateWithError(f, q.points, g, error);
 }
@@ -411,13 +410,18 @@ double integrateD(const Library& lib, const Factor& d, double width, const Quadr
     Brdf b;
     b.name = d.fn->name;
     b.factors = {d};
-    auto g = [&](const std::vector<Vec3>& dirs) {
-        const size_t n = dirs.size();
-        std::vector<double> out(3 * n);
-        evaluateBrdf(lib, b, n, dirs.data(), dirs.data(), out.data());
-        std::vector<double> v(n);
-        for (size_t i = 0; i < n; ++i) v[i] = maxLane(&out[3 * i]) * dirs[i].z;
-        return v;
+    BrdfColumns fr(lib, b);
+    fr.resize(kChunk);
+    auto g = [&](size_t n, const double* dx, const double* dy, const double* dz, double* v) {
+        // L = V = h (so that H = h).
+        const double* in[3] = {dx, dy, dz};
+        for (int a = 0; a < 3; ++a) {
+            std::copy(in[a], in[a] + n, fr.l(a));
+            std::copy(in[a], in[a] + n, fr.v(a));
+        }
+        fr.evaluate(n);
+        const double *r = fr.out(0), *gr = fr.out(1), *bl = fr.out(2);
+        for (size_t i = 0; i < n; ++i) v[i] = std::max(r[i], std::max(gr[i], bl[i])) * dz[i];
     };
     return integrateWithError(f, q.points, g, error);
 }

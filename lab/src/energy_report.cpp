@@ -1,13 +1,11 @@
 // The energy lab as a whole (runEnergyLab) and its report: Markdown, JSON and SVG charts.
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "facet/files.h"
 #include "facet/lab/energy.h"
@@ -69,18 +67,7 @@ EnergyReport runEnergyLab(const Library& lib, const EnergyLabOptions& opts) {
             if (c.name.compare(0, opts.only.size(), opts.only) == 0) kept.push_back(std::move(c));
         cases = std::move(kept);
     }
-    rep.energy.resize(cases.size());
-    // The cases are independent: spread them over the machine's cores.
-    std::atomic<size_t> next{0};
-    auto work = [&] {
-        for (size_t i = next++; i < cases.size(); i = next++)
-            rep.energy[i] = runEnergyCase(lib, cases[i], opts.theta_deg, opts.quadrature);
-    };
-    const unsigned n = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-    std::vector<std::thread> pool;
-    for (unsigned i = 1; i < n; ++i) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
+    rep.energy = runEnergyCases(lib, cases, opts.theta_deg, opts.quadrature);
     rep.normalization = normalizationChecks(lib, opts.exponents, opts.quadrature, opts.theta_deg);
     rep.d_normalization = dNormalizationChecks(lib, opts.quadrature);
     rep.properties = functionProperties(lib);

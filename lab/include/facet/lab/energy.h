@@ -50,6 +50,9 @@ class Library {
     /// horizon rule; terms return their raw value (a float term repeated in 3 lanes).
     void evaluate(const Function& fn, size_t count, const double* const* columns,
                   double* out) const;
+    /// evaluate's values as three columns (out[0..2], `count` each): r, g, b.
+    void evaluateColumns(const Function& fn, size_t count, const double* const* columns,
+                         double* const out[3]) const;
     /// True if `fn` runs compiled (the standard library's double batch), false if interpreted.
     bool compiled(const Function& fn) const;
     /// Forces the interpreter (to cross-check the compiled path).
@@ -88,6 +91,33 @@ struct Brdf {
 /// Evaluates `brdf` for count pairs (L[i], V[i]) in the lab's frame; out gets count * 3.
 void evaluateBrdf(const Library& lib, const Brdf& brdf, size_t count, const Vec3* L, const Vec3* V,
                   double* out);
+
+/// evaluateBrdf over batches held as columns, for a caller that evaluates one BRDF many times
+/// (the quadrature): every factor's record columns are kept from batch to batch, so a batch
+/// writes only what changes (L, and V where it does); N, T and the parameters are written once.
+/// evaluateBrdf is this class; the values are the same bits.
+class BrdfColumns {
+  public:
+    BrdfColumns(const Library& lib, const Brdf& brdf);
+    /// Room for `n` pairs; the columns below hold n values each (L and V zero until written).
+    void resize(size_t n);
+    size_t size() const { return n_; }
+    /// L's and V's components (axis 0, 1, 2: x, y, z), to write before evaluate.
+    double* l(int axis) { return geo_[3 + axis].data(); }
+    double* v(int axis) { return geo_[6 + axis].data(); }
+    /// f_r for the first `count` pairs (count <= size()): out(lane) gets count values.
+    void evaluate(size_t count);
+    const double* out(int lane) const { return out_[lane].data(); }
+
+  private:
+    const Library& lib_;
+    const Brdf& brdf_;
+    size_t n_ = 0;
+    std::vector<std::vector<double>> geo_;                  // the 12 geometry columns
+    std::vector<std::vector<std::vector<double>>> params_;  // per factor, a column per lane
+    std::vector<std::vector<const double*>> cols_;          // per factor, its record's columns
+    std::vector<double> out_[3], tmp_[3];
+};
 
 // ---------------------------------------------------------------------------------------------
 // Quadrature
@@ -189,6 +219,11 @@ std::vector<double> standardThetas();
 std::vector<EnergyCase> standardEnergyCases(const Library& lib);
 EnergyResult runEnergyCase(const Library& lib, const EnergyCase& c,
                            const std::vector<double>& theta_deg, const QuadratureOptions& q);
+/// runEnergyCase of each case, every integral (a case's sweep value at a view angle) computed
+/// alone on whichever core is free: the same results as one case at a time.
+std::vector<EnergyResult> runEnergyCases(const Library& lib, const std::vector<EnergyCase>& cases,
+                                         const std::vector<double>& theta_deg,
+                                         const QuadratureOptions& q);
 
 /// Each term's stated albedo at normal incidence, `@albedo(E0, "convention")` (the seed's
 /// normalization factors: Phong's (n + 1)/(2 pi) normalizes the lobe without the cosine,

@@ -4,7 +4,10 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -26,6 +29,34 @@ void forEachPart(size_t n, size_t parts, Fn fn) {
         pool.emplace_back([&fn, n, p, parts] { fn(p, n * p / parts, n * (p + 1) / parts); });
     fn(size_t{0}, size_t{0}, n / parts);
     for (std::thread& t : pool) t.join();
+}
+
+/// fn(i) for each i < n, the items taken one at a time by whichever of `threads` threads (0: every
+/// core; the calling thread is one) is free: for items of very unequal cost (the energy lab's
+/// integrals), where contiguous parts would leave a core idle. The first exception an item throws
+/// is rethrown here once every thread has stopped; the items not yet started are then skipped.
+template <typename Fn>
+void forEachIndex(size_t n, Fn fn, unsigned threads = 0) {
+    std::atomic<size_t> next{0};
+    std::exception_ptr failed;
+    std::mutex mu;
+    auto work = [&] {
+        for (size_t i = next++; i < n; i = next++) {
+            try {
+                fn(i);
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(mu);
+                if (!failed) failed = std::current_exception();
+                next = n;
+            }
+        }
+    };
+    const size_t workers = partsFor(n, 1, threads);
+    std::vector<std::thread> pool;
+    for (size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    if (failed) std::rethrow_exception(failed);
 }
 
 }  // namespace facet::rt
