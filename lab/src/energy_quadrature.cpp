@@ -4,6 +4,7 @@
 // the points doubled in theta and in phi.
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <mutex>
 
@@ -224,29 +225,33 @@ void nodes(const Frame& f, int m, Sink&& sink) {
             const double wt = r.w[i] * len * du * std::sin(t);
             const double ph = halfArc(f, t);
             if (ph <= 0 || wt == 0) continue;
-            std::vector<double> cuts = {-ph, ph};
-            for (double c : {-kPi / 2, 0.0, kPi / 2})
-                if (c > -ph && c < ph) cuts.push_back(c);
+            // The arc [-ph, ph] is cut symmetrically about phi = 0 (the quarter turns, the
+            // grading toward a clipped arc's ends, the kinks as +-acos), so each sub-arc of
+            // [0, ph] has its mirror image on [-ph, 0]: its nodes are the negated nodes (the same
+            // Gauss-Legendre rule, the nodes reflected), so one sincos serves both.
+            double cuts[48];
+            size_t nc = 0;
+            cuts[nc++] = 0, cuts[nc++] = ph;
+            if (kPi / 2 < ph) cuts[nc++] = kPi / 2;
             if (ph < kPi)  // a clipped arc: graded toward the horizon at its ends
-                for (double g = 1.0 / 32; g < 0.5; g *= 2) {
-                    cuts.push_back(ph * (1 - g));
-                    cuts.push_back(-ph * (1 - g));
-                }
+                for (double g = 1.0 / 32; g < 0.5; g *= 2) cuts[nc++] = ph * (1 - g);
             if (f.phi_kinks)
                 for (double c : f.phi_kinks(t))
-                    if (c > -1 && c < 1) {
+                    if (c > -1 && c < 1 && nc < std::size(cuts)) {
                         const double k = std::acos(c);
-                        if (k < ph) cuts.push_back(k), cuts.push_back(-k);
+                        if (k < ph) cuts[nc++] = k;
                     }
-            std::sort(cuts.begin(), cuts.end());
+            std::sort(cuts, cuts + nc);
             const double ct = std::cos(t), st = std::sin(t);
-            for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+            const Vec3 pc = mul(f.P, ct);
+            for (size_t k = 0; k + 1 < nc; ++k) {
                 const double pa = cuts[k], pl = cuts[k + 1] - pa;
                 for (int j = 0; j < m; ++j) {
                     const double phi = pa + pl * r.x[j];
-                    Vec3 d = add(mul(f.P, ct),
-                                 mul(add(mul(f.e1, std::cos(phi)), mul(f.e2, std::sin(phi))), st));
-                    sink(d, wt * pl * r.w[j]);
+                    const double c = std::cos(phi), sn = std::sin(phi);
+                    const double w = wt * pl * r.w[j];
+                    sink(add(pc, mul(add(mul(f.e1, c), mul(f.e2, sn)), st)), w);
+                    sink(add(pc, mul(add(mul(f.e1, c), mul(f.e2, -sn)), st)), w);
                 }
             }
         }

@@ -280,6 +280,38 @@ TEST(EnergyLab, GgxCorrelatedSmithAtAlphaOneIsOneMinusLn2) {
 // The quadrature's error estimate |E_2m - E_m| is honest: on a coarse rule (2 points per panel)
 // it is nonzero and bounds the refined value's actual error against a fine rule (16 points,
 // whose own estimate is far smaller), for GGX + correlated Smith at alpha 0.5 over view angles.
+// Every integrand of the library is even in the azimuth about the plane of N, T and V (it reads
+// B only squared), so a rule that evaluated one side of that plane twice would still integrate
+// each of them exactly. A user's term that reads B once tells the two sides apart:
+// max(L.B, 0) / pi has E = (1/pi) int_{L.B > 0} (L.B) NoL dw = (1/pi) * 2 * int_0^{pi/2}
+// sin^2 t cos t dt = 2 / (3 pi) at every view angle (L.B = sin t sin phi, NoL = cos t), the
+// same lobe about N; and (1 + L.B) / pi, whose odd part integrates to 0, has E = 1.
+TEST(EnergyLab, QuadratureTellsTheTwoSidesOfThePlaneOfIncidenceApart) {
+    auto prog = facet::loadProgramFromText("sided.facet", R"(
+/// One side of the plane of incidence only.
+term diffuse one_side() {
+    return max(dot(L, B), 0) / PI
+}
+/// Leaning toward B.
+term diffuse leaning() {
+    return (1 + dot(L, B)) / PI
+}
+)");
+    const auto user = Library::fromProgram(std::move(prog), false);
+    for (const char* name : {"one_side", "leaning"}) {
+        Brdf b;
+        b.name = name;
+        b.factors = {{user->find(name), {}}};
+        const double want = std::string(name) == "one_side" ? 2 / (3 * kPi) : 1.0;
+        for (double t : {0.0, 30.0, 75.0}) {
+            double err = 0;
+            const double e = directionalAlbedo(*user, b, Lobe(Lobe::Centre::Normal, 1),
+                                               t * kPi / 180, QuadratureOptions{}, &err);
+            EXPECT_NEAR(e, want, 1e-9 + 4 * err) << name << " at " << t;
+        }
+    }
+}
+
 TEST(EnergyLab, QuadratureErrorEstimateBoundsTheActualError) {
     const EnergyCase* ggx = nullptr;
     for (const EnergyCase& c : cases())

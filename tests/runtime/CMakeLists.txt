@@ -2,6 +2,7 @@
 add_executable(facet_runtime_tests
   spirv_test.cpp
   vulkan_test.cpp
+  parts_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/pin_vulkan_libraries.cpp)
 target_link_libraries(facet_runtime_tests PRIVATE
   facet::spirv facet::vulkan GTest::gtest_main ${CMAKE_DL_LIBS})
