@@ -23,10 +23,10 @@ overlays=(--overlay lambert_phong,lambert_blinn_phong,lambert_phong_normalized,l
 # Speed against accuracy: every term and model, cost against error (docs/CHART.md).
 "$build/bin/facet" chart -o "$out/speed-accuracy" --quiet | tail -1
 [ "${PIPESTATUS[0]}" -eq 0 ] || rc=1
-# One page linking everything (check at a smaller count, the lab, the chart above, the course's
-# gallery).
+# One page linking everything (check at a smaller count, the lab and the chart above, the
+# course's gallery).
 "$build/bin/facet" report --render examples/gallery.facet -o "$out/report" "${overlays[@]}" \
-  --speed-accuracy "$out/speed-accuracy" | tee "$out/report.txt"
+  --speed-accuracy "$out/speed-accuracy" --lab "$out/lab" | tee "$out/report.txt"
 [ "${PIPESTATUS[0]}" -eq 0 ] || rc=1
 set -e
 echo "facet: report $out/report.json, chart $out/chart.svg, table $out/check.txt, lab $out/lab/, speed against accuracy $out/speed-accuracy/, library $out/library.txt, everything: $out/report/index.html"

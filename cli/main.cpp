@@ -109,11 +109,13 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
     {"report",
      "  report [FILE] [--model NAME] -o DIR [--render FILE] [--count N]\n"
      "         [--samples-per-region N] [--size PX] [--exposure EV] [--no-vulkan] ...\n"
-     "         [--overlay A,B,... ...] [--speed-accuracy CHART_DIR]\n"
+     "         [--overlay A,B,... ...] [--speed-accuracy CHART_DIR] [--lab LAB_DIR]\n"
      "                                     one folder with index.html linking check's table and\n"
      "                                     chart, the lab, facet chart's charts (from CHART_DIR)\n"
      "                                     and the gallery (the scenes of --render, else of FILE)\n"
-     "                                     on each backend; the view options are render's\n"},
+     "                                     on each backend; the view options are render's;\n"
+     "                                     --lab: copy what facet lab -o LAB_DIR wrote for the\n"
+     "                                     same files and options instead of running it again\n"},
     {"devices", "  devices                            the Vulkan devices facet can see\n"},
     {"help", "  help [COMMAND]                     this text, or one command's\n"},
 };

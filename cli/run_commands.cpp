@@ -66,7 +66,7 @@ struct Args {
     std::vector<std::string> names;   // every --model and --material, in order (render)
     std::vector<std::string> lights;  // every --light (render)
     std::vector<std::vector<std::string>> overlays;  // every --overlay A,B,... (lab, report)
-    std::string overlay, speed_accuracy, sample_stream;
+    std::string overlay, speed_accuracy, lab_dir, sample_stream;
     bool no_vulkan = false, validation = false, interpreted_bounds = false, no_accuracy = false;
     bool quiet = false;  // no progress on stderr (there is none either when it is not a terminal)
     facet::rt::CsvOptions csv;  // --allow-nonfinite, --renormalize
@@ -106,6 +106,7 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
                   {"--scene-shaders", &a->scene_shaders},
                   {"--overlay", &a->overlay},
                   {"--speed-accuracy", &a->speed_accuracy},
+                  {"--lab", &a->lab_dir},
                   {"--sample-stream", &a->sample_stream}};
     // Which options each command takes: any other is a usage error, never silently ignored.
     static const std::map<std::string, std::set<std::string>> kApplies = {
@@ -132,7 +133,7 @@ int parse(const std::vector<std::string>& args, const std::string& cmd, Args* a)
         {"report",
          {"--model", "-o", "--output", "--render", "--count", "--samples-per-region", "--size",
           "--camera-distance", "--light", "--intensity", "--exposure", "--no-vulkan", "--device",
-          "--overlay", "--speed-accuracy"}},
+          "--overlay", "--speed-accuracy", "--lab"}},
     };
     const std::set<std::string>& applies = kApplies.at(cmd);
     for (size_t i = 0; i < args.size(); ++i) {
@@ -736,6 +737,7 @@ int cmdReport(const std::vector<std::string>& args) {
     o.device = a.device;
     o.overlays = a.overlays;
     o.speed_accuracy_dir = a.speed_accuracy;
+    o.lab_dir = a.lab_dir;
     o.progress = [](const std::string& line) { std::cout << line << "\n" << std::flush; };
     facet::lab::ReportSummary r;
     std::string err;

@@ -3,6 +3,9 @@
 #include <gnu/libc-version.h>
 
 #include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "facet/driver.h"
@@ -39,6 +42,7 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
     copts.vulkan.device = o.device;
     const double t0 = now();
     auto prog = loadProgram(o.files);
+    const std::vector<LabSource> sources = labSources(*prog);
     const bool stdlib = o.files.empty();
     auto checker = rt::Checker::create(copts, error);
     if (!checker) {
@@ -227,7 +231,109 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
     report->lobe_plots = plots.files.size();
     say("lobes: " + std::to_string(plots.files.size()) + " plots -> " + o.out_dir + "/lobes");
     report->seconds = now() - t0;
-    return true;
+    // Last: a folder with lab.json is a whole lab (report --lab reads it back).
+    return writeFileAtomic(o.out_dir + "/lab.json", labJson(o, sources, *report), error);
+}
+
+namespace {
+
+std::string fnv1a(const std::string& text) {
+    uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    char b[17];
+    std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
+    return b;
+}
+
+// The options of LabOptions that decide what the lab writes (not out_dir or progress).
+nlohmann::json optionsJson(const LabOptions& o) {
+    return {{"model", o.model},
+            {"vulkan", o.use_vulkan},
+            {"device", o.device},
+            {"samples_per_region", o.samples_per_region},
+            {"accuracy_count", o.accuracy_count},
+            {"sweep_count", o.sweep_count},
+            {"overlays", o.overlays}};
+}
+
+}  // namespace
+
+std::vector<LabSource> labSources(const Program& prog) {
+    std::vector<LabSource> out;
+    for (const auto& f : prog.files) out.push_back({f->path, fnv1a(f->text)});
+    return out;
+}
+
+std::string labJson(const LabOptions& o, const std::vector<LabSource>& sources,
+                    const LabReport& r) {
+    nlohmann::json files = nlohmann::json::array();
+    for (const LabSource& s : sources) files.push_back({{"path", s.path}, {"fnv1a", s.digest}});
+    nlohmann::json j = {{"tool", "facet " FACET_VERSION},
+                        {"files", files},
+                        {"options", optionsJson(o)},
+                        {"cells", r.cells},
+                        {"failing", r.failing},
+                        {"accuracy_failing", r.accuracy_failing},
+                        {"energy_cases", r.energy_cases},
+                        {"approximations", r.approximations},
+                        {"swept", r.swept},
+                        {"sweep_unstable", r.sweep_unstable},
+                        {"lobe_plots", r.lobe_plots},
+                        {"seconds", r.seconds},
+                        {"pass", r.pass()}};
+    return j.dump(2) + "\n";
+}
+
+bool readLabJson(const std::string& dir, const LabOptions& want,
+                 const std::vector<LabSource>& sources, LabReport* report, std::string* error) {
+    const std::string path = dir + "/lab.json";
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return *error = path + ": no lab here (write it with facet lab -o " + dir + ")", false;
+    std::ostringstream buf;
+    buf << in.rdbuf();
+    const std::string text = buf.str();
+    try {
+        const nlohmann::json j = nlohmann::json::parse(text);
+        const std::string tool = j.at("tool").get<std::string>();
+        if (tool != "facet " FACET_VERSION)
+            return *error = path + ": written by " + tool + ", not by facet " FACET_VERSION, false;
+        const nlohmann::json& files = j.at("files");
+        for (size_t i = 0; i < std::max(files.size(), sources.size()); ++i) {
+            if (i >= sources.size())
+                return *error = path + ": the lab read " + files[i].at("path").get<std::string>() +
+                                ", which this does not",
+                       false;
+            if (i >= files.size())
+                return *error =
+                           path + ": this reads " + sources[i].path + ", which the lab did not",
+                       false;
+            if (files[i].at("fnv1a").get<std::string>() != sources[i].digest)
+                return *error = path + ": the text of " + sources[i].path +
+                                " is not the one the lab read",
+                       false;
+        }
+        const nlohmann::json have = j.at("options"), need = optionsJson(want);
+        for (const auto& [key, value] : need.items())
+            if (!have.contains(key) || have.at(key) != value)
+                return *error = path + ": the lab ran with " + key + " " +
+                                (have.contains(key) ? have.at(key).dump() : "unset") +
+                                ", this needs " + value.dump(),
+                       false;
+        LabReport r;
+        r.cells = j.at("cells").get<size_t>();
+        r.failing = j.at("failing").get<size_t>();
+        r.accuracy_failing = j.at("accuracy_failing").get<size_t>();
+        r.energy_cases = j.at("energy_cases").get<size_t>();
+        r.approximations = j.at("approximations").get<size_t>();
+        r.swept = j.at("swept").get<size_t>();
+        r.sweep_unstable = j.at("sweep_unstable").get<size_t>();
+        r.lobe_plots = j.at("lobe_plots").get<size_t>();
+        r.seconds = j.at("seconds").get<double>();
+        *report = r;
+        return true;
+    } catch (const nlohmann::json::exception& e) {
+        return *error = path + ": not a lab's lab.json (" + e.what() + ")", false;
+    }
 }
 
 }  // namespace facet::lab

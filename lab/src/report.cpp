@@ -76,6 +76,19 @@ bool runReport(const ReportOptions& o, ReportSummary* summary, std::string* erro
     };
     const double t0 = now();
     *summary = ReportSummary{};
+    // The lab's options, as step 2 runs it or as a given lab folder must have had them.
+    LabOptions lo;
+    lo.files = o.files;
+    lo.model = o.model;
+    lo.use_vulkan = o.use_vulkan;
+    lo.device = o.device;
+    lo.samples_per_region = o.samples_per_region;
+    lo.overlays = o.overlays;
+    lo.progress = o.progress;
+    LabReport given_lab;  // --lab's figures, checked before anything runs
+    if (!o.lab_dir.empty() &&
+        !readLabJson(o.lab_dir, lo, labSources(*loadProgram(o.files)), &given_lab, error))
+        return *error = "--lab " + o.lab_dir + ": " + *error, false;
     std::string tmpl = (fs::temp_directory_path() / "facet-report.XXXXXX").string();
     if (!mkdtemp(tmpl.data())) return *error = "cannot create a temporary folder", false;
     const fs::path stage = tmpl;
@@ -122,17 +135,27 @@ bool runReport(const ReportOptions& o, ReportSummary* summary, std::string* erro
 
     // 2. The lab.
     {
-        LabOptions lo;
-        lo.files = o.files;
-        lo.model = o.model;
         lo.out_dir = (stage / "lab").string();
-        lo.use_vulkan = o.use_vulkan;
-        lo.device = o.device;
-        lo.samples_per_region = o.samples_per_region;
-        lo.overlays = o.overlays;
-        lo.progress = o.progress;
         LabReport lr;
-        if (!runLab(lo, &lr, error)) return false;
+        if (o.lab_dir.empty()) {
+            if (!runLab(lo, &lr, error)) return false;
+        } else {
+            // The lab this report would run, already written (checked before the check ran):
+            // copied, so that the folder stays self-contained; its verdict from its lab.json.
+            lr = given_lab;
+            std::error_code ec;
+            const fs::path from(o.lab_dir);
+            for (const auto& e : fs::recursive_directory_iterator(from, ec)) {
+                if (!e.is_regular_file()) continue;
+                const fs::path rel = fs::relative(e.path(), from);
+                if (rel.string().find(".tmp.") != std::string::npos) continue;
+                if (!writeFileAtomic((stage / "lab" / rel).string(), slurp(e.path()), error))
+                    return false;
+            }
+            if (ec) return *error = "reading " + from.string() + ": " + ec.message(), false;
+            say("lab: copied from " + o.lab_dir + " (" + std::to_string(lr.cells) +
+                " stability cells, " + (lr.pass() ? "passing" : "failing") + ")");
+        }
         summary->lab_pass = lr.pass();
     }
 

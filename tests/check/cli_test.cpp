@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -208,6 +209,77 @@ TEST(Cli, LabWritesTheStabilityMatrixHeatMapsAndEnergy) {
         << out;
     EXPECT_EQ(test::runCommand(std::string(FACET_BINARY) + " lab --model ggx", &out), 2)
         << "no -o: a usage error";
+}
+
+// `facet report --lab DIR` takes the lab `facet lab -o DIR` wrote instead of running it again,
+// and only that lab: the same files (their texts, by digest) and the report's lab options, else
+// an error naming the difference, before anything runs and with nothing written. The verdict is
+// the lab.json's, and the copied folder is the lab's, file for file.
+TEST(Cli, ReportTakesOnlyALabWrittenForItsFilesAndOptions) {
+    const std::string dir = test::makeTempDir("facet_cli_lab"), file = dir + "/p.facet";
+    const std::string text = test::readText(std::string(FACET_TESTS_DIR) + "/in/plastic.facet");
+    ASSERT_TRUE(test::writeText(file, text));
+    const std::string facet = std::string(FACET_BINARY) + " ";
+    std::string out;
+    ASSERT_EQ(test::runCommand(facet + "lab " + file + " -o " + dir + "/lab --samples-per-region 8",
+                               &out),
+              0)
+        << out;
+    const auto lab = nlohmann::json::parse(test::readText(dir + "/lab/lab.json"));
+    EXPECT_NE(out.find("lab: " + std::to_string(lab["cells"].get<size_t>()) + " stability cells"),
+              std::string::npos)
+        << out << lab.dump();
+    EXPECT_EQ(lab["options"]["samples_per_region"], 8);
+    EXPECT_EQ(lab["pass"], true);
+    EXPECT_EQ(lab["files"].back()["path"], file);
+
+    const std::string report = facet + "report " + file + " --count 1000 --samples-per-region 8 ";
+    ASSERT_EQ(test::runCommand(report + "-o " + dir + "/r --lab " + dir + "/lab", &out), 0) << out;
+    EXPECT_NE(out.find("lab: copied from " + dir + "/lab"), std::string::npos) << out;
+    size_t copied = 0;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir + "/lab")) {
+        if (!e.is_regular_file()) continue;
+        const std::string rel = std::filesystem::relative(e.path(), dir + "/lab").string();
+        EXPECT_EQ(test::readText(dir + "/r/lab/" + rel), test::readText(e.path().string())) << rel;
+        ++copied;
+    }
+    EXPECT_GT(copied, 10u);
+
+    // Each difference, refused before the check runs (no "check:" line) and with no folder.
+    auto refused = [&](const std::string& cmd, const std::string& why) {
+        std::filesystem::remove_all(dir + "/x");
+        EXPECT_EQ(test::runCommand(cmd + " -o " + dir + "/x --lab " + dir + "/lab", &out), 1)
+            << cmd << "\n"
+            << out;
+        EXPECT_NE(out.find(why), std::string::npos) << cmd << "\n" << out;
+        EXPECT_EQ(out.find("check:"), std::string::npos) << out;
+        EXPECT_FALSE(std::filesystem::exists(dir + "/x")) << cmd;
+    };
+    refused(facet + "report " + file + " --count 1000 --samples-per-region 4",
+            "the lab ran with samples_per_region 8, this needs 4");
+    refused(facet + "report " + file + " --count 1000 --samples-per-region 8 --no-vulkan",
+            "the lab ran with vulkan true, this needs false");
+    refused(facet + "report --count 1000 --samples-per-region 8",
+            "the lab read " + file + ", which this does not");
+    ASSERT_TRUE(test::writeText(file, text + "\n// edited\n"));
+    refused(report, "the text of " + file + " is not the one the lab read");
+    ASSERT_TRUE(test::writeText(file, text));
+    std::filesystem::rename(dir + "/lab/lab.json", dir + "/lab.json");
+    refused(report, "no lab here (write it with facet lab -o " + dir + "/lab)");
+    ASSERT_TRUE(test::writeText(dir + "/lab/lab.json", "{\"tool\": "));
+    refused(report, "not a lab's lab.json");
+    auto edited = lab;
+    edited["tool"] = "facet 0.0.1";
+    ASSERT_TRUE(test::writeText(dir + "/lab/lab.json", edited.dump()));
+    refused(report, "written by facet 0.0.1");
+
+    // The verdict is the lab's: a lab that found a failing cell fails the report.
+    edited = lab;
+    edited["failing"] = 3;
+    ASSERT_TRUE(test::writeText(dir + "/lab/lab.json", edited.dump()));
+    EXPECT_EQ(test::runCommand(report + "-o " + dir + "/f --lab " + dir + "/lab", &out), 1) << out;
+    EXPECT_NE(test::readText(dir + "/f/index.html").find("A guarded function fails"),
+              std::string::npos);
 }
 
 TEST(Cli, CheckUsageErrors) {

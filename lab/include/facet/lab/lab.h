@@ -8,6 +8,10 @@
 #include <string>
 #include <vector>
 
+namespace facet {
+struct Program;
+}
+
 namespace facet::lab {
 
 struct LabOptions {
@@ -44,7 +48,26 @@ struct LabReport {
 };
 
 /// Loads the files (throws CompileError on an error in them), runs the lab and writes its
-/// reports. False with *error when a backend or an output fails.
+/// reports, and last DIR/lab.json (labJson). False with *error when a backend or an output fails.
 bool runLab(const LabOptions& options, LabReport* report, std::string* error);
+
+/// A file a lab read: its path and the FNV-1a digest of its text (16 hex digits).
+struct LabSource {
+    std::string path, digest;
+};
+/// Every file of the program, the standard library's first, in load order.
+std::vector<LabSource> labSources(const Program& prog);
+
+/// DIR/lab.json: the facet that wrote it, every file it read (labSources), the options that
+/// decide what it writes, and its figures.
+std::string labJson(const LabOptions& options, const std::vector<LabSource>& sources,
+                    const LabReport& report);
+
+/// Whether `dir` holds what runLab(`want`) would write for a program of `sources`: a lab.json
+/// written by this facet version for the same files (by their digests, in order) and the same
+/// options. Else false with *error naming the first difference; true with the lab's figures in
+/// *report. (`facet report --lab DIR` copies such a folder instead of running the lab again.)
+bool readLabJson(const std::string& dir, const LabOptions& want,
+                 const std::vector<LabSource>& sources, LabReport* report, std::string* error);
 
 }  // namespace facet::lab

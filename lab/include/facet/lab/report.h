@@ -26,6 +26,10 @@ struct ReportOptions {
     /// A folder `facet chart` wrote (speed against accuracy): its SVG charts and chart.json are
     /// copied into DIR/speed-accuracy and shown ("" = none; the report does not time anything).
     std::string speed_accuracy_dir;
+    /// A folder `facet lab` wrote for the same files and the report's lab options (its lab.json
+    /// says so: lab.h, readLabJson): copied into DIR/lab instead of running the lab again ("" =
+    /// run it).
+    std::string lab_dir;
     RenderView view;
     bool use_vulkan = true;
     std::string device;
