@@ -122,12 +122,16 @@ AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
     const size_t n = samples.count();
     rep.samples = n;
     const auto t0 = std::chrono::steady_clock::now();
-    // Every sample alone, split over the cores in contiguous parts (an evaluator each: it holds
-    // its working numbers); the result does not depend on the split.
+    // Every sample alone, in blocks of kBlock taken by whichever core is free (an evaluator per
+    // block: it holds its working numbers). Blocks, not halves: the worst and near-mirror samples
+    // at the end are the ones that fall back to MPFR, several times the cost of the others. The
+    // result does not depend on the split.
+    constexpr size_t kBlock = 32;
     std::vector<ExactSample> exact(n);
-    forEachPart(n, partsFor(n, 16), [&](size_t, size_t lo, size_t hi) {
+    forEachIndex((n + kBlock - 1) / kBlock, [&](size_t b) {
         ExactEvaluator ex(f64, kExactBits, options.arithmetic);
-        for (size_t i = lo; i < hi; ++i) exact[i] = ex.sample(samples.record(i));
+        for (size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
+            exact[i] = ex.sample(samples.record(i));
     });
     double largest = 0;
     for (const ExactSample& e : exact)
