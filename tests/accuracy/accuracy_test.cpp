@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <random>
 
@@ -15,6 +16,7 @@
 #include "facet/lower.h"
 #include "facet/passes.h"
 #include "facet/program.h"
+#include "facet/runtime/cpu.h"
 #include "facet/runtime/exact.h"
 #include "facet/runtime/samples.h"
 #include "facet/semantics.h"
@@ -248,6 +250,40 @@ TEST(Exact, KappaInDoubleAgreesWithKappaInTheExactArithmetic) {
         "%zu kappas: %zu identical; models and materials: largest relative difference "
         "%.3g\n",
         compared, identical, worst_rel);
+}
+
+// kappa's perturbed values by the standard library's compiled double code (one batch a sample,
+// ExactEvaluator::setCompiledDouble: what facet check uses where the reference's cross-check
+// agreed) are the interpreter's doubles: every ExactSample the same bits, on every model and
+// material (the check's functions) over the stream and near-mirror samples.
+TEST(Exact, KappaByTheCompiledDoubleCodeIsTheInterpretersToTheBit) {
+    size_t compared = 0;
+    for (const Unit& u : unitsOf(stdlib(), true))
+        for (const Function& f64 : functionsOf(u, Precision::F64)) {
+            if (f64.kind != Function::Kind::Model && f64.kind != Function::Kind::Material) continue;
+            const CpuModel* m = CpuLibrary::builtin().find(f64.name);
+            ASSERT_TRUE(m && m->f64) << f64.name;
+            ASSERT_EQ(m->record_floats, RecordLayout::of(f64).floats) << f64.name;
+            SampleSet s = generateSamples(f64.params, 300, 1);
+            const SampleSet mirror = nearMirrorSamples(f64.params, 50, 1);
+            s.data.insert(s.data.end(), mirror.data.begin(), mirror.data.end());
+            ExactEvaluator interpreted(f64, kExactBits, ExactArithmetic::DoubleDouble);
+            ExactEvaluator compiled(f64, kExactBits, ExactArithmetic::DoubleDouble);
+            compiled.setCompiledDouble(m->f64);
+            for (size_t i = 0; i < s.count(); ++i) {
+                const ExactSample a = interpreted.sample(s.record(i)),
+                                  b = compiled.sample(s.record(i));
+                for (int c = 0; c < 3; ++c) {
+                    ++compared;
+                    EXPECT_EQ(std::memcmp(&a.kappa[c], &b.kappa[c], sizeof(double)), 0)
+                        << f64.name << " sample " << i << " channel " << c << ": " << a.kappa[c]
+                        << " interpreted, " << b.kappa[c] << " compiled";
+                    EXPECT_EQ(std::memcmp(&a.value[c], &b.value[c], sizeof(double)), 0);
+                    EXPECT_EQ(std::memcmp(&a.as_given[c], &b.as_given[c], sizeof(double)), 0);
+                }
+            }
+        }
+    EXPECT_GT(compared, 30000u);
 }
 
 // The same on the records where kappa in double, without its fall-back on cancellation (a

@@ -642,7 +642,13 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
         if (!run(b, prepared[static_cast<size_t>(b)], sub, &got.back().second, out, error))
             return false;
     }
-    out->accuracy = judgeAccuracy(ref, sub, regions, got, opts_.accuracy);
+    // kappa's perturbed values by the reference's compiled double code where it is the
+    // analysis's function (its cross-check agreed bit for bit), else by the interpreter.
+    const CpuModel* ref_code = prepared[static_cast<size_t>(Backend::Reference)].cpu;
+    const bool same = out->reference_from_analysis && ref_code && ref_code->f64 &&
+                      ref_code->record_floats == RecordLayout::of(ref).floats;
+    out->accuracy =
+        judgeAccuracy(ref, sub, regions, got, opts_.accuracy, same ? ref_code->f64 : nullptr);
     out->times.accuracy += now() - ta;
     return true;
 }

@@ -113,7 +113,7 @@ SampleSet nearMirrorSamples(const std::vector<ParamSpec>& params, size_t n, uint
 AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
                              const std::vector<std::string>& region_names,
                              const std::vector<std::pair<Backend, std::vector<double>>>& values,
-                             const AccuracyOptions& options) {
+                             const AccuracyOptions& options, FacetBatchF64 compiled) {
     AccuracyReport rep;
     rep.ran = true;
     rep.k = options.k;
@@ -130,6 +130,7 @@ AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
     std::vector<ExactSample> exact(n);
     forEachIndex((n + kBlock - 1) / kBlock, [&](size_t b) {
         ExactEvaluator ex(f64, kExactBits, options.arithmetic);
+        ex.setCompiledDouble(compiled);
         for (size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i)
             exact[i] = ex.sample(samples.record(i));
     });

@@ -249,6 +249,10 @@ struct Eval {
     std::vector<T> values, record, work;
     std::vector<bool> perturbable;  // record floats that kappa perturbs
     std::vector<double> kappa_record, kappa_work, kappa_values;  // kappa's evaluations in double
+    FacetBatchF64 compiled = nullptr;  // the function compiled (setCompiledDouble), or null
+    // kappaInDouble's records in columns for `compiled`, and its results.
+    std::vector<std::vector<double>> batch_in;
+    std::vector<double> batch_out[3];
 
     Eval(const Function& f, int b) : fn(f), layout(RecordLayout::of(f)), bits(b) {
         perturbable.assign(layout.floats, true);
@@ -353,10 +357,44 @@ struct Eval {
             if (outsidePairRange(t) || !(std::fabs(fd[c] - t) <= 0x1p-46 * std::fabs(t)))
                 return false;
         }
-        return kappaBy<double>(
+        if (!compiled)
+            return kappaBy<double>(
+                rec, fd, f,
+                [&](const std::vector<double>& r, double out[3]) {
+                    runDouble(r, out);
+                    return in_range(out[0]) && in_range(out[1]) && in_range(out[2]);
+                },
+                kappa);
+        // Compiled: kappaBy once to collect its perturbed records (each renormalized as
+        // runDouble does; it is given the centre's values, and its result is dropped), one batch
+        // over all of them, and
+        // kappaBy again, given the batch's values in the order it asks for them.
+        const size_t floats = layout.floats;
+        batch_in.resize(floats);
+        for (auto& col : batch_in) col.clear();
+        double ignored[3] = {0, 0, 0};
+        kappaBy<double>(
             rec, fd, f,
             [&](const std::vector<double>& r, double out[3]) {
-                runDouble(r, out);
+                kappa_work = r;
+                normalize(&kappa_work);
+                for (size_t c = 0; c < floats; ++c) batch_in[c].push_back(kappa_work[c]);
+                for (int c = 0; c < 3; ++c) out[c] = fd[c];  // no difference: nothing to divide
+                return true;
+            },
+            ignored);
+        const size_t m = floats == 0 ? 0 : batch_in[0].size();
+        std::vector<const double*> in(floats);
+        for (size_t c = 0; c < floats; ++c) in[c] = batch_in[c].data();
+        for (auto& o : batch_out) o.resize(m);
+        double* outs[3] = {batch_out[0].data(), batch_out[1].data(), batch_out[2].data()};
+        if (m > 0) compiled(m, in.data(), outs);
+        size_t next = 0;
+        return kappaBy<double>(
+            rec, fd, f,
+            [&](const std::vector<double>&, double out[3]) {
+                for (int c = 0; c < 3; ++c) out[c] = batch_out[c][next];
+                ++next;
                 return in_range(out[0]) && in_range(out[1]) && in_range(out[2]);
             },
             kappa);
@@ -430,7 +468,10 @@ struct ExactEvaluator::Impl {
     }
     const RecordLayout& layout() const { return dd ? dd->layout : mp->layout; }
     Eval<Mp>& oracle() {
-        if (!mp) mp = std::make_unique<Eval<Mp>>(fn, bits);
+        if (!mp) {
+            mp = std::make_unique<Eval<Mp>>(fn, bits);
+            mp->compiled = compiled;
+        }
         return *mp;
     }
     /// A double-double result the oracle must give instead (outsidePairRange).
@@ -458,6 +499,7 @@ struct ExactEvaluator::Impl {
     const Function& fn;
     int bits;
     bool kappa_in_double = true;
+    FacetBatchF64 compiled = nullptr;
     std::unique_ptr<Eval<Mp>> mp;
     std::unique_ptr<Eval<dd::Dd>> dd;
 };
@@ -484,6 +526,11 @@ ExactSample ExactEvaluator::sample(const double* record) {
 }
 void ExactEvaluator::setKappaInDouble(bool on) {
     impl_->kappa_in_double = on;
+}
+void ExactEvaluator::setCompiledDouble(FacetBatchF64 batch) {
+    impl_->compiled = batch;
+    if (impl_->dd) impl_->dd->compiled = batch;
+    if (impl_->mp) impl_->mp->compiled = batch;
 }
 
 void evaluateF32(const Function& fn, const float* record, float out[3]) {

@@ -13,6 +13,7 @@
 #include "facet/runtime/backend.h"
 #include "facet/runtime/exact.h"
 #include "facet/runtime/samples.h"
+#include "facet_abi.h"
 
 namespace facet::rt {
 
@@ -85,10 +86,12 @@ SampleSet nearMirrorSamples(const std::vector<ParamSpec>& params, size_t n, uint
 
 /// Judges each float backend's values (samples × 3, as from a runner) against the exact values
 /// of `f64` (the model's F64 lowering) on `samples`; `region_names` names each sample's region.
+/// `compiled`: f64 compiled (its CPU library's double batch), for kappa's perturbed values
+/// (ExactEvaluator::setCompiledDouble); null: the IR interpreter.
 AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
                              const std::vector<std::string>& region_names,
                              const std::vector<std::pair<Backend, std::vector<double>>>& values,
-                             const AccuracyOptions& options);
+                             const AccuracyOptions& options, FacetBatchF64 compiled = nullptr);
 
 /// The accuracy table of reports keyed by model (or term) name, in Markdown and JSON: per name,
 /// backend and region the max and p99 relative error against the exact value, the largest

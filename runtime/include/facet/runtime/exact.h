@@ -10,6 +10,7 @@
 
 #include "facet/ir.h"
 #include "facet/layout.h"
+#include "facet_abi.h"
 
 namespace facet::rt {
 
@@ -75,6 +76,12 @@ class ExactEvaluator {
     /// about six times faster) or always in the evaluator's own arithmetic (the oracle of the
     /// first: Exact.KappaInDoubleAgreesWithKappaInTheExactArithmetic).
     void setKappaInDouble(bool on);
+    /// kappa's perturbed values in double by `batch`, the same function compiled (its CPU
+    /// library's double batch over columns of layout().floats), all of a sample's records in one
+    /// call, instead of by the IR interpreter; the same doubles where the compiled code is the
+    /// function's (the caller's to know: check uses it where the reference's cross-check agreed).
+    /// Null: the interpreter (the default).
+    void setCompiledDouble(FacetBatchF64 batch);
 
   private:
     struct Impl;
