@@ -92,7 +92,7 @@ const std::vector<std::pair<std::string, std::string>> kCommands = {
      "                                     chart.json, one SVG and PNG per family, the Pareto\n"
      "                                     front marked (docs/CHART.md)\n"},
     {"lab",
-     "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--samples-per-region N]\n"
+     "  lab [FILE] [--model NAME] -o DIR [--no-vulkan] [--device D] [--samples-per-region N]\n"
      "      [--sweep-count N] [--quiet] [--overlay A,B,... ...]\n"
      "                                     where each method fails: the stability matrix and heat\n"
      "                                     maps, energy, reciprocity, approximation errors; lobe\n"

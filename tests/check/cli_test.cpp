@@ -181,9 +181,11 @@ TEST(Cli, LabWritesTheStabilityMatrixHeatMapsAndEnergy) {
     std::string dir = test::makeTempDir("facet_cli"), out;
     int rc = test::runCommand(
         std::string(FACET_BINARY) +
-            " lab --model ggx --samples-per-region 32 --sweep-count 50000 -o " + dir,
+            " lab --model ggx --device 0 --samples-per-region 32 --sweep-count 50000 -o " + dir,
         &out);
     EXPECT_EQ(rc, 0) << out;
+    // The device asked for (lavapipe, the only one, as index 0), recorded for report --lab.
+    EXPECT_EQ(nlohmann::json::parse(test::readText(dir + "/lab.json"))["options"]["device"], "0");
     EXPECT_NE(out.find("0 of them in guarded functions"), std::string::npos) << out;
     for (const char* f :
          {"/stability/stability.md", "/stability/stability.json", "/stability/heatmaps/ggx.png",
