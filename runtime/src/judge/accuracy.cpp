@@ -123,9 +123,9 @@ AccuracyReport judgeAccuracy(const Function& f64, const SampleSet& samples,
     rep.samples = n;
     const auto t0 = std::chrono::steady_clock::now();
     // Every sample alone, in blocks of kBlock taken by whichever core is free (an evaluator per
-    // block: it holds its working numbers). Blocks, not halves: the worst and near-mirror samples
-    // at the end are the ones that fall back to MPFR, several times the cost of the others. The
-    // result does not depend on the split.
+    // block: it holds its working numbers). Blocks, not halves: a sample's cost varies many times
+    // over (about a tenth of the library's fall back to MPFR), and two halves left a core waiting
+    // (the stage took about a third longer). The result does not depend on the split.
     constexpr size_t kBlock = 32;
     std::vector<ExactSample> exact(n);
     forEachIndex((n + kBlock - 1) / kBlock, [&](size_t b) {
