@@ -2,16 +2,15 @@
 // writes them as a table of PrebuiltModule (facet/runtime/spirv.h) that registers itself before
 // main. The shaders are the ones facet compiles at run time for the built-in library, from the
 // same lowering: each term (and a G term's visibility form), model and material of the library,
-// lowered to float by functionsOf, as prepareUnits lowers them, its compute harness
-// (emitGlslCompute, named NAME.comp as Checker names it) and its sweep (emitGlslSweep, named
-// NAME.sweep.comp as createSweepKernel names it), optimized, for Vulkan 1.1. compileGlsl takes an
-// entry only where name and source are equal, so an entry that no caller asks for is unused,
-// never wrong. Like facet-emit-stdlib, it leaves an unchanged file as it is.
+// lowered to float by functionsOf, as prepareUnits lowers them, as computeShaderJob and
+// sweepShaderJob make their compile jobs (the names every caller uses), optimized, for the
+// default environment. compileGlsl takes an entry only where name and source are equal, so an
+// entry that no caller asks for is unused, never wrong. Like facet-emit-stdlib, it leaves an
+// unchanged file as it is.
 #include <iostream>
 #include <sstream>
 
 #include "facet/driver.h"
-#include "facet/emit.h"
 #include "facet/files.h"
 #include "facet/runtime/spirv.h"
 
@@ -37,13 +36,8 @@ int main(int argc, char** argv) {
                 fns.push_back(std::move(fn));
         std::vector<facet::rt::GlslJob> jobs;
         for (const facet::Function& fn : fns) {
-            facet::rt::GlslJob compute, sweep;
-            compute.source = facet::emitGlslCompute(fn);
-            compute.name = fn.name + ".comp";
-            sweep.source = facet::emitGlslSweep(fn);
-            sweep.name = fn.name + ".sweep.comp";
-            jobs.push_back(std::move(compute));
-            jobs.push_back(std::move(sweep));
+            jobs.push_back(facet::rt::computeShaderJob(fn));
+            jobs.push_back(facet::rt::sweepShaderJob(fn));
         }
         facet::rt::usePrebuiltModules(false);
         facet::rt::compileGlslAll(&jobs, 0);
@@ -63,7 +57,7 @@ int main(int argc, char** argv) {
         for (size_t i = 0; i < jobs.size(); ++i) {
             const facet::rt::GlslJob& j = jobs[i];
             out << "    {\"" << j.name << "\", " << rawString(j.source)
-                << ", true, facet::rt::SpirvEnv::Vulkan1_1, kWords" << i << ", "
+                << ", true, facet::rt::kDefaultSpirvEnv, kWords" << i << ", "
                 << j.module.words.size() << ", " << j.module.instructions_unoptimized << "},\n";
         }
         out << "};\n\nconst bool kRegistered = (facet::rt::registerPrebuiltModules(kModules, "

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "facet/emit.h"
 #include "facet/escape.h"
 #include "facet/program.h"
 #include "facet/runtime/check.h"
@@ -120,8 +119,7 @@ bool benchFunctions(const BenchOptions& o, const UnitCode& code, const std::vect
             if (b == Backend::Vulkan) {
                 if (!kernel) {
                     SpirvModule mod;
-                    if (!compileGlsl(emitGlslCompute(fn), fn.name + ".comp", true, &mod, error))
-                        return false;
+                    if (!compileJob(computeShaderJob(fn), &mod, error)) return false;
                     if (!(kernel = vk->createKernel(mod.words, error, deviceRecordOf(fn))) ||
                         !(sweep = createSweepKernel(*vk, fn, error)))
                         return false;

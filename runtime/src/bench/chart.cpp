@@ -7,7 +7,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "facet/emit.h"
 #include "facet/escape.h"
 #include "facet/program.h"
 #include "facet/runtime/check.h"
@@ -257,7 +256,7 @@ bool runChart(const ChartOptions& o, ChartReport* r, std::string* error) {
     for (const Function& f : code.f32)
         if (f.kind == Function::Kind::Term && f.params.empty() && f.traits.unguarded_of.empty()) {
             SpirvModule m;
-            if (compileGlsl(emitGlslCompute(f), f.name + ".comp", true, &m, error))
+            if (compileJob(computeShaderJob(f), &m, error))
                 r->harness_instructions = r->harness_instructions
                                               ? std::min(r->harness_instructions, m.instructions)
                                               : m.instructions;
@@ -294,8 +293,7 @@ bool runChart(const ChartOptions& o, ChartReport* r, std::string* error) {
             if (settings.empty()) settings.push_back(nullptr);
 
             SpirvModule mod;
-            if (!compileGlsl(emitGlslCompute(fn), fn.name + ".comp", true, &mod, error))
-                return false;
+            if (!compileJob(computeShaderJob(fn), &mod, error)) return false;
             std::unique_ptr<Kernel> kernel;
             if (vk && !(kernel = vk->createKernel(mod.words, error, deviceRecordOf(fn))))
                 return false;

@@ -79,8 +79,7 @@ KernelRecord deviceRecordOf(const Function& fn) {
 std::unique_ptr<Kernel> createSweepKernel(VulkanContext& vk, const Function& fn, std::string* error,
                                           bool records) {
     SpirvModule mod;
-    if (!compileGlsl(emitGlslSweep(fn, records), fn.name + ".sweep.comp", true, &mod, error))
-        return nullptr;
+    if (!compileJob(sweepShaderJob(fn, records), &mod, error)) return nullptr;
     return vk.createKernel(mod.words, error);
 }
 
@@ -232,18 +231,6 @@ bool Checker::available(Backend b) const {
     return b != Backend::Vulkan || vk_ != nullptr;
 }
 
-namespace {
-
-/// The compile job of fn's compute shader, as check() runs it.
-GlslJob computeShader(const Function& fn) {
-    GlslJob job;
-    job.source = emitGlslCompute(fn);
-    job.name = fn.name + ".comp";
-    return job;
-}
-
-}  // namespace
-
 /// One function made ready to run on one backend.
 struct Checker::Prepared {
     const CpuModel* cpu = nullptr;
@@ -258,7 +245,7 @@ bool Checker::prepare(Backend b, const UnitCode& code, size_t index, Prepared* p
             if (!vk_) return *error = "Vulkan is not open", false;
             double t0 = now();
             SpirvModule mod;
-            const GlslJob want = computeShader(fn);
+            const GlslJob want = computeShaderJob(fn);
             const std::vector<GlslJob>& pre = scratch_->shaders;
             double compiled_s = 0;
             if (index < pre.size() && pre[index].error.empty() && pre[index].name == want.name &&
@@ -293,7 +280,7 @@ void Checker::compileShaders(const UnitCode& code) {
     std::vector<GlslJob>& jobs = scratch_->shaders;
     jobs.clear();
     if (!vk_) return;
-    for (const Function& fn : code.f32) jobs.push_back(computeShader(fn));
+    for (const Function& fn : code.f32) jobs.push_back(computeShaderJob(fn));
     const double t0 = now();
     compileGlslAll(&jobs, spirvCompileThreads());
     // Each function's share of the wall time, by its own compile time.

@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "facet/emit.h"
 #include "facet/format.h"
 #include "facet/passes.h"
 #include "facet/runtime/exact.h"
@@ -192,7 +191,7 @@ size_t opCount(const Function& fn) {
 
 bool spirvCount(const Function& fn32, size_t* count, std::string* error) {
     SpirvModule mod;
-    if (!compileGlsl(emitGlslCompute(fn32), fn32.name + ".comp", true, &mod, error)) return false;
+    if (!compileJob(computeShaderJob(fn32), &mod, error)) return false;
     *count = mod.instructions;
     return true;
 }

@@ -7,6 +7,8 @@
 #include <mutex>
 #include <spirv-tools/optimizer.hpp>
 
+#include "facet/emit.h"
+#include "facet/ir.h"
 #include "facet/runtime/spirv.h"
 #include "spirv_env.h"
 
@@ -149,6 +151,24 @@ bool compileGlsl(const std::string& source, const std::string& name, bool optimi
     module.instructions = countInstructions(module.words);
     *out = std::move(module);
     return true;
+}
+
+GlslJob computeShaderJob(const Function& fn) {
+    GlslJob job;
+    job.source = emitGlslCompute(fn);
+    job.name = fn.name + ".comp";
+    return job;
+}
+
+GlslJob sweepShaderJob(const Function& fn, bool records) {
+    GlslJob job;
+    job.source = emitGlslSweep(fn, records);
+    job.name = fn.name + ".sweep.comp";
+    return job;
+}
+
+bool compileJob(const GlslJob& job, SpirvModule* out, std::string* error) {
+    return compileGlsl(job.source, job.name, true, out, error);
 }
 
 }  // namespace facet::rt

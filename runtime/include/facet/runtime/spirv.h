@@ -13,6 +13,10 @@
 #include <string>
 #include <vector>
 
+namespace facet {
+struct Function;
+}
+
 namespace facet::rt {
 
 // The Vulkan environment a module is compiled and validated for (`facet emit --target-env`):
@@ -72,6 +76,14 @@ struct GlslJob {
 // compileGlsl (optimized, for `env`) of every job, on up to `threads` threads. Each job is
 // compiled alone and its result lands in it: the same modules for any thread count.
 void compileGlslAll(std::vector<GlslJob>* jobs, unsigned threads, SpirvEnv env = kDefaultSpirvEnv);
+
+// fn's compute harness (emitGlslCompute) and sweep (emitGlslSweep) as compile jobs, under the
+// one name each goes by, NAME.comp and NAME.sweep.comp: the checker, the bench, the chart, the
+// scene planner and the prebuilt table (found by name and source) all take them from here.
+GlslJob computeShaderJob(const Function& fn);
+GlslJob sweepShaderJob(const Function& fn, bool records = false);
+// compileGlsl of a job's source and name, optimized, for the default environment.
+bool compileJob(const GlslJob& job, SpirvModule* out, std::string* error);
 
 // Number of instructions in a module (0 for anything shorter than the 5-word header).
 size_t countInstructions(const std::vector<uint32_t>& words);
