@@ -3,13 +3,13 @@
 #include <gnu/libc-version.h>
 
 #include <chrono>
-#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "facet/driver.h"
 #include "facet/files.h"
+#include "facet/hash.h"
 #include "facet/lab/energy.h"
 #include "facet/lab/lobes.h"
 #include "facet/lab/stability.h"
@@ -237,14 +237,6 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
 
 namespace {
 
-std::string fnv1a(const std::string& text) {
-    uint64_t h = 1469598103934665603ull;
-    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-    char b[17];
-    std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(h));
-    return b;
-}
-
 // The options of LabOptions that decide what the lab writes (not out_dir or progress).
 nlohmann::json optionsJson(const LabOptions& o) {
     return {{"model", o.model},
@@ -260,7 +252,7 @@ nlohmann::json optionsJson(const LabOptions& o) {
 
 std::vector<LabSource> labSources(const Program& prog) {
     std::vector<LabSource> out;
-    for (const auto& f : prog.files) out.push_back({f->path, fnv1a(f->text)});
+    for (const auto& f : prog.files) out.push_back({f->path, hex64(fnv1a(f->text))});
     return out;
 }
 

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "facet/hash.h"
 #include "facet/runtime/cpu.h"
 
 extern "C" const FacetAbiEntry* facet_abi_facet_stdlib(std::size_t* count);
@@ -32,15 +33,9 @@ std::vector<CpuModel> fromTable(const FacetAbiEntry* e, size_t n) {
     return out;
 }
 
-uint64_t fnv1a(uint64_t h, const std::string& s) {
-    for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-    return (h ^ 0xff) * 1099511628211ull;  // separator, so ("ab","c") != ("a","bc")
-}
-
-std::string hex64(uint64_t v) {
-    char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-    return buf;
+// One field of a key: its bytes, then a separator, so that ("ab", "c") != ("a", "bc").
+uint64_t mixField(uint64_t h, const std::string& s) {
+    return (fnv1a(s, h) ^ 0xff) * kFnv1aPrime;
 }
 
 bool mkdirs(const std::string& path, std::string* error) {
@@ -155,7 +150,7 @@ std::string hostCpuFingerprint() {
                 flags = line;
         }
         if (model.empty() && flags.empty()) return std::string();
-        return hex64(fnv1a(fnv1a(1469598103934665603ull, model), flags));
+        return hex64(mixField(mixField(kFnv1aOffset, model), flags));
     }();
     return fp;
 }
@@ -196,15 +191,9 @@ bool readWhole(const std::string& path, std::string* out) {
     return !in.bad();
 }
 
-uint64_t contentHash(const std::string& bytes) {
-    uint64_t h = 1469598103934665603ull;
-    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-    return h;
-}
-
 std::string manifestFor(const std::string& so_bytes) {
     return std::string(kManifestMagic) + "\n" + kSoName + " " + std::to_string(so_bytes.size()) +
-           " " + hex64(contentHash(so_bytes)) + "\n";
+           " " + hex64(fnv1a(so_bytes)) + "\n";
 }
 
 bool removeTree(const std::string& path) {
@@ -309,10 +298,10 @@ void removeStaleTemporaries(const std::string& cache_dir) {
 
 // The cache key: the command (flags and ISA), the host's CPU for native code, the sources.
 std::string hexOf(const CpuSources& src, const std::string& cmd, CpuArch arch) {
-    uint64_t h = fnv1a(1469598103934665603ull, cmd);
-    if (arch == CpuArch::Native) h = fnv1a(h, "host " + hostCpuFingerprint());
-    h = fnv1a(fnv1a(h, src.unit), src.symbol);
-    for (const auto& [path, text] : src.files) h = fnv1a(fnv1a(h, path), text);
+    uint64_t h = mixField(kFnv1aOffset, cmd);
+    if (arch == CpuArch::Native) h = mixField(h, "host " + hostCpuFingerprint());
+    h = mixField(mixField(h, src.unit), src.symbol);
+    for (const auto& [path, text] : src.files) h = mixField(mixField(h, path), text);
     return hex64(h);
 }
 
