@@ -11,7 +11,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 namespace facet {
 
@@ -130,6 +132,15 @@ bool writeFileAtomic(const std::string& path, const std::string& contents, std::
         return false;
     }
     return true;
+}
+
+bool readFileText(const std::string& path, std::string* out) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    *out = ss.str();
+    return !in.bad();
 }
 
 bool writeFileIfChanged(const std::string& path, const std::string& contents, std::string* error) {

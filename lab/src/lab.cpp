@@ -3,7 +3,6 @@
 #include <gnu/libc-version.h>
 
 #include <chrono>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -237,6 +236,17 @@ bool runLab(const LabOptions& o, LabReport* report, std::string* error) {
 
 namespace {
 
+// LabReport's counts as lab.json names them: labJson writes and readLabJson reads this list.
+const std::pair<const char*, size_t LabReport::*> kCounts[] = {
+    {"cells", &LabReport::cells},
+    {"failing", &LabReport::failing},
+    {"accuracy_failing", &LabReport::accuracy_failing},
+    {"energy_cases", &LabReport::energy_cases},
+    {"approximations", &LabReport::approximations},
+    {"swept", &LabReport::swept},
+    {"sweep_unstable", &LabReport::sweep_unstable},
+    {"lobe_plots", &LabReport::lobe_plots}};
+
 // The options of LabOptions that decide what the lab writes (not out_dir or progress).
 nlohmann::json optionsJson(const LabOptions& o) {
     return {{"model", o.model},
@@ -263,27 +273,18 @@ std::string labJson(const LabOptions& o, const std::vector<LabSource>& sources,
     nlohmann::json j = {{"tool", "facet " FACET_VERSION},
                         {"files", files},
                         {"options", optionsJson(o)},
-                        {"cells", r.cells},
-                        {"failing", r.failing},
-                        {"accuracy_failing", r.accuracy_failing},
-                        {"energy_cases", r.energy_cases},
-                        {"approximations", r.approximations},
-                        {"swept", r.swept},
-                        {"sweep_unstable", r.sweep_unstable},
-                        {"lobe_plots", r.lobe_plots},
                         {"seconds", r.seconds},
                         {"pass", r.pass()}};
+    for (const auto& [key, count] : kCounts) j[key] = r.*count;
     return j.dump(2) + "\n";
 }
 
 bool readLabJson(const std::string& dir, const LabOptions& want,
                  const std::vector<LabSource>& sources, LabReport* report, std::string* error) {
     const std::string path = dir + "/lab.json";
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return *error = path + ": no lab here (write it with facet lab -o " + dir + ")", false;
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    const std::string text = buf.str();
+    std::string text;
+    if (!readFileText(path, &text))
+        return *error = path + ": no lab here (write it with facet lab -o " + dir + ")", false;
     try {
         const nlohmann::json j = nlohmann::json::parse(text);
         const std::string tool = j.at("tool").get<std::string>();
@@ -312,14 +313,7 @@ bool readLabJson(const std::string& dir, const LabOptions& want,
                                 ", this needs " + value.dump(),
                        false;
         LabReport r;
-        r.cells = j.at("cells").get<size_t>();
-        r.failing = j.at("failing").get<size_t>();
-        r.accuracy_failing = j.at("accuracy_failing").get<size_t>();
-        r.energy_cases = j.at("energy_cases").get<size_t>();
-        r.approximations = j.at("approximations").get<size_t>();
-        r.swept = j.at("swept").get<size_t>();
-        r.sweep_unstable = j.at("sweep_unstable").get<size_t>();
-        r.lobe_plots = j.at("lobe_plots").get<size_t>();
+        for (const auto& [key, count] : kCounts) r.*count = j.at(key).get<size_t>();
         r.seconds = j.at("seconds").get<double>();
         *report = r;
         return true;

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include "facet/driver.h"
@@ -27,11 +26,11 @@ double now() {
         .count();
 }
 
+// A file the report copies or shows (listed just before: "" only if it vanished).
 std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    std::string s;
+    readFileText(p.string(), &s);
+    return s;
 }
 
 // The files anywhere under `dir` (paths relative to `root`) named `*ext` (or exactly `name`
@@ -85,9 +84,10 @@ bool runReport(const ReportOptions& o, ReportSummary* summary, std::string* erro
     lo.samples_per_region = o.samples_per_region;
     lo.overlays = o.overlays;
     lo.progress = o.progress;
+    // The files, loaded once: the check below and --lab's test of what the lab read.
+    const std::unique_ptr<Program> prog = loadProgram(o.files);
     LabReport given_lab;  // --lab's figures, checked before anything runs
-    if (!o.lab_dir.empty() &&
-        !readLabJson(o.lab_dir, lo, labSources(*loadProgram(o.files)), &given_lab, error))
+    if (!o.lab_dir.empty() && !readLabJson(o.lab_dir, lo, labSources(*prog), &given_lab, error))
         return *error = "--lab " + o.lab_dir + ": " + *error, false;
     std::string tmpl = (fs::temp_directory_path() / "facet-report.XXXXXX").string();
     if (!mkdtemp(tmpl.data())) return *error = "cannot create a temporary folder", false;
@@ -100,7 +100,6 @@ bool runReport(const ReportOptions& o, ReportSummary* summary, std::string* erro
     // 1. Agreement: facet check over every model, with the table, chart and JSON report.
     std::string check_table;
     {
-        auto prog = loadProgram(o.files);
         const bool stdlib = o.files.empty();
         rt::CheckOptions copts;
         copts.count = o.count;

@@ -19,6 +19,9 @@ bool writeFileAtomic(const std::string& path, const std::string& contents, std::
 /// is, time stamp included (a build step whose output did not change reruns nothing after it).
 bool writeFileIfChanged(const std::string& path, const std::string& contents, std::string* error);
 
+/// The whole of the file at `path` into *out; false where it cannot be opened or read.
+bool readFileText(const std::string& path, std::string* out);
+
 struct FileContents {
     std::string path;  // relative to the set's folder: "glsl/x.comp", "cpp/x.h", ...
     std::string contents;

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "facet/files.h"
 #include "facet/hash.h"
 #include "facet/runtime/cpu.h"
 
@@ -182,15 +183,6 @@ std::string quoteShell(const std::string& s) {
     return q + "'";
 }
 
-bool readWhole(const std::string& path, std::string* out) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return false;
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    *out = ss.str();
-    return !in.bad();
-}
-
 std::string manifestFor(const std::string& so_bytes) {
     return std::string(kManifestMagic) + "\n" + kSoName + " " + std::to_string(so_bytes.size()) +
            " " + hex64(fnv1a(so_bytes)) + "\n";
@@ -219,11 +211,11 @@ Entry verifyEntry(const std::string& dir, std::string* why) {
     struct stat st {};
     if (stat(dir.c_str(), &st) != 0) return Entry::Absent;
     std::string manifest, so;
-    if (!readWhole(dir + "/" + kManifestName, &manifest)) {
+    if (!readFileText(dir + "/" + kManifestName, &manifest)) {
         *why = "it has no manifest";
         return Entry::Damaged;
     }
-    if (!readWhole(dir + "/" + kSoName, &so)) {
+    if (!readFileText(dir + "/" + kSoName, &so)) {
         *why = "its shared object is missing";
         return Entry::Damaged;
     }
@@ -422,9 +414,9 @@ std::unique_ptr<CpuLibrary> compileCpuLibrary(const CpuSources& src, const std::
     const int rc = runGuarded(full);
     info->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::string so_bytes;
-    if (rc != 0 || !readWhole(tmp + "/" + kSoName, &so_bytes)) {
+    if (rc != 0 || !readFileText(tmp + "/" + kSoName, &so_bytes)) {
         std::string text;
-        readWhole(log, &text);
+        readFileText(log, &text);
         *error = "the C++ compiler failed (" + cmd + "):\n" + text.substr(0, 4000);
         removeTree(tmp);
         return nullptr;
