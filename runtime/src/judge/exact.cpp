@@ -367,8 +367,8 @@ struct Eval {
                 kappa);
         // Compiled: kappaBy once to collect its perturbed records (each renormalized as
         // runDouble does; it is given the centre's values, and its result is dropped), one batch
-        // over all of them, and
-        // kappaBy again, given the batch's values in the order it asks for them.
+        // over all of them, and kappaBy again, given the batch's values in the order it asks for
+        // them.
         const size_t floats = layout.floats;
         batch_in.resize(floats);
         for (auto& col : batch_in) col.clear();
