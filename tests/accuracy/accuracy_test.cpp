@@ -286,6 +286,99 @@ TEST(Exact, KappaByTheCompiledDoubleCodeIsTheInterpretersToTheBit) {
     EXPECT_GT(compared, 30000u);
 }
 
+// A 0 the double-double evaluator vouches for (below the horizon, a factor 0: exact.cpp's Doubt)
+// is MPFR's 0, so such a sample is taken in double-double, not left to MPFR, and is MPFR's
+// sample to the bit: value, AsGiven value and kappa (0 or +Inf by whether a perturbed value is
+// 0), on every standard function over the stream (its edge regions: grazing, below the
+// horizon, parameter endpoints), near-mirror samples and records with zero vectors and zero
+// parameters. The samples that still go to MPFR are counted against those the rule before
+// (every 0 to MPFR) would have sent: fewer, and not none where an output underflows.
+TEST(Exact, ExactZerosNeedNoMpfr) {
+    size_t zeros = 0, vouched = 0, functions = 0;
+    auto bits = [](double x) {
+        uint64_t b;
+        std::memcpy(&b, &x, sizeof b);
+        return b;
+    };
+    for (const Unit& u : unitsOf(stdlib(), true))
+        for (const Function& f64 : functionsOf(u, Precision::F64)) {
+            ++functions;
+            SampleSet s = generateSamples(f64.params, 600, 2);
+            const SampleSet mirror = nearMirrorSamples(f64.params, 50, 2);
+            s.data.insert(s.data.end(), mirror.data.begin(), mirror.data.end());
+            const RecordLayout layout = RecordLayout::of(f64);
+            for (size_t i = 0; i < 40; ++i) {  // a zero vector or a zero parameter each
+                std::vector<float> r(s.record(i), s.record(i) + layout.floats);
+                const size_t at = i % 2 == 0 ? (i / 2) % 4 * 3 : kGeomFloats + (i / 2) % 8;
+                for (size_t c = 0; c < (i % 2 == 0 ? 3u : 1u) && at + c < r.size(); ++c)
+                    r[at + c] = 0;
+                s.data.insert(s.data.end(), r.begin(), r.end());
+            }
+            ExactEvaluator dd(f64, kExactBits, ExactArithmetic::DoubleDouble), mp(f64);
+            for (size_t i = 0; i < s.count(); ++i) {
+                const size_t before = dd.oracleSamples();
+                const ExactSample a = dd.sample(s.record(i));
+                bool zero = false;
+                for (int c = 0; c < 3; ++c) zero = zero || a.value[c] == 0 || a.as_given[c] == 0;
+                if (!zero) continue;
+                ++zeros;
+                if (dd.oracleSamples() != before) continue;  // MPFR's already
+                ++vouched;
+                const ExactSample b = mp.sample(s.record(i));
+                double va[3], vb[3];
+                dd.value(s.record(i), ExactMode::Intended, va);
+                mp.value(s.record(i), ExactMode::Intended, vb);
+                for (int c = 0; c < 3; ++c) {
+                    EXPECT_EQ(bits(a.value[c]), bits(b.value[c])) << f64.name << " " << i;
+                    EXPECT_EQ(bits(a.as_given[c]), bits(b.as_given[c])) << f64.name << " " << i;
+                    EXPECT_EQ(bits(a.kappa[c]), bits(b.kappa[c]))
+                        << f64.name << " sample " << i << " lane " << c << ": kappa " << a.kappa[c]
+                        << " against MPFR's " << b.kappa[c];
+                    EXPECT_EQ(bits(va[c]), bits(vb[c])) << f64.name << " " << i;
+                }
+            }
+        }
+    std::printf("%zu functions: %zu samples with a 0, %zu of them vouched for in double-double\n",
+                functions, zeros, vouched);
+    EXPECT_GT(vouched, zeros / 2);
+    EXPECT_LT(vouched, zeros);  // underflows and cancellations still go to MPFR
+}
+
+// The other side of the rule: a 0 from an underflow, and a guard decided on one, are doubted
+// and so taken in MPFR, which gets them right. f(alpha) = exp(-2000 alpha) at alpha = 1 is
+// e^-2000, 0 in a pair and in double but not in MPFR: its kappa is |alpha f'/f| = 2000 by the
+// derivative, and the evaluator's step h = 8 u takes the larger side, alpha (1 - h):
+// (f(alpha (1 - h)) - f) / (f h) = (e^(2000 h) - 1) / h = 2000.95. And the same value as
+// the horizon rule's guard of an output 1 (e^-2000 > 0): the value is 1, which a pair's 0 would
+// have left unlit.
+TEST(Exact, ADoubtedZeroOrGuardGoesToMpfr) {
+    const Function f = testTerm("return exp(-2000 * alpha)", Precision::F64, nullptr);
+    Function guarded = f;
+    auto add = [&](Op op, uint32_t a, uint32_t b, double value) {
+        Node nd;
+        nd.op = op, nd.a = a, nd.b = b, nd.value = value, nd.is_bool = opIsBool(op);
+        guarded.nodes.push_back(nd);
+        return static_cast<uint32_t>(guarded.nodes.size() - 1);
+    };
+    const uint32_t zero = add(Op::Const, kNone, kNone, 0.0);
+    guarded.guard = add(Op::Gt, f.outputs[0], zero, 0.0);
+    guarded.outputs = {add(Op::Const, kNone, kNone, 1.0)};
+    const double n[3] = {0, 0, 1};
+    const Rec r = rec(n, n, n, 1.0);
+    ExactEvaluator a(f, kExactBits, ExactArithmetic::DoubleDouble);
+    const ExactSample s = a.sample(r.r);
+    EXPECT_EQ(a.oracleSamples(), 1u);
+    EXPECT_EQ(s.value[0], 0.0);  // e^-2000 rounds to 0 in double
+    const double h = 8 * kFloatUnitRoundoff;
+    EXPECT_NEAR(s.kappa[0], std::expm1(2000 * h) / h, 1e-9 * 2000);
+    ExactEvaluator b(guarded, kExactBits, ExactArithmetic::DoubleDouble);
+    EXPECT_EQ(b.sample(r.r).value[0], 1.0);
+    EXPECT_EQ(b.oracleSamples(), 1u);
+    double v[3];
+    b.value(r.r, ExactMode::AsGiven, v);
+    EXPECT_EQ(v[0], 1.0);
+}
+
 // The same on the records where kappa in double, without its fall-back on cancellation (a
 // double value more than 2^-46 off), moved most: found by `facet check --count 1000000`
 // (seed 1) over the library with that fall-back disabled, 3.4e-5, 3.6e-6, 1.3e-7 and 1.1e-7

@@ -201,12 +201,115 @@ namespace {
 
 using mp::Mp;
 
-/// Every node's value on a record (record[i] as T), the horizon rule applied to the outputs.
+/// A value that is 0, not finite or below 2^-900: where a pair of doubles may have lost its low
+/// half or underflowed (MPFR's exponent range does not end at double's: exp(-1000) is 0 in a
+/// pair, not in MPFR), and where double cannot stand in for the exact value.
+bool outsidePairRange(double v) {
+    return !(std::fabs(v) >= 0x1p-900) || std::isinf(v);
+}
+
+/// Which of an evaluation's values the double-double evaluator may not stand behind (interpret's
+/// `doubt`). A value outside the pair range is doubted, as sampleOf always doubted an output
+/// there, and so is every value computed from a doubted one (a branch taken on it may be the
+/// other branch in MPFR), except a 0 that is exact whatever its operands' last bits are:
+/// - a constant, a parameter or an input that is 0 (a record's float, or a direction's 0
+///   component, which renormalizing keeps 0);
+/// - a bool: a comparison of values neither doubted nor equal (equal pairs may be two roundings
+///   of different exact values), unless both are constants or parameters, which are exact;
+/// - 0 · x and 0 / x for a finite x, the sqrt and the erf of 0, pow(0, y), 0 + 0, and what
+///   min, max, abs, negation and a select pass on;
+/// - an output where the horizon rule's guard is not doubted and unlit.
+/// A 0 from a cancellation (a − a), an underflow (exp, pow, a product of tiny values) or a log
+/// stays doubted. With `doubt` clear for an output 0, MPFR's value there is 0 too: both
+/// evaluators then give the same sample (Exact.ExactZerosNeedNoMpfr).
+struct Doubt {
+    std::vector<uint8_t> node;
+    bool out[3] = {false, false, false};
+};
+
+template <typename T>
+double asDouble(const T& x) {
+    return x.toDouble();
+}
+inline double asDouble(double x) {
+    return x;
+}
+inline double asDouble(float x) {
+    return x;
+}
+
+/// Node k's doubt, its value and its operands' values and doubts known (Doubt).
+template <typename T>
+bool doubted(const Function& fn, size_t k, const std::vector<T>& v, const std::vector<uint8_t>& d) {
+    const Node& nd = fn.nodes[k];
+    const double r = asDouble(v[k]);
+    const bool zero = r == 0;
+    auto leaf = [&](uint32_t i) {
+        const Op op = fn.nodes[i].op;
+        return op == Op::Const || op == Op::Param;
+    };
+    switch (nd.op) {
+        case Op::Const:
+        case Op::Param:
+        case Op::Input:
+            return !zero && outsidePairRange(r);
+        default:
+            break;
+    }
+    if (nd.op == Op::Select) {
+        const bool taken = asDouble(v[nd.a]) != 0;
+        return d[nd.a] || d[taken ? nd.b : nd.c];
+    }
+    if ((nd.a != kNone && d[nd.a]) || (nd.b != kNone && d[nd.b]) || (nd.c != kNone && d[nd.c]))
+        return true;
+    const double x = nd.a != kNone ? asDouble(v[nd.a]) : 0.0;
+    const double y = nd.b != kNone ? asDouble(v[nd.b]) : 0.0;
+    switch (nd.op) {
+        case Op::Lt:
+        case Op::Le:
+        case Op::Gt:
+        case Op::Ge:
+        case Op::Eq:
+        case Op::Ne:
+            return v[nd.a] == v[nd.b] && !(leaf(nd.a) && leaf(nd.b));
+        case Op::And:
+        case Op::Or:
+        case Op::Not:
+            return false;
+        case Op::Min:
+        case Op::Max:
+        case Op::Abs:
+        case Op::Neg:
+            return false;  // one of the operands, neither doubted
+        default:
+            break;
+    }
+    if (!zero) return outsidePairRange(r);
+    switch (nd.op) {
+        case Op::Mul:
+            return !((x == 0 && std::isfinite(y)) || (y == 0 && std::isfinite(x)));
+        case Op::Div:
+            return !(x == 0 && std::isfinite(y) && y != 0);
+        case Op::Sqrt:
+        case Op::Erf:
+        case Op::Pow:
+            return x != 0;
+        case Op::Add:
+        case Op::Sub:
+            return !(x == 0 && y == 0);
+        default:
+            return true;
+    }
+}
+
+/// Every node's value on a record (record[i] as T), the horizon rule applied to the outputs;
+/// with `doubt`, which values the double-double evaluator may not stand behind (Doubt).
 template <typename T>
 void interpret(const Function& fn, const RecordLayout& layout, const T* record,
-               std::vector<T>* values, T out[3]) {
+               std::vector<T>* values, T out[3], Doubt* doubt = nullptr) {
     std::vector<T>& v = *values;
     v.resize(fn.nodes.size());
+    if (doubt) doubt->node.resize(fn.nodes.size());
     const T zero(0.0);
     for (size_t k = 0; k < fn.nodes.size(); ++k) {
         const Node& nd = fn.nodes[k];
@@ -225,19 +328,23 @@ void interpret(const Function& fn, const RecordLayout& layout, const T* record,
                 v[k] = evalOpAs<T>(nd.op, nd.a != kNone ? v[nd.a] : zero,
                                    nd.b != kNone ? v[nd.b] : zero, nd.c != kNone ? v[nd.c] : zero);
         }
+        if (doubt) doubt->node[k] = doubted(fn, k, v, doubt->node);
     }
     const bool lit = fn.guard == kNone || v[fn.guard] != zero;
     for (size_t lane = 0; lane < 3; ++lane) {
         const size_t o = std::min(lane, fn.outputs.size() - 1);
         out[lane] = lit ? v[fn.outputs[o]] : zero;
+        if (doubt)
+            doubt->out[lane] =
+                (fn.guard != kNone && doubt->node[fn.guard]) || (lit && doubt->node[fn.outputs[o]]);
     }
 }
 
-/// A value that is 0, not finite or below 2^-900: where a pair of doubles may have lost its low
-/// half or underflowed (MPFR's exponent range does not end at double's: exp(-1000) is 0 in a
-/// pair, not in MPFR), and where double cannot stand in for the exact value.
-bool outsidePairRange(double v) {
-    return !(std::fabs(v) >= 0x1p-900) || std::isinf(v);
+/// An exact value rounded to double, a 0 as +0: a real 0 has no sign, and the sign that each
+/// arithmetic's rules give a 0 (MPFR's IEEE rules; a pair's hi + lo, where -0 + 0 is +0) is
+/// not the model's. Every consumer reads |value| and differences (accuracy.cpp).
+double unsignedZero(double x) {
+    return x == 0 ? 0.0 : x;
 }
 
 /// The evaluator over number type T: Mp (MPFR at `bits`) or dd::Dd (double-double).
@@ -250,6 +357,7 @@ struct Eval {
     std::vector<bool> perturbable;  // record floats that kappa perturbs
     std::vector<double> kappa_record, kappa_work, kappa_values;  // kappa's evaluations in double
     FacetBatchF64 compiled = nullptr;  // the function compiled (setCompiledDouble), or null
+    Doubt doubt;                       // the last run's, where run was given it
     // kappaInDouble's records in columns for `compiled`, and its results.
     std::vector<std::vector<double>> batch_in;
     std::vector<double> batch_out[3];
@@ -285,25 +393,38 @@ struct Eval {
         normalize(&kappa_work);
         interpret<double>(fn, layout, kappa_work.data(), &kappa_values, out);
     }
-    void run(const std::vector<T>& r, ExactMode mode, T out[3]) {
+    /// f on `r`; with `d`, the outputs' doubts too (Doubt).
+    void run(const std::vector<T>& r, ExactMode mode, T out[3], Doubt* d = nullptr) {
         if (mode == ExactMode::Intended) {
             work = r;
             normalize(&work);
-            interpret<T>(fn, layout, work.data(), &values, out);
+            interpret<T>(fn, layout, work.data(), &values, out, d);
         } else {
-            interpret<T>(fn, layout, r.data(), &values, out);
+            interpret<T>(fn, layout, r.data(), &values, out, d);
         }
     }
+    /// Whether the lanes `v` of a run whose outputs' doubts are `d` are values this evaluator
+    /// stands behind: in the pair range, or a 0 not doubted (Doubt).
+    static bool vouched(const T v[3], const Doubt& d) {
+        for (int c = 0; c < 3; ++c) {
+            const double x = v[c].toDouble();
+            if (outsidePairRange(x) && !(x == 0 && !d.out[c])) return false;
+        }
+        return true;
+    }
 
+    /// The lanes' values; with `check`, false (and `out` unspecified) where they are not
+    /// vouched for.
     template <typename R>
-    void valueOf(const R* rec, ExactMode mode, double out[3]) {
+    bool valueOf(const R* rec, ExactMode mode, double out[3], bool check = false) {
         const int saved = Mp::bits();
         Mp::bits() = bits;
         load(rec);
         T r[3];
-        run(record, mode, r);
-        for (int c = 0; c < 3; ++c) out[c] = r[c].toDouble();
+        run(record, mode, r, check ? &doubt : nullptr);
+        for (int c = 0; c < 3; ++c) out[c] = unsignedZero(r[c].toDouble());
         Mp::bits() = saved;
+        return !check || vouched(r, doubt);
     }
 
     /// kappa[c] += the sum over the perturbable record floats of the larger side's
@@ -401,24 +522,26 @@ struct Eval {
     }
 
     /// Value, AsGiven value and kappa (its perturbed values in double where double can, if
-    /// `kappa_in_double`); with `give_up`, nothing more once the values are known and
-    /// give_up(s) says so (false returned): the double-double evaluator's samples that MPFR must
-    /// evaluate instead.
+    /// `kappa_in_double`); with `check`, false (and `out` unspecified) where the values or a
+    /// perturbed value kappa needs are not vouched for (Doubt): the double-double evaluator's
+    /// samples that MPFR must evaluate instead.
     template <typename R>
-    bool sampleOf(const R* rec, bool kappa_in_double, ExactSample* out,
-                  bool (*give_up)(const ExactSample&) = nullptr) {
+    bool sampleOf(const R* rec, bool kappa_in_double, ExactSample* out, bool check = false) {
         const int saved = Mp::bits();
         Mp::bits() = bits;
         load(rec);
         ExactSample& s = *out;
         T f[3], g[3];
-        run(record, ExactMode::AsGiven, g);
-        run(record, ExactMode::Intended, f);
+        Doubt* d = check ? &doubt : nullptr;
+        run(record, ExactMode::AsGiven, g, d);
+        bool ok = !check || vouched(g, doubt);
+        run(record, ExactMode::Intended, f, d);
+        ok = ok && (!check || vouched(f, doubt));
         for (int c = 0; c < 3; ++c) {
-            s.as_given[c] = g[c].toDouble();
-            s.value[c] = f[c].toDouble();
+            s.as_given[c] = unsignedZero(g[c].toDouble());
+            s.value[c] = unsignedZero(f[c].toDouble());
         }
-        if (give_up && give_up(s)) {
+        if (!ok) {
             Mp::bits() = saved;
             return false;
         }
@@ -440,16 +563,24 @@ struct Eval {
         // ~30 perturbed values per sample was nine tenths of the exact reference's time. In T where
         // double cannot (kappaInDouble: a centre off T's by more than 2^-46, or a value near
         // underflow).
+        // Where f is 0 (a vouched-for 0, with `check`), kappa is 0 or +Inf by whether a
+        // perturbed value is 0, so each such value must be vouched for too.
         double kappa[3] = {0, 0, 0};
         if (!kappa_in_double || !kappaInDouble(f, kappa)) {
             for (int c = 0; c < 3; ++c) kappa[c] = 0;
-            kappaBy<T>(
+            const bool kept = kappaBy<T>(
                 record, f, f,
                 [&](const std::vector<T>& r, T out[3]) {
-                    run(r, ExactMode::Intended, out);
+                    run(r, ExactMode::Intended, out, d);
+                    for (int c = 0; c < 3 && check; ++c)
+                        if (f[c] == T(0.0) && doubt.out[c]) return false;
                     return true;
                 },
                 kappa);
+            if (!kept) {
+                Mp::bits() = saved;
+                return false;
+            }
         }
         for (int c = 0; c < 3; ++c) s.kappa[c] = kappa[c];
         Mp::bits() = saved;
@@ -474,31 +605,27 @@ struct ExactEvaluator::Impl {
         }
         return *mp;
     }
-    /// A double-double result the oracle must give instead (outsidePairRange).
-    static bool outOfRange(const double v[3]) {
-        for (int c = 0; c < 3; ++c)
-            if (outsidePairRange(v[c])) return true;
-        return false;
-    }
+    /// The double-double evaluator's sample where it vouches for it, else the oracle's.
     template <typename R>
     ExactSample sample(const R* record) {
         ExactSample s;
-        auto give_up = [](const ExactSample& x) {
-            return outOfRange(x.value) || outOfRange(x.as_given);
-        };
-        if (dd && dd->sampleOf(record, kappa_in_double, &s, give_up)) return s;
+        if (dd && dd->sampleOf(record, kappa_in_double, &s, true)) return s;
+        ++oracle_samples;
         oracle().sampleOf(record, kappa_in_double, &s);
         return s;
     }
     template <typename R>
     void value(const R* record, ExactMode mode, double out[3]) {
-        if (!dd) return mp->valueOf(record, mode, out);
-        dd->valueOf(record, mode, out);
-        if (outOfRange(out)) oracle().valueOf(record, mode, out);
+        if (!dd) {
+            mp->valueOf(record, mode, out);
+            return;
+        }
+        if (!dd->valueOf(record, mode, out, true)) oracle().valueOf(record, mode, out);
     }
     const Function& fn;
     int bits;
     bool kappa_in_double = true;
+    size_t oracle_samples = 0;  // samples the double-double evaluator left to MPFR
     FacetBatchF64 compiled = nullptr;
     std::unique_ptr<Eval<Mp>> mp;
     std::unique_ptr<Eval<dd::Dd>> dd;
@@ -523,6 +650,9 @@ ExactSample ExactEvaluator::sample(const float* record) {
 }
 ExactSample ExactEvaluator::sample(const double* record) {
     return impl_->sample(record);
+}
+size_t ExactEvaluator::oracleSamples() const {
+    return impl_->oracle_samples;
 }
 void ExactEvaluator::setKappaInDouble(bool on) {
     impl_->kappa_in_double = on;

@@ -48,9 +48,11 @@ struct ExactSample {
 /// The arithmetic of an ExactEvaluator. Mpfr: GNU MPFR at the given precision (the oracle).
 /// DoubleDouble: pairs of doubles, about 106 bits (runtime/src/judge/double_double.h): + - * /
 /// sqrt exp log, and exp2 log2 pow from them; erf in MPFR at 128 bits on the pair's value; a
-/// sample whose value is 0, not finite or below 2^-900 (where a pair underflows and MPFR does
-/// not) is evaluated in MPFR instead. Values and kappa agree with MPFR's (Exact.DoubleDouble-
-/// AgreesWithMpfrOnEveryStandardModel: doubles within 4 ulps, kappa within 1e-9).
+/// sample whose value is not finite or below 2^-900 (where a pair underflows and MPFR does
+/// not), or 0 for a reason not exact in every arithmetic (a cancellation, an underflow; a 0 below
+/// the horizon or from a factor 0 is exact: exact.cpp's Doubt), is evaluated in MPFR instead.
+/// Values and kappa agree with MPFR's (Exact.DoubleDouble- AgreesWithMpfrOnEveryStandardModel:
+/// doubles within 4 ulps, kappa within 1e-9).
 enum class ExactArithmetic : uint8_t { Mpfr, DoubleDouble };
 
 /// Evaluates one function (use its F64 lowering: its constants are not rounded to float; a
@@ -82,6 +84,8 @@ class ExactEvaluator {
     /// function's (the caller's to know: check uses it where the reference's cross-check agreed).
     /// Null: the interpreter (the default).
     void setCompiledDouble(FacetBatchF64 batch);
+    /// How many of sample()'s calls a DoubleDouble evaluator left to MPFR (0 for Mpfr's).
+    size_t oracleSamples() const;
 
   private:
     struct Impl;
