@@ -350,24 +350,34 @@ TEST(Stream, AChunkedCheckReportsWhatOnePassReports) {
     whole.chunk = 1 << 20;
     CheckOptions pieces = whole;
     pieces.chunk = 777;  // not a divisor of 5000, nor a multiple of 3
+    CheckOptions one_kept = pieces;
+    one_kept.kept_samples = 4000;  // below the count: one chunk's records kept, not every one
     auto w = Checker::create(whole, &err);
     ASSERT_TRUE(w) << err;
     auto p = Checker::create(pieces, &err);
     ASSERT_TRUE(p) << err;
-    // One model from + - * / sqrt, one with transcendentals (unstable branches, both tolerances).
-    for (const char* name : {"standard", "cook_torrance_beckmann"}) {
+    auto q = Checker::create(one_kept, &err);
+    ASSERT_TRUE(q) << err;
+    // One model from + - * / sqrt, one with transcendentals (unstable branches, both
+    // tolerances), then two materials, which have the same parameters (none): the second takes
+    // the first's records.
+    for (const char* name : {"standard", "cook_torrance_beckmann", "gold", "silver"}) {
         size_t i = 0;
         while (i < code.f32.size() && code.f32[i].name != name) ++i;
         ASSERT_LT(i, code.f32.size()) << name;
-        ModelCheck a, b;
+        ModelCheck a, b, c;
         ASSERT_TRUE(w->check(code, i, &a, &err)) << err;
         ASSERT_TRUE(p->check(code, i, &b, &err)) << err;
+        ASSERT_TRUE(q->check(code, i, &c, &err)) << err;
         ASSERT_EQ(a.pairs.size(), 3u) << name;
         ASSERT_EQ(b.pairs.size(), a.pairs.size()) << name;
+        ASSERT_EQ(c.pairs.size(), a.pairs.size()) << name;
         for (size_t k = 0; k < a.pairs.size(); ++k) {
             EXPECT_EQ(a.pairs[k].a, b.pairs[k].a);
             EXPECT_EQ(a.pairs[k].b, b.pairs[k].b);
             expectSameReport(a.pairs[k], b.pairs[k], std::string(name) + " " + a.pairs[k].key());
+            expectSameReport(a.pairs[k], c.pairs[k],
+                             std::string(name) + " " + a.pairs[k].key() + ", one chunk kept");
         }
     }
 }

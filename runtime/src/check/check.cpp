@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 
@@ -203,15 +204,19 @@ bool sameStream(const std::vector<ParamSpec>& a, const std::vector<ParamSpec>& b
 /// The buffers of one chunk, reused by the next chunk and the next model: a fresh buffer of
 /// a million samples costs more in page faults than the stage that fills it.
 struct Checker::Scratch {
-    SampleSet samples;
-    // What `samples` holds when it is a range of the generated stream (valid), so that the next
-    // model with the same parameters reuses it: the library's 32 models and materials have 13
-    // distinct parameter lists (the materials none at all).
+    SampleSet samples;  // a user's file's chunk
+    // The generated stream's chunks and what they hold (valid), so that the next model with
+    // the same parameters reuses them: the library's 32 models and materials have 13 distinct
+    // parameter lists (the materials none at all). Up to CheckOptions::kept_samples samples
+    // every chunk is kept (a slot each), beyond it one slot holds the last; the other buffers
+    // are a chunk's.
     struct {
         bool valid = false;
         std::vector<ParamSpec> specs;
-        size_t total = 0, first = 0, n = 0;
+        size_t total = 0, chunk = 0;
         uint64_t seed = 0;
+        std::vector<SampleSet> slots;
+        std::vector<size_t> holds;  // per slot, the chunk it holds (SIZE_MAX: none)
     } stream;
     std::vector<double> values[kBackendCount];
     std::vector<float> floats;
@@ -425,23 +430,33 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     out->columns = from_csv ? user.columns : sampleColumns(specs);
     out->times.samples += now() - t0;
     const size_t chunk = opts_.chunk;
-    auto chunkAt = [&](size_t first, SampleSet* s) {
+    // The chunk from `first` on: the user's, or the stream's (made, or kept from a model before).
+    auto chunkAt = [&](size_t first) {
         double ts = now();
         const size_t n = std::min(chunk, total - first);
         auto& held = scratch_->stream;
+        SampleSet* s = &scratch_->samples;
         if (from_csv) {
             *s = first == 0 && n == total ? std::move(user) : slice(user, first, n);
-            held.valid = false;
-        } else if (held.valid && held.total == total && held.seed == opts_.seed &&
-                   held.first == first && held.n == n && sameStream(held.specs, specs)) {
-            s->columns = sampleColumns(specs);  // the same records; this model's names
         } else {
-            generateSampleRange(specs, total, opts_.seed, first, n, s, opts_.sample_stream);
-            held.valid = true;
-            held.specs = specs;
-            held.total = total, held.first = first, held.n = n, held.seed = opts_.seed;
+            if (!(held.valid && held.total == total && held.seed == opts_.seed &&
+                  held.chunk == chunk && sameStream(held.specs, specs))) {
+                held.valid = true;
+                held.specs = specs;
+                held.total = total, held.chunk = chunk, held.seed = opts_.seed;
+                const size_t chunks = total == 0 ? 1 : (total + chunk - 1) / chunk;
+                held.slots.resize(total <= opts_.kept_samples ? chunks : 1);
+                held.holds.assign(held.slots.size(), SIZE_MAX);
+            }
+            const size_t k = first / chunk, slot = k % held.slots.size();
+            s = &held.slots[slot];
+            if (held.holds[slot] != k)
+                generateSampleRange(specs, total, opts_.seed, first, n, s, opts_.sample_stream);
+            held.holds[slot] = k;
+            s->columns = sampleColumns(specs);  // the same records; this model's names
         }
         out->times.samples += now() - ts;
+        return s;
     };
     // A single chunk can take the user's set itself (moved).
     const bool one_chunk = total <= chunk;
@@ -469,7 +484,7 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
 
     std::vector<double>* values = scratch_->values;
     for (size_t b = 0; b < kBackendCount; ++b) values[b].clear();  // none from the last model
-    SampleSet& s = scratch_->samples;
+    const SampleSet* chunk_set = &scratch_->samples;               // chunkAt's, the last
     std::vector<PairAccumulator> acc;
     std::vector<std::vector<double>>& allowed = scratch_->allowed;
     std::vector<std::vector<uint8_t>>& unstable = scratch_->unstable;
@@ -506,7 +521,8 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
                same(bb.bound[ta], bb.bound[tq], n * 3) && same(bb.unstable[ta], bb.unstable[tq], n);
     };
     for (size_t first = 0; first < total || (first == 0 && total == 0); first += chunk) {
-        chunkAt(first, &s);
+        chunk_set = chunkAt(first);
+        const SampleSet& s = *chunk_set;
         const size_t n = s.count();
         for (Backend b : out->backends) {
             if (b == Backend::Reference) continue;  // from the error analysis, below
@@ -598,7 +614,8 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
     // Accuracy against the exact reference, on a bounded subset (accuracy.h): the stream's first
     // samples, the float-vs-reference pairs' worst samples, and the near-mirror samples.
     const double ta = now();
-    const SampleSet& whole = one_chunk ? s : user;  // a user's set: moved into s if one chunk
+    // A user's set: moved into the chunk if one chunk.
+    const SampleSet& whole = one_chunk ? *chunk_set : user;
     SampleSet sub =
         from_csv ? slice(whole, 0, std::min(opts_.accuracy.subset, whole.count()))
                  : generateSampleRange(specs, total, opts_.seed, 0,

@@ -31,8 +31,14 @@ struct CheckOptions {
     /// each backend's values ("vulkan", "cpu", "reference"; count * 3) before they are
     /// compared, so a test can inject an error of a chosen size and see the pair reject it.
     std::function<void(const std::string& backend, std::vector<double>* values)> test_perturb;
-    // Samples generated, run, bounded and compared per chunk: memory is independent of count.
-    size_t chunk = 1 << 20;
+    // Samples generated, run, bounded and compared per chunk: memory is independent of count
+    // (above kKeptStreamSamples, samples.h). 2^18: on this project's machines a process's
+    // first touch of fresh memory costs about 3 ns a byte (a million-sample chunk's 500 MB was
+    // a second of a check's 6), and 2^18's 260 MB took 11 % off `facet check --count 1000000`.
+    size_t chunk = 1 << 18;
+    // Up to this many generated samples every chunk's records are kept for the next model
+    // with the same parameters, above it only the last chunk's.
+    size_t kept_samples = kKeptStreamSamples;
     /// Threads of the CPU float and reference runs (0: every core). The values do not depend
     /// on it.
     unsigned cpu_threads = 0;

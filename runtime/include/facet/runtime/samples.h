@@ -157,10 +157,15 @@ bool readSamplesCsv(const std::string& path, const std::vector<ParamSpec>& param
                     bool needs_tangent, SampleSet* out, std::string* error,
                     const CsvOptions& options = {});
 
+// How many of the generated stream's samples `facet check` keeps from model to model (every
+// chunk's records, so that the next model with the same parameters takes them): up to this
+// count all of them, above it the last chunk only. 2^20 records of the library's widest model
+// are 80 MB.
+inline constexpr size_t kKeptStreamSamples = size_t(1) << 20;
 // Bytes `facet check` needs for `count` generated samples of records of `stride` floats checked
-// in chunks of `chunk` samples (an estimate of the peak: one chunk's records, results,
-// tolerances and buffers, and each pair's fixed statistics). Independent of `count` above one
-// chunk. SIZE_MAX when the product overflows.
+// in chunks of `chunk` samples (an estimate of the peak: the kept records (kKeptStreamSamples),
+// one chunk's results, tolerances and buffers, and each pair's fixed statistics). Independent
+// of `count` above kKeptStreamSamples. SIZE_MAX when the product overflows.
 size_t estimateCheckMemory(size_t count, uint32_t stride, size_t chunk);
 // The most samples per model `facet check` runs (2^34, about two days at 100 M samples/s): a
 // larger --count is refused as a usage error before anything runs.
