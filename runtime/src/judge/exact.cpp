@@ -264,23 +264,16 @@ bool doubted(const Function& fn, size_t k, const std::vector<T>& v, const std::v
         return true;
     const double x = nd.a != kNone ? asDouble(v[nd.a]) : 0.0;
     const double y = nd.b != kNone ? asDouble(v[nd.b]) : 0.0;
+    if (opIsBool(nd.op)) {  // a comparison, or And, Or, Not of bools not doubted
+        const bool compares = nd.op != Op::And && nd.op != Op::Or && nd.op != Op::Not;
+        return compares && v[nd.a] == v[nd.b] && !(leaf(nd.a) && leaf(nd.b));
+    }
     switch (nd.op) {
-        case Op::Lt:
-        case Op::Le:
-        case Op::Gt:
-        case Op::Ge:
-        case Op::Eq:
-        case Op::Ne:
-            return v[nd.a] == v[nd.b] && !(leaf(nd.a) && leaf(nd.b));
-        case Op::And:
-        case Op::Or:
-        case Op::Not:
-            return false;
         case Op::Min:
         case Op::Max:
         case Op::Abs:
         case Op::Neg:
-            return false;  // one of the operands, neither doubted
+            return false;  // an operand or its magnitude, neither doubted
         default:
             break;
     }
