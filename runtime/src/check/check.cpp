@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "facet/emit.h"
+#include "facet/runtime/parts.h"
 #include "facet/runtime/spirv.h"
 #include "facet/target.h"
 
@@ -379,29 +380,32 @@ void pairTolerances(const BoundsBatch& bb, size_t n, size_t ta, int tb, bool tra
                     double* al, uint8_t* un) {
     const double* ba = bb.bound[ta].data();
     const uint8_t* ua = bb.unstable[ta].data();
-    if (tb < 0) {
-        // Doubled: the bound is first order; the neglected terms are O(n² u²), n < 300 ops.
-        for (size_t i = 0; i < n; ++i)
-            for (int c = 0; c < 3; ++c) {
-                al[i * 3 + c] = std::max(2 * ba[i * 3 + c], 1e-300);
-                un[i * 3 + c] = ua[i];
-            }
-    } else if (transcendental) {
-        // Two float evaluations that differ only in their transcendentals: each is within its
-        // own bound of the exact value.
-        const double* bb2 = bb.bound[static_cast<size_t>(tb)].data();
-        const uint8_t* ub = bb.unstable[static_cast<size_t>(tb)].data();
-        for (size_t i = 0; i < n; ++i)
-            for (int c = 0; c < 3; ++c) {
-                al[i * 3 + c] = std::max(2 * (ba[i * 3 + c] + bb2[i * 3 + c]), 1e-300);
-                un[i * 3 + c] = ua[i] || ub[i];
-            }
-    } else {
-        // No transcendentals: the two floats must be identical (allowed 0), and no branch is
-        // unstable between them.
-        std::fill(al, al + n * 3, 0.0);
-        std::fill(un, un + n * 3, uint8_t{0});
-    }
+    const double* bb2 = tb < 0 ? nullptr : bb.bound[static_cast<size_t>(tb)].data();
+    const uint8_t* ub = tb < 0 ? nullptr : bb.unstable[static_cast<size_t>(tb)].data();
+    // Over every core, in parts: each value's allowance is its own.
+    forEachPart(n, partsFor(n, 16384), [&](size_t, size_t lo, size_t hi) {
+        if (tb < 0) {
+            // Doubled: the bound is first order; the neglected terms are O(n² u²), n < 300 ops.
+            for (size_t i = lo; i < hi; ++i)
+                for (int c = 0; c < 3; ++c) {
+                    al[i * 3 + c] = std::max(2 * ba[i * 3 + c], 1e-300);
+                    un[i * 3 + c] = ua[i];
+                }
+        } else if (transcendental) {
+            // Two float evaluations that differ only in their transcendentals: each is within
+            // its own bound of the exact value.
+            for (size_t i = lo; i < hi; ++i)
+                for (int c = 0; c < 3; ++c) {
+                    al[i * 3 + c] = std::max(2 * (ba[i * 3 + c] + bb2[i * 3 + c]), 1e-300);
+                    un[i * 3 + c] = ua[i] || ub[i];
+                }
+        } else {
+            // No transcendentals: the two floats must be identical (allowed 0), and no branch
+            // is unstable between them.
+            std::fill(al + lo * 3, al + hi * 3, 0.0);
+            std::fill(un + lo * 3, un + hi * 3, uint8_t{0});
+        }
+    });
 }
 
 const UlpTable& backendUlps(Backend b) {
