@@ -210,6 +210,10 @@ std::vector<Panel> panels(const Frame& f) {
 template <class Sink>
 void nodes(const Frame& f, int m, Sink&& sink) {
     const Rule& r = gaussLegendre(m);
+    constexpr size_t kMaxCuts = 48;
+    double last_cuts[kMaxCuts];
+    size_t last_nc = 0;                                              // none yet
+    std::vector<double> cosines(kMaxCuts * m), sines(kMaxCuts * m);  // of the last cuts' nodes
     for (const Panel& p : panels(f)) {
         const double a = p.a, len = p.b - p.a;
         for (int i = 0; i < m; ++i) {
@@ -229,7 +233,7 @@ void nodes(const Frame& f, int m, Sink&& sink) {
             // grading toward a clipped arc's ends, the kinks as +-acos), so each sub-arc of
             // [0, ph] has its mirror image on [-ph, 0]: its nodes are the negated nodes (the same
             // Gauss-Legendre rule, the nodes reflected), so one sincos serves both.
-            double cuts[48];
+            double cuts[kMaxCuts];
             size_t nc = 0;
             cuts[nc++] = 0, cuts[nc++] = ph;
             if (kPi / 2 < ph) cuts[nc++] = kPi / 2;
@@ -242,13 +246,27 @@ void nodes(const Frame& f, int m, Sink&& sink) {
                         if (k < ph) cuts[nc++] = k;
                     }
             std::sort(cuts, cuts + nc);
+            // The rings the horizon does not clip (ph = pi) all have the same cuts, and so the
+            // same nodes: their cosines and sines are the last ring's where its cuts were these.
+            const bool same = nc == last_nc && std::equal(cuts, cuts + nc, last_cuts);
+            if (!same) {
+                std::copy(cuts, cuts + nc, last_cuts);
+                last_nc = nc;
+                for (size_t k = 0; k + 1 < nc; ++k) {
+                    const double pa = cuts[k], pl = cuts[k + 1] - pa;
+                    for (int j = 0; j < m; ++j) {
+                        const double phi = pa + pl * r.x[j];
+                        cosines[k * m + j] = std::cos(phi);
+                        sines[k * m + j] = std::sin(phi);
+                    }
+                }
+            }
             const double ct = std::cos(t), st = std::sin(t);
             const Vec3 pc = mul(f.P, ct);
             for (size_t k = 0; k + 1 < nc; ++k) {
-                const double pa = cuts[k], pl = cuts[k + 1] - pa;
+                const double pl = cuts[k + 1] - cuts[k];
                 for (int j = 0; j < m; ++j) {
-                    const double phi = pa + pl * r.x[j];
-                    const double c = std::cos(phi), sn = std::sin(phi);
+                    const double c = cosines[k * m + j], sn = sines[k * m + j];
                     const double w = wt * pl * r.w[j];
                     sink(add(pc, mul(add(mul(f.e1, c), mul(f.e2, sn)), st)), w);
                     sink(add(pc, mul(add(mul(f.e1, c), mul(f.e2, -sn)), st)), w);
