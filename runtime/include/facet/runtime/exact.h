@@ -49,10 +49,11 @@ struct ExactSample {
 /// DoubleDouble: pairs of doubles, about 106 bits (runtime/src/judge/double_double.h): + - * /
 /// sqrt exp log, and exp2 log2 pow from them; erf in MPFR at 128 bits on the pair's value; a
 /// sample whose value is not finite or below 2^-900 (where a pair underflows and MPFR does
-/// not), or 0 for a reason not exact in every arithmetic (a cancellation, an underflow; a 0 below
-/// the horizon or from a factor 0 is exact: exact.cpp's Doubt), is evaluated in MPFR instead.
-/// Values and kappa agree with MPFR's (Exact.DoubleDouble- AgreesWithMpfrOnEveryStandardModel:
-/// doubles within 4 ulps, kappa within 1e-9).
+/// not), or 0 for a reason not exact in every arithmetic (a cancellation, an underflow; a 0
+/// below the horizon or from a factor 0 is exact: exact.cpp's Doubt), is evaluated in MPFR
+/// instead. Values and kappa agree with MPFR's (doubles within 4 ulps, kappa within 1e-9:
+/// Exact.DoubleDoubleAgreesWithMpfrOnEveryStandardModel), and a vouched-for 0 is MPFR's to the
+/// bit (Exact.ExactZerosNeedNoMpfr).
 enum class ExactArithmetic : uint8_t { Mpfr, DoubleDouble };
 
 /// Evaluates one function (use its F64 lowering: its constants are not rounded to float; a
