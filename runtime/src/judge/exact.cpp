@@ -219,8 +219,7 @@ bool outsidePairRange(double v) {
 ///   computed values that MPFR tells apart), unless both are constants or parameters, which
 ///   are exact;
 /// - 0 · x for a finite x, 0 / x for a finite nonzero x, the sqrt and the erf of 0, pow(0, y),
-///   0 + 0, and what
-///   min, max, abs, negation and a select pass on;
+///   0 + 0, and what min, max, abs, negation and a select pass on;
 /// - an output where the horizon rule's guard is not doubted and unlit.
 /// A 0 from a cancellation (a − a), an underflow (exp, pow, a product of tiny values) or a log
 /// stays doubted. With `doubt` clear for an output 0, MPFR's value there is 0 too: both
