@@ -461,17 +461,19 @@ struct Eval {
     /// throughout: kappa · u moved by at most 1.8e-15 absolute and 1.5e-8 relative.
     bool kappaInDouble(const T f[3], double kappa[3]) {
         auto in_range = [](double v) { return v == 0 || std::fabs(v) >= 0x1p-900; };
+        // outsidePairRange takes f = 0 too: kappa is then 0 or +Inf by whether a perturbed
+        // value is 0, which a double that underflows cannot tell. Tested before the double
+        // evaluation, which such an f does not need.
+        for (int c = 0; c < 3; ++c)
+            if (outsidePairRange(f[c].toDouble())) return false;
         std::vector<double>& rec = kappa_record;
         rec.resize(layout.floats);
         for (uint32_t i = 0; i < layout.floats; ++i) rec[i] = record[i].toDouble();
         double fd[3];
         runDouble(rec, fd);
         for (int c = 0; c < 3; ++c) {
-            // outsidePairRange takes f = 0 too: kappa is then 0 or +Inf by whether a perturbed
-            // value is 0, which a double that underflows cannot tell.
             const double t = f[c].toDouble();
-            if (outsidePairRange(t) || !(std::fabs(fd[c] - t) <= 0x1p-46 * std::fabs(t)))
-                return false;
+            if (!(std::fabs(fd[c] - t) <= 0x1p-46 * std::fabs(t))) return false;
         }
         if (!compiled)
             return kappaBy<double>(
