@@ -206,13 +206,12 @@ bool sameStream(const std::vector<ParamSpec>& a, const std::vector<ParamSpec>& b
 /// a million samples costs more in page faults than the stage that fills it.
 struct Checker::Scratch {
     SampleSet samples;  // a user's file's chunk
-    // The generated stream's chunks and what they hold (valid), so that the next model with
-    // the same parameters reuses them: the library's 32 models and materials have 13 distinct
-    // parameter lists (the materials none at all). Up to CheckOptions::kept_samples samples
-    // every chunk is kept (a slot each), beyond it one slot holds the last; the other buffers
-    // are a chunk's.
+    // The generated stream's chunks and what they hold (none before the first model), so that
+    // the next model with the same parameters reuses them: the library's 32 models and materials
+    // have 13 distinct parameter lists (the materials none at all). Up to
+    // CheckOptions::kept_samples samples every chunk is kept (a slot each), beyond it one slot
+    // holds the last; the other buffers are a chunk's.
     struct {
-        bool valid = false;
         std::vector<ParamSpec> specs;
         size_t total = 0, chunk = 0;
         uint64_t seed = 0;
@@ -443,9 +442,10 @@ bool Checker::check(const UnitCode& code, size_t index, ModelCheck* out, std::st
         if (from_csv) {
             *s = first == 0 && n == total ? std::move(user) : slice(user, first, n);
         } else {
-            if (!(held.valid && held.total == total && held.seed == opts_.seed &&
-                  held.chunk == chunk && sameStream(held.specs, specs))) {
-                held.valid = true;
+            const bool this_stream = !held.slots.empty() && held.total == total &&
+                                     held.seed == opts_.seed && held.chunk == chunk &&
+                                     sameStream(held.specs, specs);
+            if (!this_stream) {
                 held.specs = specs;
                 held.total = total, held.chunk = chunk, held.seed = opts_.seed;
                 const size_t chunks = total == 0 ? 1 : (total + chunk - 1) / chunk;
