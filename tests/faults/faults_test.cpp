@@ -300,14 +300,19 @@ TEST(FaultsKill, CheckKilledAtRandomMomentsLeavesNoCompilerAndNothingStray) {
     ASSERT_TRUE(test::writeText(base, userModel(100)));
     double t0 = now();
     ASSERT_EQ(test::runCommand(checkCommand(dir + "/cache0", base), &out), 0) << out;
-    const double seconds = now() - t0;
+    double seconds = now() - t0;
     std::mt19937 rng(7);
-    std::uniform_real_distribution<double> moment(0.02, seconds * 0.8);
-    int killed = 0;
-    for (int t = 0; t < 20; ++t) {
-        const std::string file = dir + "/k" + std::to_string(t) + ".facet";
-        ASSERT_TRUE(test::writeText(file, userModel(200 + t)));
-        killed += runAndKill(checkCommand(cache, file), moment(rng));
+    // Moments are a fraction of the last uninterrupted run's duration. One timed run says little
+    // about the next on a loaded machine: with a fixed scale from the first run, 7 of 20 tries
+    // once finished before their moment (CI, stop 32). So the tries go on until 15 were killed
+    // (at most 60), as the emit test's do.
+    std::uniform_real_distribution<double> moment(0.02, 0.8);
+    int killed = 0, t = 0;
+    std::string last;
+    for (; t < 60 && killed < 15; ++t) {
+        last = dir + "/k" + std::to_string(t) + ".facet";
+        ASSERT_TRUE(test::writeText(last, userModel(200 + t)));
+        killed += runAndKill(checkCommand(cache, last), moment(rng) * seconds, &seconds);
         // The compiler (its shell, driver, cc1plus, as, ld) died with facet, at once: a compiler
         // left running would finish on its own a second or two later.
         EXPECT_EQ(waitNoProcessesIn(cache, 0.75), std::vector<int>{}) << "try " << t;
@@ -317,9 +322,8 @@ TEST(FaultsKill, CheckKilledAtRandomMomentsLeavesNoCompilerAndNothingStray) {
                 EXPECT_NE(test::readText(cache + path + "manifest"), "") << path;
             }
     }
-    EXPECT_GE(killed, 15);
+    EXPECT_EQ(killed, 15) << "of " << t << " tries: the runs should be killed before they finish";
     // The next run of the last file: the stale temporaries go, the check is complete and right.
-    const std::string last = dir + "/k19.facet";
     ASSERT_EQ(test::runCommand(checkCommand(cache, last), &out), 0) << out;
     EXPECT_EQ(strays(cache), std::vector<std::string>{});
     std::string fresh;
