@@ -379,6 +379,40 @@ TEST(Exact, ADoubtedZeroOrGuardGoesToMpfr) {
     EXPECT_EQ(v[0], 1.0);
 }
 
+// The rule's precaution for comparisons: two computed values that are the same pair may be two
+// roundings of different exact values. y = 1 + 2^-60 alpha is a pair exactly; x = y + 2^-120
+// alpha spans 121 bits, more than a pair's 106, and rounds back to y. At alpha = 1 the pair's
+// comparison x > y is false and MPFR's (kExactBits) true, by construction: a guard on it unlights
+// the output 1 in a pair and not in MPFR. So the equal comparison is doubted and the sample goes
+// to MPFR, whose value is 1.
+TEST(Exact, AComparisonOfEqualComputedPairsGoesToMpfr) {
+    Function f = testTerm("return alpha", Precision::F64, nullptr);
+    const uint32_t alpha = f.outputs[0];
+    auto add = [&](Op op, uint32_t a, uint32_t b, double value) {
+        Node nd;
+        nd.op = op, nd.a = a, nd.b = b, nd.value = value, nd.is_bool = opIsBool(op);
+        f.nodes.push_back(nd);
+        return static_cast<uint32_t>(f.nodes.size() - 1);
+    };
+    const uint32_t one = add(Op::Const, kNone, kNone, 1.0);
+    const uint32_t c60 = add(Op::Const, kNone, kNone, std::ldexp(1.0, -60));
+    const uint32_t c120 = add(Op::Const, kNone, kNone, std::ldexp(1.0, -120));
+    const uint32_t y = add(Op::Add, one, add(Op::Mul, c60, alpha, 0.0), 0.0);
+    const uint32_t x = add(Op::Add, y, add(Op::Mul, c120, alpha, 0.0), 0.0);
+    f.guard = add(Op::Gt, x, y, 0.0);
+    f.outputs = {one};
+    const double n[3] = {0, 0, 1};
+    const Rec r = rec(n, n, n, 1.0);
+    ExactEvaluator mp(f, kExactBits, ExactArithmetic::Mpfr);
+    EXPECT_EQ(mp.sample(r.r).value[0], 1.0);  // MPFR tells x from y
+    ExactEvaluator dd(f, kExactBits, ExactArithmetic::DoubleDouble);
+    EXPECT_EQ(dd.sample(r.r).value[0], 1.0);
+    EXPECT_EQ(dd.oracleSamples(), 1u);
+    double v[3];
+    dd.value(r.r, ExactMode::Intended, v);
+    EXPECT_EQ(v[0], 1.0);
+}
+
 // The same on the records where kappa in double, without its fall-back on cancellation (a
 // double value more than 2^-46 off), moved most: found by `facet check --count 1000000`
 // (seed 1) over the library with that fall-back disabled, 3.4e-5, 3.6e-6, 1.3e-7 and 1.1e-7
