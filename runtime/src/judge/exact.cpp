@@ -215,8 +215,9 @@ bool outsidePairRange(double v) {
 /// - a constant, a parameter or an input that is 0 (a record's float, or a direction's 0
 ///   component, which renormalizing keeps 0);
 /// - a bool: a comparison of values neither doubted nor equal (equal pairs may be two roundings
-///   of different exact values, Exact.AComparisonOfEqualComputedPairsGoesToMpfr; no sample of
-///   the library has such a pair), unless both are constants or parameters, which are exact;
+///   of different exact values, Exact.AComparisonOfEqualComputedPairsGoesToMpfr; no library
+///   sample the tests take has such a pair), unless both are constants or parameters, which
+///   are exact;
 /// - 0 · x for a finite x, 0 / x for a finite nonzero x, the sqrt and the erf of 0, pow(0, y),
 ///   0 + 0, and what min, max, abs, negation and a select pass on;
 /// - an output where the horizon rule's guard is not doubted and unlit.
