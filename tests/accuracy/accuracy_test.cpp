@@ -57,6 +57,25 @@ Function testTerm(const std::string& body, Precision p, const AccuracyRewrites* 
 struct Rec {
     float r[13];
 };
+/// Appends a node of `op` on nodes a and b (kNone for none) to f; its index.
+uint32_t addNode(Function* f, Op op, uint32_t a, uint32_t b, double value) {
+    Node nd;
+    nd.op = op, nd.a = a, nd.b = b, nd.value = value, nd.is_bool = opIsBool(op);
+    f->nodes.push_back(nd);
+    return static_cast<uint32_t>(f->nodes.size() - 1);
+}
+
+/// That the double-double evaluator sends `record` to MPFR, and its sample's value and its value
+/// in `mode` are then 1 (a guarded output 1 that a pair would have left unlit).
+void expectOneByMpfr(const Function& f, const float* record, ExactMode mode) {
+    ExactEvaluator dd(f, kExactBits, ExactArithmetic::DoubleDouble);
+    EXPECT_EQ(dd.sample(record).value[0], 1.0);
+    EXPECT_EQ(dd.oracleSamples(), 1u);
+    double v[3];
+    dd.value(record, mode, v);
+    EXPECT_EQ(v[0], 1.0);
+}
+
 Rec rec(const double n[3], const double l[3], const double v[3], double alpha) {
     Rec x{};
     for (int c = 0; c < 3; ++c) {
@@ -355,10 +374,7 @@ TEST(Exact, ADoubtedZeroOrGuardGoesToMpfr) {
     const Function f = testTerm("return exp(-2000 * alpha)", Precision::F64, nullptr);
     Function guarded = f;
     auto add = [&](Op op, uint32_t a, uint32_t b, double value) {
-        Node nd;
-        nd.op = op, nd.a = a, nd.b = b, nd.value = value, nd.is_bool = opIsBool(op);
-        guarded.nodes.push_back(nd);
-        return static_cast<uint32_t>(guarded.nodes.size() - 1);
+        return addNode(&guarded, op, a, b, value);
     };
     const uint32_t zero = add(Op::Const, kNone, kNone, 0.0);
     guarded.guard = add(Op::Gt, f.outputs[0], zero, 0.0);
@@ -371,12 +387,7 @@ TEST(Exact, ADoubtedZeroOrGuardGoesToMpfr) {
     EXPECT_EQ(s.value[0], 0.0);  // e^-2000 rounds to 0 in double
     const double h = 8 * kFloatUnitRoundoff;
     EXPECT_NEAR(s.kappa[0], std::expm1(2000 * h) / h, 1e-9 * 2000);
-    ExactEvaluator b(guarded, kExactBits, ExactArithmetic::DoubleDouble);
-    EXPECT_EQ(b.sample(r.r).value[0], 1.0);
-    EXPECT_EQ(b.oracleSamples(), 1u);
-    double v[3];
-    b.value(r.r, ExactMode::AsGiven, v);
-    EXPECT_EQ(v[0], 1.0);
+    expectOneByMpfr(guarded, r.r, ExactMode::AsGiven);
 }
 
 // The rule's precaution for comparisons: two computed values that are the same pair may be two
@@ -389,10 +400,7 @@ TEST(Exact, AComparisonOfEqualComputedPairsGoesToMpfr) {
     Function f = testTerm("return alpha", Precision::F64, nullptr);
     const uint32_t alpha = f.outputs[0];
     auto add = [&](Op op, uint32_t a, uint32_t b, double value) {
-        Node nd;
-        nd.op = op, nd.a = a, nd.b = b, nd.value = value, nd.is_bool = opIsBool(op);
-        f.nodes.push_back(nd);
-        return static_cast<uint32_t>(f.nodes.size() - 1);
+        return addNode(&f, op, a, b, value);
     };
     const uint32_t one = add(Op::Const, kNone, kNone, 1.0);
     const uint32_t c60 = add(Op::Const, kNone, kNone, std::ldexp(1.0, -60));
@@ -405,12 +413,7 @@ TEST(Exact, AComparisonOfEqualComputedPairsGoesToMpfr) {
     const Rec r = rec(n, n, n, 1.0);
     ExactEvaluator mp(f, kExactBits, ExactArithmetic::Mpfr);
     EXPECT_EQ(mp.sample(r.r).value[0], 1.0);  // MPFR tells x from y
-    ExactEvaluator dd(f, kExactBits, ExactArithmetic::DoubleDouble);
-    EXPECT_EQ(dd.sample(r.r).value[0], 1.0);
-    EXPECT_EQ(dd.oracleSamples(), 1u);
-    double v[3];
-    dd.value(r.r, ExactMode::Intended, v);
-    EXPECT_EQ(v[0], 1.0);
+    expectOneByMpfr(f, r.r, ExactMode::Intended);
 }
 
 // The same on the records where kappa in double, without its fall-back on cancellation (a
