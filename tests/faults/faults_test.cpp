@@ -304,12 +304,12 @@ TEST(FaultsKill, CheckKilledAtRandomMomentsLeavesNoCompilerAndNothingStray) {
     std::mt19937 rng(7);
     // Moments are a fraction of the last uninterrupted run's duration. One timed run says little
     // about the next on a loaded machine: with a fixed scale from the first run, 7 of 20 tries
-    // once finished before their moment (CI, stop 32). So the tries go on until 15 were killed
+    // once finished before their moment (CI, stop 32). So the tries go on until 20 were killed
     // (at most 60), as the emit test's do.
     std::uniform_real_distribution<double> moment(0.02, 0.8);
     int killed = 0, t = 0;
     std::string last;
-    for (; t < 60 && killed < 15; ++t) {
+    for (; t < 60 && killed < 20; ++t) {
         last = dir + "/k" + std::to_string(t) + ".facet";
         ASSERT_TRUE(test::writeText(last, userModel(200 + t)));
         killed += runAndKill(checkCommand(cache, last), moment(rng) * seconds, &seconds);
@@ -322,7 +322,7 @@ TEST(FaultsKill, CheckKilledAtRandomMomentsLeavesNoCompilerAndNothingStray) {
                 EXPECT_NE(test::readText(cache + path + "manifest"), "") << path;
             }
     }
-    EXPECT_EQ(killed, 15) << "of " << t << " tries: the runs should be killed before they finish";
+    EXPECT_EQ(killed, 20) << "of " << t << " tries: the runs should be killed before they finish";
     // The next run of the last file: the stale temporaries go, the check is complete and right.
     ASSERT_EQ(test::runCommand(checkCommand(cache, last), &out), 0) << out;
     EXPECT_EQ(strays(cache), std::vector<std::string>{});
