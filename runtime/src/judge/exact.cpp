@@ -109,6 +109,19 @@ class Mp {
     mp_limb_t limbs_[kInlineLimbs];
 };
 
+/// The thread's precision (Mp::bits) set to `b` for a scope, and the one before given back as
+/// the scope ends, by whichever return.
+class PrecisionScope {
+  public:
+    explicit PrecisionScope(int b) : saved_(Mp::bits()) { Mp::bits() = b; }
+    ~PrecisionScope() { Mp::bits() = saved_; }
+    PrecisionScope(const PrecisionScope&) = delete;
+    PrecisionScope& operator=(const PrecisionScope&) = delete;
+
+  private:
+    int saved_;
+};
+
 // The functions evalOpAs finds by argument-dependent lookup: the mathematical functions,
 // correctly rounded at the working precision.
 inline Mp sqrt(const Mp& x) {
@@ -155,12 +168,10 @@ inline Dd log2(const Dd& x) {
 /// erf in MPFR at 128 bits on the exact value hi + lo (two doubles of |lo| <= ulp(hi) / 2 sum
 /// exactly in 107 bits), rounded back to a pair.
 inline Dd erf(const Dd& x) {
-    const int saved = mp::Mp::bits();
-    mp::Mp::bits() = kExactBits;
+    const mp::PrecisionScope precision(kExactBits);
     const mp::Mp r = mp::erf(mp::Mp(x.hi()) + mp::Mp(x.lo()));
     const double hi = r.toDouble();
     const double lo = std::isfinite(hi) ? (r - mp::Mp(hi)).toDouble() : 0.0;
-    mp::Mp::bits() = saved;
     return Dd::raw(hi, lo);
 }
 /// x^y for x > 0 (lib::pow, the only caller, decides x <= 0 and NaN y): e^(y ln x).
@@ -412,13 +423,11 @@ struct Eval {
     /// vouched for.
     template <typename R>
     bool valueOf(const R* rec, ExactMode mode, double out[3], bool check = false) {
-        const int saved = Mp::bits();
-        Mp::bits() = bits;
+        const mp::PrecisionScope precision(bits);
         load(rec);
         T r[3];
         run(record, mode, r, check ? &doubt : nullptr);
         for (int c = 0; c < 3; ++c) out[c] = unsignedZero(r[c].toDouble());
-        Mp::bits() = saved;
         return !check || vouched(r, doubt);
     }
 
@@ -524,8 +533,7 @@ struct Eval {
     /// samples that MPFR must evaluate instead.
     template <typename R>
     bool sampleOf(const R* rec, bool kappa_in_double, ExactSample* out, bool check = false) {
-        const int saved = Mp::bits();
-        Mp::bits() = bits;
+        const mp::PrecisionScope precision(bits);
         load(rec);
         ExactSample& s = *out;
         T f[3], g[3];
@@ -538,10 +546,7 @@ struct Eval {
             s.as_given[c] = unsignedZero(g[c].toDouble());
             s.value[c] = unsignedZero(f[c].toDouble());
         }
-        if (!ok) {
-            Mp::bits() = saved;
-            return false;
-        }
+        if (!ok) return false;
         // kappa from perturbations of the size of float's own rounding: x_i -> x_i (1 ± h),
         // h = 8 u, u = 2^-24, one record float at a time; kappa_i = max |f' - f| / (|f| u). At that
         // step a branch (the horizon rule, a select) within the inputs' rounding of flipping shows
@@ -574,13 +579,9 @@ struct Eval {
                     return true;
                 },
                 kappa);
-            if (!kept) {
-                Mp::bits() = saved;
-                return false;
-            }
+            if (!kept) return false;
         }
         for (int c = 0; c < 3; ++c) s.kappa[c] = kappa[c];
-        Mp::bits() = saved;
         return true;
     }
 };
