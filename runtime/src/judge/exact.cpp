@@ -538,15 +538,15 @@ struct Eval {
         ExactSample& s = *out;
         T f[3], g[3];
         Doubt* d = check ? &doubt : nullptr;
+        // A run not vouched for ends the sample here: MPFR evaluates it again, whole.
         run(record, ExactMode::AsGiven, g, d);
-        bool ok = !check || vouched(g, doubt);
+        if (check && !vouched(g, doubt)) return false;
         run(record, ExactMode::Intended, f, d);
-        ok = ok && (!check || vouched(f, doubt));
+        if (check && !vouched(f, doubt)) return false;
         for (int c = 0; c < 3; ++c) {
             s.as_given[c] = unsignedZero(g[c].toDouble());
             s.value[c] = unsignedZero(f[c].toDouble());
         }
-        if (!ok) return false;
         // kappa from perturbations of the size of float's own rounding: x_i -> x_i (1 ± h),
         // h = 8 u, u = 2^-24, one record float at a time; kappa_i = max |f' - f| / (|f| u). At that
         // step a branch (the horizon rule, a select) within the inputs' rounding of flipping shows
