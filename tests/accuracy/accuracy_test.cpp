@@ -12,6 +12,7 @@
 #include <map>
 #include <random>
 
+#include "../support/test_util.h"
 #include "facet/driver.h"
 #include "facet/lower.h"
 #include "facet/passes.h"
@@ -314,11 +315,7 @@ TEST(Exact, KappaByTheCompiledDoubleCodeIsTheInterpretersToTheBit) {
 // (every 0 to MPFR) would have sent: fewer, and not none where an output underflows.
 TEST(Exact, ExactZerosNeedNoMpfr) {
     size_t zeros = 0, vouched = 0, functions = 0;
-    auto bits = [](double x) {
-        uint64_t b;
-        std::memcpy(&b, &x, sizeof b);
-        return b;
-    };
+    using test::bitsOf;
     for (const Unit& u : unitsOf(stdlib(), true))
         for (const Function& f64 : functionsOf(u, Precision::F64)) {
             ++functions;
@@ -348,12 +345,12 @@ TEST(Exact, ExactZerosNeedNoMpfr) {
                 dd.value(s.record(i), ExactMode::Intended, va);
                 mp.value(s.record(i), ExactMode::Intended, vb);
                 for (int c = 0; c < 3; ++c) {
-                    EXPECT_EQ(bits(a.value[c]), bits(b.value[c])) << f64.name << " " << i;
-                    EXPECT_EQ(bits(a.as_given[c]), bits(b.as_given[c])) << f64.name << " " << i;
-                    EXPECT_EQ(bits(a.kappa[c]), bits(b.kappa[c]))
+                    EXPECT_EQ(bitsOf(a.value[c]), bitsOf(b.value[c])) << f64.name << " " << i;
+                    EXPECT_EQ(bitsOf(a.as_given[c]), bitsOf(b.as_given[c])) << f64.name << " " << i;
+                    EXPECT_EQ(bitsOf(a.kappa[c]), bitsOf(b.kappa[c]))
                         << f64.name << " sample " << i << " lane " << c << ": kappa " << a.kappa[c]
                         << " against MPFR's " << b.kappa[c];
-                    EXPECT_EQ(bits(va[c]), bits(vb[c])) << f64.name << " " << i;
+                    EXPECT_EQ(bitsOf(va[c]), bitsOf(vb[c])) << f64.name << " " << i;
                 }
             }
         }

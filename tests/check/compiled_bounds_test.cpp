@@ -18,11 +18,7 @@
 namespace facet::rt {
 namespace {
 
-uint64_t bitsOf(double d) {
-    uint64_t b;
-    std::memcpy(&b, &d, sizeof b);
-    return b;
-}
+using test::bitsOf;
 
 /// The generated samples plus hostile records, `stride` floats each.
 std::vector<float> recordsFor(const Function& fn, size_t count) {

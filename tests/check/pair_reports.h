@@ -8,16 +8,13 @@
 #include <cstring>
 #include <string>
 
+#include "../support/test_util.h"
 #include "facet/runtime/check.h"
 
 namespace facet::rt {
 
-/// A double's bits: a worst value may be NaN (a NaN against a number), the same on both sides.
-inline uint64_t bitsOf(double x) {
-    uint64_t b = 0;
-    std::memcpy(&b, &x, sizeof b);
-    return b;
-}
+// A worst value may be NaN (a NaN against a number), the same on both sides: compared by bits.
+using test::bitsOf;
 
 /// The float `ulps` steps from float(x) in its bits (up for positive ulps on a positive x), as a
 /// double: a float backend's value some roundings away from a reference.

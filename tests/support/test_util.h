@@ -1,17 +1,27 @@
-// Small helpers the test suites share: scratch folders, whole files, running a command.
+// Small helpers the test suites share: scratch folders, whole files, running a command, a
+// double's bits.
 #pragma once
 
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 namespace facet::test {
+
+/// A double's bits: two values compared to the bit (a NaN, the sign of a 0).
+inline uint64_t bitsOf(double x) {
+    uint64_t b = 0;
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+}
 
 /// A new empty folder /tmp/<prefix>_XXXXXX (the name made unique by mkdtemp).
 inline std::string makeTempDir(const std::string& prefix) {
